@@ -1,0 +1,55 @@
+# gyrochain: design calculator for the analog signal chain of MEMS rate gyros.
+cmake_minimum_required(VERSION 3.25)
+project(gyrochain VERSION 0.1.0 LANGUAGES CXX)
+
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(GYROCHAIN_TOP_LEVEL ON)
+else()
+  set(GYROCHAIN_TOP_LEVEL OFF)
+endif()
+option(GYROCHAIN_BUILD_TESTS "Build the gyrochain tests" ${GYROCHAIN_TOP_LEVEL})
+option(GYROCHAIN_BUILD_BENCH "Build the Google Benchmark programs" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings live in a private interface target so consumers do not inherit them.
+add_library(gyrochain_warnings INTERFACE)
+target_compile_options(gyrochain_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion)
+
+file(GLOB GYROCHAIN_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+add_library(gyrochain_core ${GYROCHAIN_CORE_SOURCES})
+add_library(gyrochain::core ALIAS gyrochain_core)
+target_include_directories(gyrochain_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(gyrochain_core PUBLIC Eigen3::Eigen Threads::Threads
+  PRIVATE nlohmann_json::nlohmann_json Boost::headers fmt::fmt gyrochain_warnings)
+target_compile_definitions(gyrochain_core PRIVATE JSON_DIAGNOSTICS=1)
+set_target_properties(gyrochain_core PROPERTIES OUTPUT_NAME gyrochain)
+
+file(GLOB GYROCHAIN_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
+add_executable(gyrochain ${GYROCHAIN_CLI_SOURCES})
+target_link_libraries(gyrochain PRIVATE gyrochain::core CLI11::CLI11 fmt::fmt
+  nlohmann_json::nlohmann_json gyrochain_warnings)
+target_compile_definitions(gyrochain PRIVATE JSON_DIAGNOSTICS=1)
+
+if(GYROCHAIN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GYROCHAIN_BUILD_BENCH)
+  add_subdirectory(tests/bench)
+endif()

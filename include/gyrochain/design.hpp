@@ -1,0 +1,86 @@
+// The design of a gyro output chain: the part, its internal and external components, stages.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gyrochain {
+
+/// One component value with its tolerance.
+struct Component {
+  double value = 0.0;      ///< SI value (ohm or F)
+  double tolerance = 0.0;  ///< relative half-width, e.g. 0.01 for +/-1 %
+  std::string source;      ///< where the value comes from (datasheet, paper, user)
+};
+
+/// Rail the null-adjust resistor RNULL runs to from SUMJ.
+enum class NullRail { gnd, supply };
+
+/// "gnd" or "supply".
+const char* to_string(NullRail rail);
+
+/// Data of the gyro part itself (designs/parts/*.json).
+struct Part {
+  std::string model;                      ///< e.g. "ADXRS150"
+  std::string source;                     ///< citation of the part data
+  double supply_v = 5.0;                  ///< supply VS (V)
+  double vref_v = 2.5;                    ///< SUMJ reference VREF (V)
+  double sensitivity_v_per_dps = 0.0125;  ///< S0, sensitivity with no REXT (V/(deg/s))
+  double sensitivity_tolerance = 0.10;    ///< relative spread of S0 (part-to-part)
+  double null_v = 2.5;                    ///< V_NULL0, unadjusted null (V)
+  double null_tolerance_v = 0.3;          ///< part-to-part spread of the null (V, half-width)
+  double output_min_v = 0.25;             ///< lowest linear output (V)
+  double output_max_v = 4.75;             ///< highest linear output (V)
+  double noise_density_dps_per_rthz = 0.05;  ///< one-sided rate noise ASD (deg/s/sqrt(Hz))
+  double range_dps = 150.0;               ///< rated range, +/- (deg/s)
+  double rate_limit_dps = 600.0;          ///< internal linear limit with range extension (deg/s)
+  Component rsen1;                        ///< internal RSEN1 (ohm)
+  Component rsen2;                        ///< internal RSEN2 (ohm)
+  Component rout;                         ///< internal ROUT (ohm)
+};
+
+/// Kinds of element a design's `stages` may add to the netlist.
+enum class StageKind { resistor, capacitor, vsource, isource, vcvs, opamp };
+
+/// An element appended to the chain's netlist by the design's `stages`.
+struct StageElement {
+  StageKind kind = StageKind::resistor;
+  std::string name;                ///< unique element name (also the SPICE name)
+  std::vector<std::string> nodes;  ///< R, C, V, I: {p, n}; vcvs: {p, n, cp, cn}; opamp: {in_p, in_n, out}
+  double value = 0.0;              ///< ohm, F, V or A
+  double tolerance = 0.0;          ///< relative half-width
+  double gain = 0.0;               ///< vcvs gain (V/V); opamp open-loop DC gain, 0 = ideal
+  double gbw_hz = 0.0;             ///< opamp gain-bandwidth (Hz), 0 = no pole
+};
+
+/// A complete design, as read from designs/*.json.
+struct Design {
+  std::string name;         ///< design name
+  std::string description;  ///< free text
+  std::string file;         ///< file it was read from ("" if parsed from text)
+  Part part;
+  Component cmid;                  ///< external CMID (F)
+  Component cout;                  ///< external COUT (F)
+  std::optional<Component> rext;   ///< optional REXT, RATEOUT to SUMJ (ohm)
+  std::optional<Component> rnull;  ///< optional RNULL, SUMJ to rnull_to (ohm)
+  NullRail rnull_to = NullRail::gnd;
+  std::vector<StageElement> stages;
+  std::string output = "rateout";  ///< node whose voltage is the chain's output
+};
+
+/// Read and validate a design file. A "part": "NAME" reference is looked up as
+/// parts/NAME.json beside the design, then in the parts directories given.
+/// @throws InputError naming the file and the JSON pointer of the bad value.
+Design load_design(const std::string& path, const std::vector<std::string>& part_dirs = {});
+
+/// Parse and validate a design from JSON text; `origin` names it in messages and its directory
+/// is where part references are looked up.
+/// @throws InputError naming origin and the JSON pointer of the bad value.
+Design parse_design(const std::string& text, const std::string& origin,
+                    const std::vector<std::string>& part_dirs = {});
+
+/// Read a whole file as text. @throws InputError when it cannot be read.
+std::string read_text_file(const std::string& path);
+
+}  // namespace gyrochain

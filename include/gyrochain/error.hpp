@@ -1,0 +1,32 @@
+// Error hierarchy of gyrochain: every failure the library reports is one of these.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace gyrochain {
+
+/// Base of every gyrochain error. exit_code() is the CLI's exit status for it.
+class Error : public std::runtime_error {
+ public:
+  explicit Error(const std::string& what) : std::runtime_error(what) {}
+  /// Exit status the CLI returns for this error.
+  virtual int exit_code() const noexcept { return 1; }
+};
+
+/// Bad input: a file, value or option that is missing, malformed or out of range (exit 2).
+/// The message names the file or option, the JSON pointer or line, and what is wrong.
+class InputError : public Error {
+ public:
+  explicit InputError(const std::string& what) : Error(what) {}
+  int exit_code() const noexcept override { return 2; }
+};
+
+/// Numerical failure: a singular circuit, a floating node, no convergence (exit 3).
+class NumericalError : public Error {
+ public:
+  explicit NumericalError(const std::string& what) : Error(what) {}
+  int exit_code() const noexcept override { return 3; }
+};
+
+}  // namespace gyrochain

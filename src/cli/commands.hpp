@@ -1,0 +1,12 @@
+// Registration of the CLI subcommands: one setup_x per file in src/cli/.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace gyrochain::cli {
+
+void setup_info(CLI::App& app);
+void setup_response(CLI::App& app);
+void setup_spice(CLI::App& app);
+
+}  // namespace gyrochain::cli

@@ -1,0 +1,78 @@
+// Shared helpers of the CLI subcommands.
+#include "common.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <unistd.h>
+
+#include "gyrochain/error.hpp"
+
+namespace gyrochain::cli {
+
+double option_value(const std::string& option, const std::string& text, Unit unit) {
+  try {
+    return parse_value(text, unit);
+  } catch (const InputError& e) {
+    throw InputError(option + ": " + e.what());
+  }
+}
+
+std::vector<std::string> split_colon(const std::string& option, const std::string& text,
+                                     std::size_t parts) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const auto pos = text.find(':', start);
+    out.push_back(text.substr(start, pos == std::string::npos ? std::string::npos : pos - start));
+    if (pos == std::string::npos) break;
+    start = pos + 1;
+  }
+  if (out.size() != parts) {
+    std::string form;
+    for (std::size_t i = 0; i < parts; ++i) form += (i ? ":" : "") + std::string(1, static_cast<char>('A' + i));
+    throw InputError(option + ": expected " + form + ", got \"" + text + "\"");
+  }
+  return out;
+}
+
+Design load_design_arg(const std::string& path) { return load_design(path); }
+
+void write_output(const std::string& path, std::string_view content) {
+  if (path == "-") {
+    print(content);
+    return;
+  }
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  std::error_code ec;
+  if (fs::is_directory(target, ec)) throw InputError(path + ": is a directory");
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir, ec)) throw InputError(path + ": directory " + dir.string() + " does not exist");
+  const fs::path tmp = dir / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path + ": cannot be written");
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    out.close();
+    if (!out) {
+      fs::remove(tmp, ec);
+      throw InputError(path + ": write failed");
+    }
+  }
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw InputError(path + ": cannot be written");
+  }
+}
+
+void print(std::string_view text) {
+  std::fwrite(text.data(), 1, text.size(), stdout);
+  std::fflush(stdout);
+}
+
+void print_json(const nlohmann::json& j) { print(j.dump(2) + "\n"); }
+
+}  // namespace gyrochain::cli

@@ -1,0 +1,41 @@
+// Shared helpers of the CLI subcommands: option values, atomic file output, JSON printing.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "gyrochain/design.hpp"
+#include "gyrochain/units.hpp"
+
+namespace gyrochain::cli {
+
+/// Parse an option's text with engineering suffixes; errors name the option.
+/// @throws InputError "--option: what is wrong".
+double option_value(const std::string& option, const std::string& text, Unit unit);
+
+/// Parse "A:B" (or "A:B:C") into its parts; errors name the option.
+std::vector<std::string> split_colon(const std::string& option, const std::string& text, std::size_t parts);
+
+/// Load a design named on the command line.
+Design load_design_arg(const std::string& path);
+
+/// Write a file atomically: a temporary file beside it, then rename. "-" writes stdout.
+/// @throws InputError naming the path when it cannot be written.
+void write_output(const std::string& path, std::string_view content);
+
+/// Print text to stdout in one write.
+void print(std::string_view text);
+
+/// Print a JSON object (indented, one trailing newline).
+void print_json(const nlohmann::json& j);
+
+/// null for an empty optional.
+inline nlohmann::json nullable(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+}  // namespace gyrochain::cli

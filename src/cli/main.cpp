@@ -1,0 +1,52 @@
+// gyrochain CLI entry point: wires the subcommands and maps errors to exit codes.
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "commands.hpp"
+#include "gyrochain/error.hpp"
+
+namespace {
+
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+
+int fail(const std::string& what, int code) {
+  std::fprintf(stderr, "gyrochain: error: %s\n", one_line(what).c_str());
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gyrochain: design calculator for the analog signal chain of MEMS rate gyros "
+               "(ADXRS150 family)",
+               "gyrochain"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "gyrochain 0.1.0");
+  gyrochain::cli::setup_info(app);
+  gyrochain::cli::setup_response(app);
+  gyrochain::cli::setup_spice(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return fail(e.what(), 2);
+  } catch (const gyrochain::Error& e) {
+    return fail(e.what(), e.exit_code());
+  } catch (const std::bad_alloc&) {
+    return fail("out of memory", 3);
+  } catch (const std::exception& e) {
+    return fail(std::string("internal error: ") + e.what(), 4);
+  }
+  return 0;
+}

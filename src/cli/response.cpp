@@ -1,0 +1,92 @@
+// `gyrochain response DESIGN`: frequency response sweep (gain, dB, phase, group delay).
+#include <array>
+#include <charconv>
+#include <memory>
+
+#include <fmt/core.h>
+
+#include "commands.hpp"
+#include "common.hpp"
+#include "gyrochain/error.hpp"
+#include "gyrochain/transfer.hpp"
+
+namespace gyrochain::cli {
+
+namespace {
+
+struct ResponseOptions {
+  std::string design;
+  std::string from = "0.1";
+  std::string to = "10k";
+  long points = 61;
+  bool json = false;
+  bool csv = false;
+};
+
+void append_number(std::string& out, double v) {
+  std::array<char, 32> buf{};
+  auto [ptr, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  out.append(buf.data(), ptr);
+}
+
+void run_response(const ResponseOptions& o) {
+  if (o.json && o.csv) throw InputError("--json and --csv: choose one");
+  const double from = option_value("--from", o.from, Unit::hertz);
+  const double to = option_value("--to", o.to, Unit::hertz);
+  if (o.points < 1) throw InputError("--points: must be >= 1, got " + std::to_string(o.points));
+  if (o.points > 10'000'000) throw InputError("--points: must be <= 10000000, got " + std::to_string(o.points));
+  const Design d = load_design_arg(o.design);
+  const Transfer tf(chain_state_space(d), 0);
+  const auto pts = sweep(tf, from, to, o.points);
+  if (o.json) {
+    nlohmann::json arr = nlohmann::json::array();
+    for (const auto& p : pts)
+      arr.push_back({{"frequency_hz", p.frequency_hz},
+                     {"gain_v_per_dps", p.gain_v_per_dps},
+                     {"magnitude_db", p.magnitude_db},
+                     {"phase_deg", p.phase_deg},
+                     {"group_delay_s", p.group_delay_s}});
+    print_json({{"design", d.name}, {"output_node", d.output}, {"points", arr}});
+    return;
+  }
+  std::string out;
+  if (o.csv) {
+    out.reserve(pts.size() * 96 + 80);
+    out += "frequency_hz,gain_v_per_dps,magnitude_db,phase_deg,group_delay_s\n";
+    for (const auto& p : pts) {
+      append_number(out, p.frequency_hz);
+      out += ',';
+      append_number(out, p.gain_v_per_dps);
+      out += ',';
+      append_number(out, p.magnitude_db);
+      out += ',';
+      append_number(out, p.phase_deg);
+      out += ',';
+      append_number(out, p.group_delay_s);
+      out += '\n';
+    }
+  } else {
+    out += fmt::format("{:>14} {:>16} {:>12} {:>12} {:>14}\n", "frequency_hz", "gain_mv_per_dps",
+                       "magnitude_db", "phase_deg", "group_delay_s");
+    for (const auto& p : pts)
+      out += fmt::format("{:>14.6g} {:>16.6g} {:>12.4f} {:>12.4f} {:>14.6g}\n", p.frequency_hz,
+                         p.gain_v_per_dps * 1e3, p.magnitude_db, p.phase_deg, p.group_delay_s);
+  }
+  print(out);
+}
+
+}  // namespace
+
+void setup_response(CLI::App& app) {
+  auto opt = std::make_shared<ResponseOptions>();
+  CLI::App* sub = app.add_subcommand("response", "Frequency response of the chain to the rate input, log-spaced");
+  sub->add_option("design", opt->design, "Design file (JSON)")->required();
+  sub->add_option("--from", opt->from, "Lowest frequency (Hz, suffixes allowed)")->capture_default_str();
+  sub->add_option("--to", opt->to, "Highest frequency (Hz, suffixes allowed)")->capture_default_str();
+  sub->add_option("--points", opt->points, "Number of log-spaced points")->capture_default_str();
+  sub->add_flag("--json", opt->json, "Print {\"points\": [...]} as JSON");
+  sub->add_flag("--csv", opt->csv, "Print CSV");
+  sub->callback([opt] { run_response(*opt); });
+}
+
+}  // namespace gyrochain::cli

@@ -1,0 +1,200 @@
+// Internal: validated JSON access with file and JSON-pointer error messages.
+#include "json_reader.hpp"
+
+#include <cmath>
+#include <string_view>
+
+namespace gyrochain::detail {
+
+namespace {
+
+std::string num_text(double v) { return format_shortest(v); }
+
+std::string with_unit(double v, Unit unit) {
+  std::string s = num_text(v);
+  const auto sym = unit_symbol(unit);
+  if (!sym.empty()) s += " " + std::string(sym);
+  return s;
+}
+
+}  // namespace
+
+std::string Range::describe(Unit unit) const {
+  const auto sym = std::string(unit_symbol(unit));
+  const std::string u = sym.empty() ? "" : " " + sym;
+  const bool lo_inf = std::isinf(lo), hi_inf = std::isinf(hi);
+  if (lo_inf && hi_inf) return "finite";
+  if (hi_inf) return std::string(lo_open ? "> " : ">= ") + num_text(lo) + u;
+  if (lo_inf) return std::string(hi_open ? "< " : "<= ") + num_text(hi) + u;
+  return std::string("in ") + (lo_open ? "(" : "[") + num_text(lo) + ", " + num_text(hi) +
+         (hi_open ? ")" : "]") + u;
+}
+
+bool Range::contains(double v) const {
+  if (!std::isfinite(v)) return false;
+  if (lo_open ? !(v > lo) : !(v >= lo)) return false;
+  if (hi_open ? !(v < hi) : !(v <= hi)) return false;
+  return true;
+}
+
+std::string json_type_name(const nlohmann::json& v) {
+  switch (v.type()) {
+    case nlohmann::json::value_t::null: return "null";
+    case nlohmann::json::value_t::object: return "an object";
+    case nlohmann::json::value_t::array: return "an array";
+    case nlohmann::json::value_t::string: return "a string";
+    case nlohmann::json::value_t::boolean: return "a boolean";
+    case nlohmann::json::value_t::binary: return "binary data";
+    case nlohmann::json::value_t::discarded: return "nothing";
+    default: return "a number";
+  }
+}
+
+nlohmann::json parse_json_text(const std::string& text, const std::string& origin) {
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw InputError(origin + ": empty file (expected a JSON object)");
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // Locate the byte offset ourselves: the library's text carries its own prefix.
+    std::size_t line = 1, col = 1;
+    const std::size_t end = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
+    for (std::size_t i = 0; i < end; ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        col = 1;
+      } else {
+        ++col;
+      }
+    }
+    std::string what = e.what();
+    const auto pos = what.find("syntax error while parsing");
+    std::string detail = pos != std::string::npos ? what.substr(pos) : std::string("malformed JSON");
+    if (const auto nl = detail.find('\n'); nl != std::string::npos) detail.resize(nl);
+    // Keep the message on one line and printable: the "last read" text may be binary junk.
+    for (char& c : detail)
+      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
+    throw InputError(origin + ": line " + std::to_string(line) + ", column " + std::to_string(col) +
+                     ": invalid JSON: " + detail);
+  }
+}
+
+JsonReader::JsonReader(const nlohmann::json& value, std::string origin, std::string pointer)
+    : json_(&value), origin_(std::move(origin)), pointer_(std::move(pointer)) {
+  if (!value.is_object())
+    fail_here("must be an object, got " + json_type_name(value));
+}
+
+std::string JsonReader::pointer(const std::string& key) const { return pointer_ + "/" + key; }
+
+bool JsonReader::has(const std::string& key) const {
+  auto it = json_->find(key);
+  return it != json_->end() && !it->is_null();
+}
+
+void JsonReader::fail(const std::string& key, const std::string& what) const {
+  throw InputError(origin_ + ": " + pointer(key) + ": " + what);
+}
+
+void JsonReader::fail_here(const std::string& what) const {
+  throw InputError(origin_ + ": " + (pointer_.empty() ? std::string("/") : pointer_) + ": " + what);
+}
+
+void JsonReader::allow_only(std::initializer_list<const char*> allowed) const {
+  for (auto it = json_->begin(); it != json_->end(); ++it) {
+    bool ok = false;
+    for (const char* a : allowed) ok = ok || it.key() == a;
+    if (!ok) {
+      std::string list;
+      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      fail(it.key(), "unknown key (allowed here: " + list + ")");
+    }
+  }
+}
+
+double JsonReader::to_number(const nlohmann::json& v, const std::string& origin,
+                             const std::string& ptr, Unit unit, const Range& range) {
+  double x = 0.0;
+  if (v.is_number()) {
+    x = v.get<double>();
+  } else if (v.is_string()) {
+    try {
+      x = parse_value(v.get_ref<const std::string&>(), unit);
+    } catch (const InputError& e) {
+      throw InputError(origin + ": " + ptr + ": " + e.what());
+    }
+  } else {
+    throw InputError(origin + ": " + ptr + ": must be a number" +
+                     (unit != Unit::none ? " in " + std::string(unit_symbol(unit)) : "") +
+                     ", got " + json_type_name(v));
+  }
+  if (!std::isfinite(x)) throw InputError(origin + ": " + ptr + ": must be finite");
+  if (!range.contains(x))
+    throw InputError(origin + ": " + ptr + ": must be " + range.describe(unit) + ", got " +
+                     with_unit(x, unit));
+  return x;
+}
+
+double JsonReader::number(const std::string& key, Unit unit, const Range& range) const {
+  if (!has(key)) fail(key, "missing (required" +
+                               (unit != Unit::none ? ", in " + std::string(unit_symbol(unit)) : "") +
+                               ")");
+  return to_number(json_->at(key), origin_, pointer(key), unit, range);
+}
+
+double JsonReader::number_or(const std::string& key, Unit unit, double fallback,
+                             const Range& range) const {
+  if (!has(key)) return fallback;
+  return to_number(json_->at(key), origin_, pointer(key), unit, range);
+}
+
+long long JsonReader::integer(const std::string& key, long long lo, long long hi) const {
+  if (!has(key)) fail(key, "missing (required integer)");
+  const auto& v = json_->at(key);
+  if (!v.is_number()) fail(key, "must be an integer, got " + json_type_name(v));
+  const double d = v.get<double>();
+  if (!std::isfinite(d) || std::floor(d) != d) fail(key, "must be an integer, got " + num_text(d));
+  if (d < static_cast<double>(lo) || d > static_cast<double>(hi))
+    fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                  num_text(d));
+  return static_cast<long long>(d);
+}
+
+long long JsonReader::integer_or(const std::string& key, long long fallback, long long lo,
+                                 long long hi) const {
+  if (!has(key)) return fallback;
+  return integer(key, lo, hi);
+}
+
+std::string JsonReader::string(const std::string& key) const {
+  if (!has(key)) fail(key, "missing (required string)");
+  const auto& v = json_->at(key);
+  if (!v.is_string()) fail(key, "must be a string, got " + json_type_name(v));
+  return v.get<std::string>();
+}
+
+std::string JsonReader::string_or(const std::string& key, const std::string& fallback) const {
+  if (!has(key)) return fallback;
+  return string(key);
+}
+
+bool JsonReader::boolean_or(const std::string& key, bool fallback) const {
+  if (!has(key)) return fallback;
+  const auto& v = json_->at(key);
+  if (!v.is_boolean()) fail(key, "must be true or false, got " + json_type_name(v));
+  return v.get<bool>();
+}
+
+JsonReader JsonReader::object(const std::string& key) const {
+  if (!has(key)) fail(key, "missing (required object)");
+  return JsonReader(json_->at(key), origin_, pointer(key));
+}
+
+const nlohmann::json& JsonReader::array(const std::string& key) const {
+  if (!has(key)) fail(key, "missing (required array)");
+  const auto& v = json_->at(key);
+  if (!v.is_array()) fail(key, "must be an array, got " + json_type_name(v));
+  return v;
+}
+
+}  // namespace gyrochain::detail

@@ -1,0 +1,103 @@
+// ngspice deck export of the chain netlist.
+#include "gyrochain/spice.hpp"
+
+#include <cctype>
+#include <numbers>
+#include <sstream>
+
+#include "gyrochain/netlist.hpp"
+#include "gyrochain/units.hpp"
+
+namespace gyrochain {
+
+namespace {
+
+std::string node(const std::string& n) { return n == "gnd" ? "0" : n; }
+
+std::string spice_name(char letter, const std::string& name) {
+  if (!name.empty() && std::toupper(static_cast<unsigned char>(name[0])) == letter) return name;
+  return std::string(1, letter) + name;
+}
+
+std::string num(double v) { return format_shortest(v); }
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+}  // namespace
+
+std::string spice_deck(const Design& design, const SpiceOptions& o) {
+  const Netlist net = build_netlist(design);
+  std::ostringstream s;
+  s << "* gyrochain: " << design.part.model << " chain, design " << design.name;
+  if (!design.file.empty()) s << " (" << design.file << ")";
+  s << "\n* V(rate) in volts stands for the input rate in deg/s; output node " << design.output
+    << "\n* ideal op-amps are VCVS of gain " << num(o.ideal_opamp_gain) << "\n";
+  s << "VRATE rate 0 DC 0 AC 1";
+  if (o.tran_step_s) s << " PWL(0 0 " << num(*o.tran_step_s) << " " << num(o.tran_rate_dps) << ")";
+  s << "\n";
+  for (const Element& e : net.elements()) {
+    const auto& n = e.nodes;
+    switch (e.kind) {
+      case ElementKind::resistor:
+        s << spice_name('R', e.name) << " " << node(n[0]) << " " << node(n[1]) << " " << num(e.value) << "\n";
+        break;
+      case ElementKind::capacitor:
+        s << spice_name('C', e.name) << " " << node(n[0]) << " " << node(n[1]) << " " << num(e.value) << "\n";
+        break;
+      case ElementKind::vsource:
+      case ElementKind::isource: {
+        const char letter = e.kind == ElementKind::vsource ? 'V' : 'I';
+        if (e.rate_gain != 0.0) {
+          // value + rate_gain * V(rate): a DC source in series with a controlled source.
+          const std::string mid = lower("n_" + e.name);
+          if (letter == 'V') {
+            s << "E" << e.name << " " << node(n[0]) << " " << mid << " rate 0 " << num(e.rate_gain) << "\n";
+            s << spice_name('V', e.name) << " " << mid << " " << node(n[1]) << " DC " << num(e.value) << "\n";
+          } else {
+            s << "G" << e.name << " " << node(n[0]) << " " << node(n[1]) << " rate 0 " << num(e.rate_gain) << "\n";
+            s << spice_name('I', e.name) << " " << node(n[0]) << " " << node(n[1]) << " DC " << num(e.value) << "\n";
+          }
+        } else {
+          s << spice_name(letter, e.name) << " " << node(n[0]) << " " << node(n[1]) << " DC " << num(e.value) << "\n";
+        }
+        break;
+      }
+      case ElementKind::vcvs:
+        s << spice_name('E', e.name) << " " << node(n[0]) << " " << node(n[1]) << " " << node(n[2]) << " "
+          << node(n[3]) << " " << num(e.gain) << "\n";
+        break;
+      case ElementKind::opamp: {
+        const std::string ip = node(n[0]), in = node(n[1]), out = node(n[2]);
+        if (e.gain <= 0.0) {
+          s << spice_name('E', e.name) << " " << out << " 0 " << ip << " " << in << " "
+            << num(o.ideal_opamp_gain) << "\n";
+        } else if (e.gbw_hz <= 0.0) {
+          s << spice_name('E', e.name) << " " << out << " 0 " << ip << " " << in << " " << num(e.gain) << "\n";
+        } else {
+          // A(s) = A0/(1 + s A0/(2 pi GBW)): gain stage, 1-ohm RC pole, unity buffer.
+          const std::string x = lower(e.name) + "_x", y = lower(e.name) + "_y";
+          s << spice_name('E', e.name) << " " << x << " 0 " << ip << " " << in << " " << num(e.gain) << "\n";
+          s << "R" << e.name << "_p " << x << " " << y << " 1\n";
+          s << "C" << e.name << "_p " << y << " 0 " << num(e.gain / (2.0 * std::numbers::pi * e.gbw_hz)) << "\n";
+          s << "E" << e.name << "_o " << out << " 0 " << y << " 0 1\n";
+        }
+        break;
+      }
+    }
+  }
+  if (o.ac_from_hz && o.ac_to_hz)
+    s << ".ac dec " << o.ac_points_per_decade << " " << num(*o.ac_from_hz) << " " << num(*o.ac_to_hz) << "\n";
+  if (o.tran_step_s && o.tran_stop_s)
+    s << ".tran " << num(*o.tran_step_s) << " " << num(*o.tran_stop_s) << "\n";
+  if (!o.wrdata_file.empty()) {
+    s << ".control\nset wr_singlescale\nset wr_vecnames\noption numdgt=15\nrun\nwrdata "
+      << o.wrdata_file << " v(" << node(design.output) << ")\n.endc\n";
+  }
+  s << ".end\n";
+  return s.str();
+}
+
+}  // namespace gyrochain

@@ -1,0 +1,179 @@
+// Engineering-notation value parser and formatters.
+#include "gyrochain/units.hpp"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
+#include "gyrochain/error.hpp"
+
+namespace gyrochain {
+
+namespace {
+
+struct Prefix {
+  std::string_view text;
+  double scale;
+};
+
+// Longest first so "Meg" wins over "M".
+constexpr std::array<Prefix, 15> prefixes{{{"Meg", 1e6},
+                                           {"meg", 1e6},
+                                           {"MEG", 1e6},
+                                           {"\xC2\xB5", 1e-6},  // µ (micro sign)
+                                           {"\xCE\xBC", 1e-6},  // μ (Greek mu)
+                                           {"f", 1e-15},
+                                           {"p", 1e-12},
+                                           {"n", 1e-9},
+                                           {"u", 1e-6},
+                                           {"m", 1e-3},
+                                           {"k", 1e3},
+                                           {"K", 1e3},
+                                           {"M", 1e6},
+                                           {"G", 1e9},
+                                           {"T", 1e12}}};
+
+bool unit_matches(std::string_view text, Unit unit) {
+  switch (unit) {
+    case Unit::ohm:
+      return text == "ohm" || text == "Ohm" || text == "ohms" || text == "Ohms" || text == "R" ||
+             text == "\xCE\xA9" || text == "\xE2\x84\xA6";
+    case Unit::farad:
+      return text == "F";
+    case Unit::volt:
+      return text == "V";
+    case Unit::ampere:
+      return text == "A";
+    case Unit::hertz:
+      return text == "Hz" || text == "hz";
+    case Unit::second:
+      return text == "s";
+    case Unit::dps:
+      return text == "dps";
+    case Unit::percent:
+      return text == "%";
+    case Unit::none:
+      return false;
+  }
+  return false;
+}
+
+std::string quoted(std::string_view text) { return "\"" + std::string(text) + "\""; }
+
+}  // namespace
+
+std::string_view unit_symbol(Unit unit) {
+  switch (unit) {
+    case Unit::ohm: return "ohm";
+    case Unit::farad: return "F";
+    case Unit::volt: return "V";
+    case Unit::ampere: return "A";
+    case Unit::hertz: return "Hz";
+    case Unit::second: return "s";
+    case Unit::dps: return "deg/s";
+    case Unit::percent: return "%";
+    case Unit::none: return "";
+  }
+  return "";
+}
+
+double parse_value(std::string_view text, Unit expected) {
+  const std::string_view original = text;
+  while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) text.remove_prefix(1);
+  while (!text.empty() && (text.back() == ' ' || text.back() == '\t')) text.remove_suffix(1);
+  if (text.empty()) throw InputError("empty value");
+  // from_chars accepts "inf" and "nan"; a value must start like a decimal number.
+  const char c0 = text.front();
+  const bool starts_numeric = (c0 >= '0' && c0 <= '9') || c0 == '.' ||
+                              ((c0 == '-' || c0 == '+') && text.size() > 1 &&
+                               ((text[1] >= '0' && text[1] <= '9') || text[1] == '.'));
+  if (!starts_numeric) throw InputError("not a number: " + quoted(original));
+  const char* first = text.data();
+  if (c0 == '+') ++first;
+  double mantissa = 0.0;
+  const char* last = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(first, last, mantissa);
+  if (ec == std::errc::result_out_of_range) throw InputError("out of range: " + quoted(original));
+  if (ec != std::errc()) throw InputError("not a number: " + quoted(original));
+  std::string_view rest(ptr, static_cast<std::size_t>(last - ptr));
+  double scale = 1.0;
+  for (const auto& p : prefixes) {
+    if (rest.substr(0, p.text.size()) != p.text) continue;
+    std::string_view after = rest.substr(p.text.size());
+    // RKM notation: "4k7" = 4.7k.
+    const bool plain_mantissa =
+        std::string_view(first, static_cast<std::size_t>(ptr - first)).find_first_of(".eE") ==
+        std::string_view::npos;
+    if (plain_mantissa && !after.empty() && after.front() >= '0' && after.front() <= '9') {
+      std::size_t n = 0;
+      while (n < after.size() && after[n] >= '0' && after[n] <= '9') ++n;
+      double frac = 0.0;
+      std::from_chars(after.data(), after.data() + n, frac);
+      mantissa += frac / std::pow(10.0, static_cast<double>(n));
+      after.remove_prefix(n);
+    }
+    // A prefix counts only when what follows it is empty or the expected unit.
+    if (after.empty() || unit_matches(after, expected)) {
+      scale = p.scale;
+      rest = {};
+      break;
+    }
+  }
+  if (!rest.empty()) {
+    if (expected == Unit::none || !unit_matches(rest, expected)) {
+      std::string msg = "cannot read " + quoted(original);
+      if (expected != Unit::none)
+        msg += " as a value in " + std::string(unit_symbol(expected));
+      throw InputError(msg + " (use a number with an optional suffix f p n u m k M Meg G T)");
+    }
+  }
+  const double value = mantissa * scale;
+  if (!std::isfinite(value)) throw InputError("not finite: " + quoted(original));
+  return value;
+}
+
+std::string format_shortest(double value) {
+  std::array<char, 32> buf{};
+  auto [ptr, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), value);
+  return std::string(buf.data(), ptr);
+}
+
+std::string format_engineering(double value, Unit unit, int digits) {
+  static constexpr std::array<std::pair<double, const char*>, 9> table{{{1e12, "T"},
+                                                                      {1e9, "G"},
+                                                                      {1e6, "M"},
+                                                                      {1e3, "k"},
+                                                                      {1.0, ""},
+                                                                      {1e-3, "m"},
+                                                                      {1e-6, "u"},
+                                                                      {1e-9, "n"},
+                                                                      {1e-12, "p"}}};
+  std::string sym(unit_symbol(unit));
+  if (unit == Unit::ohm) sym = "ohm";
+  if (!std::isfinite(value)) return std::to_string(value);
+  const double mag = std::fabs(value);
+  double scale = 1.0;
+  const char* pre = "";
+  if (mag != 0.0) {
+    scale = 1e-15;
+    pre = "f";
+    for (const auto& [s, p] : table) {
+      if (mag >= s * (1.0 - 1e-12)) {
+        scale = s;
+        pre = p;
+        break;
+      }
+    }
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, value / scale);
+  std::string out(buf);
+  out += " ";
+  out += pre;
+  out += sym;
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
+
+}  // namespace gyrochain

@@ -1,0 +1,51 @@
+// Tests of the engineering-notation value parser.
+#include <catch2/catch.hpp>
+
+#include "gyrochain/error.hpp"
+#include "gyrochain/units.hpp"
+
+using gyrochain::parse_value;
+using gyrochain::Unit;
+
+TEST_CASE("suffixes scale values", "[units]") {
+  CHECK(parse_value("22n") == Approx(22e-9).epsilon(1e-15));
+  CHECK(parse_value("180k") == 180e3);
+  CHECK(parse_value("4.7M") == Approx(4.7e6).epsilon(1e-15));
+  CHECK(parse_value("1Meg") == 1e6);
+  CHECK(parse_value("1meg") == 1e6);
+  CHECK(parse_value("2m") == 2e-3);
+  CHECK(parse_value("3u") == Approx(3e-6).epsilon(1e-15));
+  CHECK(parse_value("5p") == Approx(5e-12).epsilon(1e-15));
+  CHECK(parse_value("1e-9") == 1e-9);
+  CHECK(parse_value("-2.5") == -2.5);
+  CHECK(parse_value(" 10k ") == 10e3);
+  CHECK(parse_value("4k7") == Approx(4700.0).epsilon(1e-15));
+}
+
+TEST_CASE("units after the suffix must match the expected unit", "[units]") {
+  CHECK(parse_value("22nF", Unit::farad) == Approx(22e-9).epsilon(1e-15));
+  CHECK(parse_value("1F", Unit::farad) == 1.0);
+  CHECK(parse_value("180kohm", Unit::ohm) == 180e3);
+  CHECK(parse_value("4.5Mohm", Unit::ohm) == 4.5e6);
+  CHECK(parse_value("1MHz", Unit::hertz) == 1e6);
+  CHECK(parse_value("2.5V", Unit::volt) == 2.5);
+  CHECK(parse_value("10ms", Unit::second) == Approx(0.01).epsilon(1e-15));
+  CHECK_THROWS_AS(parse_value("22nF", Unit::ohm), gyrochain::InputError);
+  CHECK_THROWS_AS(parse_value("22nF"), gyrochain::InputError);
+}
+
+TEST_CASE("malformed values are rejected with the text quoted", "[units]") {
+  for (const char* bad : {"", "abc", "nan", "inf", "-inf", "1e999", "1..2", "k", "22q", "1 k", "--1", "0x10"}) {
+    INFO(bad);
+    CHECK_THROWS_AS(parse_value(bad, Unit::ohm), gyrochain::InputError);
+  }
+  CHECK_THROWS_WITH(parse_value("22q", Unit::farad), Catch::Contains("\"22q\""));
+}
+
+TEST_CASE("shortest formatting round-trips", "[units]") {
+  for (double v : {0.0125, 1.0 / 3.0, 180e3, 2.2e-8, -1e-300}) {
+    CHECK(std::stod(gyrochain::format_shortest(v)) == v);
+  }
+  CHECK(gyrochain::format_engineering(22e-9, Unit::farad) == "22 nF");
+  CHECK(gyrochain::format_engineering(180e3, Unit::ohm) == "180 kohm");
+}
