@@ -13,4 +13,25 @@ target_compile_definitions(gyrochain_tests PRIVATE
 add_dependencies(gyrochain_tests gyrochain)
 catch_discover_tests(gyrochain_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
-include(${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.cmake)
+# gyrochain_cli_test(NAME EXIT REGEX [NO_FILE path] ARGS args...)
+#   Runs `gyrochain args...` from the source directory; see run_cli.sh for the checks.
+function(gyrochain_cli_test name exit_code regex)
+  cmake_parse_arguments(T "" "NO_FILE;STDIN" "ARGS" ${ARGN})
+  set(extra "")
+  if(T_NO_FILE)
+    list(APPEND extra --no-file ${T_NO_FILE})
+  endif()
+  if(T_STDIN)
+    list(APPEND extra --stdin ${T_STDIN})
+  endif()
+  add_test(NAME cli.${name}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.sh ${exit_code} ${regex} ${extra} --
+            $<TARGET_FILE:gyrochain> ${T_ARGS}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endfunction()
+
+# Each module's CLI tests live in tests/cli_<module>.cmake.
+file(GLOB GYROCHAIN_CLI_TEST_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*.cmake)
+foreach(f ${GYROCHAIN_CLI_TEST_FILES})
+  include(${f})
+endforeach()
