@@ -37,7 +37,10 @@ target_include_directories(gyrochain_core PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(gyrochain_core PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json Boost::headers fmt::fmt gyrochain_warnings)
-target_compile_definitions(gyrochain_core PRIVATE JSON_DIAGNOSTICS=1)
+include(GNUInstallDirs)
+target_compile_definitions(gyrochain_core PRIVATE JSON_DIAGNOSTICS=1
+  GYROCHAIN_BUILD_DATA_DIR="${PROJECT_SOURCE_DIR}/designs"
+  GYROCHAIN_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/gyrochain/designs")
 set_target_properties(gyrochain_core PROPERTIES OUTPUT_NAME gyrochain)
 
 file(GLOB GYROCHAIN_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)

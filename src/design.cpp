@@ -10,8 +10,15 @@
 
 #include "json_reader.hpp"
 
-#ifndef GYROCHAIN_DATA_DIR
-#define GYROCHAIN_DATA_DIR ""
+#include <cstdlib>
+
+// Where part files are looked up after the design's own directory: the source tree's designs/
+// (for a build-tree binary) and the installed data directory.
+#ifndef GYROCHAIN_BUILD_DATA_DIR
+#define GYROCHAIN_BUILD_DATA_DIR ""
+#endif
+#ifndef GYROCHAIN_INSTALL_DATA_DIR
+#define GYROCHAIN_INSTALL_DATA_DIR ""
 #endif
 
 namespace gyrochain {
@@ -49,6 +56,19 @@ Component read_component(const JsonReader& r, Unit unit, double max_value,
                                               default_tolerance * 100.0, Range{0.0, 100.0, false, true})) /
                 100.0;
   c.source = require_source ? r.string("source") : r.string_or("source", "");
+  return c;
+}
+
+// An external component: an object {value, tolerance_percent, source} or, as shorthand, just
+// its value (number or "22n"), which takes the default tolerance.
+Component read_external(const JsonReader& parent, const std::string& key, Unit unit,
+                        double max_value, double default_tolerance) {
+  if (!parent.has(key)) parent.fail(key, "missing (required, in " + std::string(unit_symbol(unit)) + ")");
+  const json& v = parent.json().at(key);
+  if (v.is_object()) return read_component(parent.object(key), unit, max_value, default_tolerance, false);
+  Component c;
+  c.value = JsonReader::to_number(v, parent.origin(), parent.pointer(key), unit, Range::positive(max_value));
+  c.tolerance = default_tolerance;
   return c;
 }
 
@@ -187,8 +207,10 @@ std::filesystem::path find_part(const std::string& name, const std::filesystem::
   dirs.push_back(design_dir / "parts");
   dirs.push_back(design_dir.parent_path() / "parts");
   for (const auto& d : part_dirs) dirs.emplace_back(d);
-  if (std::string(GYROCHAIN_DATA_DIR).size() > 0)
-    dirs.push_back(std::filesystem::path(GYROCHAIN_DATA_DIR) / "parts");
+  if (const char* env = std::getenv("GYROCHAIN_PARTS_DIR"); env != nullptr && *env != '\0')
+    dirs.emplace_back(env);
+  for (const char* data : {GYROCHAIN_BUILD_DATA_DIR, GYROCHAIN_INSTALL_DATA_DIR})
+    if (*data != '\0') dirs.push_back(std::filesystem::path(data) / "parts");
   std::error_code ec;
   for (const auto& d : dirs) {
     auto p = d / (name + ".json");
@@ -234,7 +256,7 @@ Design parse_design(const std::string& text, const std::string& origin,
     const auto path = find_part(base_name, dir, part_dirs);
     if (path.empty())
       r.fail("part", "no part file \"" + base_name + ".json\" in " + (dir / "parts").string() +
-                         " or the installed parts directory");
+                         " or the installed parts directory (GYROCHAIN_PARTS_DIR adds one)");
     const std::string ptext = read_text_file(path.string());
     json base = detail::parse_json_text(ptext, path.string());
     // Validate the part file on its own first, so its errors name it.
@@ -247,9 +269,9 @@ Design parse_design(const std::string& text, const std::string& origin,
 
   const JsonReader ex = r.object("external");
   ex.allow_only({"cmid", "cout", "rext", "rnull"});
-  d.cmid = read_component(ex.object("cmid"), Unit::farad, max_farad, 0.10, false);
-  d.cout = read_component(ex.object("cout"), Unit::farad, max_farad, 0.10, false);
-  if (ex.has("rext")) d.rext = read_component(ex.object("rext"), Unit::ohm, max_ohm, 0.01, false);
+  d.cmid = read_external(ex, "cmid", Unit::farad, max_farad, 0.10);
+  d.cout = read_external(ex, "cout", Unit::farad, max_farad, 0.10);
+  if (ex.has("rext")) d.rext = read_external(ex, "rext", Unit::ohm, max_ohm, 0.01);
   if (ex.has("rnull")) {
     const JsonReader rn = ex.object("rnull");
     rn.allow_only({"value", "tolerance_percent", "source", "to"});

@@ -129,9 +129,17 @@ double JsonReader::to_number(const nlohmann::json& v, const std::string& origin,
                      ", got " + json_type_name(v));
   }
   if (!std::isfinite(x)) throw InputError(origin + ": " + ptr + ": must be finite");
-  if (!range.contains(x))
-    throw InputError(origin + ": " + ptr + ": must be " + range.describe(unit) + ", got " +
+  if (!range.contains(x)) {
+    // Name the bound that was broken: "must be > 0 F" reads better than the whole interval.
+    Range broken = range;
+    const bool below = range.lo_open ? !(x > range.lo) : !(x >= range.lo);
+    if (below)
+      broken.hi = std::numeric_limits<double>::infinity();
+    else
+      broken.lo = -std::numeric_limits<double>::infinity();
+    throw InputError(origin + ": " + ptr + ": must be " + broken.describe(unit) + ", got " +
                      with_unit(x, unit));
+  }
   return x;
 }
 

@@ -94,7 +94,7 @@ std::string spice_deck(const Design& design, const SpiceOptions& o) {
     s << ".tran " << num(*o.tran_step_s) << " " << num(*o.tran_stop_s) << "\n";
   if (!o.wrdata_file.empty()) {
     s << ".control\nset wr_singlescale\nset wr_vecnames\noption numdgt=15\nrun\nwrdata "
-      << o.wrdata_file << " v(" << node(design.output) << ")\n.endc\n";
+      << o.wrdata_file << " v(" << node(design.output) << ")\nquit\n.endc\n";
   }
   s << ".end\n";
   return s.str();

@@ -187,7 +187,11 @@ std::vector<ResponsePoint> sweep(const Transfer& tf, double from_hz, double to_h
 }
 
 StateSpace chain_state_space(const Design& design) {
-  return state_space(build_netlist(design), {design.output, "rateout"});
+  try {
+    return state_space(build_netlist(design), {design.output, "rateout"});
+  } catch (const NumericalError& e) {
+    throw NumericalError((design.file.empty() ? design.name : design.file) + ": " + e.what());
+  }
 }
 
 ChainSummary summarize(const Design& design) {

@@ -5,6 +5,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 
 #include "gyrochain/error.hpp"
 
@@ -91,45 +93,56 @@ double parse_value(std::string_view text, Unit expected) {
   if (!starts_numeric) throw InputError("not a number: " + quoted(original));
   const char* first = text.data();
   if (c0 == '+') ++first;
-  double mantissa = 0.0;
   const char* last = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(first, last, mantissa);
+  double probe = 0.0;
+  auto [ptr, ec] = std::from_chars(first, last, probe);
   if (ec == std::errc::result_out_of_range) throw InputError("out of range: " + quoted(original));
   if (ec != std::errc()) throw InputError("not a number: " + quoted(original));
+  // Split the number into digits and decimal exponent, so a suffix becomes an exponent and the
+  // result is the correctly rounded decimal ("100n" is exactly the double nearest 1e-7).
+  std::string digits(first, ptr);
+  long exponent = 0;
+  if (const auto e = digits.find_first_of("eE"); e != std::string::npos) {
+    exponent = std::strtol(digits.c_str() + e + 1, nullptr, 10);
+    digits.resize(e);
+  }
   std::string_view rest(ptr, static_cast<std::size_t>(last - ptr));
-  double scale = 1.0;
+  bool prefixed = false;
   for (const auto& p : prefixes) {
     if (rest.substr(0, p.text.size()) != p.text) continue;
     std::string_view after = rest.substr(p.text.size());
-    // RKM notation: "4k7" = 4.7k.
-    const bool plain_mantissa =
-        std::string_view(first, static_cast<std::size_t>(ptr - first)).find_first_of(".eE") ==
-        std::string_view::npos;
-    if (plain_mantissa && !after.empty() && after.front() >= '0' && after.front() <= '9') {
+    std::string rkm;
+    // RKM notation: "4k7" = 4.7k (only after a plain integer).
+    if (digits.find('.') == std::string::npos && std::string_view(first, ptr).find_first_of("eE") == std::string_view::npos &&
+        !after.empty() && after.front() >= '0' && after.front() <= '9') {
       std::size_t n = 0;
       while (n < after.size() && after[n] >= '0' && after[n] <= '9') ++n;
-      double frac = 0.0;
-      std::from_chars(after.data(), after.data() + n, frac);
-      mantissa += frac / std::pow(10.0, static_cast<double>(n));
+      rkm = "." + std::string(after.substr(0, n));
       after.remove_prefix(n);
     }
     // A prefix counts only when what follows it is empty or the expected unit.
     if (after.empty() || unit_matches(after, expected)) {
-      scale = p.scale;
+      digits += rkm;
+      exponent += std::lround(std::log10(p.scale));
+      prefixed = true;
       rest = {};
       break;
     }
   }
-  if (!rest.empty()) {
+  if (!rest.empty() && !prefixed) {
     if (expected == Unit::none || !unit_matches(rest, expected)) {
       std::string msg = "cannot read " + quoted(original);
-      if (expected != Unit::none)
-        msg += " as a value in " + std::string(unit_symbol(expected));
+      if (expected != Unit::none) msg += " as a value in " + std::string(unit_symbol(expected));
       throw InputError(msg + " (use a number with an optional suffix f p n u m k M Meg G T)");
     }
   }
-  const double value = mantissa * scale;
-  if (!std::isfinite(value)) throw InputError("not finite: " + quoted(original));
+  const std::string normal = digits + "e" + std::to_string(exponent);
+  double value = 0.0;
+  auto res = std::from_chars(normal.data(), normal.data() + normal.size(), value);
+  if (res.ec == std::errc::result_out_of_range || !std::isfinite(value))
+    throw InputError("out of range: " + quoted(original));
+  if (res.ec != std::errc() || res.ptr != normal.data() + normal.size())
+    throw InputError("not a number: " + quoted(original));
   return value;
 }
 

@@ -13,11 +13,14 @@ target_compile_definitions(gyrochain_tests PRIVATE
 add_dependencies(gyrochain_tests gyrochain)
 catch_discover_tests(gyrochain_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
-# gyrochain_cli_test(NAME EXIT REGEX [NO_FILE path] ARGS args...)
+# gyrochain_cli_test(NAME EXIT REGEX [FIXED] [NO_FILE path] [STDIN file] ARGS args...)
 #   Runs `gyrochain args...` from the source directory; see run_cli.sh for the checks.
 function(gyrochain_cli_test name exit_code regex)
-  cmake_parse_arguments(T "" "NO_FILE;STDIN" "ARGS" ${ARGN})
+  cmake_parse_arguments(T "FIXED" "NO_FILE;STDIN" "ARGS" ${ARGN})
   set(extra "")
+  if(T_FIXED)
+    list(APPEND extra --fixed)
+  endif()
   if(T_NO_FILE)
     list(APPEND extra --no-file ${T_NO_FILE})
   endif()

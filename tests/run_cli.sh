@@ -1,20 +1,23 @@
 #!/usr/bin/env bash
 # Run the real gyrochain binary and check its exit status and output.
-# usage: run_cli.sh EXIT REGEX [--no-file PATH] [--stdin FILE] -- COMMAND ARGS...
+# usage: run_cli.sh EXIT REGEX [--no-file PATH] [--stdin FILE] [--fixed] -- COMMAND ARGS...
 #   EXIT   expected exit status
 #   REGEX  extended regex: for EXIT 0 it must match stdout; otherwise stderr must be exactly
 #          one line, start with "gyrochain: error: " and match REGEX
 #   --no-file PATH   PATH must not exist afterwards (no partial output on failure)
+#   --fixed          REGEX is a fixed string
 set -u
 expected=$1
 regex=$2
 shift 2
 nofile=""
 stdin=/dev/null
+grepmode=-E
 while [ $# -gt 0 ] && [ "$1" != "--" ]; do
   case "$1" in
     --no-file) nofile=$2; shift 2 ;;
     --stdin) stdin=$2; shift 2 ;;
+    --fixed) grepmode=-F; shift ;;
     *) echo "run_cli.sh: unknown option $1" >&2; exit 99 ;;
   esac
 done
@@ -35,12 +38,12 @@ fail() {
 }
 [ "$rc" -eq "$expected" ] || fail "exit status"
 if [ "$expected" -eq 0 ]; then
-  grep -Eq -- "$regex" "$out" || fail "stdout does not match /$regex/"
+  grep "$grepmode" -q -- "$regex" "$out" || fail "stdout does not match /$regex/"
 else
   lines=$(wc -l <"$err")
   [ "$lines" -eq 1 ] || fail "stderr has $lines lines, expected exactly 1"
   grep -q '^gyrochain: error: ' "$err" || fail "stderr does not start with 'gyrochain: error: '"
-  grep -Eq -- "$regex" "$err" || fail "stderr does not match /$regex/"
+  grep "$grepmode" -q -- "$regex" "$err" || fail "stderr does not match /$regex/"
 fi
 if [ -n "$nofile" ] && [ -e "$nofile" ]; then fail "output file $nofile was left behind"; fi
 exit 0

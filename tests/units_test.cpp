@@ -8,7 +8,9 @@ using gyrochain::parse_value;
 using gyrochain::Unit;
 
 TEST_CASE("suffixes scale values", "[units]") {
-  CHECK(parse_value("22n") == Approx(22e-9).epsilon(1e-15));
+  CHECK(parse_value("22n") == 22e-9);  // correctly rounded, not 22 * 1e-9
+  CHECK(parse_value("100n") == 100e-9);
+  CHECK(parse_value("4.7u") == 4.7e-6);
   CHECK(parse_value("180k") == 180e3);
   CHECK(parse_value("4.7M") == Approx(4.7e6).epsilon(1e-15));
   CHECK(parse_value("1Meg") == 1e6);

@@ -31,6 +31,15 @@ int main(int argc, char** argv) {
   gyrochain::cli::setup_info(app);
   gyrochain::cli::setup_response(app);
   gyrochain::cli::setup_spice(app);
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string known;
+    bool found = false;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+      known += (known.empty() ? "" : ", ") + sub->get_name();
+      found = found || sub->get_name() == argv[1];
+    }
+    if (!found) return fail(std::string("unknown subcommand \"") + argv[1] + "\" (one of: " + known + ")", 2);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,61 @@
+# CLI tests of the foundation: info, response and spice on every shipped design, bad designs
+# and bad options. Included by tests/CMakeLists.txt.
+
+file(GLOB GYROCHAIN_SHIPPED_DESIGNS RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/designs/*.json)
+foreach(design ${GYROCHAIN_SHIPPED_DESIGNS})
+  get_filename_component(stem ${design} NAME_WE)
+  gyrochain_cli_test(info.${stem} 0 "^sensitivity +[0-9.]+ mV/\\(deg/s\\)" ARGS info ${design})
+  gyrochain_cli_test(info_json.${stem} 0 "\"bandwidth_hz\": [0-9.]+" ARGS info ${design} --json)
+  gyrochain_cli_test(response.${stem} 0 "^frequency_hz,gain_v_per_dps,magnitude_db,phase_deg,group_delay_s$"
+    ARGS response ${design} --from 0.1 --to 10k --points 41 --csv)
+  gyrochain_cli_test(response_json.${stem} 0 "\"points\": \\["
+    ARGS response ${design} --from 1 --to 1k --points 4 --json)
+  gyrochain_cli_test(spice.${stem} 0 "^\\.end$" ARGS spice ${design} --ac 0.1:10k:10)
+endforeach()
+
+# The paper's ADXRS150: the numbers scripts/demo prints (issue 2, "Done when").
+foreach(line "sensitivity 12.5 mV/\\(deg/s\\)" "null +2.5 V" "f_mid +353.7 Hz" "f_out +40.19 Hz"
+             "bandwidth +39.69 Hz" "range +\\+/-180 deg/s")
+  string(REGEX REPLACE "[^a-z_]+" "_" tag "${line}")
+  gyrochain_cli_test(info.adxrs150_summary.${tag} 0 "^${line}" ARGS info designs/adxrs150.json)
+endforeach()
+
+# Bad designs: one test per file, the expected message from design_expected.tsv.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/design_expected.tsv bad_rows)
+foreach(row ${bad_rows})
+  if(row MATCHES "^#")
+    continue()
+  endif()
+  string(REPLACE "\t" ";" fields "${row}")
+  list(GET fields 0 file)
+  list(GET fields 1 code)
+  list(GET fields 2 sub)
+  list(GET fields 3 text)
+  get_filename_component(stem ${file} NAME_WE)
+  gyrochain_cli_test(bad.${stem} ${code} "tests/data/bad/${file}: ${text}" FIXED
+    ARGS ${sub} tests/data/bad/${file})
+endforeach()
+
+# Bad options and missing files.
+set(d designs/adxrs150.json)
+gyrochain_cli_test(bad.missing_design 2 "nope.json: no such file" FIXED ARGS info nope.json)
+gyrochain_cli_test(bad.design_is_directory 2 "designs: is a directory" FIXED ARGS info designs)
+gyrochain_cli_test(bad.no_subcommand 2 "A subcommand is required" FIXED ARGS)
+gyrochain_cli_test(bad.unknown_subcommand 2 "unknown subcommand \"frobnicate\"" FIXED ARGS frobnicate)
+gyrochain_cli_test(bad.points_zero 2 "--points: must be >= 1, got 0" FIXED ARGS response ${d} --points 0)
+gyrochain_cli_test(bad.points_negative 2 "--points: must be >= 1, got -5" FIXED ARGS response ${d} --points -5)
+gyrochain_cli_test(bad.points_text 2 "--points" FIXED ARGS response ${d} --points many)
+gyrochain_cli_test(bad.from_above_to 2 "--from: must not exceed --to" FIXED ARGS response ${d} --from 10k --to 1)
+gyrochain_cli_test(bad.from_zero 2 "--from: must be > 0 Hz, got 0" FIXED ARGS response ${d} --from 0)
+gyrochain_cli_test(bad.from_nan 2 "--from: not a number: \"nan\"" FIXED ARGS response ${d} --from nan)
+gyrochain_cli_test(bad.to_wrong_unit 2 "--to: cannot read \"10kF\" as a value in Hz" FIXED ARGS response ${d} --to 10kF)
+gyrochain_cli_test(bad.json_and_csv 2 "--json and --csv: choose one" FIXED ARGS response ${d} --json --csv)
+gyrochain_cli_test(bad.spice_ac_form 2 "--ac: expected A:B:C, got \"1:10\"" FIXED ARGS spice ${d} --ac 1:10)
+gyrochain_cli_test(bad.spice_ac_reversed 2 "--ac: need 0 < FROM <= TO" FIXED ARGS spice ${d} --ac 10k:1:10)
+gyrochain_cli_test(bad.spice_tran 2 "--tran: need 0 < STEP < STOP" FIXED ARGS spice ${d} --tran 1:0.1)
+gyrochain_cli_test(bad.spice_out_dir 2 "no/such/dir/deck.cir: directory no/such/dir does not exist" FIXED
+  NO_FILE no/such/dir/deck.cir ARGS spice ${d} --out no/such/dir/deck.cir)
+gyrochain_cli_test(bad.spice_bad_design_no_file 2 "design_negative_cout.json" FIXED
+  NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/bad_deck.cir
+  ARGS spice tests/data/bad/design_negative_cout.json --out ${CMAKE_CURRENT_BINARY_DIR}/bad_deck.cir)

@@ -1,0 +1,59 @@
+// Helpers shared by the Catch2 tests: paths, running commands, reading files.
+#pragma once
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace gyrochain::test {
+
+/// Path of a file in the source tree.
+inline std::string source_path(const std::string& rel) {
+  return std::string(GYROCHAIN_SOURCE_DIR) + "/" + rel;
+}
+
+/// The shipped designs (designs/*.json), sorted.
+inline std::vector<std::string> shipped_designs() {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(source_path("designs")))
+    if (e.path().extension() == ".json") out.push_back(e.path().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+/// Run a shell command; return its exit status and put its stdout in `out`.
+inline int run_command(const std::string& cmd, std::string& out) {
+  out.clear();
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return -1;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  const int status = ::pclose(p);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// Is a program on PATH?
+inline bool have_program(const std::string& name) {
+  std::string out;
+  return run_command("command -v " + name + " >/dev/null 2>&1", out) == 0;
+}
+
+/// A fresh temporary directory, removed when the object dies.
+struct TempDir {
+  std::filesystem::path path;
+  TempDir() {
+    std::string tmpl = (std::filesystem::temp_directory_path() / "gyrochain_test_XXXXXX").string();
+    path = ::mkdtemp(tmpl.data());
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  std::string file(const std::string& name) const { return (path / name).string(); }
+};
+
+}  // namespace gyrochain::test

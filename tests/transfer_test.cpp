@@ -1,0 +1,209 @@
+// Cross-checks of the chain's transfer function: closed form vs netlist solver vs ngspice.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <complex>
+#include <fstream>
+#include <sstream>
+
+#include "gyrochain/design.hpp"
+#include "gyrochain/error.hpp"
+#include "gyrochain/netlist.hpp"
+#include "gyrochain/transfer.hpp"
+#include "gyrochain/units.hpp"
+#include "test_util.hpp"
+
+using namespace gyrochain;
+using gyrochain::test::source_path;
+
+namespace {
+
+double rel(double a, double b) { return std::fabs(a - b) / std::max(std::fabs(b), 1e-300); }
+
+}  // namespace
+
+TEST_CASE("closed form matches the netlist solver to 1e-9 on every design without stages",
+          "[transfer]") {
+  int checked = 0;
+  for (const auto& path : gyrochain::test::shipped_designs()) {
+    const Design d = load_design(path);
+    if (!d.stages.empty()) continue;
+    INFO(path);
+    ++checked;
+    const ClosedForm cf = closed_form(d);
+    const ChainSummary s = summarize(d);
+    CHECK(rel(s.sensitivity_v_per_dps, cf.sensitivity_v_per_dps) < 1e-9);
+    CHECK(rel(s.null_v, cf.null_v) < 1e-9);
+    CHECK(rel(s.bandwidth_hz, cf.bandwidth_hz) < 1e-9);
+    REQUIRE(s.poles_hz.size() == 2);
+    CHECK(rel(s.poles_hz[0], std::min(cf.f_mid_hz, cf.f_out_hz)) < 1e-9);
+    CHECK(rel(s.poles_hz[1], std::max(cf.f_mid_hz, cf.f_out_hz)) < 1e-9);
+    CHECK(rel(s.range_min_dps, cf.range_min_dps) < 1e-9);
+    CHECK(rel(s.range_max_dps, cf.range_max_dps) < 1e-9);
+    REQUIRE(s.noise_bandwidth_hz.has_value());
+    CHECK(rel(*s.noise_bandwidth_hz, cf.enbw_hz) < 1e-9);
+    // The response at any frequency is the two-pole product (Eq. 1.7).
+    const Transfer tf(chain_state_space(d));
+    for (double f : {0.1, 1.0, 39.0, 100.0, 353.0, 1e3, 1e4}) {
+      const std::complex<double> s_mid(0.0, f / cf.f_mid_hz), s_out(0.0, f / cf.f_out_hz);
+      const std::complex<double> h =
+          cf.sensitivity_v_per_dps / ((1.0 + s_mid) * (1.0 + s_out));
+      CHECK(std::abs(tf.response(f) - h) < 1e-9 * std::abs(h));
+    }
+  }
+  CHECK(checked >= 5);
+}
+
+TEST_CASE("the paper's ADXRS150 figures", "[transfer]") {
+  const Design d = load_design(source_path("designs/adxrs150.json"));
+  const ChainSummary s = summarize(d);
+  CHECK(s.sensitivity_v_per_dps == Approx(0.0125).epsilon(1e-12));
+  CHECK(s.null_v == Approx(2.5).epsilon(1e-12));
+  // 1/(2 pi 4.5 kOhm 100 nF) and 1/(2 pi 180 kOhm 22 nF), computed here independently.
+  CHECK(s.f_mid_hz == Approx(1.0 / (2.0 * M_PI * 4500.0 * 100e-9)).epsilon(1e-12));
+  CHECK(s.f_out_hz == Approx(1.0 / (2.0 * M_PI * 180e3 * 22e-9)).epsilon(1e-12));
+  CHECK(std::round(s.f_mid_hz * 10.0) / 10.0 == 353.7);
+  CHECK(std::round(s.f_out_hz * 100.0) / 100.0 == 40.19);
+  CHECK(std::round(s.bandwidth_hz * 100.0) / 100.0 == 39.69);
+  CHECK(s.range_min_dps == Approx(-180.0).epsilon(1e-12));
+  CHECK(s.range_max_dps == Approx(180.0).epsilon(1e-12));
+  // |H(f_bw)| is 1/sqrt(2) of the DC gain.
+  const Transfer tf(chain_state_space(d));
+  CHECK(std::abs(tf.response(s.bandwidth_hz)) / 0.0125 == Approx(1.0 / std::sqrt(2.0)).epsilon(1e-12));
+  // f_mid < 10 f_out: the design carries the warning.
+  REQUIRE_FALSE(s.warnings.empty());
+  CHECK_THAT(s.warnings[0], Catch::Contains("f_mid"));
+}
+
+TEST_CASE("REXT and RNULL change sensitivity and null as Eq. 1.2-1.4 say", "[transfer]") {
+  const Design ext = load_design(source_path("designs/adxrs150_range_extended.json"));
+  const double rp = 180e3 * 330e3 / (180e3 + 330e3);
+  CHECK(summarize(ext).sensitivity_v_per_dps == Approx(0.0125 * rp / 180e3).epsilon(1e-12));
+  CHECK(summarize(ext).f_out_hz == Approx(1.0 / (2.0 * M_PI * rp * 22e-9)).epsilon(1e-12));
+  const Design asym = load_design(source_path("designs/adxrs150_asymmetric.json"));
+  // RNULL 360 kOhm to the 5 V supply: the null falls by 2.5 V x 180k/360k = 1.25 V.
+  CHECK(summarize(asym).null_v == Approx(1.25).epsilon(1e-12));
+  CHECK(summarize(asym).range_min_dps == Approx(-80.0).epsilon(1e-12));
+  CHECK(summarize(asym).range_max_dps == Approx(280.0).epsilon(1e-12));
+  // Paper Eq. 2: RNULL = 2.5 x 180000 / (V_NULL0 - V_NULL1); 4.5 MOhm to the supply moves 0.1 V.
+  Design d = load_design(source_path("designs/adxrs150.json"));
+  d.rnull = Component{2.5 * 180000.0 / 0.1, 0.01, ""};
+  d.rnull_to = NullRail::supply;
+  CHECK(summarize(d).null_v == Approx(2.4).epsilon(1e-12));
+  d.rnull_to = NullRail::gnd;
+  CHECK(summarize(d).null_v == Approx(2.6).epsilon(1e-12));
+}
+
+TEST_CASE("RSEN spread moves the CMID pole, not the trimmed sensitivity", "[transfer]") {
+  Design d = load_design(source_path("designs/adxrs150.json"));
+  d.part.rsen1.value = 9e3 * 1.35;
+  d.part.rsen2.value = 9e3 * 0.65;
+  const ChainSummary s = summarize(d);
+  CHECK(s.sensitivity_v_per_dps == Approx(0.0125).epsilon(1e-12));
+  const double rsen = 12150.0 * 5850.0 / 18000.0;
+  CHECK(s.f_mid_hz == Approx(1.0 / (2.0 * M_PI * rsen * 100e-9)).epsilon(1e-12));
+}
+
+TEST_CASE("group delay is minus the derivative of the phase", "[transfer]") {
+  for (const auto& path : gyrochain::test::shipped_designs()) {
+    INFO(path);
+    const Transfer tf(chain_state_space(load_design(path)));
+    for (double f : {1.0, 30.0, 200.0, 2000.0}) {
+      const double h = f * 1e-5;
+      const double dphi = std::arg(tf.response(f + h) / tf.response(f - h)) / (2.0 * two_pi * h);
+      CHECK(tf.group_delay_s(f) == Approx(-dphi).epsilon(1e-6));
+    }
+  }
+}
+
+TEST_CASE("noise bandwidth equals the integral of |H/H0|^2", "[transfer]") {
+  const Transfer tf(chain_state_space(load_design(source_path("designs/adxrs150_adc.json"))));
+  const double h0 = std::abs(tf.response(0.0));
+  // Integrate on log f (trapezoid over 1e-3 Hz .. 1e8 Hz, 2000 points per decade).
+  double sum = 0.0;
+  const int n = 22000;
+  double fprev = 1e-3, gprev = std::norm(tf.response(fprev) / h0);
+  for (int i = 1; i <= n; ++i) {
+    const double f = 1e-3 * std::pow(10.0, 11.0 * i / n);
+    const double g = std::norm(tf.response(f) / h0);
+    sum += 0.5 * (g + gprev) * (f - fprev);
+    fprev = f;
+    gprev = g;
+  }
+  sum += 1e-3;  // the flat part below 1e-3 Hz
+  REQUIRE(tf.noise_bandwidth_hz().has_value());
+  CHECK(*tf.noise_bandwidth_hz() == Approx(sum).epsilon(1e-5));
+}
+
+TEST_CASE("sweeps: log spacing, unwrapped phase, bad limits", "[transfer]") {
+  const Transfer tf(chain_state_space(load_design(source_path("designs/adxrs150_adc.json"))));
+  const auto pts = sweep(tf, 0.1, 1e7, 81);
+  REQUIRE(pts.size() == 81);
+  CHECK(pts.front().frequency_hz == 0.1);
+  CHECK(pts.back().frequency_hz == 1e7);
+  CHECK(pts[40].frequency_hz == Approx(std::sqrt(0.1 * 1e7)).epsilon(1e-12));
+  for (std::size_t i = 1; i < pts.size(); ++i) CHECK(pts[i].phase_deg < pts[i - 1].phase_deg + 1e-9);
+  // Four poles: the phase runs past -180 degrees without wrapping back.
+  CHECK(pts.back().phase_deg < -300.0);
+  CHECK(pts.front().magnitude_db == Approx(20.0 * std::log10(pts.front().gain_v_per_dps)));
+  CHECK_THROWS_AS(sweep(tf, 10.0, 1.0, 5), InputError);
+  CHECK_THROWS_AS(sweep(tf, 0.0, 1.0, 5), InputError);
+  CHECK_THROWS_AS(sweep(tf, 1.0, 10.0, 0), InputError);
+}
+
+TEST_CASE("an AC-coupling capacitor gives a band-pass measured from its peak", "[transfer]") {
+  const std::string text = R"({"part": "adxrs150", "external": {"cmid": "100n", "cout": "22n"},
+    "stages": [{"type": "capacitor", "name": "CAC", "nodes": ["rateout", "ac"], "value": "10u"},
+               {"type": "resistor", "name": "RAC", "nodes": ["ac", "gnd"], "value": "100k"}],
+    "output": "ac"})";
+  const Design d = parse_design(text, source_path("designs/inline.json"));
+  const ChainSummary s = summarize(d);
+  CHECK(std::fabs(s.sensitivity_v_per_dps) < 1e-12);  // no DC gain
+  CHECK(std::fabs(s.null_v) < 1e-12);                 // the capacitor blocks the 2.5 V null
+  const Transfer tf(chain_state_space(d));
+  // High-pass corner 1/(2 pi 100k 10u) = 0.159 Hz; the peak gain is about S.
+  CHECK(std::abs(tf.response(5.0)) == Approx(0.0125).epsilon(0.02));
+  CHECK(s.bandwidth_hz == Approx(39.69).epsilon(0.01));
+}
+
+TEST_CASE("a finite-gain op-amp buffer: the netlist gives A0/(1+A0)", "[transfer]") {
+  const std::string text = R"({"part": "adxrs150", "external": {"cmid": "100n", "cout": "22n"},
+    "stages": [{"type": "opamp", "name": "U1", "in_p": "rateout", "in_n": "b", "out": "b", "gain": 1000}],
+    "output": "b"})";
+  const ChainSummary s = summarize(parse_design(text, source_path("designs/inline.json")));
+  CHECK(s.sensitivity_v_per_dps == Approx(0.0125 * 1000.0 / 1001.0).epsilon(1e-12));
+  CHECK(s.null_v == Approx(2.5 * 1000.0 / 1001.0).epsilon(1e-12));
+}
+
+TEST_CASE("netlist solver against ngspice on every shipped design", "[transfer][ngspice]") {
+  if (!gyrochain::test::have_program("ngspice")) {
+    WARN("ngspice not found: install it (scripts/bootstrap does) to run this cross-check");
+    FAIL("ngspice missing");
+  }
+  gyrochain::test::TempDir tmp;
+  for (const auto& path : gyrochain::test::shipped_designs()) {
+    INFO(path);
+    const std::string deck = tmp.file("deck.cir"), data = tmp.file("ac.txt");
+    std::string out;
+    REQUIRE(gyrochain::test::run_command(std::string(GYROCHAIN_CLI) + " spice " + path +
+                                             " --ac 0.1:10k:20 --wrdata " + data + " --out " + deck,
+                                         out) == 0);
+    REQUIRE(gyrochain::test::run_command("ngspice -b " + deck + " >/dev/null 2>&1", out) == 0);
+    std::ifstream in(data);
+    std::string header;
+    std::getline(in, header);
+    const Transfer tf(chain_state_space(load_design(path)));
+    int rows = 0;
+    double worst_gain = 0.0, worst_phase = 0.0;
+    double f = 0.0, re = 0.0, im = 0.0;
+    while (in >> f >> re >> im) {
+      ++rows;
+      const std::complex<double> hs(re, im), h = tf.response(f);
+      worst_gain = std::max(worst_gain, std::fabs(std::abs(hs) / std::abs(h) - 1.0));
+      worst_phase = std::max(worst_phase, std::fabs(to_deg(std::arg(hs / h))));
+    }
+    CHECK(rows == 101);
+    CHECK(worst_gain < 1e-6);
+    CHECK(worst_phase < 1e-3);
+  }
+}
