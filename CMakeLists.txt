@@ -23,6 +23,7 @@ find_package(Boost 1.74 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
+find_package(dragonbox REQUIRED)
 
 # Warnings live in a private interface target so consumers do not inherit them.
 add_library(gyrochain_warnings INTERFACE)
@@ -36,12 +37,14 @@ target_include_directories(gyrochain_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(gyrochain_core PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json Boost::headers fmt::fmt gyrochain_warnings)
+  PRIVATE nlohmann_json::nlohmann_json Boost::headers fmt::fmt dragonbox::dragonbox gyrochain_warnings)
 include(GNUInstallDirs)
 target_compile_definitions(gyrochain_core PRIVATE JSON_DIAGNOSTICS=1
   GYROCHAIN_BUILD_DATA_DIR="${PROJECT_SOURCE_DIR}/designs"
   GYROCHAIN_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/gyrochain/designs")
 set_target_properties(gyrochain_core PROPERTIES OUTPUT_NAME gyrochain)
+# Boost 1.74's uBLAS (needed by Odeint's rosenbrock4) does not compile as C++20.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/simulate_odeint.cpp PROPERTIES COMPILE_OPTIONS -std=c++17)
 
 file(GLOB GYROCHAIN_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(gyrochain ${GYROCHAIN_CLI_SOURCES})

@@ -46,11 +46,42 @@ ClosedForm closed_form(const Design& d) {
 Transfer::Transfer(StateSpace ss, Eigen::Index output) : ss_(std::move(ss)), out_(output) {
   if (output < 0 || output >= ss_.c.rows())
     throw InputError("transfer: output index " + std::to_string(output) + " out of range");
+  const Eigen::Index n = ss_.order();
+  if (n == 0) return;
+  Eigen::EigenSolver<Eigen::MatrixXd> es(ss_.a, true);
+  if (es.info() != Eigen::Success) return;
+  const Eigen::MatrixXcd v = es.eigenvectors();
+  Eigen::FullPivLU<Eigen::MatrixXcd> lu(v);
+  if (!lu.isInvertible()) return;
+  const Eigen::MatrixXcd w = lu.inverse();
+  // Condition number of the eigenvector matrix in the 1-norm; a defective A (repeated poles)
+  // makes it huge and the modal form inaccurate.
+  auto norm1 = [](const Eigen::MatrixXcd& m) { return m.cwiseAbs().colwise().sum().maxCoeff(); };
+  if (norm1(v) * norm1(w) > 1e6) return;
+  const Eigen::RowVectorXcd cv = ss_.c.row(out_).cast<cd>() * v;
+  const Eigen::VectorXcd wb = w * ss_.b.col(1).cast<cd>();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    modal_poles_.push_back(es.eigenvalues()(i));
+    modal_residues_.push_back(cv(i) * wb(i));
+  }
+  modal_ = true;
 }
 
 void Transfer::response_and_derivative(double f_hz, cd& h, cd& dh) const {
   const Eigen::Index n = ss_.order();
   const cd s(0.0, two_pi * f_hz);
+  if (modal_) {  // Eq. 2.9
+    h = ss_.d(out_, 1);
+    dh = 0.0;
+    for (std::size_t i = 0; i < modal_poles_.size(); ++i) {
+      const cd d = s - modal_poles_[i];
+      const double inv = 1.0 / std::norm(d);  // 1/d = conj(d)/|d|^2, without __divdc3's rescaling
+      const cd q(d.real() * inv, -d.imag() * inv);
+      h += modal_residues_[i] * q;
+      dh -= modal_residues_[i] * q * q;
+    }
+    return;
+  }
   if (n == 0) {
     h = ss_.d(out_, 1);
     dh = 0.0;
@@ -67,6 +98,11 @@ void Transfer::response_and_derivative(double f_hz, cd& h, cd& dh) const {
 
 cd Transfer::response(double f_hz) const {
   const Eigen::Index n = ss_.order();
+  if (modal_) {
+    cd h, dh;
+    response_and_derivative(f_hz, h, dh);
+    return h;
+  }
   if (n == 0) return ss_.d(out_, 1);
   const cd s(0.0, two_pi * f_hz);
   Eigen::MatrixXcd m = -ss_.a.cast<cd>();

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "gyrochain/error.hpp"
+#include "gyrochain/numfmt.hpp"
 
 namespace gyrochain {
 
@@ -147,9 +148,9 @@ double parse_value(std::string_view text, Unit expected) {
 }
 
 std::string format_shortest(double value) {
-  std::array<char, 32> buf{};
-  auto [ptr, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), value);
-  return std::string(buf.data(), ptr);
+  std::string s;
+  append_shortest(s, value);
+  return s;
 }
 
 std::string format_engineering(double value, Unit unit, int digits) {

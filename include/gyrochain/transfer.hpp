@@ -57,6 +57,10 @@ class Transfer {
  private:
   StateSpace ss_;
   Eigen::Index out_;
+  // Modal form H(s) = D + sum r_i/(s - p_i), used when A's eigenvectors are well conditioned
+  // (Eq. 2.9); otherwise each evaluation solves (sI - A) x = B directly.
+  bool modal_ = false;
+  std::vector<std::complex<double>> modal_poles_, modal_residues_;
 };
 
 /// One point of a frequency sweep.

@@ -1,13 +1,14 @@
 // `gyrochain response DESIGN`: frequency response sweep (gain, dB, phase, group delay).
-#include <array>
-#include <charconv>
+#include <algorithm>
 #include <memory>
+#include <string_view>
 
 #include <fmt/core.h>
 
 #include "commands.hpp"
 #include "common.hpp"
 #include "gyrochain/error.hpp"
+#include "gyrochain/numfmt.hpp"
 #include "gyrochain/transfer.hpp"
 
 namespace gyrochain::cli {
@@ -23,11 +24,6 @@ struct ResponseOptions {
   bool csv = false;
 };
 
-void append_number(std::string& out, double v) {
-  std::array<char, 32> buf{};
-  auto [ptr, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  out.append(buf.data(), ptr);
-}
 
 void run_response(const ResponseOptions& o) {
   if (o.json && o.csv) throw InputError("--json and --csv: choose one");
@@ -51,20 +47,27 @@ void run_response(const ResponseOptions& o) {
   }
   std::string out;
   if (o.csv) {
-    out.reserve(pts.size() * 96 + 80);
-    out += "frequency_hz,gain_v_per_dps,magnitude_db,phase_deg,group_delay_s\n";
-    for (const auto& p : pts) {
-      append_number(out, p.frequency_hz);
-      out += ',';
-      append_number(out, p.gain_v_per_dps);
-      out += ',';
-      append_number(out, p.magnitude_db);
-      out += ',';
-      append_number(out, p.phase_deg);
-      out += ',';
-      append_number(out, p.group_delay_s);
-      out += '\n';
+    // One buffer, formatted in place: this sweep is the inner loop of the calculators.
+    static constexpr std::string_view header =
+        "frequency_hz,gain_v_per_dps,magnitude_db,phase_deg,group_delay_s\n";
+    const std::size_t room = header.size() + pts.size() * 5 * (shortest_max_chars + 1);
+    const auto buf = std::make_unique_for_overwrite<char[]>(room);
+    char* p = buf.get();
+    p = std::copy(header.begin(), header.end(), p);
+    for (const auto& pt : pts) {
+      p = write_shortest(p, pt.frequency_hz);
+      *p++ = ',';
+      p = write_shortest(p, pt.gain_v_per_dps);
+      *p++ = ',';
+      p = write_shortest(p, pt.magnitude_db);
+      *p++ = ',';
+      p = write_shortest(p, pt.phase_deg);
+      *p++ = ',';
+      p = write_shortest(p, pt.group_delay_s);
+      *p++ = '\n';
     }
+    print(std::string_view(buf.get(), static_cast<std::size_t>(p - buf.get())));
+    return;
   } else {
     out += fmt::format("{:>14} {:>16} {:>12} {:>12} {:>14}\n", "frequency_hz", "gain_mv_per_dps",
                        "magnitude_db", "phase_deg", "group_delay_s");
