@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <thread>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -208,16 +209,39 @@ std::vector<ResponsePoint> sweep(const Transfer& tf, double from_hz, double to_h
     throw InputError("--points: 1 point needs --from equal to --to");
   std::vector<ResponsePoint> out(static_cast<std::size_t>(points));
   const double ratio = points > 1 ? std::log(to_hz / from_hz) / static_cast<double>(points - 1) : 0.0;
-  double prev = 0.0;
-  for (long i = 0; i < points; ++i) {
-    const double f = i == points - 1 ? to_hz : from_hz * std::exp(ratio * static_cast<double>(i));
-    cd h, dh;
-    tf.response_and_derivative(f, h, dh);
-    double ph = to_deg(std::arg(h));
-    if (i > 0) ph -= 360.0 * std::round((ph - prev) / 360.0);
-    prev = ph;
-    const double mag = std::abs(h);
-    out[static_cast<std::size_t>(i)] = {f, mag, 20.0 * std::log10(mag), ph, -(dh / h).real()};
+  // Each chunk unwraps its own phase; the chunks are then joined by whole turns, which gives
+  // the same result as one sequential unwrap.
+  auto run = [&](long begin, long end) {
+    double prev = 0.0;
+    for (long i = begin; i < end; ++i) {
+      const double f = i == points - 1 ? to_hz : from_hz * std::exp(ratio * static_cast<double>(i));
+      cd h, dh;
+      tf.response_and_derivative(f, h, dh);
+      double ph = to_deg(std::arg(h));
+      if (i > begin) ph -= 360.0 * std::round((ph - prev) / 360.0);
+      prev = ph;
+      const double mag = std::abs(h);
+      out[static_cast<std::size_t>(i)] = {f, mag, 20.0 * std::log10(mag), ph, -(dh / h).real()};
+    }
+  };
+  const long chunk_min = 4096;
+  const long threads = std::clamp<long>(
+      std::min<long>(static_cast<long>(std::thread::hardware_concurrency()), points / chunk_min), 1, 8);
+  if (threads == 1) {
+    run(0, points);
+    return out;
+  }
+  std::vector<long> edges;
+  for (long t = 0; t <= threads; ++t) edges.push_back(points * t / threads);
+  std::vector<std::thread> pool;
+  for (long t = 1; t < threads; ++t) pool.emplace_back(run, edges[t], edges[t + 1]);
+  run(edges[0], edges[1]);
+  for (auto& th : pool) th.join();
+  for (long t = 1; t < threads; ++t) {
+    const auto first = static_cast<std::size_t>(edges[t]);
+    const double turns = 360.0 * std::round((out[first].phase_deg - out[first - 1].phase_deg) / 360.0);
+    if (turns != 0.0)
+      for (auto i = first; i < static_cast<std::size_t>(edges[t + 1]); ++i) out[i].phase_deg -= turns;
   }
   return out;
 }

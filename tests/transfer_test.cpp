@@ -207,3 +207,18 @@ TEST_CASE("netlist solver against ngspice on every shipped design", "[transfer][
     CHECK(worst_phase < 1e-3);
   }
 }
+
+TEST_CASE("a long sweep (chunked over threads) equals a sequential unwrap", "[transfer]") {
+  const Transfer tf(chain_state_space(load_design(source_path("designs/adxrs150_adc.json"))));
+  const long n = 20001;
+  const auto pts = sweep(tf, 0.1, 1e7, n);
+  double prev = 0.0;
+  for (long i = 0; i < n; ++i) {
+    const double f = pts[static_cast<std::size_t>(i)].frequency_hz;
+    double ph = to_deg(std::arg(tf.response(f)));
+    if (i > 0) ph -= 360.0 * std::round((ph - prev) / 360.0);
+    prev = ph;
+    REQUIRE(pts[static_cast<std::size_t>(i)].phase_deg == Approx(ph).margin(1e-9));
+  }
+  CHECK(pts.back().phase_deg < -300.0);
+}

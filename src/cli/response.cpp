@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <memory>
 #include <string_view>
+#include <thread>
+#include <vector>
 
 #include <fmt/core.h>
 
@@ -25,6 +27,40 @@ struct ResponseOptions {
 };
 
 
+// Format rows into one buffer per thread (this sweep is the inner loop of the calculators),
+// then write the buffers in order.
+void print_csv_rows(const std::vector<ResponsePoint>& pts) {
+  constexpr std::size_t row_room = 5 * (shortest_max_chars + 1);
+  const std::size_t n = pts.size();
+  const std::size_t threads = n >= 8192 ? 2 : 1;
+  std::vector<std::unique_ptr<char[]>> bufs(threads);
+  std::vector<std::size_t> used(threads);
+  auto format = [&](std::size_t t) {
+    const std::size_t begin = n * t / threads, end = n * (t + 1) / threads;
+    bufs[t] = std::make_unique_for_overwrite<char[]>((end - begin) * row_room);
+    char* p = bufs[t].get();
+    for (std::size_t i = begin; i < end; ++i) {
+      const auto& pt = pts[i];
+      p = write_shortest(p, pt.frequency_hz);
+      *p++ = ',';
+      p = write_shortest(p, pt.gain_v_per_dps);
+      *p++ = ',';
+      p = write_shortest(p, pt.magnitude_db);
+      *p++ = ',';
+      p = write_shortest(p, pt.phase_deg);
+      *p++ = ',';
+      p = write_shortest(p, pt.group_delay_s);
+      *p++ = '\n';
+    }
+    used[t] = static_cast<std::size_t>(p - bufs[t].get());
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(format, t);
+  format(0);
+  for (auto& th : pool) th.join();
+  for (std::size_t t = 0; t < threads; ++t) print(std::string_view(bufs[t].get(), used[t]));
+}
+
 void run_response(const ResponseOptions& o) {
   if (o.json && o.csv) throw InputError("--json and --csv: choose one");
   const double from = option_value("--from", o.from, Unit::hertz);
@@ -47,26 +83,8 @@ void run_response(const ResponseOptions& o) {
   }
   std::string out;
   if (o.csv) {
-    // One buffer, formatted in place: this sweep is the inner loop of the calculators.
-    static constexpr std::string_view header =
-        "frequency_hz,gain_v_per_dps,magnitude_db,phase_deg,group_delay_s\n";
-    const std::size_t room = header.size() + pts.size() * 5 * (shortest_max_chars + 1);
-    const auto buf = std::make_unique_for_overwrite<char[]>(room);
-    char* p = buf.get();
-    p = std::copy(header.begin(), header.end(), p);
-    for (const auto& pt : pts) {
-      p = write_shortest(p, pt.frequency_hz);
-      *p++ = ',';
-      p = write_shortest(p, pt.gain_v_per_dps);
-      *p++ = ',';
-      p = write_shortest(p, pt.magnitude_db);
-      *p++ = ',';
-      p = write_shortest(p, pt.phase_deg);
-      *p++ = ',';
-      p = write_shortest(p, pt.group_delay_s);
-      *p++ = '\n';
-    }
-    print(std::string_view(buf.get(), static_cast<std::size_t>(p - buf.get())));
+    print("frequency_hz,gain_v_per_dps,magnitude_db,phase_deg,group_delay_s\n");
+    print_csv_rows(pts);
     return;
   } else {
     out += fmt::format("{:>14} {:>16} {:>12} {:>12} {:>14}\n", "frequency_hz", "gain_mv_per_dps",
