@@ -59,3 +59,25 @@ endif()
 if(GYROCHAIN_BUILD_BENCH)
   add_subdirectory(tests/bench)
 endif()
+
+# Installation: library, headers, CMake package (find_package(gyrochain) -> gyrochain::core),
+# the CLI and the designs.
+include(CMakePackageConfigHelpers)
+set_target_properties(gyrochain_core PROPERTIES EXPORT_NAME core)
+install(TARGETS gyrochain_core gyrochain_warnings EXPORT gyrochainTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS gyrochain RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/gyrochain DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY designs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gyrochain/designs)
+install(EXPORT gyrochainTargets NAMESPACE gyrochain::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gyrochain)
+configure_package_config_file(cmake/gyrochainConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/gyrochainConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gyrochain)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/gyrochainConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gyrochainConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/gyrochainConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gyrochain)

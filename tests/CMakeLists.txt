@@ -38,3 +38,8 @@ file(GLOB GYROCHAIN_CLI_TEST_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 foreach(f ${GYROCHAIN_CLI_TEST_FILES})
   include(${f})
 endforeach()
+
+# Install the library and build a consumer against it with find_package(gyrochain).
+add_test(NAME install.consumer
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(install.consumer PROPERTIES TIMEOUT 600)
