@@ -9,6 +9,7 @@ else()
 endif()
 option(GYROCHAIN_BUILD_TESTS "Build the gyrochain tests" ${GYROCHAIN_TOP_LEVEL})
 option(GYROCHAIN_BUILD_BENCH "Build the Google Benchmark programs" OFF)
+option(GYROCHAIN_BUILD_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -58,6 +59,10 @@ if(GYROCHAIN_BUILD_TESTS)
 endif()
 if(GYROCHAIN_BUILD_BENCH)
   add_subdirectory(tests/bench)
+endif()
+if(GYROCHAIN_BUILD_FUZZ)
+  add_compile_definitions(GYROCHAIN_FUZZ_DESIGNS="${PROJECT_SOURCE_DIR}/designs")
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Installation: library, headers, CMake package (find_package(gyrochain) -> gyrochain::core),
