@@ -8,5 +8,7 @@ namespace gyrochain::cli {
 void setup_info(CLI::App& app);
 void setup_response(CLI::App& app);
 void setup_spice(CLI::App& app);
+void setup_calibrate(CLI::App& app);
+void setup_allan(CLI::App& app);
 
 }  // namespace gyrochain::cli

@@ -31,6 +31,8 @@ int main(int argc, char** argv) {
   gyrochain::cli::setup_info(app);
   gyrochain::cli::setup_response(app);
   gyrochain::cli::setup_spice(app);
+  gyrochain::cli::setup_calibrate(app);
+  gyrochain::cli::setup_allan(app);
   if (argc > 1 && argv[1][0] != '-') {
     std::string known;
     bool found = false;

@@ -1,0 +1,64 @@
+// Overlapping Allan deviation of a rate record and the IEEE 952 noise terms read from it.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace gyrochain {
+
+/// One point of an Allan deviation curve.
+struct AllanPoint {
+  std::size_t m = 0;         ///< averaging factor: tau = m / fs
+  double tau_s = 0.0;        ///< averaging time (s)
+  double adev = 0.0;         ///< overlapping Allan deviation (units of the data, e.g. deg/s), Eq. 6.2
+  double edf = 0.0;          ///< equivalent degrees of freedom (white-FM formula), Eq. 6.3
+  double ci_low = 0.0;       ///< lower limit of the interval at AllanResult::ci_level, Eq. 6.4
+  double ci_high = 0.0;      ///< upper limit
+  std::size_t clusters = 0;  ///< independent clusters floor(N/m)
+};
+
+/// Allan deviation curve and the noise terms identified on it (Eq. 6.5-6.8).
+struct AllanResult {
+  std::size_t samples = 0;   ///< N
+  double fs_hz = 0.0;        ///< sample rate (Hz)
+  double ci_level = 0.0;     ///< confidence level of the intervals (0.683: one sigma)
+  std::vector<AllanPoint> points;
+  std::optional<double> arw;                   ///< N, angle random walk (units·s^½, e.g. deg/s/sqrt(s))
+  std::optional<double> bias_instability;      ///< B = flat minimum / 0.664 (units)
+  std::optional<double> bias_instability_tau_s;///< tau of that minimum (s)
+  std::optional<double> rrw;                   ///< K, rate random walk (units/s^½)
+  std::optional<double> noise_density;         ///< n = sqrt(2)·N, one-sided ASD (units/sqrt(Hz)), Eq. 6.9
+  std::vector<std::string> warnings;
+};
+
+/// Averaging factors m of the tau grid: octaves (1, 2, 4, ...) when per_decade is 0, else
+/// round(10^(i/per_decade)) without repeats; all with at least two clusters (m <= N/2).
+/// @throws InputError when n < 3 or per_decade is negative or above 1000.
+std::vector<std::size_t> allan_grid(std::size_t n, int per_decade);
+
+/// Overlapping Allan deviation at one averaging factor m from cumulative sums (Eq. 6.1, 6.2).
+/// `cum` has N + 1 entries: cum[0] = 0, cum[k] = sum of the first k samples (mean removed).
+/// The result is in the units of the samples; tau = m/fs does not enter.
+/// @throws InputError unless 1 <= m <= N/2.
+double oadev_from_cumsum(std::span<const double> cum, std::size_t m);
+
+/// Non-overlapping Allan deviation at averaging factor m (floor(N/m) clusters, Eq. 6.2 with
+/// stride m), for comparison with published tables.
+/// @throws InputError unless 1 <= m <= N/2.
+double adev_from_cumsum(std::span<const double> cum, std::size_t m);
+
+/// Cumulative sums with the mean removed (Eq. 6.1).
+std::vector<double> allan_cumsum(std::span<const double> samples);
+
+/// Overlapping Allan deviation on the grid of allan_grid, with chi-squared intervals and the
+/// noise terms. Samples are rates (e.g. deg/s) at fs_hz.
+/// @throws InputError when fs_hz is not positive and finite, or as allan_grid.
+AllanResult allan_deviation(std::span<const double> samples, double fs_hz, int per_decade = 0);
+
+/// Quantile of the chi-squared distribution with dof degrees of freedom (dof > 0, 0 < p < 1).
+double chi2_quantile(double p, double dof);
+
+}  // namespace gyrochain

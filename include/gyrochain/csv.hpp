@@ -1,0 +1,59 @@
+// Fast reader of numeric CSV files with a header row (rate-table readings, sample records).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace gyrochain {
+
+/// One column a caller wants from a CSV file.
+struct CsvColumnSpec {
+  std::string name;       ///< header name (matched after trimming spaces and quotes)
+  bool required = true;   ///< a missing required column is an InputError
+  bool text = false;      ///< keep the field as text (e.g. a group label) instead of a number
+};
+
+/// The requested columns of a CSV file. Columns not requested are counted but not parsed.
+struct CsvData {
+  std::string origin;                          ///< file name (or label) used in messages
+  std::vector<std::string> header;             ///< every header name, in file order
+  std::vector<std::string> names;              ///< the requested names, in request order
+  std::vector<bool> present;                   ///< per request: found in the header
+  std::vector<std::vector<double>> numbers;    ///< per request: values (empty if text or absent)
+  std::vector<std::vector<std::string>> texts; ///< per request: fields (empty unless text)
+  std::vector<std::size_t> lines;              ///< 1-based source line of each data row
+
+  /// Number of data rows.
+  std::size_t rows() const { return lines.size(); }
+  /// Index of a requested column in `names`, or npos.
+  std::size_t index(std::string_view name) const;
+  /// True if the requested column was found in the header.
+  bool has(std::string_view name) const;
+  /// Values of a requested numeric column (empty if absent).
+  const std::vector<double>& column(std::string_view name) const;
+  /// Fields of a requested text column (empty if absent).
+  const std::vector<std::string>& text_column(std::string_view name) const;
+};
+
+/// Parse CSV text: the first row that is neither blank nor a `#` comment is the header; blank
+/// lines and lines starting with `#` are skipped everywhere; CRLF and LF both end lines; spaces
+/// and tabs around fields are ignored; a field may be wrapped in double quotes (no embedded
+/// commas). Numeric fields are parsed with std::from_chars; NaN and infinity are rejected.
+/// @param text the file contents
+/// @param origin name used in messages ("file")
+/// @throws InputError "origin: line L, column C (name): what is wrong" for a malformed row, a
+///         missing required column, a duplicate header, NUL bytes, an empty file or no data rows.
+CsvData parse_csv(std::string_view text, const std::string& origin,
+                  const std::vector<CsvColumnSpec>& columns);
+
+/// Read a file and parse it with parse_csv.
+/// @throws InputError naming the path when it cannot be read, or as parse_csv.
+CsvData read_csv(const std::string& path, const std::vector<CsvColumnSpec>& columns);
+
+/// Read a whole file into memory in one read.
+/// @throws InputError "path: no such file" / "is a directory" / "cannot be read".
+std::string read_file_bytes(const std::string& path);
+
+}  // namespace gyrochain

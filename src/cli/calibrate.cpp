@@ -1,0 +1,179 @@
+// `gyrochain calibrate READINGS.csv`: the paper's calibration processing and IEEE figures.
+#include <cmath>
+#include <memory>
+
+#include <fmt/core.h>
+
+#include "commands.hpp"
+#include "common.hpp"
+#include "json_out.hpp"
+#include "gyrochain/calibrate.hpp"
+#include "gyrochain/error.hpp"
+#include "gyrochain/transfer.hpp"
+
+namespace gyrochain::cli {
+
+namespace {
+
+struct CalibrateOptions {
+  std::string readings;
+  std::string design;
+  std::string null_text;
+  std::string rate_column = "rate_ref_dps";
+  std::string voltage_column = "output_v";
+  bool json = false;
+  std::string out;
+};
+
+nlohmann::json interval(const std::optional<std::array<double, 2>>& ci) {
+  return ci ? nlohmann::json::array({(*ci)[0], (*ci)[1]}) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+nlohmann::json calibration_json(const Calibration& c) {
+  nlohmann::json j;
+  j["readings"] = c.readings;
+  j["null_v"] = c.null_v;
+  j["null_source"] = c.null_source;
+  j["null_stderr_v"] = nullable(c.null_stderr_v);
+  nlohmann::json groups = nlohmann::json::array();
+  for (const auto& g : c.groups)
+    groups.push_back({{"group", g.label},
+                      {"rate_dps", g.rate_dps},
+                      {"count", g.count},
+                      {"mean_v", g.mean_v},
+                      {"std_v", nullable(g.std_v)},
+                      {"sensitivity_mv_per_dps", nullable(g.sensitivity_mv_per_dps)},
+                      {"slope_dps_per_v", nullable(g.slope_dps_per_v)}});
+  j["groups"] = std::move(groups);
+  j["mean_sensitivity_mv_per_dps"] = c.mean_sensitivity_mv_per_dps;
+  j["mean_slope_dps_per_v"] = c.mean_slope_dps_per_v;
+  j["fit"] = {{"slope_dps_per_v", c.fit.slope},
+              {"intercept_dps", c.fit.intercept},
+              {"slope_stderr_dps_per_v", nullable(c.fit.slope_stderr)},
+              {"intercept_stderr_dps", nullable(c.fit.intercept_stderr)},
+              {"slope_ci95", interval(c.fit.slope_ci95)},
+              {"intercept_ci95", interval(c.fit.intercept_ci95)},
+              {"r", c.fit.r},
+              {"r2", c.fit.r2},
+              {"residual_rms_dps", c.fit.residual_rms}};
+  j["inverse_fit"] = {{"sensitivity_v_per_dps", c.inverse_fit.slope},
+                      {"sensitivity_stderr_v_per_dps", nullable(c.inverse_fit.slope_stderr)},
+                      {"offset_v", c.inverse_offset_abs_v},
+                      {"offset_from_null_v", c.inverse_fit.intercept},
+                      {"offset_stderr_v", nullable(c.inverse_fit.intercept_stderr)},
+                      {"residual_rms_v", c.inverse_fit.residual_rms}};
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& e : c.errors)
+    rows.push_back({{"line", e.line},
+                    {"rate_ref_dps", e.rate_ref_dps},
+                    {"v", e.v},
+                    {"group_dps", nullable(e.group_dps)},
+                    {"group_percent", nullable(e.percent(e.group_dps))},
+                    {"mean_dps", e.mean_dps},
+                    {"mean_percent", nullable(e.percent(e.mean_dps))},
+                    {"fit_dps", e.fit_dps},
+                    {"fit_percent", nullable(e.percent(e.fit_dps))}});
+  j["errors"] = {{"group_max_percent", c.group_max_percent}, {"mean_max_percent", c.mean_max_percent},
+                 {"fit_max_percent", c.fit_max_percent},     {"group_max_dps", c.group_max_dps},
+                 {"mean_max_dps", c.mean_max_dps},           {"fit_max_dps", c.fit_max_dps},
+                 {"readings", std::move(rows)}};
+  j["full_scale_dps"] = c.full_scale_dps;
+  j["nonlinearity_percent_fs"] = c.nonlinearity_percent_fs;
+  j["asymmetry_percent"] = nullable(c.asymmetry_percent);
+  j["sensitivity_pos_v_per_dps"] = nullable(c.sensitivity_pos_v_per_dps);
+  j["sensitivity_neg_v_per_dps"] = nullable(c.sensitivity_neg_v_per_dps);
+  nlohmann::json rejected = nlohmann::json::array();
+  for (const auto& r : c.rejected)
+    rejected.push_back(
+        {{"line", r.line}, {"rate_ref_dps", r.rate_ref_dps}, {"output_v", r.output_v}, {"reason", r.reason}});
+  j["rejected"] = std::move(rejected);
+  j["warnings"] = c.warnings;
+  return j;
+}
+
+namespace {
+
+
+std::string opt_text(const std::optional<double>& v, const char* fmtspec) {
+  return v ? fmt::format(fmt::runtime(fmtspec), *v) : std::string("-");
+}
+
+std::string table(const Calibration& c, const std::string& origin) {
+  std::string out;
+  out += fmt::format("readings    {} used, {} rejected ({})\n", c.readings, c.rejected.size(), origin);
+  out += fmt::format("null        {:.6f} V (from {}{})\n", c.null_v, c.null_source,
+                     c.null_stderr_v ? fmt::format(", +/- {:.2g} V standard error", *c.null_stderr_v) : "");
+  out += "groups (paper Table 1; V from the null, k = mean of 1000 V/omega)\n";
+  out += fmt::format("  {:>12} {:>6} {:>12} {:>10} {:>14} {:>14}\n", "rate deg/s", "count", "mean V", "std V",
+                     "k mV/(deg/s)", "omega = a V");
+  for (const auto& g : c.groups)
+    out += fmt::format("  {:>12.6g} {:>6} {:>12.6f} {:>10} {:>14} {:>14}\n", g.rate_dps, g.count, g.mean_v,
+                       opt_text(g.std_v, "{:.2e}"), opt_text(g.sensitivity_mv_per_dps, "{:.4f}"),
+                       g.slope_dps_per_v ? fmt::format("{:.3f} V", *g.slope_dps_per_v) : std::string("-"));
+  out += fmt::format("mean k      {:.4f} mV/(deg/s)\n", c.mean_sensitivity_mv_per_dps);
+  out += fmt::format("Eq. 3       omega = {:.3f} V            (1000/mean k)\n", c.mean_slope_dps_per_v);
+  out += fmt::format("Eq. 4       omega = {:.3f} V {:+.4f}    (least squares, {} readings)\n", c.fit.slope,
+                     c.fit.intercept, c.fit.n);
+  if (c.fit.slope_ci95)
+    out += fmt::format("            slope {:.4f} +/- {:.2g} (95 %: {:.4f} to {:.4f}); intercept {:+.4f} +/- {:.2g} deg/s\n",
+                       c.fit.slope, *c.fit.slope_stderr, (*c.fit.slope_ci95)[0], (*c.fit.slope_ci95)[1],
+                       c.fit.intercept, *c.fit.intercept_stderr);
+  out += fmt::format("Eq. 5       R = {:.6f}, R^2 = {:.6f}; residual rms {:.4g} deg/s\n", c.fit.r, c.fit.r2,
+                     c.fit.residual_rms);
+  out += fmt::format("inverse     V = {:.6g} mV/(deg/s) * omega + {:.6f} V (absolute output at zero rate)\n",
+                     c.inverse_fit.slope * 1e3, c.inverse_offset_abs_v);
+  out += "largest errors (paper Fig. 6)\n";
+  out += fmt::format("  own-group k  {:.3f} %  {:.4g} deg/s\n", c.group_max_percent, c.group_max_dps);
+  out += fmt::format("  mean k       {:.3f} %  {:.4g} deg/s\n", c.mean_max_percent, c.mean_max_dps);
+  out += fmt::format("  fitted line  {:.3f} %  {:.4g} deg/s\n", c.fit_max_percent, c.fit_max_dps);
+  out += fmt::format("nonlinearity {:.4f} % FS (best-fit line, FS = {:.6g} deg/s)\n", c.nonlinearity_percent_fs,
+                     c.full_scale_dps);
+  out += c.asymmetry_percent
+             ? fmt::format("asymmetry   {:.4f} % (S+ {:.6g}, S- {:.6g} mV/(deg/s))\n", *c.asymmetry_percent,
+                           *c.sensitivity_pos_v_per_dps * 1e3, *c.sensitivity_neg_v_per_dps * 1e3)
+             : std::string("asymmetry   - (the data hold one sign of rate only)\n");
+  for (const auto& r : c.rejected)
+    out += fmt::format("rejected    line {}: {:.6g} deg/s, {:.6f} V: {}\n", r.line, r.rate_ref_dps, r.output_v, r.reason);
+  for (const auto& w : c.warnings) out += "warning: " + w + "\n";
+  return out;
+}
+
+void run_calibrate(const CalibrateOptions& o) {
+  CalibrationOptions opts;
+  opts.rate_column = o.rate_column;
+  opts.voltage_column = o.voltage_column;
+  if (!o.null_text.empty()) opts.null_v = option_value("--null", o.null_text, Unit::volt);
+  // Validate every input before any output is written.
+  const Readings readings = read_readings_csv(o.readings, opts);
+  if (!o.design.empty()) opts.design_null_v = summarize(load_design_arg(o.design)).null_v;
+  const Calibration c = calibrate(readings, opts);
+  nlohmann::json j;
+  if (o.json || !o.out.empty()) j = calibration_json(c);
+  if (!o.out.empty()) write_output(o.out, j.dump(2) + "\n");
+  if (o.json) {
+    if (o.out != "-") print_json(j);
+  } else if (o.out != "-") {
+    print(table(c, o.readings));
+  }
+}
+
+}  // namespace
+
+void setup_calibrate(CLI::App& app) {
+  auto opt = std::make_shared<CalibrateOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "calibrate", "Fit rate-table readings: Table 1 groups, Eq. 3-5, errors, nonlinearity, asymmetry");
+  sub->add_option("readings", opt->readings, "Readings CSV (header row; rate_ref_dps, output_v, optional group, clipped)")
+      ->required();
+  sub->add_option("--design", opt->design, "Design file whose null is used when no zero-rate readings exist");
+  sub->add_option("--null", opt->null_text, "Null voltage (V) the outputs are measured from; overrides the rest");
+  sub->add_option("--rate-column", opt->rate_column, "Reference rate column (deg/s)")->capture_default_str();
+  sub->add_option("--voltage-column", opt->voltage_column, "Output voltage column (V)")->capture_default_str();
+  sub->add_flag("--json", opt->json, "Print one JSON object");
+  sub->add_option("--out", opt->out, "Write the JSON object to this file (atomic)");
+  sub->callback([opt] { run_calibrate(*opt); });
+}
+
+}  // namespace gyrochain::cli

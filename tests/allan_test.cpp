@@ -1,0 +1,127 @@
+// Tests of the Allan deviation: the NBS14 vector, the definition, chi-squared quantiles, the grid,
+// and round trips on seeded white noise plus rate random walk.
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "gyrochain/allan.hpp"
+#include "gyrochain/error.hpp"
+
+using namespace gyrochain;
+
+namespace {
+
+// White rate noise of angle random walk N plus a rate random walk K, sampled at fs.
+std::vector<double> white_plus_rrw(std::size_t n, double fs, double arw, double rrw, std::uint64_t seed) {
+  std::mt19937_64 gen(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<double> y(n);
+  double walk = 0.0;
+  const double sw = arw * std::sqrt(fs);  // sigma(tau) = N / sqrt(tau) for samples of std N·sqrt(fs)
+  const double sk = rrw / std::sqrt(fs);  // increments of a walk with sigma^2(tau) = K^2 tau / 3
+  for (auto& v : y) {
+    walk += sk * g(gen);
+    v = 0.7 + sw * g(gen) + walk;
+  }
+  return y;
+}
+
+}  // namespace
+
+TEST_CASE("NBS14 nine-point vector (reference/adxrs.md)", "[allan]") {
+  // The reference calls it the ten-point set but lists nine values; these are the nine given.
+  const std::vector<double> y{892, 809, 823, 798, 671, 644, 883, 903, 677};
+  const auto cum = allan_cumsum(y);
+  CHECK(oadev_from_cumsum(cum, 1) == Approx(91.22945).epsilon(1e-7));
+  CHECK(oadev_from_cumsum(cum, 2) == Approx(85.95287).epsilon(1e-7));
+  CHECK(adev_from_cumsum(cum, 1) == Approx(91.22945).epsilon(1e-7));
+  CHECK(adev_from_cumsum(cum, 2) == Approx(115.8082).epsilon(1e-7));
+  const AllanResult r = allan_deviation(y, 1.0);
+  REQUIRE(r.points.size() == 3);  // m = 1, 2, 4
+  CHECK(r.points[0].adev == Approx(91.22945).epsilon(1e-7));
+  CHECK(r.points[1].tau_s == 2.0);
+  CHECK(r.points[1].clusters == 4);
+  CHECK(r.points[2].m == 4);
+}
+
+TEST_CASE("cumulative-sum OADEV equals the definition on averages", "[allan]") {
+  std::mt19937_64 gen(7);
+  std::normal_distribution<double> g(3.0, 2.0);
+  std::vector<double> y(1000);
+  for (auto& v : y) v = g(gen);
+  const auto cum = allan_cumsum(y);
+  for (std::size_t m : {1u, 3u, 10u, 77u, 500u}) {
+    // sigma^2 = 1/(2 (N - 2m + 1)) sum_k (ybar_{k+m} - ybar_k)^2 with ybar_k the mean of y[k..k+m).
+    double s = 0.0;
+    const std::size_t terms = y.size() - 2 * m + 1;
+    for (std::size_t k = 0; k < terms; ++k) {
+      double a = 0, b = 0;
+      for (std::size_t j = 0; j < m; ++j) a += y[k + j], b += y[k + m + j];
+      s += std::pow((b - a) / static_cast<double>(m), 2);
+    }
+    CHECK(oadev_from_cumsum(cum, m) == Approx(std::sqrt(s / (2.0 * static_cast<double>(terms)))).epsilon(1e-10));
+  }
+  CHECK_THROWS_AS(oadev_from_cumsum(cum, 501), InputError);
+}
+
+TEST_CASE("chi-squared quantiles match the printed table", "[allan]") {
+  CHECK(chi2_quantile(0.975, 10) == Approx(20.4832).epsilon(1e-5));
+  CHECK(chi2_quantile(0.025, 10) == Approx(3.24697).epsilon(1e-5));
+  CHECK(chi2_quantile(0.5, 1) == Approx(0.454936).epsilon(1e-5));
+  CHECK(chi2_quantile(0.95, 2) == Approx(-2.0 * std::log(0.05)).epsilon(1e-10));
+  CHECK(chi2_quantile(0.99, 100) == Approx(135.807).epsilon(1e-5));
+  CHECK(chi2_quantile(0.01, 3) == Approx(0.114832).epsilon(1e-5));
+  CHECK(chi2_quantile(0.01, 4) == Approx(0.297109).epsilon(1e-5));
+}
+
+TEST_CASE("tau grids", "[allan]") {
+  CHECK(allan_grid(9, 0) == std::vector<std::size_t>{1, 2, 4});
+  CHECK(allan_grid(1000, 0).back() == 256);
+  const auto g = allan_grid(100000, 10);
+  CHECK(g.front() == 1);
+  CHECK(g.back() <= 50000);
+  for (std::size_t i = 1; i < g.size(); ++i) CHECK(g[i] > g[i - 1]);
+  // 10 per decade up to 50000: i = 0..46; 10^0.1, 10^0.3 and 10^0.5 round to 1, 2 and 3 again.
+  CHECK(g.size() == 44);
+  CHECK(g[1] == 2);
+  CHECK(g[3] == 4);
+  CHECK_THROWS_AS(allan_grid(2, 0), InputError);
+  CHECK_THROWS_AS(allan_grid(100, -1), InputError);
+}
+
+TEST_CASE("round trip: white noise alone gives N and nothing else", "[allan]") {
+  const double fs = 100.0, arw = 0.05 / std::sqrt(2.0);
+  const auto y = white_plus_rrw(1000000, fs, arw, 0.0, 42);
+  const AllanResult r = allan_deviation(y, fs, 0);
+  REQUIRE(r.arw.has_value());
+  CHECK(*r.arw == Approx(arw).epsilon(0.02));  // stated tolerance: 2 %
+  CHECK(*r.noise_density == Approx(0.05).epsilon(0.02));
+  CHECK_FALSE(r.rrw.has_value());
+  CHECK_FALSE(r.bias_instability.has_value());
+  // The true curve lies inside most one-sigma intervals (68 % expected; allow 40 %).
+  int inside = 0;
+  for (const auto& p : r.points) inside += (arw / std::sqrt(p.tau_s) >= p.ci_low && arw / std::sqrt(p.tau_s) <= p.ci_high);
+  CHECK(inside >= static_cast<int>(0.4 * static_cast<double>(r.points.size())));
+  for (const auto& p : r.points) CHECK((p.ci_low < p.adev && p.adev < p.ci_high));
+}
+
+TEST_CASE("round trip: white noise plus rate random walk gives N and K", "[allan]") {
+  const double fs = 100.0, arw = 0.01, rrw = 1e-3;
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const auto y = white_plus_rrw(2000000, fs, arw, rrw, seed);
+    const AllanResult r = allan_deviation(y, fs, 10);
+    REQUIRE(r.arw.has_value());
+    REQUIRE(r.rrw.has_value());
+    CHECK(*r.arw == Approx(arw).epsilon(0.02));  // stated tolerance: 2 %
+    CHECK(*r.rrw == Approx(rrw).epsilon(0.15));  // stated tolerance: 15 % (few clusters at long tau)
+  }
+}
+
+TEST_CASE("bad Allan inputs", "[allan]") {
+  const std::vector<double> y{1, 2, 3, 4};
+  CHECK_THROWS_AS(allan_deviation(y, 0.0), InputError);
+  CHECK_THROWS_AS(allan_deviation(y, std::nan("")), InputError);
+  CHECK_THROWS_AS(allan_deviation(std::vector<double>{1, 2}, 1.0), InputError);
+}

@@ -1,0 +1,91 @@
+# CLI tests of `gyrochain calibrate` and `gyrochain allan`: the paper's table, JSON keys, --out,
+# and every bad CSV in tests/data/bad/{calibrate,allan}_*.csv. Included by tests/CMakeLists.txt.
+
+set(t1 tests/data/paper_table1_means.csv)
+set(small tests/data/calibrate_small.csv)
+set(cal_out ${CMAKE_CURRENT_BINARY_DIR}/cal_out.json)
+
+# The paper's Table 1 and Eq. 3 in the readable table.
+gyrochain_cli_test(calibrate.table1_mean_k 0 "^mean k +12\\.4916 mV/\\(deg/s\\)$" ARGS calibrate ${t1} --null 2.5)
+gyrochain_cli_test(calibrate.table1_eq3 0 "^Eq\\. 3 +omega = 80\\.054 V" ARGS calibrate ${t1} --null 2.5)
+gyrochain_cli_test(calibrate.table1_row135 0 "^ +135 +1 +1\\.688715 +- +12\\.5090 +79\\.942 V$"
+  ARGS calibrate ${t1} --null 2.5)
+gyrochain_cli_test(calibrate.table1_eq4 0 "^Eq\\. 4 +omega = 79\\.919 V \\+0\\.1534" ARGS calibrate ${t1} --null 2.5)
+gyrochain_cli_test(calibrate.table1_null_source 0 "^null +2\\.500000 V \\(from option\\)" ARGS calibrate ${t1} --null 2.5)
+gyrochain_cli_test(calibrate.design_null 0 "\\(from design\\)" ARGS calibrate ${t1} --design designs/adxrs150.json)
+# JSON keys the issue names.
+foreach(key "\"readings\": 5" "\"null_source\": \"option\"" "\"sensitivity_mv_per_dps\": 12\\.50" "\"slope_dps_per_v\": 79\\.94"
+            "\"mean_sensitivity_mv_per_dps\": 12\\.4915" "\"mean_slope_dps_per_v\": 80\\.05" "\"slope_ci95\": \\["
+            "\"intercept_ci95\": \\[" "\"slope_stderr_dps_per_v\": [0-9]" "\"intercept_stderr_dps\": [0-9]"
+            "\"r2\": 0\\.99994" "\"residual_rms_dps\"" "\"sensitivity_v_per_dps\": 0\\.0125" "\"offset_v\": 2\\.49"
+            "\"group_max_percent\": [0-9]" "\"mean_max_percent\": 0\\.2" "\"fit_max_percent\": 0\\.26"
+            "\"nonlinearity_percent_fs\"" "\"asymmetry_percent\": null" "\"rejected\": \\[\\]" "\"std_v\": null")
+  string(REGEX REPLACE "[^a-z0-9_]+" "_" tag "${key}")
+  gyrochain_cli_test(calibrate.json.${tag} 0 "${key}" ARGS calibrate ${t1} --null 2.5 --json)
+endforeach()
+gyrochain_cli_test(calibrate.small_groups 0 "\"null_source\": \"zero_rate_readings\"" ARGS calibrate ${small} --json)
+gyrochain_cli_test(calibrate.small_rejected 0 "\"reason\": \"clipped: output at a rail limit\"" ARGS calibrate ${small} --json)
+gyrochain_cli_test(calibrate.small_asymmetry 0 "^asymmetry +0\\.0000 %" ARGS calibrate ${small})
+gyrochain_cli_test(calibrate.columns 0 "^mean k +12\\.5000" ARGS calibrate ${small} --rate-column rate_ref_dps --voltage-column output_v)
+gyrochain_cli_test(calibrate.out_file 0 "^Eq\\. 3" ARGS calibrate ${t1} --null 2.5 --out ${cal_out})
+gyrochain_cli_test(calibrate.out_stdout 0 "\"fit\": \\{" ARGS calibrate ${t1} --null 2.5 --out -)
+
+# Bad readings: each gives its one-line error and writes no --out file.
+set(b tests/data/bad)
+set(no_out ${CMAKE_CURRENT_BINARY_DIR}/cal_bad.json)
+foreach(row
+    "missing_column|line 1: no column \"output_v\" in the header (columns: rate_ref_dps, volts)"
+    "ragged|line 3: more than the header's 2 fields"
+    "short_row|line 4: 1 fields, the header has 2"
+    "text|line 3, column 2 (output_v): \"abc\" is not a number"
+    "nan|line 3, column 2 (output_v): NaN is not allowed"
+    "inf|line 3, column 1 (rate_ref_dps): infinity is not allowed"
+    "single_rate|fewer than two distinct nonzero reference rates (found 1)"
+    "all_zero|fewer than two distinct nonzero reference rates (found 0)"
+    "empty|empty file (no header row)"
+    "no_rows|no data rows after the header"
+    "binary|line 1: binary data (NUL byte), not a CSV text file"
+    "no_null|no null: the readings have no zero-rate reading; give --null V or --design D"
+    "bad_clipped|line 4, column 3 (clipped): 2 is not 0 or 1"
+    "duplicate|line 1: duplicate column \"output_v\" in the header")
+  string(REPLACE "|" ";" parts "${row}")
+  list(GET parts 0 stem)
+  list(GET parts 1 text)
+  gyrochain_cli_test(bad.calibrate_${stem} 2 "${b}/calibrate_${stem}.csv: ${text}" FIXED NO_FILE ${no_out}
+    ARGS calibrate ${b}/calibrate_${stem}.csv --out ${no_out})
+endforeach()
+gyrochain_cli_test(bad.calibrate_missing_file 2 "nope.csv: no such file" FIXED ARGS calibrate nope.csv)
+gyrochain_cli_test(bad.calibrate_null_option 2 "--null: " FIXED NO_FILE ${no_out} ARGS calibrate ${t1} --null 2.5x --out ${no_out})
+gyrochain_cli_test(bad.calibrate_same_columns 2 "--rate-column and --voltage-column name the same column" FIXED
+  ARGS calibrate ${t1} --rate-column output_v)
+gyrochain_cli_test(bad.calibrate_rate_column 2 "no column \"rate\" in the header" FIXED ARGS calibrate ${t1} --rate-column rate)
+gyrochain_cli_test(bad.calibrate_bad_design 2 "design_negative_cout.json" FIXED NO_FILE ${no_out}
+  ARGS calibrate ${t1} --design tests/data/bad/design_negative_cout.json --out ${no_out})
+gyrochain_cli_test(bad.calibrate_out_dir 2 "no/such/dir/cal.json: directory no/such/dir does not exist" FIXED
+  ARGS calibrate ${t1} --null 2.5 --out no/such/dir/cal.json)
+
+# Allan deviation: the NBS14 vector through the CLI, and bad inputs.
+gyrochain_cli_test(allan.nbs14_tau1 0 "^ +1 +91\\.229 " ARGS allan tests/data/nbs14.csv --column y --fs 1)
+gyrochain_cli_test(allan.nbs14_tau2 0 "^ +2 +85\\.953 " ARGS allan tests/data/nbs14.csv --column y --fs 1)
+gyrochain_cli_test(allan.nbs14_json 0 "\"adev_dps\": 91\\.2294" ARGS allan tests/data/nbs14.csv --column y --fs 1 --json)
+foreach(key "arw_dps_per_rt_s" "arw_deg_per_rt_h" "bias_instability_dps" "rrw_dps_per_rt_s" "ci_low_dps" "ci_high_dps"
+            "clusters" "tau_s" "noise_density_dps_per_rthz")
+  gyrochain_cli_test(allan.json_key.${key} 0 "\"${key}\": " ARGS allan tests/data/nbs14.csv --column y --fs 1 --json)
+endforeach()
+gyrochain_cli_test(allan.per_decade 0 "^ +3 +" ARGS allan tests/data/nbs14.csv --column y --fs 1 --per-decade 10)
+foreach(row
+    "missing_column|line 1: no column \"rate_dps\" in the header (columns: rate, v)"
+    "text|line 4, column 1 (rate_dps): \"foo\" is not a number"
+    "too_short|column \"rate_dps\" has 2 samples; the Allan deviation needs at least 3"
+    "nan|line 3, column 1 (rate_dps): NaN is not allowed")
+  string(REPLACE "|" ";" parts "${row}")
+  list(GET parts 0 stem)
+  list(GET parts 1 text)
+  gyrochain_cli_test(bad.allan_${stem} 2 "${b}/allan_${stem}.csv: ${text}" FIXED
+    ARGS allan ${b}/allan_${stem}.csv --column rate_dps --fs 100)
+endforeach()
+gyrochain_cli_test(bad.allan_fs_zero 2 "--fs: the sample rate must be positive" FIXED
+  ARGS allan tests/data/nbs14.csv --column y --fs 0)
+gyrochain_cli_test(bad.allan_fs_text 2 "--fs: " FIXED ARGS allan tests/data/nbs14.csv --column y --fs fast)
+gyrochain_cli_test(bad.allan_per_decade 2 "--per-decade: -3 is outside 1 to 1000" FIXED
+  ARGS allan tests/data/nbs14.csv --column y --fs 1 --per-decade -3)

@@ -1,0 +1,79 @@
+// Tests of the CSV reader: header, comments, CRLF, spacing, quotes, and the errors it reports.
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "gyrochain/csv.hpp"
+#include "gyrochain/error.hpp"
+
+using gyrochain::CsvColumnSpec;
+using gyrochain::InputError;
+using gyrochain::parse_csv;
+
+namespace {
+
+const std::vector<CsvColumnSpec> two{{"a", true, false}, {"b", true, false}};
+
+std::string error_of(const std::string& text, const std::vector<CsvColumnSpec>& spec = two) {
+  try {
+    (void)parse_csv(text, "f.csv", spec);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST_CASE("header, comments, blank lines, CRLF, spaces and quotes", "[csv]") {
+  const std::string text = "# comment\r\n\r\n \"b\" ,x, a \r\n1.5, skip me ,-2\r\n# again\r\n\r\n+3e2,,4\r\n";
+  const auto d = parse_csv(text, "f.csv", two);
+  REQUIRE(d.rows() == 2);
+  CHECK(d.header == std::vector<std::string>{"b", "x", "a"});
+  CHECK(d.column("a") == std::vector<double>{-2.0, 4.0});
+  CHECK(d.column("b") == std::vector<double>{1.5, 300.0});
+  CHECK(d.lines == std::vector<std::size_t>{4, 7});
+}
+
+TEST_CASE("optional and text columns", "[csv]") {
+  const std::vector<CsvColumnSpec> spec{{"a", true, false}, {"g", false, true}, {"c", false, false}};
+  const auto d = parse_csv("a,g\n1,first\n2,\"second\"\n", "f.csv", spec);
+  CHECK(d.has("g"));
+  CHECK_FALSE(d.has("c"));
+  CHECK(d.column("c").empty());
+  CHECK(d.text_column("g") == std::vector<std::string>{"first", "second"});
+}
+
+TEST_CASE("the last line may lack its newline", "[csv]") {
+  const auto d = parse_csv("a,b\n1,2\n3,4", "f.csv", two);
+  CHECK(d.column("b") == std::vector<double>{2.0, 4.0});
+}
+
+TEST_CASE("numbers parse exactly like strtod", "[csv]") {
+  const auto d = parse_csv("a,b\n0.1,1e-300\n-0.30000000000000004,12345678901234567890\n", "f.csv", two);
+  CHECK(d.column("a")[0] == 0.1);
+  CHECK(d.column("a")[1] == -0.30000000000000004);
+  CHECK(d.column("b")[0] == 1e-300);
+  CHECK(d.column("b")[1] == 12345678901234567890.0);
+}
+
+TEST_CASE("errors name the file, line and column", "[csv]") {
+  CHECK(error_of("a,b\n1,2\n3,x7\n") == "f.csv: line 3, column 2 (b): \"x7\" is not a number");
+  CHECK(error_of("a,b\n1,2\n3,7 8\n") == "f.csv: line 3, column 2 (b): \"7 8\" is not a number");
+  CHECK(error_of("a,b\n1,nan\n") == "f.csv: line 2, column 2 (b): NaN is not allowed");
+  CHECK(error_of("a,b\n-inf,1\n") == "f.csv: line 2, column 1 (a): infinity is not allowed");
+  CHECK(error_of("a,b\n1,\n") == "f.csv: line 2, column 2 (b): empty field, expected a number");
+  CHECK(error_of("a,b\n1,2,3\n") == "f.csv: line 2: more than the header's 2 fields");
+  CHECK(error_of("a,b\n1\n") == "f.csv: line 2: 1 fields, the header has 2");
+  CHECK(error_of("a,c\n1,2\n") == "f.csv: line 1: no column \"b\" in the header (columns: a, c)");
+  CHECK(error_of("a,b,a\n1,2,3\n") == "f.csv: line 1: duplicate column \"a\" in the header");
+  CHECK(error_of("") == "f.csv: empty file (no header row)");
+  CHECK(error_of("# x\n\n") == "f.csv: empty file (no header row)");
+  CHECK(error_of("a,b\n") == "f.csv: no data rows after the header");
+  CHECK(error_of(std::string("a,b\n1,2\n\0\x01", 10)) == "f.csv: line 3: binary data (NUL byte), not a CSV text file");
+  CHECK(error_of("a,b\n1,1e999\n") == "f.csv: line 2, column 2 (b): \"1e999\" is out of the range of a double");
+}
+
+TEST_CASE("read_csv reports a missing file", "[csv]") {
+  CHECK_THROWS_WITH(gyrochain::read_csv("/nonexistent/x.csv", two), "/nonexistent/x.csv: no such file");
+}
