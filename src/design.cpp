@@ -76,7 +76,9 @@ Part read_part(const JsonReader& r) {
   r.allow_only({"model", "source", "supply_v", "vref_v", "sensitivity_mv_per_dps",
                 "sensitivity_tolerance_percent", "null_v", "null_tolerance_v", "output_min_v",
                 "output_max_v", "noise_density_dps_per_rthz", "range_dps", "rate_limit_dps",
-                "internal"});
+                "internal", "bias_instability_dps", "bias_correlation_s",
+                "rate_random_walk_dps_per_rt_s", "null_tempco_v_per_k",
+                "sensitivity_tempco_percent_per_k", "nonlinearity_percent_fs"});
   Part p;
   p.model = r.string("model");
   p.source = r.string_or("source", "");
@@ -96,12 +98,46 @@ Part read_part(const JsonReader& r) {
   p.range_dps = r.number("range_dps", Unit::dps, Range::positive(1e5));
   p.rate_limit_dps = r.number_or("rate_limit_dps", Unit::dps, 4.0 * p.range_dps,
                                  Range{p.range_dps, 1e6, false, false});
+  p.bias_instability_dps = r.number_or("bias_instability_dps", Unit::dps, 0.0, Range::non_negative(100.0));
+  p.bias_correlation_s = r.number_or("bias_correlation_s", Unit::second, 100.0, Range::positive(1e7));
+  p.rate_random_walk_dps_per_rt_s =
+      r.number_or("rate_random_walk_dps_per_rt_s", Unit::none, 0.0, Range::non_negative(100.0));
+  p.null_tempco_v_per_k = r.number_or("null_tempco_v_per_k", Unit::none, 0.0, Range::closed(-1.0, 1.0));
+  p.sensitivity_tempco_percent_per_k =
+      r.number_or("sensitivity_tempco_percent_per_k", Unit::none, 0.0, Range::closed(-10.0, 10.0));
+  p.nonlinearity_percent_fs =
+      r.number_or("nonlinearity_percent_fs", Unit::none, 0.0, Range::closed(-10.0, 10.0));
   const JsonReader in = r.object("internal");
   in.allow_only({"rsen1", "rsen2", "rout"});
   p.rsen1 = read_component(in.object("rsen1"), Unit::ohm, max_ohm, 0.0, true);
   p.rsen2 = read_component(in.object("rsen2"), Unit::ohm, max_ohm, 0.0, true);
   p.rout = read_component(in.object("rout"), Unit::ohm, max_ohm, 0.0, true);
   return p;
+}
+
+// The optional "simulation" section: ADC and rate-table reference error (docs/simulation.md).
+SimulationSpec read_simulation(const JsonReader& r) {
+  r.allow_only({"adc", "table"});
+  SimulationSpec s;
+  if (r.has("adc")) {
+    const JsonReader a = r.object("adc");
+    a.allow_only({"bits", "min_v", "max_v", "sample_rate_hz"});
+    AdcSpec adc;
+    adc.bits = static_cast<int>(a.integer("bits", 1, 32));
+    adc.min_v = a.number_or("min_v", Unit::volt, 0.0, Range::closed(-1000.0, 1000.0));
+    adc.max_v = a.number("max_v", Unit::volt, Range{adc.min_v, 1000.0, true, false});
+    adc.sample_rate_hz = a.number("sample_rate_hz", Unit::hertz, Range::positive(1e9));
+    s.adc = adc;
+  }
+  if (r.has("table")) {
+    const JsonReader t = r.object("table");
+    t.allow_only({"rate_jitter_dps", "jitter_correlation_s", "photogate_resolution_dps"});
+    s.table.rate_jitter_dps = t.number_or("rate_jitter_dps", Unit::dps, 0.0, Range::non_negative(1e4));
+    s.table.jitter_correlation_s = t.number_or("jitter_correlation_s", Unit::second, 0.1, Range::positive(1e7));
+    s.table.photogate_resolution_dps =
+        t.number_or("photogate_resolution_dps", Unit::dps, 0.0, Range::non_negative(1e4));
+  }
+  return s;
 }
 
 bool valid_name(const std::string& s) {
@@ -225,7 +261,7 @@ Design parse_design(const std::string& text, const std::string& origin,
                     const std::vector<std::string>& part_dirs) {
   const json root = detail::parse_json_text(text, origin);
   const JsonReader r(root, origin, "");
-  r.allow_only({"name", "description", "part", "external", "stages", "output"});
+  r.allow_only({"name", "description", "part", "external", "stages", "output", "simulation"});
   Design d;
   d.file = origin;
   d.name = r.string_or("name", std::filesystem::path(origin).stem().string());
@@ -309,6 +345,7 @@ Design parse_design(const std::string& text, const std::string& origin,
     if (!nodes.count(d.output))
       r.fail("output", "no node named \"" + d.output + "\" in the chain or its stages");
   }
+  if (r.has("simulation")) d.simulation = read_simulation(r.object("simulation"));
   return d;
 }
 

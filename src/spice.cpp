@@ -91,7 +91,12 @@ std::string spice_deck(const Design& design, const SpiceOptions& o) {
   if (o.ac_from_hz && o.ac_to_hz)
     s << ".ac dec " << o.ac_points_per_decade << " " << num(*o.ac_from_hz) << " " << num(*o.ac_to_hz) << "\n";
   if (o.tran_step_s && o.tran_stop_s)
-    s << ".tran " << num(*o.tran_step_s) << " " << num(*o.tran_stop_s) << "\n";
+  {
+    s << ".tran " << num(*o.tran_step_s) << " " << num(*o.tran_stop_s);
+    if (o.tran_max_step_s) s << " 0 " << num(*o.tran_max_step_s);
+    s << "\n";
+  }
+  if (!o.spice_options.empty()) s << ".options " << o.spice_options << "\n";
   if (!o.wrdata_file.empty()) {
     s << ".control\nset wr_singlescale\nset wr_vecnames\noption numdgt=15\nrun\nwrdata "
       << o.wrdata_file << " v(" << node(design.output) << ")\nquit\n.endc\n";

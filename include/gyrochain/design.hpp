@@ -38,6 +38,34 @@ struct Part {
   Component rsen1;                        ///< internal RSEN1 (ohm)
   Component rsen2;                        ///< internal RSEN2 (ohm)
   Component rout;                         ///< internal ROUT (ohm)
+  // Sensor non-idealities for the time simulation (docs/theory.md section 4); 0 = absent.
+  double bias_instability_dps = 0.0;      ///< Allan-deviation floor of the bias (deg/s), Eq. 4.8
+  double bias_correlation_s = 100.0;      ///< correlation time of the bias process (s), Eq. 4.8
+  double rate_random_walk_dps_per_rt_s = 0.0;  ///< rate random walk K (deg/s/sqrt(s)), Eq. 4.9
+  double null_tempco_v_per_k = 0.0;       ///< null drift at the output, per K from 25 C (V/K)
+  double sensitivity_tempco_percent_per_k = 0.0;  ///< sensitivity drift (%/K from 25 C)
+  double nonlinearity_percent_fs = 0.0;   ///< best-fit-line nonlinearity over +/-range (% FS), Eq. 4.6
+};
+
+/// An ADC sampling the design's output (the "simulation"/"adc" section of a design).
+struct AdcSpec {
+  int bits = 12;                   ///< resolution (bits)
+  double min_v = 0.0;              ///< input voltage of code 0 (V)
+  double max_v = 5.0;              ///< input voltage of full scale, code 2^bits (V)
+  double sample_rate_hz = 1000.0;  ///< conversion rate (Hz)
+};
+
+/// The rate table's own reference error (the "simulation"/"table" section of a design).
+struct TableSpec {
+  double rate_jitter_dps = 0.0;           ///< rms of the true rate about the commanded (deg/s)
+  double jitter_correlation_s = 0.1;      ///< correlation time of that jitter (s)
+  double photogate_resolution_dps = 0.0;  ///< quantum of the reported reference rate (deg/s)
+};
+
+/// Optional simulation settings of a design.
+struct SimulationSpec {
+  std::optional<AdcSpec> adc;  ///< ADC on the output, if any
+  TableSpec table;             ///< rate-table reference error
 };
 
 /// Kinds of element a design's `stages` may add to the netlist.
@@ -67,6 +95,7 @@ struct Design {
   NullRail rnull_to = NullRail::gnd;
   std::vector<StageElement> stages;
   std::string output = "rateout";  ///< node whose voltage is the chain's output
+  SimulationSpec simulation;       ///< ADC and rate-table settings for `simulate`
 };
 
 /// Read and validate a design file. A "part": "NAME" reference is looked up as

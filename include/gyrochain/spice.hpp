@@ -13,6 +13,8 @@ struct SpiceOptions {
   std::optional<double> ac_from_hz, ac_to_hz;  ///< .ac dec PPD FROM TO when set
   int ac_points_per_decade = 100;
   std::optional<double> tran_step_s, tran_stop_s;  ///< .tran STEP STOP when set
+  std::optional<double> tran_max_step_s;  ///< .tran STEP STOP 0 TMAX when set (maximum time step, s)
+  std::string spice_options;  ///< when set, an ".options ..." line with this text (e.g. "reltol=1e-9")
   double tran_rate_dps = 100.0;  ///< rate step for .tran, ramped 0 -> rate over one STEP
   double ideal_opamp_gain = 1e9;  ///< VCVS gain standing in for an ideal op-amp (V/V)
   std::string wrdata_file;        ///< when set, a .control block runs and writes v(output)

@@ -10,5 +10,7 @@ void setup_response(CLI::App& app);
 void setup_spice(CLI::App& app);
 void setup_calibrate(CLI::App& app);
 void setup_allan(CLI::App& app);
+void setup_simulate(CLI::App& app);
+void setup_step(CLI::App& app);
 
 }  // namespace gyrochain::cli

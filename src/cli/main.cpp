@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   gyrochain::cli::setup_spice(app);
   gyrochain::cli::setup_calibrate(app);
   gyrochain::cli::setup_allan(app);
+  gyrochain::cli::setup_simulate(app);
+  gyrochain::cli::setup_step(app);
   if (argc > 1 && argv[1][0] != '-') {
     std::string known;
     bool found = false;

@@ -1,0 +1,89 @@
+# CLI tests of `gyrochain simulate` and `gyrochain step`: summaries, outputs, and every bad profile
+# in tests/data/bad/{profile,simulate}_*. Included by tests/CMakeLists.txt.
+
+set(sim_out ${CMAKE_CURRENT_BINARY_DIR}/sim_trace.csv)
+set(sim_rd ${CMAKE_CURRENT_BINARY_DIR}/sim_readings.csv)
+set(paper designs/profiles/paper_table1.json)
+
+# The paper's schedule: 5 groups of 10 readings; the JSON keys the issue names.
+foreach(key "\"samples\": 1550001" "\"duration_s\": 1550\\.0" "\"method\": \"exact\"" "\"seed\": 1,"
+            "\"clipped_samples\": 0" "\"rate_dps\": 135\\.0" "\"count\": 10" "\"mean_output_v\": 4\\.18")
+  string(MAKE_C_IDENTIFIER "${key}" id)
+  gyrochain_cli_test(simulate.paper_json_${id} 0 "${key}" ARGS simulate designs/adxrs150.json --profile ${paper} --json)
+endforeach()
+gyrochain_cli_test(simulate.paper_table 0 "^ +5 +60 +10 +3\\.2" ARGS simulate designs/adxrs150.json --profile ${paper})
+gyrochain_cli_test(simulate.ieee 0 "\"rate_dps\": -150\\.0" ARGS simulate designs/adxrs150.json
+  --profile designs/profiles/ieee_scale_factor.json --json)
+# Quick profiles, the trace on stdout, odeint.
+gyrochain_cli_test(simulate.stdout_header 0 "^time_s,rate_true_dps,rate_ref_dps,output_v$"
+  ARGS simulate designs/adxrs150.json --step 100 --duration 0.01 --out -)
+gyrochain_cli_test(simulate.stdout_null 0 "^0,0,0,2\\.5$" ARGS simulate designs/adxrs150.json --step 100 --duration 0.01 --no-noise --out -)
+gyrochain_cli_test(simulate.constant 0 "\"samples\": 1001" ARGS simulate designs/adxrs150.json --constant 10 --duration 1 --json)
+gyrochain_cli_test(simulate.ramp 0 "\"samples\": 101" ARGS simulate designs/adxrs150.json --ramp 10 --duration 0.1 --fs 1k --json)
+gyrochain_cli_test(simulate.sine 0 "\"samples\": 10001" ARGS simulate designs/adxrs150.json --sine 10:20 --duration 1 --fs 10k --json)
+gyrochain_cli_test(simulate.odeint 0 "\"stepper\": \"runge_kutta_dopri5\"" ARGS simulate designs/adxrs150.json --step 10 --duration 0.1 --method odeint --json)
+gyrochain_cli_test(simulate.rosenbrock 0 "\"stepper\": \"rosenbrock4\"" ARGS simulate designs/adxrs150_adc.json --step 10 --duration 0.02 --method odeint --json)
+gyrochain_cli_test(simulate.clipped 0 "\"clipped_samples\": [1-9]" ARGS simulate designs/adxrs150.json --constant 250 --duration 1 --json)
+gyrochain_cli_test(simulate.off 0 "\"samples\": 11" ARGS simulate designs/adxrs150.json --constant 0 --duration 0.01 --off white_noise,clipping --json)
+gyrochain_cli_test(simulate.readings_file 0 "\"readings\": 50" ARGS simulate designs/adxrs150.json --profile ${paper} --readings ${sim_rd} --json)
+
+# step: the keys under simulated and analytic.
+foreach(key "\"rise_time_s\": 0\\.0087" "\"settling_time_s\": 0\\.015" "\"overshoot_percent\": 0\\.0" "\"delay_s\": 0\\.0032"
+            "\"simulated\": \\{" "\"analytic\": \\{" "\"method\": \"closed_form\"")
+  string(MAKE_C_IDENTIFIER "${key}" id)
+  gyrochain_cli_test(step.json_${id} 0 "${key}" ARGS step designs/adxrs150.json --json)
+endforeach()
+gyrochain_cli_test(step.table 0 "^rise_time_s \\(10-90%\\)" ARGS step designs/adxrs150.json)
+gyrochain_cli_test(step.stages 0 "\"method\": \"state_space\"" ARGS step designs/adxrs150_adc.json --json)
+
+# Bad input: one line, exit 2, no output file.
+gyrochain_cli_test(simulate.bad_profile_window 2 "profile_window_too_long\\.json: /plateaus/0/window_s: the averaging window"
+  NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --profile tests/data/bad/profile_window_too_long.json --out ${sim_out})
+gyrochain_cli_test(simulate.bad_profile_type 2 "profile_unknown_type\\.json: /type: unknown profile type \"warp\""
+  NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --profile tests/data/bad/profile_unknown_type.json --out ${sim_out})
+gyrochain_cli_test(simulate.bad_profile_key 2 "profile_unknown_key\\.json: /rate: unknown key"
+  NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --profile tests/data/bad/profile_unknown_key.json --out ${sim_out})
+gyrochain_cli_test(simulate.bad_profile_empty 2 "profile_no_plateaus\\.json: /plateaus: must list at least one plateau"
+  NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --profile tests/data/bad/profile_no_plateaus.json --out ${sim_out})
+gyrochain_cli_test(simulate.bad_profile_freq 2 "profile_negative_frequency\\.json: /frequency_hz"
+  NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --profile tests/data/bad/profile_negative_frequency.json --out ${sim_out})
+gyrochain_cli_test(simulate.bad_profile_syntax 2 "profile_truncated\\.json: "
+  NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --profile tests/data/bad/profile_truncated.json --out ${sim_out})
+gyrochain_cli_test(simulate.bad_window 2 "the averaging window \\(0\\.0001 s\\) holds no sample"
+  NO_FILE ${sim_rd} ARGS simulate designs/adxrs150.json --profile tests/data/bad/simulate_empty_window.json --readings ${sim_rd})
+gyrochain_cli_test(simulate.bad_adc 2 "simulate_bad_adc\\.json: /simulation/adc/bits"
+  NO_FILE ${sim_out} ARGS simulate tests/data/bad/simulate_bad_adc.json --constant 0 --out ${sim_out})
+gyrochain_cli_test(simulate.missing_profile 2 "^gyrochain: error: no profile: give exactly one of"
+  NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --out ${sim_out})
+gyrochain_cli_test(simulate.two_profiles 2 "more than one profile"
+  NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --constant 1 --step 2 --out ${sim_out})
+gyrochain_cli_test(simulate.bad_method 2 "--method: must be exact or odeint"
+  NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --constant 1 --method euler --out ${sim_out})
+gyrochain_cli_test(simulate.bad_fs 2 "--fs: "
+  NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --constant 1 --fs -5 --out ${sim_out})
+gyrochain_cli_test(simulate.bad_sine 2 "--sine: expected A:B"
+  NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --sine 10 --out ${sim_out})
+gyrochain_cli_test(simulate.bad_duration 2 "--duration: duration must be in"
+  NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --constant 1 --duration 0 --out ${sim_out})
+gyrochain_cli_test(simulate.too_many_samples 2 "more than 2e8 samples"
+  NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --constant 1 --duration 1e6 --fs 1k --out ${sim_out})
+gyrochain_cli_test(simulate.readings_not_schedule 2 "--readings: only a schedule profile has readings"
+  NO_FILE ${sim_rd} ARGS simulate designs/adxrs150.json --constant 1 --readings ${sim_rd})
+gyrochain_cli_test(simulate.json_stdout 2 "--out -: the trace goes to stdout"
+  ARGS simulate designs/adxrs150.json --constant 1 --out - --json)
+gyrochain_cli_test(simulate.bad_off 2 "--off: unknown effect \"wind\""
+  NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --constant 1 --off wind --out ${sim_out})
+gyrochain_cli_test(simulate.duration_with_file 2 "--duration: a profile file sets its own duration"
+  NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --profile ${paper} --duration 5 --out ${sim_out})
+gyrochain_cli_test(step.zero_rate 2 "--rate: the step must be non-zero" ARGS step designs/adxrs150.json --rate 0)
+gyrochain_cli_test(step.bad_fs 2 "--fs: must be" ARGS step designs/adxrs150.json --fs 0)
+
+# Every shipped design simulates and gives step metrics.
+file(GLOB sim_designs RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/designs/*.json)
+foreach(d ${sim_designs})
+  get_filename_component(n ${d} NAME_WE)
+  gyrochain_cli_test(simulate.design_${n} 0 "\"samples\": 101" ARGS simulate ${d} --step 10 --duration 0.1 --json)
+  gyrochain_cli_test(step.design_${n} 0 "\"rise_time_s\": [0-9]" ARGS step ${d} --rate 10 --json)
+endforeach()
+gyrochain_cli_test(simulate.bad_seed 2 "--seed: must be an integer" ARGS simulate designs/adxrs150.json --constant 1 --seed -1)
+gyrochain_cli_test(simulate.off_repeated 0 "\"samples\": 11" ARGS simulate designs/adxrs150.json --off white_noise --off clipping --constant 0 --duration 0.01 --json)
