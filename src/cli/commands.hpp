@@ -8,6 +8,10 @@ namespace gyrochain::cli {
 void setup_info(CLI::App& app);
 void setup_response(CLI::App& app);
 void setup_spice(CLI::App& app);
+void setup_cout(CLI::App& app);
+void setup_rnull(CLI::App& app);
+void setup_range(CLI::App& app);
+void setup_tolerance(CLI::App& app);
 void setup_calibrate(CLI::App& app);
 void setup_allan(CLI::App& app);
 void setup_simulate(CLI::App& app);

@@ -31,6 +31,10 @@ int main(int argc, char** argv) {
   gyrochain::cli::setup_info(app);
   gyrochain::cli::setup_response(app);
   gyrochain::cli::setup_spice(app);
+  gyrochain::cli::setup_cout(app);
+  gyrochain::cli::setup_rnull(app);
+  gyrochain::cli::setup_range(app);
+  gyrochain::cli::setup_tolerance(app);
   gyrochain::cli::setup_calibrate(app);
   gyrochain::cli::setup_allan(app);
   gyrochain::cli::setup_simulate(app);

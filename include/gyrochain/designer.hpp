@@ -1,0 +1,158 @@
+// Design calculators: COUT for a bandwidth, RNULL for a null or an asymmetric range, and the
+// effect of a range change (REXT) on the chain and on its calibration (docs/theory.md section 7).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gyrochain/design.hpp"
+#include "gyrochain/eseries.hpp"
+
+namespace gyrochain {
+
+/// The chain's -3 dB bandwidth at the design's output node (Hz), through the netlist solver,
+/// with COUT replaced by cout_f (F); cout_f = 0 removes COUT (the limit COUT -> 0).
+/// @throws NumericalError when the response does not roll off or the circuit is singular.
+double chain_bandwidth_hz(const Design& design, double cout_f);
+
+/// One preferred-value COUT and what it gives.
+struct CoutCandidate {
+  std::string series;                   ///< "E12", ...
+  std::string side;                     ///< "below" or "above" the exact value ("exact" if equal)
+  double cout_f = 0.0;                  ///< part value (F)
+  double bandwidth_hz = 0.0;            ///< chain -3 dB with this part (Hz)
+  double error_percent = 0.0;           ///< (bandwidth - target)/target * 100
+  std::optional<double> noise_rms_dps;  ///< n sqrt(ENBW) with this part (deg/s rms, Eq. 1.10)
+};
+
+/// Result of design_cout.
+struct CoutDesign {
+  double target_bandwidth_hz = 0.0;
+  double cout_exact_f = 0.0;      ///< COUT that puts the chain's -3 dB at the target (F, Eq. 7.3)
+  double f_mid_hz = 0.0;          ///< CMID pole (Hz, Eq. 1.5)
+  double max_bandwidth_hz = 0.0;  ///< chain -3 dB with COUT removed (Hz, Eq. 7.4)
+  std::vector<CoutCandidate> candidates;  ///< below/above in `series`, then E6, E12, E24
+  std::vector<std::string> warnings;
+};
+
+/// Solve for the COUT that gives the chain (REXT and stages included) the target -3 dB
+/// bandwidth (Hz), and list the nearest parts of `series` and of E6, E12, E24.
+/// @throws InputError when the target is not positive and finite, or cannot be reached (at or
+///         above max_bandwidth_hz); the message names the largest CMID that would allow it, or
+///         says the stages limit it.
+/// @throws NumericalError from the netlist solver.
+CoutDesign design_cout(const Design& design, double target_bandwidth_hz, ESeries series = ESeries::e12);
+
+/// An RNULL and its rail that shifts the null by a given amount.
+struct NullTrim {
+  std::optional<double> rnull_ohm;  ///< none when no shift is needed
+  NullRail rail = NullRail::gnd;
+};
+
+/// RNULL for a null shift delta_v (V) with the effective feedback resistance rout_eff_ohm
+/// (ohm): Eq. 7.6 (paper Eq. 2 for ROUT' = 180 kOhm, VS = 5 V). |delta_v| < 1 uV needs none.
+NullTrim rnull_for_shift(const Part& part, double rout_eff_ohm, double delta_v);
+
+/// What design_rnull is asked: a range to centre or a null to reach.
+struct RnullRequest {
+  std::optional<double> range_min_dps;    ///< with range_max_dps: the range to centre (deg/s)
+  std::optional<double> range_max_dps;
+  std::optional<double> null_target_v;    ///< or: the wanted null (V)
+  std::optional<double> null_measured_v;  ///< measured null of the board as built (V)
+  double margin_v = 0.0;                  ///< output limits pulled in by this much (V)
+};
+
+/// Result of design_rnull. Null and range figures are at RATEOUT with the E96 part fitted.
+struct RnullDesign {
+  double null_unadjusted_v = 0.0;  ///< null without RNULL (with the final REXT) (V)
+  double null_target_v = 0.0;      ///< wanted null (V, Eq. 7.5 for a range)
+  std::optional<double> rnull_exact_ohm;
+  std::optional<NullRail> rnull_to;
+  std::optional<double> rnull_e96_ohm;
+  double null_result_v = 0.0;
+  double range_min_dps = 0.0;
+  double range_max_dps = 0.0;
+  bool fits = false;  ///< the range (or the null) lies within the limits pulled in by the margin
+  std::optional<double> rext_needed_ohm;  ///< E96 REXT when the span needs a range extension
+  double rout_eff_ohm = 0.0;              ///< ROUT' in the result (ohm)
+  double sensitivity_v_per_dps = 0.0;     ///< at RATEOUT in the result
+  std::vector<std::string> warnings;
+};
+
+/// Size RNULL (and REXT when the span does not fit) for a range or a null target.
+/// @throws InputError for an empty or reversed range, both or neither of range and target,
+///         a target outside the output limits, or a margin that leaves no room.
+RnullDesign design_rnull(const Design& design, const RnullRequest& request);
+
+/// The figures of a measured calibration (the `gyrochain calibrate --out` file) that a range
+/// change scales.
+struct CalibrationSummary {
+  std::string file;
+  double null_v = 0.0;                        ///< null used by the fit (V)
+  double mean_sensitivity_mv_per_dps = 0.0;   ///< k (paper Eq. 3)
+  double slope_dps_per_v = 0.0;               ///< a in omega = a V + b (paper Eq. 4)
+  double intercept_dps = 0.0;                 ///< b (deg/s)
+  std::optional<double> slope_stderr_dps_per_v;
+};
+
+/// Read a calibration file written by `gyrochain calibrate --out`. Unknown keys are allowed
+/// (it is a tool output); the keys used are required.
+/// @throws InputError naming the file and JSON pointer of a missing or bad value.
+CalibrationSummary load_calibration_summary(const std::string& path);
+
+/// What design_range is asked.
+struct RangeRequest {
+  std::optional<double> rext_ohm;       ///< the REXT to fit (ohm), or
+  std::optional<double> full_scale_dps; ///< the wanted full scale (deg/s), which gives REXT
+  ESeries series = ESeries::e96;        ///< series for the REXT from full_scale_dps
+  double rext_tolerance = 0.01;         ///< relative tolerance of the new REXT
+  std::optional<CalibrationSummary> calibration;  ///< measured calibration to scale
+};
+
+/// The calibration predicted after the range change (Eqs. 7.9-7.11).
+struct PredictedCalibration {
+  std::string source;  ///< "calibration" (file) or "design"
+  double sensitivity_mv_per_dps = 0.0;  ///< k'
+  double slope_dps_per_v = 0.0;         ///< a'
+  double intercept_dps = 0.0;           ///< b'
+  double null_v = 0.0;                  ///< after the RNULL re-trim (V)
+  double null_untrimmed_v = 0.0;        ///< with the old RNULL left in place (V)
+  double sensitivity_low_mv_per_dps = 0.0;  ///< band over ROUT and REXT tolerance corners
+  double sensitivity_high_mv_per_dps = 0.0;
+  double slope_low_dps_per_v = 0.0;
+  double slope_high_dps_per_v = 0.0;
+  std::optional<double> slope_stderr_dps_per_v;  ///< the fit's standard error, scaled
+};
+
+/// Result of design_range.
+struct RangeDesign {
+  double rext_ohm = 0.0;
+  std::optional<double> rext_exact_ohm;  ///< exact REXT for full_scale_dps
+  double rout_eff_ohm = 0.0;
+  double range_multiplier = 0.0;  ///< ROUT'_old / ROUT'_new
+  double sensitivity_v_per_dps = 0.0;
+  double range_min_dps = 0.0;  ///< with the design's RNULL left as it is
+  double range_max_dps = 0.0;
+  double range_retrimmed_min_dps = 0.0;  ///< with the null re-trimmed to where it was
+  double range_retrimmed_max_dps = 0.0;
+  double f_out_hz = 0.0;
+  double bandwidth_hz = 0.0;
+  std::optional<double> noise_rms_dps;
+  double cout_restore_f = 0.0;      ///< COUT that gives back the design's bandwidth (F)
+  double cout_restore_e12_f = 0.0;  ///< nearest E12 part
+  double cout_restore_e12_bandwidth_hz = 0.0;
+  double null_v = 0.0;  ///< with the design's RNULL left as it is (V)
+  std::optional<double> rnull_retrim_ohm;
+  std::optional<NullRail> rnull_retrim_to;
+  std::optional<double> rnull_retrim_e96_ohm;
+  PredictedCalibration predicted;
+  std::vector<std::string> warnings;
+};
+
+/// The chain after fitting a REXT (replacing any REXT of the design).
+/// @throws InputError for a non-positive REXT or full scale, a full scale the design already
+///         reaches, or a calibration whose figures are not positive.
+RangeDesign design_range(const Design& design, const RangeRequest& request);
+
+}  // namespace gyrochain

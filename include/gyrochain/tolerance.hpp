@@ -1,0 +1,101 @@
+// Tolerance analysis: seeded, multi-threaded Monte Carlo over the component and part spreads,
+// and worst-case corners (docs/theory.md section 7).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gyrochain/design.hpp"
+
+namespace gyrochain {
+
+/// The figures the tolerance analysis reports, in this order.
+enum class ToleranceFigure { sensitivity, null, bandwidth, f_mid, range_min, range_max };
+constexpr std::size_t tolerance_figure_count = 6;
+
+/// JSON names of the figures: sensitivity_v_per_dps, null_v, bandwidth_hz, f_mid_hz,
+/// range_min_dps, range_max_dps.
+const std::array<const char*, tolerance_figure_count>& tolerance_figure_names();
+
+/// Index of a figure from its name. @throws InputError (no context) listing the names.
+std::size_t tolerance_figure_index(const std::string& name);
+
+/// An acceptance window on one figure (units of the figure); either side may be infinite.
+struct ToleranceSpec {
+  std::size_t figure = 0;
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+};
+
+/// Settings of a tolerance run.
+struct ToleranceOptions {
+  long long trials = 10000;   ///< Monte Carlo trials, 1 ... max_tolerance_trials
+  std::uint64_t seed = 1;     ///< the same seed gives the same numbers on any thread count
+  unsigned threads = 0;       ///< worker threads; 0 = std::thread::hardware_concurrency()
+  std::vector<ToleranceSpec> specs;
+  bool force_netlist = false;  ///< use the netlist solver even where the closed form applies
+  /// Runs up to this many trials keep every value for the percentiles; longer runs regenerate
+  /// the trials in histogram passes instead (same results, bounded memory).
+  long long max_stored_trials = 2'000'000;
+  /// Return every trial's figures in ToleranceResult::values (for histograms); the run then
+  /// stores all values whatever max_stored_trials says.
+  bool keep_values = false;
+};
+
+/// Largest accepted trial count.
+constexpr long long max_tolerance_trials = 1'000'000'000;
+
+/// One varied quantity: uniform in nominal +/- half_width (relative, or volts for the null).
+struct ToleranceParameter {
+  std::string name;         ///< "S0", "VNULL0", "RSEN1", ..., or the stage element's name
+  double nominal = 0.0;     ///< SI value
+  double half_width = 0.0;  ///< relative half-width, or V for VNULL0
+  bool absolute = false;    ///< half_width in volts (VNULL0)
+};
+
+/// Statistics of one figure over the trials, and its worst-case corners.
+struct FigureStatistics {
+  double nominal = 0.0, mean = 0.0, std = 0.0;     ///< std: sample standard deviation (n - 1)
+  double p01 = 0.0, p50 = 0.0, p99 = 0.0;          ///< percentiles, linear between order statistics
+  double min = 0.0, max = 0.0;                      ///< over the trials
+  double worst_low = 0.0, worst_high = 0.0;         ///< over the corners (Eq. 7.14)
+};
+
+/// Result of run_tolerance.
+struct ToleranceResult {
+  long long trials = 0;
+  std::uint64_t seed = 0;
+  unsigned threads = 0;
+  std::string method;         ///< "closed_form" or "netlist"
+  std::string corner_method;  ///< "all_corners" (2^k) or "per_figure_extremes"
+  long long corners = 0;      ///< corner evaluations made
+  std::vector<ToleranceParameter> parameters;
+  std::array<FigureStatistics, tolerance_figure_count> figures;
+  std::optional<double> yield_percent;  ///< all specs met; none without specs
+  std::vector<double> spec_yield_percent;  ///< per spec, in the order given
+  /// Each figure's value in every trial, in trial order; empty unless options.keep_values.
+  std::array<std::vector<double>, tolerance_figure_count> values;
+  std::vector<std::string> warnings;
+};
+
+/// The quantities a design's tolerance run varies (tolerance > 0 only): S0, VNULL0, RSEN1,
+/// RSEN2, ROUT, CMID, COUT, REXT, RNULL, then stage R, C, V and I elements.
+std::vector<ToleranceParameter> tolerance_parameters(const Design& design);
+
+/// The six figures of the design with each parameter at nominal + x_i * half_width (x_i in
+/// [-1, 1], one per tolerance_parameters entry), through the closed form (designs without
+/// stages, output at rateout) or the netlist solver.
+/// @throws InputError if x has the wrong size; NumericalError from the solver.
+std::array<double, tolerance_figure_count> tolerance_figures(const Design& design, const std::vector<double>& x,
+                                                             bool force_netlist = false);
+
+/// Seeded Monte Carlo (uniform draws, Eq. 7.12-7.13) and worst-case corners of a design.
+/// @throws InputError for trials outside [1, max_tolerance_trials] or a spec with lo > hi;
+///         NumericalError when a trial's circuit cannot be solved.
+ToleranceResult run_tolerance(const Design& design, const ToleranceOptions& options);
+
+}  // namespace gyrochain

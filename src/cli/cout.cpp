@@ -1,0 +1,88 @@
+// `gyrochain cout DESIGN --bandwidth HZ`: the COUT that gives the chain a target bandwidth.
+#include <memory>
+
+#include <fmt/core.h>
+
+#include "commands.hpp"
+#include "common.hpp"
+#include "gyrochain/designer.hpp"
+#include "gyrochain/error.hpp"
+
+namespace gyrochain::cli {
+
+namespace {
+
+struct CoutOptions {
+  std::string design;
+  std::string bandwidth;
+  std::string series = "E12";
+  bool json = false;
+};
+
+void run_cout(const CoutOptions& o) {
+  const double target = option_value("--bandwidth", o.bandwidth, Unit::hertz);
+  if (!(target > 0.0)) throw InputError("--bandwidth: must be > 0 Hz, got " + o.bandwidth);
+  ESeries series;
+  try {
+    series = parse_eseries(o.series);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--series: ") + e.what());
+  }
+  const Design d = load_design_arg(o.design);
+  CoutDesign r;
+  try {
+    r = design_cout(d, target, series);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--bandwidth: ") + e.what());
+  }
+  if (o.json) {
+    nlohmann::json c = nlohmann::json::array();
+    for (const auto& k : r.candidates)
+      c.push_back({{"series", k.series},
+                   {"side", k.side},
+                   {"cout_f", k.cout_f},
+                   {"bandwidth_hz", k.bandwidth_hz},
+                   {"error_percent", k.error_percent},
+                   {"noise_rms_dps", nullable(k.noise_rms_dps)}});
+    print_json({{"design", d.name},
+                {"series", to_string(series)},
+                {"target_bandwidth_hz", r.target_bandwidth_hz},
+                {"cout_exact_f", r.cout_exact_f},
+                {"f_mid_hz", r.f_mid_hz},
+                {"max_bandwidth_hz", r.max_bandwidth_hz},
+                {"candidates", c},
+                {"warnings", r.warnings}});
+    return;
+  }
+  std::string out;
+  out += fmt::format("design          {}\n", d.name);
+  out += fmt::format("target          {:.6g} Hz (chain -3 dB at node {})\n", r.target_bandwidth_hz, d.output);
+  out += fmt::format("COUT exact      {}\n", format_engineering(r.cout_exact_f, Unit::farad, 6));
+  out += fmt::format("f_mid           {:.6g} Hz (CMID pole)\n", r.f_mid_hz);
+  out += fmt::format("max bandwidth   {:.6g} Hz (COUT -> 0)\n", r.max_bandwidth_hz);
+  out += fmt::format("{:<7} {:<6} {:>10} {:>14} {:>10} {:>16}\n", "series", "side", "cout", "bandwidth_hz",
+                     "error_%", "noise_rms_dps");
+  for (const auto& k : r.candidates)
+    out += fmt::format("{:<7} {:<6} {:>10} {:>14.6g} {:>+10.3f} {:>16}\n", k.series, k.side,
+                       format_engineering(k.cout_f, Unit::farad, 3), k.bandwidth_hz, k.error_percent,
+                       k.noise_rms_dps ? fmt::format("{:.4g}", *k.noise_rms_dps) : std::string("-"));
+  for (const auto& w : r.warnings) out += "warning: " + w + "\n";
+  print(out);
+}
+
+}  // namespace
+
+void setup_cout(CLI::App& app) {
+  auto opt = std::make_shared<CoutOptions>();
+  CLI::App* sub = app.add_subcommand("cout", "COUT for a target chain bandwidth, with the nearest preferred parts");
+  sub->add_option("design", opt->design, "Design file (JSON)")->required();
+  sub->add_option("--bandwidth", opt->bandwidth, "Target -3 dB bandwidth of the whole chain (Hz, suffixes allowed)")
+      ->required()
+      ->allow_extra_args(false);
+  sub->add_option("--series", opt->series, "Preferred-value series: E6, E12, E24, E48, E96, E192")
+      ->capture_default_str();
+  sub->add_flag("--json", opt->json, "Print one JSON object");
+  sub->callback([opt] { run_cout(*opt); });
+}
+
+}  // namespace gyrochain::cli

@@ -1,0 +1,142 @@
+// `gyrochain range DESIGN (--rext OHMS | --full-scale DPS)`: a range change and its calibration.
+#include <memory>
+
+#include <fmt/core.h>
+
+#include "commands.hpp"
+#include "common.hpp"
+#include "gyrochain/designer.hpp"
+#include "gyrochain/error.hpp"
+
+namespace gyrochain::cli {
+
+namespace {
+
+struct RangeOptions {
+  std::string design;
+  std::string rext;
+  std::string full_scale;
+  std::string calibration;
+  std::string series = "E96";
+  std::string rext_tolerance = "1";
+  bool json = false;
+};
+
+void run_range(const RangeOptions& o) {
+  RangeRequest q;
+  if (o.rext.empty() == o.full_scale.empty())
+    throw InputError("--rext: give either --rext OHMS or --full-scale DPS");
+  if (!o.rext.empty()) {
+    q.rext_ohm = option_value("--rext", o.rext, Unit::ohm);
+    if (!(*q.rext_ohm > 0.0)) throw InputError("--rext: must be > 0 ohm, got " + o.rext);
+  } else {
+    q.full_scale_dps = option_value("--full-scale", o.full_scale, Unit::dps);
+    if (!(*q.full_scale_dps > 0.0)) throw InputError("--full-scale: must be > 0 deg/s, got " + o.full_scale);
+  }
+  try {
+    q.series = parse_eseries(o.series);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--series: ") + e.what());
+  }
+  const double tol = option_value("--rext-tolerance", o.rext_tolerance, Unit::percent);
+  if (!(tol >= 0.0 && tol < 100.0))
+    throw InputError("--rext-tolerance: must be in [0, 100) %, got " + o.rext_tolerance);
+  q.rext_tolerance = tol / 100.0;
+  const Design d = load_design_arg(o.design);
+  if (!o.calibration.empty()) q.calibration = load_calibration_summary(o.calibration);
+  RangeDesign r;
+  try {
+    r = design_range(d, q);
+  } catch (const InputError& e) {
+    throw InputError((q.full_scale_dps ? "--full-scale: " : "--rext: ") + std::string(e.what()));
+  }
+  const PredictedCalibration& pc = r.predicted;
+  if (o.json) {
+    nlohmann::json pj = {{"source", pc.source},
+                         {"file", q.calibration ? nlohmann::json(q.calibration->file) : nlohmann::json(nullptr)},
+                         {"sensitivity_mv_per_dps", pc.sensitivity_mv_per_dps},
+                         {"slope_dps_per_v", pc.slope_dps_per_v},
+                         {"intercept_dps", pc.intercept_dps},
+                         {"null_v", pc.null_v},
+                         {"null_untrimmed_v", pc.null_untrimmed_v},
+                         {"slope_stderr_dps_per_v", nullable(pc.slope_stderr_dps_per_v)},
+                         {"band",
+                          {{"rout_tolerance_percent", d.part.rout.tolerance * 100.0},
+                           {"rext_tolerance_percent", q.rext_tolerance * 100.0},
+                           {"sensitivity_low_mv_per_dps", pc.sensitivity_low_mv_per_dps},
+                           {"sensitivity_high_mv_per_dps", pc.sensitivity_high_mv_per_dps},
+                           {"slope_low_dps_per_v", pc.slope_low_dps_per_v},
+                           {"slope_high_dps_per_v", pc.slope_high_dps_per_v}}}};
+    print_json({{"design", d.name},
+                {"rext_ohm", r.rext_ohm},
+                {"rext_exact_ohm", nullable(r.rext_exact_ohm)},
+                {"rout_eff_ohm", r.rout_eff_ohm},
+                {"range_multiplier", r.range_multiplier},
+                {"sensitivity_v_per_dps", r.sensitivity_v_per_dps},
+                {"range_min_dps", r.range_min_dps},
+                {"range_max_dps", r.range_max_dps},
+                {"range_retrimmed_min_dps", r.range_retrimmed_min_dps},
+                {"range_retrimmed_max_dps", r.range_retrimmed_max_dps},
+                {"f_out_hz", r.f_out_hz},
+                {"bandwidth_hz", r.bandwidth_hz},
+                {"noise_rms_dps", nullable(r.noise_rms_dps)},
+                {"cout_restore_f", r.cout_restore_f},
+                {"cout_restore_e12_f", r.cout_restore_e12_f},
+                {"cout_restore_e12_bandwidth_hz", r.cout_restore_e12_bandwidth_hz},
+                {"null_v", r.null_v},
+                {"rnull_retrim_ohm", nullable(r.rnull_retrim_ohm)},
+                {"rnull_retrim_to",
+                 r.rnull_retrim_to ? nlohmann::json(to_string(*r.rnull_retrim_to)) : nlohmann::json(nullptr)},
+                {"rnull_retrim_e96_ohm", nullable(r.rnull_retrim_e96_ohm)},
+                {"predicted_calibration", pj},
+                {"warnings", r.warnings}});
+    return;
+  }
+  std::string out;
+  out += fmt::format("design          {}\n", d.name);
+  out += fmt::format("REXT            {}{}\n", format_engineering(r.rext_ohm, Unit::ohm, 4),
+                     r.rext_exact_ohm ? fmt::format(" (exact {})", format_engineering(*r.rext_exact_ohm, Unit::ohm, 6))
+                                      : std::string());
+  out += fmt::format("ROUT'           {} ({:.4g}x range of the bare part)\n",
+                     format_engineering(r.rout_eff_ohm, Unit::ohm, 6), r.range_multiplier);
+  out += fmt::format("sensitivity     {:.6g} mV/(deg/s)\n", r.sensitivity_v_per_dps * 1e3);
+  out += fmt::format("null            {:.6g} V (design RNULL kept)\n", r.null_v);
+  out += fmt::format("range           {:.5g} to {:+.5g} deg/s (null re-trimmed: {:.5g} to {:+.5g})\n",
+                     r.range_min_dps, r.range_max_dps, r.range_retrimmed_min_dps, r.range_retrimmed_max_dps);
+  out += fmt::format("f_out           {:.5g} Hz, chain bandwidth {:.5g} Hz\n", r.f_out_hz, r.bandwidth_hz);
+  if (r.noise_rms_dps) out += fmt::format("noise           {:.4g} deg/s rms\n", *r.noise_rms_dps);
+  out += fmt::format("COUT restore    {} (E12 {}: {:.5g} Hz)\n", format_engineering(r.cout_restore_f, Unit::farad, 5),
+                     format_engineering(r.cout_restore_e12_f, Unit::farad, 3), r.cout_restore_e12_bandwidth_hz);
+  if (r.rnull_retrim_ohm)
+    out += fmt::format("RNULL re-trim   {} to {} (E96 {})\n", format_engineering(*r.rnull_retrim_ohm, Unit::ohm, 5),
+                       to_string(*r.rnull_retrim_to), format_engineering(*r.rnull_retrim_e96_ohm, Unit::ohm, 3));
+  else
+    out += "RNULL re-trim   none needed\n";
+  out += fmt::format("predicted calibration (from {}{})\n", pc.source,
+                     q.calibration ? ", " + q.calibration->file : std::string());
+  out += fmt::format("  k'  {:.6g} mV/(deg/s)  [{:.6g}, {:.6g}]\n", pc.sensitivity_mv_per_dps,
+                     pc.sensitivity_low_mv_per_dps, pc.sensitivity_high_mv_per_dps);
+  out += fmt::format("  a'  {:.6g} (deg/s)/V  [{:.6g}, {:.6g}]\n", pc.slope_dps_per_v, pc.slope_low_dps_per_v,
+                     pc.slope_high_dps_per_v);
+  out += fmt::format("  b'  {:.6g} deg/s\n", pc.intercept_dps);
+  out += fmt::format("  null {:.6g} V after re-trim ({:.6g} V without)\n", pc.null_v, pc.null_untrimmed_v);
+  for (const auto& w : r.warnings) out += "warning: " + w + "\n";
+  print(out);
+}
+
+}  // namespace
+
+void setup_range(CLI::App& app) {
+  auto opt = std::make_shared<RangeOptions>();
+  CLI::App* sub = app.add_subcommand("range", "Range change by REXT: new chain figures, COUT and RNULL re-trim, predicted calibration");
+  sub->add_option("design", opt->design, "Design file (JSON)")->required();
+  sub->add_option("--rext", opt->rext, "REXT to fit between RATEOUT and SUMJ (ohm, suffixes allowed)");
+  sub->add_option("--full-scale", opt->full_scale, "Wanted full scale each side (deg/s): gives REXT");
+  sub->add_option("--calibration", opt->calibration, "Measured calibration (the `gyrochain calibrate --out` file)");
+  sub->add_option("--series", opt->series, "Series for the REXT from --full-scale")->capture_default_str();
+  sub->add_option("--rext-tolerance", opt->rext_tolerance, "REXT tolerance (%)")->capture_default_str();
+  sub->add_flag("--json", opt->json, "Print one JSON object");
+  sub->callback([opt] { run_range(*opt); });
+}
+
+}  // namespace gyrochain::cli

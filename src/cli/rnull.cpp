@@ -1,0 +1,108 @@
+// `gyrochain rnull DESIGN (--range MIN:MAX | --null-target V)`: null adjustment resistor.
+#include <memory>
+
+#include <fmt/core.h>
+
+#include "commands.hpp"
+#include "common.hpp"
+#include "gyrochain/designer.hpp"
+#include "gyrochain/error.hpp"
+
+namespace gyrochain::cli {
+
+namespace {
+
+struct RnullOptions {
+  std::string design;
+  std::string range;
+  std::string null_target;
+  std::string null_measured;
+  std::string margin = "0";
+  bool json = false;
+};
+
+nlohmann::json opt_json(const std::optional<double>& v) { return nullable(v); }
+
+void run_rnull(const RnullOptions& o) {
+  RnullRequest q;
+  if (o.range.empty() == o.null_target.empty())
+    throw InputError("--range: give either --range MIN:MAX or --null-target V");
+  if (!o.range.empty()) {
+    const auto parts = split_colon("--range", o.range, 2);
+    q.range_min_dps = option_value("--range", parts[0], Unit::dps);
+    q.range_max_dps = option_value("--range", parts[1], Unit::dps);
+    if (!(*q.range_min_dps < *q.range_max_dps))
+      throw InputError("--range: MIN must be below MAX, got " + o.range);
+    if (*q.range_min_dps > 0.0 || *q.range_max_dps < 0.0)
+      throw InputError("--range: must contain 0 deg/s (the null is the output at rest), got " + o.range);
+  } else {
+    q.null_target_v = option_value("--null-target", o.null_target, Unit::volt);
+  }
+  if (!o.null_measured.empty()) q.null_measured_v = option_value("--null-measured", o.null_measured, Unit::volt);
+  q.margin_v = option_value("--margin", o.margin, Unit::volt);
+  if (q.margin_v < 0.0) throw InputError("--margin: must be >= 0 V, got " + o.margin);
+  const Design d = load_design_arg(o.design);
+  const Part& p = d.part;
+  if (2.0 * q.margin_v >= p.output_max_v - p.output_min_v)
+    throw InputError(fmt::format("--margin: must be below half the output span ({:g} V), got {}",
+                                 (p.output_max_v - p.output_min_v) / 2.0, o.margin));
+  if (q.null_target_v && !(*q.null_target_v > p.output_min_v && *q.null_target_v < p.output_max_v))
+    throw InputError(fmt::format("--null-target: {} is outside the output limits ({:g}, {:g}) V", o.null_target,
+                                 p.output_min_v, p.output_max_v));
+  if (q.null_measured_v && !(*q.null_measured_v > 0.0 && *q.null_measured_v < p.supply_v))
+    throw InputError(fmt::format("--null-measured: {} is outside the supply range (0, {:g}) V",
+                                 o.null_measured, p.supply_v));
+  const RnullDesign r = design_rnull(d, q);
+  if (o.json) {
+    print_json({{"design", d.name},
+                {"null_unadjusted_v", r.null_unadjusted_v},
+                {"null_target_v", r.null_target_v},
+                {"rnull_exact_ohm", opt_json(r.rnull_exact_ohm)},
+                {"rnull_to", r.rnull_to ? nlohmann::json(to_string(*r.rnull_to)) : nlohmann::json(nullptr)},
+                {"rnull_e96_ohm", opt_json(r.rnull_e96_ohm)},
+                {"null_result_v", r.null_result_v},
+                {"range_min_dps", r.range_min_dps},
+                {"range_max_dps", r.range_max_dps},
+                {"fits", r.fits},
+                {"rext_needed_ohm", opt_json(r.rext_needed_ohm)},
+                {"rout_eff_ohm", r.rout_eff_ohm},
+                {"sensitivity_v_per_dps", r.sensitivity_v_per_dps},
+                {"warnings", r.warnings}});
+    return;
+  }
+  std::string out;
+  out += fmt::format("design           {}\n", d.name);
+  out += fmt::format("null unadjusted  {:.6g} V\n", r.null_unadjusted_v);
+  out += fmt::format("null target      {:.6g} V\n", r.null_target_v);
+  if (r.rnull_exact_ohm)
+    out += fmt::format("RNULL exact      {} to {}\nRNULL E96        {}\n",
+                       format_engineering(*r.rnull_exact_ohm, Unit::ohm, 6), to_string(*r.rnull_to),
+                       format_engineering(*r.rnull_e96_ohm, Unit::ohm, 3));
+  else
+    out += "RNULL            none needed\n";
+  if (r.rext_needed_ohm)
+    out += fmt::format("REXT needed      {} (E96)\n", format_engineering(*r.rext_needed_ohm, Unit::ohm, 3));
+  out += fmt::format("null result      {:.6g} V\n", r.null_result_v);
+  out += fmt::format("range            {:.5g} to {:+.5g} deg/s\n", r.range_min_dps, r.range_max_dps);
+  out += fmt::format("fits             {}\n", r.fits ? "yes" : "no");
+  for (const auto& w : r.warnings) out += "warning: " + w + "\n";
+  print(out);
+}
+
+}  // namespace
+
+void setup_rnull(CLI::App& app) {
+  auto opt = std::make_shared<RnullOptions>();
+  CLI::App* sub = app.add_subcommand("rnull", "RNULL (and its rail) for a null target or to centre an asymmetric range");
+  sub->add_option("design", opt->design, "Design file (JSON)")->required();
+  sub->add_option("--range", opt->range, "Rate range MIN:MAX to centre in the output swing (deg/s); "
+                                         "write --range=-50:250 for a negative MIN");
+  sub->add_option("--null-target", opt->null_target, "Wanted null (V)");
+  sub->add_option("--null-measured", opt->null_measured,
+                  "Null measured on the board as built, with its RNULL if it has one (V)");
+  sub->add_option("--margin", opt->margin, "Pull the output limits in by this much (V)")->capture_default_str();
+  sub->add_flag("--json", opt->json, "Print one JSON object");
+  sub->callback([opt] { run_rnull(*opt); });
+}
+
+}  // namespace gyrochain::cli

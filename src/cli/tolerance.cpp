@@ -1,0 +1,162 @@
+// `gyrochain tolerance DESIGN`: seeded Monte Carlo over the tolerances, corners and yield.
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include <fmt/core.h>
+
+#include "commands.hpp"
+#include "common.hpp"
+#include "json_out.hpp"
+#include "gyrochain/error.hpp"
+#include "gyrochain/tolerance.hpp"
+
+namespace gyrochain::cli {
+
+namespace {
+
+struct ToleranceCliOptions {
+  std::string design;
+  std::string trials = "10000";
+  std::uint64_t seed = 1;
+  unsigned threads = 0;
+  std::vector<std::string> specs;
+  bool netlist = false;
+  bool json = false;
+};
+
+long long parse_trials(const std::string& text) {
+  double v = 0.0;
+  try {
+    v = parse_value(text, Unit::none);
+  } catch (const InputError&) {
+    throw InputError("--trials: must be a positive integer, got \"" + text + "\"");
+  }
+  if (!(v >= 1.0) || v != std::floor(v) || v > static_cast<double>(max_tolerance_trials))
+    throw InputError(fmt::format("--trials: must be an integer in [1, {}], got {}", max_tolerance_trials, text));
+  return static_cast<long long>(v);
+}
+
+ToleranceSpec parse_spec(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos) throw InputError("--spec: expected NAME=LO:HI, got \"" + text + "\"");
+  ToleranceSpec s;
+  try {
+    s.figure = tolerance_figure_index(text.substr(0, eq));
+  } catch (const InputError& e) {
+    throw InputError(std::string("--spec: ") + e.what());
+  }
+  const auto parts = split_colon("--spec", text.substr(eq + 1), 2);
+  if (parts[0].empty() && parts[1].empty()) throw InputError("--spec: give LO, HI or both in \"" + text + "\"");
+  if (!parts[0].empty()) s.lo = option_value("--spec", parts[0], Unit::none);
+  if (!parts[1].empty()) s.hi = option_value("--spec", parts[1], Unit::none);
+  if (!(s.lo < s.hi)) throw InputError("--spec: LO must be below HI in \"" + text + "\"");
+  return s;
+}
+
+nlohmann::json figure_json(const FigureStatistics& s) {
+  return {{"nominal", s.nominal}, {"mean", s.mean}, {"std", s.std},   {"p01", s.p01},
+          {"p50", s.p50},         {"p99", s.p99},   {"min", s.min},   {"max", s.max},
+          {"worst_low", s.worst_low}, {"worst_high", s.worst_high}};
+}
+
+}  // namespace
+
+nlohmann::json tolerance_json(const Design& d, const ToleranceOptions& t, const ToleranceResult& r) {
+  const auto& names = tolerance_figure_names();
+  nlohmann::json params = nlohmann::json::array();
+  for (const auto& p : r.parameters)
+    params.push_back({{"name", p.name},
+                      {"nominal", p.nominal},
+                      {p.absolute ? "tolerance_v" : "tolerance_percent", p.absolute ? p.half_width : p.half_width * 100.0}});
+  nlohmann::json figs = nlohmann::json::object();
+  for (std::size_t f = 0; f < tolerance_figure_count; ++f) figs[names[f]] = figure_json(r.figures[f]);
+  nlohmann::json specs = nlohmann::json::array();
+  for (std::size_t i = 0; i < t.specs.size(); ++i)
+    specs.push_back({{"figure", names[t.specs[i].figure]},
+                     {"lo", std::isfinite(t.specs[i].lo) ? nlohmann::json(t.specs[i].lo) : nlohmann::json(nullptr)},
+                     {"hi", std::isfinite(t.specs[i].hi) ? nlohmann::json(t.specs[i].hi) : nlohmann::json(nullptr)},
+                     {"yield_percent", r.spec_yield_percent[i]}});
+  return {{"design", d.name},
+          {"trials", r.trials},
+          {"seed", r.seed},
+          {"threads", r.threads},
+          {"method", r.method},
+          {"distribution", "uniform"},
+          {"corner_method", r.corner_method},
+          {"corners", r.corners},
+          {"parameters", params},
+          {"figures", figs},
+          {"specs", specs},
+          {"yield_percent", nullable(r.yield_percent)},
+          {"warnings", r.warnings}};
+}
+
+namespace {
+
+void run_tolerance_cli(const ToleranceCliOptions& o) {
+  ToleranceOptions t;
+  t.trials = parse_trials(o.trials);
+  t.seed = o.seed;
+  if (o.threads > 256) throw InputError("--threads: must be <= 256, got " + std::to_string(o.threads));
+  t.threads = o.threads;
+  t.force_netlist = o.netlist;
+  for (const auto& s : o.specs) t.specs.push_back(parse_spec(s));
+  const Design d = load_design_arg(o.design);
+  const auto start = std::chrono::steady_clock::now();
+  const ToleranceResult r = run_tolerance(d, t);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto& names = tolerance_figure_names();
+  if (o.json) {
+    nlohmann::json j = tolerance_json(d, t, r);
+    j["elapsed_s"] = seconds;
+    print_json(j);
+    return;
+  }
+  std::string out;
+  out += fmt::format("design     {}\n", d.name);
+  out += fmt::format("trials     {} (seed {}, {} threads, {} path, {:.3g} s)\n", r.trials, r.seed, r.threads, r.method,
+                     seconds);
+  std::string varied;
+  for (const auto& p : r.parameters)
+    varied += (varied.empty() ? "" : ", ") +
+              (p.absolute ? fmt::format("{} +/-{:g} V", p.name, p.half_width)
+                          : fmt::format("{} +/-{:g} %", p.name, p.half_width * 100.0));
+  out += fmt::format("varied     {} (uniform)\n", varied.empty() ? "nothing" : varied);
+  out += fmt::format("corners    {} evaluations ({})\n", r.corners, r.corner_method);
+  out += fmt::format("{:<22} {:>11} {:>11} {:>10} {:>11} {:>11} {:>11} {:>11} {:>11}\n", "figure", "nominal", "mean",
+                     "std", "p01", "p50", "p99", "worst_low", "worst_high");
+  for (std::size_t f = 0; f < tolerance_figure_count; ++f) {
+    const FigureStatistics& s = r.figures[f];
+    out += fmt::format("{:<22} {:>11.5g} {:>11.5g} {:>10.3g} {:>11.5g} {:>11.5g} {:>11.5g} {:>11.5g} {:>11.5g}\n", names[f],
+                       s.nominal, s.mean, s.std, s.p01, s.p50, s.p99, s.worst_low, s.worst_high);
+  }
+  for (std::size_t i = 0; i < t.specs.size(); ++i)
+    out += fmt::format("spec       {} in [{:g}, {:g}]: {:.4g} % pass\n", names[t.specs[i].figure], t.specs[i].lo,
+                       t.specs[i].hi, r.spec_yield_percent[i]);
+  if (r.yield_percent) out += fmt::format("yield      {:.4g} % (all specs)\n", *r.yield_percent);
+  for (const auto& w : r.warnings) out += "warning: " + w + "\n";
+  print(out);
+}
+
+}  // namespace
+
+void setup_tolerance(CLI::App& app) {
+  auto opt = std::make_shared<ToleranceCliOptions>();
+  CLI::App* sub = app.add_subcommand("tolerance", "Seeded Monte Carlo over the component tolerances, worst-case corners and yield");
+  sub->add_option("design", opt->design, "Design file (JSON)")->required();
+  sub->add_option("--trials", opt->trials, "Monte Carlo trials, 1 to 1e9")->capture_default_str();
+  sub->add_option("--seed", opt->seed, "Random seed (the same seed gives the same numbers on any thread count)")
+      ->capture_default_str();
+  sub->add_option("--threads", opt->threads, "Worker threads (0 = all cores)")->capture_default_str();
+  sub->add_option("--spec", opt->specs,
+                  "Acceptance window NAME=LO:HI on a figure (sensitivity_v_per_dps, null_v, bandwidth_hz, f_mid_hz, "
+                  "range_min_dps, range_max_dps); LO or HI may be empty; repeatable")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  sub->add_flag("--netlist", opt->netlist, "Use the netlist solver even where the closed form applies");
+  sub->add_flag("--json", opt->json, "Print one JSON object");
+  sub->callback([opt] { run_tolerance_cli(*opt); });
+}
+
+}  // namespace gyrochain::cli

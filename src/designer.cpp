@@ -1,0 +1,441 @@
+// Design calculators: COUT for a bandwidth, RNULL for a null or range, and range changes.
+#include "gyrochain/designer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include <fmt/core.h>
+
+#include "gyrochain/error.hpp"
+#include "gyrochain/netlist.hpp"
+#include "gyrochain/statespace.hpp"
+#include "gyrochain/transfer.hpp"
+#include "gyrochain/units.hpp"
+#include "json_reader.hpp"
+
+namespace gyrochain {
+
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+// The chain's netlist with COUT and/or CMID left out (the limits COUT -> 0, CMID -> 0).
+Netlist netlist_without(const Design& d, bool drop_cout, bool drop_cmid) {
+  const Netlist full = build_netlist(d);
+  Netlist n;
+  for (const Element& e : full.elements()) {
+    if (drop_cout && e.name == "COUT") continue;
+    if (drop_cmid && e.name == "CMID") continue;
+    n.add(e);
+  }
+  return n;
+}
+
+double bandwidth_of(const Netlist& n, const Design& d) {
+  const StateSpace ss = state_space(n, {d.output, "rateout"});
+  if (ss.order() == 0) return inf;  // no pole left: the bandwidth is unlimited
+  return Transfer(ss, 0).bandwidth_hz();
+}
+
+// Solve f(x) = target for f falling monotonically in x > 0: bracket from x0 by factors of 4,
+// then Illinois regula falsi on log f against log x (Eq. 7.3).
+double solve_falling(const std::function<double(double)>& f, double target, double x0) {
+  const double lt = std::log(target);
+  auto r = [&](double u) { return std::log(f(std::exp(u))) - lt; };
+  double a = std::log(x0), ra = r(a);
+  double b = a, rb = ra;
+  for (int i = 0; i < 100 && (ra > 0.0) == (rb > 0.0); ++i) {
+    if (ra > 0.0) {
+      b += std::log(4.0);
+    } else {
+      b -= std::log(4.0);
+    }
+    rb = r(b);
+    if ((ra > 0.0) == (rb > 0.0)) {
+      a = b;
+      ra = rb;
+    }
+  }
+  if ((ra > 0.0) == (rb > 0.0)) throw NumericalError("design solver: no bracket found for the target");
+  if (ra == 0.0) return std::exp(a);
+  if (rb == 0.0) return std::exp(b);
+  int side = 0;
+  double c = a;
+  for (int i = 0; i < 200; ++i) {
+    c = (a * rb - b * ra) / (rb - ra);
+    const double rc = r(c);
+    if (rc == 0.0 || std::fabs(b - a) < 1e-14 * std::max(1.0, std::fabs(c))) break;
+    if ((rc > 0.0) == (rb > 0.0)) {
+      b = c;
+      rb = rc;
+      if (side == -1) ra /= 2.0;
+      side = -1;
+    } else {
+      a = c;
+      ra = rc;
+      if (side == 1) rb /= 2.0;
+      side = 1;
+    }
+    if (std::fabs(rc) < 1e-14) break;
+  }
+  return std::exp(c);
+}
+
+double parallel(double a, double b) { return a * b / (a + b); }
+
+double rout_eff(const Design& d) { return d.rext ? parallel(d.part.rout.value, d.rext->value) : d.part.rout.value; }
+
+// Null shift of an RNULL (Eq. 1.4).
+double rnull_shift(const Part& p, double rout_eff_ohm, double rnull_ohm, NullRail rail) {
+  return rail == NullRail::gnd ? p.vref_v * rout_eff_ohm / rnull_ohm
+                               : -(p.supply_v - p.vref_v) * rout_eff_ohm / rnull_ohm;
+}
+
+std::string eng(double v, Unit u, int digits = 4) { return format_engineering(v, u, digits); }
+
+// DC null and sensitivity at RATEOUT through the netlist (Eq. 2.6).
+struct RateoutDc {
+  double null_v, sensitivity_v_per_dps;
+};
+RateoutDc rateout_dc(const Design& d) {
+  const StateSpace ss = chain_state_space(d);
+  const double y0 = dc_output(ss, 0.0)(1), y1 = dc_output(ss, 1.0)(1);
+  return {y0, y1 - y0};
+}
+
+}  // namespace
+
+double chain_bandwidth_hz(const Design& design, double cout_f) {
+  if (cout_f == 0.0) return bandwidth_of(netlist_without(design, true, false), design);
+  if (!(cout_f > 0.0) || !std::isfinite(cout_f))
+    throw InputError("COUT must be positive and finite, got " + format_shortest(cout_f));
+  Design d = design;
+  d.cout.value = cout_f;
+  return bandwidth_of(build_netlist(d), d);
+}
+
+CoutDesign design_cout(const Design& design, double target, ESeries series) {
+  if (!(target > 0.0) || !std::isfinite(target))
+    throw InputError("target bandwidth must be > 0 Hz and finite, got " + format_shortest(target));
+  CoutDesign out;
+  out.target_bandwidth_hz = target;
+  out.f_mid_hz = closed_form(design).f_mid_hz;
+  out.max_bandwidth_hz = chain_bandwidth_hz(design, 0.0);  // Eq. 7.4
+  if (!(target < out.max_bandwidth_hz * (1.0 - 1e-9))) {
+    // Eq. 7.4 again, now solved for CMID with COUT removed.
+    Design d = design;
+    const double no_cmid = bandwidth_of(netlist_without(d, true, true), d);
+    if (!(target < no_cmid * (1.0 - 1e-9)))
+      throw InputError(fmt::format(
+          "target bandwidth {:g} Hz cannot be reached: the stages alone limit the chain to {:.6g} Hz "
+          "(even with COUT and CMID removed)",
+          target, no_cmid));
+    const double cmid = solve_falling(
+        [&](double c) {
+          d.cmid.value = c;
+          return bandwidth_of(netlist_without(d, true, false), d);
+        },
+        target, design.cmid.value);
+    throw InputError(fmt::format(
+        "target bandwidth {:g} Hz cannot be reached: with CMID = {} the chain's -3 dB is at most "
+        "{:.6g} Hz (COUT -> 0); CMID must be below {} (E12 {} or less) to allow it",
+        target, eng(design.cmid.value, Unit::farad), out.max_bandwidth_hz, eng(cmid, Unit::farad),
+        eng(eseries_bracket(cmid, ESeries::e12).below, Unit::farad, 3)));
+  }
+  // Start from the output pole alone (Eq. 1.6) and let the solver include the rest.
+  const double guess = 1.0 / (two_pi * rout_eff(design) * target);
+  out.cout_exact_f = solve_falling([&](double c) { return chain_bandwidth_hz(design, c); }, target, guess);
+
+  std::vector<ESeries> list = {series};
+  for (ESeries s : {ESeries::e6, ESeries::e12, ESeries::e24})
+    if (s != series) list.push_back(s);
+  for (ESeries s : list) {
+    const ESeriesBracket b = eseries_bracket(out.cout_exact_f, s);
+    std::vector<std::pair<const char*, double>> parts;
+    if (b.below == b.above)
+      parts = {{"exact", b.below}};
+    else
+      parts = {{"below", b.below}, {"above", b.above}};
+    for (const auto& [side, c] : parts) {
+      Design d = design;
+      d.cout.value = c;
+      const StateSpace ss = chain_state_space(d);
+      const Transfer tf(ss, 0);
+      CoutCandidate k;
+      k.series = to_string(s);
+      k.side = side;
+      k.cout_f = c;
+      k.bandwidth_hz = tf.bandwidth_hz();
+      k.error_percent = (k.bandwidth_hz - target) / target * 100.0;
+      if (const auto enbw = tf.noise_bandwidth_hz())
+        k.noise_rms_dps = design.part.noise_density_dps_per_rthz * std::sqrt(*enbw);  // Eq. 1.10
+      out.candidates.push_back(k);
+    }
+  }
+  const double f_out = 1.0 / (two_pi * rout_eff(design) * out.cout_exact_f);
+  if (out.f_mid_hz < 10.0 * f_out)
+    out.warnings.push_back(fmt::format(
+        "with the exact COUT the output pole ({:.4g} Hz) is within 10x of the CMID pole ({:.4g} Hz): "
+        "CMID costs phase in the rate band; a smaller CMID raises its pole",
+        f_out, out.f_mid_hz));
+  if (target > 0.5 * out.max_bandwidth_hz)
+    out.warnings.push_back(fmt::format(
+        "the target is above half the {:.4g} Hz limit set by CMID and the stages: the bandwidth is "
+        "sensitive to their tolerances",
+        out.max_bandwidth_hz));
+  return out;
+}
+
+NullTrim rnull_for_shift(const Part& p, double rout_eff_ohm, double delta_v) {
+  NullTrim t;
+  if (std::fabs(delta_v) < 1e-6) return t;
+  // Eq. 7.6 (paper Eq. 2 with ROUT' = 180 kOhm, VS = 5 V, to the supply).
+  if (delta_v > 0.0) {
+    t.rail = NullRail::gnd;
+    t.rnull_ohm = p.vref_v * rout_eff_ohm / delta_v;
+  } else {
+    t.rail = NullRail::supply;
+    t.rnull_ohm = (p.supply_v - p.vref_v) * rout_eff_ohm / -delta_v;
+  }
+  return t;
+}
+
+RnullDesign design_rnull(const Design& design, const RnullRequest& q) {
+  const Part& p = design.part;
+  const bool by_range = q.range_min_dps.has_value() || q.range_max_dps.has_value();
+  if (by_range == q.null_target_v.has_value())
+    throw InputError("give either a range (MIN:MAX) or a null target, not both or neither");
+  if (by_range && !(q.range_min_dps && q.range_max_dps))
+    throw InputError("a range needs both MIN and MAX");
+  const double width = p.output_max_v - p.output_min_v;
+  if (!(q.margin_v >= 0.0) || !(2.0 * q.margin_v < width))
+    throw InputError(fmt::format("margin must be >= 0 V and below half the output span ({:g} V), got {:g} V",
+                                 width / 2.0, q.margin_v));
+  const double lo_v = p.output_min_v + q.margin_v, hi_v = p.output_max_v - q.margin_v;
+  if (by_range) {
+    if (!(*q.range_min_dps < *q.range_max_dps))
+      throw InputError(fmt::format("range must have MIN < MAX, got {:g}:{:g} deg/s", *q.range_min_dps,
+                                   *q.range_max_dps));
+    if (*q.range_min_dps > 0.0 || *q.range_max_dps < 0.0)
+      throw InputError(fmt::format("range {:g}:{:g} deg/s must contain 0 deg/s (the null is the output at rest)",
+                                   *q.range_min_dps, *q.range_max_dps));
+  } else if (!(*q.null_target_v > p.output_min_v && *q.null_target_v < p.output_max_v)) {
+    throw InputError(fmt::format("null target {:g} V is outside the output limits ({:g}, {:g}) V",
+                                 *q.null_target_v, p.output_min_v, p.output_max_v));
+  }
+
+  RnullDesign out;
+  Design d = design;
+  // The part's unadjusted null as seen through this board: the measured null less the shift of
+  // the RNULL it was measured with (Eq. 1.4 solved for V_NULL0).
+  if (q.null_measured_v) {
+    double unadj = *q.null_measured_v;
+    if (design.rnull) unadj -= rnull_shift(p, rout_eff(design), design.rnull->value, design.rnull_to);
+    d.part.null_v = p.vref_v + (unadj - p.vref_v) * p.rout.value / rout_eff(design);
+  }
+  d.rnull.reset();
+  const double s0 = d.part.sensitivity_v_per_dps;
+  const double s = s0 * rout_eff(d) / p.rout.value;  // Eq. 1.3
+  if (by_range) {
+    const double span = *q.range_max_dps - *q.range_min_dps;
+    if (s * span > hi_v - lo_v) {
+      // Eq. 7.7: the ROUT' that fits the span, then an E96 REXT at or below the exact one.
+      const double rout_needed = (hi_v - lo_v) * p.rout.value / (s0 * span);
+      const double rext_exact = p.rout.value * rout_needed / (p.rout.value - rout_needed);
+      const double rext = eseries_bracket(rext_exact, ESeries::e96).below;
+      out.rext_needed_ohm = rext;
+      d.rext = Component{rext, 0.01, "E96 REXT from gyrochain rnull"};
+      out.warnings.push_back(fmt::format(
+          "the span {:g} deg/s does not fit the output limits at {:.6g} mV/(deg/s): an E96 REXT "
+          "widens the range; RNULL is sized with it",
+          span, s0 * rout_eff(design) / p.rout.value * 1e3));
+    }
+  } else {
+    out.null_target_v = *q.null_target_v;
+  }
+  // Fit the nearest E96 RNULL; in range mode take the other neighbour if only it fits, and when
+  // a REXT was needed step it down the E96 series until the E96 RNULL fits too.
+  const double tol = 1e-9;
+  auto fits_with = [&](const RateoutDc& dc) {
+    if (!by_range) return dc.null_v >= lo_v - tol && dc.null_v <= hi_v + tol;
+    const double lo = (lo_v - dc.null_v) / dc.sensitivity_v_per_dps;
+    const double hi = (hi_v - dc.null_v) / dc.sensitivity_v_per_dps;
+    const double scale = std::max(std::fabs(*q.range_min_dps), std::fabs(*q.range_max_dps));
+    return lo <= *q.range_min_dps + tol * scale && hi >= *q.range_max_dps - tol * scale;
+  };
+  for (int attempt = 0;; ++attempt) {
+    if (by_range) {
+      // Eq. 7.5: the null that centres [omega_min, omega_max] between the limits.
+      const double s_now = s0 * rout_eff(d) / p.rout.value;
+      out.null_target_v = 0.5 * (lo_v + hi_v) - 0.5 * s_now * (*q.range_min_dps + *q.range_max_dps);
+    }
+    d.rnull.reset();
+    out.null_unadjusted_v = rateout_dc(d).null_v;
+    const NullTrim trim = rnull_for_shift(d.part, rout_eff(d), out.null_target_v - out.null_unadjusted_v);
+    out.rnull_exact_ohm.reset();
+    out.rnull_to.reset();
+    out.rnull_e96_ohm.reset();
+    if (trim.rnull_ohm) {
+      out.rnull_exact_ohm = trim.rnull_ohm;
+      out.rnull_to = trim.rail;
+      const ESeriesBracket b = eseries_bracket(*trim.rnull_ohm, ESeries::e96);
+      const double nearest = eseries_nearest(*trim.rnull_ohm, ESeries::e96);
+      d.rnull_to = trim.rail;
+      d.rnull = Component{nearest, 0.01, "E96 RNULL from gyrochain rnull"};
+      if (by_range && !fits_with(rateout_dc(d))) {
+        Design other = d;
+        other.rnull->value = nearest == b.below ? b.above : b.below;
+        if (fits_with(rateout_dc(other))) d = other;
+      }
+      out.rnull_e96_ohm = d.rnull->value;
+    }
+    if (fits_with(rateout_dc(d)) || !out.rext_needed_ohm || attempt >= 20) break;
+    const double next = eseries_bracket(*out.rext_needed_ohm * (1.0 - 1e-6), ESeries::e96).below;
+    out.rext_needed_ohm = next;
+    d.rext->value = next;
+  }
+  const RateoutDc dc = rateout_dc(d);
+  out.null_result_v = dc.null_v;
+  out.sensitivity_v_per_dps = dc.sensitivity_v_per_dps;
+  out.rout_eff_ohm = rout_eff(d);
+  out.range_min_dps = (p.output_min_v - dc.null_v) / dc.sensitivity_v_per_dps;  // Eq. 1.9
+  out.range_max_dps = (p.output_max_v - dc.null_v) / dc.sensitivity_v_per_dps;
+  out.fits = fits_with(dc);
+  if (out.rnull_e96_ohm)
+    out.warnings.push_back(fmt::format("the E96 part {} gives a null {:+.3g} mV from the target",
+                                       eng(*out.rnull_e96_ohm, Unit::ohm),
+                                       (out.null_result_v - out.null_target_v) * 1e3));
+  if (!out.fits)
+    out.warnings.push_back(by_range ? "the range does not fit within the output limits less the margin"
+                                    : "the null lies outside the output limits less the margin");
+  for (auto& w : summarize(d).warnings) out.warnings.push_back(std::move(w));
+  return out;
+}
+
+CalibrationSummary load_calibration_summary(const std::string& path) {
+  const std::string text = read_text_file(path);
+  const nlohmann::json root = detail::parse_json_text(text, path);
+  const detail::JsonReader r(root, path, "");
+  CalibrationSummary c;
+  c.file = path;
+  const detail::Range volts = detail::Range::closed(-1000.0, 1000.0);
+  c.null_v = r.number("null_v", Unit::volt, volts);
+  c.mean_sensitivity_mv_per_dps =
+      r.number("mean_sensitivity_mv_per_dps", Unit::none, detail::Range::positive(1e6));
+  const detail::JsonReader fit = r.object("fit");
+  c.slope_dps_per_v = fit.number("slope_dps_per_v", Unit::none, detail::Range::positive(1e9));
+  c.intercept_dps = fit.number("intercept_dps", Unit::none, detail::Range::closed(-1e9, 1e9));
+  if (fit.has("slope_stderr_dps_per_v"))
+    c.slope_stderr_dps_per_v =
+        fit.number("slope_stderr_dps_per_v", Unit::none, detail::Range::non_negative(1e9));
+  return c;
+}
+
+RangeDesign design_range(const Design& design, const RangeRequest& q) {
+  const Part& p = design.part;
+  if (q.rext_ohm.has_value() == q.full_scale_dps.has_value())
+    throw InputError("give either a REXT or a full scale, not both or neither");
+  if (!(q.rext_tolerance >= 0.0 && q.rext_tolerance < 1.0))
+    throw InputError(fmt::format("REXT tolerance must be in [0, 100) %, got {:g} %", q.rext_tolerance * 100.0));
+  RangeDesign out;
+  const ChainSummary before = summarize(design);
+  const double rout_old = rout_eff(design);
+  if (q.rext_ohm) {
+    if (!(*q.rext_ohm > 0.0) || !std::isfinite(*q.rext_ohm))
+      throw InputError("REXT must be > 0 ohm, got " + format_shortest(*q.rext_ohm));
+    out.rext_ohm = *q.rext_ohm;
+  } else {
+    const double fs = *q.full_scale_dps;
+    const double reach = std::min(-before.range_min_dps, before.range_max_dps);
+    if (!(fs > 0.0) || !std::isfinite(fs))
+      throw InputError("full scale must be > 0 deg/s, got " + format_shortest(fs));
+    if (!(fs > reach * (1.0 + 1e-9)))
+      throw InputError(fmt::format(
+          "full scale {:g} deg/s is within the design's present reach of {:.6g} deg/s each side: a "
+          "REXT only widens the range",
+          fs, reach));
+    // Eq. 7.8: ROUT' for the full scale, then REXT from ROUT' = ROUT || REXT.
+    const double rout_new = rout_old * reach / fs;
+    out.rext_exact_ohm = p.rout.value * rout_new / (p.rout.value - rout_new);
+    out.rext_ohm = eseries_bracket(*out.rext_exact_ohm, q.series).below;
+  }
+  Design d = design;
+  d.rext = Component{out.rext_ohm, q.rext_tolerance, "gyrochain range"};
+  const ChainSummary after = summarize(d);
+  const ClosedForm cf = closed_form(d);
+  out.rout_eff_ohm = cf.rout_eff_ohm;
+  out.range_multiplier = p.rout.value / out.rout_eff_ohm;
+  out.sensitivity_v_per_dps = after.sensitivity_v_per_dps;
+  out.range_min_dps = after.range_min_dps;
+  out.range_max_dps = after.range_max_dps;
+  out.f_out_hz = cf.f_out_hz;
+  out.bandwidth_hz = after.bandwidth_hz;
+  out.noise_rms_dps = after.noise_rms_dps;
+  out.null_v = after.null_v;
+
+  const CoutDesign restore = design_cout(d, before.bandwidth_hz, ESeries::e12);
+  out.cout_restore_f = restore.cout_exact_f;
+  out.cout_restore_e12_f = eseries_nearest(restore.cout_exact_f, ESeries::e12);
+  out.cout_restore_e12_bandwidth_hz = chain_bandwidth_hz(d, out.cout_restore_e12_f);
+
+  // Re-trim: the RNULL (replacing the design's) that puts the RATEOUT null back where it was.
+  const RateoutDc old_dc = rateout_dc(design);
+  Design bare = d;
+  bare.rnull.reset();
+  const RateoutDc new_dc = rateout_dc(bare);
+  const NullTrim trim = rnull_for_shift(p, out.rout_eff_ohm, old_dc.null_v - new_dc.null_v);
+  if (trim.rnull_ohm) {
+    out.rnull_retrim_ohm = trim.rnull_ohm;
+    out.rnull_retrim_to = trim.rail;
+    out.rnull_retrim_e96_ohm = eseries_nearest(*trim.rnull_ohm, ESeries::e96);
+  }
+  out.range_retrimmed_min_dps = (p.output_min_v - old_dc.null_v) / new_dc.sensitivity_v_per_dps;
+  out.range_retrimmed_max_dps = (p.output_max_v - old_dc.null_v) / new_dc.sensitivity_v_per_dps;
+
+  // Eqs. 7.9-7.11: scale the calibration by r = ROUT'_new / ROUT'_old.
+  const double r = out.rout_eff_ohm / rout_old;
+  PredictedCalibration& pc = out.predicted;
+  double k, a, b, null_ref;
+  if (q.calibration) {
+    pc.source = "calibration";
+    k = q.calibration->mean_sensitivity_mv_per_dps;
+    a = q.calibration->slope_dps_per_v;
+    b = q.calibration->intercept_dps;
+    null_ref = q.calibration->null_v;
+    if (q.calibration->slope_stderr_dps_per_v) pc.slope_stderr_dps_per_v = *q.calibration->slope_stderr_dps_per_v / r;
+  } else {
+    pc.source = "design";
+    k = before.sensitivity_v_per_dps * 1e3;
+    a = 1e3 / k;
+    b = 0.0;
+    null_ref = before.null_v;
+  }
+  pc.sensitivity_mv_per_dps = k * r;
+  pc.slope_dps_per_v = a / r;
+  pc.intercept_dps = b;
+  pc.null_v = null_ref;
+  pc.null_untrimmed_v = after.null_v + (null_ref - before.null_v) * r;
+  double rmin = inf, rmax = -inf;
+  for (double er : {-1.0, 1.0})
+    for (double ex : {-1.0, 1.0}) {
+      const double rout = p.rout.value * (1.0 + er * p.rout.tolerance);
+      const double old_eff = design.rext ? parallel(rout, design.rext->value) : rout;
+      const double rc = parallel(rout, out.rext_ohm * (1.0 + ex * q.rext_tolerance)) / old_eff;
+      rmin = std::min(rmin, rc);
+      rmax = std::max(rmax, rc);
+    }
+  pc.sensitivity_low_mv_per_dps = k * rmin;
+  pc.sensitivity_high_mv_per_dps = k * rmax;
+  pc.slope_low_dps_per_v = a / rmax;
+  pc.slope_high_dps_per_v = a / rmin;
+
+  out.warnings = after.warnings;
+  if (!(out.range_multiplier > 4.0) && out.range_multiplier > 3.5)
+    out.warnings.push_back(fmt::format("range multiplier {:.3g}x is close to the 4x headroom limit",
+                                       out.range_multiplier));
+  return out;
+}
+
+}  // namespace gyrochain

@@ -1,0 +1,105 @@
+# CLI tests of the design calculators `gyrochain cout`, `rnull`, `range` and `tolerance`: the
+# issue's cases, JSON keys, every shipped design, and the bad options and files
+# (tests/data/bad/designer_*.json). Included by tests/CMakeLists.txt.
+
+set(d150 designs/adxrs150.json)
+
+# cout: exact value, keys, candidates; unreachable target names the CMID.
+gyrochain_cli_test(cout.exact 0 "\"cout_exact_f\": 2\\.182[0-9]*e-08" ARGS cout ${d150} --bandwidth 40 --json)
+foreach(key target_bandwidth_hz f_mid_hz max_bandwidth_hz candidates warnings series cout_f bandwidth_hz
+            error_percent noise_rms_dps)
+  gyrochain_cli_test(cout.key_${key} 0 "\"${key}\":" ARGS cout ${d150} --bandwidth 40 --json)
+endforeach()
+gyrochain_cli_test(cout.table_e24 0 "^E24 +below +20 nF" ARGS cout ${d150} --bandwidth 40 --series E24)
+gyrochain_cli_test(cout.unreachable 2 "--bandwidth: .*cannot be reached.*CMID must be below 70\\.74 nF"
+  ARGS cout ${d150} --bandwidth 500)
+gyrochain_cli_test(cout.stages_limit 2 "--bandwidth: .*stages alone" ARGS cout designs/adxrs150_adc.json --bandwidth 5k)
+gyrochain_cli_test(cout.negative 2 "--bandwidth: must be > 0 Hz" ARGS cout ${d150} --bandwidth -5)
+gyrochain_cli_test(cout.zero 2 "--bandwidth: must be > 0 Hz" ARGS cout ${d150} --bandwidth 0)
+gyrochain_cli_test(cout.text 2 "--bandwidth: " ARGS cout ${d150} --bandwidth fast)
+gyrochain_cli_test(cout.series 2 "--series: unknown series \"E7\"" ARGS cout ${d150} --bandwidth 40 --series E7)
+gyrochain_cli_test(cout.missing 2 "bandwidth" ARGS cout ${d150})
+
+# rnull: the issue's two cases.
+gyrochain_cli_test(rnull.eq2_target 0 "\"rnull_exact_ohm\": (4499999\\.99|4500000)" ARGS rnull ${d150} --null-target 2.4 --json)
+gyrochain_cli_test(rnull.eq2_supply 0 "\"rnull_to\": \"supply\"" ARGS rnull ${d150} --null-target 2.4 --json)
+gyrochain_cli_test(rnull.range_null 0 "\"null_target_v\": 1\\.25" ARGS rnull ${d150} --range -50:250 --json)
+gyrochain_cli_test(rnull.range_exact 0 "\"rnull_exact_ohm\": (359999\\.99|360000)" ARGS rnull ${d150} --range=-50:250 --json)
+gyrochain_cli_test(rnull.range_e96 0 "\"rnull_e96_ohm\": 357000" ARGS rnull ${d150} --range=-50:250 --json)
+gyrochain_cli_test(rnull.range_fits 0 "\"fits\": true" ARGS rnull ${d150} --range=-50:250 --json)
+gyrochain_cli_test(rnull.no_rext 0 "\"rext_needed_ohm\": null" ARGS rnull ${d150} --range=-50:250 --json)
+gyrochain_cli_test(rnull.rext_needed 0 "\"rext_needed_ohm\": 18[0-9]000" ARGS rnull ${d150} --range=-300:400 --json)
+foreach(key null_unadjusted_v null_result_v range_min_dps range_max_dps)
+  gyrochain_cli_test(rnull.key_${key} 0 "\"${key}\":" ARGS rnull ${d150} --range=-50:250 --json)
+endforeach()
+gyrochain_cli_test(rnull.table 0 "^RNULL exact +360 kohm to supply" ARGS rnull ${d150} --range=-50:250)
+gyrochain_cli_test(rnull.reversed 2 "--range: MIN must be below MAX" ARGS rnull ${d150} --range 250:-50)
+gyrochain_cli_test(rnull.no_zero 2 "--range: must contain 0" ARGS rnull ${d150} --range 10:100)
+gyrochain_cli_test(rnull.form 2 "--range: expected A:B" ARGS rnull ${d150} --range 100)
+gyrochain_cli_test(rnull.neither 2 "--range: give either" ARGS rnull ${d150})
+gyrochain_cli_test(rnull.both 2 "--range: give either" ARGS rnull ${d150} --range=-50:250 --null-target 2.4)
+gyrochain_cli_test(rnull.target_out 2 "--null-target: 6 is outside the output limits" ARGS rnull ${d150} --null-target 6)
+gyrochain_cli_test(rnull.margin_neg 2 "--margin: must be >= 0 V" ARGS rnull ${d150} --null-target 2.4 --margin -1)
+gyrochain_cli_test(rnull.margin_big 2 "--margin: must be below half" ARGS rnull ${d150} --null-target 2.4 --margin 3)
+gyrochain_cli_test(rnull.measured_bad 2 "--null-measured: " ARGS rnull ${d150} --null-target 2.4 --null-measured 7)
+
+# range: REXT 330k, full scale, calibration file, keys.
+gyrochain_cli_test(range.sensitivity 0 "\"sensitivity_v_per_dps\": 0\\.008088" ARGS range ${d150} --rext 330k --json)
+gyrochain_cli_test(range.cout_restore 0 "\"cout_restore_e12_f\": 3\\.3e-08" ARGS range ${d150} --rext 330k --json)
+gyrochain_cli_test(range.retrim 0 "\"rnull_retrim_to\": \"supply\"" ARGS range designs/adxrs150_asymmetric.json --rext 330k --json)
+gyrochain_cli_test(range.full_scale 0 "\"rext_ohm\": 267000" ARGS range ${d150} --full-scale 300 --json)
+gyrochain_cli_test(range.warn_4x 0 "beyond 4x" ARGS range ${d150} --rext 40k --json)
+foreach(key rext_ohm rout_eff_ohm range_min_dps range_max_dps f_out_hz bandwidth_hz noise_rms_dps cout_restore_f
+            null_v rnull_retrim_ohm predicted_calibration sensitivity_mv_per_dps slope_dps_per_v intercept_dps)
+  gyrochain_cli_test(range.key_${key} 0 "\"${key}\":" ARGS range ${d150} --rext 330k --json)
+endforeach()
+gyrochain_cli_test(range.rext_zero 2 "--rext: must be > 0 ohm" ARGS range ${d150} --rext 0)
+gyrochain_cli_test(range.rext_text 2 "--rext: " ARGS range ${d150} --rext big)
+gyrochain_cli_test(range.neither 2 "--rext: give either" ARGS range ${d150})
+gyrochain_cli_test(range.both 2 "--rext: give either" ARGS range ${d150} --rext 330k --full-scale 300)
+gyrochain_cli_test(range.fs_small 2 "--full-scale: .*only widens" ARGS range ${d150} --full-scale 100)
+gyrochain_cli_test(range.fs_negative 2 "--full-scale: must be > 0" ARGS range ${d150} --full-scale=-5)
+gyrochain_cli_test(range.series 2 "--series: unknown series" ARGS range ${d150} --full-scale 300 --series E7)
+gyrochain_cli_test(range.tolerance 2 "--rext-tolerance: " ARGS range ${d150} --rext 330k --rext-tolerance 120)
+gyrochain_cli_test(range.cal_absent 2 "nothere\\.json: no such file" ARGS range ${d150} --rext 330k --calibration tests/data/bad/nothere.json)
+set(bad_designer_cal
+  "missing_slope|/fit/slope_dps_per_v: missing"
+  "negative_sensitivity|/mean_sensitivity_mv_per_dps: must be > 0"
+  "syntax|line 2, column 1: invalid JSON"
+  "null_text|/null_v: not a number"
+  "fit_array|/fit: must be an object")
+foreach(entry ${bad_designer_cal})
+  string(REPLACE "|" ";" parts "${entry}")
+  list(GET parts 0 name)
+  list(GET parts 1 msg)
+  gyrochain_cli_test(range.bad_cal_${name} 2 "designer_cal_${name}\\.json: ${msg}"
+    ARGS range ${d150} --rext 330k --calibration tests/data/bad/designer_cal_${name}.json)
+endforeach()
+
+# tolerance: keys, yield, bad options.
+foreach(key sensitivity_v_per_dps null_v bandwidth_hz f_mid_hz range_min_dps range_max_dps nominal mean std p01 p50
+            p99 min max worst_low worst_high yield_percent)
+  gyrochain_cli_test(tolerance.key_${key} 0 "\"${key}\":" ARGS tolerance ${d150} --trials 2000 --spec bandwidth_hz=35:45 --json)
+endforeach()
+gyrochain_cli_test(tolerance.corners 0 "\"corner_method\": \"all_corners\"" ARGS tolerance ${d150} --trials 1000 --json)
+gyrochain_cli_test(tolerance.worst_null 0 "^null_v .* 2\\.2 +2\\.8$" ARGS tolerance ${d150} --trials 1000)
+gyrochain_cli_test(tolerance.netlist 0 "\"method\": \"netlist\"" ARGS tolerance designs/adxrs150_adc.json --trials 500 --json)
+gyrochain_cli_test(tolerance.yield 0 "^yield +100 % \\(all specs\\)" ARGS tolerance ${d150} --trials 1000 --spec null_v=2.1:2.9 --spec f_mid_hz=200:)
+gyrochain_cli_test(tolerance.trials_big 2 "--trials: must be an integer in \\[1, 1000000000\\], got 1e12" ARGS tolerance ${d150} --trials 1e12)
+gyrochain_cli_test(tolerance.trials_zero 2 "--trials: must be an integer" ARGS tolerance ${d150} --trials 0)
+gyrochain_cli_test(tolerance.trials_frac 2 "--trials: must be an integer" ARGS tolerance ${d150} --trials 2.5)
+gyrochain_cli_test(tolerance.trials_text 2 "--trials: must be a positive integer" ARGS tolerance ${d150} --trials many)
+gyrochain_cli_test(tolerance.spec_name 2 "--spec: unknown figure \"gain\"" ARGS tolerance ${d150} --spec gain=1:2)
+gyrochain_cli_test(tolerance.spec_order 2 "--spec: LO must be below HI" ARGS tolerance ${d150} --spec bandwidth_hz=50:40)
+gyrochain_cli_test(tolerance.spec_form 2 "--spec: expected NAME=LO:HI" ARGS tolerance ${d150} --spec bandwidth_hz)
+gyrochain_cli_test(tolerance.threads 2 "--threads: must be <= 256" ARGS tolerance ${d150} --threads 1000)
+
+# Every shipped design answers the three questions and the tolerance run.
+file(GLOB shipped_designs RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/designs/*.json)
+foreach(df ${shipped_designs})
+  get_filename_component(stem ${df} NAME_WE)
+  gyrochain_cli_test(designer.${stem}.cout 0 "\"cout_exact_f\": [0-9]" ARGS cout ${df} --bandwidth 30 --json)
+  gyrochain_cli_test(designer.${stem}.rnull 0 "\"fits\": true" ARGS rnull ${df} --null-target 2.4 --json)
+  gyrochain_cli_test(designer.${stem}.range 0 "\"predicted_calibration\"" ARGS range ${df} --rext 330k --json)
+  gyrochain_cli_test(designer.${stem}.tolerance 0 "\"yield_percent\": null" ARGS tolerance ${df} --trials 1000 --json)
+endforeach()

@@ -1,0 +1,291 @@
+// Design calculators: COUT, RNULL, range change.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+
+#include "gyrochain/designer.hpp"
+#include "gyrochain/error.hpp"
+#include "gyrochain/transfer.hpp"
+
+using namespace gyrochain;
+
+namespace {
+
+Design load(const char* name) { return load_design(std::string(GYROCHAIN_SOURCE_DIR) + "/designs/" + name); }
+
+bool rel_close(double a, double b, double tol) { return std::fabs(a - b) <= tol * std::fabs(b); }
+
+std::string temp_file(const std::string& name, const std::string& text) {
+  const std::string path = "/tmp/gyrochain_designer_test_" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+}  // namespace
+
+TEST_CASE("cout: the exact COUT puts the chain's -3 dB on the target", "[designer]") {
+  for (const char* file : {"adxrs150.json", "adxrs150_adc.json", "adxrs150_range_extended.json"}) {
+    const Design d = load(file);
+    for (double target : {10.0, 40.0, 80.0}) {
+      const CoutDesign r = design_cout(d, target, ESeries::e12);
+      INFO(file << " target " << target);
+      CHECK(rel_close(chain_bandwidth_hz(d, r.cout_exact_f), target, 1e-9));
+      // The output pole alone would give a larger COUT: CMID and the stages also cut the band.
+      const double rout_eff = closed_form(d).rout_eff_ohm;
+      CHECK(r.cout_exact_f < 1.0 / (2.0 * std::numbers::pi * rout_eff * target));
+      // Candidates: E12 first, then E6 and E24; each brackets the exact value and its
+      // bandwidth, error and noise are those of the chain with that part.
+      REQUIRE(r.candidates.size() >= 3);
+      CHECK(r.candidates.front().series == "E12");
+      for (const auto& c : r.candidates) {
+        if (c.side == "below") CHECK(c.cout_f < r.cout_exact_f);
+        if (c.side == "above") CHECK(c.cout_f > r.cout_exact_f);
+        CHECK(rel_close(c.bandwidth_hz, chain_bandwidth_hz(d, c.cout_f), 1e-12));
+        CHECK(std::fabs(c.error_percent - (c.bandwidth_hz - target) / target * 100.0) < 1e-9);
+        REQUIRE(c.noise_rms_dps);
+      }
+    }
+  }
+}
+
+TEST_CASE("cout: candidates, noise and the COUT -> 0 limit on the ADXRS150", "[designer]") {
+  const Design d = load("adxrs150.json");
+  const CoutDesign r = design_cout(d, 40.0, ESeries::e12);
+  REQUIRE(r.candidates.size() == 6);
+  CHECK(r.candidates[0].cout_f == 18e-9);
+  CHECK(r.candidates[1].cout_f == 22e-9);
+  // Without stages the chain is the two poles of Eq. 1.7: the closed form checks the netlist.
+  for (const auto& c : r.candidates) {
+    Design x = d;
+    x.cout.value = c.cout_f;
+    const ClosedForm cf = closed_form(x);
+    CHECK(rel_close(c.bandwidth_hz, cf.bandwidth_hz, 1e-9));
+    CHECK(rel_close(*c.noise_rms_dps, 0.05 * std::sqrt(cf.enbw_hz), 1e-8));
+  }
+  // COUT -> 0 leaves the CMID pole alone.
+  CHECK(rel_close(r.max_bandwidth_hz, closed_form(d).f_mid_hz, 1e-9));
+  CHECK(rel_close(r.f_mid_hz, 1.0 / (2.0 * std::numbers::pi * 4500.0 * 100e-9), 1e-12));
+}
+
+TEST_CASE("cout: an unreachable target names the CMID that allows it", "[designer]") {
+  const Design d = load("adxrs150.json");
+  CHECK_THROWS_AS(design_cout(d, 500.0), InputError);
+  // Largest CMID: the one whose pole alone is at 500 Hz.
+  const double cmid = 1.0 / (2.0 * std::numbers::pi * 4500.0 * 500.0);
+  char expect[64];
+  std::snprintf(expect, sizeof expect, "%.4g nF", cmid * 1e9);
+  CHECK_THROWS_WITH(design_cout(d, 500.0), Catch::Contains("CMID must be below") && Catch::Contains(expect));
+  CHECK_THROWS_AS(design_cout(d, 0.0), InputError);
+  CHECK_THROWS_AS(design_cout(d, -5.0), InputError);
+  // With stages the anti-alias filter limits the chain below f_mid.
+  const Design adc = load("adxrs150_adc.json");
+  const CoutDesign r = design_cout(adc, 40.0);
+  CHECK(r.max_bandwidth_hz < r.f_mid_hz);
+  CHECK_THROWS_WITH(design_cout(adc, 5000.0), Catch::Contains("stages alone"));
+}
+
+TEST_CASE("rnull: paper Eq. 2 cases", "[designer]") {
+  const Design d = load("adxrs150.json");
+  const NullTrim t = rnull_for_shift(d.part, 180e3, 2.4 - 2.5);
+  REQUIRE(t.rnull_ohm);
+  CHECK(t.rail == NullRail::supply);
+  CHECK(rel_close(*t.rnull_ohm, 2.5 * 180000.0 / (2.5 - 2.4), 1e-12));
+  const NullTrim up = rnull_for_shift(d.part, 180e3, 0.1);
+  CHECK(up.rail == NullRail::gnd);
+  CHECK(rel_close(*up.rnull_ohm, 4.5e6, 1e-12));
+  CHECK_FALSE(rnull_for_shift(d.part, 180e3, 0.0).rnull_ohm);
+
+  RnullRequest q;
+  q.null_target_v = 2.4;
+  const RnullDesign r = design_rnull(d, q);
+  CHECK(r.null_unadjusted_v == Approx(2.5).epsilon(1e-12));
+  CHECK(rel_close(*r.rnull_exact_ohm, 4.5e6, 1e-9));
+  CHECK(*r.rnull_to == NullRail::supply);
+  CHECK(*r.rnull_e96_ohm == 4.53e6);
+  Design fitted = d;
+  fitted.rnull = Component{4.53e6, 0.01, ""};
+  fitted.rnull_to = NullRail::supply;
+  CHECK(r.null_result_v == Approx(closed_form(fitted).null_v).epsilon(1e-9));
+  CHECK(r.fits);
+  CHECK_FALSE(r.rext_needed_ohm);
+}
+
+TEST_CASE("rnull: --range -50:250 centres the range with 360 kOhm to the supply", "[designer]") {
+  const Design d = load("adxrs150.json");
+  RnullRequest q;
+  q.range_min_dps = -50.0;
+  q.range_max_dps = 250.0;
+  const RnullDesign r = design_rnull(d, q);
+  CHECK(r.null_target_v == Approx(1.25).epsilon(1e-12));
+  CHECK(rel_close(*r.rnull_exact_ohm, 360e3, 1e-9));
+  CHECK(*r.rnull_to == NullRail::supply);
+  CHECK(*r.rnull_e96_ohm == 357e3);  // 360k is not an E96 value
+  Design fitted = d;
+  fitted.rnull = Component{357e3, 0.01, ""};
+  fitted.rnull_to = NullRail::supply;
+  const ClosedForm cf = closed_form(fitted);
+  CHECK(r.null_result_v == Approx(cf.null_v).epsilon(1e-9));
+  CHECK(r.range_min_dps == Approx(cf.range_min_dps).epsilon(1e-9));
+  CHECK(r.range_max_dps == Approx(cf.range_max_dps).epsilon(1e-9));
+  CHECK(r.fits);
+  // A margin shrinks the window but not its centre. At 0.37 V the 3.75 V span still fits the
+  // 3.76 V window, but the E96 part's -10.5 mV null error does not: no REXT, fits false.
+  q.margin_v = 0.1;
+  const RnullDesign m = design_rnull(d, q);
+  CHECK(m.null_target_v == Approx(1.25).epsilon(1e-12));
+  CHECK(m.fits);
+  q.margin_v = 0.37;
+  const RnullDesign tight = design_rnull(d, q);
+  CHECK_FALSE(tight.fits);
+  CHECK_FALSE(tight.rext_needed_ohm);
+  q.margin_v = 0.4;  // 3.7 V window: now the span needs a REXT, and then fits
+  const RnullDesign ext = design_rnull(d, q);
+  CHECK(ext.rext_needed_ohm);
+  CHECK(ext.fits);
+}
+
+TEST_CASE("rnull: a span that does not fit gets an E96 REXT and RNULL sized with it", "[designer]") {
+  const Design d = load("adxrs150.json");
+  RnullRequest q;
+  q.range_min_dps = -300.0;
+  q.range_max_dps = 400.0;
+  const RnullDesign r = design_rnull(d, q);
+  REQUIRE(r.rext_needed_ohm);
+  // Eq. 7.7: ROUT' = 4.5 V x 180k / (12.5 mV x 700); REXT from ROUT' = ROUT || REXT.
+  const double rout_needed = 4.5 * 180e3 / (0.0125 * 700.0);
+  const double rext_exact = 180e3 * rout_needed / (180e3 - rout_needed);
+  CHECK(*r.rext_needed_ohm == eseries_bracket(rext_exact, ESeries::e96).below);
+  CHECK(r.range_min_dps <= -300.0);
+  CHECK(r.range_max_dps >= 400.0);
+  CHECK(r.fits);
+  Design fitted = d;
+  fitted.rext = Component{*r.rext_needed_ohm, 0.01, ""};
+  fitted.rnull = Component{*r.rnull_e96_ohm, 0.01, ""};
+  fitted.rnull_to = *r.rnull_to;
+  CHECK(r.null_result_v == Approx(closed_form(fitted).null_v).epsilon(1e-9));
+  CHECK(r.sensitivity_v_per_dps == Approx(closed_form(fitted).sensitivity_v_per_dps).epsilon(1e-9));
+}
+
+TEST_CASE("rnull: a measured null replaces the part's V_NULL0", "[designer]") {
+  // The asymmetric design has 360k to the supply (-1.25 V): a board measuring 1.30 V has an
+  // unadjusted null of 2.55 V, so re-centring to 2.5 V needs 2.5 x 180k / 0.05 = 9 MOhm.
+  const Design d = load("adxrs150_asymmetric.json");
+  RnullRequest q;
+  q.null_target_v = 2.5;
+  q.null_measured_v = 1.30;
+  const RnullDesign r = design_rnull(d, q);
+  CHECK(r.null_unadjusted_v == Approx(2.55).epsilon(1e-9));
+  CHECK(rel_close(*r.rnull_exact_ohm, 9e6, 1e-9));
+  CHECK(*r.rnull_to == NullRail::supply);
+}
+
+TEST_CASE("rnull: bad requests", "[designer]") {
+  const Design d = load("adxrs150.json");
+  RnullRequest q;
+  CHECK_THROWS_AS(design_rnull(d, q), InputError);  // neither
+  q.range_min_dps = 250.0;
+  q.range_max_dps = -50.0;
+  CHECK_THROWS_AS(design_rnull(d, q), InputError);  // reversed
+  q.range_min_dps = 10.0;
+  q.range_max_dps = 100.0;
+  CHECK_THROWS_AS(design_rnull(d, q), InputError);  // no 0 deg/s
+  RnullRequest t;
+  t.null_target_v = 4.9;
+  CHECK_THROWS_AS(design_rnull(d, t), InputError);  // outside the output limits
+}
+
+TEST_CASE("range: REXT 330k on the ADXRS150", "[designer]") {
+  const Design d = load("adxrs150.json");
+  RangeRequest q;
+  q.rext_ohm = 330e3;
+  const RangeDesign r = design_range(d, q);
+  const double rout_eff = 180e3 * 330e3 / 510e3;
+  CHECK(rel_close(r.rout_eff_ohm, rout_eff, 1e-12));
+  CHECK(rel_close(r.sensitivity_v_per_dps, 0.0125 * rout_eff / 180e3, 1e-9));
+  CHECK(rel_close(r.range_max_dps, 2.25 / (0.0125 * rout_eff / 180e3), 1e-9));
+  CHECK(rel_close(r.range_multiplier, 510.0 / 330.0, 1e-12));
+  CHECK(rel_close(r.f_out_hz, 1.0 / (2.0 * std::numbers::pi * rout_eff * 22e-9), 1e-12));
+  // The restoring COUT gives back the design's bandwidth.
+  const double bw0 = summarize(d).bandwidth_hz;
+  CHECK(rel_close(chain_bandwidth_hz([&] { Design x = d; x.rext = Component{330e3, 0.01, ""}; return x; }(),
+                                     r.cout_restore_f),
+                  bw0, 1e-9));
+  CHECK(r.cout_restore_e12_f == 33e-9);
+  CHECK_FALSE(r.rnull_retrim_ohm);  // null at VREF: nothing to re-trim
+  // Prediction from the design: k' = S0 r, a' = 1000/k', b' = 0, band around it.
+  CHECK(r.predicted.source == "design");
+  CHECK(rel_close(r.predicted.sensitivity_mv_per_dps, 12.5 * rout_eff / 180e3, 1e-9));
+  CHECK(rel_close(r.predicted.slope_dps_per_v, 1000.0 / r.predicted.sensitivity_mv_per_dps, 1e-9));
+  CHECK(r.predicted.sensitivity_low_mv_per_dps < r.predicted.sensitivity_mv_per_dps);
+  CHECK(r.predicted.sensitivity_high_mv_per_dps > r.predicted.sensitivity_mv_per_dps);
+  // Corner check: ROUT -1 %, REXT +1 % gives the highest ratio.
+  const double hi = 178.2e3 * 333.3e3 / (178.2e3 + 333.3e3) / 178.2e3;
+  CHECK(rel_close(r.predicted.sensitivity_high_mv_per_dps, 12.5 * hi, 1e-9));
+}
+
+TEST_CASE("range: re-trim, full scale, the 4x warning", "[designer]") {
+  const Design asym = load("adxrs150_asymmetric.json");
+  RangeRequest q;
+  q.rext_ohm = 330e3;
+  const RangeDesign r = design_range(asym, q);
+  REQUIRE(r.rnull_retrim_ohm);
+  Design x = asym;
+  x.rext = Component{330e3, 0.01, ""};
+  x.rnull = Component{*r.rnull_retrim_ohm, 0.01, ""};
+  x.rnull_to = *r.rnull_retrim_to;
+  CHECK(closed_form(x).null_v == Approx(closed_form(asym).null_v).epsilon(1e-9));
+  CHECK(r.null_v > closed_form(asym).null_v);  // without re-trim the null drifts toward VREF
+
+  const Design d = load("adxrs150.json");
+  RangeRequest fs;
+  fs.full_scale_dps = 300.0;
+  const RangeDesign f = design_range(d, fs);
+  REQUIRE(f.rext_exact_ohm);
+  CHECK(f.rext_ohm <= *f.rext_exact_ohm);
+  CHECK(f.range_max_dps >= 300.0);
+  CHECK(-f.range_min_dps >= 300.0);
+  fs.full_scale_dps = 100.0;  // already reached
+  CHECK_THROWS_AS(design_range(d, fs), InputError);
+
+  RangeRequest big;
+  big.rext_ohm = 40e3;
+  const RangeDesign b = design_range(d, big);
+  bool warned = false;
+  for (const auto& w : b.warnings) warned = warned || w.find("beyond 4x") != std::string::npos;
+  CHECK(warned);
+  bool warned330 = false;
+  for (const auto& w : design_range(d, q).warnings) warned330 = warned330 || w.find("beyond 4x") != std::string::npos;
+  CHECK_FALSE(warned330);
+}
+
+TEST_CASE("range: the prediction scales a measured calibration", "[designer]") {
+  const std::string path = temp_file("cal.json", R"({
+    "null_v": 2.503, "mean_sensitivity_mv_per_dps": 12.4916, "extra_key": [1, 2],
+    "fit": {"slope_dps_per_v": 79.803, "intercept_dps": 0.3009, "slope_stderr_dps_per_v": 0.2, "r_squared": 0.9986},
+    "inverse_fit": {"sensitivity_v_per_dps": 0.01253, "offset_v": -0.0037}})");
+  const CalibrationSummary c = load_calibration_summary(path);
+  CHECK(c.mean_sensitivity_mv_per_dps == 12.4916);
+  const Design d = load("adxrs150.json");
+  RangeRequest q;
+  q.rext_ohm = 330e3;
+  q.calibration = c;
+  const RangeDesign r = design_range(d, q);
+  const double ratio = 330.0 / 510.0;
+  CHECK(r.predicted.source == "calibration");
+  CHECK(rel_close(r.predicted.sensitivity_mv_per_dps, 12.4916 * ratio, 1e-12));
+  CHECK(rel_close(r.predicted.slope_dps_per_v, 79.803 / ratio, 1e-12));
+  CHECK(r.predicted.intercept_dps == 0.3009);
+  CHECK(rel_close(*r.predicted.slope_stderr_dps_per_v, 0.2 / ratio, 1e-12));
+  CHECK(r.predicted.null_v == 2.503);
+  CHECK(rel_close(r.predicted.null_untrimmed_v, 2.5 + 0.003 * ratio, 1e-12));
+  CHECK(r.predicted.slope_low_dps_per_v < r.predicted.slope_dps_per_v);
+  CHECK(r.predicted.slope_high_dps_per_v > r.predicted.slope_dps_per_v);
+
+  const std::string missing = temp_file("cal_missing.json", R"({"null_v": 2.5, "mean_sensitivity_mv_per_dps": 12.5, "fit": {"intercept_dps": 0}})");
+  CHECK_THROWS_WITH(load_calibration_summary(missing), Catch::Contains("/fit/slope_dps_per_v"));
+  std::remove(path.c_str());
+  std::remove(missing.c_str());
+}

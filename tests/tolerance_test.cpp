@@ -1,0 +1,169 @@
+// Tolerance analysis: reproducibility, paths, corners, percentiles, yield.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "gyrochain/error.hpp"
+#include "gyrochain/netlist.hpp"
+#include "gyrochain/tolerance.hpp"
+#include "gyrochain/transfer.hpp"
+
+using namespace gyrochain;
+
+namespace {
+
+Design load(const char* name) { return load_design(std::string(GYROCHAIN_SOURCE_DIR) + "/designs/" + name); }
+
+void check_same(const ToleranceResult& a, const ToleranceResult& b) {
+  for (std::size_t f = 0; f < tolerance_figure_count; ++f) {
+    INFO("figure " << tolerance_figure_names()[f]);
+    const auto &x = a.figures[f], &y = b.figures[f];
+    CHECK(x.mean == y.mean);
+    CHECK(x.std == y.std);
+    CHECK(x.p01 == y.p01);
+    CHECK(x.p50 == y.p50);
+    CHECK(x.p99 == y.p99);
+    CHECK(x.min == y.min);
+    CHECK(x.max == y.max);
+    CHECK(x.worst_low == y.worst_low);
+    CHECK(x.worst_high == y.worst_high);
+  }
+  CHECK(a.yield_percent == b.yield_percent);
+}
+
+}  // namespace
+
+TEST_CASE("tolerance: the same seed gives the same numbers on any thread count", "[tolerance]") {
+  const Design d = load("adxrs150.json");
+  ToleranceOptions o;
+  o.trials = 50000;
+  o.seed = 42;
+  o.specs = {{2, 35.0, 45.0}};
+  o.threads = 1;
+  const ToleranceResult one = run_tolerance(d, o);
+  o.threads = 2;
+  const ToleranceResult two = run_tolerance(d, o);
+  o.threads = 5;
+  const ToleranceResult five = run_tolerance(d, o);
+  check_same(one, two);
+  check_same(one, five);
+  o.seed = 43;
+  CHECK(run_tolerance(d, o).figures[0].mean != one.figures[0].mean);
+}
+
+TEST_CASE("tolerance: streamed percentiles equal stored ones", "[tolerance]") {
+  const Design d = load("adxrs150.json");
+  ToleranceOptions o;
+  o.trials = 30001;
+  o.seed = 7;
+  const ToleranceResult stored = run_tolerance(d, o);
+  o.max_stored_trials = 1000;  // force the histogram passes
+  o.threads = 3;
+  const ToleranceResult streamed = run_tolerance(d, o);
+  check_same(stored, streamed);
+}
+
+TEST_CASE("tolerance: closed form and netlist paths agree trial by trial", "[tolerance]") {
+  for (const char* file : {"adxrs150.json", "adxrs150_asymmetric.json", "adxrs150_range_extended.json"}) {
+    const Design d = load(file);
+    const std::size_t k = tolerance_parameters(d).size();
+    std::vector<double> x(k);
+    for (int trial = 0; trial < 20; ++trial) {
+      for (std::size_t i = 0; i < k; ++i) x[i] = std::sin(1.7 * static_cast<double>(trial * 31 + static_cast<int>(i) * 7));
+      const auto fast = tolerance_figures(d, x, false);
+      const auto slow = tolerance_figures(d, x, true);
+      for (std::size_t f = 0; f < tolerance_figure_count; ++f) {
+        INFO(file << " trial " << trial << " " << tolerance_figure_names()[f]);
+        CHECK(fast[f] == Approx(slow[f]).epsilon(1e-9).margin(1e-12));
+      }
+    }
+    // Nominal: the same figures as summarize().
+    const auto nom = tolerance_figures(d, std::vector<double>(k, 0.0), true);
+    const ChainSummary s = summarize(d);
+    CHECK(nom[0] == Approx(s.sensitivity_v_per_dps).epsilon(1e-12));
+    CHECK(nom[2] == Approx(s.bandwidth_hz).epsilon(1e-9));
+    CHECK(nom[4] == Approx(s.range_min_dps).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("tolerance: RSEN spread moves the CMID pole, not the trimmed sensitivity", "[tolerance]") {
+  Design d = load("adxrs150.json");
+  // A perturbed copy keeps S0 because the demodulator trim is computed from its own RSEN.
+  Design x = d;
+  x.part.rsen1.value *= 1.35;
+  x.part.rsen2.value *= 0.7;
+  CHECK(summarize(x).sensitivity_v_per_dps == Approx(d.part.sensitivity_v_per_dps).epsilon(1e-9));
+  CHECK(summarize(x).f_mid_hz != Approx(summarize(d).f_mid_hz).epsilon(1e-3));
+  // A run with only the RSEN tolerances: no sensitivity spread, a wide f_mid spread.
+  d.part.sensitivity_tolerance = 0.0;
+  d.part.null_tolerance_v = 0.0;
+  d.part.rout.tolerance = 0.0;
+  d.cmid.tolerance = 0.0;
+  d.cout.tolerance = 0.0;
+  REQUIRE(tolerance_parameters(d).size() == 2);
+  ToleranceOptions o;
+  o.trials = 2000;
+  o.force_netlist = true;
+  const ToleranceResult r = run_tolerance(d, o);
+  CHECK(r.figures[0].std < 1e-12 * r.figures[0].mean);
+  CHECK(r.figures[3].std > 0.05 * r.figures[3].mean);
+}
+
+TEST_CASE("tolerance: corners, statistics and yield on the ADXRS150", "[tolerance]") {
+  const Design d = load("adxrs150.json");
+  ToleranceOptions o;
+  o.trials = 200000;
+  o.seed = 3;
+  // sensitivity uniform in 12.5 mV +/-10 %: half the trials within +/-5 %.
+  o.specs = {{0, 0.0125 * 0.95, 0.0125 * 1.05}, {1, 2.2, 2.8}};
+  const ToleranceResult r = run_tolerance(d, o);
+  CHECK(r.method == "closed_form");
+  CHECK(r.corner_method == "all_corners");
+  CHECK(r.corners == 128);
+  const auto& s = r.figures[0];
+  CHECK(s.nominal == Approx(0.0125));
+  CHECK(s.worst_low == Approx(0.0125 * 0.9).epsilon(1e-12));
+  CHECK(s.worst_high == Approx(0.0125 * 1.1).epsilon(1e-12));
+  CHECK(s.min >= s.worst_low);
+  CHECK(s.max <= s.worst_high);
+  CHECK(std::fabs(s.mean - 0.0125) < 4.0 * s.std / std::sqrt(200000.0));
+  CHECK(s.std == Approx(0.0125 * 0.1 / std::sqrt(3.0)).epsilon(0.01));  // uniform: hw/sqrt(3)
+  CHECK(s.p50 == Approx(0.0125).epsilon(0.002));
+  CHECK(s.p01 == Approx(0.0125 * (1.0 - 0.098)).epsilon(0.002));
+  CHECK(s.p99 == Approx(0.0125 * (1.0 + 0.098)).epsilon(0.002));
+  CHECK(r.figures[1].worst_low == Approx(2.2).epsilon(1e-12));
+  CHECK(r.figures[1].worst_high == Approx(2.8).epsilon(1e-12));
+  REQUIRE(r.yield_percent);
+  CHECK(r.spec_yield_percent[0] == Approx(50.0).margin(0.6));
+  CHECK(r.spec_yield_percent[1] == 100.0);
+  CHECK(*r.yield_percent == Approx(50.0).margin(0.6));
+}
+
+TEST_CASE("tolerance: the netlist path on a design with stages", "[tolerance]") {
+  const Design d = load("adxrs150_adc.json");
+  ToleranceOptions o;
+  o.trials = 3000;
+  const ToleranceResult r = run_tolerance(d, o);
+  CHECK(r.method == "netlist");
+  CHECK(r.parameters.size() == 11);
+  CHECK(r.corners == 2048);
+  const ChainSummary s = summarize(d);
+  CHECK(r.figures[0].nominal == Approx(s.sensitivity_v_per_dps).epsilon(1e-9));
+  CHECK(r.figures[2].nominal == Approx(s.bandwidth_hz).epsilon(1e-9));
+  CHECK(r.figures[2].worst_low < r.figures[2].p01);
+  CHECK(r.figures[2].worst_high > r.figures[2].p99);
+}
+
+TEST_CASE("tolerance: bad options", "[tolerance]") {
+  const Design d = load("adxrs150.json");
+  ToleranceOptions o;
+  o.trials = 0;
+  CHECK_THROWS_AS(run_tolerance(d, o), InputError);
+  o.trials = max_tolerance_trials + 1;
+  CHECK_THROWS_AS(run_tolerance(d, o), InputError);
+  o.trials = 10;
+  o.specs = {{0, 2.0, 1.0}};
+  CHECK_THROWS_AS(run_tolerance(d, o), InputError);
+  CHECK_THROWS_AS(tolerance_figure_index("gain"), InputError);
+  CHECK(tolerance_figure_index("bandwidth_hz") == 2);
+}
