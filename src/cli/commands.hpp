@@ -16,5 +16,6 @@ void setup_calibrate(CLI::App& app);
 void setup_allan(CLI::App& app);
 void setup_simulate(CLI::App& app);
 void setup_step(CLI::App& app);
+void setup_report(CLI::App& app);
 
 }  // namespace gyrochain::cli

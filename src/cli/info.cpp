@@ -5,9 +5,52 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "json_out.hpp"
 #include "gyrochain/transfer.hpp"
 
 namespace gyrochain::cli {
+
+nlohmann::json info_json(const Design& d, const ChainSummary& s) {
+  nlohmann::json j;
+  j["design"] = d.name;
+  j["file"] = d.file;
+  j["model"] = d.part.model;
+  j["output_node"] = d.output;
+  j["components"] = {
+      {"rsen1_ohm", d.part.rsen1.value},
+      {"rsen2_ohm", d.part.rsen2.value},
+      {"rout_ohm", d.part.rout.value},
+      {"cmid_f", d.cmid.value},
+      {"cout_f", d.cout.value},
+      {"rext_ohm", d.rext ? nlohmann::json(d.rext->value) : nlohmann::json(nullptr)},
+      {"rnull_ohm", d.rnull ? nlohmann::json(d.rnull->value) : nlohmann::json(nullptr)},
+      {"rnull_to", d.rnull ? nlohmann::json(to_string(d.rnull_to)) : nlohmann::json(nullptr)},
+  };
+  j["part"] = {
+      {"sensitivity_nominal_v_per_dps", d.part.sensitivity_v_per_dps},
+      {"null_unadjusted_v", d.part.null_v},
+      {"vref_v", d.part.vref_v},
+      {"supply_v", d.part.supply_v},
+      {"output_min_v", d.part.output_min_v},
+      {"output_max_v", d.part.output_max_v},
+      {"noise_density_dps_per_rthz", d.part.noise_density_dps_per_rthz},
+      {"range_dps", d.part.range_dps},
+  };
+  j["sensitivity_v_per_dps"] = s.sensitivity_v_per_dps;
+  j["sensitivity_mv_per_dps"] = s.sensitivity_v_per_dps * 1e3;
+  j["null_v"] = s.null_v;
+  j["rout_eff_ohm"] = s.rout_eff_ohm;
+  j["f_mid_hz"] = s.f_mid_hz;
+  j["f_out_hz"] = s.f_out_hz;
+  j["bandwidth_hz"] = s.bandwidth_hz;
+  j["poles_hz"] = s.poles_hz;
+  j["range_min_dps"] = s.range_min_dps;
+  j["range_max_dps"] = s.range_max_dps;
+  j["noise_bandwidth_hz"] = nullable(s.noise_bandwidth_hz);
+  j["noise_rms_dps"] = nullable(s.noise_rms_dps);
+  j["warnings"] = s.warnings;
+  return j;
+}
 
 namespace {
 
@@ -25,45 +68,7 @@ void run_info(const InfoOptions& o) {
   const Design d = load_design_arg(o.design);
   const ChainSummary s = summarize(d);
   if (o.json) {
-    nlohmann::json j;
-    j["design"] = d.name;
-    j["file"] = d.file;
-    j["model"] = d.part.model;
-    j["output_node"] = d.output;
-    j["components"] = {
-        {"rsen1_ohm", d.part.rsen1.value},
-        {"rsen2_ohm", d.part.rsen2.value},
-        {"rout_ohm", d.part.rout.value},
-        {"cmid_f", d.cmid.value},
-        {"cout_f", d.cout.value},
-        {"rext_ohm", d.rext ? nlohmann::json(d.rext->value) : nlohmann::json(nullptr)},
-        {"rnull_ohm", d.rnull ? nlohmann::json(d.rnull->value) : nlohmann::json(nullptr)},
-        {"rnull_to", d.rnull ? nlohmann::json(to_string(d.rnull_to)) : nlohmann::json(nullptr)},
-    };
-    j["part"] = {
-        {"sensitivity_nominal_v_per_dps", d.part.sensitivity_v_per_dps},
-        {"null_unadjusted_v", d.part.null_v},
-        {"vref_v", d.part.vref_v},
-        {"supply_v", d.part.supply_v},
-        {"output_min_v", d.part.output_min_v},
-        {"output_max_v", d.part.output_max_v},
-        {"noise_density_dps_per_rthz", d.part.noise_density_dps_per_rthz},
-        {"range_dps", d.part.range_dps},
-    };
-    j["sensitivity_v_per_dps"] = s.sensitivity_v_per_dps;
-    j["sensitivity_mv_per_dps"] = s.sensitivity_v_per_dps * 1e3;
-    j["null_v"] = s.null_v;
-    j["rout_eff_ohm"] = s.rout_eff_ohm;
-    j["f_mid_hz"] = s.f_mid_hz;
-    j["f_out_hz"] = s.f_out_hz;
-    j["bandwidth_hz"] = s.bandwidth_hz;
-    j["poles_hz"] = s.poles_hz;
-    j["range_min_dps"] = s.range_min_dps;
-    j["range_max_dps"] = s.range_max_dps;
-    j["noise_bandwidth_hz"] = nullable(s.noise_bandwidth_hz);
-    j["noise_rms_dps"] = nullable(s.noise_rms_dps);
-    j["warnings"] = s.warnings;
-    print_json(j);
+    print_json(info_json(d, s));
     return;
   }
   std::string out;
