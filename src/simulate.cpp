@@ -1,6 +1,7 @@
 // Time simulation driver: input generation with the sensor non-idealities, the Boost.Odeint path,
 // clipping, ADC, readings and the CSV writers (the Odeint path is in simulate_odeint.cpp).
 #include "gyrochain/simulate.hpp"
+#include "gyrochain/numfmt.hpp"
 
 #include <algorithm>
 #include <array>
@@ -81,11 +82,8 @@ class GaussMarkov {
 // ADEV peak of a Gauss-Markov process of unit rms (at tau = 1.89 T), Eq. 4.8.
 constexpr double gauss_markov_adev_peak = 0.61736;
 
-void append_number(std::string& out, double v) {
-  std::array<char, 32> buf{};
-  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  out.append(buf.data(), res.ptr);
-}
+// Shortest round-trip text (numfmt.hpp, Dragonbox rather than std::to_chars, for speed).
+void append_number(std::string& out, double v) { append_shortest(out, v); }
 
 void append_integer(std::string& out, long long v) {
   std::array<char, 24> buf{};
