@@ -1,5 +1,6 @@
 // Overlapping Allan deviation from cumulative sums, chi-squared intervals, IEEE 952 noise terms.
 #include "gyrochain/allan.hpp"
+#include "memory_hint.hpp"
 
 #include <algorithm>
 #include <array>
@@ -22,20 +23,6 @@ constexpr double ci_level_one_sigma = 0.682689492137086;  // erf(1/sqrt(2))
 // Points with fewer independent clusters are shown but left out of the noise-term fit.
 constexpr std::size_t min_fit_clusters = 4;
 
-// Ask for transparent huge pages on a large, not yet touched buffer: first touches of 4 KiB
-// pages dominate the cost of the cumulative sums of a long record on some virtual machines.
-void advise_huge_pages(void* p, std::size_t bytes) {
-#ifdef __linux__
-  constexpr std::uintptr_t huge = std::uintptr_t{1} << 21;
-  if (bytes < 4 * huge) return;
-  const auto begin = (reinterpret_cast<std::uintptr_t>(p) + huge - 1) & ~(huge - 1);
-  const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(huge - 1);
-  if (end > begin) (void)::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-#else
-  (void)p;
-  (void)bytes;
-#endif
-}
 
 // Regularized lower incomplete gamma P(a, x): series below a + 1, continued fraction above.
 double gamma_p(double a, double x) {
@@ -139,7 +126,7 @@ std::vector<double> allan_cumsum(std::span<const double> y) {
   // The mean adds a linear term to the sums, which the second difference of Eq. 6.2 cancels.
   std::vector<double> cum;
   cum.reserve(y.size() + 1);
-  advise_huge_pages(cum.data(), cum.capacity() * sizeof(double));
+  detail::advise_huge_pages(cum.data(), cum.capacity() * sizeof(double));
   double acc = 0.0;
   cum.push_back(0.0);
   for (double v : y) {

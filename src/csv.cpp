@@ -1,5 +1,6 @@
 // Fast numeric CSV reader: one pass over the bytes, std::from_chars, no per-field allocation.
 #include "gyrochain/csv.hpp"
+#include "memory_hint.hpp"
 
 #include <charconv>
 #include <algorithm>
@@ -27,19 +28,6 @@ namespace {
 const std::vector<double> no_numbers;
 const std::vector<std::string> no_texts;
 
-// Transparent huge pages for a large, untouched column buffer (fewer first-touch faults).
-void advise_huge_pages(void* p, std::size_t bytes) {
-#ifdef __linux__
-  constexpr std::uintptr_t huge = std::uintptr_t{1} << 21;
-  if (bytes < 4 * huge) return;
-  const auto begin = (reinterpret_cast<std::uintptr_t>(p) + huge - 1) & ~(huge - 1);
-  const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(huge - 1);
-  if (end > begin) (void)::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-#else
-  (void)p;
-  (void)bytes;
-#endif
-}
 
 bool is_space(char c) { return c == ' ' || c == '\t'; }
 
@@ -181,7 +169,7 @@ CsvData parse_csv(std::string_view text, const std::string& origin,
           out.texts[r].reserve(guess);
         } else {
           out.numbers[r].reserve(guess);
-          advise_huge_pages(out.numbers[r].data(), guess * sizeof(double));
+          detail::advise_huge_pages(out.numbers[r].data(), guess * sizeof(double));
         }
       }
       out.lines.reserve(guess);
