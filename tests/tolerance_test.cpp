@@ -1,6 +1,7 @@
 // Tolerance analysis: reproducibility, paths, corners, percentiles, yield.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "gyrochain/error.hpp"
@@ -166,4 +167,33 @@ TEST_CASE("tolerance: bad options", "[tolerance]") {
   CHECK_THROWS_AS(run_tolerance(d, o), InputError);
   CHECK_THROWS_AS(tolerance_figure_index("gain"), InputError);
   CHECK(tolerance_figure_index("bandwidth_hz") == 2);
+}
+
+TEST_CASE("tolerance: keep_values returns every trial, in trial order, whatever the thread count", "[tolerance]") {
+  const Design d = load("adxrs150.json");
+  ToleranceOptions o;
+  o.trials = 5001;
+  o.seed = 11;
+  o.keep_values = true;
+  o.max_stored_trials = 10;  // keep_values must store them anyway
+  o.threads = 1;
+  const ToleranceResult one = run_tolerance(d, o);
+  o.threads = 2;
+  const ToleranceResult two = run_tolerance(d, o);
+  for (std::size_t f = 0; f < tolerance_figure_count; ++f) {
+    INFO("figure " << tolerance_figure_names()[f]);
+    REQUIRE(one.values[f].size() == 5001);
+    CHECK(one.values[f] == two.values[f]);
+    double sum = 0.0, mn = one.values[f][0], mx = one.values[f][0];
+    for (double v : one.values[f]) {
+      sum += v;
+      mn = std::min(mn, v);
+      mx = std::max(mx, v);
+    }
+    CHECK(sum / 5001.0 == Approx(one.figures[f].mean).epsilon(1e-12));
+    CHECK(mn == one.figures[f].min);
+    CHECK(mx == one.figures[f].max);
+  }
+  o.keep_values = false;
+  CHECK(run_tolerance(d, o).values[0].empty());
 }
