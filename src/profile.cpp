@@ -142,8 +142,9 @@ Profile parse_profile(const std::string& text, const std::string& origin) {
     std::vector<const char*> keys = {"type", "name", "description", "temperature"};
     keys.insert(keys.end(), own.begin(), own.end());
     // allow_only takes an initializer_list; check by hand with the same message form.
-    for (const auto& [key, value] : root.items()) {
-      (void)value;
+    for (const auto& item : root.items()) {
+      // A named copy, not a structured binding: clang 14 cannot capture bindings in a lambda.
+      const std::string& key = item.key();
       if (std::find_if(keys.begin(), keys.end(), [&](const char* k) { return key == k; }) == keys.end()) {
         std::string list;
         for (const char* k : keys) list += (list.empty() ? "" : ", ") + std::string(k);
