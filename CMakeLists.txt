@@ -10,6 +10,14 @@ endif()
 option(GYROCHAIN_BUILD_TESTS "Build the gyrochain tests" ${GYROCHAIN_TOP_LEVEL})
 option(GYROCHAIN_BUILD_BENCH "Build the Google Benchmark programs" OFF)
 option(GYROCHAIN_BUILD_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
+# A static, non-PIE CLI starts faster: on the VMs we measure on, the page faults of dynamic
+# loading and relocation are a large part of a short command's run (docs/performance-notes.md).
+# Sanitizer builds cannot link statically, so the option turns itself off for them.
+option(GYROCHAIN_STATIC_CLI "Link the gyrochain executable statically (non-PIE)" ON)
+if(GYROCHAIN_STATIC_CLI AND (CMAKE_CXX_FLAGS MATCHES "sanitize" OR CMAKE_EXE_LINKER_FLAGS MATCHES "sanitize"))
+  message(STATUS "gyrochain: sanitizer flags set, linking the CLI dynamically")
+  set(GYROCHAIN_STATIC_CLI OFF)
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -25,6 +33,12 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
 find_package(dragonbox REQUIRED)
+# Debian's libfmt-dev has no static archive: a static CLI uses fmt header-only, everywhere.
+if(GYROCHAIN_STATIC_CLI)
+  set(GYROCHAIN_FMT fmt::fmt-header-only)
+else()
+  set(GYROCHAIN_FMT fmt::fmt)
+endif()
 
 # Warnings live in a private interface target so consumers do not inherit them.
 add_library(gyrochain_warnings INTERFACE)
@@ -38,7 +52,7 @@ target_include_directories(gyrochain_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(gyrochain_core PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json Boost::headers fmt::fmt dragonbox::dragonbox gyrochain_warnings)
+  PRIVATE nlohmann_json::nlohmann_json Boost::headers ${GYROCHAIN_FMT} dragonbox::dragonbox gyrochain_warnings)
 include(GNUInstallDirs)
 target_compile_definitions(gyrochain_core PRIVATE JSON_DIAGNOSTICS=1
   GYROCHAIN_BUILD_DATA_DIR="${PROJECT_SOURCE_DIR}/designs"
@@ -49,9 +63,13 @@ set_source_files_properties(${PROJECT_SOURCE_DIR}/src/simulate_odeint.cpp PROPER
 
 file(GLOB GYROCHAIN_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(gyrochain ${GYROCHAIN_CLI_SOURCES})
-target_link_libraries(gyrochain PRIVATE gyrochain::core CLI11::CLI11 fmt::fmt
+target_link_libraries(gyrochain PRIVATE gyrochain::core CLI11::CLI11 ${GYROCHAIN_FMT}
   nlohmann_json::nlohmann_json gyrochain_warnings)
 target_compile_definitions(gyrochain PRIVATE JSON_DIAGNOSTICS=1)
+if(GYROCHAIN_STATIC_CLI)
+  target_link_options(gyrochain PRIVATE -static -no-pie)
+  set_target_properties(gyrochain PROPERTIES POSITION_INDEPENDENT_CODE OFF)
+endif()
 
 if(GYROCHAIN_BUILD_TESTS)
   enable_testing()

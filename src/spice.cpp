@@ -1,10 +1,13 @@
 // ngspice deck export of the chain netlist.
 #include "gyrochain/spice.hpp"
 
+#include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <numbers>
 #include <sstream>
 
+#include "gyrochain/error.hpp"
 #include "gyrochain/netlist.hpp"
 #include "gyrochain/units.hpp"
 
@@ -36,7 +39,14 @@ std::string spice_deck(const Design& design, const SpiceOptions& o) {
   s << "\n* V(rate) in volts stands for the input rate in deg/s; output node " << design.output
     << "\n* ideal op-amps are VCVS of gain " << num(o.ideal_opamp_gain) << "\n";
   s << "VRATE rate 0 DC 0 AC 1";
-  if (o.tran_step_s) s << " PWL(0 0 " << num(*o.tran_step_s) << " " << num(o.tran_rate_dps) << ")";
+  if (!o.tran_pwl.empty()) {
+    s << " PWL(";
+    for (std::size_t i = 0; i < o.tran_pwl.size(); ++i)
+      s << (i == 0 ? "" : i % 4 == 0 ? "\n+ " : " ") << num(o.tran_pwl[i].first) << " " << num(o.tran_pwl[i].second);
+    s << ")";
+  } else if (o.tran_step_s) {
+    s << " PWL(0 0 " << num(*o.tran_step_s) << " " << num(o.tran_rate_dps) << ")";
+  }
   s << "\n";
   for (const Element& e : net.elements()) {
     const auto& n = e.nodes;
@@ -103,6 +113,40 @@ std::string spice_deck(const Design& design, const SpiceOptions& o) {
   }
   s << ".end\n";
   return s.str();
+}
+
+std::vector<std::pair<double, double>> spice_rate_pwl(const Profile& profile, double step_s, double stop_s) {
+  if (!(step_s > 0.0) || !(stop_s >= step_s) || !std::isfinite(stop_s))
+    throw InputError("--tran: need 0 < STEP <= STOP, got " + num(step_s) + ":" + num(stop_s));
+  const double span = stop_s / step_s;
+  if (span > 1e7) throw InputError("--tran: " + num(stop_s) + " s at " + num(step_s) + " s is more than 1e7 samples");
+  const auto last = static_cast<std::size_t>(std::floor(span + 1e-9));
+  // t_k = k / fs exactly as the simulation computes it, so both paths see the same samples.
+  const double fs = 1.0 / step_s;
+  auto at = [&](std::size_t k) {
+    const double t = static_cast<double>(k) / fs;
+    return std::pair<double, double>{t, profile.rate(t)};
+  };
+  // Keep a sample unless the line from the last kept sample through its successor passes
+  // within 1e-12 deg/s (relative to rates above 1 deg/s) of it: the PWL then differs from the
+  // sampled input by no more than that anywhere.
+  std::vector<std::pair<double, double>> pts{at(0)};
+  std::size_t kept = 0;
+  double slope = 0.0;  // deg/s per sample from the last kept sample
+  if (last >= 1) slope = at(1).second - pts[0].second;
+  for (std::size_t k = 2; k <= last; ++k) {
+    const auto next = at(k);
+    const double base = pts.back().second;
+    const double line = base + static_cast<double>(k - kept) * slope;
+    const double tol = 1e-12 * std::max({1.0, std::abs(base), std::abs(next.second)});
+    if (std::abs(next.second - line) > tol) {
+      pts.push_back(at(k - 1));
+      kept = k - 1;
+      slope = next.second - pts.back().second;
+    }
+  }
+  if (last >= 1) pts.push_back(at(last));
+  return pts;
 }
 
 }  // namespace gyrochain

@@ -5,7 +5,7 @@ include(Catch)
 file(GLOB GYROCHAIN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(gyrochain_tests ${GYROCHAIN_TEST_SOURCES})
 target_link_libraries(gyrochain_tests PRIVATE gyrochain::core Catch2::Catch2WithMain
-  nlohmann_json::nlohmann_json fmt::fmt)
+  nlohmann_json::nlohmann_json ${GYROCHAIN_FMT})
 target_compile_definitions(gyrochain_tests PRIVATE
   GYROCHAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GYROCHAIN_CLI="$<TARGET_FILE:gyrochain>"

@@ -54,6 +54,21 @@ gyrochain_cli_test(bad.json_and_csv 2 "--json and --csv: choose one" FIXED ARGS 
 gyrochain_cli_test(bad.spice_ac_form 2 "--ac: expected A:B:C, got \"1:10\"" FIXED ARGS spice ${d} --ac 1:10)
 gyrochain_cli_test(bad.spice_ac_reversed 2 "--ac: need 0 < FROM <= TO" FIXED ARGS spice ${d} --ac 10k:1:10)
 gyrochain_cli_test(bad.spice_tran 2 "--tran: need 0 < STEP < STOP" FIXED ARGS spice ${d} --tran 1:0.1)
+set(pwl_args spice ${d} --tran 1m:1500 --profile ${CMAKE_SOURCE_DIR}/designs/profiles/paper_table1.json
+  --max-step 0.1m --options "reltol=1e-8")
+gyrochain_cli_test(spice.profile_pwl 0 "^VRATE rate 0 DC 0 AC 1 PWL\\(0 135 309\\.999 135 310 120 619\\.999 120$" ARGS ${pwl_args})
+gyrochain_cli_test(spice.profile_max_step 0 "^\\.tran 0\\.001 1500 0 0\\.0001$" ARGS ${pwl_args})
+gyrochain_cli_test(spice.profile_options 0 "^\\.options reltol=1e-8$" ARGS ${pwl_args})
+gyrochain_cli_test(bad.spice_profile_no_tran 2 "--profile: needs --tran STEP:STOP" FIXED
+  ARGS spice ${d} --profile ${CMAKE_SOURCE_DIR}/designs/profiles/paper_table1.json)
+gyrochain_cli_test(bad.spice_profile_and_rate 2 "--rate: the rate comes from --profile, give one or the other" FIXED
+  ARGS spice ${d} --tran 1m:1 --rate 50 --profile ${CMAKE_SOURCE_DIR}/designs/profiles/paper_table1.json)
+gyrochain_cli_test(bad.spice_profile_missing 2 "no_such_profile.json" FIXED
+  ARGS spice ${d} --tran 1m:1 --profile no_such_profile.json)
+gyrochain_cli_test(bad.spice_max_step 2 "--max-step: must be > 0 s, got \"-1\"" FIXED ARGS spice ${d} --tran 1m:1 --max-step -1)
+gyrochain_cli_test(bad.spice_max_step_no_tran 2 "--max-step: needs --tran" FIXED ARGS spice ${d} --max-step 1u)
+gyrochain_cli_test(bad.spice_tran_samples 2 "--tran: 1000000 s at 1e-6 s is more than 1e7 samples" FIXED
+  ARGS spice ${d} --tran 1u:1e6 --profile ${CMAKE_SOURCE_DIR}/designs/profiles/paper_table1.json)
 gyrochain_cli_test(bad.spice_out_dir 2 "no/such/dir/deck.cir: directory no/such/dir does not exist" FIXED
   NO_FILE no/such/dir/deck.cir ARGS spice ${d} --out no/such/dir/deck.cir)
 gyrochain_cli_test(bad.spice_bad_design_no_file 2 "design_negative_cout.json" FIXED

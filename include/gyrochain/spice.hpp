@@ -3,8 +3,11 @@
 
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "gyrochain/design.hpp"
+#include "gyrochain/profile.hpp"
 
 namespace gyrochain {
 
@@ -16,6 +19,9 @@ struct SpiceOptions {
   std::optional<double> tran_max_step_s;  ///< .tran STEP STOP 0 TMAX when set (maximum time step, s)
   std::string spice_options;  ///< when set, an ".options ..." line with this text (e.g. "reltol=1e-9")
   double tran_rate_dps = 100.0;  ///< rate step for .tran, ramped 0 -> rate over one STEP
+  /// When not empty, V(rate) is PWL through these (time s, rate deg/s) points instead of the
+  /// step; spice_rate_pwl makes them from a profile.
+  std::vector<std::pair<double, double>> tran_pwl;
   double ideal_opamp_gain = 1e9;  ///< VCVS gain standing in for an ideal op-amp (V/V)
   std::string wrdata_file;        ///< when set, a .control block runs and writes v(output)
 };
@@ -24,5 +30,12 @@ struct SpiceOptions {
 /// name whose first letter is not its SPICE type letter gets that letter prefixed. V(rate), in
 /// volts, stands for the rate in deg/s: AC 1 on it gives H in V/(deg/s).
 std::string spice_deck(const Design& design, const SpiceOptions& options);
+
+/// The rate input of the simulation as PWL points: the profile's commanded rate sampled at
+/// t = k * step_s for k = 0 .. floor(stop_s / step_s) and joined linearly (the first-order hold
+/// of docs/simulation.md), with every point that lies on the line through its neighbours left
+/// out, so piecewise-linear profiles stay short. Noise and table error are not included.
+/// @throws InputError when step_s <= 0, stop_s < step_s or there would be more than 1e7 samples.
+std::vector<std::pair<double, double>> spice_rate_pwl(const Profile& profile, double step_s, double stop_s);
 
 }  // namespace gyrochain

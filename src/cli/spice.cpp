@@ -4,6 +4,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "gyrochain/error.hpp"
+#include "gyrochain/profile.hpp"
 #include "gyrochain/spice.hpp"
 
 namespace gyrochain::cli {
@@ -15,6 +16,10 @@ struct SpiceCliOptions {
   std::string ac;
   std::string tran;
   std::string rate = "100";
+  bool rate_given = false;
+  std::string profile;
+  std::string max_step;
+  std::string options;
   std::string wrdata;
   std::string out = "-";
 };
@@ -40,8 +45,24 @@ void run_spice(const SpiceCliOptions& o) {
       throw InputError("--tran: need 0 < STEP < STOP, got \"" + o.tran + "\"");
   }
   so.tran_rate_dps = option_value("--rate", o.rate, Unit::dps);
-  so.wrdata_file = o.wrdata;
+  if (!o.max_step.empty()) {
+    if (o.tran.empty()) throw InputError("--max-step: needs --tran");
+    so.tran_max_step_s = option_value("--max-step", o.max_step, Unit::second);
+    if (!(*so.tran_max_step_s > 0.0)) throw InputError("--max-step: must be > 0 s, got \"" + o.max_step + "\"");
+  }
+  if (!o.options.empty()) {
+    if (o.options.find_first_of("\r\n") != std::string::npos)
+      throw InputError("--options: must be one line of ngspice options, got a line break");
+    so.spice_options = o.options;
+  }
   const Design d = load_design_arg(o.design);
+  if (!o.profile.empty()) {
+    if (o.tran.empty()) throw InputError("--profile: needs --tran STEP:STOP");
+    if (o.rate_given) throw InputError("--rate: the rate comes from --profile, give one or the other");
+    const Profile p = load_profile(o.profile);
+    so.tran_pwl = spice_rate_pwl(p, *so.tran_step_s, *so.tran_stop_s);
+  }
+  so.wrdata_file = o.wrdata;
   write_output(o.out, spice_deck(d, so));
 }
 
@@ -53,7 +74,13 @@ void setup_spice(CLI::App& app) {
   sub->add_option("design", opt->design, "Design file (JSON)")->required();
   sub->add_option("--ac", opt->ac, "AC analysis FROM:TO:PPD (Hz, Hz, points per decade)");
   sub->add_option("--tran", opt->tran, "Transient STEP:STOP (s); the rate steps 0 -> --rate over one STEP");
-  sub->add_option("--rate", opt->rate, "Rate step for --tran (deg/s)")->capture_default_str();
+  sub->add_option("--rate", opt->rate, "Rate step for --tran (deg/s)")
+      ->capture_default_str()
+      ->each([opt](const std::string&) { opt->rate_given = true; });
+  sub->add_option("--profile", opt->profile,
+                  "Rate profile (JSON) for --tran: V(rate) is PWL through its samples at STEP");
+  sub->add_option("--max-step", opt->max_step, "Maximum time step of --tran (s): .tran STEP STOP 0 TMAX");
+  sub->add_option("--options", opt->options, "Text of an .options line, e.g. \"reltol=1e-8 interp\"");
   sub->add_option("--wrdata", opt->wrdata, "Add a .control block that runs and writes v(output) to this file");
   sub->add_option("--out", opt->out, "Deck file (- for stdout)")->capture_default_str();
   sub->callback([opt] { run_spice(*opt); });

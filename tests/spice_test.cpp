@@ -1,0 +1,136 @@
+// Tests of the ngspice export of a rate profile: the PWL points and ngspice's transient on them
+// against the exact simulation of the same samples.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <Eigen/Dense>
+
+#include "gyrochain/error.hpp"
+#include "gyrochain/profile.hpp"
+#include "gyrochain/simulate.hpp"
+#include "gyrochain/spice.hpp"
+#include "gyrochain/transfer.hpp"
+#include "test_util.hpp"
+
+using namespace gyrochain;
+
+namespace {
+
+// Linear interpolation through the PWL points at time t (held beyond the ends).
+double pwl_at(const std::vector<std::pair<double, double>>& pts, double t) {
+  if (t <= pts.front().first) return pts.front().second;
+  for (std::size_t i = 1; i < pts.size(); ++i)
+    if (t <= pts[i].first) {
+      const auto& [t0, r0] = pts[i - 1];
+      const auto& [t1, r1] = pts[i];
+      return r0 + (r1 - r0) * (t - t0) / (t1 - t0);
+    }
+  return pts.back().second;
+}
+
+const char* schedule_json = R"({"type": "schedule", "settle_s": 0.01, "readings": 2, "interval_s": 0.01,
+  "window_s": 0.005, "plateaus": [{"rate_dps": 30}, {"rate_dps": -50}, {"rate_dps": 70}]})";
+
+}  // namespace
+
+TEST_CASE("spice_rate_pwl reproduces every sample and drops collinear ones", "[spice]") {
+  const double step = 1e-4;
+  SECTION("piecewise-linear profiles stay short") {
+    const Profile p = parse_profile(schedule_json, "inline");
+    const auto pts = spice_rate_pwl(p, step, p.duration_s);
+    const auto samples = static_cast<std::size_t>(std::floor(p.duration_s / step + 1e-9)) + 1;
+    INFO(pts.size() << " PWL points for " << samples << " samples");
+    CHECK(pts.size() < 20);
+    for (std::size_t k = 0; k < samples; ++k) {
+      const double t = static_cast<double>(k) / (1.0 / step);
+      CHECK(std::abs(pwl_at(pts, t) - p.rate(t)) <= 1e-11);
+    }
+    CHECK(pts.front().first == 0.0);
+    CHECK(pts.back().first == Approx(static_cast<double>(samples - 1) * step).epsilon(1e-12));
+  }
+  SECTION("a sine keeps every sample, a slow one included") {
+    for (const double f : {20.0, 0.001}) {
+      const Profile p = sine_profile(50.0, f, 0.05);
+      const auto pts = spice_rate_pwl(p, step, 0.05);
+      INFO("f = " << f << " Hz: " << pts.size() << " points");
+      for (std::size_t k = 0; k <= 500; ++k) {
+        const double t = static_cast<double>(k) / (1.0 / step);
+        CHECK(std::abs(pwl_at(pts, t) - p.rate(t)) <= 1e-11);
+      }
+    }
+  }
+  SECTION("bad arguments") {
+    const Profile p = constant_profile(10.0, 1.0);
+    CHECK_THROWS_AS(spice_rate_pwl(p, 0.0, 1.0), InputError);
+    CHECK_THROWS_AS(spice_rate_pwl(p, 1e-3, 1e-4), InputError);
+    CHECK_THROWS_AS(spice_rate_pwl(p, 1e-9, 100.0), InputError);
+  }
+}
+
+TEST_CASE("ngspice transient of a profile's PWL agrees with the exact simulation", "[spice][simulate]") {
+  if (!test::have_program("ngspice")) {
+    WARN("ngspice is not installed: PWL transient comparison skipped");
+    return;
+  }
+  const Design d = load_design(test::source_path("designs/adxrs150.json"));
+  const double step = 1e-4;
+  struct Case {
+    Profile profile;
+    const char* options;
+  };
+  // Tight options: a maximum step of STEP/10, output interpolated onto the STEP grid, op-amp
+  // VCVS gain 1e7 as in the step comparison of simulate_test.cpp, and reltol 1e-8. The sine,
+  // with a PWL breakpoint every STEP, needs reltol 1e-7 (at 1e-8 ngspice stops with "timestep
+  // too small"). Measured: 9.1e-6 V for the schedule, largest just after its 80 deg/s step at
+  // 0.03 s, and 5.3e-6 V for the sine; a VCVS gain of 1e8 makes ngspice run for minutes.
+  for (const Case& c : {Case{parse_profile(schedule_json, "inline"), "reltol=1e-8 interp"},
+                        Case{sine_profile(50.0, 20.0, 0.08), "reltol=1e-7 interp"}}) {
+    const Profile& p = c.profile;
+    INFO(to_string(p.kind) << " profile, options " << c.options);
+    const test::TempDir tmp;
+    SpiceOptions so;
+    so.tran_step_s = step;
+    so.tran_stop_s = p.duration_s;
+    so.tran_pwl = spice_rate_pwl(p, step, p.duration_s);
+    so.tran_max_step_s = step / 10.0;
+    so.spice_options = c.options;
+    so.ideal_opamp_gain = 1e7;
+    so.wrdata_file = tmp.file("out.txt");
+    std::ofstream(tmp.file("deck.cir")) << spice_deck(d, so);
+    std::string out;
+    REQUIRE(test::run_command("cd " + tmp.path.string() + " && ngspice -b deck.cir 2>&1", out) == 0);
+    std::ifstream in(tmp.file("out.txt"));
+    std::string header;
+    std::getline(in, header);
+    std::vector<double> ts, vs;
+    double t = 0.0, v = 0.0;
+    while (in >> t >> v) {
+      ts.push_back(t);
+      vs.push_back(v);
+    }
+    const std::size_t count = static_cast<std::size_t>(std::floor(p.duration_s / step + 1e-9)) + 1;
+    std::vector<double> u(count);
+    for (std::size_t k = 0; k < count; ++k) u[k] = p.rate(static_cast<double>(k) / (1.0 / step));
+    const Eigen::MatrixXd y = simulate_state_space(chain_state_space(d), u, 1.0 / step, Integrator::exact);
+    // ngspice starts from its operating point at rate u[0]; so does the simulation.
+    double worst = 0.0, swing = 0.0, worst_t = 0.0;
+    std::size_t compared = 0;
+    for (std::size_t i = 0; i < ts.size(); ++i) {
+      const double kf = ts[i] / step;
+      const auto k = static_cast<std::size_t>(std::llround(kf));
+      if (std::abs(kf - static_cast<double>(k)) > 1e-6 || k >= count) continue;
+      const double yk = y(0, static_cast<Eigen::Index>(k));
+      if (std::abs(vs[i] - yk) > worst) worst_t = ts[i];
+      worst = std::max(worst, std::abs(vs[i] - yk));
+      swing = std::max(swing, std::abs(yk - y(0, 0)));
+      ++compared;
+    }
+    INFO("compared " << compared << " of " << count << " samples, max difference " << worst << " V at " << worst_t << " s, swing " << swing << " V");
+    CHECK(compared > count / 2);
+    CHECK(swing > 0.3);  // the profile really drives the output
+    CHECK(worst < 1e-5);
+  }
+}
