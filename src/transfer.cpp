@@ -196,7 +196,9 @@ std::optional<double> Transfer::noise_bandwidth_hz() const {
   return two_sided / 2.0 / (h0 * h0);  // Eq. 1.8: one-sided, normalised to the DC gain
 }
 
-std::vector<ResponsePoint> sweep(const Transfer& tf, double from_hz, double to_hz, long points) {
+namespace {
+
+void check_sweep_limits(double from_hz, double to_hz, long points) {
   if (points < 1) throw InputError("--points: must be >= 1, got " + std::to_string(points));
   if (!(from_hz > 0.0) || !std::isfinite(from_hz))
     throw InputError("--from: must be > 0 Hz, got " + format_shortest(from_hz));
@@ -207,6 +209,21 @@ std::vector<ResponsePoint> sweep(const Transfer& tf, double from_hz, double to_h
                      format_shortest(to_hz) + " Hz)");
   if (points == 1 && to_hz != from_hz)
     throw InputError("--points: 1 point needs --from equal to --to");
+}
+
+// Point i of the log-spaced grid, without the phase unwrap (the caller does it).
+ResponsePoint sweep_point(const Transfer& tf, double from_hz, double to_hz, long points, double ratio, long i) {
+  const double f = i == points - 1 ? to_hz : from_hz * std::exp(ratio * static_cast<double>(i));
+  std::complex<double> h, dh;
+  tf.response_and_derivative(f, h, dh);
+  const double mag = std::abs(h);
+  return {f, mag, 20.0 * std::log10(mag), to_deg(std::arg(h)), -(dh / h).real()};
+}
+
+}  // namespace
+
+std::vector<ResponsePoint> sweep(const Transfer& tf, double from_hz, double to_hz, long points) {
+  check_sweep_limits(from_hz, to_hz, points);
   std::vector<ResponsePoint> out(static_cast<std::size_t>(points));
   const double ratio = points > 1 ? std::log(to_hz / from_hz) / static_cast<double>(points - 1) : 0.0;
   // Each chunk unwraps its own phase; the chunks are then joined by whole turns, which gives
@@ -214,14 +231,10 @@ std::vector<ResponsePoint> sweep(const Transfer& tf, double from_hz, double to_h
   auto run = [&](long begin, long end) {
     double prev = 0.0;
     for (long i = begin; i < end; ++i) {
-      const double f = i == points - 1 ? to_hz : from_hz * std::exp(ratio * static_cast<double>(i));
-      cd h, dh;
-      tf.response_and_derivative(f, h, dh);
-      double ph = to_deg(std::arg(h));
-      if (i > begin) ph -= 360.0 * std::round((ph - prev) / 360.0);
-      prev = ph;
-      const double mag = std::abs(h);
-      out[static_cast<std::size_t>(i)] = {f, mag, 20.0 * std::log10(mag), ph, -(dh / h).real()};
+      ResponsePoint pt = sweep_point(tf, from_hz, to_hz, points, ratio, i);
+      if (i > begin) pt.phase_deg -= 360.0 * std::round((pt.phase_deg - prev) / 360.0);
+      prev = pt.phase_deg;
+      out[static_cast<std::size_t>(i)] = pt;
     }
   };
   const long chunk_min = 4096;
@@ -244,6 +257,25 @@ std::vector<ResponsePoint> sweep(const Transfer& tf, double from_hz, double to_h
       for (auto i = first; i < static_cast<std::size_t>(edges[t + 1]); ++i) out[i].phase_deg -= turns;
   }
   return out;
+}
+
+void sweep_blocks(const Transfer& tf, double from_hz, double to_hz, long points, SweepSink sink, void* context,
+                  std::size_t block) {
+  check_sweep_limits(from_hz, to_hz, points);
+  block = std::clamp<std::size_t>(block, 1, 1 << 20);
+  const double ratio = points > 1 ? std::log(to_hz / from_hz) / static_cast<double>(points - 1) : 0.0;
+  std::vector<ResponsePoint> buf(std::min<std::size_t>(block, static_cast<std::size_t>(points)));
+  double prev = 0.0;
+  for (long begin = 0; begin < points; begin += static_cast<long>(block)) {
+    const long end = std::min<long>(points, begin + static_cast<long>(block));
+    for (long i = begin; i < end; ++i) {
+      ResponsePoint pt = sweep_point(tf, from_hz, to_hz, points, ratio, i);
+      if (i > 0) pt.phase_deg -= 360.0 * std::round((pt.phase_deg - prev) / 360.0);
+      prev = pt.phase_deg;
+      buf[static_cast<std::size_t>(i - begin)] = pt;
+    }
+    sink(context, buf.data(), static_cast<std::size_t>(end - begin));
+  }
 }
 
 StateSpace chain_state_space(const Design& design) {

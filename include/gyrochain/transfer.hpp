@@ -76,6 +76,18 @@ struct ResponsePoint {
 /// @throws InputError for points < 1, non-positive or reversed limits.
 std::vector<ResponsePoint> sweep(const Transfer& tf, double from_hz, double to_hz, long points);
 
+/// Receives consecutive points of a streamed sweep: `count` points starting at `points`.
+using SweepSink = void (*)(void* context, const ResponsePoint* points, std::size_t count);
+
+/// The same sweep, computed on one thread in blocks of at most `block` points and handed to
+/// sink(context, ...) in order, in O(block) memory: a long sweep written to a file never holds
+/// all its points. Frequencies, gains and group delays equal sweep()'s; the phase is unwrapped
+/// sequentially (sweep() joins its threads' chunks by whole turns, which can differ from this
+/// in the last bit when a turn is crossed).
+/// @throws InputError as sweep() does; whatever the sink throws.
+void sweep_blocks(const Transfer& tf, double from_hz, double to_hz, long points, SweepSink sink, void* context,
+                  std::size_t block = 1024);
+
 /// Everything `gyrochain info` reports about a design.
 struct ChainSummary {
   double sensitivity_v_per_dps = 0.0;

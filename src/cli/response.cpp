@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <memory>
 #include <string_view>
-#include <thread>
 #include <vector>
 
 #include <fmt/core.h>
@@ -27,38 +26,29 @@ struct ResponseOptions {
 };
 
 
-// Format rows into one buffer per thread (this sweep is the inner loop of the calculators),
-// then write the buffers in order.
-void print_csv_rows(const std::vector<ResponsePoint>& pts) {
-  constexpr std::size_t row_room = 5 * (shortest_max_chars + 1);
-  const std::size_t n = pts.size();
-  const std::size_t threads = n >= 8192 ? 2 : 1;
-  std::vector<std::unique_ptr<char[]>> bufs(threads);
-  std::vector<std::size_t> used(threads);
-  auto format = [&](std::size_t t) {
-    const std::size_t begin = n * t / threads, end = n * (t + 1) / threads;
-    bufs[t] = std::make_unique_for_overwrite<char[]>((end - begin) * row_room);
-    char* p = bufs[t].get();
-    for (std::size_t i = begin; i < end; ++i) {
-      const auto& pt = pts[i];
-      p = write_shortest(p, pt.frequency_hz);
-      *p++ = ',';
-      p = write_shortest(p, pt.gain_v_per_dps);
-      *p++ = ',';
-      p = write_shortest(p, pt.magnitude_db);
-      *p++ = ',';
-      p = write_shortest(p, pt.phase_deg);
-      *p++ = ',';
-      p = write_shortest(p, pt.group_delay_s);
-      *p++ = '\n';
-    }
-    used[t] = static_cast<std::size_t>(p - bufs[t].get());
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(format, t);
-  format(0);
-  for (auto& th : pool) th.join();
-  for (std::size_t t = 0; t < threads; ++t) print(std::string_view(bufs[t].get(), used[t]));
+// The CSV streams: each block of the sweep is formatted into one reused buffer and written,
+// so a long sweep touches a few pages instead of megabytes (page faults cost more than the
+// arithmetic here; docs/performance-notes.md).
+constexpr std::size_t csv_block = 1024;
+constexpr std::size_t csv_row_room = 5 * (shortest_max_chars + 1);
+
+void write_csv_block(void* context, const ResponsePoint* pts, std::size_t count) {
+  char* const begin = static_cast<char*>(context);
+  char* p = begin;
+  for (std::size_t i = 0; i < count; ++i) {
+    const auto& pt = pts[i];
+    p = write_shortest(p, pt.frequency_hz);
+    *p++ = ',';
+    p = write_shortest(p, pt.gain_v_per_dps);
+    *p++ = ',';
+    p = write_shortest(p, pt.magnitude_db);
+    *p++ = ',';
+    p = write_shortest(p, pt.phase_deg);
+    *p++ = ',';
+    p = write_shortest(p, pt.group_delay_s);
+    *p++ = '\n';
+  }
+  print(std::string_view(begin, static_cast<std::size_t>(p - begin)));
 }
 
 void run_response(const ResponseOptions& o) {
@@ -69,6 +59,12 @@ void run_response(const ResponseOptions& o) {
   if (o.points > 10'000'000) throw InputError("--points: must be <= 10000000, got " + std::to_string(o.points));
   const Design d = load_design_arg(o.design);
   const Transfer tf(chain_state_space(d), 0);
+  if (o.csv) {
+    print("frequency_hz,gain_v_per_dps,magnitude_db,phase_deg,group_delay_s\n");
+    const auto buf = std::make_unique_for_overwrite<char[]>(csv_block * csv_row_room);
+    sweep_blocks(tf, from, to, o.points, write_csv_block, buf.get(), csv_block);
+    return;
+  }
   const auto pts = sweep(tf, from, to, o.points);
   if (o.json) {
     nlohmann::json arr = nlohmann::json::array();
@@ -82,11 +78,7 @@ void run_response(const ResponseOptions& o) {
     return;
   }
   std::string out;
-  if (o.csv) {
-    print("frequency_hz,gain_v_per_dps,magnitude_db,phase_deg,group_delay_s\n");
-    print_csv_rows(pts);
-    return;
-  } else {
+  {
     out += fmt::format("{:>14} {:>16} {:>12} {:>12} {:>14}\n", "frequency_hz", "gain_mv_per_dps",
                        "magnitude_db", "phase_deg", "group_delay_s");
     for (const auto& p : pts)
