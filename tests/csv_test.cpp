@@ -1,4 +1,9 @@
 // Tests of the CSV reader: header, comments, CRLF, spacing, quotes, and the errors it reports.
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -32,7 +37,8 @@ TEST_CASE("header, comments, blank lines, CRLF, spaces and quotes", "[csv]") {
   CHECK(d.header == std::vector<std::string>{"b", "x", "a"});
   CHECK(d.column("a") == std::vector<double>{-2.0, 4.0});
   CHECK(d.column("b") == std::vector<double>{1.5, 300.0});
-  CHECK(d.lines == std::vector<std::size_t>{4, 7});
+  CHECK(d.line(0) == 4);
+  CHECK(d.line(1) == 7);
 }
 
 TEST_CASE("optional and text columns", "[csv]") {
@@ -76,4 +82,65 @@ TEST_CASE("errors name the file, line and column", "[csv]") {
 
 TEST_CASE("read_csv reports a missing file", "[csv]") {
   CHECK_THROWS_WITH(gyrochain::read_csv("/nonexistent/x.csv", two), "/nonexistent/x.csv: no such file");
+}
+
+TEST_CASE("consecutive rows keep their lines implicitly, and a gap lists them", "[csv]") {
+  const auto d = parse_csv("# c\na,b\n1,2\n3,4\n5,6\n", "f.csv", two);
+  CHECK(d.rows() == 3);
+  CHECK(d.lines.empty());
+  CHECK(d.first_line == 3);
+  CHECK(d.line(2) == 5);
+  const auto e = parse_csv("a,b\n1,2\n3,4\n\n5,6\n#x\n7,8\n", "f.csv", two);
+  CHECK(e.lines == std::vector<std::size_t>{2, 3, 5, 7});
+  CHECK(e.line(3) == 7);
+}
+
+TEST_CASE("the fast row reader and the general one agree on every number", "[csv]") {
+  // Random numbers in the forms files hold (fixed, exponent, many digits, signs), in rows read by
+  // the fast path, and the same numbers with spaces and '+' (read by the general path), must give
+  // the doubles strtod gives, bit for bit.
+  std::mt19937_64 gen(5);
+  std::uniform_real_distribution<double> mant(-10.0, 10.0);
+  std::uniform_int_distribution<int> ex(-30, 30), fmt_pick(0, 5);
+  std::string fast = "a,skip,b\n", slow = "a,skip,b\n";
+  std::vector<std::string> texts;
+  for (int i = 0; i < 20000; ++i) {
+    char buf[64];
+    const double v = mant(gen) * std::pow(10.0, ex(gen));
+    switch (fmt_pick(gen)) {
+      case 0: std::snprintf(buf, sizeof buf, "%.4f", v); break;
+      case 1: std::snprintf(buf, sizeof buf, "%.9e", v); break;
+      case 2: std::snprintf(buf, sizeof buf, "%.17g", v); break;
+      case 3: std::snprintf(buf, sizeof buf, "%.3E", v); break;
+      case 4: std::snprintf(buf, sizeof buf, "%.0f", std::fmod(v, 1e6)); break;
+      default: std::snprintf(buf, sizeof buf, "%.25f", v * 1e-20); break;
+    }
+    texts.emplace_back(buf);
+    fast += std::string(buf) + ",x," + buf + (i % 3 ? "\n" : "\r\n");
+    const std::string plus = buf[0] == '-' ? std::string(buf) : "+" + std::string(buf);
+    slow += " " + plus + " ,x,\"" + buf + "\"\n";
+  }
+  const auto f = parse_csv(fast, "f.csv", two);
+  const auto g = parse_csv(slow, "g.csv", two);
+  REQUIRE(f.rows() == texts.size());
+  REQUIRE(g.rows() == texts.size());
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    const double want = std::strtod(texts[i].c_str(), nullptr);
+    CHECK(f.column("a")[i] == want);
+    CHECK(f.column("b")[i] == want);
+    CHECK(g.column("a")[i] == want);
+    CHECK(std::signbit(f.column("a")[i]) == std::signbit(want));
+  }
+}
+
+TEST_CASE("a NUL byte is reported even after a malformed row or far into the file", "[csv]") {
+  CHECK(error_of(std::string("a,b\n1,x\n3,4\n\0", 14)) == "f.csv: line 4: binary data (NUL byte), not a CSV text file");
+  std::string big = "a,b\n";
+  for (int i = 0; i < 100000; ++i) big += "1.5,2.5\n";
+  std::string late = big;
+  late[late.size() - 3] = '\0';
+  CHECK(error_of(late) == "f.csv: line 100001: binary data (NUL byte), not a CSV text file");
+  std::string skipped = "a,s,b\n";
+  for (int i = 0; i < 50000; ++i) skipped += i == 40000 ? std::string("1,\0,2\n", 7) : std::string("1,zz,2\n");
+  CHECK(error_of(skipped) == "f.csv: line 40002: binary data (NUL byte), not a CSV text file");
 }

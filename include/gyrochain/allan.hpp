@@ -58,6 +58,12 @@ std::vector<double> allan_cumsum(std::span<const double> samples);
 /// @throws InputError when fs_hz is not positive and finite, or as allan_grid.
 AllanResult allan_deviation(std::span<const double> samples, double fs_hz, int per_decade = 0);
 
+/// allan_deviation on samples the caller gives up: their storage is reused for the cumulative
+/// sums (no second long array; on return `samples` holds the N + 1 sums of Eq. 6.1). The result
+/// is identical to allan_deviation's, bit for bit.
+/// @throws InputError as allan_deviation.
+AllanResult allan_deviation_in_place(std::vector<double>& samples, double fs_hz, int per_decade = 0);
+
 /// Quantile of the chi-squared distribution with dof degrees of freedom (dof > 0, 0 < p < 1).
 double chi2_quantile(double p, double dof);
 

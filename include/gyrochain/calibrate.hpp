@@ -17,7 +17,8 @@ struct Readings {
   std::vector<double> output_v;      ///< gyro output voltage, absolute (V)
   std::vector<std::string> group;    ///< optional group label per reading (empty: group by rate)
   std::vector<unsigned char> clipped;///< optional 0/1 per reading (empty: none clipped)
-  std::vector<std::size_t> line;     ///< optional source line per reading (empty: index + 1)
+  std::vector<std::size_t> line;     ///< optional source line per reading (empty: first_line + index)
+  std::size_t first_line = 1;        ///< source line of reading 0 when `line` is empty
 };
 
 /// Column names and the source of the null for read_readings_csv / calibrate.

@@ -66,12 +66,13 @@ void run_allan(const AllanOptions& o) {
   if (!(fs > 0.0)) throw InputError("--fs: the sample rate must be positive, got " + o.fs_text);
   if (o.per_decade < 0 || o.per_decade > 1000)
     throw InputError("--per-decade: " + std::to_string(o.per_decade) + " is outside 1 to 1000 (0 or absent: octaves)");
-  const CsvData csv = read_csv(o.data, {{o.column, true, false}});
-  const std::vector<double>& y = csv.numbers[0];
+  CsvData csv = read_csv(o.data, {{o.column, true, false}});
+  std::vector<double>& y = csv.numbers[0];
   if (y.size() < 3)
     throw InputError(o.data + ": column \"" + o.column + "\" has " + std::to_string(y.size()) +
                      " samples; the Allan deviation needs at least 3");
-  const AllanResult r = allan_deviation(y, fs, o.per_decade);
+  // The samples are not needed afterwards: their array becomes the cumulative sums.
+  const AllanResult r = allan_deviation_in_place(y, fs, o.per_decade);
   // Eq. 6.9: N in deg/sqrt(h) is 60·N; the vendors' "n·60" uses the one-sided density n = sqrt(2)·N.
   const auto arw_h = scaled(r.arw, 60.0);
   const auto n60 = scaled(r.noise_density, 60.0);
