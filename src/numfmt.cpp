@@ -137,7 +137,7 @@ char* write_shortest(char* out, double value) noexcept {
   }
   // ddd.ddd: write the digits one place to the right, then move the integer part left.
   write_digits(out + 1, n, dec.significand);
-  std::memmove(out, out + 1, static_cast<std::size_t>(point));
+  for (int i = 0; i < point; ++i) out[i] = out[i + 1];  // 1 to 16 bytes: cheaper than a memmove call
   out[point] = '.';
   return out + n + 1;
 }

@@ -5,15 +5,24 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <charconv>
 #include <cmath>
+#include <cstring>
+#include <memory>
 #include <random>
+#include <thread>
+
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
 
 #include <Eigen/Dense>
 
 #include "gyrochain/error.hpp"
 #include "gyrochain/transfer.hpp"
 #include "gyrochain/units.hpp"
+#include "memory_hint.hpp"
 #include "simulate_odeint.hpp"
 
 namespace gyrochain {
@@ -52,6 +61,27 @@ class Normal {
     spare_ = rad * std::sin(ang);
     have_spare_ = true;
     return rad * std::cos(ang);
+  }
+
+  // The uniforms of the next `pairs` Box-Muller pairs, drawn exactly as operator() draws them
+  // (for a stream with no spare pending).
+  void draw_uniforms(std::size_t pairs, double* u1, double* u2) {
+    for (std::size_t j = 0; j < pairs; ++j) {
+      double a;
+      do a = uniform(); while (a == 0.0);
+      u1[j] = a;
+      u2[j] = uniform();
+    }
+  }
+
+  // Normals z[2j] (the cosine) and z[2j + 1] (the spare) of those pairs: operator()'s arithmetic.
+  static void transform(const double* u1, const double* u2, std::size_t pairs, double* z) {
+    for (std::size_t j = 0; j < pairs; ++j) {
+      const double rad = std::sqrt(-2.0 * std::log(u1[j]));
+      const double ang = two_pi * u2[j];
+      z[2 * j] = rad * std::cos(ang);
+      z[2 * j + 1] = rad * std::sin(ang);
+    }
   }
 
  private:
@@ -104,6 +134,383 @@ Eigen::MatrixXd simulate_state_space(const StateSpace& ss, const std::vector<dou
   return detail::simulate_odeint(ss.a, ss.b, ss.c, ss.d, x0, r, fs, stepper);
 }
 
+namespace detail {
+
+void* allocate_trace_bytes(std::size_t bytes) {
+#ifdef __linux__
+  constexpr std::size_t huge = std::size_t{1} << 21;
+  if (bytes >= 2 * huge) {
+    // Map 2 MiB more than needed, keep the 2 MiB-aligned middle: every page of the block can
+    // then be a huge page (malloc's blocks are only 4 KiB-aligned, so their ends would fault
+    // 4 KiB at a time).
+    const std::size_t len = (bytes + huge - 1) & ~(huge - 1);
+    void* raw = ::mmap(nullptr, len + huge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (raw == MAP_FAILED) throw std::bad_alloc();
+    const auto base = reinterpret_cast<std::uintptr_t>(raw);
+    const auto aligned = (base + huge - 1) & ~(std::uintptr_t{huge} - 1);
+    if (aligned > base) ::munmap(raw, aligned - base);
+    const std::uintptr_t tail = base + len + huge - (aligned + len);
+    if (tail > 0) ::munmap(reinterpret_cast<void*>(aligned + len), tail);
+    (void)::madvise(reinterpret_cast<void*>(aligned), len, MADV_HUGEPAGE);
+    return reinterpret_cast<void*>(aligned);
+  }
+#endif
+  return ::operator new(bytes);
+}
+
+void free_trace_bytes(void* p, std::size_t bytes) noexcept {
+#ifdef __linux__
+  constexpr std::size_t huge = std::size_t{1} << 21;
+  if (bytes >= 2 * huge) {
+    (void)::munmap(p, (bytes + huge - 1) & ~(huge - 1));
+    return;
+  }
+#endif
+  ::operator delete(p);
+}
+
+}  // namespace detail
+
+namespace {
+
+// Samples are produced in blocks of this many (even), so the intermediate signals stay in cache.
+constexpr std::size_t block = 8192;
+
+// The white-noise normals (stream 1) block by block: sample k gets the k-th normal of the stream,
+// the same numbers as Normal::operator() in order. On long runs a worker thread does Box-Muller
+// transforms (log, sqrt, sin, cos) ahead, piece by piece, while the caller draws the uniforms
+// (they must stay in sequence) and runs the rest of the simulation. The caller computes any
+// piece the worker has not finished itself, so it never waits for a worker that a busy machine
+// has descheduled.
+class WhiteStream {
+ public:
+  WhiteStream(std::uint64_t seed, std::size_t count, bool threaded)
+      : normal_(seed, 1), count_(count), blocks_((count + block - 1) / block), mine_(block) {
+    const std::size_t slots = threaded ? slots_ : 1;
+    for (std::size_t i = 0; i < slots; ++i) {
+      slot_[i].u1.resize(block / 2);
+      slot_[i].u2.resize(block / 2);
+      slot_[i].z.resize(block);
+      for (auto& st : slot_[i].piece) st.store(tag(no_block, unclaimed), std::memory_order_relaxed);
+    }
+    if (threaded && blocks_ > 1) worker_ = std::thread([this] { work(); });
+  }
+  WhiteStream(const WhiteStream&) = delete;
+  WhiteStream& operator=(const WhiteStream&) = delete;
+  ~WhiteStream() {
+    stop_.store(true, std::memory_order_release);
+    if (worker_.joinable()) worker_.join();
+  }
+
+  // Normals of the samples of block b (called for b = 0, 1, 2... in order).
+  const double* get(std::size_t b) {
+    const std::size_t pairs = pairs_of(b);
+    if (!worker_.joinable()) {
+      Slot& s = slot_[0];
+      normal_.draw_uniforms(pairs, s.u1.data(), s.u2.data());
+      Normal::transform(s.u1.data(), s.u2.data(), pairs, mine_.data());
+      return mine_.data();
+    }
+    while (produced_ < blocks_ && produced_ < b + slots_) produce(produced_++);
+    Slot& s = slot_[b % slots_];
+    for (std::size_t p = 0; p < parts_; ++p) {
+      const auto [first, last] = range(pairs, p);
+      std::uint64_t st = s.piece[p].load(std::memory_order_acquire);
+      if (st == tag(b, done)) {
+        std::copy(s.z.begin() + static_cast<std::ptrdiff_t>(2 * first), s.z.begin() + static_cast<std::ptrdiff_t>(2 * last),
+                  mine_.begin() + static_cast<std::ptrdiff_t>(2 * first));
+        continue;
+      }
+      // Unclaimed: take it (so the worker skips it); claimed but not finished: do it anyway.
+      if (st == tag(b, unclaimed)) s.piece[p].compare_exchange_strong(st, tag(b, taken), std::memory_order_acq_rel);
+      Normal::transform(s.u1.data() + first, s.u2.data() + first, last - first, mine_.data() + 2 * first);
+    }
+    return mine_.data();
+  }
+
+ private:
+  static constexpr std::size_t slots_ = 4, parts_ = 8, no_block = 0xffffffffu;
+  static constexpr std::uint64_t unclaimed = 0, claimed = 1, done = 2, taken = 3;
+  struct Slot {
+    std::vector<double> u1, u2, z;
+    std::atomic<std::uint64_t> piece[parts_];  // block number << 2 | unclaimed/claimed/done/taken
+  };
+  static std::uint64_t tag(std::size_t b, std::uint64_t what) { return (static_cast<std::uint64_t>(b) << 2) | what; }
+
+  std::size_t pairs_of(std::size_t b) const { return (std::min(block, count_ - b * block) + 1) / 2; }
+  static std::pair<std::size_t, std::size_t> range(std::size_t pairs, std::size_t p) {
+    const std::size_t per = (block / 2) / parts_;
+    const std::size_t first = std::min(pairs, p * per);
+    return {first, std::min(pairs, first + per)};
+  }
+
+  void produce(std::size_t b) {
+    Slot& s = slot_[b % slots_];
+    // The worker may still be reading a piece of the slot's previous block.
+    for (auto& st : s.piece)
+      while ((st.load(std::memory_order_acquire) & 3) == claimed) std::this_thread::yield();
+    normal_.draw_uniforms(pairs_of(b), s.u1.data(), s.u2.data());
+    for (auto& st : s.piece) st.store(tag(b, unclaimed), std::memory_order_release);
+  }
+
+  void work() {
+    for (std::size_t b = 0; b < blocks_;) {
+      Slot& s = slot_[b % slots_];
+      const std::uint64_t first_state = s.piece[0].load(std::memory_order_acquire);
+      const std::size_t at = static_cast<std::size_t>(first_state >> 2);
+      if (at == no_block || at < b) {  // not drawn yet
+        if (stop_.load(std::memory_order_acquire)) return;
+        std::this_thread::yield();
+        continue;
+      }
+      if (at == b) {
+        const std::size_t pairs = pairs_of(b);
+        for (std::size_t p = 0; p < parts_; ++p) {
+          std::uint64_t st = tag(b, unclaimed);
+          if (!s.piece[p].compare_exchange_strong(st, tag(b, claimed), std::memory_order_acq_rel)) continue;
+          const auto [first, last] = range(pairs, p);
+          Normal::transform(s.u1.data() + first, s.u2.data() + first, last - first, s.z.data() + 2 * first);
+          s.piece[p].store(tag(b, done), std::memory_order_release);
+        }
+      }
+      ++b;
+    }
+  }
+
+  Normal normal_;
+  std::size_t count_, blocks_, produced_ = 0;
+  std::vector<double> mine_;
+  Slot slot_[slots_];
+  std::atomic<bool> stop_{false};
+  std::thread worker_;
+};
+
+// The rate-referred input of the state space and the two rate columns, sample by sample in
+// order (Eqs. 4.5 to 4.10); each random term draws from its own stream.
+class InputSource {
+ public:
+  InputSource(const Part& part, const Design& design, const Profile& profile, const Effects& fx, double fs,
+              std::uint64_t seed)
+      : part_(part),
+        profile_(profile),
+        fs_(fs),
+        white_sigma_(fx.white_noise ? part.noise_density_dps_per_rthz * std::sqrt(fs / 2.0) : 0.0),  // Eq. 4.5
+        nl_(fx.nonlinearity ? 1.5 * part.nonlinearity_percent_fs / 100.0 / part.range_dps : 0.0),     // Eq. 4.6
+        temp_(fx.temperature && (part.null_tempco_v_per_k != 0.0 || part.sensitivity_tempco_percent_per_k != 0.0)),
+        jitter_(fx.table_jitter ? design.simulation.table.rate_jitter_dps : 0.0),
+        quantum_(fx.photogate ? design.simulation.table.photogate_resolution_dps : 0.0),
+        bias_sigma_(fx.bias_instability ? part.bias_instability_dps / gauss_markov_adev_peak : 0.0),
+        rrw_step_(fx.rate_random_walk ? part.rate_random_walk_dps_per_rt_s * std::sqrt(1.0 / fs) : 0.0),
+        constant_(profile.kind == ProfileKind::constant),
+        walk_(seed, 3),
+        bias_(bias_sigma_, part.bias_correlation_s, 1.0 / fs, Normal(seed, 2)),
+        table_(jitter_, design.simulation.table.jitter_correlation_s, 1.0 / fs, Normal(seed, 4)) {}
+
+  bool white() const { return white_sigma_ > 0.0; }
+
+  // Samples [k0, k0 + m): the true and reference rates (deg/s) and the input w; z holds the
+  // white-noise normals of those samples (WhiteStream), unused when white() is false.
+  void fill(std::size_t k0, std::size_t m, double* rate_true, double* rate_ref, double* w, const double* z) {
+    for (std::size_t i = 0; i < m; ++i) {
+      const double t = static_cast<double>(k0 + i) / fs_;
+      const double cmd = constant_ ? profile_.rate_dps : profile_.rate(t);
+      const double true_rate = jitter_ > 0.0 ? cmd + table_.next() : cmd;
+      rate_true[i] = true_rate;
+      rate_ref[i] = quantum_ > 0.0 ? quantum_ * std::round(cmd / quantum_) : cmd;
+      double v = true_rate;
+      if (temp_) {
+        const double dt_k = profile_.temperature_c(t) - 25.0;  // Eq. 4.7
+        v = v * (1.0 + part_.sensitivity_tempco_percent_per_k / 100.0 * dt_k) +
+            part_.null_tempco_v_per_k * dt_k / part_.sensitivity_v_per_dps;
+      }
+      if (nl_ != 0.0) v += nl_ * true_rate * true_rate;
+      if (bias_sigma_ > 0.0) v += bias_.next();
+      if (rrw_step_ > 0.0) {
+        v += rrw_;
+        rrw_ += rrw_step_ * walk_();
+      }
+      w[i] = v;
+    }
+    // The white term is added last, as in the sample-by-sample sum of Eq. 4.5 to 4.10.
+    if (white_sigma_ > 0.0)
+      for (std::size_t i = 0; i < m; ++i) w[i] += white_sigma_ * z[i];
+  }
+
+ private:
+  const Part& part_;
+  const Profile& profile_;
+  double fs_;
+  double white_sigma_, nl_;
+  bool temp_;
+  double jitter_, quantum_, bias_sigma_, rrw_step_;
+  bool constant_;
+  Normal walk_;
+  GaussMarkov bias_, table_;
+  double rrw_ = 0.0;
+};
+
+// The exact FOH recurrence (Eq. 4.3), fed block by block: x[k] from x[k-1], r[k-1] and r[k],
+// then y[k] = C x[k] + D [1, r[k]]. N states, P outputs (N = 0: any size at run time). The
+// arithmetic is the same, term by term, as detail::simulate_exact's.
+template <int N, int P>
+class Recurrence {
+ public:
+  Recurrence(const StateSpace& ss, const FohDiscretization& d, const Eigen::VectorXd& x0)
+      : n_(static_cast<std::size_t>(ss.order())), p_(static_cast<std::size_t>(ss.c.rows())) {
+    phi_.resize(n_ * n_);
+    c_.resize(p_ * n_);
+    g0_.resize(n_);
+    g1_.resize(n_);
+    g2_.resize(n_);
+    x_.resize(n_);
+    xn_.resize(n_);
+    d0_.resize(p_);
+    d1_.resize(p_);
+    for (std::size_t i = 0; i < n_; ++i) {
+      for (std::size_t j = 0; j < n_; ++j) phi_[i * n_ + j] = d.phi(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+      g0_[i] = d.gamma0(static_cast<Eigen::Index>(i));
+      g1_[i] = d.gamma1(static_cast<Eigen::Index>(i));
+      g2_[i] = d.gamma2(static_cast<Eigen::Index>(i));
+      x_[i] = x0(static_cast<Eigen::Index>(i));
+    }
+    for (std::size_t i = 0; i < p_; ++i) {
+      for (std::size_t j = 0; j < n_; ++j) c_[i * n_ + j] = ss.c(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+      d0_[i] = ss.d(static_cast<Eigen::Index>(i), 0);
+      d1_[i] = ss.d(static_cast<Eigen::Index>(i), 1);
+    }
+  }
+
+  // Outputs 0 and 1 (y0, y1) of samples [k0, k0 + m) for inputs r; k0 = 0 starts at x0.
+  void run(std::size_t k0, std::size_t m, const double* r, double* y0, double* y1) {
+    if constexpr (N > 0) {
+      run_fixed(k0, m, r, y0, y1);
+    } else {
+      for (std::size_t i = 0; i < m; ++i) {
+        const double rk = r[i];
+        if (k0 + i > 0) {
+          for (std::size_t a = 0; a < n_; ++a) {
+            double v = g0_[a] + g1_[a] * r_prev_ + g2_[a] * rk;
+            for (std::size_t b = 0; b < n_; ++b) v += phi_[a * n_ + b] * x_[b];
+            xn_[a] = v;
+          }
+          x_.swap(xn_);
+        }
+        double* ys[2] = {y0, y1};
+        for (std::size_t o = 0; o < p_ && o < 2; ++o) {
+          double y = d0_[o] + d1_[o] * rk;
+          for (std::size_t b = 0; b < n_; ++b) y += c_[o * n_ + b] * x_[b];
+          ys[o][i] = y;
+        }
+        r_prev_ = rk;
+      }
+    }
+  }
+
+ private:
+  void run_fixed(std::size_t k0, std::size_t m, const double* r, double* y0, double* y1) {
+    double phi[N * N], c[P * N], g0[N], g1[N], g2[N], x[N], d0[P], d1[P];
+    for (int i = 0; i < N * N; ++i) phi[i] = phi_[static_cast<std::size_t>(i)];
+    for (int i = 0; i < P * N; ++i) c[i] = c_[static_cast<std::size_t>(i)];
+    for (int i = 0; i < N; ++i) {
+      g0[i] = g0_[static_cast<std::size_t>(i)];
+      g1[i] = g1_[static_cast<std::size_t>(i)];
+      g2[i] = g2_[static_cast<std::size_t>(i)];
+      x[i] = x_[static_cast<std::size_t>(i)];
+    }
+    for (int i = 0; i < P; ++i) {
+      d0[i] = d0_[static_cast<std::size_t>(i)];
+      d1[i] = d1_[static_cast<std::size_t>(i)];
+    }
+    double rp = r_prev_;
+    std::size_t i = 0;
+    if (k0 == 0 && m > 0) {
+      out_fixed(c, d0, d1, x, r[0], y0, y1, 0);
+      rp = r[0];
+      i = 1;
+    }
+    for (; i < m; ++i) {
+      const double rk = r[i];
+      double xn[N];
+      for (int a = 0; a < N; ++a) {
+        double v = g0[a] + g1[a] * rp + g2[a] * rk;
+        for (int b = 0; b < N; ++b) v += phi[a * N + b] * x[b];
+        xn[a] = v;
+      }
+      for (int a = 0; a < N; ++a) x[a] = xn[a];
+      out_fixed(c, d0, d1, x, rk, y0, y1, i);
+      rp = rk;
+    }
+    r_prev_ = rp;
+    for (int a = 0; a < N; ++a) x_[static_cast<std::size_t>(a)] = x[a];
+  }
+
+  static void out_fixed(const double* c, const double* d0, const double* d1, const double* x, double rk, double* y0,
+                        double* y1, std::size_t i) {
+    double y = d0[0] + d1[0] * rk;
+    for (int b = 0; b < N; ++b) y += c[b] * x[b];
+    y0[i] = y;
+    if constexpr (P > 1) {
+      double z = d0[1] + d1[1] * rk;
+      for (int b = 0; b < N; ++b) z += c[N + b] * x[b];
+      y1[i] = z;
+    }
+  }
+
+  std::size_t n_, p_;
+  std::vector<double> phi_, c_, g0_, g1_, g2_, x_, xn_, d0_, d1_;
+  double r_prev_ = 0.0;
+};
+
+// Clipping at RATEOUT (output 1, Eq. 4.11) of samples [k0, k0 + m): writes output_v and clipped.
+struct Clipper {
+  bool enabled;
+  bool output_is_rateout;
+  double lo, hi;
+  bool clipped_upstream = false;
+
+  void apply(const double* y0, const double* y1, std::size_t m, double* out, unsigned char* clipped) {
+    for (std::size_t i = 0; i < m; ++i) {
+      double v = y0[i];
+      unsigned char c = 0;
+      if (enabled) {
+        const double ro = y1[i];
+        if (ro < lo || ro > hi) {
+          c = 1;
+          if (output_is_rateout)
+            v = std::clamp(v, lo, hi);
+          else
+            clipped_upstream = true;
+        }
+      }
+      out[i] = v;
+      clipped[i] = c;
+    }
+  }
+};
+
+// Run the fused exact path over every sample: input, recurrence and clipping block by block.
+template <int N>
+void run_exact(const StateSpace& ss, InputSource& src, WhiteStream& white, double fs, std::size_t count, Trace& tr,
+               Clipper& clip) {
+  const FohDiscretization d = discretize_foh(ss, 1.0 / fs);
+  std::vector<double> w(block), y0(block), y1(block);
+  double* rt = tr.rate_true_dps.data();
+  double* rr = tr.rate_ref_dps.data();
+  double* out = tr.output_v.data();
+  unsigned char* cl = tr.clipped.data();
+  std::unique_ptr<Recurrence<N, 2>> rec;
+  for (std::size_t k0 = 0, b = 0; k0 < count; ++b) {
+    const std::size_t m = std::min(block, count - k0);
+    src.fill(k0, m, rt + k0, rr + k0, w.data(), src.white() ? white.get(b) : nullptr);
+    if (!rec) rec = std::make_unique<Recurrence<N, 2>>(ss, d, detail::steady_state(ss, w[0]));
+    rec->run(k0, m, w.data(), y0.data(), y1.data());
+    clip.apply(y0.data(), y1.data(), m, out + k0, cl + k0);
+    k0 += m;
+  }
+}
+
+}  // namespace
+
 SimulationResult simulate(const Design& design, const Profile& profile, const SimulationOptions& opt) {
   const Part& part = design.part;
   const Effects& fx = opt.effects;
@@ -115,7 +522,6 @@ SimulationResult simulate(const Design& design, const Profile& profile, const Si
   if (span > 2e8) throw InputError("--fs: " + format_shortest(fs) + " Hz over " + format_shortest(profile.duration_s) +
                                    " s is more than 2e8 samples");
   const std::size_t count = static_cast<std::size_t>(std::floor(span + 1e-9)) + 1;
-  const double h = 1.0 / fs;
 
   std::size_t adc_every = 0;
   if (use_adc) {
@@ -134,87 +540,65 @@ SimulationResult simulate(const Design& design, const Profile& profile, const Si
   res.duration_s = static_cast<double>(count - 1) / fs;
   Trace& tr = res.trace;
   tr.sample_rate_hz = fs;
+  // Default-initialized (TraceAllocator): each sample is written once, below.
   tr.rate_true_dps.resize(count);
   tr.rate_ref_dps.resize(count);
-  std::vector<double> input(count);
-
-  // Rate-referred input of the state space, Eqs. 4.5 to 4.10; each random term its own stream.
-  const double fs_range = part.range_dps;
-  const double white_sigma = fx.white_noise ? part.noise_density_dps_per_rthz * std::sqrt(fs / 2.0) : 0.0;  // Eq. 4.5
-  const double nl = fx.nonlinearity ? 1.5 * part.nonlinearity_percent_fs / 100.0 / fs_range : 0.0;     // Eq. 4.6
-  const bool temp = fx.temperature && (part.null_tempco_v_per_k != 0.0 || part.sensitivity_tempco_percent_per_k != 0.0);
-  const double jitter = fx.table_jitter ? design.simulation.table.rate_jitter_dps : 0.0;
-  const double quantum = fx.photogate ? design.simulation.table.photogate_resolution_dps : 0.0;
-  const double bias_sigma = fx.bias_instability ? part.bias_instability_dps / gauss_markov_adev_peak : 0.0;
-  const double rrw_step = fx.rate_random_walk ? part.rate_random_walk_dps_per_rt_s * std::sqrt(h) : 0.0;
-  Normal white(opt.seed, 1), walk(opt.seed, 3);
-  GaussMarkov bias(bias_sigma, part.bias_correlation_s, h, Normal(opt.seed, 2));
-  GaussMarkov table(jitter, design.simulation.table.jitter_correlation_s, h, Normal(opt.seed, 4));
-  double rrw = 0.0;
-  for (std::size_t k = 0; k < count; ++k) {
-    const double t = static_cast<double>(k) / fs;
-    const double cmd = profile.rate(t);
-    const double true_rate = jitter > 0.0 ? cmd + table.next() : cmd;
-    tr.rate_true_dps[k] = true_rate;
-    tr.rate_ref_dps[k] = quantum > 0.0 ? quantum * std::round(cmd / quantum) : cmd;
-    double w = true_rate;
-    if (temp) {
-      const double dt_k = profile.temperature_c(t) - 25.0;  // Eq. 4.7
-      w = w * (1.0 + part.sensitivity_tempco_percent_per_k / 100.0 * dt_k) +
-          part.null_tempco_v_per_k * dt_k / part.sensitivity_v_per_dps;
-    }
-    if (nl != 0.0) w += nl * true_rate * true_rate;
-    if (bias_sigma > 0.0) w += bias.next();
-    if (rrw_step > 0.0) {
-      w += rrw;
-      rrw += rrw_step * walk();
-    }
-    if (white_sigma > 0.0) w += white_sigma * white();
-    input[k] = w;
-  }
-
-  const StateSpace ss = chain_state_space(design);
-  const Eigen::MatrixXd y = simulate_state_space(ss, input, fs, opt.method, &res.stepper);
-
-  // Clipping at RATEOUT (output 1), Eq. 4.11; the ADC, Eq. 4.12.
-  const bool output_is_rateout = design.output == "rateout";
   tr.output_v.resize(count);
-  tr.clipped.assign(count, 0);
-  bool clipped_upstream = false;
-  for (std::size_t k = 0; k < count; ++k) {
-    double v = y(0, static_cast<Eigen::Index>(k));
-    if (fx.clipping) {
-      const double ro = y(1, static_cast<Eigen::Index>(k));
-      if (ro < part.output_min_v || ro > part.output_max_v) {
-        tr.clipped[k] = 1;
-        if (output_is_rateout)
-          v = std::clamp(v, part.output_min_v, part.output_max_v);
-        else
-          clipped_upstream = true;
+  tr.clipped.resize(count);
+
+  InputSource src(part, design, profile, fx, fs, opt.seed);
+  const StateSpace ss = chain_state_space(design);
+  Clipper clip{fx.clipping, design.output == "rateout", part.output_min_v, part.output_max_v};
+  if (ss.c.rows() < 2) throw NumericalError("the chain state space lacks the RATEOUT output");
+  if (opt.method == Integrator::exact) {
+    res.stepper = "foh_exact";
+    // A worker thread for the noise pays off from about 10^5 samples (it costs ~0.1 ms to start).
+    WhiteStream white(opt.seed, count, src.white() && count >= 100'000 && std::thread::hardware_concurrency() > 1);
+    switch (ss.order()) {
+      case 2: run_exact<2>(ss, src, white, fs, count, tr, clip); break;
+      case 3: run_exact<3>(ss, src, white, fs, count, tr, clip); break;
+      case 4: run_exact<4>(ss, src, white, fs, count, tr, clip); break;
+      default: run_exact<0>(ss, src, white, fs, count, tr, clip); break;
+    }
+  } else {
+    std::vector<double> input(count), z;
+    if (src.white()) {
+      WhiteStream white(opt.seed, count, false);
+      z.resize(count);
+      for (std::size_t k0 = 0, b = 0; k0 < count; k0 += block, ++b) {
+        const double* zb = white.get(b);
+        std::copy(zb, zb + std::min(block, count - k0), z.begin() + static_cast<std::ptrdiff_t>(k0));
       }
     }
-    tr.output_v[k] = v;
+    src.fill(0, count, tr.rate_true_dps.data(), tr.rate_ref_dps.data(), input.data(), z.data());
+    const Eigen::MatrixXd y = simulate_state_space(ss, input, fs, opt.method, &res.stepper);
+    std::vector<double> y0(count), y1(count);
+    for (std::size_t k = 0; k < count; ++k) {
+      y0[k] = y(0, static_cast<Eigen::Index>(k));
+      y1[k] = y(1, static_cast<Eigen::Index>(k));
+    }
+    clip.apply(y0.data(), y1.data(), count, tr.output_v.data(), tr.clipped.data());
   }
-  if (clipped_upstream)
+  if (clip.clipped_upstream)
     res.warnings.push_back("RATEOUT reached its limits; the stages after it see the unclipped signal (flagged as clipped)");
-  std::vector<double> adc_v;
+
+  // The ADC, Eq. 4.12: a conversion every adc_every samples, held in between.
+  double adc_lsb = 0.0;
   if (use_adc) {
     const AdcSpec& a = *design.simulation.adc;
     const double levels = std::ldexp(1.0, a.bits);
-    const double lsb = (a.max_v - a.min_v) / levels;
+    adc_lsb = (a.max_v - a.min_v) / levels;
     tr.adc_code.resize(count);
-    adc_v.resize(count);
     std::int64_t code = 0;
     bool sat = false;
     for (std::size_t k = 0; k < count; ++k) {
       if (k % adc_every == 0) {
-        const double c = std::floor((tr.output_v[k] - a.min_v) / lsb + 0.5);
+        const double c = std::floor((tr.output_v[k] - a.min_v) / adc_lsb + 0.5);
         sat = c < 0.0 || c > levels - 1.0;
         code = static_cast<std::int64_t>(std::clamp(c, 0.0, levels - 1.0));
       }
       if (sat) tr.clipped[k] = 1;
       tr.adc_code[k] = code;
-      adc_v[k] = a.min_v + static_cast<double>(code) * lsb;
     }
   }
   res.clipped_samples = static_cast<std::size_t>(std::count(tr.clipped.begin(), tr.clipped.end(), 1));
@@ -234,7 +618,7 @@ SimulationResult simulate(const Design& design, const Profile& profile, const Si
       if (tr.clipped[k]) rd.clipped = true;
       if (use_adc) {
         if (k % adc_every != 0) continue;
-        sv += adc_v[k];
+        sv += design.simulation.adc->min_v + static_cast<double>(tr.adc_code[k]) * adc_lsb;
       } else {
         sv += tr.output_v[k];
       }
@@ -264,27 +648,137 @@ SimulationResult simulate(const Design& design, const Profile& profile, const Si
   return res;
 }
 
-std::string trace_csv(const Trace& tr) {
+namespace {
+
+// Shortest text of a column value, remembered: rates repeat from row to row (plateaus, holds),
+// so most rate fields are a copy of the previous row's text.
+class CachedNumber {
+ public:
+  char* write(char* out, double v) {
+    if (len_ == 0 || std::memcmp(&v, &last_, sizeof v) != 0) {
+      last_ = v;
+      len_ = static_cast<std::size_t>(write_shortest(text_, v) - text_);
+    }
+    std::memcpy(out, text_, sizeof text_);  // fixed size: inlined; the row buffer has the room
+    return out + len_;
+  }
+  bool same(double v) const { return len_ != 0 && std::memcmp(&v, &last_, sizeof v) == 0; }
+  const char* text() const { return text_; }
+  std::size_t size() const { return len_; }
+
+ private:
+  double last_ = 0.0;
+  std::size_t len_ = 0;
+  char text_[shortest_max_chars];
+};
+
+// The time column t = k/fs, when fs is an integer dividing 10^D (D <= 9): t is the double nearest
+// the decimal N/10^D with N = k 10^D/fs, and while the spacing of doubles near t is below 10^-D
+// (t < 4.5e15 10^-D) no other decimal of as few digits reads back to t. The shortest text is then
+// that decimal itself (trailing zeros dropped), which integer arithmetic writes faster than
+// Dragonbox; elsewhere Dragonbox writes it.
+class TimeColumn {
+ public:
+  explicit TimeColumn(double fs) : fs_(fs) {
+    if (!(fs >= 1.0 && fs <= 1e9 && fs == std::floor(fs))) return;
+    const auto f = static_cast<std::uint64_t>(fs);
+    std::uint64_t p = 1;
+    for (int d = 0; d <= 9; ++d, p *= 10)
+      if (p % f == 0) {
+        digits_ = d;
+        scale_ = p;
+        step_ = p / f;
+        limit_ = 1e15 / static_cast<double>(p);
+        return;
+      }
+  }
+
+  char* write(char* out, std::size_t k) const {
+    const double t = static_cast<double>(k) / fs_;
+    if (digits_ < 0 || !(t >= 1e-4 && t < limit_)) return write_shortest(out, t);
+    const std::uint64_t n = static_cast<std::uint64_t>(k) * step_;
+    const std::uint64_t ip = n / scale_;
+    std::uint64_t frac = n % scale_;
+    out = std::to_chars(out, out + 24, ip).ptr;
+    if (frac == 0) return out;
+    int len = digits_;
+    while (frac % 10 == 0) {
+      frac /= 10;
+      --len;
+    }
+    *out++ = '.';
+    for (int i = len - 1; i >= 0; --i) {
+      out[i] = static_cast<char>('0' + frac % 10);
+      frac /= 10;
+    }
+    return out + len;
+  }
+
+ private:
+  double fs_;
+  int digits_ = -1;
+  std::uint64_t scale_ = 1, step_ = 1;
+  double limit_ = 0.0;
+};
+
+}  // namespace
+
+void write_trace_csv(const Trace& tr, const std::function<void(std::string_view)>& sink) {
   const std::size_t count = tr.size();
   const bool adc = !tr.adc_code.empty();
-  std::string out;
-  // One reservation near the final size (touching fresh pages dominates the cost), then appends.
-  out.reserve(64 + count * (adc ? 80 : 72));
-  out += adc ? "time_s,rate_true_dps,rate_ref_dps,output_v,adc_code\n" : "time_s,rate_true_dps,rate_ref_dps,output_v\n";
+  constexpr std::size_t chunk = 256 * 1024, row_max = 5 * shortest_max_chars + 8;
+  std::unique_ptr<char[]> buf(new char[chunk]);
+  const std::string_view header =
+      adc ? "time_s,rate_true_dps,rate_ref_dps,output_v,adc_code\n" : "time_s,rate_true_dps,rate_ref_dps,output_v\n";
+  char* const begin = buf.get();
+  char* const limit = begin + chunk - row_max;
+  std::memcpy(begin, header.data(), header.size());
+  char* p = begin + header.size();
+  CachedNumber rate_true, rate_ref;
+  std::int64_t last_code = 0;
+  std::size_t code_len = 0;
+  char code_text[24];
+  const TimeColumn time(tr.sample_rate_hz);
   for (std::size_t k = 0; k < count; ++k) {
-    append_number(out, static_cast<double>(k) / tr.sample_rate_hz);
-    out += ',';
-    append_number(out, tr.rate_true_dps[k]);
-    out += ',';
-    append_number(out, tr.rate_ref_dps[k]);
-    out += ',';
-    append_number(out, tr.output_v[k]);
-    if (adc) {
-      out += ',';
-      append_integer(out, tr.adc_code[k]);
+    p = time.write(p, k);
+    *p++ = ',';
+    p = rate_true.write(p, tr.rate_true_dps[k]);
+    *p++ = ',';
+    const double ref = tr.rate_ref_dps[k];
+    if (rate_true.same(ref)) {
+      std::memcpy(p, rate_true.text(), rate_true.size());
+      p += rate_true.size();
+    } else {
+      p = rate_ref.write(p, ref);
     }
-    out += '\n';
+    *p++ = ',';
+    p = write_shortest(p, tr.output_v[k]);
+    if (adc) {
+      *p++ = ',';
+      const std::int64_t code = tr.adc_code[k];
+      if (code_len == 0 || code != last_code) {
+        last_code = code;
+        code_len = static_cast<std::size_t>(std::to_chars(code_text, code_text + sizeof code_text, code).ptr - code_text);
+      }
+      std::memcpy(p, code_text, code_len);
+      p += code_len;
+    }
+    *p++ = '\n';
+    if (p >= limit) {
+      sink(std::string_view(begin, static_cast<std::size_t>(p - begin)));
+      p = begin;
+    }
   }
+  if (p > begin) sink(std::string_view(begin, static_cast<std::size_t>(p - begin)));
+}
+
+std::string trace_csv(const Trace& tr) {
+  std::string out;
+  // One reservation near the final size, on huge pages where the block is large.
+  const std::size_t estimate = 64 + tr.size() * (tr.adc_code.empty() ? 40 : 46);
+  out.reserve(estimate);
+  detail::advise_huge_pages(out.data(), out.capacity());
+  write_trace_csv(tr, [&out](std::string_view piece) { out.append(piece); });
   return out;
 }
 

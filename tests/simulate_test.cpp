@@ -11,6 +11,7 @@
 #include <Eigen/Dense>
 
 #include "gyrochain/error.hpp"
+#include "gyrochain/numfmt.hpp"
 #include "gyrochain/simulate.hpp"
 #include "gyrochain/spice.hpp"
 #include "gyrochain/transfer.hpp"
@@ -31,7 +32,8 @@ std::vector<double> row(const Eigen::MatrixXd& y, Eigen::Index i) {
 }
 
 // Least-squares fit of y = a sin(w t) + b cos(w t) + c over samples [first, end): amplitude, phase (rad).
-std::pair<double, double> fit_sine(const std::vector<double>& y, double fs, double f, std::size_t first) {
+template <class Vector>
+std::pair<double, double> fit_sine(const Vector& y, double fs, double f, std::size_t first) {
   Eigen::MatrixXd m(static_cast<Eigen::Index>(y.size() - first), 3);
   Eigen::VectorXd v(m.rows());
   for (std::size_t k = first; k < y.size(); ++k) {
@@ -175,6 +177,8 @@ TEST_CASE("odeint agrees with the exact discretization to 1e-9 V", "[simulate]")
           "runge_kutta_dopri5");
   // The finite-GBW buffer (pole near 1 MHz) is stiff: rosenbrock4. Its agreement is 3e-8 V at
   // tolerances 1e-15/1e-14 (measured), not 1e-9: a known shortfall, see docs/simulation.md.
+  // (Stepping a controlled rosenbrock4 exactly onto each sample instead of reading its dense
+  // output gives the same 3e-8 V, so the interpolation is not the cause.)
   compare(design("adxrs150_adc"), step_profile(100.0, 0.05), "rosenbrock4", 1e-7);
 }
 
@@ -446,4 +450,88 @@ TEST_CASE("simulation input errors", "[simulate]") {
                                   "short.json");
   CHECK_THROWS_WITH(simulate(d, p, o), Catch::Contains("holds no sample"));
   CHECK_THROWS_AS(step_response(d, 0.0), InputError);
+}
+
+TEST_CASE("the block-wise exact path gives the same numbers as the one-pass kernel", "[simulate]") {
+  // Noise and nonlinearity off, so the input is the profile itself; 30001 samples span several
+  // blocks of the fused loop. Equality is exact: the arithmetic is the same term by term.
+  for (const char* name : {"adxrs150", "adxrs150_adc"}) {
+    const Design d = design(name);
+    SimulationOptions o;
+    o.effects.disable_random();
+    o.effects.nonlinearity = false;
+    o.effects.clipping = false;
+    o.sample_rate_hz = 10000.0;
+    const Profile p = sine_profile(80.0, 7.0, 3.0);
+    const SimulationResult r = simulate(d, p, o);
+    std::vector<double> in(r.trace.size());
+    for (std::size_t k = 0; k < in.size(); ++k) in[k] = p.rate(static_cast<double>(k) / o.sample_rate_hz);
+    const Eigen::MatrixXd y = detail::simulate_exact(chain_state_space(d), in, o.sample_rate_hz);
+    std::size_t mismatched = 0;
+    for (std::size_t k = 0; k < in.size(); ++k)
+      if (r.trace.output_v[k] != y(0, static_cast<Eigen::Index>(k))) ++mismatched;
+    INFO(name);
+    CHECK(r.trace.size() == 30001);
+    CHECK(mismatched == 0);
+  }
+}
+
+TEST_CASE("long runs (noise on a worker thread) continue the short run's random stream", "[simulate][noise]") {
+  // 300001 samples take the threaded noise path, 20001 the sequential one: the same seed must give
+  // the same first 20001 samples, bit for bit.
+  const Design d = design("adxrs150_paper_bench");
+  SimulationOptions o;
+  o.seed = 42;
+  const SimulationResult shorter = simulate(d, constant_profile(30.0, 20.0), o);
+  const SimulationResult longer = simulate(d, constant_profile(30.0, 300.0), o);
+  REQUIRE(longer.trace.size() == 300001);
+  std::size_t mismatched = 0;
+  for (std::size_t k = 0; k < shorter.trace.size(); ++k)
+    if (shorter.trace.output_v[k] != longer.trace.output_v[k] ||
+        shorter.trace.rate_true_dps[k] != longer.trace.rate_true_dps[k])
+      ++mismatched;
+  CHECK(mismatched == 0);
+  // And the long run repeats itself.
+  CHECK(trace_csv(simulate(d, constant_profile(30.0, 300.0), o).trace) == trace_csv(longer.trace));
+}
+
+TEST_CASE("trace CSV: shortest round-trip numbers streamed in pieces", "[simulate]") {
+  const Design d = design("adxrs150_paper_bench");
+  for (const double fs : {1000.0, 2000.0, 400.0, 3.0, 48000.0, 1e6, 0.5}) {
+    SimulationOptions o;
+    o.sample_rate_hz = fs;
+    const double duration = std::min(200.0, 150000.0 / fs);
+    const SimulationResult r = simulate(d, step_profile(100.0, duration), o);
+    const std::string csv = trace_csv(r.trace);
+    std::string pieces;
+    std::size_t calls = 0, largest = 0;
+    write_trace_csv(r.trace, [&](std::string_view piece) {
+      pieces.append(piece);
+      ++calls;
+      largest = std::max(largest, piece.size());
+    });
+    INFO("fs " << fs);
+    CHECK(pieces == csv);
+    CHECK(largest <= 256 * 1024);
+    CHECK(calls * 256 * 1024 >= csv.size());
+    // Every field is the shortest text of its double (the time column has its own writer).
+    std::istringstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    CHECK(line == "time_s,rate_true_dps,rate_ref_dps,output_v");
+    std::size_t k = 0, bad = 0;
+    while (std::getline(in, line)) {
+      const double expect[4] = {static_cast<double>(k) / fs, r.trace.rate_true_dps[k], r.trace.rate_ref_dps[k],
+                                r.trace.output_v[k]};
+      std::string want;
+      for (int i = 0; i < 4; ++i) {
+        if (i) want += ',';
+        append_shortest(want, expect[i]);
+      }
+      if (line != want) ++bad;
+      ++k;
+    }
+    CHECK(k == r.trace.size());
+    CHECK(bad == 0);
+  }
 }

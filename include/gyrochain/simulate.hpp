@@ -2,8 +2,13 @@
 // clipping, ADC, rate-table readings, and step-response metrics (docs/theory.md section 4).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <functional>
+#include <new>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -48,14 +53,49 @@ struct SimulationOptions {
   Effects effects;
 };
 
+namespace detail {
+/// Storage of the trace arrays: blocks of 4 MiB or more are mapped 2 MiB-aligned and advised for
+/// transparent huge pages (a few page faults instead of one per 4 KiB); smaller ones use operator
+/// new. @throws std::bad_alloc when the memory cannot be had.
+void* allocate_trace_bytes(std::size_t bytes);
+/// Release a block of `allocate_trace_bytes` of the same size.
+void free_trace_bytes(void* p, std::size_t bytes) noexcept;
+
+/// Allocator of the trace arrays (see allocate_trace_bytes); `resize` default-initializes, so
+/// the simulation writes each sample once instead of zero-filling first.
+template <class T>
+struct TraceAllocator {
+  using value_type = T;
+  TraceAllocator() = default;
+  template <class U>
+  TraceAllocator(const TraceAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) { return static_cast<T*>(allocate_trace_bytes(n * sizeof(T))); }
+  void deallocate(T* p, std::size_t n) noexcept { free_trace_bytes(p, n * sizeof(T)); }
+  template <class U>
+  void construct(U* p) noexcept(noexcept(U())) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+  template <class U>
+  bool operator==(const TraceAllocator<U>&) const noexcept { return true; }
+};
+}  // namespace detail
+
+/// A trace column: a std::vector whose large blocks sit on huge pages (detail::TraceAllocator).
+template <class T>
+using TraceVector = std::vector<T, detail::TraceAllocator<T>>;
+
 /// The sampled signals of a run; sample k is at t = k / sample_rate_hz.
 struct Trace {
   double sample_rate_hz = 0.0;
-  std::vector<double> rate_true_dps;  ///< rate the gyro turns at (table rate plus jitter)
-  std::vector<double> rate_ref_dps;   ///< reference rate the table reports (photogate)
-  std::vector<double> output_v;       ///< design output (V), clipped when RATEOUT is
-  std::vector<std::int64_t> adc_code; ///< last ADC conversion held; empty without an ADC
-  std::vector<unsigned char> clipped; ///< 1 where RATEOUT (or the ADC) is at a limit
+  TraceVector<double> rate_true_dps;     ///< rate the gyro turns at (table rate plus jitter)
+  TraceVector<double> rate_ref_dps;      ///< reference rate the table reports (photogate)
+  TraceVector<double> output_v;          ///< design output (V), clipped when RATEOUT is
+  TraceVector<std::int64_t> adc_code;    ///< last ADC conversion held; empty without an ADC
+  TraceVector<unsigned char> clipped;    ///< 1 where RATEOUT (or the ADC) is at a limit
   /// Number of samples.
   std::size_t size() const { return output_v.size(); }
 };
@@ -119,6 +159,11 @@ Eigen::MatrixXd simulate_state_space(const StateSpace& ss, const std::vector<dou
 /// The trace as CSV: time_s,rate_true_dps,rate_ref_dps,output_v[,adc_code], shortest round-trip
 /// numbers.
 std::string trace_csv(const Trace& trace);
+
+/// The same CSV text as trace_csv, handed to `sink` in pieces of at most about 256 KiB (one
+/// reused buffer, so a long trace is streamed without holding its text). Exceptions thrown by
+/// the sink propagate.
+void write_trace_csv(const Trace& trace, const std::function<void(std::string_view)>& sink);
 
 /// The readings as CSV: group,rate_ref_dps,output_v,time_s,clipped (what `calibrate` reads).
 std::string readings_csv(const std::vector<Reading>& readings);

@@ -1,6 +1,7 @@
 // Shared helpers of the CLI subcommands: option values, atomic file output, JSON printing.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -26,6 +27,12 @@ Design load_design_arg(const std::string& path);
 /// Write a file atomically: a temporary file beside it, then rename. "-" writes stdout.
 /// @throws InputError naming the path when it cannot be written.
 void write_output(const std::string& path, std::string_view content);
+
+/// Write a file atomically like write_output, from text produced in pieces: `produce` is called
+/// once with a sink that appends each piece (so long outputs need not be held whole).
+/// @throws InputError naming the path when it cannot be written; whatever `produce` throws.
+void write_output_stream(const std::string& path,
+                         const std::function<void(const std::function<void(std::string_view)>&)>& produce);
 
 /// Print text to stdout in one write.
 void print(std::string_view text);

@@ -104,7 +104,9 @@ void run_simulate(const SimulateOptions& o) {
   const SimulationResult r = simulate(d, profile, so);
 
   if (!o.readings.empty()) write_output(o.readings, readings_csv(r.readings));
-  if (!o.out.empty()) write_output(o.out, trace_csv(r.trace));
+  // Streamed in 256 KiB pieces: the 10^6-sample trace is 34 MB of text.
+  if (!o.out.empty())
+    write_output_stream(o.out, [&r](const std::function<void(std::string_view)>& sink) { write_trace_csv(r.trace, sink); });
   if (o.out == "-" || o.readings == "-") return;
   if (o.json) {
     nlohmann::json groups = nlohmann::json::array();

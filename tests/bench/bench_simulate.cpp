@@ -1,6 +1,10 @@
 // Benchmarks of the time simulation: 1000 s at 1 kHz with noise (exact and odeint), trace CSV writing.
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
+#include <filesystem>
+#include <string_view>
+
 #include "gyrochain/simulate.hpp"
 
 namespace {
@@ -37,5 +41,42 @@ void BM_trace_csv_1000s(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * bytes));
 }
 BENCHMARK(BM_trace_csv_1000s)->Unit(benchmark::kMillisecond);
+
+// What `simulate --out` does: the CSV in 256 KiB pieces from one reused buffer, here counted
+// instead of written (BM_trace_csv_file_1000s adds the write to a file).
+void BM_trace_csv_stream_1000s(benchmark::State& state) {
+  const auto r = gyrochain::simulate(chain(), gyrochain::constant_profile(100.0, 1000.0), {});
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    bytes = 0;
+    gyrochain::write_trace_csv(r.trace, [&bytes](std::string_view piece) {
+      bytes += piece.size();
+      benchmark::DoNotOptimize(piece.data());
+    });
+  }
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * bytes));
+}
+BENCHMARK(BM_trace_csv_stream_1000s)->Unit(benchmark::kMillisecond);
+
+void BM_trace_csv_file_1000s(benchmark::State& state) {
+  const auto r = gyrochain::simulate(chain(), gyrochain::constant_profile(100.0, 1000.0), {});
+  const std::string path = std::filesystem::temp_directory_path() / "gyrochain_bench_trace.csv";
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    if (!f) {
+      state.SkipWithError("cannot write the temporary file");
+      break;
+    }
+    bytes = 0;
+    gyrochain::write_trace_csv(r.trace, [&](std::string_view piece) {
+      bytes += std::fwrite(piece.data(), 1, piece.size(), f);
+    });
+    std::fclose(f);
+  }
+  std::remove(path.c_str());
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * bytes));
+}
+BENCHMARK(BM_trace_csv_file_1000s)->Unit(benchmark::kMillisecond);
 
 }  // namespace
