@@ -76,6 +76,31 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& origi
       if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
     throw InputError(origin + ": line " + std::to_string(line) + ", column " + std::to_string(col) +
                      ": invalid JSON: " + detail);
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number beyond double's range (e.g. 1e999; found by fuzz_design and fuzz_profile). The
+    // library names the token but not its place: find it for the line and column.
+    const std::string what = e.what();
+    const auto q1 = what.find('\''), q2 = what.rfind('\'');
+    std::string token = q1 != std::string::npos && q2 > q1 ? what.substr(q1 + 1, q2 - q1 - 1) : std::string();
+    std::string where;
+    if (const auto at = token.empty() ? std::string::npos : text.find(token); at != std::string::npos) {
+      std::size_t line = 1, col = 1;
+      for (std::size_t i = 0; i < at; ++i) {
+        if (text[i] == '\n') {
+          ++line;
+          col = 1;
+        } else {
+          ++col;
+        }
+      }
+      where = "line " + std::to_string(line) + ", column " + std::to_string(col) + ": ";
+    }
+    if (token.size() > 40) token = token.substr(0, 37) + "...";
+    for (char& c : token)
+      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
+    throw InputError(origin + ": " + where + "invalid JSON: number " + token + " is beyond the range of a double");
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(origin + ": invalid JSON: " + std::string(e.what()).substr(0, 120));
   }
 }
 

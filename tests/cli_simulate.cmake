@@ -22,6 +22,12 @@ gyrochain_cli_test(simulate.constant 0 "\"samples\": 1001" ARGS simulate designs
 gyrochain_cli_test(simulate.ramp 0 "\"samples\": 101" ARGS simulate designs/adxrs150.json --ramp 10 --duration 0.1 --fs 1k --json)
 gyrochain_cli_test(simulate.sine 0 "\"samples\": 10001" ARGS simulate designs/adxrs150.json --sine 10:20 --duration 1 --fs 10k --json)
 gyrochain_cli_test(simulate.odeint 0 "\"stepper\": \"runge_kutta_dopri5\"" ARGS simulate designs/adxrs150.json --step 10 --duration 0.1 --method odeint --json)
+# designs/adxrs150_adc.json has a 12-bit 0-3.3 V ADC at 1 kHz: the trace gets adc_code, and the
+# noise-free null (2.5 V through the 2/3 divider: 1.6667 V) is code round(1.6667/3.3 * 4096) = 2069.
+gyrochain_cli_test(simulate.adc_design_header 0 "^time_s,rate_true_dps,rate_ref_dps,output_v,adc_code$"
+  ARGS simulate designs/adxrs150_adc.json --step 10 --duration 0.01 --out -)
+gyrochain_cli_test(simulate.adc_design_null_code 0 "^0,0,0,1\\.66[0-9]+,2069$"
+  ARGS simulate designs/adxrs150_adc.json --step 10 --duration 0.01 --no-noise --out -)
 gyrochain_cli_test(simulate.rosenbrock 0 "\"stepper\": \"rosenbrock4\"" ARGS simulate designs/adxrs150_adc.json --step 10 --duration 0.02 --method odeint --json)
 gyrochain_cli_test(simulate.clipped 0 "\"clipped_samples\": [1-9]" ARGS simulate designs/adxrs150.json --constant 250 --duration 1 --json)
 gyrochain_cli_test(simulate.off 0 "\"samples\": 11" ARGS simulate designs/adxrs150.json --constant 0 --duration 0.01 --off white_noise,clipping --json)
@@ -49,6 +55,11 @@ gyrochain_cli_test(simulate.bad_profile_freq 2 "profile_negative_frequency\\.jso
   NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --profile tests/data/bad/profile_negative_frequency.json --out ${sim_out})
 gyrochain_cli_test(simulate.bad_profile_syntax 2 "profile_truncated\\.json: "
   NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --profile tests/data/bad/profile_truncated.json --out ${sim_out})
+# Found by fuzz_profile (2026-12-14): a number beyond double's range was an internal error.
+gyrochain_cli_test(simulate.bad_profile_overflow 2 "profile_number_overflow\\.json: line 3, column 15: invalid JSON: number 1e999 is beyond the range of a double"
+  NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --profile tests/data/bad/profile_number_overflow.json --out ${sim_out})
+gyrochain_cli_test(simulate.bad_profile_fuzz_overflow 2 "profile_fuzz_number_overflow\\.json: line 1, column 1: invalid JSON: number 4444444444444444444444444e44444444444\\.\\.\\. is beyond"
+  NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --profile tests/data/bad/profile_fuzz_number_overflow.json --out ${sim_out})
 gyrochain_cli_test(simulate.bad_window 2 "the averaging window \\(0\\.0001 s\\) holds no sample"
   NO_FILE ${sim_rd} ARGS simulate designs/adxrs150.json --profile tests/data/bad/simulate_empty_window.json --readings ${sim_rd})
 gyrochain_cli_test(simulate.bad_adc 2 "simulate_bad_adc\\.json: /simulation/adc/bits"
