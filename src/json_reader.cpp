@@ -50,6 +50,24 @@ std::string json_type_name(const nlohmann::json& v) {
   }
 }
 
+namespace {
+
+// "line L, column C: " of byte offset `at` in text (1-based).
+std::string line_column(const std::string& text, std::size_t at) {
+  std::size_t line = 1, col = 1;
+  for (std::size_t i = 0; i < at; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(col) + ": ";
+}
+
+}  // namespace
+
 nlohmann::json parse_json_text(const std::string& text, const std::string& origin) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InputError(origin + ": empty file (expected a JSON object)");
@@ -57,16 +75,7 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& origi
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     // Locate the byte offset ourselves: the library's text carries its own prefix.
-    std::size_t line = 1, col = 1;
-    const std::size_t end = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
-    for (std::size_t i = 0; i < end; ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        col = 1;
-      } else {
-        ++col;
-      }
-    }
+    const std::string where = line_column(text, std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size()));
     std::string what = e.what();
     const auto pos = what.find("syntax error while parsing");
     std::string detail = pos != std::string::npos ? what.substr(pos) : std::string("malformed JSON");
@@ -74,8 +83,7 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& origi
     // Keep the message on one line and printable: the "last read" text may be binary junk.
     for (char& c : detail)
       if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
-    throw InputError(origin + ": line " + std::to_string(line) + ", column " + std::to_string(col) +
-                     ": invalid JSON: " + detail);
+    throw InputError(origin + ": " + where + "invalid JSON: " + detail);
   } catch (const nlohmann::json::out_of_range& e) {
     // A number beyond double's range (e.g. 1e999; found by fuzz_design and fuzz_profile). The
     // library names the token but not its place: find it for the line and column.
@@ -83,18 +91,8 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& origi
     const auto q1 = what.find('\''), q2 = what.rfind('\'');
     std::string token = q1 != std::string::npos && q2 > q1 ? what.substr(q1 + 1, q2 - q1 - 1) : std::string();
     std::string where;
-    if (const auto at = token.empty() ? std::string::npos : text.find(token); at != std::string::npos) {
-      std::size_t line = 1, col = 1;
-      for (std::size_t i = 0; i < at; ++i) {
-        if (text[i] == '\n') {
-          ++line;
-          col = 1;
-        } else {
-          ++col;
-        }
-      }
-      where = "line " + std::to_string(line) + ", column " + std::to_string(col) + ": ";
-    }
+    if (const auto at = token.empty() ? std::string::npos : text.find(token); at != std::string::npos)
+      where = line_column(text, at);
     if (token.size() > 40) token = token.substr(0, 37) + "...";
     for (char& c : token)
       if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';

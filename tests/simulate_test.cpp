@@ -205,15 +205,7 @@ TEST_CASE("ngspice transient agrees with the simulation on a step", "[simulate][
   std::ofstream(tmp.file("deck.cir")) << spice_deck(d, so);
   std::string out;
   REQUIRE(test::run_command("cd " + tmp.path.string() + " && ngspice -b deck.cir 2>&1", out) == 0);
-  std::istringstream in(slurp(tmp.file("out.txt")));
-  std::string header;
-  std::getline(in, header);
-  std::vector<double> ts, vs;
-  double t = 0.0, v = 0.0;
-  while (in >> t >> v) {
-    ts.push_back(t);
-    vs.push_back(v);
-  }
+  const auto [ts, vs] = test::read_wrdata(tmp.file("out.txt"));
   REQUIRE(ts.size() > 100);
   // The simulation at fs = 1/STEP with the step at sample 1 is the deck's PWL(0 0 STEP rate).
   const std::size_t count = static_cast<std::size_t>(std::llround(stop / step)) + 1;

@@ -102,15 +102,7 @@ TEST_CASE("ngspice transient of a profile's PWL agrees with the exact simulation
     std::ofstream(tmp.file("deck.cir")) << spice_deck(d, so);
     std::string out;
     REQUIRE(test::run_command("cd " + tmp.path.string() + " && ngspice -b deck.cir 2>&1", out) == 0);
-    std::ifstream in(tmp.file("out.txt"));
-    std::string header;
-    std::getline(in, header);
-    std::vector<double> ts, vs;
-    double t = 0.0, v = 0.0;
-    while (in >> t >> v) {
-      ts.push_back(t);
-      vs.push_back(v);
-    }
+    const auto [ts, vs] = test::read_wrdata(tmp.file("out.txt"));
     const std::size_t count = static_cast<std::size_t>(std::floor(p.duration_s / step + 1e-9)) + 1;
     std::vector<double> u(count);
     for (std::size_t k = 0; k < count; ++k) u[k] = p.rate(static_cast<double>(k) / (1.0 / step));

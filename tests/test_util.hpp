@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -40,6 +42,20 @@ inline int run_command(const std::string& cmd, std::string& out) {
 inline bool have_program(const std::string& name) {
   std::string out;
   return run_command("command -v " + name + " >/dev/null 2>&1", out) == 0;
+}
+
+/// The (time, value) columns of an ngspice `wrdata` file with `set wr_vecnames` (header row).
+inline std::pair<std::vector<double>, std::vector<double>> read_wrdata(const std::string& path) {
+  std::ifstream in(path);
+  std::string header;
+  std::getline(in, header);
+  std::vector<double> ts, vs;
+  double t = 0.0, v = 0.0;
+  while (in >> t >> v) {
+    ts.push_back(t);
+    vs.push_back(v);
+  }
+  return {ts, vs};
 }
 
 /// A fresh temporary directory, removed when the object dies.

@@ -39,35 +39,6 @@ std::vector<std::string> split_colon(const std::string& option, const std::strin
 
 Design load_design_arg(const std::string& path) { return load_design(path); }
 
-void write_output(const std::string& path, std::string_view content) {
-  if (path == "-") {
-    print(content);
-    return;
-  }
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  std::error_code ec;
-  if (fs::is_directory(target, ec)) throw InputError(path + ": is a directory");
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  if (!fs::is_directory(dir, ec)) throw InputError(path + ": directory " + dir.string() + " does not exist");
-  const fs::path tmp = dir / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot be written");
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.close();
-    if (!out) {
-      fs::remove(tmp, ec);
-      throw InputError(path + ": write failed");
-    }
-  }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw InputError(path + ": cannot be written");
-  }
-}
-
 void write_output_stream(const std::string& path,
                          const std::function<void(const std::function<void(std::string_view)>&)>& produce) {
   if (path == "-") {
@@ -103,6 +74,10 @@ void write_output_stream(const std::string& path,
     fs::remove(tmp, ec);
     throw InputError(path + ": cannot be written");
   }
+}
+
+void write_output(const std::string& path, std::string_view content) {
+  write_output_stream(path, [content](const std::function<void(std::string_view)>& sink) { sink(content); });
 }
 
 void print(std::string_view text) {
