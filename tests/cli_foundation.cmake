@@ -69,6 +69,9 @@ gyrochain_cli_test(bad.spice_max_step 2 "--max-step: must be > 0 s, got \"-1\"" 
 gyrochain_cli_test(bad.spice_max_step_no_tran 2 "--max-step: needs --tran" FIXED ARGS spice ${d} --max-step 1u)
 gyrochain_cli_test(bad.spice_tran_samples 2 "--tran: 1000000 s at 1e-6 s is more than 1e7 samples" FIXED
   ARGS spice ${d} --tran 1u:1e6 --profile ${CMAKE_SOURCE_DIR}/designs/profiles/paper_table1.json)
+# The CSV header goes out only after the limits are checked (stdout stays empty on the error).
+gyrochain_cli_test(bad.response_csv_reversed 2 "--from: must not exceed --to" FIXED
+  ARGS response ${d} --from 10 --to 1 --points 5 --csv)
 gyrochain_cli_test(bad.spice_out_dir 2 "no/such/dir/deck.cir: directory no/such/dir does not exist" FIXED
   NO_FILE no/such/dir/deck.cir ARGS spice ${d} --out no/such/dir/deck.cir)
 gyrochain_cli_test(bad.spice_bad_design_no_file 2 "design_negative_cout.json" FIXED

@@ -60,6 +60,11 @@ gyrochain_cli_test(simulate.bad_profile_overflow 2 "profile_number_overflow\\.js
   NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --profile tests/data/bad/profile_number_overflow.json --out ${sim_out})
 gyrochain_cli_test(simulate.bad_profile_fuzz_overflow 2 "profile_fuzz_number_overflow\\.json: line 1, column 1: invalid JSON: number 4444444444444444444444444e44444444444\\.\\.\\. is beyond"
   NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --profile tests/data/bad/profile_fuzz_number_overflow.json --out ${sim_out})
+# A bad --out must not leave the --readings file behind (both paths are checked first).
+set(sim_rd_left ${CMAKE_CURRENT_BINARY_DIR}/sim_readings_left.csv)
+gyrochain_cli_test(simulate.bad_out_keeps_no_readings 2 "no/such/dir/t.csv: directory no/such/dir does not exist" FIXED
+  NO_FILE ${sim_rd_left} ARGS simulate designs/adxrs150.json --profile designs/profiles/paper_table1.json
+  --readings ${sim_rd_left} --out no/such/dir/t.csv)
 gyrochain_cli_test(simulate.bad_window 2 "the averaging window \\(0\\.0001 s\\) holds no sample"
   NO_FILE ${sim_rd} ARGS simulate designs/adxrs150.json --profile tests/data/bad/simulate_empty_window.json --readings ${sim_rd})
 gyrochain_cli_test(simulate.bad_adc 2 "simulate_bad_adc\\.json: /simulation/adc/bits"

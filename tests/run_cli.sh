@@ -44,6 +44,7 @@ else
   [ "$lines" -eq 1 ] || fail "stderr has $lines lines, expected exactly 1"
   grep -q '^gyrochain: error: ' "$err" || fail "stderr does not start with 'gyrochain: error: '"
   grep "$grepmode" -q -- "$regex" "$err" || fail "stderr does not match /$regex/"
+  [ ! -s "$out" ] || fail "stdout is not empty on an error"
 fi
 if [ -n "$nofile" ] && [ -e "$nofile" ]; then fail "output file $nofile was left behind"; fi
 exit 0

@@ -39,6 +39,16 @@ std::vector<std::string> split_colon(const std::string& option, const std::strin
 
 Design load_design_arg(const std::string& path) { return load_design(path); }
 
+void check_output_path(const std::string& path) {
+  if (path == "-") return;
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  std::error_code ec;
+  if (fs::is_directory(target, ec)) throw InputError(path + ": is a directory");
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir, ec)) throw InputError(path + ": directory " + dir.string() + " does not exist");
+}
+
 void write_output_stream(const std::string& path,
                          const std::function<void(const std::function<void(std::string_view)>&)>& produce) {
   if (path == "-") {
@@ -46,12 +56,11 @@ void write_output_stream(const std::string& path,
     std::fflush(stdout);
     return;
   }
+  check_output_path(path);
   namespace fs = std::filesystem;
   const fs::path target(path);
-  std::error_code ec;
-  if (fs::is_directory(target, ec)) throw InputError(path + ": is a directory");
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  if (!fs::is_directory(dir, ec)) throw InputError(path + ": directory " + dir.string() + " does not exist");
+  std::error_code ec;
   const fs::path tmp = dir / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);

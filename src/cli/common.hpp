@@ -28,6 +28,11 @@ Design load_design_arg(const std::string& path);
 /// @throws InputError naming the path when it cannot be written.
 void write_output(const std::string& path, std::string_view content);
 
+/// The checks write_output makes before writing: for a command with several outputs, call it on
+/// each first, so that a bad second path does not leave the first file behind.
+/// @throws InputError when path is a directory or its directory does not exist ("-" passes).
+void check_output_path(const std::string& path);
+
 /// Write a file atomically like write_output, from text produced in pieces: `produce` is called
 /// once with a sink that appends each piece (so long outputs need not be held whole).
 /// @throws InputError naming the path when it cannot be written; whatever `produce` throws.

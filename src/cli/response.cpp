@@ -32,9 +32,21 @@ struct ResponseOptions {
 constexpr std::size_t csv_block = 1024;
 constexpr std::size_t csv_row_room = 5 * (shortest_max_chars + 1);
 
+constexpr std::string_view csv_header = "frequency_hz,gain_v_per_dps,magnitude_db,phase_deg,group_delay_s\n";
+
+struct CsvStream {
+  std::unique_ptr<char[]> buffer = std::make_unique_for_overwrite<char[]>(csv_header.size() + csv_block * csv_row_room);
+  bool header_written = false;  // the header goes out with the first block, after the limits are checked
+};
+
 void write_csv_block(void* context, const ResponsePoint* pts, std::size_t count) {
-  char* const begin = static_cast<char*>(context);
+  auto& stream = *static_cast<CsvStream*>(context);
+  char* const begin = stream.buffer.get();
   char* p = begin;
+  if (!stream.header_written) {
+    p = std::copy(csv_header.begin(), csv_header.end(), p);
+    stream.header_written = true;
+  }
   for (std::size_t i = 0; i < count; ++i) {
     const auto& pt = pts[i];
     p = write_shortest(p, pt.frequency_hz);
@@ -60,9 +72,8 @@ void run_response(const ResponseOptions& o) {
   const Design d = load_design_arg(o.design);
   const Transfer tf(chain_state_space(d), 0);
   if (o.csv) {
-    print("frequency_hz,gain_v_per_dps,magnitude_db,phase_deg,group_delay_s\n");
-    const auto buf = std::make_unique_for_overwrite<char[]>(csv_block * csv_row_room);
-    sweep_blocks(tf, from, to, o.points, write_csv_block, buf.get(), csv_block);
+    CsvStream stream;
+    sweep_blocks(tf, from, to, o.points, write_csv_block, &stream, csv_block);
     return;
   }
   const auto pts = sweep(tf, from, to, o.points);

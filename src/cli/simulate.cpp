@@ -103,6 +103,10 @@ void run_simulate(const SimulateOptions& o) {
   const Design d = load_design_arg(o.design);
   const SimulationResult r = simulate(d, profile, so);
 
+  if (!o.readings.empty() && !o.out.empty()) {  // both paths checked before either file is written
+    check_output_path(o.readings);
+    check_output_path(o.out);
+  }
   if (!o.readings.empty()) write_output(o.readings, readings_csv(r.readings));
   // Streamed in 256 KiB pieces: the 10^6-sample trace is 34 MB of text.
   if (!o.out.empty())
