@@ -202,10 +202,9 @@ TEST_CASE("ngspice transient agrees with the simulation on a step", "[simulate][
   so.spice_options = "reltol=1e-8 interp";
   so.ideal_opamp_gain = 1e7;
   so.wrdata_file = tmp.file("out.txt");
-  std::ofstream(tmp.file("deck.cir")) << spice_deck(d, so);
+  std::vector<double> ts, vs;
   std::string out;
-  REQUIRE(test::run_command("cd " + tmp.path.string() + " && ngspice -b deck.cir 2>&1", out) == 0);
-  const auto [ts, vs] = test::read_wrdata(tmp.file("out.txt"));
+  REQUIRE(test::run_ngspice(tmp, spice_deck(d, so), ts, vs, out));
   REQUIRE(ts.size() > 100);
   // The simulation at fs = 1/STEP with the step at sample 1 is the deck's PWL(0 0 STEP rate).
   const std::size_t count = static_cast<std::size_t>(std::llround(stop / step)) + 1;

@@ -99,10 +99,9 @@ TEST_CASE("ngspice transient of a profile's PWL agrees with the exact simulation
     so.spice_options = c.options;
     so.ideal_opamp_gain = 1e7;
     so.wrdata_file = tmp.file("out.txt");
-    std::ofstream(tmp.file("deck.cir")) << spice_deck(d, so);
+    std::vector<double> ts, vs;
     std::string out;
-    REQUIRE(test::run_command("cd " + tmp.path.string() + " && ngspice -b deck.cir 2>&1", out) == 0);
-    const auto [ts, vs] = test::read_wrdata(tmp.file("out.txt"));
+    REQUIRE(test::run_ngspice(tmp, spice_deck(d, so), ts, vs, out));
     const std::size_t count = static_cast<std::size_t>(std::floor(p.duration_s / step + 1e-9)) + 1;
     std::vector<double> u(count);
     for (std::size_t k = 0; k < count; ++k) u[k] = p.rate(static_cast<double>(k) / (1.0 / step));

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 #include <utility>
 #include <string>
 #include <vector>
@@ -71,5 +72,16 @@ struct TempDir {
   }
   std::string file(const std::string& name) const { return (path / name).string(); }
 };
+
+/// Write `deck` to DIR/deck.cir, run `ngspice -b` on it in DIR, and read the `wrdata` file
+/// DIR/out.txt that the deck names (SpiceOptions::wrdata_file = dir.file("out.txt")).
+/// Returns false (with ngspice's output in `log`) when ngspice fails.
+inline bool run_ngspice(const TempDir& dir, const std::string& deck, std::vector<double>& ts,
+                        std::vector<double>& vs, std::string& log) {
+  std::ofstream(dir.file("deck.cir")) << deck;
+  if (run_command("cd " + dir.path.string() + " && ngspice -b deck.cir 2>&1", log) != 0) return false;
+  std::tie(ts, vs) = read_wrdata(dir.file("out.txt"));
+  return true;
+}
 
 }  // namespace gyrochain::test
