@@ -42,18 +42,34 @@ struct DopriSystem {
 using UVector = boost::numeric::ublas::vector<double>;
 using UMatrix = boost::numeric::ublas::matrix<double>;
 
+// rosenbrock4 sees the autonomous system z = [x; r], z' = [A x + b0 + b1 r; slope], with df/dt = 0.
+// Boost 1.74's rosenbrock4 has the wrong sign on its fourth time-derivative coefficient (d4 is
+// +0.0362, Hairer and Wanner's RODAS has -0.0362), so a non-zero df/dt makes it first order: on the
+// ADXRS150 chain with a ramp input, fixed steps of 1e-5, 1e-6 and 1e-7 s gave errors of 2e-5, 2e-6
+// and 2e-7 V. Carried as a state, the input enters through the Jacobian and the method keeps its
+// order 4 (3e-13 V at the same steps). See docs/simulation.md.
 struct RosenbrockSystem {
   const FohSystem* s;
-  void operator()(const UVector& x, UVector& dx, double t) const { s->deriv(x, dx, t); }
+  void operator()(const UVector& z, UVector& dz, double) const {
+    const Eigen::Index n = s->a->rows();
+    const double r = z[static_cast<std::size_t>(n)];
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double v = s->b0(i) + s->b1(i) * r;
+      for (Eigen::Index j = 0; j < n; ++j) v += (*s->a)(i, j) * z[static_cast<std::size_t>(j)];
+      dz[static_cast<std::size_t>(i)] = v;
+    }
+    dz[static_cast<std::size_t>(n)] = s->slope;
+  }
 };
 struct RosenbrockJacobian {
   const FohSystem* s;
   void operator()(const UVector&, UMatrix& j, double, UVector& dfdt) const {
-    const Eigen::Index n = s->a->rows();
-    for (Eigen::Index r = 0; r < n; ++r) {
-      for (Eigen::Index c = 0; c < n; ++c)
-        j(static_cast<std::size_t>(r), static_cast<std::size_t>(c)) = (*s->a)(r, c);
-      dfdt[static_cast<std::size_t>(r)] = s->b1(r) * s->slope;
+    const auto n = static_cast<std::size_t>(s->a->rows());
+    for (std::size_t r = 0; r <= n; ++r) {
+      for (std::size_t c = 0; c <= n; ++c)
+        j(r, c) = r == n ? 0.0 : c == n ? s->b1(static_cast<Eigen::Index>(r))
+                                         : (*s->a)(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c));
+      dfdt[r] = 0.0;
     }
   }
 };
@@ -86,6 +102,8 @@ void integrate_samples(Stepper stepper, State x, System system, FohSystem& foh, 
     foh.tk = tk;
     foh.rk = r[k];
     foh.slope = (r[k + 1] - r[k]) / (tn - tk);
+    // rosenbrock4's state carries the input (see RosenbrockSystem): set it exactly at each sample.
+    if (x.size() > static_cast<std::size_t>(n)) x[static_cast<std::size_t>(n)] = r[k];
     // Restart at each sample instant, so no step straddles a kink of the input.
     stepper.initialize(x, tk, std::min(dt, tn - tk));
     long steps = 0;
@@ -121,10 +139,10 @@ Eigen::MatrixXd simulate_odeint(const Eigen::MatrixXd& a, const Eigen::MatrixXd&
   const bool stiff = fastest / fs > 50.0;
   if (stepper) *stepper = stiff ? "rosenbrock4" : "runge_kutta_dopri5";
   if (stiff) {
-    UVector x(static_cast<std::size_t>(n));
+    UVector x(static_cast<std::size_t>(n) + 1);
     for (Eigen::Index j = 0; j < n; ++j) x[static_cast<std::size_t>(j)] = x0(j);
-    // rosenbrock4 needs tighter tolerances than dopri5 for the same agreement (docs/simulation.md).
-    auto st = odeint::make_dense_output(1e-15, 1e-14, odeint::rosenbrock4<double>());
+    x[static_cast<std::size_t>(n)] = r[0];
+    auto st = odeint::make_dense_output(odeint_abs_tol, odeint_rel_tol, odeint::rosenbrock4<double>());
     integrate_samples(st, x, std::make_pair(RosenbrockSystem{&foh}, RosenbrockJacobian{&foh}), foh, ss, r, fs, out);
   } else {
     std::vector<double> x(x0.data(), x0.data() + n);

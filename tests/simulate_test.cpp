@@ -158,14 +158,14 @@ TEST_CASE("odeint agrees with the exact discretization to 1e-9 V", "[simulate]")
   exact.effects.disable_random();
   ode.effects.disable_random();
   ode.method = Integrator::odeint;
-  auto compare = [&](const Design& dd, const Profile& p, const std::string& stepper, double tol = 1e-9) {
+  auto compare = [&](const Design& dd, const Profile& p, const std::string& stepper) {
     const SimulationResult a = simulate(dd, p, exact), b = simulate(dd, p, ode);
     CHECK(b.stepper == stepper);
     double worst = 0.0;
     for (std::size_t k = 0; k < a.trace.size(); ++k)
       worst = std::max(worst, std::abs(a.trace.output_v[k] - b.trace.output_v[k]));
     INFO(to_string(p.kind) << ": max difference " << worst << " V");
-    CHECK(worst < tol);
+    CHECK(worst < 1e-9);
   };
   compare(d, step_profile(100.0, 0.3), "runge_kutta_dopri5");
   compare(d, sine_profile(50.0, 20.0, 0.3), "runge_kutta_dopri5");
@@ -175,11 +175,17 @@ TEST_CASE("odeint agrees with the exact discretization to 1e-9 V", "[simulate]")
                            "window_s": 0.02, "plateaus": [{"rate_dps": 30}, {"rate_dps": -60}, {"rate_dps": 90}]})",
                         "inline"),
           "runge_kutta_dopri5");
-  // The finite-GBW buffer (pole near 1 MHz) is stiff: rosenbrock4. Its agreement is 3e-8 V at
-  // tolerances 1e-15/1e-14 (measured), not 1e-9: a known shortfall, see docs/simulation.md.
-  // (Stepping a controlled rosenbrock4 exactly onto each sample instead of reading its dense
-  // output gives the same 3e-8 V, so the interpolation is not the cause.)
-  compare(design("adxrs150_adc"), step_profile(100.0, 0.05), "rosenbrock4", 1e-7);
+  // The finite-GBW buffer (pole near 1 MHz) is stiff: rosenbrock4, on the same four inputs.
+  // (Before the input was carried as a state, Boost 1.74's rosenbrock4 agreed to only 3e-8 V here.)
+  const Design adc = design("adxrs150_adc");
+  compare(adc, step_profile(100.0, 0.05), "rosenbrock4");
+  compare(adc, sine_profile(50.0, 20.0, 0.05), "rosenbrock4");
+  compare(adc, ramp_profile(200.0, 0.05), "rosenbrock4");
+  compare(adc,
+          parse_profile(R"({"type": "schedule", "settle_s": 0.01, "readings": 1, "interval_s": 0.01,
+                           "window_s": 0.005, "plateaus": [{"rate_dps": 30}, {"rate_dps": -60}]})",
+                        "inline"),
+          "rosenbrock4");
 }
 
 TEST_CASE("ngspice transient agrees with the simulation on a step", "[simulate][spice]") {
