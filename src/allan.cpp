@@ -444,10 +444,13 @@ AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>&
   }
   if (dominant[2] >= 2) r.rrw = std::sqrt(3.0 * best[2]);  // Eq. 6.8: the +1/2 line read at tau = 3 s
   if (dominant[1] >= 2) {
-    // Eq. 6.7: the flat minimum of the curve divided by sqrt(2 ln 2 / pi) = 0.664.
+    // Eq. 6.7: the flat level sqrt(C) of the fit divided by sqrt(2 ln 2 / pi) = 0.664. Not the
+    // lowest point: on a flat floor that is the most negative of many scattered points, low by
+    // up to the scatter of the longest tau (docs/calibration.md). The lowest point is reported too.
+    r.bias_instability = std::sqrt(best[1]) / 0.664;
     const auto it = std::min_element(fit_points.begin(), fit_points.end(),
                                      [](const AllanPoint* a, const AllanPoint* b) { return a->adev < b->adev; });
-    r.bias_instability = (*it)->adev / 0.664;
+    r.adev_min = (*it)->adev;
     r.bias_instability_tau_s = (*it)->tau_s;
   }
   return r;

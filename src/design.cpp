@@ -73,10 +73,14 @@ Component read_external(const JsonReader& parent, const std::string& key, Unit u
 }
 
 Part read_part(const JsonReader& r) {
+  if (r.has("bias_correlation_s"))
+    r.fail("bias_correlation_s",
+           "no longer used: the bias instability is now a flicker floor, and its upper end is "
+           "bias_floor_tau_max_s (designs/README.md)");
   r.allow_only({"model", "source", "supply_v", "vref_v", "sensitivity_mv_per_dps",
                 "sensitivity_tolerance_percent", "null_v", "null_tolerance_v", "output_min_v",
                 "output_max_v", "noise_density_dps_per_rthz", "range_dps", "rate_limit_dps",
-                "internal", "bias_instability_dps", "bias_correlation_s",
+                "internal", "bias_instability_dps", "bias_floor_tau_max_s",
                 "rate_random_walk_dps_per_rt_s", "null_tempco_v_per_k",
                 "sensitivity_tempco_percent_per_k", "nonlinearity_percent_fs"});
   Part p;
@@ -99,7 +103,7 @@ Part read_part(const JsonReader& r) {
   p.rate_limit_dps = r.number_or("rate_limit_dps", Unit::dps, 4.0 * p.range_dps,
                                  Range{p.range_dps, 1e6, false, false});
   p.bias_instability_dps = r.number_or("bias_instability_dps", Unit::dps, 0.0, Range::non_negative(100.0));
-  p.bias_correlation_s = r.number_or("bias_correlation_s", Unit::second, 100.0, Range::positive(1e7));
+  p.bias_floor_tau_max_s = r.number_or("bias_floor_tau_max_s", Unit::second, 1000.0, Range::positive(1e7));
   p.rate_random_walk_dps_per_rt_s =
       r.number_or("rate_random_walk_dps_per_rt_s", Unit::none, 0.0, Range::non_negative(100.0));
   p.null_tempco_v_per_k = r.number_or("null_tempco_v_per_k", Unit::none, 0.0, Range::closed(-1.0, 1.0));

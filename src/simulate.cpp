@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <numbers>
 #include <random>
 #include <thread>
 
@@ -109,8 +110,69 @@ class GaussMarkov {
   Normal normal_;
 };
 
-// ADEV peak of a Gauss-Markov process of unit rms (at tau = 1.89 T), Eq. 4.8.
-constexpr double gauss_markov_adev_peak = 0.61736;
+// The flicker bias of Eq. 4.8: the sum of the Gauss-Markov terms of bias_flicker_terms, each
+// updated as GaussMarkov is, all drawing from one normal stream (term by term within a sample).
+class FlickerBias {
+ public:
+  FlickerBias(const std::vector<GaussMarkovTerm>& terms, double h_s, Normal normal) : normal_(std::move(normal)) {
+    for (const GaussMarkovTerm& t : terms) {
+      a_.push_back(std::exp(-h_s / t.tau_s));
+      q_.push_back(t.sigma_dps * std::sqrt(-std::expm1(-2.0 * h_s / t.tau_s)));
+      x_.push_back(t.sigma_dps * normal_());  // each term starts in its stationary distribution
+    }
+  }
+  bool on() const { return !x_.empty(); }
+  double next() {
+    double v = 0.0;
+    for (std::size_t i = 0; i < x_.size(); ++i) {
+      v += x_[i];
+      x_[i] = a_[i] * x_[i] + q_[i] * normal_();
+    }
+    return v;
+  }
+
+ private:
+  std::vector<double> a_, q_, x_;
+  Normal normal_;
+};
+
+}  // namespace
+
+std::vector<GaussMarkovTerm> bias_flicker_terms(double b_dps, double tau_max_s, double fs) {
+  if (!(b_dps >= 0.0) || !std::isfinite(b_dps)) throw InputError("bias instability must be >= 0 deg/s");
+  if (!(tau_max_s > 0.0) || !std::isfinite(tau_max_s)) throw InputError("bias_floor_tau_max_s must be > 0 s");
+  if (!(fs > 0.0) || !std::isfinite(fs)) throw InputError("sample rate must be > 0 Hz");
+  std::vector<GaussMarkovTerm> terms;
+  if (b_dps == 0.0) return terms;
+  // One term per decade of correlation time, of equal variance q^2: their PSDs sum to
+  // q^2 / (2 ln 10 f) (two-sided) between the end terms, which is IEEE 952's B^2 / (2 pi f) for
+  // q^2 = B^2 ln 10 / pi (Eq. 4.8). The top term at 10 tau_max keeps the floor up to tau_max.
+  const double sigma = b_dps * std::sqrt(std::log(10.0) / std::numbers::pi);
+  const double top = 10.0 * tau_max_s;
+  // Down to the first term at or below one sample, 1/fs.
+  const int count = 1 + std::max(0, static_cast<int>(std::ceil(std::log10(top * fs) - 1e-9)));
+  for (int i = 0; i < count; ++i) terms.push_back({sigma, top * std::pow(10.0, -i)});
+  return terms;
+}
+
+double gauss_markov_adev(const std::vector<GaussMarkovTerm>& terms, double tau_s) {
+  double avar = 0.0;
+  for (const GaussMarkovTerm& t : terms) {
+    const double x = tau_s / t.tau_s;
+    // sigma^2 (2x - 3 + 4 e^-x - e^-2x) / x^2 with x = tau/T; the bracket is 2x + 4 expm1(-x) -
+    // expm1(-2x), and below x = 0.01 its series x^3 (2/3 - x/2 + 7x^2/30 - x^3/12) avoids the
+    // cancellation (truncation ~ x^4 relative).
+    double bracket;
+    if (x < 0.01)
+      bracket = x * x * x * (2.0 / 3.0 - x / 2.0 + 7.0 * x * x / 30.0 - x * x * x / 12.0);
+    else
+      bracket = 2.0 * x + 4.0 * std::expm1(-x) - std::expm1(-2.0 * x);
+    avar += t.sigma_dps * t.sigma_dps * bracket / (x * x);
+  }
+  return std::sqrt(avar);
+}
+
+namespace {
 
 // Shortest round-trip text (numfmt.hpp, Dragonbox rather than std::to_chars, for speed).
 void append_number(std::string& out, double v) { append_shortest(out, v); }
@@ -299,11 +361,12 @@ class InputSource {
         temp_(fx.temperature && (part.null_tempco_v_per_k != 0.0 || part.sensitivity_tempco_percent_per_k != 0.0)),
         jitter_(fx.table_jitter ? design.simulation.table.rate_jitter_dps : 0.0),
         quantum_(fx.photogate ? design.simulation.table.photogate_resolution_dps : 0.0),
-        bias_sigma_(fx.bias_instability ? part.bias_instability_dps / gauss_markov_adev_peak : 0.0),
         rrw_step_(fx.rate_random_walk ? part.rate_random_walk_dps_per_rt_s * std::sqrt(1.0 / fs) : 0.0),
         constant_(profile.kind == ProfileKind::constant),
         walk_(seed, 3),
-        bias_(bias_sigma_, part.bias_correlation_s, 1.0 / fs, Normal(seed, 2)),
+        bias_(fx.bias_instability ? bias_flicker_terms(part.bias_instability_dps, part.bias_floor_tau_max_s, fs)
+                                  : std::vector<GaussMarkovTerm>{},
+              1.0 / fs, Normal(seed, 2)),
         table_(jitter_, design.simulation.table.jitter_correlation_s, 1.0 / fs, Normal(seed, 4)) {}
 
   bool white() const { return white_sigma_ > 0.0; }
@@ -324,7 +387,7 @@ class InputSource {
             part_.null_tempco_v_per_k * dt_k / part_.sensitivity_v_per_dps;
       }
       if (nl_ != 0.0) v += nl_ * true_rate * true_rate;
-      if (bias_sigma_ > 0.0) v += bias_.next();
+      if (bias_.on()) v += bias_.next();
       if (rrw_step_ > 0.0) {
         v += rrw_;
         rrw_ += rrw_step_ * walk_();
@@ -342,10 +405,11 @@ class InputSource {
   double fs_;
   double white_sigma_, nl_;
   bool temp_;
-  double jitter_, quantum_, bias_sigma_, rrw_step_;
+  double jitter_, quantum_, rrw_step_;
   bool constant_;
   Normal walk_;
-  GaussMarkov bias_, table_;
+  FlickerBias bias_;
+  GaussMarkov table_;
   double rrw_ = 0.0;
 };
 

@@ -125,22 +125,16 @@ TEST_CASE("round trip: white noise plus rate random walk gives N and K", "[allan
 
 // The brief's round trip for the bias instability, through the simulator: white noise plus the
 // part's `bias_instability_dps` B (designs/README.md), then the Allan analysis must give B back.
-// Tolerance 15 %: with 10^4 s of record the hump at 1.89 T = 9.5 s has about 1000 clusters, where
-// one OADEV point scatters by about 1/sqrt(2 edf) ~ 2 %, and the flat minimum is read at a point of
-// at least 4 clusters (scatter up to ~15 % for a flat floor read at long tau).
-//
-// KNOWN DISCREPANCY, reported, so the test is tagged [!shouldfail] (it passes while the check below
-// fails; remove the tag when it holds). The simulator models B as one Gauss-Markov bias whose ADEV
-// *peak* is B (docs/theory.md Eq. 4.8); beyond the peak the ADEV falls as tau^-1/2, so the curve
-// has no flat floor, and its minimum runs to the longest tau with 4 clusters. Measured with this
-// test's settings (seeds 1-5): bias_instability = 0.0015-0.0022 deg/s at tau = 1638 s for B = 0.01,
-// i.e. 78-85 % low. Even read at the hump, Eq. 6.7 (floor / 0.664) would give B / 0.664 = 1.51 B,
-// because the simulator's B is an ADEV value and IEEE 952's B is 1/0.664 times the floor.
-TEST_CASE("round trip: white noise plus the simulator's bias instability gives B", "[allan][simulate][!shouldfail]") {
+// The simulator's bias is a flicker floor of 0.664 B (within 3 % of it, analytically, from 10
+// samples to bias_floor_tau_max_s: docs/theory.md Eq. 4.8), here to 10^4 s, the whole record.
+// Eq. 6.7 reads B from the fitted flat term. Measured with these settings, seeds 1-10: 1.022 B to
+// 1.061 B (high because the sampled short-T terms raise the curve at tau below 1 s, where the
+// points weigh most); the lowest point alone ranged from 0.40 B to 1.06 B. Tolerance 15 %.
+TEST_CASE("round trip: white noise plus the simulator's bias instability gives B", "[allan][simulate]") {
   Design d = load_design(std::string(GYROCHAIN_SOURCE_DIR) + "/designs/adxrs150.json");
   const double b = 0.01, fs = 10.0;
   d.part.bias_instability_dps = b;
-  d.part.bias_correlation_s = 5.0;
+  d.part.bias_floor_tau_max_s = 1e4;
   d.part.noise_density_dps_per_rthz = 0.01;
   SimulationOptions o;
   o.sample_rate_hz = fs;  // 10 Hz: tau from 0.1 s; the chain's band is far above

@@ -68,7 +68,7 @@ gyrochain_cli_test(bad.calibrate_out_dir 2 "no/such/dir/cal.json: directory no/s
 gyrochain_cli_test(allan.nbs14_tau1 0 "^ +1 +91\\.229 " ARGS allan tests/data/nbs14.csv --column y --fs 1)
 gyrochain_cli_test(allan.nbs14_tau2 0 "^ +2 +85\\.953 " ARGS allan tests/data/nbs14.csv --column y --fs 1)
 gyrochain_cli_test(allan.nbs14_json 0 "\"adev_dps\": 91\\.2294" ARGS allan tests/data/nbs14.csv --column y --fs 1 --json)
-foreach(key "arw_dps_per_rt_s" "arw_deg_per_rt_h" "bias_instability_dps" "rrw_dps_per_rt_s" "ci_low_dps" "ci_high_dps"
+foreach(key "arw_dps_per_rt_s" "arw_deg_per_rt_h" "bias_instability_dps" "adev_min_dps" "rrw_dps_per_rt_s" "ci_low_dps" "ci_high_dps"
             "clusters" "tau_s" "noise_density_dps_per_rthz")
   gyrochain_cli_test(allan.json_key.${key} 0 "\"${key}\": " ARGS allan tests/data/nbs14.csv --column y --fs 1 --json)
 endforeach()

@@ -6,6 +6,7 @@
 #include <complex>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <sstream>
 
 #include <Eigen/Dense>
@@ -251,24 +252,85 @@ TEST_CASE("white noise: ADEV at 1 s and in-band rms match the density", "[simula
   CHECK(rms == Approx(n * std::sqrt(*cs.noise_bandwidth_hz)).epsilon(0.03));
 }
 
-TEST_CASE("bias instability: the ADEV peak is the configured value", "[simulate][noise]") {
+TEST_CASE("bias_flicker_terms: one Gauss-Markov term per decade, of rms B sqrt(ln 10 / pi)", "[simulate][noise]") {
+  const std::vector<GaussMarkovTerm> t = bias_flicker_terms(0.01, 100.0, 1000.0);
+  // 10 tau_max = 1000 s down to 1/fs = 1 ms: 7 decades' worth of terms.
+  REQUIRE(t.size() == 7);
+  CHECK(t.front().tau_s == Approx(1000.0));
+  CHECK(t.back().tau_s == Approx(1e-3));
+  for (const GaussMarkovTerm& g : t) CHECK(g.sigma_dps == Approx(0.01 * std::sqrt(std::log(10.0) / std::numbers::pi)));
+  CHECK(bias_flicker_terms(0.0, 100.0, 1000.0).empty());
+  CHECK(bias_flicker_terms(0.01, 0.01, 10.0).size() == 1);  // 10 tau_max = 1/fs: one term
+  // 10 tau_max = 36000 s at 1 Hz: 36000 s down to 0.36 s, the first term at or below 1 s.
+  const std::vector<GaussMarkovTerm> hourly = bias_flicker_terms(0.01, 3600.0, 1.0);
+  REQUIRE(hourly.size() == 6);
+  CHECK(hourly.back().tau_s == Approx(0.36));
+  CHECK_THROWS_AS(bias_flicker_terms(-1.0, 100.0, 1000.0), InputError);
+  CHECK_THROWS_AS(bias_flicker_terms(0.01, 0.0, 1000.0), InputError);
+  CHECK_THROWS_AS(bias_flicker_terms(0.01, 100.0, std::nan("")), InputError);
+}
+
+TEST_CASE("gauss_markov_adev: one term peaks at 0.6174 sigma at 1.89 T; the flicker sum is flat at 0.664 B",
+          "[simulate][noise]") {
+  // One term: the textbook Gauss-Markov Allan deviation, peak 0.6174 sigma at tau = 1.8926 T.
+  const std::vector<GaussMarkovTerm> one{{2.0, 3.0}};
+  CHECK(gauss_markov_adev(one, 1.8926 * 3.0) == Approx(0.6174 * 2.0).epsilon(1e-4));
+  CHECK(gauss_markov_adev(one, 1.7 * 3.0) < gauss_markov_adev(one, 1.8926 * 3.0));
+  CHECK(gauss_markov_adev(one, 2.1 * 3.0) < gauss_markov_adev(one, 1.8926 * 3.0));
+  // tau << T: sigma^2 (2/3) tau/T, the rate random walk limit (series branch below x = 0.01).
+  CHECK(gauss_markov_adev(one, 3e-6) == Approx(2.0 * std::sqrt(2.0 / 3.0 * 1e-6)).epsilon(1e-6));
+  // Continuous across x = 0.01 (tau = 0.03 s), where the series takes over: sigma(tau)/sqrt(tau)
+  // changes by about 3e-5 relative between these two points.
+  CHECK(gauss_markov_adev(one, 0.0299) / std::sqrt(0.0299) ==
+        Approx(gauss_markov_adev(one, 0.0301) / std::sqrt(0.0301)).epsilon(1e-4));
+  // tau >> T: sigma sqrt(2 T / tau), white.
+  CHECK(gauss_markov_adev(one, 3e5) == Approx(2.0 * std::sqrt(2.0 * 3.0 / 3e5)).epsilon(1e-4));
+  // The flicker sum: IEEE 952's floor sqrt(2 ln 2 / pi) B = 0.664 B within 3 % from 10 samples
+  // to tau_max (Eq. 4.8), for several fs and tau_max.
+  for (const auto [fs, tau_max] : {std::pair{1000.0, 100.0}, std::pair{10.0, 1e4}, std::pair{100.0, 1000.0},
+                                   std::pair{1.0, 3600.0}}) {
+    const double b = 0.02;
+    const std::vector<GaussMarkovTerm> t = bias_flicker_terms(b, tau_max, fs);
+    double lo = 1e9, hi = 0.0;
+    for (double tau = 10.0 / fs; tau <= tau_max * 1.0000001; tau *= std::pow(10.0, 0.05)) {
+      const double ratio = gauss_markov_adev(t, tau) / (std::sqrt(2.0 * std::log(2.0) / std::numbers::pi) * b);
+      lo = std::min(lo, ratio);
+      hi = std::max(hi, ratio);
+    }
+    INFO("fs " << fs << " Hz, tau_max " << tau_max << " s: ADEV / 0.664 B from " << lo << " to " << hi);
+    CHECK(lo > 0.97);
+    CHECK(hi < 1.03);
+  }
+}
+
+TEST_CASE("bias instability: the simulated ADEV is the flicker model's", "[simulate][noise]") {
   Design d = design("adxrs150");
   d.part.bias_instability_dps = 0.02;
-  d.part.bias_correlation_s = 0.1;
+  d.part.bias_floor_tau_max_s = 100.0;
+  SimulationOptions o;
+  o.effects.white_noise = false;
+  o.sample_rate_hz = 100.0;
+  o.seed = 3;
+  const SimulationResult r = simulate(d, constant_profile(0.0, 4000.0), o);
+  std::vector<double> rate(r.trace.size());
+  for (std::size_t k = 0; k < rate.size(); ++k) rate[k] = (r.trace.output_v[k] - 2.5) / 0.0125;
+  const std::vector<GaussMarkovTerm> terms = bias_flicker_terms(0.02, 100.0, 100.0);
+  // tau = 0.1, 1 and 10 s: 40000, 4000 and 400 clusters.
+  for (const std::size_t m : {10, 100, 1000}) {
+    const double tau = static_cast<double>(m) / 100.0;
+    INFO("tau = " << tau << " s");
+    CHECK(oadev(rate, m) == Approx(gauss_markov_adev(terms, tau)).epsilon(0.06));
+  }
+}
+
+TEST_CASE("rate random walk: sigma(tau) = K sqrt(tau/3)", "[simulate][noise]") {
+  Design w = design("adxrs150");
+  w.part.rate_random_walk_dps_per_rt_s = 0.01;
   SimulationOptions o;
   o.effects.white_noise = false;
   o.seed = 3;
-  const SimulationResult r = simulate(d, constant_profile(0.0, 600.0), o);
-  std::vector<double> rate(r.trace.size());
-  for (std::size_t k = 0; k < rate.size(); ++k) rate[k] = (r.trace.output_v[k] - 2.5) / 0.0125;
-  // Peak at tau = 1.89 T = 0.189 s.
-  CHECK(oadev(rate, 189) == Approx(0.02).epsilon(0.06));
-  Design w = d;
-  w.part.bias_instability_dps = 0.0;
-  w.part.rate_random_walk_dps_per_rt_s = 0.01;
   const SimulationResult rw = simulate(w, constant_profile(0.0, 3000.0), o);
-  for (std::size_t k = 0; k < rate.size(); ++k) rate[k] = 0.0;
-  rate.resize(rw.trace.size());
+  std::vector<double> rate(rw.trace.size());
   for (std::size_t k = 0; k < rate.size(); ++k) rate[k] = (rw.trace.output_v[k] - 2.5) / 0.0125;
   // Rate random walk: sigma(tau) = K sqrt(tau/3) at tau = 10 s (300 independent spans: +/- 10 %).
   CHECK(oadev(rate, 10000) == Approx(0.01 * std::sqrt(10.0 / 3.0)).epsilon(0.2));

@@ -27,8 +27,9 @@ struct AllanResult {
   double ci_level = 0.0;     ///< confidence level of the intervals (0.683: one sigma)
   std::vector<AllanPoint> points;
   std::optional<double> arw;                   ///< N, angle random walk (units·s^½, e.g. deg/s/sqrt(s))
-  std::optional<double> bias_instability;      ///< B = flat minimum / 0.664 (units)
-  std::optional<double> bias_instability_tau_s;///< tau of that minimum (s)
+  std::optional<double> bias_instability;      ///< B = sqrt(C) / 0.664, C the fitted flat term (units), Eq. 6.7
+  std::optional<double> adev_min;              ///< the lowest fitted point's sigma (units), with B
+  std::optional<double> bias_instability_tau_s;///< tau of that lowest point (s)
   std::optional<double> rrw;                   ///< K, rate random walk (units/s^½)
   std::optional<double> noise_density;         ///< n = sqrt(2)·N, one-sided ASD (units/sqrt(Hz)), Eq. 6.9
   std::vector<std::string> warnings;

@@ -39,8 +39,8 @@ struct Part {
   Component rsen2;                        ///< internal RSEN2 (ohm)
   Component rout;                         ///< internal ROUT (ohm)
   // Sensor non-idealities for the time simulation (docs/theory.md section 4); 0 = absent.
-  double bias_instability_dps = 0.0;      ///< Allan-deviation floor of the bias (deg/s), Eq. 4.8
-  double bias_correlation_s = 100.0;      ///< correlation time of the bias process (s), Eq. 4.8
+  double bias_instability_dps = 0.0;      ///< IEEE 952 B: the bias's ADEV floor is 0.664 B (deg/s), Eq. 4.8
+  double bias_floor_tau_max_s = 1000.0;   ///< the floor holds up to this tau (s), Eq. 4.8
   double rate_random_walk_dps_per_rt_s = 0.0;  ///< rate random walk K (deg/s/sqrt(s)), Eq. 4.9
   double null_tempco_v_per_k = 0.0;       ///< null drift at the output, per K from 25 C (V/K)
   double sensitivity_tempco_percent_per_k = 0.0;  ///< sensitivity drift (%/K from 25 C)

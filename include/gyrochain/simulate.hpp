@@ -32,7 +32,7 @@ const char* to_string(Integrator method);
 /// (part or "simulation" section); a disabled one is left out entirely.
 struct Effects {
   bool white_noise = true;       ///< rate noise of the part's density (Eq. 4.5)
-  bool bias_instability = true;  ///< Gauss-Markov bias (Eq. 4.8)
+  bool bias_instability = true;  ///< flicker bias, a sum of Gauss-Markov terms (Eq. 4.8)
   bool rate_random_walk = true;  ///< random-walk bias (Eq. 4.9)
   bool temperature = true;       ///< null and sensitivity tempcos driven by the profile's temperature (Eq. 4.7)
   bool nonlinearity = true;      ///< quadratic scale-factor nonlinearity (Eq. 4.6)
@@ -147,6 +147,23 @@ struct FohDiscretization {
 /// The FOH discretization for sample interval h_s (s), from the matrix exponential of the
 /// augmented system (Eq. 4.3). @throws NumericalError if the exponential is not finite.
 FohDiscretization discretize_foh(const StateSpace& ss, double h_s);
+
+/// One first-order Gauss-Markov term of the bias-instability model: rms (deg/s) and correlation
+/// time (s).
+struct GaussMarkovTerm {
+  double sigma_dps = 0.0;
+  double tau_s = 0.0;
+};
+
+/// The bias-instability model of Eq. 4.8: a flicker (1/f) rate noise of IEEE 952 coefficient B
+/// (Allan-deviation floor 0.664 B), built as a sum of Gauss-Markov terms with correlation times
+/// 10 tau_max, tau_max, tau_max/10, ... down to the first at or below one sample (1/fs), each of rms
+/// B sqrt(ln 10 / pi). Empty when B is 0. @throws InputError for a bad B, tau_max or fs.
+std::vector<GaussMarkovTerm> bias_flicker_terms(double b_dps, double tau_max_s, double sample_rate_hz);
+
+/// Allan deviation (deg/s) at averaging time tau_s of a sum of independent Gauss-Markov terms
+/// (the continuous-time formula of Eq. 4.8, summed over the terms).
+double gauss_markov_adev(const std::vector<GaussMarkovTerm>& terms, double tau_s);
 
 /// Outputs of `ss` (rows) at each sample (columns) for the rate input r[k] (deg/s) sampled at
 /// sample_rate_hz and joined linearly, starting from the DC steady state at r[0].

@@ -44,6 +44,7 @@ nlohmann::json allan_json(const AllanResult& r, const std::string& column) {
   j["noise_density_dps_per_rthz"] = nullable(r.noise_density);
   j["noise_density_x60_deg_per_rt_h"] = nullable(n60);
   j["bias_instability_dps"] = nullable(r.bias_instability);
+  j["adev_min_dps"] = nullable(r.adev_min);
   j["bias_instability_tau_s"] = nullable(r.bias_instability_tau_s);
   j["rrw_dps_per_rt_s"] = nullable(r.rrw);
   nlohmann::json pts = nlohmann::json::array();
@@ -98,8 +99,9 @@ void run_allan(const AllanOptions& o) {
   } else {
     out += "ARW N       - (no -1/2 slope region identified)\n";
   }
-  out += r.bias_instability ? fmt::format("bias inst.  {:.5g} deg/s (flat minimum {:.5g} deg/s at tau = {:.4g} s, / 0.664)\n",
-                                          *r.bias_instability, *r.bias_instability * 0.664, *r.bias_instability_tau_s)
+  out += r.bias_instability ? fmt::format("bias inst.  {:.5g} deg/s (fitted flat level {:.5g} deg/s / 0.664; lowest point {:.5g} deg/s at tau = {:.4g} s)\n",
+                                          *r.bias_instability, *r.bias_instability * 0.664, *r.adev_min,
+                                          *r.bias_instability_tau_s)
                             : std::string("bias inst.  - (no flat region identified)\n");
   out += r.rrw ? fmt::format("RRW K       {:.5g} deg/s/sqrt(s) (sigma(tau) = K sqrt(tau/3), read at tau = 3 s)\n", *r.rrw)
                : std::string("RRW K       - (no +1/2 slope region identified)\n");
