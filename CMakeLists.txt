@@ -58,6 +58,9 @@ target_compile_definitions(gyrochain_core PRIVATE JSON_DIAGNOSTICS=1
   GYROCHAIN_BUILD_DATA_DIR="${PROJECT_SOURCE_DIR}/designs"
   GYROCHAIN_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/gyrochain/designs")
 set_target_properties(gyrochain_core PROPERTIES OUTPUT_NAME gyrochain)
+# No fused multiply-add contraction, even under -march=native: the simulation's random stream and
+# its arithmetic are meant to give the same bits on every x86-64 machine (docs/simulation.md).
+target_compile_options(gyrochain_core PRIVATE -ffp-contract=off)
 # Boost 1.74's uBLAS (needed by Odeint's rosenbrock4) does not compile as C++20.
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/simulate_odeint.cpp PROPERTIES COMPILE_OPTIONS -std=c++17)
 

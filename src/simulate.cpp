@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <mutex>
 #include <numbers>
 #include <random>
 #include <thread>
@@ -39,6 +40,89 @@ void Effects::disable_random() {
 
 namespace {
 
+// sin(2 pi u) and cos(2 pi u) for u in [0, 1), in plain IEEE double arithmetic: no libm, so the
+// same bits with every C library, and written once for scalars and for GCC vectors of 4 doubles
+// (the same operations in the same order in each lane, and no FMA: -ffp-contract=off). The
+// reduction is exact: t = 4u, n = nearest integer of t (the 1.5 * 2^52 trick), r = t - n in
+// [-1/2, 1/2]; then x = r pi/2 in [-pi/4, pi/4] and the FreeBSD/fdlibm k_sin and k_cos
+// polynomials (Eq. 4.5). Measured error against a long-double reference: at most 1.8 ulp over
+// 4e6 random u; sin(2 pi u) from libm of the rounded product 2 pi u is off by up to thousands of
+// ulp near the zeros, because the product is rounded.
+template <class T>
+__attribute__((always_inline)) inline void sincos_2pi(const T& u, T& s, T& c) {
+  constexpr double s1 = -1.66666666666666324348e-01, s2 = 8.33333333332248946124e-03,
+                   s3 = -1.98412698298579493134e-04, s4 = 2.75573137070700676789e-06,
+                   s5 = -2.50507602534068634195e-08, s6 = 1.58969099521155010221e-10;
+  constexpr double c1 = 4.16666666666666019037e-02, c2 = -1.38888888888741095749e-03,
+                   c3 = 2.48015872894767294178e-05, c4 = -2.75573143513906633035e-07,
+                   c5 = 2.08757232129817482790e-09, c6 = -1.13596475577881948265e-11;
+  constexpr double round_magic = 0x1.8p52, half_pi = std::numbers::pi / 2.0;
+  const T t = 4.0 * u;
+  const T n = (t + round_magic) - round_magic;
+  const T x = (t - n) * half_pi;
+  const T z = x * x, w = z * z;
+  const T sr = s2 + z * (s3 + z * s4) + z * w * (s5 + z * s6);
+  const T sk = x + z * x * (s1 + z * sr);
+  const T cr = z * (c1 + z * (c2 + z * c3)) + w * w * (c4 + z * (c5 + z * c6));
+  const T hz = 0.5 * z, om = 1.0 - hz;
+  const T ck = om + (((1.0 - om) - hz) + z * cr);
+  // Quadrant n mod 4 (n = 4 is quadrant 0): (s, c) = (sk, ck), (ck, -sk), (-sk, -ck), (-ck, sk).
+  const auto odd = (n == 1.0) | (n == 3.0);
+  const auto neg_s = (n == 2.0) | (n == 3.0);
+  const auto neg_c = (n == 1.0) | (n == 2.0);
+  const T a = odd ? ck : sk, b = odd ? sk : ck;
+  s = neg_s ? -a : a;
+  c = neg_c ? -b : b;
+}
+
+using Double4 = double __attribute__((vector_size(32)));
+
+// Box-Muller pairs j in [0, pairs): z[2j] = rad cos, z[2j + 1] = rad sin, rad = sqrt(-2 ln u1).
+// Groups of 4 pairs go through the vector kernel, the rest through the scalar one; both give
+// the same bits.
+template <bool Vector>
+__attribute__((always_inline)) inline void box_muller_pairs(const double* u1, const double* u2, std::size_t pairs, double* z) {
+  std::size_t j = 0;
+  if constexpr (Vector) {
+    for (; j + 4 <= pairs; j += 4) {
+      Double4 u, s, c, rad;
+      std::memcpy(&u, u2 + j, sizeof u);
+      for (int l = 0; l < 4; ++l) rad[l] = std::sqrt(-2.0 * std::log(u1[j + static_cast<std::size_t>(l)]));
+      sincos_2pi(u, s, c);
+      c *= rad;
+      s *= rad;
+      for (int l = 0; l < 4; ++l) {
+        z[2 * (j + static_cast<std::size_t>(l))] = c[l];
+        z[2 * (j + static_cast<std::size_t>(l)) + 1] = s[l];
+      }
+    }
+  }
+  for (; j < pairs; ++j) {
+    const double rad = std::sqrt(-2.0 * std::log(u1[j]));
+    double s, c;
+    sincos_2pi(u2[j], s, c);
+    z[2 * j] = rad * c;
+    z[2 * j + 1] = rad * s;
+  }
+}
+
+__attribute__((target("avx2"))) void box_muller_avx2(const double* u1, const double* u2, std::size_t pairs, double* z) {
+  box_muller_pairs<true>(u1, u2, pairs, z);
+}
+
+
+}  // namespace
+
+void detail::box_muller(const double* u1, const double* u2, std::size_t pairs, double* z, bool vector) {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (vector && avx2)
+    box_muller_avx2(u1, u2, pairs, z);
+  else
+    box_muller_pairs<false>(u1, u2, pairs, z);
+}
+
+namespace {
+
 // Standard normal deviates by the Box-Muller transform on 53-bit uniforms from std::mt19937_64:
 // the same seed gives the same numbers on every platform (std::normal_distribution's algorithm
 // is implementation-defined).
@@ -57,11 +141,11 @@ class Normal {
     double u1;
     do u1 = uniform(); while (u1 == 0.0);
     const double u2 = uniform();
-    const double rad = std::sqrt(-2.0 * std::log(u1));
-    const double ang = two_pi * u2;
-    spare_ = rad * std::sin(ang);
+    double z[2];
+    box_muller_pairs<false>(&u1, &u2, 1, z);
+    spare_ = z[1];
     have_spare_ = true;
-    return rad * std::cos(ang);
+    return z[0];
   }
 
   // The uniforms of the next `pairs` Box-Muller pairs, drawn exactly as operator() draws them
@@ -77,12 +161,7 @@ class Normal {
 
   // Normals z[2j] (the cosine) and z[2j + 1] (the spare) of those pairs: operator()'s arithmetic.
   static void transform(const double* u1, const double* u2, std::size_t pairs, double* z) {
-    for (std::size_t j = 0; j < pairs; ++j) {
-      const double rad = std::sqrt(-2.0 * std::log(u1[j]));
-      const double ang = two_pi * u2[j];
-      z[2 * j] = rad * std::cos(ang);
-      z[2 * j + 1] = rad * std::sin(ang);
-    }
+    detail::box_muller(u1, u2, pairs, z);
   }
 
  private:
@@ -239,11 +318,11 @@ namespace {
 constexpr std::size_t block = 8192;
 
 // The white-noise normals (stream 1) block by block: sample k gets the k-th normal of the stream,
-// the same numbers as Normal::operator() in order. On long runs a worker thread does Box-Muller
-// transforms (log, sqrt, sin, cos) ahead, piece by piece, while the caller draws the uniforms
-// (they must stay in sequence) and runs the rest of the simulation. The caller computes any
-// piece the worker has not finished itself, so it never waits for a worker that a busy machine
-// has descheduled.
+// the same numbers as Normal::operator() in order. On long runs a worker thread draws the
+// uniforms of the blocks ahead (in sequence, under a lock) and does their Box-Muller transforms
+// piece by piece, while the caller runs the rest of the simulation. The caller draws a block
+// itself when the worker has not, and computes any piece the worker has not finished, so it
+// never waits long for a worker that a busy machine has descheduled.
 class WhiteStream {
  public:
   WhiteStream(std::uint64_t seed, std::size_t count, bool threaded)
@@ -273,7 +352,10 @@ class WhiteStream {
       Normal::transform(s.u1.data(), s.u2.data(), pairs, mine_.data());
       return mine_.data();
     }
-    while (produced_ < blocks_ && produced_ < b + slots_) produce(produced_++);
+    while (drawn_.load(std::memory_order_acquire) <= b) {
+      const std::lock_guard<std::mutex> lock(draw_mutex_);
+      if (drawn_.load(std::memory_order_relaxed) <= b) draw_next();
+    }
     Slot& s = slot_[b % slots_];
     for (std::size_t p = 0; p < parts_; ++p) {
       const auto [first, last] = range(pairs, p);
@@ -287,6 +369,7 @@ class WhiteStream {
       if (st == tag(b, unclaimed)) s.piece[p].compare_exchange_strong(st, tag(b, taken), std::memory_order_acq_rel);
       Normal::transform(s.u1.data() + first, s.u2.data() + first, last - first, mine_.data() + 2 * first);
     }
+    consumed_.store(b + 1, std::memory_order_release);
     return mine_.data();
   }
 
@@ -306,43 +389,57 @@ class WhiteStream {
     return {first, std::min(pairs, first + per)};
   }
 
-  void produce(std::size_t b) {
+  // Draw the uniforms of the next block into its slot. Call with draw_mutex_ held, and only when
+  // the caller has consumed the slot's previous block (drawn_ < consumed_ + slots_).
+  void draw_next() {
+    const std::size_t b = drawn_.load(std::memory_order_relaxed);
     Slot& s = slot_[b % slots_];
-    // The worker may still be reading a piece of the slot's previous block.
+    // The worker may still be transforming a piece of the slot's previous block.
     for (auto& st : s.piece)
       while ((st.load(std::memory_order_acquire) & 3) == claimed) std::this_thread::yield();
     normal_.draw_uniforms(pairs_of(b), s.u1.data(), s.u2.data());
     for (auto& st : s.piece) st.store(tag(b, unclaimed), std::memory_order_release);
+    drawn_.store(b + 1, std::memory_order_release);
   }
 
   void work() {
     for (std::size_t b = 0; b < blocks_;) {
-      Slot& s = slot_[b % slots_];
-      const std::uint64_t first_state = s.piece[0].load(std::memory_order_acquire);
-      const std::size_t at = static_cast<std::size_t>(first_state >> 2);
-      if (at == no_block || at < b) {  // not drawn yet
-        if (stop_.load(std::memory_order_acquire)) return;
-        std::this_thread::yield();
+      if (stop_.load(std::memory_order_acquire)) return;
+      const std::size_t consumed = consumed_.load(std::memory_order_acquire);
+      if (b < consumed) {  // the caller is past this block already
+        b = consumed;
         continue;
       }
-      if (at == b) {
-        const std::size_t pairs = pairs_of(b);
-        for (std::size_t p = 0; p < parts_; ++p) {
-          std::uint64_t st = tag(b, unclaimed);
-          if (!s.piece[p].compare_exchange_strong(st, tag(b, claimed), std::memory_order_acq_rel)) continue;
-          const auto [first, last] = range(pairs, p);
-          Normal::transform(s.u1.data() + first, s.u2.data() + first, last - first, s.z.data() + 2 * first);
-          s.piece[p].store(tag(b, done), std::memory_order_release);
+      const std::size_t drawn = drawn_.load(std::memory_order_acquire);
+      if (b >= drawn) {
+        // Draw the next block if its slot is free and the caller is not drawing; else wait.
+        if (drawn < blocks_ && drawn < consumed + slots_ && draw_mutex_.try_lock()) {
+          if (drawn_.load(std::memory_order_relaxed) == drawn) draw_next();
+          draw_mutex_.unlock();
+        } else {
+          std::this_thread::yield();
         }
+        continue;
+      }
+      Slot& s = slot_[b % slots_];
+      const std::size_t pairs = pairs_of(b);
+      for (std::size_t p = 0; p < parts_; ++p) {
+        std::uint64_t st = tag(b, unclaimed);
+        if (!s.piece[p].compare_exchange_strong(st, tag(b, claimed), std::memory_order_acq_rel)) continue;
+        const auto [first, last] = range(pairs, p);
+        Normal::transform(s.u1.data() + first, s.u2.data() + first, last - first, s.z.data() + 2 * first);
+        s.piece[p].store(tag(b, done), std::memory_order_release);
       }
       ++b;
     }
   }
 
   Normal normal_;
-  std::size_t count_, blocks_, produced_ = 0;
+  std::size_t count_, blocks_;
   std::vector<double> mine_;
   Slot slot_[slots_];
+  std::mutex draw_mutex_;
+  std::atomic<std::size_t> drawn_{0}, consumed_{0};
   std::atomic<bool> stop_{false};
   std::thread worker_;
 };

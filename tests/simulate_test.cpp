@@ -4,9 +4,11 @@
 
 #include <cmath>
 #include <complex>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <numbers>
+#include <random>
 #include <sstream>
 
 #include <Eigen/Dense>
@@ -250,6 +252,52 @@ TEST_CASE("white noise: ADEV at 1 s and in-band rms match the density", "[simula
   const double rms = std::sqrt(s2 / static_cast<double>(rate.size()));
   REQUIRE(cs.noise_bandwidth_hz);
   CHECK(rms == Approx(n * std::sqrt(*cs.noise_bandwidth_hz)).epsilon(0.03));
+}
+
+TEST_CASE("box_muller: gyrochain's own sin and cos of 2 pi u; the vector and scalar kernels agree bit for bit",
+          "[simulate][noise]") {
+  std::mt19937_64 gen(11);
+  const std::size_t n = 100'003;  // not a multiple of 4: the scalar tail runs too
+  std::vector<double> u1(n), u2(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    u1[j] = static_cast<double>((gen() >> 11) + 1) * 0x1.0p-53;  // (0, 1]
+    u2[j] = static_cast<double>(gen() >> 11) * 0x1.0p-53;        // [0, 1)
+  }
+  const double special[] = {0.0, 0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875, 0x1.0p-53, 1.0 - 0x1.0p-53};
+  for (std::size_t j = 0; j < std::size(special); ++j) u2[j] = special[j];
+  std::vector<double> zv(2 * n), zs(2 * n);
+  detail::box_muller(u1.data(), u2.data(), n, zv.data(), true);
+  detail::box_muller(u1.data(), u2.data(), n, zs.data(), false);
+  CHECK(std::memcmp(zv.data(), zs.data(), zv.size() * sizeof(double)) == 0);
+  // Against long double, with the argument reduced exactly (r = 4u - nearest, so the reference's
+  // own rounding of 2 pi u does not enter): error at most 2.5 ulp of the radius.
+  double worst = 0.0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double t = 4.0 * u2[j], q = std::nearbyint(t);
+    const long double x = static_cast<long double>(t - q) * (std::numbers::pi_v<long double> / 2.0L);
+    long double s = std::sin(x), c = std::cos(x);
+    for (int k = 0; k < static_cast<int>(q) % 4; ++k) {  // rotate by pi/2 per quadrant
+      const long double old_s = s;
+      s = c;
+      c = -old_s;
+    }
+    const long double rad = std::sqrt(-2.0L * std::log(static_cast<long double>(u1[j])));
+    const double ulp = std::nextafter(static_cast<double>(rad), 1e300) - static_cast<double>(rad);
+    worst = std::max(worst, static_cast<double>(std::fabs(zs[2 * j] - rad * c) / ulp));
+    worst = std::max(worst, static_cast<double>(std::fabs(zs[2 * j + 1] - rad * s) / ulp));
+  }
+  INFO("largest error " << worst << " ulp of the radius");
+  CHECK(worst < 2.5);
+  // The quadrant points are exact: u = 0, 1/4, 1/2, 3/4 give (r, 0), (0, r), (-r, 0), (0, -r).
+  const double r0 = std::sqrt(-2.0 * std::log(u1[0]));
+  CHECK(zs[0] == r0);
+  CHECK(zs[1] == 0.0);
+  CHECK(zs[2 * 2] == 0.0);
+  CHECK(zs[2 * 2 + 1] == std::sqrt(-2.0 * std::log(u1[2])));
+  CHECK(zs[2 * 4] == -std::sqrt(-2.0 * std::log(u1[4])));
+  CHECK(zs[2 * 4 + 1] == 0.0);
+  CHECK(zs[2 * 6] == 0.0);
+  CHECK(zs[2 * 6 + 1] == -std::sqrt(-2.0 * std::log(u1[6])));
 }
 
 TEST_CASE("bias_flicker_terms: one Gauss-Markov term per decade, of rms B sqrt(ln 10 / pi)", "[simulate][noise]") {

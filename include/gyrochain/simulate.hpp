@@ -216,6 +216,12 @@ struct StepComparison {
 StepComparison step_response(const Design& design, double rate_dps, double sample_rate_hz = 0.0);
 
 namespace detail {
+/// Box-Muller normals of the simulation's white noise (Eq. 4.5): for j < pairs,
+/// z[2j] = r cos(2 pi u2[j]) and z[2j + 1] = r sin(2 pi u2[j]), r = sqrt(-2 ln u1[j]), u1 in (0, 1],
+/// u2 in [0, 1). sin and cos come from gyrochain's own polynomial, not libm; `vector` picks the
+/// 4-lane AVX2 kernel when the CPU has AVX2, else the scalar one. Both give the same bits.
+void box_muller(const double* u1, const double* u2, std::size_t pairs, double* z, bool vector = true);
+
 /// Exact-path kernel used by simulate_state_space (src/simulate_exact.cpp).
 Eigen::MatrixXd simulate_exact(const StateSpace& ss, const std::vector<double>& rate_dps, double sample_rate_hz);
 /// DC steady state x = -A^-1 (b0 + b1 r). @throws NumericalError when A is singular.
