@@ -110,7 +110,6 @@ __attribute__((target("avx2"))) void box_muller_avx2(const double* u1, const dou
   box_muller_pairs<true>(u1, u2, pairs, z);
 }
 
-
 }  // namespace
 
 void detail::box_muller(const double* u1, const double* u2, std::size_t pairs, double* z, bool vector) {
