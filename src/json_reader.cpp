@@ -1,4 +1,9 @@
 // Internal: validated JSON access with file and JSON-pointer error messages.
+// GCC 12 reports -Warray-bounds inside nlohmann's parser (json_sax_dom_callback_parser::key, with
+// JSON_DIAGNOSTICS), on the object branch of a value it has just made a string; off for this file.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
+#pragma GCC diagnostic ignored "-Warray-bounds"
+#endif
 #include "json_reader.hpp"
 
 #include <cmath>

@@ -62,7 +62,14 @@ bool unit_matches(std::string_view text, Unit unit) {
   return false;
 }
 
-std::string quoted(std::string_view text) { return "\"" + std::string(text) + "\""; }
+std::string quoted(std::string_view text) {
+  std::string q;
+  q.reserve(text.size() + 2);
+  q += '"';
+  q += text;
+  q += '"';
+  return q;
+}
 
 }  // namespace
 
@@ -118,7 +125,8 @@ double parse_value(std::string_view text, Unit expected) {
         !after.empty() && after.front() >= '0' && after.front() <= '9') {
       std::size_t n = 0;
       while (n < after.size() && after[n] >= '0' && after[n] <= '9') ++n;
-      rkm = "." + std::string(after.substr(0, n));
+      rkm = ".";
+      rkm += after.substr(0, n);
       after.remove_prefix(n);
     }
     // A prefix counts only when what follows it is empty or the expected unit.

@@ -48,13 +48,18 @@ nlohmann::json allan_json(const AllanResult& r, const std::string& column) {
   j["bias_instability_tau_s"] = nullable(r.bias_instability_tau_s);
   j["rrw_dps_per_rt_s"] = nullable(r.rrw);
   nlohmann::json pts = nlohmann::json::array();
-  for (const auto& p : r.points)
-    pts.push_back({{"tau_s", p.tau_s},
-                   {"adev_dps", p.adev},
-                   {"ci_low_dps", p.ci_low},
-                   {"ci_high_dps", p.ci_high},
-                   {"clusters", p.clusters},
-                   {"edf", p.edf}});
+  for (const auto& p : r.points) {
+    // Key by key rather than from an initializer list, which trips a GCC 12 -Warray-bounds
+    // false positive inside nlohmann's JSON_DIAGNOSTICS code.
+    nlohmann::json pt;
+    pt["tau_s"] = p.tau_s;
+    pt["adev_dps"] = p.adev;
+    pt["ci_low_dps"] = p.ci_low;
+    pt["ci_high_dps"] = p.ci_high;
+    pt["clusters"] = p.clusters;
+    pt["edf"] = p.edf;
+    pts.push_back(std::move(pt));
+  }
   j["points"] = std::move(pts);
   j["warnings"] = r.warnings;
   return j;

@@ -31,7 +31,10 @@ std::vector<std::string> split_colon(const std::string& option, const std::strin
   }
   if (out.size() != parts) {
     std::string form;
-    for (std::size_t i = 0; i < parts; ++i) form += (i ? ":" : "") + std::string(1, static_cast<char>('A' + i));
+    for (std::size_t i = 0; i < parts; ++i) {
+      if (i) form += ':';
+      form += static_cast<char>('A' + i);
+    }
     throw InputError(option + ": expected " + form + ", got \"" + text + "\"");
   }
   return out;
