@@ -143,13 +143,15 @@ namespace {
 
 #if defined(__GNUC__) && defined(__x86_64__)
 #define GYROCHAIN_OADEV_AVX 1
-// The loop of oadev_from_cumsum with four-lane AVX vectors: lane i is accumulator s_i, and each
-// lane performs the scalar loop's operations in its order (no FMA: the target leaves it out), so
-// the sums are the same to the last bit, twice as fast as the two-lane SSE2 code of the baseline.
-__attribute__((target("avx"))) void oadev_sums_avx(const double* x, std::size_t m, std::size_t blocks, double s[4]) {
-  __m256d acc = _mm256_setzero_pd();
+// The loop of oadev_from_cumsum with four-lane AVX vectors, over blocks [b0, b1) of 4 terms: lane
+// i is accumulator s_i, and each lane performs the scalar loop's operations in its order (no FMA:
+// the target leaves it out), so the sums are the same to the last bit, twice as fast as the
+// two-lane SSE2 code of the baseline.
+__attribute__((target("avx"), always_inline)) inline __m256d oadev_accumulate_avx(const double* x, std::size_t m,
+                                                                                 std::size_t b0, std::size_t b1,
+                                                                                 __m256d acc) {
   const __m256d two = _mm256_set1_pd(2.0);
-  for (std::size_t b = 0; b < blocks; ++b) {
+  for (std::size_t b = b0; b < b1; ++b) {
     const std::size_t k = 4 * b;
     const __m256d a = _mm256_loadu_pd(x + k + 2 * m);
     const __m256d c = _mm256_loadu_pd(x + k + m);
@@ -157,7 +159,11 @@ __attribute__((target("avx"))) void oadev_sums_avx(const double* x, std::size_t 
     const __m256d d = _mm256_add_pd(_mm256_sub_pd(a, _mm256_mul_pd(two, c)), e);
     acc = _mm256_add_pd(acc, _mm256_mul_pd(d, d));
   }
-  _mm256_storeu_pd(s, acc);
+  return acc;
+}
+
+__attribute__((target("avx"))) void oadev_sums_avx(const double* x, std::size_t m, std::size_t blocks, double s[4]) {
+  _mm256_storeu_pd(s, oadev_accumulate_avx(x, m, 0, blocks, _mm256_setzero_pd()));
 }
 
 // The same sums for several m in one sweep over the array, in blocks of k (a multiple of 4, so
@@ -168,24 +174,14 @@ __attribute__((target("avx"))) void oadev_sums_avx_blocked(const double* x, cons
                                                             const std::size_t* blocks, std::size_t count,
                                                             double* s) {
   constexpr std::size_t block_blocks = 512;  // 2048 terms (16 KiB) per sweep step
-  const __m256d two = _mm256_set1_pd(2.0);
   for (std::size_t j = 0; j < count; ++j) _mm256_storeu_pd(s + 4 * j, _mm256_setzero_pd());
   std::size_t most = 0;
   for (std::size_t j = 0; j < count; ++j) most = std::max(most, blocks[j]);
   for (std::size_t b0 = 0; b0 < most; b0 += block_blocks) {
     for (std::size_t j = 0; j < count; ++j) {
-      const std::size_t m = ms[j], b1 = std::min(b0 + block_blocks, blocks[j]);
+      const std::size_t b1 = std::min(b0 + block_blocks, blocks[j]);
       if (b1 <= b0) continue;
-      __m256d acc = _mm256_loadu_pd(s + 4 * j);
-      for (std::size_t b = b0; b < b1; ++b) {
-        const std::size_t k = 4 * b;
-        const __m256d a = _mm256_loadu_pd(x + k + 2 * m);
-        const __m256d c = _mm256_loadu_pd(x + k + m);
-        const __m256d e = _mm256_loadu_pd(x + k);
-        const __m256d d = _mm256_add_pd(_mm256_sub_pd(a, _mm256_mul_pd(two, c)), e);
-        acc = _mm256_add_pd(acc, _mm256_mul_pd(d, d));
-      }
-      _mm256_storeu_pd(s + 4 * j, acc);
+      _mm256_storeu_pd(s + 4 * j, oadev_accumulate_avx(x, ms[j], b0, b1, _mm256_loadu_pd(s + 4 * j)));
     }
   }
 }

@@ -294,18 +294,24 @@ CsvData parse_rows(std::string_view text, const std::string& origin, const std::
     add_row(line_no);
   };
 
-  // Find the header row.
-  while (pos < size && !have_header) {
-    check_to(pos + chunk);
+  // The next line from pos, without its "\r\n" or "\n"; false for a blank or comment line.
+  const auto take_line = [&](std::string_view& line) {
     const void* nl = std::memchr(base + pos, '\n', size - pos);
     const std::size_t end = nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - base) : size;
-    std::string_view line(base + pos, end - pos);
+    line = std::string_view(base + pos, end - pos);
     pos = end + 1;
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     std::size_t first = 0;
     while (first < line.size() && is_space(line[first])) ++first;
-    if (first == line.size() || line[first] == '#') continue;
+    return first != line.size() && line[first] != '#';
+  };
+
+  // Find the header row.
+  while (pos < size && !have_header) {
+    check_to(pos + chunk);
+    std::string_view line;
+    if (!take_line(line)) continue;
 
     have_header = true;
     std::size_t start = 0;
@@ -430,16 +436,8 @@ CsvData parse_rows(std::string_view text, const std::string& origin, const std::
       }
     }
 
-    const void* nl = std::memchr(base + pos, '\n', size - pos);
-    const std::size_t stop = nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - base) : size;
-    std::string_view line(base + pos, stop - pos);
-    pos = stop + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    std::size_t first = 0;
-    while (first < line.size() && is_space(line[first])) ++first;
-    if (first == line.size() || line[first] == '#') continue;
-    general_row(line);
+    std::string_view line;
+    if (take_line(line)) general_row(line);
   }
   check_to(size);
   if (out.row_count == 0) throw InputError(origin + ": no data rows after the header");

@@ -158,11 +158,6 @@ class Normal {
     }
   }
 
-  // Normals z[2j] (the cosine) and z[2j + 1] (the spare) of those pairs: operator()'s arithmetic.
-  static void transform(const double* u1, const double* u2, std::size_t pairs, double* z) {
-    detail::box_muller(u1, u2, pairs, z);
-  }
-
  private:
   double uniform() { return static_cast<double>(gen_() >> 11) * 0x1.0p-53; }
   std::mt19937_64 gen_;
@@ -170,48 +165,42 @@ class Normal {
   bool have_spare_ = false;
 };
 
-// First-order Gauss-Markov process of rms sigma and correlation time tau, sampled exactly.
+// First-order Gauss-Markov process of rms sigma and correlation time tau, sampled exactly
+// (Eq. 4.8), drawing from the caller's normal stream.
 class GaussMarkov {
  public:
-  GaussMarkov(double sigma, double tau_s, double h_s, Normal normal)
-      : a_(std::exp(-h_s / tau_s)), q_(sigma * std::sqrt(-std::expm1(-2.0 * h_s / tau_s))), normal_(normal) {
-    x_ = sigma * normal_();  // start in the stationary distribution
-  }
-  double next() {
+  GaussMarkov(double sigma, double tau_s, double h_s, Normal& normal)
+      : a_(std::exp(-h_s / tau_s)),
+        q_(sigma * std::sqrt(-std::expm1(-2.0 * h_s / tau_s))),
+        x_(sigma * normal()) {}  // start in the stationary distribution
+  double next(Normal& normal) {
     const double v = x_;
-    x_ = a_ * x_ + q_ * normal_();
+    x_ = a_ * x_ + q_ * normal();
     return v;
   }
 
  private:
-  double a_, q_, x_ = 0.0;
-  Normal normal_;
+  double a_, q_, x_;
 };
 
-// The flicker bias of Eq. 4.8: the sum of the Gauss-Markov terms of bias_flicker_terms, each
-// updated as GaussMarkov is, all drawing from one normal stream (term by term within a sample).
-class FlickerBias {
+// A sum of independent Gauss-Markov terms on one normal stream, drawn term by term within each
+// sample: the flicker bias of Eq. 4.8 (the terms of bias_flicker_terms) and, with one term, the
+// rate table's jitter (Eq. 4.10).
+class GaussMarkovSum {
  public:
-  FlickerBias(const std::vector<GaussMarkovTerm>& terms, double h_s, Normal normal) : normal_(std::move(normal)) {
-    for (const GaussMarkovTerm& t : terms) {
-      a_.push_back(std::exp(-h_s / t.tau_s));
-      q_.push_back(t.sigma_dps * std::sqrt(-std::expm1(-2.0 * h_s / t.tau_s)));
-      x_.push_back(t.sigma_dps * normal_());  // each term starts in its stationary distribution
-    }
+  GaussMarkovSum(const std::vector<GaussMarkovTerm>& terms, double h_s, Normal normal) : normal_(std::move(normal)) {
+    for (const GaussMarkovTerm& t : terms) terms_.emplace_back(t.sigma_dps, t.tau_s, h_s, normal_);
   }
-  bool on() const { return !x_.empty(); }
+  bool on() const { return !terms_.empty(); }
   double next() {
     double v = 0.0;
-    for (std::size_t i = 0; i < x_.size(); ++i) {
-      v += x_[i];
-      x_[i] = a_[i] * x_[i] + q_[i] * normal_();
-    }
+    for (GaussMarkov& t : terms_) v += t.next(normal_);
     return v;
   }
 
  private:
-  std::vector<double> a_, q_, x_;
   Normal normal_;
+  std::vector<GaussMarkov> terms_;
 };
 
 }  // namespace
@@ -348,7 +337,7 @@ class WhiteStream {
     if (!worker_.joinable()) {
       Slot& s = slot_[0];
       normal_.draw_uniforms(pairs, s.u1.data(), s.u2.data());
-      Normal::transform(s.u1.data(), s.u2.data(), pairs, mine_.data());
+      detail::box_muller(s.u1.data(), s.u2.data(), pairs, mine_.data());
       return mine_.data();
     }
     while (drawn_.load(std::memory_order_acquire) <= b) {
@@ -366,7 +355,7 @@ class WhiteStream {
       }
       // Unclaimed: take it (so the worker skips it); claimed but not finished: do it anyway.
       if (st == tag(b, unclaimed)) s.piece[p].compare_exchange_strong(st, tag(b, taken), std::memory_order_acq_rel);
-      Normal::transform(s.u1.data() + first, s.u2.data() + first, last - first, mine_.data() + 2 * first);
+      detail::box_muller(s.u1.data() + first, s.u2.data() + first, last - first, mine_.data() + 2 * first);
     }
     consumed_.store(b + 1, std::memory_order_release);
     return mine_.data();
@@ -426,7 +415,7 @@ class WhiteStream {
         std::uint64_t st = tag(b, unclaimed);
         if (!s.piece[p].compare_exchange_strong(st, tag(b, claimed), std::memory_order_acq_rel)) continue;
         const auto [first, last] = range(pairs, p);
-        Normal::transform(s.u1.data() + first, s.u2.data() + first, last - first, s.z.data() + 2 * first);
+        detail::box_muller(s.u1.data() + first, s.u2.data() + first, last - first, s.z.data() + 2 * first);
         s.piece[p].store(tag(b, done), std::memory_order_release);
       }
       ++b;
@@ -463,7 +452,7 @@ class InputSource {
         bias_(fx.bias_instability ? bias_flicker_terms(part.bias_instability_dps, part.bias_floor_tau_max_s, fs)
                                   : std::vector<GaussMarkovTerm>{},
               1.0 / fs, Normal(seed, 2)),
-        table_(jitter_, design.simulation.table.jitter_correlation_s, 1.0 / fs, Normal(seed, 4)) {}
+        table_({{jitter_, design.simulation.table.jitter_correlation_s}}, 1.0 / fs, Normal(seed, 4)) {}
 
   bool white() const { return white_sigma_ > 0.0; }
 
@@ -504,8 +493,7 @@ class InputSource {
   double jitter_, quantum_, rrw_step_;
   bool constant_;
   Normal walk_;
-  FlickerBias bias_;
-  GaussMarkov table_;
+  GaussMarkovSum bias_, table_;
   double rrw_ = 0.0;
 };
 
