@@ -111,6 +111,10 @@ Design load_design(const std::string& path, const std::vector<std::string>& part
 Design parse_design(const std::string& text, const std::string& origin,
                     const std::vector<std::string>& part_dirs = {});
 
+/// The design as design-file JSON text (designs/README.md), self-contained (the part written in
+/// full) and exact: parse_design of the text gives back the same values, bit for bit.
+std::string design_json(const Design& design);
+
 /// Read a whole file as text. @throws InputError when it cannot be read.
 std::string read_text_file(const std::string& path);
 

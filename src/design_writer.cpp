@@ -1,0 +1,158 @@
+// Design-file writer: the inverse of parse_design (designs/README.md). A written design loads
+// back into the same Design, value for value, and is self-contained: the part is written in full.
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "gyrochain/design.hpp"
+
+namespace gyrochain {
+
+namespace {
+
+using nlohmann::ordered_json;
+
+// A relative tolerance as the file's percent. Percent p is read back as p/100; the loop nudges
+// p by one ulp where t*100 does not divide back to t, so the round trip is exact.
+double percent_of(double tolerance) {
+  double p = tolerance * 100.0;
+  for (int i = 0; i < 4 && p / 100.0 != tolerance; ++i)
+    p = std::nextafter(p, p / 100.0 < tolerance ? HUGE_VAL : -HUGE_VAL);
+  return p;
+}
+
+// Sensitivity is stored in mV/(deg/s) and read back as mV * 1e-3; the same exact round trip.
+double millivolts_of(double volts) {
+  double mv = volts * 1e3;
+  for (int i = 0; i < 4 && mv * 1e-3 != volts; ++i)
+    mv = std::nextafter(mv, mv * 1e-3 < volts ? HUGE_VAL : -HUGE_VAL);
+  return mv;
+}
+
+ordered_json component_json(const Component& c) {
+  ordered_json j;
+  j["value"] = c.value;
+  j["tolerance_percent"] = percent_of(c.tolerance);
+  if (!c.source.empty()) j["source"] = c.source;
+  return j;
+}
+
+ordered_json part_json(const Part& p) {
+  ordered_json j;
+  j["model"] = p.model;
+  if (!p.source.empty()) j["source"] = p.source;
+  j["supply_v"] = p.supply_v;
+  j["vref_v"] = p.vref_v;
+  j["sensitivity_mv_per_dps"] = millivolts_of(p.sensitivity_v_per_dps);
+  j["sensitivity_tolerance_percent"] = percent_of(p.sensitivity_tolerance);
+  j["null_v"] = p.null_v;
+  j["null_tolerance_v"] = p.null_tolerance_v;
+  j["output_min_v"] = p.output_min_v;
+  j["output_max_v"] = p.output_max_v;
+  j["noise_density_dps_per_rthz"] = p.noise_density_dps_per_rthz;
+  j["range_dps"] = p.range_dps;
+  j["rate_limit_dps"] = p.rate_limit_dps;
+  j["bias_instability_dps"] = p.bias_instability_dps;
+  j["bias_floor_tau_max_s"] = p.bias_floor_tau_max_s;
+  j["rate_random_walk_dps_per_rt_s"] = p.rate_random_walk_dps_per_rt_s;
+  j["null_tempco_v_per_k"] = p.null_tempco_v_per_k;
+  j["sensitivity_tempco_percent_per_k"] = p.sensitivity_tempco_percent_per_k;
+  j["nonlinearity_percent_fs"] = p.nonlinearity_percent_fs;
+  // The internal components need a source; a part built in code may have none.
+  auto internal = [](const Component& c) {
+    ordered_json cj = component_json(c);
+    if (c.source.empty()) cj["source"] = "unstated";
+    return cj;
+  };
+  j["internal"] = {{"rsen1", internal(p.rsen1)}, {"rsen2", internal(p.rsen2)}, {"rout", internal(p.rout)}};
+  return j;
+}
+
+const char* stage_type(StageKind kind) {
+  switch (kind) {
+    case StageKind::resistor: return "resistor";
+    case StageKind::capacitor: return "capacitor";
+    case StageKind::vsource: return "vsource";
+    case StageKind::isource: return "isource";
+    case StageKind::vcvs: return "vcvs";
+    case StageKind::opamp: return "opamp";
+  }
+  return "resistor";
+}
+
+ordered_json stage_json(const StageElement& e) {
+  ordered_json j;
+  j["type"] = stage_type(e.kind);
+  j["name"] = e.name;
+  switch (e.kind) {
+    case StageKind::vcvs:
+      j["nodes"] = {e.nodes.at(0), e.nodes.at(1)};
+      j["control"] = {e.nodes.at(2), e.nodes.at(3)};
+      j["gain"] = e.gain;
+      break;
+    case StageKind::opamp:
+      j["in_p"] = e.nodes.at(0);
+      j["in_n"] = e.nodes.at(1);
+      j["out"] = e.nodes.at(2);
+      if (e.gain != 0.0) j["gain"] = e.gain;
+      if (e.gbw_hz != 0.0) j["gbw_hz"] = e.gbw_hz;
+      if (e.swing_min_v) j["swing_min_v"] = *e.swing_min_v;
+      if (e.swing_max_v) j["swing_max_v"] = *e.swing_max_v;
+      break;
+    default:
+      j["nodes"] = e.nodes;
+      j["value"] = e.value;
+      j["tolerance_percent"] = percent_of(e.tolerance);
+      break;
+  }
+  return j;
+}
+
+ordered_json simulation_json(const SimulationSpec& s) {
+  ordered_json j = ordered_json::object();
+  if (s.adc) {
+    j["adc"] = {{"bits", s.adc->bits},
+                {"min_v", s.adc->min_v},
+                {"max_v", s.adc->max_v},
+                {"sample_rate_hz", s.adc->sample_rate_hz}};
+  }
+  const TableSpec none;
+  if (s.table.rate_jitter_dps != none.rate_jitter_dps ||
+      s.table.jitter_correlation_s != none.jitter_correlation_s ||
+      s.table.photogate_resolution_dps != none.photogate_resolution_dps) {
+    j["table"] = {{"rate_jitter_dps", s.table.rate_jitter_dps},
+                  {"jitter_correlation_s", s.table.jitter_correlation_s},
+                  {"photogate_resolution_dps", s.table.photogate_resolution_dps}};
+  }
+  return j;
+}
+
+}  // namespace
+
+std::string design_json(const Design& design) {
+  ordered_json j;
+  j["name"] = design.name;
+  if (!design.description.empty()) j["description"] = design.description;
+  j["part"] = part_json(design.part);
+  ordered_json ex;
+  ex["cmid"] = component_json(design.cmid);
+  ex["cout"] = component_json(design.cout);
+  if (design.rext) ex["rext"] = component_json(*design.rext);
+  if (design.rnull) {
+    ordered_json rn = component_json(*design.rnull);
+    rn["to"] = to_string(design.rnull_to);
+    ex["rnull"] = rn;
+  }
+  j["external"] = ex;
+  if (!design.stages.empty()) {
+    ordered_json st = ordered_json::array();
+    for (const auto& e : design.stages) st.push_back(stage_json(e));
+    j["stages"] = st;
+  }
+  j["output"] = design.output;
+  const ordered_json sim = simulation_json(design.simulation);
+  if (!sim.empty()) j["simulation"] = sim;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace gyrochain

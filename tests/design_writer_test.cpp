@@ -1,0 +1,118 @@
+// Tests of the design-file writer: every shipped design survives write -> parse value for value.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <random>
+
+#include "gyrochain/design.hpp"
+#include "gyrochain/transfer.hpp"
+#include "test_util.hpp"
+
+using namespace gyrochain;
+using gyrochain::test::source_path;
+
+namespace {
+
+void require_same(const Component& a, const Component& b) {
+  CHECK(a.value == b.value);
+  CHECK(a.tolerance == b.tolerance);
+}
+
+// Every field the loader reads; a field added to Design or Part belongs here too.
+void require_same(const Design& a, const Design& b) {
+  CHECK(a.name == b.name);
+  CHECK(a.description == b.description);
+  const Part &p = a.part, &q = b.part;
+  CHECK(p.model == q.model);
+  CHECK(p.supply_v == q.supply_v);
+  CHECK(p.vref_v == q.vref_v);
+  CHECK(p.sensitivity_v_per_dps == q.sensitivity_v_per_dps);
+  CHECK(p.sensitivity_tolerance == q.sensitivity_tolerance);
+  CHECK(p.null_v == q.null_v);
+  CHECK(p.null_tolerance_v == q.null_tolerance_v);
+  CHECK(p.output_min_v == q.output_min_v);
+  CHECK(p.output_max_v == q.output_max_v);
+  CHECK(p.noise_density_dps_per_rthz == q.noise_density_dps_per_rthz);
+  CHECK(p.range_dps == q.range_dps);
+  CHECK(p.rate_limit_dps == q.rate_limit_dps);
+  CHECK(p.bias_instability_dps == q.bias_instability_dps);
+  CHECK(p.bias_floor_tau_max_s == q.bias_floor_tau_max_s);
+  CHECK(p.rate_random_walk_dps_per_rt_s == q.rate_random_walk_dps_per_rt_s);
+  CHECK(p.null_tempco_v_per_k == q.null_tempco_v_per_k);
+  CHECK(p.sensitivity_tempco_percent_per_k == q.sensitivity_tempco_percent_per_k);
+  CHECK(p.nonlinearity_percent_fs == q.nonlinearity_percent_fs);
+  require_same(p.rsen1, q.rsen1);
+  require_same(p.rsen2, q.rsen2);
+  require_same(p.rout, q.rout);
+  require_same(a.cmid, b.cmid);
+  require_same(a.cout, b.cout);
+  REQUIRE(a.rext.has_value() == b.rext.has_value());
+  if (a.rext) require_same(*a.rext, *b.rext);
+  REQUIRE(a.rnull.has_value() == b.rnull.has_value());
+  if (a.rnull) {
+    require_same(*a.rnull, *b.rnull);
+    CHECK(a.rnull_to == b.rnull_to);
+  }
+  REQUIRE(a.stages.size() == b.stages.size());
+  for (std::size_t i = 0; i < a.stages.size(); ++i) {
+    const StageElement &e = a.stages[i], &f = b.stages[i];
+    CHECK(e.kind == f.kind);
+    CHECK(e.name == f.name);
+    CHECK(e.nodes == f.nodes);
+    CHECK(e.value == f.value);
+    CHECK(e.tolerance == f.tolerance);
+    CHECK(e.gain == f.gain);
+    CHECK(e.gbw_hz == f.gbw_hz);
+    CHECK(e.swing_min_v == f.swing_min_v);
+    CHECK(e.swing_max_v == f.swing_max_v);
+  }
+  CHECK(a.output == b.output);
+  REQUIRE(a.simulation.adc.has_value() == b.simulation.adc.has_value());
+  if (a.simulation.adc) {
+    CHECK(a.simulation.adc->bits == b.simulation.adc->bits);
+    CHECK(a.simulation.adc->min_v == b.simulation.adc->min_v);
+    CHECK(a.simulation.adc->max_v == b.simulation.adc->max_v);
+    CHECK(a.simulation.adc->sample_rate_hz == b.simulation.adc->sample_rate_hz);
+  }
+  CHECK(a.simulation.table.rate_jitter_dps == b.simulation.table.rate_jitter_dps);
+  CHECK(a.simulation.table.jitter_correlation_s == b.simulation.table.jitter_correlation_s);
+  CHECK(a.simulation.table.photogate_resolution_dps == b.simulation.table.photogate_resolution_dps);
+}
+
+}  // namespace
+
+TEST_CASE("every shipped design is written and read back value for value", "[design_writer]") {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(source_path("designs"))) {
+    if (entry.path().extension() != ".json") continue;
+    INFO(entry.path().string());
+    const Design d = load_design(entry.path().string());
+    const std::string text = design_json(d);
+    const Design back = parse_design(text, entry.path().string());
+    require_same(d, back);
+    CHECK(design_json(back) == text);
+    // The figures every command starts from agree exactly as well.
+    const ChainSummary s = summarize(d), t = summarize(back);
+    CHECK(s.sensitivity_v_per_dps == t.sensitivity_v_per_dps);
+    CHECK(s.null_v == t.null_v);
+    CHECK(s.bandwidth_hz == t.bandwidth_hz);
+    ++count;
+  }
+  CHECK(count >= 7);
+}
+
+TEST_CASE("tolerances and sensitivities of any value survive the percent and mV scaling",
+          "[design_writer]") {
+  Design d = load_design(source_path("designs/adxrs150.json"));
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> tol(0.0, 1.0), sens(1e-4, 0.1);
+  for (int i = 0; i < 2000; ++i) {
+    d.cout.tolerance = tol(rng);
+    d.part.sensitivity_tolerance = tol(rng);
+    d.part.sensitivity_v_per_dps = sens(rng);
+    const Design back = parse_design(design_json(d), source_path("designs/x.json"));
+    REQUIRE(back.cout.tolerance == d.cout.tolerance);
+    REQUIRE(back.part.sensitivity_tolerance == d.part.sensitivity_tolerance);
+    REQUIRE(back.part.sensitivity_v_per_dps == d.part.sensitivity_v_per_dps);
+  }
+}
