@@ -1,0 +1,26 @@
+// The bill of materials of a design: every external part and stage element with its value,
+// tolerance and preferred-value series.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "gyrochain/design.hpp"
+
+namespace gyrochain {
+
+/// One line of the bill of materials.
+struct BomLine {
+  std::string ref;         ///< "U1" (the gyro), "COUT", "REXT", or the stage element's name
+  std::string kind;        ///< "gyro", "resistor", "capacitor", "op-amp", "voltage source", ...
+  double value = 0.0;      ///< SI value (ohm, F, V); 0 for the gyro and op-amps
+  double tolerance = 0.0;  ///< relative half-width
+  std::string value_text;  ///< engineering notation with its unit, "267 kOhm", "22 nF", "ADXRS150"
+  std::string series;      ///< "E96", "E12", ... when the value is in one, else ""
+  std::string role;        ///< what it does, e.g. "sets the bandwidth with ROUT' (Eq. 1.6)"
+};
+
+/// The bill of materials: the part first, then CMID, COUT, REXT, RNULL, then the stages in order.
+std::vector<BomLine> bill_of_materials(const Design& design);
+
+}  // namespace gyrochain

@@ -1,0 +1,82 @@
+// A requirements file (designs/requirements/*.json, designs/README.md) and the check of a design
+// against it: requirement, achieved, margin, pass or fail, and the Monte Carlo yield
+// (docs/theory.md section 9).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gyrochain/design.hpp"
+#include "gyrochain/eseries.hpp"
+
+namespace gyrochain {
+
+/// What a chain must do, from the sensor to the ADC.
+struct Requirements {
+  std::string name;         ///< requirements name (file stem by default)
+  std::string description;  ///< free text
+  std::string file;         ///< file it was read from
+  Part part;                ///< the gyro part, resolved like a design's "part"
+  double range_min_dps = 0.0;  ///< lowest rate to measure (deg/s), may be asymmetric
+  double range_max_dps = 0.0;  ///< highest rate to measure (deg/s)
+  double range_margin_percent = 0.0;  ///< extra span on each side, as % of the requested side
+  double bandwidth_min_hz = 0.0;                ///< the chain's -3 dB must be at least this (Hz)
+  std::optional<double> bandwidth_max_hz;       ///< and at most this (Hz), if given
+  std::optional<double> phase_limit_deg;        ///< |phase| at phase_frequency_hz at most this (deg)
+  std::optional<double> phase_frequency_hz;     ///< where the phase limit applies (Hz)
+  AdcSpec adc;                                  ///< the ADC the chain drives
+  double alias_rejection_db = 0.0;              ///< attenuation at fs/2, at least (dB)
+  std::optional<double> noise_max_dps;          ///< total noise at the ADC (in band + folded), at most (deg/s rms)
+  std::optional<double> noise_max_lsb;          ///< or the same in LSB rms
+  ESeries resistor_series = ESeries::e96;       ///< preferred values for resistors
+  ESeries capacitor_series = ESeries::e12;      ///< preferred values for capacitors
+  double resistor_tolerance = 0.01;             ///< relative tolerance of the chosen resistors
+  double capacitor_tolerance = 0.05;            ///< relative tolerance of the chosen capacitors
+  double yield_target_percent = 99.0;           ///< share of boards that must meet range and bandwidth
+  long long yield_trials = 10000;               ///< Monte Carlo trials for the yield
+  std::uint64_t yield_seed = 1;                 ///< seed of the yield run
+};
+
+/// Read and validate a requirements file.
+/// @throws InputError naming the file and the JSON pointer of the bad value (an empty or reversed
+///         range, a non-positive bandwidth, an ADC span that is not positive, a yield outside
+///         (0, 100], both or neither noise form where one is required, ...).
+Requirements load_requirements(const std::string& path, const std::vector<std::string>& part_dirs = {});
+
+/// The same from JSON text; `origin` names it in messages and its directory is where part
+/// references are looked up.
+Requirements parse_requirements(const std::string& text, const std::string& origin,
+                                const std::vector<std::string>& part_dirs = {});
+
+/// One line of the requirements table.
+struct RequirementRow {
+  std::string key;          ///< stable id, e.g. "range_max_dps", "alias_rejection_db", "yield_percent"
+  std::string requirement;  ///< what is asked, in words with units: ">= +330 deg/s at node adc"
+  double target = 0.0;      ///< the limit, in the unit of `key`
+  double achieved = 0.0;    ///< what the design gives (nominal; the yield row: the MC yield)
+  double margin = 0.0;      ///< achieved beyond the limit, in the unit of `key` (>= 0 passes)
+  bool pass = false;
+};
+
+/// The check of one design against requirements: every row on the whole netlist (chain range at
+/// the output node, -3 dB bandwidth, attenuation and folded noise from the ADC budget), then a
+/// seeded Monte Carlo over the design's tolerances for the share of boards that meet range and
+/// bandwidth.
+struct RequirementsCheck {
+  std::vector<RequirementRow> rows;
+  double yield_percent = 0.0;
+  double yield_low_percent = 0.0;   ///< 95 % binomial (Wilson) interval of the yield
+  double yield_high_percent = 0.0;
+  long long yield_trials = 0;
+  std::uint64_t yield_seed = 0;
+  bool pass = false;  ///< every row passes
+  std::vector<std::string> warnings;
+};
+
+/// Check a design against requirements (the design's own ADC section is replaced by req.adc).
+/// @throws NumericalError when the circuit cannot be solved.
+RequirementsCheck check_requirements(const Design& design, const Requirements& req);
+
+}  // namespace gyrochain

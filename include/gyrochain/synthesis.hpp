@@ -1,0 +1,36 @@
+// Design from requirements: REXT, RNULL, COUT, the anti-alias filter and the ADC interface chosen
+// for a requirements file, snapped to preferred values and verified on the whole netlist
+// (docs/theory.md section 9).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "gyrochain/design.hpp"
+#include "gyrochain/requirements.hpp"
+
+namespace gyrochain {
+
+/// One choice the synthesis made, and why.
+struct DesignChoice {
+  std::string part;    ///< "REXT", "RNULL", "COUT", "anti-alias filter", "ADC interface"
+  std::string choice;  ///< e.g. "267 kOhm E96 1 %", "none"
+  std::string reason;  ///< e.g. "+/-330 deg/s at RATEOUT needs ROUT' <= 134 kOhm (Eq. 7.8)"
+};
+
+/// The result of synthesize_design: a design every other command takes, with its check.
+struct Synthesis {
+  Design design;                     ///< snapped to the requirements' series; output at the ADC node
+  std::vector<DesignChoice> choices;
+  RequirementsCheck check;           ///< check_requirements(design, req)
+  std::vector<std::string> warnings;
+};
+
+/// Choose the chain for `req` and verify it.
+/// @throws InputError naming the requirement ("range_max_dps", "bandwidth_min_hz",
+///         "alias_rejection_db", ...) when no design can meet it, with the reason and the nearest
+///         feasible alternative, e.g. "+/-2000 deg/s needs ROUT' below 45 kOhm, past the part's
+///         4x range limit (widest possible +/-600 deg/s)".
+Synthesis synthesize_design(const Requirements& req);
+
+}  // namespace gyrochain
