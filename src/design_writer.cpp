@@ -13,7 +13,8 @@ namespace {
 using nlohmann::ordered_json;
 
 // A relative tolerance as the file's percent. Percent p is read back as p/100; the loop nudges
-// p by one ulp where t*100 does not divide back to t, so the round trip is exact.
+// p by an ulp where t*100 does not divide back to t, so a tolerance that came from a percent
+// round-trips exactly (any other comes back within an ulp: not every double is some p/100).
 double percent_of(double tolerance) {
   double p = tolerance * 100.0;
   for (int i = 0; i < 4 && p / 100.0 != tolerance; ++i)
@@ -21,7 +22,7 @@ double percent_of(double tolerance) {
   return p;
 }
 
-// Sensitivity is stored in mV/(deg/s) and read back as mV * 1e-3; the same exact round trip.
+// Sensitivity is stored in mV/(deg/s) and read back as mV * 1e-3; the same round trip.
 double millivolts_of(double volts) {
   double mv = volts * 1e3;
   for (int i = 0; i < 4 && mv * 1e-3 != volts; ++i)

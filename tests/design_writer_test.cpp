@@ -1,6 +1,7 @@
 // Tests of the design-file writer: every shipped design survives write -> parse value for value.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <random>
 
@@ -101,18 +102,23 @@ TEST_CASE("every shipped design is written and read back value for value", "[des
   CHECK(count >= 7);
 }
 
-TEST_CASE("tolerances and sensitivities of any value survive the percent and mV scaling",
+TEST_CASE("tolerances and sensitivities read from a file survive the percent and mV scaling",
           "[design_writer]") {
+  // The file holds percent and mV/(deg/s); the loader divides by 100 and multiplies by 1e-3. Any
+  // value that came from a file (or from a percent in code) is written back exactly; a value
+  // that no percent gives back (not every double is p/100) comes back within one ulp.
   Design d = load_design(source_path("designs/adxrs150.json"));
   std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> tol(0.0, 1.0), sens(1e-4, 0.1);
+  std::uniform_real_distribution<double> percent(0.0, 100.0), millivolts(0.1, 100.0), any(0.0, 1.0);
   for (int i = 0; i < 2000; ++i) {
-    d.cout.tolerance = tol(rng);
-    d.part.sensitivity_tolerance = tol(rng);
-    d.part.sensitivity_v_per_dps = sens(rng);
+    d.cout.tolerance = percent(rng) / 100.0;
+    d.part.sensitivity_tolerance = percent(rng) / 100.0;
+    d.part.sensitivity_v_per_dps = millivolts(rng) * 1e-3;
+    d.cmid.tolerance = any(rng);
     const Design back = parse_design(design_json(d), source_path("designs/x.json"));
     REQUIRE(back.cout.tolerance == d.cout.tolerance);
     REQUIRE(back.part.sensitivity_tolerance == d.part.sensitivity_tolerance);
     REQUIRE(back.part.sensitivity_v_per_dps == d.part.sensitivity_v_per_dps);
+    REQUIRE(std::abs(back.cmid.tolerance - d.cmid.tolerance) <= 2.3e-16 * d.cmid.tolerance);
   }
 }
