@@ -402,7 +402,27 @@ RnullDesign design_rnull(const Design& design, const RnullRequest& q) {
   return out;
 }
 
-RangeDesign design_range(const Design& design, const RangeRequest& q) {
+namespace {
+
+// The board as calibrated: the design with the part's unadjusted null V_NULL0 moved so that the
+// output node's null is the calibration's measured one (the null is affine in V_NULL0, Eq. 1.4,
+// so one secant step is exact). Every null, range and re-trim of design_range then starts from the
+// measured null, not the design's (issue 13: one story, not "null 2.5 V" beside a 2.45 V prediction).
+Design as_calibrated(const Design& design, double measured_null_v, double design_null_v) {
+  Design probe = design;
+  const double step_v = 0.01;
+  probe.part.null_v += step_v;
+  const double slope = (summarize(probe).null_v - design_null_v) / step_v;
+  Design board = design;
+  if (std::fabs(slope) > 1e-9) board.part.null_v += (measured_null_v - design_null_v) / slope;
+  return board;
+}
+
+}  // namespace
+
+RangeDesign design_range(const Design& as_designed, const RangeRequest& q) {
+  const Design design =
+      q.calibration ? as_calibrated(as_designed, q.calibration->null_v, summarize(as_designed).null_v) : as_designed;
   const Part& p = design.part;
   if (q.rext_ohm.has_value() == q.full_scale_dps.has_value())
     throw InputError("give either a REXT or a full scale, not both or neither");
@@ -494,7 +514,7 @@ RangeDesign design_range(const Design& design, const RangeRequest& q) {
   pc.slope_dps_per_v = a / r;
   pc.intercept_dps = b;
   pc.null_v = null_ref;
-  pc.null_untrimmed_v = after.null_v + (null_ref - before.null_v) * r;
+  pc.null_untrimmed_v = after.null_v;  // the board's null (the calibration's, when given) with its RNULL kept
   double rmin = inf, rmax = -inf;
   for (double er : {-1.0, 1.0})
     for (double ex : {-1.0, 1.0}) {

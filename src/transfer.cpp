@@ -159,7 +159,8 @@ double log_step(double from_hz, double to_hz, long points) {
   return points > 1 ? std::log(to_hz / from_hz) / static_cast<double>(points - 1) : 0.0;
 }
 
-// Point i of the log-spaced grid; the phase is unwrapped against the previous point's.
+// Point i of the log-spaced grid; the phase is unwrapped against the previous point's (for the
+// first point, the phase continuous from 0 Hz).
 ResponsePoint sweep_point(const Transfer& tf, double from_hz, double to_hz, long points, double ratio, long i,
                           double prev_phase_deg) {
   const double f = i == points - 1 ? to_hz : from_hz * std::exp(ratio * static_cast<double>(i));
@@ -167,7 +168,7 @@ ResponsePoint sweep_point(const Transfer& tf, double from_hz, double to_hz, long
   tf.response_and_derivative(f, h, dh);
   const double mag = std::abs(h);
   ResponsePoint pt{f, mag, 20.0 * std::log10(mag), to_deg(std::arg(h)), -(dh / h).real()};
-  if (i > 0) pt.phase_deg -= 360.0 * std::round((pt.phase_deg - prev_phase_deg) / 360.0);
+  pt.phase_deg -= 360.0 * std::round((pt.phase_deg - prev_phase_deg) / 360.0);
   return pt;
 }
 
@@ -178,7 +179,7 @@ std::vector<ResponsePoint> sweep(const Transfer& tf, double from_hz, double to_h
   const double ratio = log_step(from_hz, to_hz, points);
   std::vector<ResponsePoint> out;
   out.reserve(static_cast<std::size_t>(points));
-  double prev = 0.0;
+  double prev = phase_from_dc_deg(tf, from_hz);
   for (long i = 0; i < points; ++i) {
     out.push_back(sweep_point(tf, from_hz, to_hz, points, ratio, i, prev));
     prev = out.back().phase_deg;
@@ -192,7 +193,7 @@ void sweep_blocks(const Transfer& tf, double from_hz, double to_hz, long points,
   block = std::clamp<std::size_t>(block, 1, 1 << 20);
   const double ratio = log_step(from_hz, to_hz, points);
   std::vector<ResponsePoint> buf(std::min<std::size_t>(block, static_cast<std::size_t>(points)));
-  double prev = 0.0;
+  double prev = phase_from_dc_deg(tf, from_hz);
   for (long begin = 0; begin < points; begin += static_cast<long>(block)) {
     const long end = std::min<long>(points, begin + static_cast<long>(block));
     for (long i = begin; i < end; ++i) {
@@ -228,6 +229,7 @@ ChainSummary summarize(const Design& design) {
   s.rout_eff_ohm = cf.rout_eff_ohm;
   s.f_mid_hz = cf.f_mid_hz;
   s.f_out_hz = cf.f_out_hz;
+  s.warnings = unusual_values(design);  // a unit slip is legal but worth a warning
   const Transfer tf(ss, 0);
   for (const cd& p : tf.poles())
     if (!(p.real() < 0.0))

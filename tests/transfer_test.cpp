@@ -248,3 +248,25 @@ TEST_CASE("a long sweep equals a sequential unwrap and the streamed sweep, point
     REQUIRE(streamed[i].group_delay_s == pts[i].group_delay_s);
   }
 }
+
+TEST_CASE("the phase is continuous from 0 Hz whatever the sweep's start (Eq. 2.10)", "[transfer]") {
+  for (const char* path : {"designs/adxrs150.json", "designs/adxrs150_adc.json"}) {
+    INFO(path);
+    const Transfer tf(chain_state_space(load_design(source_path(path))));
+    // The reference: a dense sweep from far below every pole, unwrapped point to point.
+    const auto from_low = sweep(tf, 1e-3, 1e4, 7001);
+    const double at_1e4 = from_low.back().phase_deg;
+    for (double start : {400.0, 1000.0, 5000.0}) {
+      const auto pts = sweep(tf, start, 1e4, 11);
+      INFO("start " << start << " Hz");
+      CHECK(pts.back().phase_deg == Approx(at_1e4).margin(1e-6));
+      CHECK(phase_from_dc_deg(tf, 1e4) == Approx(at_1e4).margin(1e-6));
+    }
+  }
+  // The two-pole design above both poles: near -180, never +180 (issue 13).
+  const Transfer tf(chain_state_space(load_design(source_path("designs/adxrs150.json"))));
+  const auto high = sweep(tf, 400.0, 1e4, 5);
+  CHECK(high.front().phase_deg < -90.0);
+  CHECK(high.back().phase_deg > -180.0);
+  CHECK_THROWS_AS(phase_from_dc_deg(tf, 0.0), InputError);
+}

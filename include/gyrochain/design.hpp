@@ -115,6 +115,36 @@ Design parse_design(const std::string& text, const std::string& origin,
 /// full) and exact: parse_design of the text gives back the same values, bit for bit.
 std::string design_json(const Design& design);
 
+/// One change to a design, `NAME=VALUE` as the CLI's `--set` takes it (designs/README.md,
+/// "Overrides"): NAME is cmid, cout, rext or rnull (optionally .tolerance_percent or .source),
+/// rnull.to, output, a stage element's name (optionally .KEY), adc.KEY, table.KEY or part.KEY;
+/// VALUE is a number with engineering suffixes ("27n", "1.2M"), a word ("supply"), or "none"
+/// (removes an optional item such as rext).
+struct DesignOverride {
+  std::string name;   ///< e.g. "cout", "RAA.tolerance_percent", "adc.bits"
+  std::string value;  ///< e.g. "27n", "supply", "none"
+};
+
+/// Split "NAME=VALUE". @throws InputError("set", ...) when there is no '=' or either side is empty.
+DesignOverride parse_override(const std::string& text);
+
+/// Read a design file and apply `overrides`, in order, to its JSON as a merge patch before it is
+/// validated, so every check and message is the loader's. The file is first validated as it is
+/// (errors name the file); an error the overrides cause is InputError("set", "NAME=VALUE: /pointer:
+/// what"), naming the override and the key. An unknown NAME gets the list of names allowed.
+/// @throws InputError as described.
+Design load_design_with(const std::string& path, const std::vector<DesignOverride>& overrides,
+                        const std::vector<std::string>& part_dirs = {});
+
+/// The design file's JSON text with `overrides` applied (what load_design_with validates).
+/// @throws InputError as load_design_with.
+std::string apply_overrides(const std::string& text, const std::string& origin,
+                            const std::vector<DesignOverride>& overrides);
+
+/// Warnings for component values orders of magnitude from their usual range (designs/README.md,
+/// "Usual values"), such as "22u" typed for "22n": CMID, COUT, REXT, RNULL and stage R and C.
+std::vector<std::string> unusual_values(const Design& design);
+
 /// Read a whole file as text. @throws InputError when it cannot be read.
 std::string read_text_file(const std::string& path);
 

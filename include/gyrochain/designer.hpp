@@ -140,12 +140,27 @@ struct RangeDesign {
   std::vector<std::string> warnings;
 };
 
-/// The chain after fitting a REXT (replacing any REXT of the design).
+/// The chain after fitting a REXT (replacing any REXT of the design). With a calibration, the
+/// board is the calibrated one: the part's V_NULL0 is moved so that the output node's null is
+/// the measured null, and every null, range and re-trim figure starts from it.
 /// @throws InputError for a non-positive REXT or full scale, a full scale the design already
 ///         reaches, or a calibration whose figures are not positive; and, unless request.force,
 ///         InputError("rext_ohm", ...) for a REXT that puts ROUT' below ROUT/4 (Eq. 1.11) or
 ///         InputError("full_scale_dps", ...) for a full scale that needs it or is beyond the
 ///         part's rate_limit_dps, naming the smallest REXT or the widest full scale possible.
 RangeDesign design_range(const Design& design, const RangeRequest& request);
+
+/// The design with the COUT of design_cout's answer `r`: the `series` candidate whose bandwidth
+/// is nearest the target (the file's COUT tolerance kept). @throws InputError("series", ...) when
+/// `r` has no candidate of `series`.
+Design apply_cout(const Design& design, const CoutDesign& r, ESeries series);
+
+/// The design with design_rnull's answer: the E96 RNULL on its rail (none when none is needed)
+/// and the E96 REXT when the range needed one (tolerances kept from the design, else 1 %).
+Design apply_rnull(const Design& design, const RnullDesign& r);
+
+/// The design after design_range's change: the new REXT (with `rext_tolerance`), the E12 COUT that
+/// restores the bandwidth, and the E96 RNULL re-trim on its rail (no RNULL when none is needed).
+Design apply_range(const Design& design, const RangeDesign& r, double rext_tolerance);
 
 }  // namespace gyrochain

@@ -26,6 +26,7 @@ struct AllanOptions {
   std::string fs_text;
   std::string time_column;
   std::string design;
+  std::vector<std::string> sets;  // --set NAME=VALUE
   std::string calibration;
   bool codes = false;
   std::string scale_text;
@@ -94,7 +95,7 @@ RateConversion conversion_of(const AllanOptions& o) {
   if (o.codes && o.design.empty())
     throw InputError("--codes: needs --design D, whose ADC (simulation.adc) turns codes into volts");
   std::optional<Design> design;
-  if (!o.design.empty()) design = load_design_arg(o.design);
+  if (!o.design.empty()) design = load_design_arg(o.design, o.sets);
   if (o.codes && !design->simulation.adc)
     throw InputError("--codes: the design " + o.design + " has no ADC (simulation.adc), so its codes have no volts");
   RateConversion volts;
@@ -250,7 +251,8 @@ void setup_allan(CLI::App& app) {
   sub->add_option("--fs", opt->fs_text,
                   "Sample rate (Hz; suffixes allowed, e.g. 1k); default: from the time column, checked against it");
   sub->add_option("--time-column", opt->time_column, "Time column (s) that gives or checks fs (default: time_s if present)");
-  sub->add_option("--design", opt->design, "Design file: convert volts at its output node, rate = (v - null)/S");
+  CLI::Option* design_opt = sub->add_option("--design", opt->design, "Design file: convert volts at its output node, rate = (v - null)/S");
+  add_set_option(sub, opt->sets)->needs(design_opt);
   sub->add_option("--calibration", opt->calibration,
                   "Calibration file (calibrate --out): convert volts, rate = a (v - null) + b");
   sub->add_flag("--codes", opt->codes, "The column holds ADC codes: to volts through the ADC of --design");

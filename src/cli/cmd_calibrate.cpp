@@ -22,6 +22,7 @@ namespace {
 struct CalibrateOptions {
   std::string readings;
   std::string design;
+  std::vector<std::string> sets;  // --set NAME=VALUE
   std::string null_text;
   std::string rate_column = "rate_ref_dps";
   std::string voltage_column = "output_v";
@@ -121,7 +122,7 @@ void run_calibrate(const CalibrateOptions& o) {
     throw InputError("--rate-column and --voltage-column name the same column \"" + o.rate_column + "\"");
   // Validate every input before any output is written.
   std::optional<Design> design;
-  if (!o.design.empty()) design = load_design_arg(o.design);
+  if (!o.design.empty()) design = load_design_arg(o.design, o.sets);
   Readings readings;
   std::optional<LogCut> cut;
   PlateauCutOptions po;
@@ -186,7 +187,8 @@ void setup_calibrate(CLI::App& app) {
   sub->add_option("--rate-tolerance", opt->tolerance_text,
                   "With --log: a plateau's reference rate stays within this of its first sample (deg/s)")
       ->capture_default_str();
-  sub->add_option("--design", opt->design, "Design file whose null is used when no zero-rate readings exist");
+  CLI::Option* design_opt = sub->add_option("--design", opt->design, "Design file whose null is used when no zero-rate readings exist");
+  add_set_option(sub, opt->sets)->needs(design_opt);
   sub->add_option("--null", opt->null_text, "Null voltage (V) the outputs are measured from; overrides the rest");
   sub->add_option("--rate-column", opt->rate_column, "Reference rate column (deg/s)")->capture_default_str();
   sub->add_option("--voltage-column", opt->voltage_column, "Output voltage column (V)")->capture_default_str();

@@ -14,8 +14,10 @@ namespace {
 
 struct CoutOptions {
   std::string design;
+  std::vector<std::string> sets;  // --set NAME=VALUE
   std::string bandwidth;
   std::string series = "E12";
+  std::string write_design;  // --write-design FILE
   bool json = false;
 };
 
@@ -28,13 +30,15 @@ void run_cout(const CoutOptions& o) {
   } catch (const InputError& e) {
     throw InputError(std::string("--series: ") + e.what());
   }
-  const Design d = load_design_arg(o.design);
+  if (!o.write_design.empty()) check_output_path(o.write_design);
+  const Design d = load_design_arg(o.design, o.sets);
   CoutDesign r;
   try {
     r = design_cout(d, target, series);
   } catch (const InputError& e) {
     throw InputError(std::string("--bandwidth: ") + e.what());
   }
+  if (!o.write_design.empty()) write_output(o.write_design, design_json(apply_cout(d, r, series)));
   if (o.json) {
     nlohmann::json c = nlohmann::json::array();
     for (const auto& k : r.candidates)
@@ -45,12 +49,14 @@ void run_cout(const CoutOptions& o) {
                    {"error_percent", k.error_percent},
                    {"noise_rms_dps", nullable(k.noise_rms_dps)}});
     print_json({{"design", d.name},
+                {"output_node", d.output},
                 {"series", to_string(series)},
                 {"target_bandwidth_hz", r.target_bandwidth_hz},
                 {"cout_exact_f", r.cout_exact_f},
                 {"f_mid_hz", r.f_mid_hz},
                 {"max_bandwidth_hz", r.max_bandwidth_hz},
                 {"candidates", c},
+                {"design_written", o.write_design.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.write_design)},
                 {"warnings", r.warnings}});
     return;
   }
@@ -66,6 +72,7 @@ void run_cout(const CoutOptions& o) {
     out += fmt::format("{:<7} {:<6} {:>10} {:>14.6g} {:>+10.3f} {:>16}\n", k.series, k.side,
                        format_engineering(k.cout_f, Unit::farad, 3), k.bandwidth_hz, k.error_percent,
                        k.noise_rms_dps ? fmt::format("{:.4g}", *k.noise_rms_dps) : std::string("-"));
+  if (!o.write_design.empty()) out += "design written   " + o.write_design + "\n";
   for (const auto& w : r.warnings) out += "warning: " + w + "\n";
   print(out);
 }
@@ -76,11 +83,14 @@ void setup_cout(CLI::App& app) {
   auto opt = std::make_shared<CoutOptions>();
   CLI::App* sub = app.add_subcommand("cout", "COUT for a target chain bandwidth, with the nearest preferred parts");
   sub->add_option("design", opt->design, "Design file (JSON)")->required();
+  add_set_option(sub, opt->sets);
   sub->add_option("--bandwidth", opt->bandwidth, "Target -3 dB bandwidth of the whole chain (Hz, suffixes allowed)")
       ->required()
       ->allow_extra_args(false);
   sub->add_option("--series", opt->series, "Preferred-value series: E6, E12, E24, E48, E96, E192")
       ->capture_default_str();
+  sub->add_option("--write-design", opt->write_design,
+                  "Save the design with the chosen COUT (the --series part whose bandwidth is nearest the target) to FILE");
   sub->add_flag("--json", opt->json, "Print one JSON object");
   sub->callback([opt] { run_cout(*opt); });
 }

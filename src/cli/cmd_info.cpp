@@ -109,6 +109,7 @@ namespace {
 
 struct InfoOptions {
   std::string design;
+  std::vector<std::string> sets;  // --set NAME=VALUE
   bool json = false;
 };
 
@@ -152,7 +153,7 @@ std::string adc_lines(const AdcBudget& b) {
 }
 
 void run_info(const InfoOptions& o) {
-  const Design d = load_design_arg(o.design);
+  const Design d = load_design_arg(o.design, o.sets);
   const ChainSummary s = summarize(d);
   if (o.json) {
     print_json(info_json(d, s));
@@ -202,6 +203,7 @@ void setup_info(CLI::App& app) {
   auto opt = std::make_shared<InfoOptions>();
   CLI::App* sub = app.add_subcommand("info", "Summarise a design: components, sensitivity, null, poles, bandwidth, range, noise");
   sub->add_option("design", opt->design, "Design file (JSON)")->required();
+  add_set_option(sub, opt->sets);
   sub->add_flag("--json", opt->json, "Print one JSON object");
   sub->callback([opt] { run_info(*opt); });
 }

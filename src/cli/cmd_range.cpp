@@ -14,12 +14,14 @@ namespace {
 
 struct RangeOptions {
   std::string design;
+  std::vector<std::string> sets;  // --set NAME=VALUE
   std::string rext;
   std::string full_scale;
   std::string calibration;
   std::string series = "E96";
   std::string rext_tolerance = "1";
   bool force = false;
+  std::string write_design;  // --write-design FILE
   bool json = false;
 };
 
@@ -43,7 +45,8 @@ void run_range(const RangeOptions& o) {
   if (!(tol >= 0.0 && tol < 100.0))
     throw InputError("--rext-tolerance: must be in [0, 100) %, got " + o.rext_tolerance);
   q.rext_tolerance = tol / 100.0;
-  const Design d = load_design_arg(o.design);
+  if (!o.write_design.empty()) check_output_path(o.write_design);
+  const Design d = load_design_arg(o.design, o.sets);
   if (!o.calibration.empty()) q.calibration = load_calibration_summary(o.calibration);
   q.force = o.force;
   RangeDesign r;
@@ -56,6 +59,7 @@ void run_range(const RangeOptions& o) {
     throw InputError((q.full_scale_dps ? "--full-scale: " : "--rext: ") + std::string(e.what()));
   }
   const PredictedCalibration& pc = r.predicted;
+  if (!o.write_design.empty()) write_output(o.write_design, design_json(apply_range(d, r, q.rext_tolerance)));
   if (o.json) {
     nlohmann::json pj = {{"source", pc.source},
                          {"file", q.calibration ? nlohmann::json(q.calibration->file) : nlohmann::json(nullptr)},
@@ -95,6 +99,7 @@ void run_range(const RangeOptions& o) {
                  r.rnull_retrim_to ? nlohmann::json(to_string(*r.rnull_retrim_to)) : nlohmann::json(nullptr)},
                 {"rnull_retrim_e96_ohm", nullable(r.rnull_retrim_e96_ohm)},
                 {"predicted_calibration", pj},
+                {"design_written", o.write_design.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.write_design)},
                 {"warnings", r.warnings}});
     return;
   }
@@ -107,7 +112,8 @@ void run_range(const RangeOptions& o) {
   out += fmt::format("ROUT'           {} ({:.4g}x range of the bare part)\n",
                      format_engineering(r.rout_eff_ohm, Unit::ohm, 6), r.range_multiplier);
   out += fmt::format("sensitivity     {:.6g} mV/(deg/s)\n", r.sensitivity_v_per_dps * 1e3);
-  out += fmt::format("null            {:.6g} V (design RNULL kept)\n", r.null_v);
+  out += fmt::format("null            {:.6g} V ({}design RNULL kept)\n", r.null_v,
+                     q.calibration ? "the calibrated board's measured null moved by the new REXT, " : "");
   out += fmt::format("range           {:.5g} to {:+.5g} deg/s (null re-trimmed: {:.5g} to {:+.5g})\n",
                      r.range_min_dps, r.range_max_dps, r.range_retrimmed_min_dps, r.range_retrimmed_max_dps);
   out += fmt::format("f_out           {:.5g} Hz, chain bandwidth {:.5g} Hz\n", r.f_out_hz, r.bandwidth_hz);
@@ -127,6 +133,7 @@ void run_range(const RangeOptions& o) {
                      pc.slope_high_dps_per_v);
   out += fmt::format("  b'  {:.6g} deg/s\n", pc.intercept_dps);
   out += fmt::format("  null {:.6g} V after re-trim ({:.6g} V without)\n", pc.null_v, pc.null_untrimmed_v);
+  if (!o.write_design.empty()) out += "design written   " + o.write_design + "\n";
   for (const auto& w : r.warnings) out += "warning: " + w + "\n";
   print(out);
 }
@@ -137,6 +144,7 @@ void setup_range(CLI::App& app) {
   auto opt = std::make_shared<RangeOptions>();
   CLI::App* sub = app.add_subcommand("range", "Range change by REXT: new chain figures, COUT and RNULL re-trim, predicted calibration");
   sub->add_option("design", opt->design, "Design file (JSON)")->required();
+  add_set_option(sub, opt->sets);
   sub->add_option("--rext", opt->rext, "REXT to fit between RATEOUT and SUMJ (ohm, suffixes allowed)");
   sub->add_option("--full-scale", opt->full_scale, "Wanted full scale each side (deg/s): gives REXT");
   sub->add_option("--calibration", opt->calibration, "Measured calibration (the `gyrochain calibrate --out` file)");
@@ -144,6 +152,8 @@ void setup_range(CLI::App& app) {
   sub->add_option("--rext-tolerance", opt->rext_tolerance, "REXT tolerance (%)")->capture_default_str();
   sub->add_flag("--force", opt->force,
                 "Fit a REXT past the part's limits (ROUT' below ROUT/4, a full scale past rate_limit_dps) anyway");
+  sub->add_option("--write-design", opt->write_design,
+                  "Save the design with the new REXT, the E12 COUT that restores the bandwidth and the E96 RNULL re-trim (removed when none is needed) to FILE");
   sub->add_flag("--json", opt->json, "Print one JSON object");
   sub->callback([opt] { run_range(*opt); });
 }

@@ -37,6 +37,7 @@ using nlohmann::json;
 // The command line of `gyrochain report`.
 struct CliReportOptions {
   std::string design;
+  std::vector<std::string> sets;  // --set NAME=VALUE
   std::string data;
   std::string profile;
   std::uint64_t seed = 1;
@@ -534,7 +535,7 @@ void run_report(const CliReportOptions& o) {
   with_flag_names(flags, [&] { check_report_options(ro); });
   const Progress progress(o.quiet);
   ro.progress = [&progress](const std::string& what) { progress.step(what); };
-  const Design d = load_design_arg(o.design);
+  const Design d = load_design_arg(o.design, o.sets);
   check_target(o.out);
   const fs::path target(o.out);
   ro.data_path = o.data;
@@ -564,6 +565,7 @@ void setup_report(CLI::App& app) {
   auto opt = std::make_shared<CliReportOptions>();
   CLI::App* sub = app.add_subcommand("report", "Write a report (HTML, JSON, CSV, gnuplot figures) for a design");
   sub->add_option("design", opt->design, "Design file (JSON)")->required();
+  add_set_option(sub, opt->sets);
   sub->add_option("--data", opt->data, "Measured readings CSV (default: simulate the design's experiment)");
   sub->add_option("--profile", opt->profile, "Rate-table profile to simulate (default: profiles/paper_table1.json)");
   sub->add_option("--seed", opt->seed, "Seed of the simulations and the Monte Carlo")->capture_default_str();

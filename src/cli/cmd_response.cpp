@@ -20,6 +20,7 @@ namespace {
 
 struct ResponseOptions {
   std::string design;
+  std::vector<std::string> sets;  // --set NAME=VALUE
   std::string from = "0.1";
   std::string to = "10k";
   long points = 61;
@@ -85,7 +86,7 @@ void run_response(const ResponseOptions& o) {
   const double to = option_value("--to", o.to, Unit::hertz);
   if (o.points < 1) throw InputError("--points: must be >= 1, got " + std::to_string(o.points));
   if (o.points > 10'000'000) throw InputError("--points: must be <= 10000000, got " + std::to_string(o.points));
-  const Design d = load_design_arg(o.design);
+  const Design d = load_design_arg(o.design, o.sets);
   const Transfer tf(chain_state_space(d), 0);
   check_limit_pair(from, to, o.points);
   if (o.csv) {
@@ -122,6 +123,7 @@ void setup_response(CLI::App& app) {
   auto opt = std::make_shared<ResponseOptions>();
   CLI::App* sub = app.add_subcommand("response", "Frequency response of the chain to the rate input, log-spaced");
   sub->add_option("design", opt->design, "Design file (JSON)")->required();
+  add_set_option(sub, opt->sets);
   sub->add_option("--from", opt->from, "Lowest frequency (Hz, suffixes allowed)")->capture_default_str();
   sub->add_option("--to", opt->to, "Highest frequency (Hz, suffixes allowed)")->capture_default_str();
   sub->add_option("--points", opt->points, "Number of log-spaced points")->capture_default_str();

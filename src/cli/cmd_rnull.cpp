@@ -14,11 +14,13 @@ namespace {
 
 struct RnullOptions {
   std::string design;
+  std::vector<std::string> sets;  // --set NAME=VALUE
   std::string range;
   std::string null_target;
   std::string null_measured;
   std::string margin = "0";
   bool force = false;
+  std::string write_design;  // --write-design FILE
   bool json = false;
 };
 
@@ -42,7 +44,8 @@ void run_rnull(const RnullOptions& o) {
   if (!o.null_measured.empty()) q.null_measured_v = option_value("--null-measured", o.null_measured, Unit::volt);
   q.margin_v = option_value("--margin", o.margin, Unit::volt);
   if (q.margin_v < 0.0) throw InputError("--margin: must be >= 0 V, got " + o.margin);
-  const Design d = load_design_arg(o.design);
+  if (!o.write_design.empty()) check_output_path(o.write_design);
+  const Design d = load_design_arg(o.design, o.sets);
   const Part& p = d.part;
   if (2.0 * q.margin_v >= p.output_max_v - p.output_min_v)
     throw InputError(fmt::format("--margin: must be below half the output span ({:g} V), got {}",
@@ -62,6 +65,7 @@ void run_rnull(const RnullOptions& o) {
       throw InputError("range_dps", e.detail() + "; --force designs it anyway");
     }
   });
+  if (!o.write_design.empty()) write_output(o.write_design, design_json(apply_rnull(d, r)));
   if (o.json) {
     print_json({{"design", d.name},
                 {"output_node", "rateout"},
@@ -77,6 +81,7 @@ void run_rnull(const RnullOptions& o) {
                 {"rext_needed_ohm", opt_json(r.rext_needed_ohm)},
                 {"rout_eff_ohm", r.rout_eff_ohm},
                 {"sensitivity_v_per_dps", r.sensitivity_v_per_dps},
+                {"design_written", o.write_design.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.write_design)},
                 {"warnings", r.warnings}});
     return;
   }
@@ -96,6 +101,7 @@ void run_rnull(const RnullOptions& o) {
   out += fmt::format("null result      {:.6g} V\n", r.null_result_v);
   out += fmt::format("range            {:.5g} to {:+.5g} deg/s\n", r.range_min_dps, r.range_max_dps);
   out += fmt::format("fits             {}\n", r.fits ? "yes" : "no");
+  if (!o.write_design.empty()) out += "design written   " + o.write_design + "\n";
   for (const auto& w : r.warnings) out += "warning: " + w + "\n";
   print(out);
 }
@@ -106,6 +112,7 @@ void setup_rnull(CLI::App& app) {
   auto opt = std::make_shared<RnullOptions>();
   CLI::App* sub = app.add_subcommand("rnull", "RNULL (and its rail) for a null target or to centre an asymmetric range");
   sub->add_option("design", opt->design, "Design file (JSON)")->required();
+  add_set_option(sub, opt->sets);
   sub->add_option("--range", opt->range, "Rate range MIN:MAX to centre in the output swing (deg/s); "
                                          "write --range=-50:250 for a negative MIN");
   sub->add_option("--null-target", opt->null_target, "Wanted null (V)");
@@ -114,6 +121,8 @@ void setup_rnull(CLI::App& app) {
   sub->add_option("--margin", opt->margin, "Pull the output limits in by this much (V)")->capture_default_str();
   sub->add_flag("--force", opt->force,
                 "Design a range past the part's limits (ROUT' below ROUT/4, rates past rate_limit_dps) anyway");
+  sub->add_option("--write-design", opt->write_design,
+                  "Save the design with the E96 RNULL on its rail (removed when none is needed) and any E96 REXT needed to FILE");
   sub->add_flag("--json", opt->json, "Print one JSON object");
   sub->callback([opt] { run_rnull(*opt); });
 }

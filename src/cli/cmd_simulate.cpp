@@ -17,6 +17,7 @@ namespace {
 
 struct SimulateOptions {
   std::string design;
+  std::vector<std::string> sets;  // --set NAME=VALUE
   std::string profile, constant, step, ramp, sine;
   std::string duration;
   std::string fs;
@@ -115,7 +116,7 @@ void run_simulate(const SimulateOptions& o) {
   if (!o.readings.empty() && profile.kind != ProfileKind::schedule)
     throw InputError(std::string("--readings: only a schedule profile has readings; this one is a \"") +
                      to_string(profile.kind) + "\"");
-  const Design d = load_design_arg(o.design);
+  const Design d = load_design_arg(o.design, o.sets);
   const SimulationResult r = with_flag_names({{"sample_rate_hz", "--fs"}}, [&] { return simulate(d, profile, so); });
 
   if (!o.readings.empty() && !o.out.empty()) {  // both paths checked before either file is written
@@ -167,6 +168,7 @@ void setup_simulate(CLI::App& app) {
   auto opt = std::make_shared<SimulateOptions>();
   CLI::App* sub = app.add_subcommand("simulate", "Time simulation of the chain driven by a rate profile");
   sub->add_option("design", opt->design, "Design file (JSON)")->required();
+  add_set_option(sub, opt->sets);
   sub->add_option("--profile", opt->profile, "Profile file (JSON, designs/profiles/README.md)");
   sub->add_option("--constant", opt->constant, "Quick profile: constant rate DPS (deg/s)");
   sub->add_option("--step", opt->step, "Quick profile: step 0 -> DPS at t = 0 (deg/s)");

@@ -13,6 +13,7 @@ namespace {
 
 struct SpiceCliOptions {
   std::string design;
+  std::vector<std::string> sets;  // --set NAME=VALUE
   std::string ac;
   std::string tran;
   std::string rate = "100";
@@ -55,7 +56,7 @@ void run_spice(const SpiceCliOptions& o) {
       throw InputError("--options: must be one line of ngspice options, got a line break");
     so.spice_options = o.options;
   }
-  const Design d = load_design_arg(o.design);
+  const Design d = load_design_arg(o.design, o.sets);
   if (!o.profile.empty()) {
     if (o.tran.empty()) throw InputError("--profile: needs --tran STEP:STOP");
     if (o.rate_given) throw InputError("--rate: the rate comes from --profile, give one or the other");
@@ -74,6 +75,7 @@ void setup_spice(CLI::App& app) {
   auto opt = std::make_shared<SpiceCliOptions>();
   CLI::App* sub = app.add_subcommand("spice", "Write the design's netlist as an ngspice deck");
   sub->add_option("design", opt->design, "Design file (JSON)")->required();
+  add_set_option(sub, opt->sets);
   sub->add_option("--ac", opt->ac, "AC analysis FROM:TO:PPD (Hz, Hz, points per decade)");
   sub->add_option("--tran", opt->tran, "Transient STEP:STOP (s); the rate steps 0 -> --rate over one STEP");
   sub->add_option("--rate", opt->rate, "Rate step for --tran (deg/s)")

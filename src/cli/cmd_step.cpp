@@ -15,6 +15,7 @@ namespace {
 
 struct StepOptions {
   std::string design;
+  std::vector<std::string> sets;  // --set NAME=VALUE
   std::string rate = "100";
   std::string fs;
   bool json = false;
@@ -33,6 +34,7 @@ nlohmann::json step_json(const Design& d, const StepComparison& s) {
   nlohmann::json a = metrics_json(s.analytic);
   a["method"] = s.analytic_method;
   return {{"design", d.name},
+          {"output_node", d.output},
           {"rate_dps", s.rate_dps},
           {"sample_rate_hz", s.sample_rate_hz},
           {"duration_s", s.duration_s},
@@ -48,7 +50,7 @@ void run_step(const StepOptions& o) {
   const double rate = option_value("--rate", o.rate, Unit::dps);
   const double fs = o.fs.empty() ? 0.0 : option_value("--fs", o.fs, Unit::hertz);
   if (!o.fs.empty() && !(fs > 0.0)) throw InputError("--fs: must be > 0 Hz, got \"" + o.fs + "\"");
-  const Design d = load_design_arg(o.design);
+  const Design d = load_design_arg(o.design, o.sets);
   const StepComparison s =
       with_flag_names({{"rate_dps", "--rate"}, {"sample_rate_hz", "--fs"}}, [&] { return step_response(d, rate, fs); });
   if (o.json) {
@@ -75,6 +77,7 @@ void setup_step(CLI::App& app) {
   auto opt = std::make_shared<StepOptions>();
   CLI::App* sub = app.add_subcommand("step", "Step-response metrics: simulated and from the transfer function");
   sub->add_option("design", opt->design, "Design file (JSON)")->required();
+  add_set_option(sub, opt->sets);
   sub->add_option("--rate", opt->rate, "Rate step (deg/s)")->capture_default_str();
   sub->add_option("--fs", opt->fs, "Sample rate of the simulated step (Hz, default 100k)");
   sub->add_flag("--json", opt->json, "Print the metrics as JSON");

@@ -17,6 +17,7 @@ namespace {
 
 struct ToleranceCliOptions {
   std::string design;
+  std::vector<std::string> sets;  // --set NAME=VALUE
   std::string trials = "10000";
   std::uint64_t seed = 1;
   unsigned threads = 0;
@@ -104,7 +105,7 @@ void run_tolerance_cli(const ToleranceCliOptions& o) {
   t.threads = o.threads;
   t.force_netlist = o.netlist;
   for (const auto& s : o.specs) t.specs.push_back(parse_spec(s));
-  const Design d = load_design_arg(o.design);
+  const Design d = load_design_arg(o.design, o.sets);
   const auto start = std::chrono::steady_clock::now();
   const ToleranceResult r = with_flag_names({{"trials", "--trials"}}, [&] { return run_tolerance(d, t); });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -147,6 +148,7 @@ void setup_tolerance(CLI::App& app) {
   auto opt = std::make_shared<ToleranceCliOptions>();
   CLI::App* sub = app.add_subcommand("tolerance", "Seeded Monte Carlo over the component tolerances, worst-case corners and yield");
   sub->add_option("design", opt->design, "Design file (JSON)")->required();
+  add_set_option(sub, opt->sets);
   sub->add_option("--trials", opt->trials, "Monte Carlo trials, 1 to 1e7")->capture_default_str();
   sub->add_option("--seed", opt->seed, "Random seed (the same seed gives the same numbers on any thread count)")
       ->capture_default_str();

@@ -40,7 +40,25 @@ std::vector<std::string> split_colon(const std::string& option, const std::strin
   return out;
 }
 
-Design load_design_arg(const std::string& path) { return load_design(path); }
+CLI::Option* add_set_option(CLI::App* sub, std::vector<std::string>& sets) {
+  return sub->add_option("--set", sets,
+                  "Change the design before it is checked: NAME=VALUE, repeatable (cout=27n, rext=267k, "
+                  "rnull=1.2M, rnull.to=supply, rext=none, a stage element RAA=12k or "
+                  "CAA.tolerance_percent=5, adc.bits=16, part.supply_v=5; designs/README.md)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
+Design load_design_arg(const std::string& path, const std::vector<std::string>& sets) {
+  try {
+    std::vector<DesignOverride> overrides;
+    for (const auto& s : sets) overrides.push_back(parse_override(s));
+    return load_design_with(path, overrides);
+  } catch (const InputError& e) {
+    if (e.parameter() == "set") throw InputError("--set " + e.detail());
+    throw;
+  }
+}
 
 void check_output_path(const std::string& path) {
   if (path == "-") return;

@@ -42,8 +42,13 @@ decltype(auto) with_flag_names(std::initializer_list<FlagName> flags, F&& f) {
 /// Parse "A:B" (or "A:B:C") into its parts; errors name the option.
 std::vector<std::string> split_colon(const std::string& option, const std::string& text, std::size_t parts);
 
-/// Load a design named on the command line.
-Design load_design_arg(const std::string& path);
+/// Add the repeatable `--set NAME=VALUE` option (a change to the design before it is checked) to a
+/// subcommand that takes a design.
+CLI::Option* add_set_option(CLI::App* sub, std::vector<std::string>& sets);
+
+/// Load a design named on the command line, with the `--set` changes applied (load_design_with).
+/// @throws InputError naming the file, or "--set NAME=VALUE: /pointer: what".
+Design load_design_arg(const std::string& path, const std::vector<std::string>& sets = {});
 
 /// Write a file atomically: a temporary file beside it, then rename. "-" writes stdout.
 /// @throws InputError naming the path when it cannot be written.

@@ -1,0 +1,221 @@
+// Design overrides (`--set NAME=VALUE`): a JSON merge patch on the design file, before validation.
+#include <cctype>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "gyrochain/design.hpp"
+#include "gyrochain/error.hpp"
+#include "json_reader.hpp"
+#include "parse_double.hpp"
+
+namespace gyrochain {
+
+using nlohmann::json;
+
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// The text of the override, as the user wrote it, for messages.
+std::string text_of(const DesignOverride& o) { return o.name + "=" + o.value; }
+
+[[noreturn]] void fail(const DesignOverride& o, const std::string& what) {
+  throw InputError("set", text_of(o) + ": " + what);
+}
+
+// A VALUE as JSON: "none" is null (the merge patch removes the key), a plain decimal number is a
+// number (so integer keys such as adc.bits read), anything else a string the loader parses
+// ("27n", "1.2M", "supply").
+json value_json(const std::string& v, bool text_only) {
+  if (v == "none") return nullptr;
+  if (!text_only) {
+    double x = 0.0;
+    const auto r = parse_double(v.data(), v.data() + v.size(), x);
+    if (r.ec == std::errc() && r.ptr == v.data() + v.size()) {
+      if (x == static_cast<double>(static_cast<long long>(x)) && v.find_first_of(".eE") == std::string::npos)
+        return static_cast<long long>(x);
+      return x;
+    }
+  }
+  return v;
+}
+
+// Which key of a component a suffix names; "" is the value.
+bool component_key(const std::string& sub, std::string& key) {
+  if (sub.empty()) key = "value";
+  else if (sub == "tolerance_percent" || sub == "source") key = sub;
+  else return false;
+  return true;
+}
+
+std::string allowed_names(const json& root) {
+  std::string s = "cmid, cout, rext, rnull (each also .tolerance_percent, .source), rnull.to, output";
+  if (root.contains("stages") && root.at("stages").is_array()) {
+    std::string st;
+    for (const auto& e : root.at("stages"))
+      if (e.is_object() && e.contains("name") && e.at("name").is_string())
+        st += (st.empty() ? "" : ", ") + e.at("name").get<std::string>();
+    if (!st.empty()) s += ", the stage elements " + st + " (each also .KEY, e.g. .tolerance_percent)";
+  }
+  s += ", adc.bits, adc.min_v, adc.max_v, adc.sample_rate_hz, table.rate_jitter_dps, "
+       "table.jitter_correlation_s, table.photogate_resolution_dps, part.KEY (a part-file key, "
+       "e.g. part.supply_v; part.rsen1, part.rsen2, part.rout)";
+  return s;
+}
+
+// An external component (cmid, cout, rext): the shorthand value stays a value; a tolerance or
+// source turns it into the object form.
+void set_external(json& root, const std::string& name, const std::string& key, const json& v) {
+  json& ex = root["external"];
+  if (!ex.is_object()) return;  // the loader reports it
+  if (key == "value" && (v.is_null() || !ex.contains(name) || !ex.at(name).is_object())) {
+    ex[name] = v;
+    if (v.is_null()) ex.erase(name);
+    return;
+  }
+  if (!ex.contains(name) || !ex.at(name).is_object()) {
+    json obj = json::object();
+    if (ex.contains(name)) obj["value"] = ex.at(name);
+    ex[name] = obj;
+  }
+  ex[name][key] = v;
+}
+
+// Apply one override to the root object; returns the JSON pointer it changed.
+std::string apply_one(json& root, const DesignOverride& o) {
+  const std::string n = lower(o.name);
+  const auto dot = n.find('.');
+  const std::string head = n.substr(0, dot);
+  const std::string sub = dot == std::string::npos ? "" : n.substr(dot + 1);
+  std::string key;
+  if (head == "cmid" || head == "cout" || head == "rext") {
+    if (!component_key(sub, key)) fail(o, "unknown key \"" + sub + "\" (allowed: tolerance_percent, source)");
+    set_external(root, head, key, value_json(o.value, key == "source"));
+    return "/external/" + head;
+  }
+  if (head == "rnull") {
+    if (sub == "to") key = "to";
+    else if (!component_key(sub, key)) fail(o, "unknown key \"" + sub + "\" (allowed: to, tolerance_percent, source)");
+    const json v = value_json(o.value, key == "source" || key == "to");
+    json& ex = root["external"];
+    if (key == "value" && v.is_null()) {
+      if (ex.is_object()) ex.erase("rnull");
+    } else if (ex.is_object()) {
+      if (!ex.contains("rnull") || !ex.at("rnull").is_object()) ex["rnull"] = json::object();
+      ex["rnull"][key] = v;
+    }
+    return "/external/rnull";
+  }
+  if (n == "output") {
+    root["output"] = o.value;
+    return "/output";
+  }
+  if (head == "adc" || head == "table") {
+    if (sub.empty()) {
+      if (o.value != "none") fail(o, "give a key, e.g. " + head + (head == "adc" ? ".bits" : ".rate_jitter_dps") + ", or \"none\" to remove the " + head);
+      if (root.contains("simulation") && root.at("simulation").is_object()) root["simulation"].erase(head);
+      return "/simulation/" + head;
+    }
+    json& sim = root["simulation"];
+    if (!sim.is_object()) return "/simulation";
+    json& sec = sim[head];
+    if (sec.is_null()) sec = json::object();
+    if (!sec.is_object()) return "/simulation/" + head;
+    sec[sub] = value_json(o.value, false);
+    if (sec[sub].is_null()) sec.erase(sub);
+    return "/simulation/" + head + "/" + sub;
+  }
+  if (head == "part") {
+    if (sub.empty()) fail(o, "give a part key, e.g. part.supply_v");
+    json& p = root["part"];
+    if (p.is_string()) p = json{{"base", p.get<std::string>()}};
+    if (!p.is_object()) return "/part";
+    const std::string psub = o.name.substr(dot + 1);  // part keys keep their case
+    const auto dot2 = psub.find('.');
+    const std::string pkey = lower(psub.substr(0, dot2));
+    if (pkey == "rsen1" || pkey == "rsen2" || pkey == "rout") {
+      const std::string csub = dot2 == std::string::npos ? "" : psub.substr(dot2 + 1);
+      if (!component_key(csub, key)) fail(o, "unknown key \"" + csub + "\" (allowed: tolerance_percent, source)");
+      p["internal"][pkey][key] = value_json(o.value, key == "source");
+      return "/part/internal/" + pkey;
+    }
+    p[psub] = value_json(o.value, psub == "model" || psub == "source");
+    return "/part/" + psub;
+  }
+  if (root.contains("stages") && root.at("stages").is_array()) {
+    json& st = root["stages"];
+    for (std::size_t i = 0; i < st.size(); ++i) {
+      json& e = st[i];
+      if (!e.is_object() || !e.contains("name") || !e.at("name").is_string()) continue;
+      if (lower(e.at("name").get<std::string>()) != head) continue;
+      std::string k = o.name.substr(dot == std::string::npos ? o.name.size() : dot + 1);
+      if (k.empty()) k = e.value("type", "") == "vcvs" ? "gain" : "value";
+      if (k == "type" || k == "name") fail(o, "the element's " + k + " cannot be changed");
+      const bool text = k == "source" || k == "in_p" || k == "in_n" || k == "out";
+      e[k] = value_json(o.value, text);
+      if (e[k].is_null()) e.erase(k);
+      return "/stages/" + std::to_string(i) + "/" + k;
+    }
+  }
+  fail(o, "unknown name \"" + o.name + "\" (allowed: " + allowed_names(root) + ")");
+}
+
+// The JSON pointer of a loader message "origin: /pointer: what", or "".
+std::string pointer_of(const std::string& message, const std::string& origin) {
+  if (message.rfind(origin + ": ", 0) != 0) return "";
+  const std::string rest = message.substr(origin.size() + 2);
+  if (rest.empty() || rest[0] != '/') return "";
+  return rest.substr(0, rest.find(": "));
+}
+
+}  // namespace
+
+DesignOverride parse_override(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos)
+    throw InputError("set", text + ": expected NAME=VALUE (e.g. cout=27n)");
+  DesignOverride o{text.substr(0, eq), text.substr(eq + 1)};
+  if (o.name.empty()) throw InputError("set", text + ": the NAME before '=' is empty");
+  if (o.value.empty()) throw InputError("set", text + ": the VALUE after '=' is empty (\"none\" removes an optional item)");
+  return o;
+}
+
+std::string apply_overrides(const std::string& text, const std::string& origin,
+                            const std::vector<DesignOverride>& overrides) {
+  json root = detail::parse_json_text(text, origin);
+  if (!root.is_object()) throw InputError(origin + ": the design must be a JSON object");
+  for (const auto& o : overrides) (void)apply_one(root, o);
+  return root.dump(2) + "\n";
+}
+
+Design load_design_with(const std::string& path, const std::vector<DesignOverride>& overrides,
+                        const std::vector<std::string>& part_dirs) {
+  const std::string text = read_text_file(path);
+  Design plain = parse_design(text, path, part_dirs);
+  if (overrides.empty()) return plain;
+  json root = detail::parse_json_text(text, path);
+  std::vector<std::string> pointers;
+  for (const auto& o : overrides) pointers.push_back(apply_one(root, o));
+  try {
+    return parse_design(root.dump(), path, part_dirs);
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    const std::string ptr = pointer_of(msg, path);
+    const std::string what = ptr.empty() ? msg : msg.substr(path.size() + 2);
+    // The override whose key holds the bad value (the last one, if several touch it).
+    for (std::size_t i = overrides.size(); i-- > 0;) {
+      const std::string& p = pointers[i];
+      if (!ptr.empty() && (ptr == p || ptr.rfind(p + "/", 0) == 0 || p.rfind(ptr + "/", 0) == 0))
+        throw InputError("set", text_of(overrides[i]) + ": " + what);
+    }
+    std::string all;
+    for (const auto& o : overrides) all += (all.empty() ? "" : ", ") + text_of(o);
+    throw InputError("set", "with " + all + ": " + what);
+  }
+}
+
+}  // namespace gyrochain

@@ -1,0 +1,116 @@
+// Tests of the design overrides (`--set NAME=VALUE`): a merge patch checked by the loader.
+#include <catch2/catch.hpp>
+
+#include <string>
+#include <vector>
+
+#include "gyrochain/design.hpp"
+#include "gyrochain/error.hpp"
+#include "gyrochain/transfer.hpp"
+#include "test_util.hpp"
+
+using namespace gyrochain;
+using gyrochain::test::source_path;
+
+namespace {
+
+Design with(const std::string& design, const std::vector<std::string>& sets) {
+  std::vector<DesignOverride> o;
+  for (const auto& s : sets) o.push_back(parse_override(s));
+  return load_design_with(source_path(design), o);
+}
+
+// The message of the InputError the overrides cause, with its parameter.
+std::string error_of(const std::string& design, const std::vector<std::string>& sets) {
+  try {
+    (void)with(design, sets);
+  } catch (const InputError& e) {
+    return e.parameter() + "|" + e.detail();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST_CASE("overrides change external components, RNULL and its rail", "[design_override]") {
+  const Design d = with("designs/adxrs150.json",
+                        {"cout=27n", "rext=267k", "rnull=1.2M", "rnull.to=supply", "cmid=100n"});
+  CHECK(d.cout.value == Approx(27e-9).epsilon(1e-15));
+  CHECK(d.cout.tolerance == Approx(0.10));  // the file's tolerance is kept
+  REQUIRE(d.rext);
+  CHECK(d.rext->value == 267e3);
+  CHECK(d.rext->tolerance == Approx(0.01));  // the loader's default for a shorthand REXT
+  REQUIRE(d.rnull);
+  CHECK(d.rnull->value == 1.2e6);
+  CHECK(d.rnull_to == NullRail::supply);
+  CHECK(d.cmid.value == Approx(100e-9).epsilon(1e-15));
+  const Design t = with("designs/adxrs150.json", {"cout.tolerance_percent=5", "COUT.source=bench"});
+  CHECK(t.cout.tolerance == Approx(0.05));
+  CHECK(t.cout.value == Approx(22e-9).epsilon(1e-15));
+  CHECK(t.cout.source == "bench");
+  const Design none = with("designs/adxrs150_range_extended.json", {"rext=none"});
+  CHECK_FALSE(none.rext);
+}
+
+TEST_CASE("overrides reach stage elements, the ADC and the part", "[design_override]") {
+  const Design d = with("designs/adxrs150_adc.json",
+                        {"RAA=12k", "caa.tolerance_percent=5", "adc.bits=16", "part.supply_v=5.5",
+                         "UBUF.gbw_hz=10Meg", "part.rout.tolerance_percent=2"});
+  CHECK(d.stages[0].value == 12e3);
+  CHECK(d.stages[1].tolerance == Approx(0.05));
+  CHECK(d.stages[2].gbw_hz == 10e6);
+  REQUIRE(d.simulation.adc);
+  CHECK(d.simulation.adc->bits == 16);
+  CHECK(d.part.supply_v == 5.5);
+  CHECK(d.part.rout.tolerance == Approx(0.02));
+  CHECK(d.part.rout.value == 180e3);  // the part file's value, merged
+  CHECK_FALSE(with("designs/adxrs150_adc.json", {"adc=none"}).simulation.adc);
+  CHECK(with("designs/adxrs150_adc.json", {"output=buf"}).output == "buf");
+}
+
+TEST_CASE("an override's bad value gets the loader's message, naming the override and key",
+          "[design_override]") {
+  CHECK(error_of("designs/adxrs150.json", {"cout=-1n"}).rfind("set|cout=-1n: /external/cout/value: ", 0) == 0);
+  CHECK(error_of("designs/adxrs150.json", {"cout=22x"}).rfind("set|cout=22x: /external/cout/value: ", 0) == 0);
+  CHECK(error_of("designs/adxrs150.json", {"rnull=1M"}) ==
+        "set|rnull=1M: /external/rnull/to: missing (required string)");
+  CHECK(error_of("designs/adxrs150.json", {"rnull=1M", "rnull.to=vdd"}) ==
+        "set|rnull.to=vdd: /external/rnull/to: must be \"gnd\" or \"supply\", got \"vdd\"");
+  CHECK(error_of("designs/adxrs150_adc.json", {"adc.bits=40"}).rfind("set|adc.bits=40: /simulation/adc/bits: must be in [1, 32]", 0) == 0);
+  CHECK(error_of("designs/adxrs150_adc.json", {"adc.bit=4"}).rfind("set|adc.bit=4: /simulation/adc/bit: unknown key", 0) == 0);
+  const std::string unknown = error_of("designs/adxrs150_adc.json", {"foo=1"});
+  CHECK(unknown.rfind("set|foo=1: unknown name \"foo\" (allowed: cmid, cout, rext, rnull", 0) == 0);
+  CHECK(unknown.find("RAA, CAA, UBUF, RDIV1, RDIV2") != std::string::npos);
+  CHECK(error_of("designs/adxrs150.json", {"cout.value2=1"}).rfind("set|cout.value2=1: unknown key", 0) == 0);
+  CHECK_THROWS_WITH(parse_override("cout"), "set: cout: expected NAME=VALUE (e.g. cout=27n)");
+  CHECK_THROWS_AS(parse_override("=1"), InputError);
+  CHECK_THROWS_AS(parse_override("cout="), InputError);
+}
+
+TEST_CASE("a bad design file is named as such before any override", "[design_override]") {
+  try {
+    (void)with("tests/data/bad/design_negative_cout.json", {"cout=22n"});
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()).find("design_negative_cout.json") != std::string::npos);
+    CHECK(e.parameter().empty());
+  }
+}
+
+TEST_CASE("a unit slip is warned about, not refused; usual values are not", "[design_override]") {
+  for (const auto& path : gyrochain::test::shipped_designs()) {
+    INFO(path);
+    CHECK(unusual_values(load_design(path)).empty());
+  }
+  const Design slip = with("designs/adxrs150.json", {"cout=22u"});
+  const auto w = unusual_values(slip);
+  REQUIRE(w.size() == 1);
+  CHECK(w[0].rfind("COUT = 22 uF is outside its usual range (100 pF to 2.2 uF", 0) == 0);
+  CHECK(unusual_values(with("designs/adxrs150.json", {"cout=2.2u"})).empty());  // the edge is usual
+  CHECK(unusual_values(with("designs/adxrs150.json", {"rext=267"})).size() == 1);
+  CHECK(unusual_values(with("designs/adxrs150_adc.json", {"CAA=47m"})).size() == 1);
+  // The warning reaches the chain summary (info, report).
+  bool found = false;
+  for (const auto& s : summarize(slip).warnings) found = found || s.find("COUT = 22 uF") != std::string::npos;
+  CHECK(found);
+}
