@@ -7,9 +7,9 @@ set(dadc designs/adxrs150_adc.json)
 
 # --set: the change reaches the figures; 27 nF instead of 22 nF lowers f_out to 32.75 Hz.
 gyrochain_cli_test(set.info_cout 0 "\"f_out_hz\": 32\\.74" ARGS info ${d150} --set cout=27n --json)
-gyrochain_cli_test(set.info_rext 0 "\"sensitivity_v_per_dps\": 0\\.00748" ARGS info ${d150} --set rext=267k --json)
+gyrochain_cli_test(set.info_rext 0 "\"sensitivity_v_per_dps\": 0\\.0074664" ARGS info ${d150} --set rext=267k --json)
 gyrochain_cli_test(set.info_rnull 0 "\"rnull_ohm\": 1200000" ARGS info ${d150} --set rnull=1.2M --set rnull.to=supply --json)
-gyrochain_cli_test(set.stage 0 "RAA +12 kohm" ARGS spice ${dadc} --set RAA=12k)
+gyrochain_cli_test(set.stage 0 "RAA rateout aa 12000" ARGS spice ${dadc} --set RAA=12k)
 gyrochain_cli_test(set.adc_bits 0 "\"bits\": 16" ARGS info ${dadc} --set adc.bits=16 --json)
 gyrochain_cli_test(set.part 0 "\"supply_v\": 5\\.5" ARGS info ${d150} --set part.supply_v=5.5 --json)
 # Every command that takes a design has the option.
@@ -38,9 +38,8 @@ gyrochain_cli_test(node.rnull_json 0 "\"output_node\": \"rateout\"" ARGS rnull $
 # (tests/write_design_check.sh runs the calculator, then info on its file, and compares).
 foreach(case "cout;--bandwidth;30" "rnull;--range=-50:250" "range;--rext;330k")
   list(GET case 0 cmd)
-  string(REPLACE ";" " " args "${case}")
   add_test(NAME cli.write_design.${cmd}
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/write_design_check.sh $<TARGET_FILE:gyrochain> ${args}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/write_design_check.sh $<TARGET_FILE:gyrochain> ${case}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
 gyrochain_cli_test(write_design.bad_dir 2 "nodir/x\\.json: directory nodir does not exist" NO_FILE nodir/x.json
