@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "json_reader.hpp"
+#include "part_reader.hpp"
 
 #include <cstdlib>
 
@@ -266,6 +267,44 @@ std::filesystem::path find_part(const std::string& name, const std::filesystem::
 
 }  // namespace
 
+namespace detail {
+
+Part read_part_member(const JsonReader& r, const std::string& key, const std::vector<std::string>& part_dirs) {
+  // The part: a name (parts/NAME.json) or an object, optionally {"base": NAME, overrides...}.
+  if (!r.has(key)) r.fail(key, "missing (a part name such as \"adxrs150\" or a part object)");
+  const std::filesystem::path dir = std::filesystem::path(r.origin()).parent_path();
+  const json& pj = r.json().at(key);
+  std::string base_name;
+  json part_json;
+  if (pj.is_string()) {
+    base_name = pj.get<std::string>();
+  } else if (pj.is_object()) {
+    part_json = pj;
+    if (pj.contains("base")) {
+      if (!pj.at("base").is_string())
+        r.fail(key, "\"base\" must be a part name string, got " + json_type_name(pj.at("base")));
+      base_name = pj.at("base").get<std::string>();
+      part_json.erase("base");
+    }
+  } else {
+    r.fail(key, "must be a part name or an object, got " + json_type_name(pj));
+  }
+  if (base_name.empty()) return read_part(JsonReader(pj, r.origin(), r.pointer(key)));
+  if (!valid_name(base_name)) r.fail(key, "invalid part name \"" + base_name + "\"");
+  const auto path = find_part(base_name, dir, part_dirs);
+  if (path.empty())
+    r.fail(key, "no part file \"" + base_name + ".json\" in " + (dir / "parts").string() +
+                    " or the installed parts directory (GYROCHAIN_PARTS_DIR adds one)");
+  const std::string ptext = read_text_file(path.string());
+  json base = parse_json_text(ptext, path.string());
+  // Validate the part file on its own first, so its errors name it.
+  (void)read_part(JsonReader(base, path.string(), ""));
+  if (!part_json.is_null()) base.merge_patch(part_json);
+  return read_part(JsonReader(base, r.origin(), r.pointer(key)));
+}
+
+}  // namespace detail
+
 Design parse_design(const std::string& text, const std::string& origin,
                     const std::vector<std::string>& part_dirs) {
   const json root = detail::parse_json_text(text, origin);
@@ -275,42 +314,8 @@ Design parse_design(const std::string& text, const std::string& origin,
   d.file = origin;
   d.name = r.string_or("name", std::filesystem::path(origin).stem().string());
   d.description = r.string_or("description", "");
-  const std::filesystem::path dir = std::filesystem::path(origin).parent_path();
 
-  // The part: a name (parts/NAME.json) or an object, optionally {"base": NAME, overrides...}.
-  if (!r.has("part")) r.fail("part", "missing (a part name such as \"adxrs150\" or a part object)");
-  const json& pj = root.at("part");
-  std::string base_name;
-  json part_json;
-  if (pj.is_string()) {
-    base_name = pj.get<std::string>();
-  } else if (pj.is_object()) {
-    part_json = pj;
-    if (pj.contains("base")) {
-      if (!pj.at("base").is_string())
-        r.fail("part", "\"base\" must be a part name string, got " + detail::json_type_name(pj.at("base")));
-      base_name = pj.at("base").get<std::string>();
-      part_json.erase("base");
-    }
-  } else {
-    r.fail("part", "must be a part name or an object, got " + detail::json_type_name(pj));
-  }
-  if (!base_name.empty()) {
-    if (!valid_name(base_name))
-      r.fail("part", "invalid part name \"" + base_name + "\"");
-    const auto path = find_part(base_name, dir, part_dirs);
-    if (path.empty())
-      r.fail("part", "no part file \"" + base_name + ".json\" in " + (dir / "parts").string() +
-                         " or the installed parts directory (GYROCHAIN_PARTS_DIR adds one)");
-    const std::string ptext = read_text_file(path.string());
-    json base = detail::parse_json_text(ptext, path.string());
-    // Validate the part file on its own first, so its errors name it.
-    (void)read_part(JsonReader(base, path.string(), ""));
-    if (!part_json.is_null()) base.merge_patch(part_json);
-    d.part = read_part(JsonReader(base, origin, "/part"));
-  } else {
-    d.part = read_part(JsonReader(pj, origin, "/part"));
-  }
+  d.part = detail::read_part_member(r, "part", part_dirs);
 
   const JsonReader ex = r.object("external");
   ex.allow_only({"cmid", "cout", "rext", "rnull"});

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <complex>
 #include <exception>
+#include <limits>
+#include <string>
 #include <mutex>
 #include <system_error>
 #include <thread>
@@ -17,6 +19,7 @@
 
 #include <fmt/core.h>
 
+#include "gyrochain/chain_range.hpp"
 #include "gyrochain/closed_form.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/netlist.hpp"
@@ -132,13 +135,36 @@ double fast_bandwidth_hz(const StateSpace& ss) {
   return tf.bandwidth_hz();  // throws the solver's own message
 }
 
+// ---- the chain's range ------------------------------------------------------------------------
+
+// Every node node_limits() limits (RATEOUT, op-amp swings, the ADC span at the output node) with
+// its tightest lower and upper limit, for the chain's range of Eq. 8.2 in each trial.
+struct LimitedNode {
+  std::string node;
+  double lo_v = -std::numeric_limits<double>::infinity();
+  double hi_v = std::numeric_limits<double>::infinity();
+};
+
+std::vector<LimitedNode> limited_nodes(const Design& d) {
+  std::vector<LimitedNode> out;
+  for (const NodeLimit& l : node_limits(d)) {
+    auto it = std::find_if(out.begin(), out.end(), [&l](const LimitedNode& n) { return n.node == l.node; });
+    if (it == out.end()) it = out.insert(out.end(), LimitedNode{l.node});
+    if (l.upper) it->hi_v = std::min(it->hi_v, l.limit_v);
+    else it->lo_v = std::max(it->lo_v, l.limit_v);
+  }
+  return out;
+}
+
 // ---- one trial --------------------------------------------------------------------------------
 
 class Evaluator {
  public:
   Evaluator(const Design& d, bool netlist)
-      : design_(d), work_(d), nominal_(chain_values(d)), params_(collect(d)), netlist_(netlist) {
+      : design_(d), work_(d), nominal_(chain_values(d)), params_(collect(d)), netlist_(netlist),
+        limited_(limited_nodes(d)) {
     for (std::size_t i = 0; i < params_.size(); ++i) index_[static_cast<std::size_t>(params_[i].slot)] = static_cast<int>(i);
+    for (const LimitedNode& n : limited_) more_outputs_.push_back(n.node);
   }
   std::size_t size() const { return params_.size(); }
   const std::vector<Param>& params() const { return params_; }
@@ -164,7 +190,10 @@ class Evaluator {
     v.rext_ohm = value(Slot::rext, v.rext_ohm, x);
     v.rnull_ohm = value(Slot::rnull, v.rnull_ohm, x);
     const ClosedForm f = closed_form(design_.part, v);
-    return {f.sensitivity_v_per_dps, f.null_v, f.bandwidth_hz, f.f_mid_hz, f.range_min_dps, f.range_max_dps};
+    // The closed form serves designs whose only limited node is RATEOUT (Eq. 7.15): its swing
+    // and, when the design has an ADC there, the ADC span (Eq. 8.2).
+    const RateSpan range = node_rate_span(f.null_v, f.sensitivity_v_per_dps, limited_[0].lo_v, limited_[0].hi_v);
+    return {f.sensitivity_v_per_dps, f.null_v, f.bandwidth_hz, f.f_mid_hz, range.min_dps, range.max_dps};
   }
 
   Figures netlist(const double* x) {
@@ -181,16 +210,22 @@ class Evaluator {
     if (work_.rnull) work_.rnull->value = value(Slot::rnull, design_.rnull->value, x);
     for (std::size_t i = 0; i < params_.size(); ++i)
       if (params_[i].slot == Slot::stage) work_.stages[params_[i].stage].value = perturbed(params_[i], x[i]);
-    const StateSpace ss = chain_state_space(work_);
+    const StateSpace ss = chain_state_space(work_, more_outputs_);
     const Eigen::VectorXd y0 = dc_output(ss, 0.0), y1 = dc_output(ss, 1.0);
     Figures out;
     out[0] = y1(0) - y0(0);
     out[1] = y0(0);
     out[2] = fast_bandwidth_hz(ss);
     out[3] = f_mid_hz(p.rsen1.value, p.rsen2.value, work_.cmid.value);  // Eq. 1.5
-    const RateRange range = rate_range(y0(1), y1(1) - y0(1), p.output_min_v, p.output_max_v);  // Eq. 1.9, at RATEOUT
-    out[4] = range.min_dps;
-    out[5] = range.max_dps;
+    // The chain's range (Eq. 8.2): the tightest side over every limited node, from outputs 2...
+    out[4] = -std::numeric_limits<double>::infinity();
+    out[5] = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < limited_.size(); ++i) {
+      const auto k = static_cast<Eigen::Index>(i + 2);
+      const RateSpan span = node_rate_span(y0(k), y1(k) - y0(k), limited_[i].lo_v, limited_[i].hi_v);  // Eq. 8.1
+      out[4] = std::max(out[4], span.min_dps);
+      out[5] = std::min(out[5], span.max_dps);
+    }
     return out;
   }
 
@@ -199,10 +234,13 @@ class Evaluator {
   ChainValues nominal_;
   std::vector<Param> params_;
   bool netlist_;
+  std::vector<LimitedNode> limited_;
+  std::vector<std::string> more_outputs_;
   std::array<int, 10> index_{-1, -1, -1, -1, -1, -1, -1, -1, -1, -1};
 };
 
-// Eq. 7.15: the closed form serves designs without stages whose output is RATEOUT.
+// Eq. 7.15: the closed form serves designs without stages whose output is RATEOUT (so RATEOUT,
+// with the ADC span when there is an ADC, is the only limited node).
 bool use_netlist(const Design& d, bool force) { return force || !d.stages.empty() || d.output != "rateout"; }
 
 // ---- parallel trials --------------------------------------------------------------------------

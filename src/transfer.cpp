@@ -203,11 +203,15 @@ void sweep_blocks(const Transfer& tf, double from_hz, double to_hz, long points,
   }
 }
 
-StateSpace chain_state_space(const Design& design) {
+StateSpace chain_state_space(const Design& design) { return chain_state_space(design, {}); }
+
+StateSpace chain_state_space(const Design& design, const std::vector<std::string>& more_outputs) {
   const std::string where = design.file.empty() ? design.name : design.file;
+  std::vector<std::string> outputs = {design.output, "rateout"};
+  outputs.insert(outputs.end(), more_outputs.begin(), more_outputs.end());
   StateSpace ss;
   try {
-    ss = state_space(build_netlist(design), {design.output, "rateout"});
+    ss = state_space(build_netlist(design), outputs);
   } catch (const NumericalError& e) {
     throw NumericalError(where + ": " + e.what());
   }

@@ -211,3 +211,68 @@ TEST_CASE("tolerance: keep_values returns every trial, in trial order, whatever 
   o.keep_values = false;
   CHECK(run_tolerance(d, o).values[0].empty());
 }
+
+// Issue 13 item 3: the range a tolerance run reports (and its specs test) is the chain's range,
+// limited by every stage's swing and the ADC span at the output node (Eq. 8.2), on both paths.
+TEST_CASE("tolerance: the range figures are the chain's range with the ADC span (Eq. 8.2)", "[tolerance]") {
+  SECTION("netlist path, ADC behind a divider, every trial") {
+    Design d = load("adxrs150_adc.json");
+    d.simulation.adc->max_v = 2.5;  // (2.5 - 5/3 V)/(8.3 mV/(deg/s)) = 100 deg/s, inside RATEOUT's 180
+    const ChainRange nominal = chain_range(d);
+    REQUIRE(nominal.limit_max.what == "ADC input span");  // the ADC, not RATEOUT, sets the top
+    const auto params = tolerance_parameters(d);
+    std::vector<double> x(params.size(), 0.0);
+    Design copy = d;
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      x[i] = i % 2 ? 0.7 : -0.4;
+      const double f = 1.0 + x[i] * params[i].half_width;
+      const std::string& n = params[i].name;
+      if (n == "S0") copy.part.sensitivity_v_per_dps *= f;
+      else if (n == "VNULL0") copy.part.null_v += x[i] * params[i].half_width;
+      else if (n == "RSEN1") copy.part.rsen1.value *= f;
+      else if (n == "RSEN2") copy.part.rsen2.value *= f;
+      else if (n == "ROUT") copy.part.rout.value *= f;
+      else if (n == "CMID") copy.cmid.value *= f;
+      else if (n == "COUT") copy.cout.value *= f;
+      else
+        for (auto& e : copy.stages)
+          if (e.name == n) e.value *= f;
+    }
+    const auto fig = tolerance_figures(d, x);
+    const ChainRange r = chain_range(copy);
+    CHECK(fig[4] == Approx(r.min_dps).epsilon(1e-9));
+    CHECK(fig[5] == Approx(r.max_dps).epsilon(1e-9));
+    ToleranceOptions o;
+    o.trials = 10;
+    const ToleranceResult t = run_tolerance(d, o);
+    CHECK(t.figures[4].nominal == Approx(nominal.min_dps).epsilon(1e-9));
+    CHECK(t.figures[5].nominal == Approx(nominal.max_dps).epsilon(1e-9));
+  }
+  SECTION("closed-form path, ADC on RATEOUT") {
+    Design d = load("adxrs150.json");
+    d.simulation.adc = AdcSpec{12, 0.0, 3.3, 1000.0};
+    const ChainRange nominal = chain_range(d);
+    REQUIRE(nominal.max_dps < 100.0);  // (3.3 - 2.5 V)/12.5 mV/(deg/s) = 64 deg/s
+    ToleranceOptions o;
+    o.trials = 10;
+    const ToleranceResult t = run_tolerance(d, o);
+    CHECK(t.method == "closed_form");
+    CHECK(t.figures[4].nominal == Approx(nominal.min_dps).epsilon(1e-9));
+    CHECK(t.figures[5].nominal == Approx(nominal.max_dps).epsilon(1e-9));
+    o.force_netlist = true;
+    const ToleranceResult n = run_tolerance(d, o);
+    CHECK(n.figures[5].nominal == Approx(nominal.max_dps).epsilon(1e-9));
+  }
+  SECTION("netlist path, an op-amp swing limits the range") {
+    Design d = load("adxrs150_adc.json");
+    d.simulation.adc.reset();
+    for (auto& e : d.stages)
+      if (e.name == "UBUF") e.swing_max_v = 3.0;
+    const ChainRange nominal = chain_range(d);
+    REQUIRE(nominal.limit_max.what == "UBUF swing");
+    ToleranceOptions o;
+    o.trials = 10;
+    const ToleranceResult t = run_tolerance(d, o);
+    CHECK(t.figures[5].nominal == Approx(nominal.max_dps).epsilon(1e-9));
+  }
+}

@@ -10,6 +10,7 @@
 
 #include "gyrochain/design.hpp"
 #include "gyrochain/eseries.hpp"
+#include "gyrochain/tolerance.hpp"
 
 namespace gyrochain {
 
@@ -76,7 +77,27 @@ struct RequirementsCheck {
 };
 
 /// Check a design against requirements (the design's own ADC section is replaced by req.adc).
+/// Rows, in order: range_min_dps, range_max_dps, bandwidth_min_hz, [bandwidth_max_hz],
+/// [phase_deg], [alias_rejection_db when > 0], [noise_dps or noise_lsb], yield_percent
+/// (Eqs. 9.1-9.9).
 /// @throws NumericalError when the circuit cannot be solved.
 RequirementsCheck check_requirements(const Design& design, const Requirements& req);
+
+/// The design with its ADC section replaced by req.adc: the design check_requirements checks.
+Design with_requirements_adc(const Design& design, const Requirements& req);
+
+/// The tolerance specs of the yield (Eq. 9.7): range_min_dps <= min x (1 + margin),
+/// range_max_dps >= max x (1 + margin), bandwidth_min_hz <= bandwidth_hz <= bandwidth_max_hz.
+std::vector<ToleranceSpec> yield_specs(const Requirements& req);
+
+/// A binomial proportion's confidence interval, as fractions in [0, 1].
+struct YieldInterval {
+  double low = 0.0;
+  double high = 1.0;
+};
+
+/// The Wilson score interval of `successes` out of `trials` (Eq. 9.8); z = 1.96 gives 95 %.
+/// @throws InputError naming "trials" (< 1) or "successes" (outside [0, trials]).
+YieldInterval wilson_interval(long long successes, long long trials, double z = 1.959963984540054);
 
 }  // namespace gyrochain

@@ -95,6 +95,10 @@ struct ChainSummary {
 ///         refuses or one with a node that has no DC path (StateSpace::no_dc_path).
 StateSpace chain_state_space(const Design& design);
 
+/// The same with more outputs after those two (2, 3, ... in the order given), e.g. every node
+/// node_limits() limits, for the chain's range in one solve.
+StateSpace chain_state_space(const Design& design, const std::vector<std::string>& more_outputs);
+
 /// Summary of a design through the netlist solver (closed-form pole figures for f_mid/f_out).
 ChainSummary summarize(const Design& design);
 

@@ -1,0 +1,78 @@
+// The bill of materials of a design: the part, CMID, COUT, REXT, RNULL and the stage elements,
+// each with its value, tolerance and the smallest preferred-value series that holds it.
+#include "gyrochain/bom.hpp"
+
+#include <array>
+
+#include <fmt/core.h>
+
+#include "gyrochain/eseries.hpp"
+#include "gyrochain/units.hpp"
+
+namespace gyrochain {
+
+namespace {
+
+// The smallest IEC 60063 series holding the value (Eq. 7.2's bracket is exact there), or "".
+// E6 < E12 < E24 and E48 < E96 < E192 are nested; E24's two-digit values are not in E48, so the
+// search runs from E6 up and stops at the first series that holds the value.
+std::string series_of(double value) {
+  if (!(value > 0.0)) return "";
+  for (ESeries s : {ESeries::e6, ESeries::e12, ESeries::e24, ESeries::e48, ESeries::e96, ESeries::e192}) {
+    const ESeriesBracket b = eseries_bracket(value, s);
+    if (b.below == b.above) return to_string(s);
+  }
+  return "";
+}
+
+BomLine passive(std::string ref, const char* kind, Unit unit, double value, double tolerance, std::string role) {
+  return {std::move(ref), kind, value, tolerance, format_engineering(value, unit), series_of(value), std::move(role)};
+}
+
+BomLine stage_line(const StageElement& e) {
+  const std::string between = e.nodes.size() >= 2 ? "between nodes " + e.nodes[0] + " and " + e.nodes[1] : "";
+  switch (e.kind) {
+    case StageKind::resistor: return passive(e.name, "resistor", Unit::ohm, e.value, e.tolerance, "stage resistor " + between);
+    case StageKind::capacitor: return passive(e.name, "capacitor", Unit::farad, e.value, e.tolerance, "stage capacitor " + between);
+    case StageKind::vsource:
+      return {e.name, "voltage source", e.value, e.tolerance, format_engineering(e.value, Unit::volt), "",
+              "reference voltage, node " + e.nodes[0] + " above " + e.nodes[1]};
+    case StageKind::isource:
+      return {e.name, "current source", e.value, e.tolerance, format_engineering(e.value, Unit::ampere), "",
+              "current source from node " + e.nodes[0] + " to " + e.nodes[1]};
+    case StageKind::vcvs:
+      return {e.name, "controlled source", 0.0, 0.0, fmt::format("gain {:.4g} V/V", e.gain), "",
+              "ideal gain block, output " + between};
+    case StageKind::opamp: {
+      std::string text = e.gain > 0.0 ? "A0 " + format_shortest(e.gain) : std::string("ideal");
+      if (e.gbw_hz > 0.0) text += ", GBW " + format_engineering(e.gbw_hz, Unit::hertz);
+      return {e.name, "op-amp", 0.0, 0.0, text, "",
+              "op-amp stage: in+ " + e.nodes[0] + ", in- " + e.nodes[1] + ", out " + e.nodes[2]};
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+std::vector<BomLine> bill_of_materials(const Design& d) {
+  std::vector<BomLine> out;
+  out.push_back({"U1", "gyro", 0.0, 0.0, d.part.model, "",
+                 fmt::format("rate gyro, S0 {:.4g} mV/(deg/s), rated +/-{:.4g} deg/s",
+                             d.part.sensitivity_v_per_dps * 1e3, d.part.range_dps)});
+  out.push_back(passive("CMID", "capacitor", Unit::farad, d.cmid.value, d.cmid.tolerance,
+                        "with RSEN1 || RSEN2 sets the demodulator pole f_mid (Eq. 1.5)"));
+  out.push_back(passive("COUT", "capacitor", Unit::farad, d.cout.value, d.cout.tolerance,
+                        "with ROUT' sets the output pole f_out (Eq. 1.6)"));
+  if (d.rext)
+    out.push_back(passive("REXT", "resistor", Unit::ohm, d.rext->value, d.rext->tolerance,
+                          "RATEOUT to SUMJ, parallel to ROUT: widens the range (Eq. 1.2)"));
+  if (d.rnull)
+    out.push_back(passive("RNULL", "resistor", Unit::ohm, d.rnull->value, d.rnull->tolerance,
+                          std::string("SUMJ to ") + (d.rnull_to == NullRail::gnd ? "GND: raises" : "VS: lowers") +
+                              " the null (Eq. 1.4)"));
+  for (const StageElement& e : d.stages) out.push_back(stage_line(e));
+  return out;
+}
+
+}  // namespace gyrochain

@@ -1,0 +1,19 @@
+// Internal: a "part" member resolved the way a design file's is (designs/README.md, "Part"), for
+// every file that names a part (designs, requirements).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "gyrochain/design.hpp"
+#include "json_reader.hpp"
+
+namespace gyrochain::detail {
+
+/// The part given by member `key` of `r`: a name looked up as parts/NAME.json beside the file
+/// (r.origin()), in its parent's parts/, then in `part_dirs`, GYROCHAIN_PARTS_DIR and the data
+/// directories; or a whole part object; or {"base": NAME, overrides...}.
+/// @throws InputError naming the file and the JSON pointer of the bad value.
+Part read_part_member(const JsonReader& r, const std::string& key, const std::vector<std::string>& part_dirs);
+
+}  // namespace gyrochain::detail

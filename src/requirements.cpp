@@ -1,0 +1,278 @@
+// Requirements files (designs/README.md, "Requirements files") and the check of a design against
+// them: every row on the whole netlist, the yield by seeded Monte Carlo (docs/theory.md section 9).
+#include "gyrochain/requirements.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <numbers>
+
+#include <fmt/core.h>
+
+#include "gyrochain/adc_budget.hpp"
+#include "gyrochain/chain_range.hpp"
+#include "gyrochain/error.hpp"
+#include "gyrochain/tolerance.hpp"
+#include "gyrochain/transfer.hpp"
+#include "json_reader.hpp"
+#include "part_reader.hpp"
+
+namespace gyrochain {
+
+using detail::JsonReader;
+using detail::Range;
+
+namespace {
+
+ESeries read_series(const JsonReader& r, const std::string& key, ESeries fallback) {
+  if (!r.has(key)) return fallback;
+  const std::string name = r.string(key);
+  try {
+    return parse_eseries(name);
+  } catch (const InputError& e) {
+    r.fail(key, e.what());
+  }
+}
+
+void read_range(const JsonReader& r, Requirements& q) {
+  r.allow_only({"min", "max", "margin_percent"});
+  q.range_min_dps = r.number("min", Unit::dps, Range::closed(-1e5, 0.0));
+  q.range_max_dps = r.number("max", Unit::dps, Range::closed(0.0, 1e5));
+  if (!(q.range_max_dps > q.range_min_dps))
+    r.fail("max", "the range is empty: min and max are both 0 deg/s");
+  q.range_margin_percent = r.number_or("margin_percent", Unit::percent, 0.0, Range::closed(0.0, 100.0));
+}
+
+void read_bandwidth(const JsonReader& r, Requirements& q) {
+  r.allow_only({"min", "max"});
+  q.bandwidth_min_hz = r.number("min", Unit::hertz, Range::positive(1e6));
+  if (r.has("max"))
+    q.bandwidth_max_hz = r.number("max", Unit::hertz, Range{q.bandwidth_min_hz, 1e6, true, false});
+}
+
+void read_phase(const JsonReader& r, Requirements& q) {
+  r.allow_only({"max_deg", "at_hz"});
+  q.phase_limit_deg = r.number("max_deg", Unit::none, Range{0.0, 360.0, true, false});
+  q.phase_frequency_hz = r.number("at_hz", Unit::hertz, Range::positive(1e6));
+}
+
+AdcSpec read_adc(const JsonReader& a) {
+  a.allow_only({"bits", "min_v", "max_v", "sample_rate_hz"});
+  AdcSpec adc;
+  adc.bits = static_cast<int>(a.integer("bits", 1, 32));
+  adc.min_v = a.number_or("min_v", Unit::volt, 0.0, Range::closed(-1000.0, 1000.0));
+  adc.max_v = a.number("max_v", Unit::volt, Range{adc.min_v, 1000.0, true, false});
+  adc.sample_rate_hz = a.number("sample_rate_hz", Unit::hertz, Range::positive(1e9));
+  return adc;
+}
+
+void read_noise(const JsonReader& r, Requirements& q) {
+  r.allow_only({"max_dps", "max_lsb"});
+  if (r.has("max_dps") == r.has("max_lsb"))
+    r.fail_here("give exactly one of max_dps (deg/s rms) and max_lsb (LSB rms)");
+  if (r.has("max_dps")) q.noise_max_dps = r.number("max_dps", Unit::dps, Range::positive(1e5));
+  if (r.has("max_lsb")) q.noise_max_lsb = r.number("max_lsb", Unit::none, Range::positive(1e9));
+}
+
+void read_yield(const JsonReader& r, Requirements& q) {
+  r.allow_only({"target_percent", "trials", "seed"});
+  q.yield_target_percent = r.number_or("target_percent", Unit::percent, 99.0, Range{0.0, 100.0, true, false});
+  q.yield_trials = r.integer_or("trials", 10000, 1, max_tolerance_trials);
+  q.yield_seed = static_cast<std::uint64_t>(r.integer_or("seed", 1, 0, 9007199254740991LL));  // 2^53 - 1
+}
+
+}  // namespace
+
+Requirements parse_requirements(const std::string& text, const std::string& origin,
+                                const std::vector<std::string>& part_dirs) {
+  const nlohmann::json root = detail::parse_json_text(text, origin);
+  const JsonReader r(root, origin, "");
+  r.allow_only({"name", "description", "part", "range_dps", "bandwidth_hz", "phase", "adc",
+                "alias_rejection_db", "noise", "series", "tolerance_percent", "yield"});
+  Requirements q;
+  q.file = origin;
+  q.name = r.string_or("name", std::filesystem::path(origin).stem().string());
+  q.description = r.string_or("description", "");
+  q.part = detail::read_part_member(r, "part", part_dirs);
+  read_range(r.object("range_dps"), q);
+  read_bandwidth(r.object("bandwidth_hz"), q);
+  if (r.has("phase")) read_phase(r.object("phase"), q);
+  q.adc = read_adc(r.object("adc"));
+  if (q.bandwidth_max_hz && *q.bandwidth_max_hz >= 0.5 * q.adc.sample_rate_hz)
+    r.fail("bandwidth_hz", fmt::format("max {} Hz is not below fs/2 = {} Hz of the ADC",
+                                       format_shortest(*q.bandwidth_max_hz), format_shortest(0.5 * q.adc.sample_rate_hz)));
+  if (q.bandwidth_min_hz >= 0.5 * q.adc.sample_rate_hz)
+    r.fail("bandwidth_hz", fmt::format("min {} Hz is not below fs/2 = {} Hz of the ADC",
+                                       format_shortest(q.bandwidth_min_hz), format_shortest(0.5 * q.adc.sample_rate_hz)));
+  q.alias_rejection_db = r.number_or("alias_rejection_db", Unit::none, 0.0, Range::closed(0.0, 300.0));
+  if (r.has("noise")) read_noise(r.object("noise"), q);
+  if (r.has("series")) {
+    const JsonReader s = r.object("series");
+    s.allow_only({"resistor", "capacitor"});
+    q.resistor_series = read_series(s, "resistor", q.resistor_series);
+    q.capacitor_series = read_series(s, "capacitor", q.capacitor_series);
+  }
+  if (r.has("tolerance_percent")) {
+    const JsonReader t = r.object("tolerance_percent");
+    t.allow_only({"resistor", "capacitor"});
+    q.resistor_tolerance = t.number_or("resistor", Unit::percent, 1.0, Range{0.0, 100.0, false, true}) / 100.0;
+    q.capacitor_tolerance = t.number_or("capacitor", Unit::percent, 5.0, Range{0.0, 100.0, false, true}) / 100.0;
+  }
+  if (r.has("yield")) read_yield(r.object("yield"), q);
+  return q;
+}
+
+Requirements load_requirements(const std::string& path, const std::vector<std::string>& part_dirs) {
+  return parse_requirements(read_text_file(path), path, part_dirs);
+}
+
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+RequirementRow row(std::string key, std::string requirement, double target, double achieved, double margin) {
+  return {std::move(key), std::move(requirement), target, achieved, margin, margin >= 0.0};
+}
+
+// Eq. 9.4: the phase of H(f)/H(0), followed continuously from well below the slowest pole up to
+// f_hz on a log grid of 100 points a decade, so it never wraps by 360 deg.
+double phase_from_dc_deg(const Transfer& tf, double f_hz) {
+  const std::vector<double> pm = tf.pole_magnitudes_hz();
+  const double f0 = 1e-4 * std::min(f_hz, pm.empty() ? f_hz : std::max(pm.front(), 1e-300));
+  const double h0 = tf.dc_gain();
+  const long n = std::max(2L, static_cast<long>(std::ceil(100.0 * std::log10(f_hz / f0))) + 1);
+  double phase = 0.0, last = std::arg(tf.response(f0) / h0);
+  phase = last;
+  for (long i = 1; i < n; ++i) {
+    const double f = f0 * std::pow(f_hz / f0, static_cast<double>(i) / static_cast<double>(n - 1));
+    const double a = std::arg(tf.response(f) / h0);
+    double d = a - last;
+    while (d > std::numbers::pi) d -= 2.0 * std::numbers::pi;
+    while (d < -std::numbers::pi) d += 2.0 * std::numbers::pi;
+    phase += d;
+    last = a;
+  }
+  return phase * 180.0 / std::numbers::pi;
+}
+
+std::string dps_text(double v) { return fmt::format("{:+.4g} deg/s", v); }
+
+// The range, bandwidth and phase rows (Eqs. 9.1-9.4).
+void chain_rows(const Design& d, const Requirements& q, const ChainSummary& s, RequirementsCheck& c) {
+  const std::string at = " at node " + d.output;
+  const double grow = 1.0 + q.range_margin_percent / 100.0;
+  const double lo = q.range_min_dps * grow, hi = q.range_max_dps * grow;  // Eq. 9.1
+  const std::string why = fmt::format(", {} % margin", format_shortest(q.range_margin_percent));
+  c.rows.push_back(row("range_min_dps",
+                       fmt::format("range min <= {}{} ({}{})", dps_text(lo), at, dps_text(q.range_min_dps), why),
+                       lo, s.range_min_dps, lo - s.range_min_dps));  // Eq. 9.2
+  c.rows.push_back(row("range_max_dps",
+                       fmt::format("range max >= {}{} ({}{})", dps_text(hi), at, dps_text(q.range_max_dps), why),
+                       hi, s.range_max_dps, s.range_max_dps - hi));
+  c.rows.push_back(row("bandwidth_min_hz",
+                       fmt::format("-3 dB bandwidth >= {:.4g} Hz{}", q.bandwidth_min_hz, at),
+                       q.bandwidth_min_hz, s.bandwidth_hz, s.bandwidth_hz - q.bandwidth_min_hz));  // Eq. 9.3
+  if (q.bandwidth_max_hz)
+    c.rows.push_back(row("bandwidth_max_hz",
+                         fmt::format("-3 dB bandwidth <= {:.4g} Hz{}", *q.bandwidth_max_hz, at),
+                         *q.bandwidth_max_hz, s.bandwidth_hz, *q.bandwidth_max_hz - s.bandwidth_hz));
+  if (q.phase_limit_deg && q.phase_frequency_hz) {
+    const Transfer tf(chain_state_space(d), 0);
+    const double ph = std::fabs(phase_from_dc_deg(tf, *q.phase_frequency_hz));  // Eq. 9.4
+    c.rows.push_back(row("phase_deg",
+                         fmt::format("|phase| <= {:.4g} deg at {:.4g} Hz{}", *q.phase_limit_deg,
+                                     *q.phase_frequency_hz, at),
+                         *q.phase_limit_deg, ph, *q.phase_limit_deg - ph));
+  }
+}
+
+// The ADC rows: attenuation at fs/2 (Eq. 9.5) and the noise at the ADC (Eq. 9.6).
+void adc_rows(const Design& d, const Requirements& q, const ChainSummary& s, RequirementsCheck& c) {
+  if (!(q.alias_rejection_db > 0.0) && !q.noise_max_dps && !q.noise_max_lsb) return;
+  const AdcBudget b = adc_budget(d, s);
+  const std::string at = " at node " + d.output;
+  if (q.alias_rejection_db > 0.0)
+    c.rows.push_back(row("alias_rejection_db",
+                         fmt::format("attenuation >= {:.4g} dB at fs/2 = {:.4g} Hz{}", q.alias_rejection_db,
+                                     b.nyquist_hz, at),
+                         q.alias_rejection_db, b.attenuation_nyquist_db,
+                         b.attenuation_nyquist_db - q.alias_rejection_db));
+  if (q.noise_max_dps)
+    c.rows.push_back(row("noise_dps",
+                         fmt::format("noise <= {:.4g} deg/s rms{} (in band + folded)", *q.noise_max_dps, at),
+                         *q.noise_max_dps, b.noise_total_dps, *q.noise_max_dps - b.noise_total_dps));
+  if (q.noise_max_lsb)
+    c.rows.push_back(row("noise_lsb",
+                         fmt::format("noise <= {:.4g} LSB rms{} (in band + folded)", *q.noise_max_lsb, at),
+                         *q.noise_max_lsb, b.noise_rms_lsb, *q.noise_max_lsb - b.noise_rms_lsb));
+}
+
+// Eq. 9.7: the share of boards whose range (at the output node, ADC span included) and
+// bandwidth meet the requirements, by the seeded Monte Carlo of Eq. 7.12.
+void yield_row(const Design& d, const Requirements& q, RequirementsCheck& c) {
+  ToleranceOptions o;
+  o.trials = q.yield_trials;
+  o.seed = q.yield_seed;
+  o.specs = yield_specs(q);
+  const ToleranceResult t = run_tolerance(d, o);
+  const long long k = std::llround(*t.yield_percent / 100.0 * static_cast<double>(t.trials));
+  const YieldInterval w = wilson_interval(k, t.trials);  // Eq. 9.8
+  c.yield_percent = *t.yield_percent;
+  c.yield_low_percent = 100.0 * w.low;
+  c.yield_high_percent = 100.0 * w.high;
+  c.yield_trials = t.trials;
+  c.yield_seed = t.seed;
+  c.rows.push_back(row("yield_percent",
+                       fmt::format("yield >= {:.4g} % of boards meet range and bandwidth at node {} "
+                                   "({} trials, seed {})",
+                                   q.yield_target_percent, d.output, t.trials, t.seed),
+                       q.yield_target_percent, c.yield_percent, c.yield_percent - q.yield_target_percent));  // Eq. 9.9
+  if (c.yield_low_percent < q.yield_target_percent && c.yield_percent >= q.yield_target_percent)
+    c.warnings.push_back(fmt::format("the yield's 95 % interval [{:.4g}, {:.4g}] % reaches below the target {:.4g} %: "
+                                     "more trials would tell",
+                                     c.yield_low_percent, c.yield_high_percent, q.yield_target_percent));
+  for (const auto& w2 : t.warnings) c.warnings.push_back("yield: " + w2);
+}
+
+}  // namespace
+
+std::vector<ToleranceSpec> yield_specs(const Requirements& q) {
+  const double grow = 1.0 + q.range_margin_percent / 100.0;  // Eq. 9.1
+  return {
+      {tolerance_figure_index("range_min_dps"), -inf, q.range_min_dps * grow},
+      {tolerance_figure_index("range_max_dps"), q.range_max_dps * grow, inf},
+      {tolerance_figure_index("bandwidth_hz"), q.bandwidth_min_hz, q.bandwidth_max_hz.value_or(inf)},
+  };
+}
+
+YieldInterval wilson_interval(long long successes, long long trials, double z) {
+  if (trials < 1) throw InputError("trials", fmt::format("must be at least 1, got {}", trials));
+  if (successes < 0 || successes > trials)
+    throw InputError("successes", fmt::format("must be in [0, {}], got {}", trials, successes));
+  const double n = static_cast<double>(trials), p = static_cast<double>(successes) / n, z2 = z * z;
+  const double centre = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);                          // Eq. 9.8
+  const double half = z / (1.0 + z2 / n) * std::sqrt(p * (1.0 - p) / n + z2 / (4.0 * n * n));
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+Design with_requirements_adc(const Design& design, const Requirements& req) {
+  Design d = design;
+  d.simulation.adc = req.adc;
+  return d;
+}
+
+RequirementsCheck check_requirements(const Design& design, const Requirements& req) {
+  const Design d = with_requirements_adc(design, req);
+  RequirementsCheck c;
+  const ChainSummary s = summarize(d);
+  for (const auto& w : s.warnings) c.warnings.push_back(w);
+  for (const auto& w : s.range.warnings) c.warnings.push_back(w);
+  chain_rows(d, req, s, c);
+  adc_rows(d, req, s, c);
+  yield_row(d, req, c);
+  c.pass = std::all_of(c.rows.begin(), c.rows.end(), [](const RequirementRow& r) { return r.pass; });
+  return c;
+}
+
+}  // namespace gyrochain

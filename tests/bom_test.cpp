@@ -1,0 +1,63 @@
+// Bill of materials: order, values in engineering notation, tolerances, the detected series.
+#include <catch2/catch.hpp>
+
+#include "gyrochain/bom.hpp"
+#include "test_util.hpp"
+
+using namespace gyrochain;
+using gyrochain::test::source_path;
+
+TEST_CASE("bom: adxrs150_adc, part first, then CMID, COUT and the stages in order", "[bom]") {
+  const Design d = load_design(source_path("designs/adxrs150_adc.json"));
+  const auto bom = bill_of_materials(d);
+  REQUIRE(bom.size() == 8);
+  CHECK(bom[0].ref == "U1");
+  CHECK(bom[0].kind == "gyro");
+  CHECK(bom[0].value_text == "ADXRS150");
+  CHECK(bom[1].ref == "CMID");
+  CHECK(bom[1].value_text == "100 nF");
+  CHECK(bom[1].tolerance == 0.10);
+  CHECK(bom[1].series == "E6");
+  CHECK(bom[2].ref == "COUT");
+  CHECK(bom[2].value_text == "22 nF");
+  CHECK(bom[3].ref == "RAA");
+  CHECK(bom[3].kind == "resistor");
+  CHECK(bom[3].value == 10e3);
+  CHECK(bom[3].value_text == "10 kohm");
+  CHECK(bom[4].ref == "CAA");
+  CHECK(bom[4].value_text == "47 nF");
+  CHECK(bom[5].ref == "UBUF");
+  CHECK(bom[5].kind == "op-amp");
+  CHECK(bom[5].value_text == "A0 100000, GBW 1 MHz");
+  CHECK(bom[5].series.empty());
+  CHECK(bom[6].ref == "RDIV1");
+  CHECK(bom[6].tolerance == Approx(0.001));
+  CHECK(bom[7].ref == "RDIV2");
+  CHECK(bom[7].value_text == "20 kohm");
+  CHECK(bom[7].series == "E24");  // 20 is in neither E6 nor E12
+}
+
+TEST_CASE("bom: REXT and RNULL, and the smallest series that holds each value", "[bom]") {
+  Design d = load_design(source_path("designs/adxrs150.json"));
+  d.rext = Component{267e3, 0.01, ""};
+  d.rnull = Component{4.99e6, 0.01, ""};
+  d.rnull_to = NullRail::supply;
+  d.cout.value = 27e-9;
+  auto bom = bill_of_materials(d);
+  REQUIRE(bom.size() == 5);
+  CHECK(bom[2].series == "E12");  // 27 nF
+  CHECK(bom[3].ref == "REXT");
+  CHECK(bom[3].value_text == "267 kohm");
+  CHECK(bom[3].series == "E96");  // 267 is in E96, not in E48
+  CHECK(bom[4].ref == "RNULL");
+  CHECK(bom[4].value_text == "4.99 Mohm");
+  CHECK(bom[4].series == "E96");
+  CHECK(bom[4].role.find("VS") != std::string::npos);
+  const std::vector<std::pair<double, const char*>> cases = {
+      {1.5e3, "E6"}, {1.8e3, "E12"}, {9.1e3, "E24"}, {1.05e3, "E48"}, {1.02e3, "E96"}, {1.01e3, "E192"}, {1.234e3, ""}};
+  for (const auto& [value, series] : cases) {
+    INFO(value);
+    d.rext->value = value;
+    CHECK(bill_of_materials(d)[3].series == series);
+  }
+}

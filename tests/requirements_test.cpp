@@ -1,0 +1,280 @@
+// Requirements files (parse, good and bad) and the check of a design against them: every row on
+// a design whose figures are known, the Wilson interval, and an independent Monte Carlo.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+#include "gyrochain/adc_budget.hpp"
+#include "gyrochain/chain_range.hpp"
+#include "gyrochain/error.hpp"
+#include "gyrochain/requirements.hpp"
+#include "gyrochain/transfer.hpp"
+#include "test_util.hpp"
+
+using namespace gyrochain;
+using gyrochain::test::source_path;
+
+namespace {
+
+Requirements example(const std::string& name) {
+  return load_requirements(source_path("designs/requirements/" + name + ".json"));
+}
+
+// A minimal requirements text with the given extra members, parsed as if it sat in
+// designs/requirements/ (so "adxrs150" resolves).
+Requirements parse_with(const std::string& extra, const std::string& range = R"({"min": -150, "max": 150})",
+                        const std::string& bandwidth = R"({"min": 40})", const std::string& part = R"("adxrs150")") {
+  const std::string text = R"({"part": )" + part + R"(, "range_dps": )" + range + R"(, "bandwidth_hz": )" +
+                           bandwidth + R"(, "adc": {"bits": 12, "max_v": 3.3, "sample_rate_hz": 1000})" + extra + "}";
+  return parse_requirements(text, source_path("designs/requirements/test.json"));
+}
+
+const RequirementRow& row_of(const RequirementsCheck& c, const std::string& key) {
+  for (const auto& r : c.rows)
+    if (r.key == key) return r;
+  FAIL("no row " << key);
+  throw 0;
+}
+
+struct BadCase {
+  std::string file, text;
+};
+
+std::vector<BadCase> bad_cases() {
+  std::ifstream in(source_path("tests/data/bad/requirements_expected.tsv"));
+  std::vector<BadCase> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, '\t')) f.push_back(cell);
+    REQUIRE(f.size() == 4);
+    out.push_back({f[0], f[3]});
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("requirements: the issue's example file", "[requirements]") {
+  const Requirements q = example("adxrs150_300dps_12bit");
+  CHECK(q.name == "adxrs150_300dps_12bit");
+  CHECK(q.part.model == "ADXRS150");
+  CHECK(q.range_min_dps == -300.0);
+  CHECK(q.range_max_dps == 300.0);
+  CHECK(q.range_margin_percent == 0.0);
+  CHECK(q.bandwidth_min_hz == 50.0);
+  CHECK_FALSE(q.bandwidth_max_hz);
+  CHECK_FALSE(q.phase_limit_deg);
+  CHECK(q.adc.bits == 12);
+  CHECK(q.adc.min_v == 0.0);
+  CHECK(q.adc.max_v == 3.3);
+  CHECK(q.adc.sample_rate_hz == 1000.0);
+  CHECK(q.alias_rejection_db == 40.0);
+  CHECK_FALSE(q.noise_max_dps);
+  CHECK_FALSE(q.noise_max_lsb);
+  CHECK(q.resistor_series == ESeries::e96);
+  CHECK(q.capacitor_series == ESeries::e12);
+  CHECK(q.resistor_tolerance == 0.01);
+  CHECK(q.capacitor_tolerance == 0.05);
+  CHECK(q.yield_target_percent == 99.0);
+  CHECK(q.yield_trials == 10000);
+  CHECK(q.yield_seed == 1);
+}
+
+TEST_CASE("requirements: the other shipped files and every key", "[requirements]") {
+  const Requirements a = example("adxrs300_asymmetric");
+  CHECK(a.part.model == "ADXRS300");
+  CHECK(a.range_min_dps == -100.0);
+  CHECK(a.range_max_dps == 400.0);
+  CHECK(a.range_margin_percent == 5.0);
+  REQUIRE(a.bandwidth_max_hz);
+  CHECK(*a.bandwidth_max_hz == 100.0);
+  REQUIRE(a.noise_max_dps);
+  CHECK(*a.noise_max_dps == 1.5);
+  CHECK(a.yield_seed == 7);
+  const Requirements n = example("adxrs150_no_rext");
+  REQUIRE(n.phase_limit_deg);
+  CHECK(*n.phase_limit_deg == 45.0);
+  CHECK(*n.phase_frequency_hz == 20.0);
+  REQUIRE(n.noise_max_lsb);
+  CHECK(*n.noise_max_lsb == 4.0);
+  CHECK(n.capacitor_tolerance == 0.10);
+  const Requirements i = example("adxrs150_infeasible");
+  CHECK(i.range_max_dps == 2000.0);
+  CHECK(i.yield_trials == 10000);  // the default
+  // Defaults, engineering strings and the series by name.
+  const Requirements d = parse_with(R"(, "series": {"capacitor": "e24"}, "tolerance_percent": {"capacitor": "2"})");
+  CHECK(d.name == "test");
+  CHECK(d.adc.min_v == 0.0);
+  CHECK(d.alias_rejection_db == 0.0);
+  CHECK(d.resistor_series == ESeries::e96);
+  CHECK(d.capacitor_series == ESeries::e24);
+  CHECK(d.resistor_tolerance == 0.01);
+  CHECK(d.capacitor_tolerance == 0.02);
+  CHECK(d.yield_target_percent == 99.0);
+  CHECK(d.yield_seed == 1);
+  const Requirements p = parse_with("", R"({"min": -150, "max": 150})", R"({"min": 40})",
+                                        R"({"base": "adxrs150", "null_v": 2.45})");
+  CHECK(p.part.null_v == 2.45);
+}
+
+TEST_CASE("requirements: every bad file fails with its one-line message", "[requirements]") {
+  const auto cases = bad_cases();
+  REQUIRE(cases.size() >= 15);
+  std::filesystem::current_path(GYROCHAIN_SOURCE_DIR);
+  for (const auto& c : cases) {
+    INFO(c.file);
+    const std::string path = "tests/data/bad/" + c.file;
+    try {
+      (void)load_requirements(path);
+      FAIL("no error for " << c.file);
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      CHECK_THAT(what, Catch::StartsWith(path + ": " + c.text));
+      CHECK(what.find('\n') == std::string::npos);
+    }
+  }
+  CHECK_THROWS_WITH(load_requirements("/nonexistent/r.json"), "/nonexistent/r.json: no such file");
+}
+
+TEST_CASE("requirements: each row on adxrs150_adc, against figures computed by hand", "[requirements]") {
+  const Design d = load_design(source_path("designs/adxrs150_adc.json"));
+  Requirements q = parse_with(R"(, "alias_rejection_db": 40, "noise": {"max_dps": 0.5}, "yield": {"trials": 2000})",
+                             R"({"min": -150, "max": 120})", R"({"min": 40, "max": 45})");
+  q.adc.max_v = 2.5;  // the ADC's top, not RATEOUT's, then limits the range
+  const RequirementsCheck c = check_requirements(d, q);
+  // Range at node adc: null 2.5 V x 2/3 and gain 12.5 mV/(deg/s) x 2/3 through the divider
+  // (UBUF's finite gain aside): the top is (2.5 - 5/3 V)/(8.33 mV/(deg/s)) = 100 deg/s, set by
+  // the ADC; the bottom is RATEOUT's (0.25 - 2.5 V)/(12.5 mV/(deg/s)) = -180 deg/s.
+  const RequirementRow& lo = row_of(c, "range_min_dps");
+  const RequirementRow& hi = row_of(c, "range_max_dps");
+  CHECK(lo.achieved == Approx(-180.0).epsilon(1e-4));
+  CHECK(lo.target == -150.0);
+  CHECK(lo.margin == Approx(30.0).epsilon(1e-3));
+  CHECK(lo.pass);
+  CHECK(hi.achieved == Approx(100.0).epsilon(1e-4));
+  CHECK(hi.margin == Approx(-20.0).epsilon(1e-3));
+  CHECK_FALSE(hi.pass);
+  CHECK(hi.requirement == "range max >= +120 deg/s at node adc (+120 deg/s, 0 % margin)");
+  // Bandwidth: the whole netlist's -3 dB, about 42 Hz for COUT 22 nF, RAA/CAA and the buffer.
+  const ChainSummary s = summarize(with_requirements_adc(d, q));
+  const RequirementRow& bmin = row_of(c, "bandwidth_min_hz");
+  const RequirementRow& bmax = row_of(c, "bandwidth_max_hz");
+  CHECK(bmin.achieved == s.bandwidth_hz);
+  CHECK(bmin.margin == Approx(s.bandwidth_hz - 40.0));
+  CHECK(bmax.margin == Approx(45.0 - s.bandwidth_hz));
+  CHECK(bmin.requirement == "-3 dB bandwidth >= 40 Hz at node adc");
+  // Alias rejection: the 31.7 dB the chain really has at 500 Hz fails a 40 dB requirement.
+  const Transfer tf(chain_state_space(d), 0);
+  const double att = -20.0 * std::log10(std::abs(tf.response(500.0)) / std::fabs(tf.dc_gain()));
+  const RequirementRow& al = row_of(c, "alias_rejection_db");
+  CHECK(al.achieved == Approx(att).epsilon(1e-12));
+  CHECK(al.achieved == Approx(31.7).margin(0.05));
+  CHECK(al.margin == Approx(att - 40.0));
+  CHECK_FALSE(al.pass);
+  CHECK(al.requirement == "attenuation >= 40 dB at fs/2 = 500 Hz at node adc");
+  // Noise: the ADC budget's total (in band + folded) in deg/s rms.
+  const AdcBudget b = adc_budget(with_requirements_adc(d, q), s);
+  const RequirementRow& nz = row_of(c, "noise_dps");
+  CHECK(nz.achieved == b.noise_total_dps);
+  CHECK(nz.pass == (b.noise_total_dps <= 0.5));
+  CHECK_FALSE(c.pass);
+  CHECK(c.rows.back().key == "yield_percent");
+  CHECK(c.yield_trials == 2000);
+  CHECK(c.yield_percent == 0.0);  // every board misses +120 deg/s at an ADC top of 2.5 V
+}
+
+TEST_CASE("requirements: the LSB noise row and the phase row (Eq. 9.4)", "[requirements]") {
+  const Design d = load_design(source_path("designs/adxrs150.json"));
+  const Requirements q = parse_with(R"(, "phase": {"max_deg": 60, "at_hz": 30}, "noise": {"max_lsb": 2},
+    "yield": {"trials": 500})");
+  const RequirementsCheck c = check_requirements(d, q);
+  // Two real poles, f_mid and f_out: the phase lag is atan(f/f_mid) + atan(f/f_out).
+  const ChainSummary s = summarize(d);
+  const double f = 30.0;
+  const double hand = (std::atan(f / s.f_mid_hz) + std::atan(f / s.f_out_hz)) * 180.0 / std::numbers::pi;
+  const RequirementRow& ph = row_of(c, "phase_deg");
+  CHECK(ph.achieved == Approx(hand).epsilon(1e-9));
+  CHECK(ph.margin == Approx(60.0 - hand));
+  CHECK(ph.requirement == "|phase| <= 60 deg at 30 Hz at node rateout");
+  const AdcBudget b = adc_budget(with_requirements_adc(d, q), summarize(with_requirements_adc(d, q)));
+  CHECK(row_of(c, "noise_lsb").achieved == b.noise_rms_lsb);
+  // Past 180 deg the phase does not wrap: at 5 kHz the four poles of adxrs150_adc lag by the sum
+  // of their angles.
+  const Design a = load_design(source_path("designs/adxrs150_adc.json"));
+  const Requirements q2 = parse_with(R"(, "phase": {"max_deg": 300, "at_hz": 5000}, "yield": {"trials": 10})");
+  const Transfer tf(chain_state_space(a), 0);
+  double sum = 0.0;
+  for (const auto& p : tf.poles()) sum += std::arg(std::complex<double>(0.0, 2.0 * std::numbers::pi * 5000.0) - p) - std::arg(-p);
+  const double lag = sum * 180.0 / std::numbers::pi;
+  REQUIRE(lag > 180.0);
+  CHECK(row_of(check_requirements(a, q2), "phase_deg").achieved == Approx(lag).margin(0.5));
+}
+
+TEST_CASE("requirements: the Wilson interval against a hand computation (Eq. 9.8)", "[requirements]") {
+  // p = 7/20, z = 1.96: centre (0.35 + 0.09604)/1.19208 = 0.37417, half-width
+  // 1.95996/1.19208 x sqrt(0.011375 + 0.0024010) = 0.19298.
+  YieldInterval w = wilson_interval(7, 20);
+  CHECK(w.low == Approx(0.181191824101).epsilon(1e-9));
+  CHECK(w.high == Approx(0.567145723315).epsilon(1e-9));
+  w = wilson_interval(990, 1000);
+  CHECK(w.low == Approx(0.981690531130).epsilon(1e-9));
+  CHECK(w.high == Approx(0.994559245554).epsilon(1e-9));
+  // Every trial passing: the high end is 1 and the low end n/(n + z^2).
+  w = wilson_interval(100, 100);
+  CHECK(w.high == 1.0);
+  CHECK(w.low == Approx(100.0 / (100.0 + 1.959963984540054 * 1.959963984540054)).epsilon(1e-12));
+  CHECK(wilson_interval(0, 50).low == 0.0);
+  CHECK_THROWS_WITH(wilson_interval(1, 0), "trials: must be at least 1, got 0");
+  CHECK_THROWS_AS(wilson_interval(5, 4), InputError);
+}
+
+TEST_CASE("requirements: the yield agrees with an independent Monte Carlo", "[requirements]") {
+  // adxrs150_adc with a range that the null and sensitivity spreads make some boards miss.
+  const Design d = load_design(source_path("designs/adxrs150_adc.json"));
+  const Requirements q = parse_with(R"(, "yield": {"trials": 10000, "seed": 3})", R"({"min": -160, "max": 160})",
+                                     R"({"min": 38})");
+  const RequirementsCheck c = check_requirements(d, q);
+  REQUIRE(c.yield_percent > 5.0);
+  REQUIRE(c.yield_percent < 95.0);
+  CHECK(c.yield_low_percent < c.yield_percent);
+  CHECK(c.yield_high_percent > c.yield_percent);
+  // The same seed gives the same yield.
+  CHECK(check_requirements(d, q).yield_percent == c.yield_percent);
+
+  // Own sampling: every quantity uniform within its tolerance (the same distributions, Eq. 7.12)
+  // from a different generator, each board a perturbed Design evaluated by summarize().
+  std::mt19937_64 rng(20261215);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto vary = [&](double& v, double t) { v *= 1.0 + t * u(rng); };
+  const Design base = with_requirements_adc(d, q);
+  const int n = 2000;
+  int pass = 0;
+  for (int i = 0; i < n; ++i) {
+    Design b = base;
+    vary(b.part.sensitivity_v_per_dps, b.part.sensitivity_tolerance);
+    b.part.null_v += b.part.null_tolerance_v * u(rng);
+    vary(b.part.rsen1.value, b.part.rsen1.tolerance);
+    vary(b.part.rsen2.value, b.part.rsen2.tolerance);
+    vary(b.part.rout.value, b.part.rout.tolerance);
+    vary(b.cmid.value, b.cmid.tolerance);
+    vary(b.cout.value, b.cout.tolerance);
+    for (auto& e : b.stages)
+      if (e.kind == StageKind::resistor || e.kind == StageKind::capacitor) vary(e.value, e.tolerance);
+    const ChainSummary s = summarize(b);
+    if (s.range_min_dps <= -160.0 && s.range_max_dps >= 160.0 && s.bandwidth_hz >= 38.0) ++pass;
+  }
+  // The check's yield lies in this run's binomial interval (Wilson, z = 3: 99.7 %).
+  const YieldInterval w = wilson_interval(pass, n, 3.0);
+  INFO("independent " << 100.0 * pass / n << " %, check " << c.yield_percent << " %");
+  CHECK(c.yield_percent >= 100.0 * w.low);
+  CHECK(c.yield_percent <= 100.0 * w.high);
+}
