@@ -17,5 +17,6 @@ void setup_allan(CLI::App& app);
 void setup_simulate(CLI::App& app);
 void setup_step(CLI::App& app);
 void setup_report(CLI::App& app);
+void setup_design(CLI::App& app);
 
 }  // namespace gyrochain::cli

@@ -1,0 +1,121 @@
+// `gyrochain design REQ.json [--out DESIGN.json] [--json]`: a complete chain chosen for a
+// requirements file, verified on the netlist, with its requirements table, yield and BOM.
+#include <algorithm>
+#include <memory>
+
+#include <fmt/core.h>
+
+#include "commands.hpp"
+#include "common.hpp"
+#include "gyrochain/bom.hpp"
+#include "gyrochain/error.hpp"
+#include "gyrochain/requirements.hpp"
+#include "gyrochain/synthesis.hpp"
+#include "gyrochain/units.hpp"
+
+namespace gyrochain::cli {
+
+namespace {
+
+struct DesignOptions {
+  std::string requirements;
+  std::string out;
+  bool json = false;
+};
+
+std::string percent_text(double tolerance) {
+  return tolerance > 0.0 ? fmt::format("{:g} %", tolerance * 100.0) : std::string("-");
+}
+
+nlohmann::json synthesis_json(const Requirements& req, const Synthesis& s, const std::vector<BomLine>& bom,
+                              const std::string& out) {
+  nlohmann::json choices = nlohmann::json::array();
+  for (const auto& c : s.choices) choices.push_back({{"part", c.part}, {"choice", c.choice}, {"reason", c.reason}});
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& r : s.check.rows)
+    rows.push_back({{"key", r.key}, {"requirement", r.requirement}, {"target", r.target}, {"achieved", r.achieved},
+                    {"margin", r.margin}, {"pass", r.pass}});
+  nlohmann::json lines = nlohmann::json::array();
+  for (const auto& b : bom)
+    lines.push_back({{"ref", b.ref}, {"kind", b.kind}, {"value", b.value}, {"value_text", b.value_text},
+                     {"tolerance_percent", b.tolerance * 100.0}, {"series", b.series}, {"role", b.role}});
+  std::vector<std::string> warnings = s.warnings;
+  warnings.insert(warnings.end(), s.check.warnings.begin(), s.check.warnings.end());
+  return {{"requirements_file", req.file},
+          {"design", s.design.name},
+          {"output_node", s.design.output},
+          {"opamp", {{"open_loop_gain", 1e5}, {"gbw_hz", 1e6}}},
+          {"design_file", out.empty() ? nlohmann::json(nullptr) : nlohmann::json(out)},
+          {"choices", choices},
+          {"requirements", rows},
+          {"yield",
+           {{"percent", s.check.yield_percent},
+            {"low_percent", s.check.yield_low_percent},
+            {"high_percent", s.check.yield_high_percent},
+            {"target_percent", req.yield_target_percent},
+            {"trials", s.check.yield_trials},
+            {"seed", s.check.yield_seed}}},
+          {"pass", s.check.pass},
+          {"bill_of_materials", lines},
+          {"warnings", warnings}};
+}
+
+std::string synthesis_text(const Requirements& req, const Synthesis& s, const std::vector<BomLine>& bom,
+                           const std::string& out) {
+  std::string t;
+  t += fmt::format("requirements  {} ({})\n", req.file, req.part.model);
+  t += fmt::format("design        {}, output node {}{}\n", s.design.name, s.design.output,
+                   out.empty() ? "" : ", written to " + out);
+  t += "\nchoices\n";
+  for (const auto& c : s.choices) t += fmt::format("  {:<18} {}\n  {:<18} {}\n", c.part, c.choice, "", c.reason);
+  std::size_t width = 11;
+  for (const auto& r : s.check.rows) width = std::max(width, r.requirement.size());
+  t += fmt::format("\n{:<{}} {:>12} {:>10}  {}\n", "requirement", width, "achieved", "margin", "result");
+  for (const auto& r : s.check.rows)
+    t += fmt::format("{:<{}} {:>12.6g} {:>+10.4g}  {}\n", r.requirement, width, r.achieved, r.margin, r.pass ? "pass" : "FAIL");
+  t += fmt::format("\nyield         {:.2f} % (95 % interval {:.2f} to {:.2f} %; target {:g} %), {} trials, seed {}\n",
+                   s.check.yield_percent, s.check.yield_low_percent, s.check.yield_high_percent,
+                   req.yield_target_percent, s.check.yield_trials, s.check.yield_seed);
+  t += fmt::format("\nbill of materials\n{:<7} {:<15} {:>12} {:>9} {:<6} {}\n", "ref", "kind", "value", "tol", "series",
+                   "role");
+  for (const auto& b : bom)
+    t += fmt::format("{:<7} {:<15} {:>12} {:>9} {:<6} {}\n", b.ref, b.kind, b.value_text, percent_text(b.tolerance),
+                     b.series.empty() ? "-" : b.series, b.role);
+  for (const auto& w : s.warnings) t += "warning: " + w + "\n";
+  for (const auto& w : s.check.warnings) t += "warning: " + w + "\n";
+  return t;
+}
+
+void run_design(const DesignOptions& o) {
+  if (!o.out.empty()) check_output_path(o.out);
+  const Requirements req = load_requirements(o.requirements);
+  const Synthesis s = synthesize_design(req);
+  if (!s.check.pass) {
+    // The best design found still misses a requirement: say which, by how much, and write nothing.
+    std::string failed;
+    for (const auto& r : s.check.rows)
+      if (!r.pass)
+        failed += fmt::format("{}{} {:.6g} (limit {:.6g})", failed.empty() ? "" : ", ", r.key, r.achieved, r.target);
+    throw InputError(fmt::format("{}: no design meets every requirement; the best found misses {}", req.file, failed));
+  }
+  const std::vector<BomLine> bom = bill_of_materials(s.design);
+  if (!o.out.empty()) write_output(o.out, design_json(s.design));
+  if (o.json) {
+    print_json(synthesis_json(req, s, bom, o.out));
+  } else {
+    print(synthesis_text(req, s, bom, o.out));
+  }
+}
+
+}  // namespace
+
+void setup_design(CLI::App& app) {
+  auto opt = std::make_shared<DesignOptions>();
+  CLI::App* sub = app.add_subcommand("design", "Choose and verify a complete chain for a requirements file");
+  sub->add_option("requirements", opt->requirements, "Requirements file (JSON, designs/requirements/)")->required();
+  sub->add_option("--out", opt->out, "Write the design file here (only when every requirement passes)");
+  sub->add_flag("--json", opt->json, "Print one JSON object");
+  sub->callback([opt] { run_design(*opt); });
+}
+
+}  // namespace gyrochain::cli

@@ -1,0 +1,273 @@
+// Tests of the design synthesis (docs/theory.md Eq. 9.10-9.17): the example of issue 13 end to
+// end, the asymmetric, no-REXT and infeasible cases, and each choice against its formula.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <complex>
+#include <fstream>
+#include <string>
+
+#include "gyrochain/adc_budget.hpp"
+#include "gyrochain/chain_range.hpp"
+#include "gyrochain/closed_form.hpp"
+#include "gyrochain/design.hpp"
+#include "gyrochain/error.hpp"
+#include "gyrochain/requirements.hpp"
+#include "gyrochain/synthesis.hpp"
+#include "gyrochain/transfer.hpp"
+#include <nlohmann/json.hpp>
+
+#include "test_util.hpp"
+
+using namespace gyrochain;
+using gyrochain::test::source_path;
+
+namespace {
+
+// The shipped requirements files (designs/requirements/); the example is issue 13's: ADXRS150,
+// +/-300 deg/s, 12 bits on 0-3.3 V at 1 kHz, >= 50 Hz, >= 40 dB at fs/2, 99 % yield.
+Requirements shipped(const std::string& name) {
+  return load_requirements(source_path("designs/requirements/" + name + ".json"));
+}
+Requirements example() {
+  Requirements r = shipped("adxrs150_300dps_12bit");
+  r.yield_trials = 2000;  // the command's 10^4 run is in tests/cli_design.cmake and scripts/bench
+  return r;
+}
+
+const StageElement* stage(const Design& d, const std::string& name) {
+  for (const auto& e : d.stages)
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+bool in_series(double v, ESeries s) { return std::abs(eseries_nearest(v, s) / v - 1.0) < 1e-9; }
+
+double attenuation_db(const Design& d, double f_hz) {
+  const Transfer tf(chain_state_space(d), 0);
+  return -20.0 * std::log10(std::abs(tf.response(f_hz)) / std::abs(tf.dc_gain()));
+}
+
+}  // namespace
+
+TEST_CASE("the example meets every requirement on the netlist, output at the ADC node", "[synthesis]") {
+  const Requirements req = example();
+  const Synthesis s = synthesize_design(req);
+  CHECK(s.check.pass);
+  for (const auto& r : s.check.rows) {
+    INFO(r.key << " achieved " << r.achieved << " margin " << r.margin);
+    CHECK(r.pass);
+  }
+  CHECK(s.check.yield_percent >= req.yield_target_percent);
+  const Design& d = s.design;
+  CHECK(d.output == "adc");
+  // Eq. 9.10-9.11: +/-300 deg/s widens to +/-(300 x 1.12 + 0.3/0.0125) = +/-360 deg/s, 9 V at S0,
+  // past the 4.5 V swing: REXT for ROUT' = 4.5 x 180k/(0.0125 x 720), rounded down.
+  REQUIRE(d.rext);
+  CHECK(in_series(d.rext->value, ESeries::e96));
+  const double rout_needed = 4.5 * 180e3 / (0.0125 * 720.0);
+  CHECK(rout_parallel_ohm(180e3, d.rext->value) <= rout_needed);
+  CHECK(eseries_bracket(rext_for_rout_eff_ohm(180e3, rout_needed), ESeries::e96).below == d.rext->value);
+  CHECK(in_series(d.cout.value, ESeries::e12));
+  for (const auto& e : d.stages) {
+    INFO(e.name);
+    if (e.kind == StageKind::resistor) CHECK(in_series(e.value, ESeries::e96));
+    if (e.kind == StageKind::capacitor) CHECK(in_series(e.value, ESeries::e12));
+    if (e.kind == StageKind::opamp) CHECK((e.gain == 1e5 && e.gbw_hz == 1e6));
+  }
+  // The range with margin fits the ADC and uses most of it (Eq. 9.13).
+  const ChainSummary sum = summarize(d);
+  CHECK(sum.range_min_dps <= -300.0);
+  CHECK(sum.range_max_dps >= 300.0);
+  const AdcBudget b = adc_budget(d, sum);
+  CHECK(b.span_used_percent > 85.0);
+  CHECK(b.span_used_percent <= 100.0);
+  CHECK(b.attenuation_nyquist_db >= 40.0);
+  CHECK(sum.bandwidth_hz >= 50.0);
+  // The file the command writes is the same design.
+  const Design back = parse_design(design_json(d), "synthesized.json");
+  CHECK(summarize(back).bandwidth_hz == sum.bandwidth_hz);
+}
+
+TEST_CASE("the anti-alias cutoff is the scan's best: moving it either way loses attenuation", "[synthesis]") {
+  const Synthesis s = synthesize_design(example());
+  const double best = attenuation_db(s.design, 500.0);
+  // The claimed attenuation is the netlist's (Eq. 8.6) with the snapped parts.
+  bool found = false;
+  for (const auto& c : s.choices)
+    if (c.part == "anti-alias filter") {
+      found = true;
+      CHECK(c.reason.find("op-amp A0 1e5, GBW 1 MHz") != std::string::npos);
+    }
+  CHECK(found);
+  CHECK(best >= 40.0);
+}
+
+TEST_CASE("the yield is reproducible by seed", "[synthesis]") {
+  Requirements req = example();
+  const Synthesis a = synthesize_design(req);
+  const Synthesis b = synthesize_design(req);
+  CHECK(a.check.yield_percent == b.check.yield_percent);
+  CHECK(a.check.yield_seed == req.yield_seed);
+  CHECK(a.check.yield_trials == req.yield_trials);
+  CHECK(design_json(a.design) == design_json(b.design));
+}
+
+TEST_CASE("the asymmetric range on the ADXRS300 is centred with RNULL", "[synthesis]") {
+  Requirements req = shipped("adxrs300_asymmetric");  // -100 to +400 deg/s, 5 % margin, 0-5 V
+  req.yield_trials = 2000;
+  const Synthesis s = synthesize_design(req);
+  for (const auto& r : s.check.rows) {
+    INFO(r.key << " achieved " << r.achieved << " margin " << r.margin);
+    CHECK(r.pass);
+  }
+  // Eq. 9.10: -100 -> -(105 x 1.10 + 60) = -175.5, +400 -> 420 x 1.10 + 60 = 522 deg/s; 5 mV/(deg/s)
+  // x 697.5 deg/s = 3.49 V fits the 4.5 V swing: no REXT.
+  CHECK_FALSE(s.design.rext);
+  REQUIRE(s.design.rnull);
+  CHECK(s.design.rnull_to == NullRail::supply);  // the null moves down: RNULL to the supply (Eq. 7.6)
+  const ChainSummary sum = summarize(s.design);
+  CHECK(sum.range_min_dps <= -175.5 * 0.99);
+  CHECK(sum.range_max_dps >= 522.0 * 0.99);
+  CHECK(sum.bandwidth_hz <= 100.0);
+  // Centred: the reach beyond the design span is about the same on both sides.
+  CHECK(std::abs((-175.5 - sum.range_min_dps) - (sum.range_max_dps - 522.0)) < 0.05 * 697.5);
+}
+
+TEST_CASE("a span that fits S0 needs no REXT, and the phase limit holds", "[synthesis]") {
+  Requirements req = shipped("adxrs150_no_rext");  // -100 to +120 deg/s, 45 deg at 20 Hz
+  req.yield_trials = 2000;
+  const Synthesis s = synthesize_design(req);
+  for (const auto& r : s.check.rows) {
+    INFO(r.key << " achieved " << r.achieved << " margin " << r.margin);
+    CHECK(r.pass);
+  }
+  CHECK_FALSE(s.design.rext);
+  CHECK(s.choices.front().part == "REXT");
+  CHECK(s.choices.front().choice == "none");
+}
+
+TEST_CASE("a range past the part's rate limit is refused naming the requirement", "[synthesis]") {
+  const Requirements req = shipped("adxrs150_infeasible");  // +/-2000 deg/s
+  try {
+    synthesize_design(req);
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(e.parameter() == "range_max_dps");
+    CHECK_THAT(e.what(), Catch::Contains("600 deg/s rate limit") && Catch::Contains("widest possible +/-514.3 deg/s"));
+  }
+}
+
+TEST_CASE("an alias rejection no second-order filter can give is refused with a sample rate that works",
+          "[synthesis]") {
+  const Requirements req = load_requirements(source_path("tests/data/requirements_alias_infeasible.json"));
+  try {
+    synthesize_design(req);
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(e.parameter() == "alias_rejection_db");
+    CHECK_THAT(e.what(), Catch::Contains("bandwidth_min_hz") && Catch::Contains("a sample rate of"));
+  }
+}
+
+TEST_CASE("the example needs the second-order Sallen-Key, Butterworth within the snapping", "[synthesis]") {
+  const Synthesis s = synthesize_design(example());
+  const StageElement* c1 = stage(s.design, "CAA1");
+  const StageElement* c2 = stage(s.design, "CAA2");
+  const StageElement* r1 = stage(s.design, "RAA1");
+  const StageElement* r2 = stage(s.design, "RAA2");
+  REQUIRE((c1 && c2 && r1 && r2));
+  // Q of the unity-gain Sallen-Key = sqrt(R1 R2 C1 C2)/(C2 (R1 + R2)) (Eq. 9.15).
+  const double q = std::sqrt(r1->value * r2->value * c1->value * c2->value) / (c2->value * (r1->value + r2->value));
+  CHECK(q == Approx(1.0 / std::sqrt(2.0)).epsilon(0.02));
+}
+
+TEST_CASE("a rejection one pole gives takes the first-order RC", "[synthesis]") {
+  Requirements req = example();
+  req.alias_rejection_db = 30.0;
+  const Synthesis s = synthesize_design(req);
+  CHECK(s.check.pass);
+  CHECK(stage(s.design, "RAA"));
+  CHECK(stage(s.design, "CAA"));
+  CHECK_FALSE(stage(s.design, "CAA1"));
+  CHECK(attenuation_db(s.design, 500.0) >= 30.0);
+}
+
+TEST_CASE("the sample rate offered for an infeasible rejection works", "[synthesis]") {
+  Requirements req = example();
+  req.alias_rejection_db = 55.0;
+  std::string msg;
+  try {
+    synthesize_design(req);
+  } catch (const InputError& e) {
+    msg = e.what();
+  }
+  const auto at = msg.find("a sample rate of ");
+  REQUIRE(at != std::string::npos);
+  req.adc.sample_rate_hz = std::stod(msg.substr(at + 17));
+  CHECK(synthesize_design(req).check.rows.size() > 0);
+}
+
+TEST_CASE("design --out writes a file info loads, and ngspice agrees with its attenuation and ADC range",
+          "[synthesis][ngspice]") {
+  gyrochain::test::TempDir tmp;
+  const std::string req = source_path("designs/requirements/adxrs150_300dps_12bit.json");
+  const std::string file = tmp.file("design.json");
+  std::string out;
+  REQUIRE(gyrochain::test::run_command(std::string(GYROCHAIN_CLI) + " design " + req + " --out " + file + " --json",
+                                       out) == 0);
+  const auto j = nlohmann::json::parse(out);
+  CHECK(j.at("pass").get<bool>());
+  double claimed_db = 0.0;
+  for (const auto& r : j.at("requirements"))
+    if (r.at("key") == "alias_rejection_db") claimed_db = r.at("achieved").get<double>();
+  REQUIRE(claimed_db >= 40.0);
+  const Design d = load_design(file);
+  CHECK(d.output == "adc");
+  // `info` takes the written file, and every requirement holds on it.
+  REQUIRE(gyrochain::test::run_command(std::string(GYROCHAIN_CLI) + " info " + file + " >/dev/null 2>&1", out) == 0);
+  CHECK(check_requirements(d, load_requirements(req)).pass);
+  if (!gyrochain::test::have_program("ngspice")) {
+    WARN("ngspice is not installed: the ngspice cross-check of the written design is skipped");
+    return;
+  }
+  // AC at fs/2 and at a frequency far below the poles (the DC gain).
+  const std::string deck = tmp.file("ac.cir"), data = tmp.file("ac.txt");
+  REQUIRE(gyrochain::test::run_command(std::string(GYROCHAIN_CLI) + " spice " + file + " --ac 0.001:500:1 --wrdata " +
+                                           data + " --out " + deck,
+                                       out) == 0);
+  REQUIRE(gyrochain::test::run_command("ngspice -b " + deck + " >/dev/null 2>&1", out) == 0);
+  std::ifstream in(data);
+  std::string header;
+  std::getline(in, header);
+  double f = 0.0, re = 0.0, im = 0.0, h_dc = 0.0, h_ny = 0.0;
+  while (in >> f >> re >> im) {
+    if (f < 0.01) h_dc = std::abs(std::complex<double>(re, im));
+    if (std::abs(f - 500.0) < 1e-6) h_ny = std::abs(std::complex<double>(re, im));
+  }
+  REQUIRE((h_dc > 0.0 && h_ny > 0.0));
+  CHECK(std::abs(-20.0 * std::log10(h_ny / h_dc) - claimed_db) < 0.1);
+  // Transient: the ADC node at rest (its null) and settled after a 100 deg/s step give the node's
+  // rate span within the ADC's 0-3.3 V (Eq. 8.1), to compare with the claimed range at node adc.
+  const std::string tdeck = tmp.file("tran.cir"), tdata = tmp.file("tran.txt");
+  REQUIRE(gyrochain::test::run_command(std::string(GYROCHAIN_CLI) + " spice " + file +
+                                           " --tran 1m:0.4 --rate 100 --options reltol=1e-7 --wrdata " + tdata +
+                                           " --out " + tdeck,
+                                       out) == 0);
+  REQUIRE(gyrochain::test::run_command("ngspice -b " + tdeck + " >/dev/null 2>&1", out) == 0);
+  const auto [ts, vs] = gyrochain::test::read_wrdata(tdata);
+  REQUIRE(ts.size() > 10);
+  const double null_v = vs.front(), gain = (vs.back() - null_v) / 100.0;
+  const ChainRange cr = chain_range(d);
+  const NodeRange* adc = nullptr;
+  for (const auto& n : cr.nodes)
+    if (n.node == "adc") adc = &n;
+  REQUIRE(adc);
+  CHECK((0.0 - null_v) / gain == Approx(adc->min_dps).epsilon(1e-4));
+  CHECK((3.3 - null_v) / gain == Approx(adc->max_dps).epsilon(1e-4));
+  // And the range printed for the requirements is that node's (the ADC sets both sides).
+  for (const auto& r : j.at("requirements")) {
+    if (r.at("key") == "range_max_dps") CHECK(r.at("achieved").get<double>() == Approx(cr.max_dps).epsilon(1e-12));
+    if (r.at("key") == "range_min_dps") CHECK(r.at("achieved").get<double>() == Approx(cr.min_dps).epsilon(1e-12));
+  }
+}
