@@ -29,14 +29,15 @@ double effective_bits(double span_v, double lsb_v, double noise_v) {
 
 namespace {
 
-double dc_gain_or_throw(const Transfer& tf) {
-  const double h0 = tf.dc_gain();
-  if (!(std::fabs(h0) > 0.0) || !std::isfinite(h0))
-    throw NumericalError("the chain has no DC gain: the noise relative to H(0) is undefined");
+// H_ref of Eq. 2.7a: the DC gain, or the passband peak of a chain without DC gain.
+double reference_gain_or_throw(const Transfer& tf) {
+  const double h0 = tf.gain_reference().gain_v_per_dps;
+  if (!(h0 > 0.0) || !std::isfinite(h0))
+    throw NumericalError("the chain has no gain at any frequency: the noise bandwidth is undefined");
   return h0;
 }
 
-// |H(f)/H(0)|^2
+// |H(f)/H_ref|^2
 double power_ratio(const Transfer& tf, double h0, double f_hz) { return std::norm(tf.response(f_hz)) / (h0 * h0); }
 
 }  // namespace
@@ -47,7 +48,7 @@ double noise_bandwidth_between_hz(const Transfer& tf, double f_lo_hz, double f_h
   if (!(f_hi_hz >= f_lo_hz) || !std::isfinite(f_hi_hz))
     throw InputError("f_hi_hz", "must be finite and >= f_lo_hz (" + format_shortest(f_lo_hz) + " Hz), got " +
                                     format_shortest(f_hi_hz) + " Hz");
-  const double h0 = dc_gain_or_throw(tf);
+  const double h0 = reference_gain_or_throw(tf);
   if (f_hi_hz == f_lo_hz) return 0.0;
   // Eq. 8.7: with f = e^u, df = f du; Simpson needs an even number of intervals.
   const double u0 = std::log(f_lo_hz), u1 = std::log(f_hi_hz);
@@ -64,7 +65,7 @@ double noise_bandwidth_between_hz(const Transfer& tf, double f_lo_hz, double f_h
 }
 
 double noise_bandwidth_below_hz(const Transfer& tf, double f_hz) {
-  const double h0 = dc_gain_or_throw(tf);
+  const double h0 = reference_gain_or_throw(tf);
   double slowest = f_hz;
   for (double p : tf.pole_magnitudes_hz())
     if (p > 0.0) slowest = std::min(slowest, p);
@@ -75,7 +76,7 @@ double noise_bandwidth_below_hz(const Transfer& tf, double f_hz) {
 }
 
 double noise_bandwidth_above_hz(const Transfer& tf, double f_hz) {
-  const double h0 = dc_gain_or_throw(tf);
+  const double h0 = reference_gain_or_throw(tf);
   double f_end = 2000.0 * f_hz;  // 1000 fs for f_hz = fs/2
   double body = noise_bandwidth_between_hz(tf, f_hz, f_end);
   // Eq. 8.7: beyond f_end the response falls as a power law of slope m measured there; the

@@ -18,29 +18,71 @@ inline std::pair<double, double> bandwidth_search_limits(const std::vector<doubl
   return {lo, std::max(pole_hz.back() * 1e3, lo * 10.0)};
 }
 
-/// First f in [lo_hz, hi_hz] where gain(f) = |H(f)| falls below 1/√2 of the DC gain gain(0)
-/// (of the peak, for a band-pass whose DC gain is below 1e-9 of it): 50 points a decade, then
-/// bisection on ln f to 1e-15 (Eq. 2.7). nullopt when there is no crossing.
+/// The gain the bandwidth and the noise bandwidth are measured from (Eq. 2.7a): |H(0)|, or for a
+/// band-pass (|H(0)| below 1e-9 of the grid's largest |H|) the passband peak, refined.
+struct GainReference {
+  double gain = 0.0;           ///< |H| at the reference
+  double frequency_hz = 0.0;   ///< 0 for DC, else the peak's frequency
+  std::size_t grid_index = 0;  ///< the grid point the upward search starts from
+};
+
+/// The log-spaced search grid, 50 points a decade from lo_hz to hi_hz.
+struct GainGrid {
+  std::vector<double> f, g;
+};
+
 template <class Gain>
-std::optional<double> minus_3db_hz(double lo_hz, double hi_hz, Gain&& gain) {
+GainGrid gain_grid(double lo_hz, double hi_hz, Gain& gain) {
   const int per_decade = 50;
   const int steps = static_cast<int>(std::ceil(std::log10(hi_hz / lo_hz) * per_decade));
-  std::vector<double> f(static_cast<std::size_t>(steps) + 1), g(f.size());
-  for (std::size_t i = 0; i < f.size(); ++i) {
-    f[i] = lo_hz * std::pow(10.0, static_cast<double>(i) / per_decade);
-    g[i] = gain(f[i]);
+  GainGrid grid{std::vector<double>(static_cast<std::size_t>(steps) + 1), {}};
+  grid.g.resize(grid.f.size());
+  for (std::size_t i = 0; i < grid.f.size(); ++i) {
+    grid.f[i] = lo_hz * std::pow(10.0, static_cast<double>(i) / per_decade);
+    grid.g[i] = gain(grid.f[i]);
   }
-  double ref = gain(0.0);
-  std::size_t start = 0;
-  const auto peak = std::max_element(g.begin(), g.end());
-  if (!(ref > 1e-9 * *peak)) {  // AC-coupled (band-pass): measure from the peak
-    start = static_cast<std::size_t>(peak - g.begin());
-    ref = *peak;
+  return grid;
+}
+
+/// Eq. 2.7a on a grid: the DC gain, or the largest grid gain refined by a golden-section search
+/// on ln f between its neighbours (the maximum is flat, so |H| there is exact to rounding).
+template <class Gain>
+GainReference gain_reference(const GainGrid& grid, Gain& gain) {
+  GainReference r{gain(0.0), 0.0, 0};
+  const auto peak = std::max_element(grid.g.begin(), grid.g.end());
+  if (r.gain > 1e-9 * *peak) return r;
+  const std::size_t i = static_cast<std::size_t>(peak - grid.g.begin());
+  r = {*peak, grid.f[i], i};
+  double a = std::log(grid.f[i > 0 ? i - 1 : 0]), b = std::log(grid.f[std::min(i + 1, grid.f.size() - 1)]);
+  const double k = 0.5 * (std::sqrt(5.0) - 1.0);
+  double x1 = b - k * (b - a), x2 = a + k * (b - a);
+  double g1 = gain(std::exp(x1)), g2 = gain(std::exp(x2));
+  for (int it = 0; it < 100 && b - a > 1e-13 * std::max(1.0, std::fabs(b)); ++it) {
+    if (g1 > r.gain) r = {g1, std::exp(x1), i};
+    if (g2 > r.gain) r = {g2, std::exp(x2), i};
+    if (g1 >= g2) {
+      b = x2, x2 = x1, g2 = g1;
+      x1 = b - k * (b - a), g1 = gain(std::exp(x1));
+    } else {
+      a = x1, x1 = x2, g1 = g2;
+      x2 = a + k * (b - a), g2 = gain(std::exp(x2));
+    }
   }
-  const double target = ref / std::sqrt(2.0);
-  for (std::size_t i = start + 1; i < f.size(); ++i) {
-    if (!(g[i] < target)) continue;
-    double a = std::log(f[i - 1]), b = std::log(f[i]);
+  return r;
+}
+
+/// First f in [lo_hz, hi_hz] above the reference (gain_reference) where gain(f) = |H(f)| falls
+/// below 1/√2 of the reference gain: 50 points a decade, then bisection on ln f to 1e-15
+/// (Eq. 2.7). nullopt when there is no crossing.
+template <class Gain>
+std::optional<double> minus_3db_hz(double lo_hz, double hi_hz, Gain&& gain) {
+  const GainGrid grid = gain_grid(lo_hz, hi_hz, gain);
+  const GainReference ref = gain_reference(grid, gain);
+  const double target = ref.gain / std::sqrt(2.0);
+  const std::vector<double>& f = grid.f;
+  for (std::size_t i = ref.grid_index + 1; i < f.size(); ++i) {
+    if (!(grid.g[i] < target)) continue;
+    double a = std::log(std::max(f[i - 1], ref.frequency_hz)), b = std::log(f[i]);
     for (int it = 0; it < 200 && b - a > 1e-15 * std::max(1.0, std::fabs(b)); ++it) {
       const double m = 0.5 * (a + b);
       (gain(std::exp(m)) >= target ? a : b) = m;

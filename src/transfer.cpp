@@ -106,6 +106,13 @@ std::vector<double> Transfer::pole_magnitudes_hz() const {
   return out;
 }
 
+GainReference Transfer::gain_reference() const {
+  const auto [lo, hi] = detail::bandwidth_search_limits(pole_magnitudes_hz());
+  auto gain = [this](double f_hz) { return std::abs(response(f_hz)); };
+  const detail::GainReference r = detail::gain_reference(detail::gain_grid(lo, hi, gain), gain);
+  return {r.gain, r.frequency_hz};
+}
+
 double Transfer::bandwidth_hz() const {
   const auto [lo, hi] = detail::bandwidth_search_limits(pole_magnitudes_hz());
   if (const auto f = detail::minus_3db_hz(lo, hi, [this](double f_hz) { return std::abs(response(f_hz)); })) return *f;
@@ -120,8 +127,9 @@ double Transfer::group_delay_s(double f_hz) const {
 
 std::optional<double> Transfer::noise_bandwidth_hz() const {
   const Eigen::Index n = ss_.order();
-  const double h0 = std::abs(response(0.0));
-  if (n == 0 || !(h0 > 0.0)) return std::nullopt;
+  if (n == 0) return std::nullopt;
+  const double h0 = gain_reference().gain_v_per_dps;
+  if (!(h0 > 0.0)) return std::nullopt;
   if (std::fabs(ss_.d(out_, 1)) > 1e-12 * h0) return std::nullopt;
   for (const cd& p : poles())
     if (!(p.real() < 0.0)) return std::nullopt;
@@ -137,7 +145,7 @@ std::optional<double> Transfer::noise_bandwidth_hz() const {
   const Eigen::VectorXd pv = k.fullPivLu().solve(rhs);
   const Eigen::Map<const Eigen::MatrixXd> pm(pv.data(), n, n);
   const double two_sided = (ss_.c.row(out_) * pm * ss_.c.row(out_).transpose())(0);
-  return two_sided / 2.0 / (h0 * h0);  // Eq. 2.8: one-sided, normalised to the DC gain
+  return two_sided / 2.0 / (h0 * h0);  // Eq. 2.8: one-sided, normalised to the reference gain (Eq. 2.7a)
 }
 
 namespace {
@@ -238,6 +246,7 @@ ChainSummary summarize(const Design& design) {
   s.range = chain_range(design);  // Eq. 8.2: every limited node, RATEOUT included
   s.range_min_dps = s.range.min_dps;
   s.range_max_dps = s.range.max_dps;
+  s.gain_reference = tf.gain_reference();
   s.noise_bandwidth_hz = tf.noise_bandwidth_hz();
   if (s.noise_bandwidth_hz)
     s.noise_rms_dps = white_noise_rms_dps(p.noise_density_dps_per_rthz, *s.noise_bandwidth_hz);

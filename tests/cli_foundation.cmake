@@ -21,6 +21,14 @@ foreach(line "sensitivity 12.5 mV/\\(deg/s\\)" "null +2.5 V" "f_mid +353.7 Hz" "
   gyrochain_cli_test(info.adxrs150_summary.${tag} 0 "^${line}" ARGS info designs/adxrs150.json)
 endforeach()
 
+# An AC-coupled chain (issue 14): the bandwidth and noise are referenced to the passband peak, and
+# info says so; the noise bandwidth is finite (it was 2.8e33 Hz, normalised by H(0) = 0).
+gyrochain_cli_test(info.ac_coupled_reference 0
+  "^bandwidth +[0-9.]+ Hz \\(chain -3 dB, referenced to the passband peak \\|H\\| = [0-9.]+ mV/\\(deg/s\\) at [0-9.]+ Hz\\)"
+  ARGS info tests/data/adxrs150_ac_coupled.json)
+gyrochain_cli_test(info.ac_coupled_noise 0 "^noise +[0-9.]+ deg/s rms \\([0-9.]+ deg/s/rtHz over [0-9.]+ Hz noise"
+  ARGS info tests/data/adxrs150_ac_coupled.json)
+
 # Bad designs: one test per file, the expected message from design_expected.tsv.
 file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/design_expected.tsv bad_rows)
 foreach(row ${bad_rows})

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "gyrochain/adc_budget.hpp"
+#include "gyrochain/closed_form.hpp"
 #include "gyrochain/design.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/netlist.hpp"
@@ -177,6 +179,74 @@ TEST_CASE("an AC-coupling capacitor gives a band-pass measured from its peak", "
   // High-pass corner 1/(2 pi 100k 10u) = 0.159 Hz; the peak gain is about S.
   CHECK(std::abs(tf.response(5.0)) == Approx(0.0125).epsilon(0.02));
   CHECK(s.bandwidth_hz == Approx(39.69).epsilon(0.01));
+}
+
+namespace {
+
+// The AC-coupled chain of docs/theory.md Eq. 2.8a: H(s) = S a b s/((s + a)(s + b)(s + c)).
+struct AcCoupled {
+  double k, a, b, c;  // k = S a b (V/(deg/s) rad^2/s^2), poles (rad/s)
+  double power(double w) const {  // |H(jw)|^2
+    const double x = w * w;
+    return k * k * x / ((x + a * a) * (x + b * b) * (x + c * c));
+  }
+  double peak_w() const {  // positive root of 2x^3 + (a^2 + b^2 + c^2) x^2 - a^2 b^2 c^2 = 0
+    const double s2 = a * a + b * b + c * c, p = a * a * b * b * c * c;
+    double lo = 0.0, hi = std::max({a, b, c}) * std::max({a, b, c});
+    for (int i = 0; i < 300; ++i) {
+      const double x = 0.5 * (lo + hi);
+      (2.0 * x * x * x + s2 * x * x - p < 0.0 ? lo : hi) = x;
+    }
+    return std::sqrt(0.5 * (lo + hi));
+  }
+  double enbw_hz() const {  // Eq. 2.8 with C P C^T = k^2/(2(a+b)(b+c)(c+a))
+    return k * k / (2.0 * (a + b) * (b + c) * (c + a)) / 2.0 / power(peak_w());
+  }
+  double upper_3db_hz() const {  // |H|^2 = peak/2 above the peak, by bisection on ln w
+    const double target = 0.5 * power(peak_w());
+    double lo = std::log(peak_w()), hi = std::log(1e3 * std::max({a, b, c}));
+    for (int i = 0; i < 300; ++i) {
+      const double m = 0.5 * (lo + hi);
+      (power(std::exp(m)) > target ? lo : hi) = m;
+    }
+    return std::exp(0.5 * (lo + hi)) / two_pi;
+  }
+};
+
+AcCoupled ac_coupled_closed_form(const Design& d, double rc_s) {
+  const ClosedForm cf = closed_form(d);
+  const double a = two_pi * cf.f_mid_hz, b = two_pi * cf.f_out_hz;
+  return {cf.sensitivity_v_per_dps * a * b, a, b, 1.0 / rc_s};
+}
+
+}  // namespace
+
+TEST_CASE("AC coupling: bandwidth and noise referenced to the refined passband peak (Eq. 2.7a, 2.8a)",
+          "[transfer]") {
+  const Design d = load_design(source_path("tests/data/adxrs150_ac_coupled.json"));
+  const AcCoupled cf = ac_coupled_closed_form(d, 100e3 * 1e-6);
+  const Transfer tf(chain_state_space(d));
+  const GainReference ref = tf.gain_reference();
+  REQUIRE(ref.peak());
+  CHECK(rel(ref.frequency_hz, cf.peak_w() / two_pi) < 1e-6);  // the maximum is flat in f
+  CHECK(rel(ref.gain_v_per_dps, std::sqrt(cf.power(cf.peak_w()))) < 1e-12);
+  REQUIRE(tf.noise_bandwidth_hz().has_value());
+  CHECK(rel(*tf.noise_bandwidth_hz(), cf.enbw_hz()) < 1e-9);
+  CHECK(rel(tf.bandwidth_hz(), cf.upper_3db_hz()) < 1e-9);
+
+  const ChainSummary s = summarize(d);
+  CHECK(s.gain_reference.peak());
+  REQUIRE(s.noise_rms_dps.has_value());
+  CHECK(rel(*s.noise_rms_dps, d.part.noise_density_dps_per_rthz * std::sqrt(cf.enbw_hz())) < 1e-9);
+  // The ADC budget's numerical bands use the same reference: together they make the ENBW.
+  CHECK(rel(noise_bandwidth_below_hz(tf, 500.0) + noise_bandwidth_above_hz(tf, 500.0), cf.enbw_hz()) < 1e-6);
+}
+
+TEST_CASE("a chain with DC gain keeps H(0) as its reference", "[transfer]") {
+  const Transfer tf(chain_state_space(load_design(source_path("designs/adxrs150.json"))));
+  const GainReference ref = tf.gain_reference();
+  CHECK_FALSE(ref.peak());
+  CHECK(ref.gain_v_per_dps == Approx(0.0125).epsilon(1e-12));
 }
 
 TEST_CASE("a finite-gain op-amp buffer: the netlist gives A0/(1+A0)", "[transfer]") {

@@ -21,7 +21,7 @@ struct AdcBudget {
   double span_used_percent = 0.0;  ///< |S| (w_max - w_min)/(max_v - min_v) x 100 (%), Eq. 8.5
   double nyquist_hz = 0.0;         ///< fs/2 (Hz)
   double attenuation_nyquist_db = 0.0;  ///< -20 log10 |H(fs/2)/H(0)| (dB, positive = attenuated), Eq. 8.6
-  double noise_bandwidth_in_band_hz = 0.0;  ///< integral of |H/H(0)|^2 from 0 to fs/2 (Hz), Eq. 8.7
+  double noise_bandwidth_in_band_hz = 0.0;  ///< integral of |H/H_ref|^2 from 0 to fs/2 (Hz), Eq. 8.7
   double noise_bandwidth_folded_hz = 0.0;   ///< the same from fs/2 to infinity (Hz), Eq. 8.7
   double noise_in_band_dps = 0.0;  ///< n sqrt(in-band bandwidth) (deg/s rms), Eq. 8.7
   double noise_folded_dps = 0.0;   ///< n sqrt(folded bandwidth): the noise that aliases into the band (deg/s rms)
@@ -39,20 +39,21 @@ double adc_lsb_v(int bits, double span_v);
 /// the total. @throws InputError naming "span_v", "lsb_v" or "noise_v" for a value not > 0 (>= 0 for noise).
 double effective_bits(double span_v, double lsb_v, double noise_v);
 
-/// Integral of |H(f)/H(0)|^2 over [f_lo_hz, f_hi_hz] (Hz), Eq. 8.7: composite Simpson on ln f,
-/// 200 intervals per decade. @throws InputError unless 0 < f_lo_hz <= f_hi_hz, finite;
-/// NumericalError when H(0) = 0.
+/// Integral of |H(f)/H_ref|^2 over [f_lo_hz, f_hi_hz] (Hz), Eq. 8.7: composite Simpson on ln f,
+/// 200 intervals per decade; H_ref is Transfer::gain_reference() (Eq. 2.7a: H(0), or the passband
+/// peak of an AC-coupled chain). @throws InputError unless 0 < f_lo_hz <= f_hi_hz, finite;
+/// NumericalError when the gain is zero everywhere.
 double noise_bandwidth_between_hz(const Transfer& tf, double f_lo_hz, double f_hi_hz);
 
-/// Integral of |H(f)/H(0)|^2 from 0 to f_hz (Hz), Eq. 8.7: 0 to f0 by the trapezoid (f0 = 1e-6 of
+/// Integral of |H(f)/H_ref|^2 from 0 to f_hz (Hz), Eq. 8.7: 0 to f0 by the trapezoid (f0 = 1e-6 of
 /// the lower of f_hz and the slowest pole), then noise_bandwidth_between_hz(f0, f_hz).
 double noise_bandwidth_below_hz(const Transfer& tf, double f_hz);
 
-/// Integral of |H(f)/H(0)|^2 from f_hz to infinity (Hz), Eq. 8.7: Simpson on ln f to
+/// Integral of |H(f)/H_ref|^2 from f_hz to infinity (Hz), Eq. 8.7: Simpson on ln f to
 /// F = 2000 f_hz, extended a decade at a time (at most 12) until the power-law tail
 /// |H(F)|^2 F/(m - 1) beyond F (m the local slope of -ln|H|^2 over ln f) is below 1e-9 of the
 /// whole, plus that tail. @throws NumericalError when the response does not roll off
-/// (m < 1.5 at F: the folded noise is unbounded) or H(0) = 0.
+/// (m < 1.5 at F: the folded noise is unbounded) or the gain is zero everywhere.
 double noise_bandwidth_above_hz(const Transfer& tf, double f_hz);
 
 /// The ADC budget of a design that has an ADC, from its summary (sensitivity, null and range at

@@ -13,6 +13,15 @@
 
 namespace gyrochain {
 
+/// The gain the bandwidth and the noise figures are referenced to (docs/theory.md Eq. 2.7a):
+/// the DC gain, or for a chain without DC gain (AC-coupled: |H(0)| below 1e-9 of the largest
+/// |H| on the search grid) the passband peak, found on the grid and refined.
+struct GainReference {
+  double gain_v_per_dps = 0.0;  ///< |H| at the reference (V per deg/s)
+  double frequency_hz = 0.0;    ///< 0 for DC, else the frequency of the passband peak (Hz)
+  bool peak() const { return frequency_hz > 0.0; }
+};
+
 /// Response of one output of a state-space model to the rate input.
 class Transfer {
  public:
@@ -30,13 +39,16 @@ class Transfer {
   std::vector<std::complex<double>> poles() const;
   /// Pole magnitudes |p|/(2 pi) (Hz), ascending.
   std::vector<double> pole_magnitudes_hz() const;
-  /// Upper -3 dB frequency relative to the DC gain (relative to the peak for a band-pass).
+  /// The reference gain of Eq. 2.7a: |H(0)|, or the refined passband peak when there is no DC gain.
+  GainReference gain_reference() const;
+  /// Upper -3 dB frequency relative to gain_reference() (the DC gain, or the refined peak).
   /// @throws NumericalError if no crossing is found.
   double bandwidth_hz() const;
   /// Group delay at f_hz (s): -d(phase)/d(omega).
   double group_delay_s(double f_hz) const;
-  /// Equivalent noise bandwidth: integral over f of |H(f)/H(0)|^2 (Hz), from the Lyapunov
-  /// equation; nullopt when the response does not roll off (D != 0) or has no DC gain.
+  /// Equivalent noise bandwidth: integral over f of |H(f)/H_ref|^2 (Hz), H_ref = gain_reference()
+  /// (Eq. 2.8), from the Lyapunov equation; nullopt when the response does not roll off (D != 0),
+  /// a pole is not in the left half-plane or the gain is zero everywhere.
   std::optional<double> noise_bandwidth_hz() const;
   const StateSpace& state_space() const { return ss_; }
 
@@ -85,8 +97,9 @@ struct ChainSummary {
   double range_min_dps = 0.0;  ///< the chain's range (Eq. 8.2), = range.min_dps (deg/s)
   double range_max_dps = 0.0;  ///< = range.max_dps (deg/s)
   ChainRange range;            ///< the chain's range with the node and limit that set each side
-  std::optional<double> noise_bandwidth_hz;
-  std::optional<double> noise_rms_dps;
+  GainReference gain_reference;  ///< what bandwidth_hz and the noise figures are referenced to (Eq. 2.7a)
+  std::optional<double> noise_bandwidth_hz;  ///< Eq. 2.8, referenced to gain_reference
+  std::optional<double> noise_rms_dps;       ///< input-referred through gain_reference (deg/s rms)
   std::vector<std::string> warnings;
 };
 

@@ -95,6 +95,8 @@ nlohmann::json info_json(const Design& d, const ChainSummary& s) {
   j["range_max_dps"] = s.range_max_dps;
   j["range_limit_min"] = limit_json(s.range.limit_min);
   j["range_limit_max"] = limit_json(s.range.limit_max);
+  j["reference_gain_v_per_dps"] = s.gain_reference.gain_v_per_dps;  // Eq. 2.7a
+  j["reference_frequency_hz"] = s.gain_reference.frequency_hz;       // 0: the DC gain
   j["noise_bandwidth_hz"] = nullable(s.noise_bandwidth_hz);
   j["noise_rms_dps"] = nullable(s.noise_rms_dps);
   std::string why_not;
@@ -180,14 +182,21 @@ void run_info(const InfoOptions& o) {
   out += fmt::format("ROUT'       {}\n", format_engineering(s.rout_eff_ohm, Unit::ohm, 6));
   out += fmt::format("f_mid       {:.4g} Hz (CMID pole)\n", s.f_mid_hz);
   out += fmt::format("f_out       {:.4g} Hz (output pole)\n", s.f_out_hz);
-  out += fmt::format("bandwidth   {:.4g} Hz (chain -3 dB)\n", s.bandwidth_hz);
+  // Eq. 2.7a: a chain without DC gain is measured from its passband peak, and says so.
+  const std::string ref =
+      s.gain_reference.peak()
+          ? fmt::format("referenced to the passband peak |H| = {:.6g} mV/(deg/s) at {:.4g} Hz",
+                        s.gain_reference.gain_v_per_dps * 1e3, s.gain_reference.frequency_hz)
+          : std::string();
+  out += fmt::format("bandwidth   {:.4g} Hz (chain -3 dB{})\n", s.bandwidth_hz, ref.empty() ? "" : ", " + ref);
   std::string poles;
   for (double p : s.poles_hz) poles += (poles.empty() ? "" : ", ") + fmt::format("{:.4g}", p);
   out += fmt::format("poles       {} Hz\n", poles.empty() ? "none" : poles);
   out += range_lines(s.range);
   if (s.noise_rms_dps)
     out += fmt::format("noise       {:.4g} deg/s rms ({:g} deg/s/rtHz over {:.4g} Hz noise bandwidth)\n",
-                       *s.noise_rms_dps, d.part.noise_density_dps_per_rthz, *s.noise_bandwidth_hz);
+                       *s.noise_rms_dps, d.part.noise_density_dps_per_rthz, *s.noise_bandwidth_hz) +
+           (ref.empty() ? "" : "            (" + ref + ")\n");
   std::string why_not;
   const std::optional<AdcBudget> b = budget_of(d, s, why_not);
   if (b) out += adc_lines(*b);
