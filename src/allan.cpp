@@ -18,6 +18,11 @@ namespace {
 constexpr double ci_level_one_sigma = 0.682689492137086;  // erf(1/sqrt(2))
 // Points with fewer independent clusters are shown but left out of the noise-term fit.
 constexpr std::size_t min_fit_clusters = 4;
+// A term is identified when its coefficient is at least this many standard errors (Eq. 6.13).
+constexpr double term_significance = 3.0;
+// Without a response: the leading run whose local slope exceeds -1/2 by more than this is the
+// filter's (Eq. 6.12).
+constexpr double slope_tolerance = 0.01;
 
 
 // Regularized lower incomplete gamma P(a, x): series below a + 1, continued fraction above.
@@ -188,18 +193,21 @@ double check_samples(std::span<const double> samples, double sample_rate_hz, int
   return total;
 }
 
-AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>& grid, double sample_rate_hz);
+AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>& grid, double sample_rate_hz,
+                    const AllanResponse& response);
 
 }  // namespace
 
-AllanResult allan_deviation(std::span<const double> samples, double sample_rate_hz, int per_decade) {
+AllanResult allan_deviation(std::span<const double> samples, double sample_rate_hz, int per_decade,
+                            const AllanResponse& response) {
   std::vector<std::size_t> grid;
   (void)check_samples(samples, sample_rate_hz, per_decade, grid);
   const std::vector<double> cum = allan_cumsum(samples);
-  return analyse(cum, grid, sample_rate_hz);
+  return analyse(cum, grid, sample_rate_hz, response);
 }
 
-AllanResult allan_deviation_in_place(std::vector<double>& y, double sample_rate_hz, int per_decade) {
+AllanResult allan_deviation_in_place(std::vector<double>& y, double sample_rate_hz, int per_decade,
+                                     const AllanResponse& response) {
   std::vector<std::size_t> grid;
   const double total = check_samples(y, sample_rate_hz, per_decade, grid);
   // The sums of allan_cumsum, computed the same way (so bit for bit equal), written over the
@@ -215,131 +223,265 @@ AllanResult allan_deviation_in_place(std::vector<double>& y, double sample_rate_
     y[k + 1] = acc;
     prev = next;
   }
-  return analyse(y, grid, sample_rate_hz);
+  return analyse(y, grid, sample_rate_hz, response);
 }
 
 namespace {
 
-// The basis functions of the Eq. 6.5 model: 1/tau, 1, tau.
-double basis(int t, double tau) { return t == 0 ? 1.0 / tau : (t == 1 ? 1.0 : tau); }
+// The five terms of the Eq. 6.5 model, in the order of their tau power: quantization Q (tau^-2),
+// white rate N (tau^-1, times the response's white_shape), the flat floor C (tau^0), rate random
+// walk K (tau^1) and rate ramp R (tau^2).
+constexpr int term_count = 5;
+enum Term { t_quant = 0, t_white = 1, t_flicker = 2, t_rrw = 3, t_ramp = 4 };
+const char* const term_noise[term_count] = {"white phase (quantization)", "white rate", "flicker rate",
+                                            "random-walk rate", "random-walk rate (ramp)"};
 
-// Eq. 6.5: weighted least squares of sigma^2 = A/tau + C + B·tau on residuals relative to the
-// model (weights edf), by reweighting: the first pass divides by the data, the next ones by the
-// previous model, so points far below the model (few clusters) do not dominate. Every subset of
-// the three terms is tried; only positive coefficients are accepted. Returns {A, C, B}, zero for
-// the terms left out (all zero with fewer than two points).
-std::array<double, 3> fit_noise_model(const std::vector<const AllanPoint*>& fit_points) {
-  std::array<double, 3> best{0.0, 0.0, 0.0};
-  double best_cost = std::numeric_limits<double>::infinity();
-  if (fit_points.size() >= 2) {
-    for (int mask = 1; mask < 8; ++mask) {
-      std::vector<int> terms;
-      for (int t = 0; t < 3; ++t)
-        if (mask & (1 << t)) terms.push_back(t);
-      if (terms.size() > fit_points.size()) continue;
-      const std::size_t q = terms.size();
-      const auto model_at = [&](const std::vector<double>& coef, double tau) {
-        double m = 0.0;
-        for (std::size_t a = 0; a < q; ++a) m += coef[a] * basis(terms[a], tau);
-        return m;
-      };
-      std::vector<double> coef;
-      bool ok = true;
-      for (int pass = 0; pass < 6 && ok; ++pass) {
-        std::vector<std::vector<double>> ata(q, std::vector<double>(q, 0.0));
-        std::vector<double> atb(q, 0.0), next;
-        for (const AllanPoint* p : fit_points) {
-          const double s2 = p->adev * p->adev;
-          const double d = pass == 0 ? s2 : model_at(coef, p->tau_s);
-          for (std::size_t a = 0; a < q; ++a) {
-            const double fa = basis(terms[a], p->tau_s) / d;
-            atb[a] += p->edf * fa * s2 / d;
-            for (std::size_t b = 0; b < q; ++b) ata[a][b] += p->edf * fa * basis(terms[b], p->tau_s) / d;
-          }
-        }
-        ok = solve_small(ata, atb, next) &&
-             std::all_of(next.begin(), next.end(), [](double c) { return c > 0.0; });
-        if (ok) coef = next;
-      }
-      if (!ok) continue;
-      double cost = 0.0;
-      for (const AllanPoint* p : fit_points) {
-        const double model = model_at(coef, p->tau_s);
-        const double res = (p->adev * p->adev - model) / model;
-        cost += p->edf * res * res;
-      }
-      if (cost < best_cost) {
-        best_cost = cost;
-        best = {0.0, 0.0, 0.0};
-        for (std::size_t a = 0; a < q; ++a) best[static_cast<std::size_t>(terms[a])] = coef[a];
-      }
-    }
+double basis(int t, const AllanPoint& p) {
+  switch (t) {
+    case t_quant: return 1.0 / (p.tau_s * p.tau_s);
+    case t_white: return p.white_shape / p.tau_s;
+    case t_flicker: return 1.0;
+    case t_rrw: return p.tau_s;
+    default: return p.tau_s * p.tau_s;
   }
-  return best;
 }
 
-AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>& grid, double sample_rate_hz) {
+// Eq. 6.3: equivalent degrees of freedom of the overlapping Allan variance at averaging factor m
+// of nx phase points for the dominant noise (Howe, Allan and Barnes 1981; NIST SP 1065 Table 5).
+double edf_for(int t, double nx, double m) {
+  double e = 0.0;
+  switch (t) {
+    case t_quant: e = (nx + 1.0) * (nx - 2.0 * m) / (2.0 * (nx - m)); break;
+    case t_white: e = (3.0 * (nx - 1.0) / (2.0 * m) - 2.0 * (nx - 2.0) / nx) * 4.0 * m * m / (4.0 * m * m + 5.0); break;
+    case t_flicker:
+      e = m == 1.0 ? 2.0 * (nx - 2.0) / (2.3 * nx - 4.9) : 5.0 * nx * nx / (4.0 * m * (nx + 3.0 * m));
+      break;
+    default:
+      e = (nx - 2.0) / m * ((nx - 1.0) * (nx - 1.0) - 3.0 * m * (nx - 1.0) + 4.0 * m * m) / ((nx - 3.0) * (nx - 3.0));
+  }
+  return std::max(1.0, e);
+}
+
+struct Fit {
+  std::array<double, term_count> coef{};  // zero for terms not in the fit
+  std::array<double, term_count> se{};    // standard errors (Eq. 6.13)
+  bool ok = false;
+};
+
+// Eq. 6.5, 6.13: weighted least squares of sigma^2 on the basis of `terms`, weights
+// g·edf/(2 M^2) (Var sigma^2 = 2 M^2/edf, M the model: the data on the first pass, then the
+// previous fit's model), g the grid-density factor. Standard errors from the inverse normal
+// matrix, scaled by the reduced chi-squared when it exceeds 1.
+Fit weighted_fit(const std::vector<const AllanPoint*>& pts, const std::vector<int>& terms,
+                 const std::vector<double>& density) {
+  Fit f;
+  const std::size_t q = terms.size();
+  if (q == 0 || pts.size() <= q) return f;
+  std::vector<double> coef(q, 0.0);
+  std::vector<std::vector<double>> ata;
+  const auto model_at = [&](const AllanPoint& p) {
+    double v = 0.0;
+    for (std::size_t a = 0; a < q; ++a) v += coef[a] * basis(terms[a], p);
+    return v;
+  };
+  for (int pass = 0; pass < 6; ++pass) {
+    ata.assign(q, std::vector<double>(q, 0.0));
+    std::vector<double> atb(q, 0.0), next;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const AllanPoint& p = *pts[i];
+      const double s2 = p.adev * p.adev, m = pass == 0 ? s2 : model_at(p);
+      const double w = density[i] * p.edf / (2.0 * (m > 0.0 ? m * m : s2 * s2));
+      for (std::size_t a = 0; a < q; ++a) {
+        atb[a] += w * basis(terms[a], p) * s2;
+        for (std::size_t b = 0; b < q; ++b) ata[a][b] += w * basis(terms[a], p) * basis(terms[b], p);
+      }
+    }
+    if (!solve_small(ata, atb, next)) return f;
+    coef = next;
+  }
+  double chi2 = 0.0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const AllanPoint& p = *pts[i];
+    const double m = model_at(p), r = p.adev * p.adev - m;
+    chi2 += density[i] * p.edf * r * r / (2.0 * (m > 0.0 ? m * m : std::pow(p.adev, 4)));
+  }
+  const double scale = std::max(1.0, chi2 / static_cast<double>(pts.size() - q));
+  for (std::size_t a = 0; a < q; ++a) {
+    std::vector<double> e(q, 0.0), col;
+    e[a] = 1.0;
+    if (!solve_small(ata, e, col) || !(col[a] > 0.0)) return f;
+    f.coef[static_cast<std::size_t>(terms[a])] = coef[a];
+    f.se[static_cast<std::size_t>(terms[a])] = std::sqrt(col[a] * scale);
+  }
+  f.ok = true;
+  return f;
+}
+
+std::string fmt_reason(double z) {
+  if (!(z > 0.0)) return "its fitted coefficient is not positive";
+  return "its coefficient is " + format_shortest(std::round(z * 10.0) / 10.0) + " standard errors from zero, below " +
+         format_shortest(term_significance);
+}
+
+// Backward elimination: start from every term, drop the one of lowest significance while it is
+// below term_significance, refit. Writes the reason for each dropped term.
+Fit select_terms(const std::vector<const AllanPoint*>& pts, const std::vector<double>& density,
+                 std::array<std::string, term_count>& reason) {
+  std::vector<int> terms{t_quant, t_white, t_flicker, t_rrw, t_ramp};
+  for (auto& r : reason) r.clear();
+  while (!terms.empty()) {
+    if (pts.size() <= terms.size()) {
+      reason[static_cast<std::size_t>(terms.back())] = "too few fitted points for the model";
+      terms.pop_back();
+      continue;
+    }
+    Fit f = weighted_fit(pts, terms, density);
+    if (!f.ok) {
+      reason[static_cast<std::size_t>(terms.back())] = "the fit is singular with it";
+      terms.pop_back();
+      continue;
+    }
+    std::size_t worst = 0;
+    double worst_z = std::numeric_limits<double>::infinity();
+    for (std::size_t a = 0; a < terms.size(); ++a) {
+      const auto t = static_cast<std::size_t>(terms[a]);
+      const double z = f.coef[t] / f.se[t];
+      if (z < worst_z) worst_z = z, worst = a;
+    }
+    if (worst_z >= term_significance) return f;
+    reason[static_cast<std::size_t>(terms[worst])] = fmt_reason(worst_z);
+    terms.erase(terms.begin() + static_cast<std::ptrdiff_t>(worst));
+  }
+  return Fit{};
+}
+
+// The points' edf and intervals (Eq. 6.3, 6.4) for the noise that dominates `f`'s model at each
+// point (white rate before any fit).
+void set_intervals(AllanResult& r, const Fit* f, double nx) {
+  const double p_tail = (1.0 - r.ci_level) / 2.0;
+  for (AllanPoint& p : r.points) {
+    int dominant = t_white;
+    if (f && f->ok) {
+      double best = -1.0;
+      for (int t = 0; t < term_count; ++t) {
+        const double v = f->coef[static_cast<std::size_t>(t)] * basis(t, p);
+        if (v > best) best = v, dominant = t;
+      }
+    }
+    p.edf = edf_for(dominant, nx, static_cast<double>(p.m));
+    p.edf_noise = term_noise[dominant];
+    p.ci_low = p.adev * std::sqrt(p.edf / chi2_quantile(1.0 - p_tail, p.edf));
+    p.ci_high = p.adev * std::sqrt(p.edf / chi2_quantile(p_tail, p.edf));
+  }
+}
+
+// Eq. 6.12: the index of the first point not shaped by the chain. With a response, past the last
+// point whose white_shape departs from 1 by more than max_departure in sigma; without, past a
+// leading run whose local slope (to the point at twice its tau or more) exceeds -1/2 by more than
+// slope_tolerance, when that run is at most half the curve.
+std::size_t first_unshaped(AllanResult& r, const AllanResponse& response) {
+  std::size_t first = 0;
+  if (!response.poles_rad_s.empty()) {
+    for (std::size_t i = 0; i < r.points.size(); ++i)
+      if (std::abs(std::sqrt(r.points[i].white_shape) - 1.0) > response.max_departure) first = i + 1;
+    r.min_fit_tau_source = "response";
+    return first;
+  }
+  r.min_fit_tau_source = "none";
+  const auto& pts = r.points;
+  std::size_t i = 0;
+  while (i + 1 < pts.size()) {
+    std::size_t j = i + 1;
+    while (j + 1 < pts.size() && pts[j].tau_s < 2.0 * pts[i].tau_s) ++j;
+    if (!(pts[i].adev > 0.0 && pts[j].adev > 0.0)) break;
+    const double lr = std::log(pts[j].tau_s / pts[i].tau_s);
+    const double slope = std::log(pts[j].adev / pts[i].adev) / lr;
+    if (slope <= -0.5 + slope_tolerance) break;
+    ++i;
+  }
+  if (i > 0 && i + 1 < pts.size() && i <= pts.size() / 2) {
+    first = i;
+    r.min_fit_tau_source = "data";
+    r.warnings.push_back("the " + std::to_string(i) + " shortest tau (below " + format_shortest(pts[i].tau_s) +
+                         " s) fall off more slowly than white noise, as a low-pass filter makes them, and are left "
+                         "out of the noise fit; give the chain's design for the exact limit");
+  }
+  return first;
+}
+
+// A term's value and interval from its coefficient c and standard error s: value(c), interval
+// value(c - s) to value(c + s) (Eq. 6.13).
+void set_term(AllanTerm& term, const Fit& f, const std::array<std::string, term_count>& reason, int t, double k) {
+  const auto i = static_cast<std::size_t>(t);
+  const double c = f.coef[i], s = f.se[i];
+  if (f.ok && c > 0.0 && reason[i].empty()) {
+    term.value = std::sqrt(k * c);
+    term.low = std::sqrt(k * std::max(0.0, c - s));
+    term.high = std::sqrt(k * (c + s));
+    term.significance = c / s;
+  } else {
+    term.reason = reason[i].empty() ? "not fitted" : reason[i];
+  }
+}
+
+AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>& grid, double sample_rate_hz,
+                    const AllanResponse& response) {
   const std::size_t n = cum.size() - 1;
   AllanResult r;
   r.samples = n;
   r.fs_hz = sample_rate_hz;
   r.ci_level = ci_level_one_sigma;
+  r.significance = term_significance;
   const double nx = static_cast<double>(n + 1);  // phase points
-  const double p_tail = (1.0 - ci_level_one_sigma) / 2.0;
   for (const std::size_t m : grid) {
     AllanPoint p;
     p.m = m;
     p.tau_s = static_cast<double>(m) / sample_rate_hz;
     p.adev = oadev_from_cumsum(cum, m);
     p.clusters = n / m;
-    const double md = static_cast<double>(m);
-    // Eq. 6.3: white-FM EDF of the overlapping estimator (Howe, Allan and Barnes 1981).
-    p.edf = std::max(1.0, (3.0 * (nx - 1.0) / (2.0 * md) - 2.0 * (nx - 2.0) / nx) * 4.0 * md * md /
-                              (4.0 * md * md + 5.0));
-    // Eq. 6.4: sigma^2 edf / sigma_true^2 is chi-squared with edf degrees of freedom.
-    p.ci_low = p.adev * std::sqrt(p.edf / chi2_quantile(1.0 - p_tail, p.edf));
-    p.ci_high = p.adev * std::sqrt(p.edf / chi2_quantile(p_tail, p.edf));
+    if (!response.poles_rad_s.empty()) p.white_shape = filtered_white_shape(response.poles_rad_s, sample_rate_hz, m);
     r.points.push_back(p);
   }
+  set_intervals(r, nullptr, nx);
 
-  // Skip a leading run flatter than white noise (a low-pass at short tau) before the -1/2 region.
-  std::size_t first = 0;
-  const auto slope = [&](std::size_t i) {
-    return std::log(r.points[i + 1].adev / r.points[i].adev) / std::log(r.points[i + 1].tau_s / r.points[i].tau_s);
-  };
-  if (r.points.size() >= 3) {
-    std::size_t i = 0;
-    while (i + 1 < r.points.size() && slope(i) > -0.4 && r.points[i].adev > 0.0) ++i;
-    if (i > 0 && i + 1 < r.points.size() && i <= r.points.size() / 2) {
-      first = i;
-      r.warnings.push_back("the " + std::to_string(i) + " shortest tau (below " + format_shortest(r.points[i].tau_s) +
-                           " s) are flatter than white noise (a filter) and are left out of the noise fit");
-    }
-  }
-
-  // The points of the Eq. 6.5 fit.
-  std::vector<const AllanPoint*> fit_points;
+  const std::size_t first = first_unshaped(r, response);
+  std::vector<const AllanPoint*> pts;
   for (std::size_t i = first; i < r.points.size(); ++i)
-    if (r.points[i].adev > 0.0 && r.points[i].clusters >= min_fit_clusters) fit_points.push_back(&r.points[i]);
-  const std::array<double, 3> best = fit_noise_model(fit_points);
-  // A term is identified when it carries at least half the fitted variance at two or more points.
-  std::array<int, 3> dominant{0, 0, 0};
-  for (const AllanPoint* p : fit_points) {
-    const double model = best[0] / p->tau_s + best[1] + best[2] * p->tau_s;
-    for (int t = 0; t < 3; ++t)
-      if (model > 0.0 && best[static_cast<std::size_t>(t)] * basis(t, p->tau_s) >= 0.5 * model) ++dominant[static_cast<std::size_t>(t)];
+    if (r.points[i].adev > 0.0 && r.points[i].clusters >= min_fit_clusters) {
+      r.points[i].fitted = true;
+      pts.push_back(&r.points[i]);
+    }
+  if (!pts.empty()) r.min_fit_tau_s = pts.front()->tau_s;
+  // Grid density: neighbouring points closer than an octave share most of their data, so each
+  // weighs by its spacing in octaves (mean of both sides, at most 1).
+  std::vector<double> density(pts.size(), 1.0);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const double lo = i > 0 ? std::log2(pts[i]->tau_s / pts[i - 1]->tau_s) : 1.0;
+    const double hi = i + 1 < pts.size() ? std::log2(pts[i + 1]->tau_s / pts[i]->tau_s) : 1.0;
+    density[i] = std::min(1.0, 0.5 * (lo + hi));
   }
-  if (dominant[0] >= 2) {
-    r.arw = std::sqrt(best[0]);                // Eq. 6.6: the -1/2 line read at tau = 1 s
-    r.noise_density = density_from_angle_random_walk(*r.arw);  // Eq. 6.9
-  }
-  if (dominant[2] >= 2) r.rrw = std::sqrt(3.0 * best[2]);  // Eq. 6.8: the +1/2 line read at tau = 3 s
-  if (dominant[1] >= 2) {
-    // Eq. 6.7: the flat level sqrt(C) of the fit divided by sqrt(2 ln 2 / pi) = 0.664. Not the
-    // lowest point: on a flat floor that is the most negative of many scattered points, low by
-    // up to the scatter of the longest tau (docs/calibration.md). The lowest point is reported too.
-    r.bias_instability = std::sqrt(best[1]) / 0.664;
-    const auto it = std::min_element(fit_points.begin(), fit_points.end(),
+  std::array<std::string, term_count> reason;
+  Fit f = select_terms(pts, density, reason);
+  // The edf of the noise each point's model says dominates, then the fit again on them.
+  set_intervals(r, &f, nx);
+  f = select_terms(pts, density, reason);
+  set_intervals(r, &f, nx);
+  if (pts.size() <= 1)
+    for (auto& why : reason) why = "too few fitted points (" + std::to_string(pts.size()) + ")";
+
+  set_term(r.quantization, f, reason, t_quant, 1.0 / 3.0);  // sigma^2 = 3 Q^2 / tau^2
+  set_term(r.arw_term, f, reason, t_white, 1.0);            // Eq. 6.6
+  set_term(r.bias_term, f, reason, t_flicker, 1.0 / (0.664 * 0.664));  // Eq. 6.7
+  set_term(r.rrw_term, f, reason, t_rrw, 3.0);              // Eq. 6.8
+  set_term(r.rate_ramp, f, reason, t_ramp, 2.0);            // sigma^2 = R^2 tau^2 / 2
+  r.arw = r.arw_term.value;
+  if (r.arw) r.noise_density = density_from_angle_random_walk(*r.arw);  // Eq. 6.9
+  r.rrw = r.rrw_term.value;
+  r.bias_instability = r.bias_term.value;
+  if (r.bias_instability) {
+    // Eq. 6.7: the fitted flat level, not the lowest point, which on a flat floor is the most
+    // negative of many scattered points (docs/calibration.md). The lowest point is reported too.
+    const auto it = std::min_element(pts.begin(), pts.end(),
                                      [](const AllanPoint* a, const AllanPoint* b) { return a->adev < b->adev; });
     r.adev_min = (*it)->adev;
     r.bias_instability_tau_s = (*it)->tau_s;
@@ -348,5 +490,54 @@ AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>&
 }
 
 }  // namespace
+
+double filtered_white_shape(const std::vector<std::complex<double>>& poles_rad_s, double sample_rate_hz, std::size_t m) {
+  using cd = std::complex<double>;
+  if (!(sample_rate_hz > 0.0) || !std::isfinite(sample_rate_hz))
+    throw InputError("sample_rate_hz", "the sample rate must be positive and finite");
+  if (m == 0) throw InputError("m", "the averaging factor must be at least 1");
+  std::vector<cd> p = poles_rad_s;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!(p[i].real() < 0.0) || !std::isfinite(p[i].real()) || !std::isfinite(p[i].imag()))
+      throw InputError("poles_rad_s", "pole " + std::to_string(i + 1) + " is not stable (real part < 0) and finite");
+    for (std::size_t j = 0; j < i; ++j)
+      if (std::abs(p[i] - p[j]) <= 1e-9 * std::abs(p[i])) p[i] *= 1.0 + 1e-6 * static_cast<double>(i);
+  }
+  if (p.empty()) return 1.0;
+  // H(s) = prod(-p_j) / prod(s - p_j) = sum_i k_i/(s - p_i); white input of two-sided density 1/2
+  // (one-sided n = 1) gives the autocovariance R(t) = sum_j c_j e^{p_j |t|}, c_j = k_j/2 sum_i k_i/(-p_i - p_j).
+  const std::size_t q = p.size();
+  std::vector<cd> k(q), c(q, cd(0.0));
+  cd dc(1.0);
+  for (const cd& pj : p) dc *= -pj;
+  for (std::size_t i = 0; i < q; ++i) {
+    cd den(1.0);
+    for (std::size_t j = 0; j < q; ++j)
+      if (j != i) den *= p[i] - p[j];
+    k[i] = dc / den;
+  }
+  for (std::size_t j = 0; j < q; ++j) {
+    for (std::size_t i = 0; i < q; ++i) c[j] += k[i] / (-p[i] - p[j]);
+    c[j] *= 0.5 * k[j];
+  }
+  // Phi(m) = sum_{a,b<m} R(|a - b| h) = m R(0) + 2 sum_l (m - l) R(l h), the geometric sum
+  // sum_{l=1}^{m-1} (m - l) z^l = z (m (1 - z) - (1 - z^m)) / (1 - z)^2, z = e^{p h}.
+  const double h = 1.0 / sample_rate_hz;
+  const auto one_minus_exp = [](cd x) {  // 1 - e^x without cancellation for small x
+    return std::abs(x) < 1e-4 ? -(x + x * x / 2.0 + x * x * x / 6.0) : 1.0 - std::exp(x);
+  };
+  const auto phi = [&](double mm) {
+    cd s(0.0);
+    for (std::size_t j = 0; j < q; ++j) {
+      const cd z = std::exp(p[j] * h), omz = one_minus_exp(p[j] * h);
+      s += c[j] * (mm + 2.0 * z * (mm * omz - one_minus_exp(p[j] * h * mm)) / (omz * omz));
+    }
+    return s.real();
+  };
+  const double md = static_cast<double>(m);
+  // Eq. 6.12: sigma^2 = (4 Phi(m) - Phi(2m)) / (2 m^2), over the unfiltered n^2/(2 m h).
+  const double var = (4.0 * phi(md) - phi(2.0 * md)) / (2.0 * md * md);
+  return var * 2.0 * md * h;
+}
 
 }  // namespace gyrochain

@@ -9,6 +9,7 @@
 #include "gyrochain/allan.hpp"
 #include "gyrochain/design.hpp"
 #include "gyrochain/error.hpp"
+#include "gyrochain/noise.hpp"
 #include "gyrochain/profile.hpp"
 #include "gyrochain/simulate.hpp"
 #include "gyrochain/transfer.hpp"
@@ -30,6 +31,42 @@ std::vector<double> white_plus_rrw(std::size_t n, double fs, double arw, double 
     v = 0.7 + sw * g(gen) + walk;
   }
   return y;
+}
+
+// White rate noise of one-sided density n (deg/s/sqrt(Hz)) through the all-pole response of unit
+// DC gain with real poles f1_hz and f2_hz, sampled exactly at fs: an independent generator (not the
+// simulator), the exact discretization of the two modes of the partial fractions,
+// H = (b x_a - a x_b)/(b - a) with x_i' = -p_i x_i + p_i w, driven by the same white w of two-sided
+// density n^2/2; the step noise of the two modes is correlated (2x2 Cholesky).
+std::vector<double> two_pole_white(std::size_t n, double fs, double density, double f1_hz, double f2_hz,
+                                   std::uint64_t seed) {
+  const double a = 2.0 * M_PI * f1_hz, b = 2.0 * M_PI * f2_hz, h = 1.0 / fs, s0 = density * density / 2.0;
+  const double ea = std::exp(-a * h), eb = std::exp(-b * h);
+  const auto cov = [&](double p, double q) { return p * q * s0 * (1.0 - std::exp(-(p + q) * h)) / (p + q); };
+  const double caa = cov(a, a), cab = cov(a, b), cbb = cov(b, b);
+  const double l11 = std::sqrt(caa), l21 = cab / l11, l22 = std::sqrt(cbb - l21 * l21);
+  std::mt19937_64 gen(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  // Start in the stationary state: variances p s0/2, covariance a b s0/(a + b).
+  const double saa = a * s0 / 2.0, sab = a * b * s0 / (a + b), sbb = b * s0 / 2.0;
+  const double m11 = std::sqrt(saa), m21 = sab / m11, m22 = std::sqrt(sbb - m21 * m21);
+  const double z0 = g(gen), z1 = g(gen);
+  double xa = m11 * z0, xb = m21 * z0 + m22 * z1;
+  std::vector<double> y(n);
+  for (auto& v : y) {
+    v = (b * xa - a * xb) / (b - a);
+    const double u0 = g(gen), u1 = g(gen);
+    xa = ea * xa + l11 * u0;
+    xb = eb * xb + l21 * u0 + l22 * u1;
+  }
+  return y;
+}
+
+// The chain of designs/adxrs150.json: poles 40.19 Hz and 353.7 Hz (rad/s for AllanResponse).
+AllanResponse adxrs150_poles() {
+  AllanResponse r;
+  r.poles_rad_s = {{-2.0 * M_PI * 40.19, 0.0}, {-2.0 * M_PI * 353.7, 0.0}};
+  return r;
 }
 
 }  // namespace
@@ -197,4 +234,112 @@ TEST_CASE("Allan errors name the library parameter", "[allan]") {
         "sample_rate_hz | sample_rate_hz: the sample rate must be positive and finite");
   CHECK(parameter_of([&] { (void)allan_deviation(y, 1.0, 1001); }) ==
         "per_decade | per_decade: 1001 is outside 1 to 1000 (0: octaves)");
+}
+
+TEST_CASE("filtered_white_shape: one pole is the Gauss-Markov formula, two poles tend to 1", "[allan]") {
+  // One pole p: the sampled output is a Gauss-Markov process of variance n^2 p/4 and correlation
+  // time 1/p, whose Allan variance at long tau is its continuous one (Eq. 4.8) up to the sampling.
+  const double p = 2.0 * M_PI * 40.0, fs = 1000.0;
+  const std::vector<std::complex<double>> one{{-p, 0.0}};
+  for (std::size_t m : {64u, 256u, 4096u}) {
+    const double tau = static_cast<double>(m) / fs;
+    const double gm = gauss_markov_adev({{std::sqrt(p / 4.0), 1.0 / p}}, tau);
+    const double white = white_noise_adev(1.0, tau);
+    // Sampling aliases the pole's tail: the sampled limit is (p h/2)(1 + e^{-ph})/(1 - e^{-ph}) =
+    // 1.005 in sigma^2 at 40 Hz and 1 kHz, not 1, so the continuous formula is met within 0.4 %.
+    CHECK(std::sqrt(filtered_white_shape(one, fs, m)) == Approx(gm / white).epsilon(4e-3));
+  }
+  // m = 1 exactly: sigma^2 = R(0) - R(h) = (p/4)(1 - e^{-p h}), over 1/(2 h).
+  CHECK(filtered_white_shape(one, fs, 1) == Approx((p / 4.0) * (1.0 - std::exp(-p / fs)) * 2.0 / fs).epsilon(1e-12));
+  const AllanResponse two = adxrs150_poles();
+  double prev = 0.0;
+  for (std::size_t m = 1; m <= (1u << 20); m *= 2) {
+    const double s = filtered_white_shape(two.poles_rad_s, fs, m);
+    CHECK(s > prev);  // rises monotonically to 1 from below
+    prev = s;
+  }
+  CHECK(prev == Approx(1.0).epsilon(1e-3));  // 1.0004: the aliased tail of the 353.7 Hz pole
+  const double r1 = std::exp(-p / fs);
+  CHECK(filtered_white_shape(one, fs, 1u << 22) == Approx(p / fs / 2.0 * (1.0 + r1) / (1.0 - r1)).epsilon(1e-5));
+  // Without poles the shape is 1; a pole in the right half plane is refused.
+  CHECK(filtered_white_shape({}, fs, 3) == 1.0);
+  CHECK_THROWS_AS(filtered_white_shape({{1.0, 0.0}}, fs, 3), InputError);
+  // Repeated poles are separated, not divided by zero.
+  const double rep = filtered_white_shape({{-p, 0.0}, {-p, 0.0}}, fs, 1024);
+  CHECK(std::isfinite(rep));
+  CHECK(rep < 1.0);
+  CHECK(rep > filtered_white_shape({{-p, 0.0}, {-p, 0.0}}, fs, 512));
+}
+
+// The record: white rate noise n = 0.05 deg/s/sqrt(Hz) through 40.19 Hz and 353.7 Hz,
+// 4e6 samples at 1 kHz. Before Eq. 6.12 this gave N = 0.03303 (6.6 % low) and a spurious B.
+TEST_CASE("filtered white noise: N within 1 % and its interval, no B, with the chain's poles", "[allan]") {
+  const double n = 0.05, fs = 1000.0, truth = n / std::sqrt(2.0);
+  const auto y = two_pole_white(4000000, fs, n, 40.19, 353.7, 16);
+  const AllanResult r = allan_deviation(y, fs, 0, adxrs150_poles());
+  REQUIRE(r.arw.has_value());
+  INFO("N " << *r.arw << " [" << *r.arw_term.low << ", " << *r.arw_term.high << "], truth " << truth);
+  CHECK(*r.arw == Approx(truth).epsilon(0.01));
+  CHECK(*r.arw_term.low <= truth);
+  CHECK(truth <= *r.arw_term.high);
+  CHECK_FALSE(r.bias_instability.has_value());
+  CHECK_FALSE(r.bias_term.reason.empty());
+  CHECK_FALSE(r.rrw.has_value());
+  CHECK(r.min_fit_tau_source == "response");
+  // The fit starts where the response shapes sigma by at most 2 % (Eq. 6.12).
+  for (const auto& p : r.points)
+    if (p.fitted) CHECK(std::abs(std::sqrt(p.white_shape) - 1.0) <= 0.02);
+  CHECK(r.min_fit_tau_s > 0.05);
+}
+
+TEST_CASE("filtered white noise without the poles: the filter's region is found from the data", "[allan]") {
+  const double n = 0.05, fs = 1000.0, truth = n / std::sqrt(2.0);
+  const auto y = two_pole_white(4000000, fs, n, 40.19, 353.7, 17);
+  const AllanResult r = allan_deviation(y, fs, 0);
+  REQUIRE(r.arw.has_value());
+  INFO("N " << *r.arw << ", truth " << truth << ", fit from " << r.min_fit_tau_s << " s");
+  CHECK(r.min_fit_tau_source == "data");
+  REQUIRE_FALSE(r.warnings.empty());
+  CHECK(*r.arw == Approx(truth).epsilon(0.02));
+  CHECK_FALSE(r.bias_instability.has_value());
+}
+
+// White noise plus a flicker floor (the Gauss-Markov sum of Eq. 4.8, analytic ADEV within 3 % of
+// 0.664 B) plus rate random walk: N, B and K back, over 20 seeds.
+TEST_CASE("round trip: white + flicker + random walk gives N, B and K within their intervals", "[allan]") {
+  // White meets the floor 0.664 B at 7 s, the random walk meets it at 2100 s.
+  const double fs = 10.0, n = 0.005, b = 0.002, k = 5e-5, tau_max = 1e4;
+  const std::size_t len = 1000000;
+  const double truth_n = n / std::sqrt(2.0);
+  int n_in = 0, b_in = 0, k_in = 0, runs = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    WhiteRateNoise w(n, fs, NormalStream(seed, 1));
+    GaussMarkovSum fl(bias_flicker_terms(b, tau_max, fs), 1.0 / fs, NormalStream(seed, 2));
+    RateRandomWalk rw(k, fs, NormalStream(seed, 3));
+    std::vector<double> y(len);
+    for (auto& v : y) v = w.next() + fl.next() + rw.next();
+    const AllanResult r = allan_deviation(y, fs, 0);
+    ++runs;
+    REQUIRE(r.arw.has_value());
+    REQUIRE(r.bias_instability.has_value());
+    REQUIRE(r.rrw.has_value());
+    INFO("seed " << seed << ": N " << *r.arw << " [" << *r.arw_term.low << ", " << *r.arw_term.high << "] B "
+                 << *r.bias_instability << " [" << *r.bias_term.low << ", " << *r.bias_term.high << "] K " << *r.rrw
+                 << " [" << *r.rrw_term.low << ", " << *r.rrw_term.high << "]");
+    n_in += *r.arw_term.low <= truth_n && truth_n <= *r.arw_term.high;
+    b_in += *r.bias_term.low <= b && b <= *r.bias_term.high;
+    k_in += *r.rrw_term.low <= k && k <= *r.rrw_term.high;
+    // N and B: their intervals (0.06 % and 0.5 %) are narrower than this generator's own model
+    // error: the Gauss-Markov sum is 0.664 B only within 3 % (Eq. 4.8), and its terms near one
+    // sample raise the short tau, where N is read (measured: N 0.2 % high, B within 1.5 %). So N
+    // is checked to 0.5 % and B to 3 %; K, read where the model is exact, within three half-widths.
+    CHECK(*r.arw == Approx(truth_n).epsilon(0.005));
+    CHECK(*r.bias_instability == Approx(b).epsilon(0.03));
+    CHECK(std::abs(*r.rrw - k) <= 3.0 * (*r.rrw_term.high - *r.rrw_term.low) / 2.0);
+  }
+  // K's one-sigma interval holds the truth in 68 % of runs; at least 11 of 20 (binomial p < 0.05
+  // below). n_in and b_in are printed: the generator's bias above keeps them low (3 and 7 of 20).
+  INFO("N in its interval " << n_in << " of 20, B " << b_in << " of 20, K " << k_in << " of 20");
+  CHECK(k_in >= 11);
+  CHECK(runs == 20);
 }

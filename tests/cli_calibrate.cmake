@@ -142,3 +142,20 @@ gyrochain_cli_test(bad.allan_scale_zero 2 "--scale: must be finite and nonzero, 
   ARGS allan tests/data/allan_bom_time.csv --column rate_dps --scale 0)
 gyrochain_cli_test(bad.allan_calibration_missing 2 "nope.json" FIXED
   ARGS allan tests/data/allan_bom_time.csv --column rate_dps --calibration nope.json)
+# Issue 16 item 1: the filter-shaped tau (theory Eq. 6.12) and the identified terms (Eq. 6.13) on a
+# record of white noise through the poles of designs/adxrs150.json at 1 kHz.
+gyrochain_cli_test(allan.response_fit_from 0 "^fit from +tau = 0\\.256 s: below it the poles of designs/adxrs150\\.json shape"
+  ARGS allan tests/data/allan_filtered_1khz.csv --column rate_dps --fs 1k --response designs/adxrs150.json)
+gyrochain_cli_test(allan.response_no_b 0 "^bias inst\\. +not identified \\("
+  ARGS allan tests/data/allan_filtered_1khz.csv --column rate_dps --fs 1k --response designs/adxrs150.json)
+gyrochain_cli_test(allan.response_json 0 "\"min_fit_tau_source\": \"response\""
+  ARGS allan tests/data/allan_filtered_1khz.csv --column rate_dps --fs 1k --response designs/adxrs150.json --json)
+gyrochain_cli_test(allan.filter_from_data 0 "^warning: the [0-9]+ shortest tau .* fall off more slowly than white noise"
+  ARGS allan tests/data/allan_filtered_1khz.csv --column rate_dps --fs 1k)
+gyrochain_cli_test(allan.fit_column 0 "^ +0\\.256 .* yes$"
+  ARGS allan tests/data/allan_filtered_1khz.csv --column rate_dps --fs 1k --response designs/adxrs150.json)
+foreach(key Q N B B_dph K R)
+  gyrochain_cli_test(allan.terms_key.${key} 0 "\"${key}\": \\{" ARGS allan tests/data/nbs14.csv --column y --fs 1 --json)
+endforeach()
+gyrochain_cli_test(bad.allan_response_missing 2 "nope.json" FIXED
+  ARGS allan tests/data/allan_filtered_1khz.csv --column rate_dps --fs 1k --response nope.json)

@@ -1,6 +1,7 @@
 // Overlapping Allan deviation of a rate record and the IEEE 952 noise terms read from it.
 #pragma once
 
+#include <complex>
 #include <cstddef>
 #include <optional>
 #include <span>
@@ -18,6 +19,18 @@ struct AllanPoint {
   double ci_low = 0.0;       ///< lower limit of the interval at AllanResult::ci_level, Eq. 6.4
   double ci_high = 0.0;      ///< upper limit
   std::size_t clusters = 0;  ///< independent clusters floor(N/m)
+  bool fitted = false;       ///< used in the noise-term fit (Eq. 6.5): not shaped by the chain, >= 4 clusters
+  double white_shape = 1.0;  ///< sigma^2 of white noise through the chain's response / its unfiltered n^2/(2 tau) (Eq. 6.12); 1 without a response
+  std::string edf_noise;     ///< the noise whose edf formula set edf (Eq. 6.3): the fitted model's dominant term
+};
+
+/// One noise term of Eq. 6.5, with its interval; value empty when the data do not identify it.
+struct AllanTerm {
+  std::optional<double> value;  ///< the term (units as its AllanResult field)
+  std::optional<double> low;    ///< lower limit at AllanResult::ci_level (Eq. 6.13)
+  std::optional<double> high;   ///< upper limit
+  double significance = 0.0;    ///< fitted coefficient / its standard error (0 when not in the final fit)
+  std::string reason;           ///< why it is not identified (empty when it is)
 };
 
 /// Allan deviation curve and the noise terms identified on it (Eq. 6.5-6.8).
@@ -32,8 +45,32 @@ struct AllanResult {
   std::optional<double> bias_instability_tau_s;///< tau of that lowest point (s)
   std::optional<double> rrw;                   ///< K, rate random walk (units/s^½)
   std::optional<double> noise_density;         ///< n = sqrt(2)·N, one-sided ASD (units/sqrt(Hz)), Eq. 6.9
+  // The terms with their intervals (Eq. 6.13); arw, bias_instability and rrw above are their values.
+  AllanTerm quantization;     ///< Q, quantization noise (units·s): sigma^2 = 3 Q^2 / tau^2
+  AllanTerm arw_term;         ///< N (units·s^½)
+  AllanTerm bias_term;        ///< B = sqrt(C)/0.664 (units)
+  AllanTerm rrw_term;         ///< K (units/s^½)
+  AllanTerm rate_ramp;        ///< R (units/s): sigma^2 = R^2 tau^2 / 2
+  double significance = 0.0;  ///< a term is identified when its significance is at least this (Eq. 6.13)
+  double min_fit_tau_s = 0.0; ///< the shortest tau of the fit
+  std::string min_fit_tau_source;  ///< "response" (the chain's poles, Eq. 6.12), "data" (the slope test) or "none"
   std::vector<std::string> warnings;
 };
+
+/// The chain's response for allan_deviation: the poles (rad/s) of an all-pole response of unit DC
+/// gain through which the record's white noise passed; empty when unknown.
+struct AllanResponse {
+  std::vector<std::complex<double>> poles_rad_s;
+  /// A tau is left out of the fit where white noise through the response departs from the
+  /// unfiltered N/sqrt(tau) by more than this fraction of sigma (Eq. 6.12).
+  double max_departure = 0.02;
+};
+
+/// sigma^2(m) of white noise through the all-pole response `poles_rad_s` (unit DC gain), sampled at
+/// sample_rate_hz and averaged over m samples, divided by the unfiltered n^2/(2 m / fs) (Eq. 6.12).
+/// Tends to 1 at long tau. Repeated poles are separated by 1e-6 of their magnitude.
+/// @throws InputError ("poles_rad_s: ...") for a pole with real part >= 0 or not finite.
+double filtered_white_shape(const std::vector<std::complex<double>>& poles_rad_s, double sample_rate_hz, std::size_t m);
 
 /// Averaging factors m of the tau grid: octaves (1, 2, 4, ...) when per_decade is 0, else
 /// round(10^(i/per_decade)) without repeats; all with at least two clusters (m <= N/2).
@@ -58,13 +95,18 @@ std::vector<double> allan_cumsum(std::span<const double> samples);
 /// noise terms. Samples are rates (e.g. deg/s) at sample_rate_hz (Hz).
 /// @throws InputError ("sample_rate_hz: ...") when sample_rate_hz is not positive and finite; as
 ///         allan_grid; when a sample is not finite.
-AllanResult allan_deviation(std::span<const double> samples, double sample_rate_hz, int per_decade = 0);
+/// With a response (poles given), the tau where it shapes sigma by more than max_departure are left
+/// out of the fit and the white term of the rest follows white_shape (Eq. 6.12); without one, a
+/// leading run flatter than white noise is found from the data and left out (Eq. 6.12, warnings).
+AllanResult allan_deviation(std::span<const double> samples, double sample_rate_hz, int per_decade = 0,
+                            const AllanResponse& response = {});
 
 /// allan_deviation on samples the caller gives up: their storage is reused for the cumulative
 /// sums (no second long array; on return `samples` holds the N + 1 sums of Eq. 6.1). The result
 /// is identical to allan_deviation's, bit for bit.
 /// @throws InputError as allan_deviation.
-AllanResult allan_deviation_in_place(std::vector<double>& samples, double sample_rate_hz, int per_decade = 0);
+AllanResult allan_deviation_in_place(std::vector<double>& samples, double sample_rate_hz, int per_decade = 0,
+                                     const AllanResponse& response = {});
 
 /// Quantile of the chi-squared distribution with dof degrees of freedom (dof > 0, 0 < p < 1).
 double chi2_quantile(double p, double dof);

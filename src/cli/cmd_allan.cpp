@@ -26,6 +26,7 @@ struct AllanOptions {
   std::string fs_text;
   std::string time_column;
   std::string design;
+  std::string response;
   std::string calibration;
   bool codes = false;
   std::string scale_text;
@@ -39,6 +40,32 @@ std::optional<double> per_rt_h(const std::optional<double>& v) {
   return v ? std::optional<double>(per_rt_s_to_per_rt_h(*v)) : std::nullopt;
 }
 
+// One noise term as JSON: value, interval, significance, and the reason when it is not identified.
+nlohmann::json term_json(const AllanTerm& t, const char* unit, double to_unit = 1.0) {
+  const auto scaled = [&](const std::optional<double>& v) {
+    return v ? nlohmann::json(*v * to_unit) : nlohmann::json();
+  };
+  nlohmann::json j;
+  j["unit"] = unit;
+  j["value"] = scaled(t.value);
+  j["low"] = scaled(t.low);
+  j["high"] = scaled(t.high);
+  j["significance"] = t.significance;
+  j["reason"] = t.reason.empty() ? nlohmann::json() : nlohmann::json(t.reason);
+  return j;
+}
+
+nlohmann::json allan_terms_json(const AllanResult& r) {
+  nlohmann::json j;
+  j["Q"] = term_json(r.quantization, "deg");
+  j["N"] = term_json(r.arw_term, "deg/s/sqrt(s)");
+  j["B"] = term_json(r.bias_term, "deg/s");
+  j["B_dph"] = term_json(r.bias_term, "deg/h", 3600.0);
+  j["K"] = term_json(r.rrw_term, "deg/s/sqrt(s)");
+  j["R"] = term_json(r.rate_ramp, "deg/s/s");
+  return j;
+}
+
 }  // namespace
 
 nlohmann::json allan_json(const AllanResult& r, const std::string& column) {
@@ -50,7 +77,7 @@ nlohmann::json allan_json(const AllanResult& r, const std::string& column) {
   j["samples"] = r.samples;
   j["fs_hz"] = r.fs_hz;
   j["ci_level"] = r.ci_level;
-  j["ci_method"] = "chi-squared, white-FM equivalent degrees of freedom (Howe, Allan, Barnes 1981)";
+  j["ci_method"] = "chi-squared, equivalent degrees of freedom of the noise that dominates each tau (Howe, Allan, Barnes 1981)";
   j["arw_dps_per_rt_s"] = nullable(r.arw);
   j["arw_deg_per_rt_h"] = nullable(arw_h);
   j["noise_density_dps_per_rthz"] = nullable(r.noise_density);
@@ -61,6 +88,12 @@ nlohmann::json allan_json(const AllanResult& r, const std::string& column) {
   j["adev_min_dps"] = nullable(r.adev_min);
   j["bias_instability_tau_s"] = nullable(r.bias_instability_tau_s);
   j["rrw_dps_per_rt_s"] = nullable(r.rrw);
+  j["quantization_deg"] = nullable(r.quantization.value);
+  j["rate_ramp_dps_per_s"] = nullable(r.rate_ramp.value);
+  j["terms"] = allan_terms_json(r);
+  j["significance"] = r.significance;
+  j["min_fit_tau_s"] = r.min_fit_tau_s;
+  j["min_fit_tau_source"] = r.min_fit_tau_source;
   nlohmann::json pts = nlohmann::json::array();
   for (const auto& p : r.points) {
     // Key by key rather than from an initializer list, which trips a GCC 12 -Warray-bounds
@@ -72,6 +105,9 @@ nlohmann::json allan_json(const AllanResult& r, const std::string& column) {
     pt["ci_high_dps"] = p.ci_high;
     pt["clusters"] = p.clusters;
     pt["edf"] = p.edf;
+    pt["edf_noise"] = p.edf_noise;
+    pt["fitted"] = p.fitted;
+    pt["white_shape"] = p.white_shape;
     pts.push_back(std::move(pt));
   }
   j["points"] = std::move(pts);
@@ -182,6 +218,57 @@ double sample_rate(const AllanOptions& o, const RateRecord& rec, std::string& so
   return fs;
 }
 
+// The chain's response the record went through (Eq. 6.12): the poles of --response D, or of
+// --design D; none without either. `source` names the file.
+AllanResponse response_of(const AllanOptions& o, std::string& source) {
+  AllanResponse r;
+  source = o.response.empty() ? o.design : o.response;
+  if (source.empty()) return r;
+  const Design d = load_design_arg(source);
+  r.poles_rad_s = Transfer(chain_state_space(d)).poles();
+  return r;
+}
+
+// A term's line: the value with its interval, or "not identified (reason)".
+std::string term_line(const char* label, const AllanTerm& t, const char* unit, const std::string& extra = {}) {
+  if (!t.value) return fmt::format("{:<12}not identified ({})\n", label, t.reason);
+  return fmt::format("{:<12}{:.5g} {} (interval {:.5g} to {:.5g}; {:.1f} standard errors){}\n", label, *t.value, unit,
+                     *t.low, *t.high, t.significance, extra);
+}
+
+// The fit's range and the noise terms as text (rounded).
+std::string terms_text(const AllanResult& r, const std::string& response_file) {
+  std::string out;
+  if (r.min_fit_tau_source == "response")
+    out += fmt::format("fit from    tau = {:.4g} s: below it the poles of {} shape sigma(tau) of white noise by more than 2 %\n",
+                       r.min_fit_tau_s, response_file);
+  else if (r.min_fit_tau_source == "data")
+    out += fmt::format("fit from    tau = {:.4g} s: below it sigma(tau) falls off more slowly than white noise (a filter, found from the data; give --response DESIGN for the exact limit)\n",
+                       r.min_fit_tau_s);
+  else
+    out += fmt::format("fit from    tau = {:.4g} s: no filter-shaped region found at short tau (no --response or --design)\n",
+                       r.min_fit_tau_s);
+  out += fmt::format("terms       identified at {:g} standard errors (Eq. 6.13); intervals {:.1f} %\n", r.significance,
+                     r.ci_level * 100.0);
+  out += term_line("quant. Q", r.quantization, "deg (sigma = sqrt(3) Q/tau)");
+  out += term_line("ARW N", r.arw_term, "deg/s/sqrt(s)",
+                   r.arw ? fmt::format(" = {:.5g} deg/sqrt(h)", per_rt_s_to_per_rt_h(*r.arw)) : std::string());
+  if (r.noise_density)
+    out += fmt::format("density n   {:.5g} deg/s/sqrt(Hz) one-sided ASD (n = sqrt(2) N); \"n*60\" = {:.5g} deg/sqrt(h)\n",
+                       *r.noise_density, per_rt_s_to_per_rt_h(*r.noise_density));
+  if (r.bias_instability) {
+    const AllanTerm& b = r.bias_term;
+    out += fmt::format("bias inst.  {:.5g} deg/s = {:.5g} deg/h (interval {:.5g} to {:.5g} deg/h; {:.1f} standard errors; flat level / 0.664; lowest point {:.5g} deg/s at tau = {:.4g} s)\n",
+                       *b.value, *b.value * 3600.0, *b.low * 3600.0, *b.high * 3600.0, b.significance, *r.adev_min,
+                       *r.bias_instability_tau_s);
+  } else {
+    out += term_line("bias inst.", r.bias_term, "");
+  }
+  out += term_line("RRW K", r.rrw_term, "deg/s/sqrt(s) (sigma = K sqrt(tau/3))");
+  out += term_line("ramp R", r.rate_ramp, "deg/s/s (sigma = R tau/sqrt(2))");
+  return out;
+}
+
 void run_allan(const AllanOptions& o) {
   if (o.per_decade < 0 || o.per_decade > 1000)
     throw InputError("--per-decade: " + std::to_string(o.per_decade) + " is outside 1 to 1000 (0 or absent: octaves)");
@@ -196,11 +283,10 @@ void run_allan(const AllanOptions& o) {
                      " samples; the Allan deviation needs at least 3");
   apply_conversion(conv, y);
   // The samples are not needed afterwards: their array becomes the cumulative sums.
+  std::string response_file;
+  const AllanResponse response = response_of(o, response_file);
   const AllanResult r = with_flag_names({{"sample_rate_hz", "--fs"}, {"per_decade", "--per-decade"}},
-                                        [&] { return allan_deviation_in_place(y, fs, o.per_decade); });
-  // Eq. 6.9: N in deg/sqrt(h) is 60·N; the vendors' "n·60" uses the one-sided density n = sqrt(2)·N.
-  const auto arw_h = per_rt_h(r.arw);
-  const auto n60 = per_rt_h(r.noise_density);
+                                        [&] { return allan_deviation_in_place(y, fs, o.per_decade, response); });
   if (o.json) {
     nlohmann::json j = allan_json(r, o.column);
     j["file"] = o.data;
@@ -208,6 +294,7 @@ void run_allan(const AllanOptions& o) {
     j["time_column"] = rec.time_column.empty() ? nlohmann::json() : nlohmann::json(rec.time_column);
     j["fs_from_time_hz"] = nullable(rec.sample_rate_hz);
     j["conversion"] = conversion_json(conv, o);
+    j["response"] = response_file.empty() ? nlohmann::json() : nlohmann::json(response_file);
     print_json(j);
     return;
   }
@@ -216,25 +303,13 @@ void run_allan(const AllanOptions& o) {
                      static_cast<double>(r.samples) / fs);
   out += "fs from     " + fs_source + "\n";
   out += "conversion  " + conversion_text(conv, o) + "\n";
-  out += fmt::format("intervals   {:.1f} % (chi-squared, white-FM equivalent degrees of freedom)\n", r.ci_level * 100.0);
-  out += fmt::format("  {:>12} {:>12} {:>12} {:>12} {:>9}\n", "tau s", "adev deg/s", "low", "high", "clusters");
+  out += fmt::format("intervals   {:.1f} % (chi-squared, edf of the noise that dominates each tau: Howe, Allan, Barnes 1981)\n",
+                     r.ci_level * 100.0);
+  out += fmt::format("  {:>12} {:>12} {:>12} {:>12} {:>9} {:>4}\n", "tau s", "adev deg/s", "low", "high", "clusters", "fit");
   for (const auto& p : r.points)
-    out += fmt::format("  {:>12.6g} {:>12.5g} {:>12.5g} {:>12.5g} {:>9}\n", p.tau_s, p.adev, p.ci_low, p.ci_high,
-                       p.clusters);
-  if (r.arw) {
-    out += fmt::format("ARW N       {:.5g} deg/s/sqrt(s) = {:.5g} deg/sqrt(h)  (IEEE: sigma(tau) = N/sqrt(tau), read at tau = 1 s)\n",
-                       *r.arw, *arw_h);
-    out += fmt::format("density n   {:.5g} deg/s/sqrt(Hz) one-sided ASD (n = sqrt(2) N); \"n*60\" = {:.5g} deg/sqrt(h)\n",
-                       *r.noise_density, *n60);
-  } else {
-    out += "ARW N       - (no -1/2 slope region identified)\n";
-  }
-  out += r.bias_instability ? fmt::format("bias inst.  {:.5g} deg/s = {:.5g} deg/h (fitted flat level {:.5g} deg/s / 0.664; lowest point {:.5g} deg/s at tau = {:.4g} s)\n",
-                                          *r.bias_instability, *r.bias_instability * 3600.0,
-                                          *r.bias_instability * 0.664, *r.adev_min, *r.bias_instability_tau_s)
-                            : std::string("bias inst.  - (no flat region identified)\n");
-  out += r.rrw ? fmt::format("RRW K       {:.5g} deg/s/sqrt(s) (sigma(tau) = K sqrt(tau/3), read at tau = 3 s)\n", *r.rrw)
-               : std::string("RRW K       - (no +1/2 slope region identified)\n");
+    out += fmt::format("  {:>12.6g} {:>12.5g} {:>12.5g} {:>12.5g} {:>9} {:>4}\n", p.tau_s, p.adev, p.ci_low, p.ci_high,
+                       p.clusters, p.fitted ? "yes" : "-");
+  out += terms_text(r, response_file);
   for (const auto& w : r.warnings) out += "warning: " + w + "\n";
   print(out);
 }
@@ -251,6 +326,8 @@ void setup_allan(CLI::App& app) {
                   "Sample rate (Hz; suffixes allowed, e.g. 1k); default: from the time column, checked against it");
   sub->add_option("--time-column", opt->time_column, "Time column (s) that gives or checks fs (default: time_s if present)");
   sub->add_option("--design", opt->design, "Design file: convert volts at its output node, rate = (v - null)/S");
+  sub->add_option("--response", opt->response,
+                  "Design whose chain filtered the record (its poles set the shortest tau fitted; --design implies it)");
   sub->add_option("--calibration", opt->calibration,
                   "Calibration file (calibrate --out): convert volts, rate = a (v - null) + b");
   sub->add_flag("--codes", opt->codes, "The column holds ADC codes: to volts through the ADC of --design");
