@@ -189,7 +189,10 @@ TEST_CASE("requirements: each row on adxrs150_adc, against figures computed by h
   CHECK_FALSE(c.pass);
   CHECK(c.rows.back().key == "yield_percent");
   CHECK(c.yield_trials == 2000);
-  CHECK(c.yield_percent == 0.0);  // every board misses +120 deg/s at an ADC top of 2.5 V
+  // Few boards reach +120 deg/s at an ADC top of 2.5 V: only those whose null (2.5 +/- 0.3 V)
+  // and S0 (+/-10 %) spreads both lean low.
+  CHECK(c.yield_percent > 0.0);
+  CHECK(c.yield_percent < 10.0);
 }
 
 TEST_CASE("requirements: the LSB noise row and the phase row (Eq. 9.4)", "[requirements]") {
