@@ -251,20 +251,21 @@ TEST_CASE("design --out writes a file info loads, and ngspice agrees with its at
   // rate span within the ADC's 0-3.3 V (Eq. 8.1), to compare with the claimed range at node adc.
   const std::string tdeck = tmp.file("tran.cir"), tdata = tmp.file("tran.txt");
   REQUIRE(gyrochain::test::run_command(std::string(GYROCHAIN_CLI) + " spice " + file +
-                                           " --tran 1m:0.4 --rate 100 --options reltol=1e-7 --wrdata " + tdata +
+                                           " --tran 1m:0.4 --rate 100 --wrdata " + tdata +
                                            " --out " + tdeck,
                                        out) == 0);
   REQUIRE(gyrochain::test::run_command("ngspice -b " + tdeck + " >/dev/null 2>&1", out) == 0);
   const auto [ts, vs] = gyrochain::test::read_wrdata(tdata);
   REQUIRE(ts.size() > 10);
+  REQUIRE(ts.back() == Approx(0.4));  // ngspice exits 0 even when it aborts the run
   const double null_v = vs.front(), gain = (vs.back() - null_v) / 100.0;
   const ChainRange cr = chain_range(d);
   const NodeRange* adc = nullptr;
   for (const auto& n : cr.nodes)
     if (n.node == "adc") adc = &n;
   REQUIRE(adc);
-  CHECK((0.0 - null_v) / gain == Approx(adc->min_dps).epsilon(1e-4));
-  CHECK((3.3 - null_v) / gain == Approx(adc->max_dps).epsilon(1e-4));
+  CHECK((0.0 - null_v) / gain == Approx(adc->min_dps).epsilon(1e-5));  // measured 4e-7
+  CHECK((3.3 - null_v) / gain == Approx(adc->max_dps).epsilon(1e-5));
   // And the range printed for the requirements is that node's (the ADC sets both sides).
   for (const auto& r : j.at("requirements")) {
     if (r.at("key") == "range_max_dps") CHECK(r.at("achieved").get<double>() == Approx(cr.max_dps).epsilon(1e-12));
