@@ -7,6 +7,7 @@
 
 #include <fmt/core.h>
 
+#include "gyrochain/closed_form.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/netlist.hpp"
 #include "gyrochain/statespace.hpp"
@@ -109,6 +110,32 @@ ChainRange chain_range(const Design& design) {
     r.nodes.push_back(std::move(nr));
   }
   return r;
+}
+
+RatedRange rated_range(const Design& design, const ChainRange& swing) {
+  return rated_range(design.part, rout_eff_ohm(design), swing.min_dps, swing.max_dps);
+}
+
+RatedRange rated_range(const Part& p, double rout_eff, double swing_min_dps, double swing_max_dps) {
+  RatedRange r;
+  r.multiplier = p.rout.value / rout_eff;
+  r.rated_dps = rated_range_dps(p, rout_eff);  // Eq. 1.16
+  r.capped = r.rated_dps < p.range_dps * r.multiplier;
+  if (p.range_typ_dps) r.rated_typ_dps = std::min(*p.range_typ_dps * r.multiplier, p.rate_limit_dps);
+  r.swing_min_dps = swing_min_dps;
+  r.swing_max_dps = swing_max_dps;
+  r.usable_min_dps = std::max(swing_min_dps, -r.rated_dps);
+  r.usable_max_dps = std::min(swing_max_dps, r.rated_dps);
+  return r;
+}
+
+std::string rated_range_warning(const RatedRange& r, double min_dps, double max_dps) {
+  if (min_dps >= -r.rated_dps && max_dps <= r.rated_dps) return "";
+  const std::string by = r.multiplier != 1.0 ? fmt::format(", x{:.4g} by REXT", r.multiplier) : std::string();
+  return fmt::format(
+      "the range {:.4g} to {:+.4g} deg/s reaches past the part's rated range of +/-{:.4g} deg/s "
+      "(Eq. 1.16{}): past it the linearity is not specified (chain swing range {:.4g} to {:+.4g} deg/s)",
+      min_dps, max_dps, r.rated_dps, by, r.swing_min_dps, r.swing_max_dps);
 }
 
 }  // namespace gyrochain

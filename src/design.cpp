@@ -72,6 +72,84 @@ Component read_external(const JsonReader& parent, const std::string& key, Unit u
   return c;
 }
 
+// A datasheet's [min, typ, max] columns: three numbers or nulls, times `scale` (e.g. 1e-3 for mV).
+Spread read_spread(const JsonReader& r, const std::string& key, double scale) {
+  const json& a = r.array(key);
+  if (a.size() != 3) r.fail(key, "must be [min, typ, max] (null where the sheet gives none), got " +
+                                     std::to_string(a.size()) + " entries");
+  std::optional<double> v[3];
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (a[i].is_null()) continue;
+    v[i] = JsonReader::to_number(a[i], r.origin(), r.pointer(key) + "/" + std::to_string(i), Unit::none,
+                                 Range::closed(-1e6, 1e6)) * scale;
+  }
+  if (!v[0] && !v[1] && !v[2]) r.fail(key, "has no value: give at least one of min, typ, max");
+  return {v[0], v[1], v[2]};
+}
+
+Spread scaled(const Spread& s, double k) {
+  auto m = [k](const std::optional<double>& x) { return x ? std::optional<double>(*x * k) : std::nullopt; };
+  return {m(s.min), m(s.typ), m(s.max)};
+}
+
+// "self_test": ST1/ST2 as RATEOUT shifts in mV, or in deg/s (then times the nominal S0).
+SelfTest read_self_test(const JsonReader& r, double s0_v_per_dps) {
+  r.allow_only({"st1_mv", "st2_mv", "st1_dps", "st2_dps", "source"});
+  SelfTest t;
+  for (int i = 1; i <= 2; ++i) {
+    const std::string mv = "st" + std::to_string(i) + "_mv", dps = "st" + std::to_string(i) + "_dps";
+    if (r.has(mv) == r.has(dps)) r.fail(mv, "give exactly one of " + mv + " and " + dps);
+    Spread& out = i == 1 ? t.st1_v : t.st2_v;
+    out = r.has(mv) ? read_spread(r, mv, 1e-3) : read_spread(r, dps, s0_v_per_dps);
+  }
+  t.source = r.string("source");
+  return t;
+}
+
+// "temp_output": VTEMP at 25 C (V), mV/C, and the two 25 kOhm-style loads of the sheet (Eq. 1.15).
+TempOutput read_temp_output(const JsonReader& r) {
+  r.allow_only({"v_at_25c", "mv_per_c", "r_to_vs_ohm", "r_to_gnd_ohm", "source"});
+  TempOutput t;
+  t.v_at_25c = read_spread(r, "v_at_25c", 1.0);
+  if (!t.v_at_25c.typ && !(t.v_at_25c.min && t.v_at_25c.max))
+    r.fail("v_at_25c", "needs the typ value, or both min and max (the model takes their middle)");
+  t.v_per_k = r.number("mv_per_c", Unit::none, Range::closed(-1000.0, 1000.0)) * 1e-3;
+  const double rvs = r.number("r_to_vs_ohm", Unit::ohm, Range::positive(max_ohm));
+  const double rgnd = r.number("r_to_gnd_ohm", Unit::ohm, Range::positive(max_ohm));
+  t.r_out_ohm = rvs * rgnd / (rvs + rgnd);
+  t.source = r.string("source");
+  return t;
+}
+
+// The ADXRS6xx keys: no CMID pin (the internal pole), ratiometric output, typical range,
+// self-test and TEMP (designs/README.md, "Parts without CMID"; theory Eqs. 1.12-1.15).
+void read_6xx_keys(const JsonReader& r, Part& p) {
+  p.cmid_pin = r.boolean_or("cmid_pin", true);
+  if (r.has("bandwidth_limit_hz")) {
+    if (p.cmid_pin)
+      r.fail("bandwidth_limit_hz", "is modelled only on a part without a CMID pin (\"cmid_pin\": false); "
+                                   "the CMID pole sets the bandwidth here");
+    p.bandwidth_limit_hz = r.number("bandwidth_limit_hz", Unit::hertz, Range::positive(1e7));
+  } else if (!p.cmid_pin) {
+    r.fail("bandwidth_limit_hz", "missing: a part without CMID needs the sheet's bandwidth limit (Hz), "
+                                 "the internal demodulator pole of the model");
+  }
+  p.ratiometric = r.boolean_or("ratiometric", false);
+  if (p.ratiometric) {
+    p.vratio_max_v = r.number_or("vratio_max_v", Unit::volt, p.supply_v, Range{0.0, p.supply_v, true, false});
+    p.vratio_min_v = r.number_or("vratio_min_v", Unit::volt, 0.0, Range{0.0, p.vratio_max_v, false, false});
+    p.vratio_ref_v = r.number_or("vratio_ref_v", Unit::volt, p.supply_v,
+                                 Range{p.vratio_min_v, p.vratio_max_v, p.vratio_min_v == 0.0, false});
+  } else {
+    for (const char* k : {"vratio_min_v", "vratio_max_v", "vratio_ref_v"})
+      if (r.has(k)) r.fail(k, "applies only to a ratiometric part (\"ratiometric\": true)");
+  }
+  if (r.has("range_typ_dps"))
+    p.range_typ_dps = r.number("range_typ_dps", Unit::dps, Range{p.range_dps, 1e6, false, false});
+  if (r.has("self_test")) p.self_test = read_self_test(r.object("self_test"), p.sensitivity_v_per_dps);
+  if (r.has("temp_output")) p.temp_output = read_temp_output(r.object("temp_output"));
+}
+
 Part read_part(const JsonReader& r) {
   if (r.has("bias_correlation_s"))
     r.fail("bias_correlation_s",
@@ -82,18 +160,23 @@ Part read_part(const JsonReader& r) {
                 "output_max_v", "noise_density_dps_per_rthz", "range_dps", "rate_limit_dps",
                 "internal", "bias_instability_dps", "bias_floor_tau_max_s",
                 "rate_random_walk_dps_per_rt_s", "null_tempco_v_per_k",
-                "sensitivity_tempco_percent_per_k", "nonlinearity_percent_fs"});
+                "sensitivity_tempco_percent_per_k", "nonlinearity_percent_fs", "cmid_pin",
+                "bandwidth_limit_hz", "ratiometric", "vratio_ref_v", "vratio_min_v", "vratio_max_v",
+                "range_typ_dps", "self_test", "temp_output"});
   Part p;
   p.model = r.string("model");
   p.source = r.string_or("source", "");
   p.supply_v = r.number("supply_v", Unit::volt, Range::positive(100.0));
-  p.vref_v = r.number("vref_v", Unit::volt, Range{0.0, p.supply_v, true, true});
+  const bool cmid_pin = r.boolean_or("cmid_pin", true);
   p.sensitivity_v_per_dps =
       r.number("sensitivity_mv_per_dps", Unit::none, Range::positive(1000.0)) * 1e-3;
   p.sensitivity_tolerance =
       r.number_or("sensitivity_tolerance_percent", Unit::percent, 10.0, Range{0.0, 100.0, false, true}) /
       100.0;
   p.null_v = r.number("null_v", Unit::volt, Range::closed(0.0, p.supply_v));
+  // A part without CMID documents no SUMJ reference: it is taken at the null (Eq. 1.12).
+  p.vref_v = cmid_pin ? r.number("vref_v", Unit::volt, Range{0.0, p.supply_v, true, true})
+                      : r.number_or("vref_v", Unit::volt, p.null_v, Range{0.0, p.supply_v, true, true});
   p.null_tolerance_v = r.number_or("null_tolerance_v", Unit::volt, 0.3, Range::non_negative(p.supply_v));
   p.output_min_v = r.number("output_min_v", Unit::volt, Range{0.0, p.supply_v, false, true});
   p.output_max_v = r.number("output_max_v", Unit::volt, Range{p.output_min_v, p.supply_v, true, false});
@@ -111,12 +194,47 @@ Part read_part(const JsonReader& r) {
       r.number_or("sensitivity_tempco_percent_per_k", Unit::none, 0.0, Range::closed(-10.0, 10.0));
   p.nonlinearity_percent_fs =
       r.number_or("nonlinearity_percent_fs", Unit::none, 0.0, Range::closed(-10.0, 10.0));
+  read_6xx_keys(r, p);
   const JsonReader in = r.object("internal");
-  in.allow_only({"rsen1", "rsen2", "rout"});
-  p.rsen1 = read_component(in.object("rsen1"), Unit::ohm, max_ohm, 0.0, true);
-  p.rsen2 = read_component(in.object("rsen2"), Unit::ohm, max_ohm, 0.0, true);
-  p.rout = read_component(in.object("rout"), Unit::ohm, max_ohm, 0.0, true);
+  if (p.cmid_pin) {
+    in.allow_only({"rsen1", "rsen2", "rout"});
+    p.rsen1 = read_component(in.object("rsen1"), Unit::ohm, max_ohm, 0.0, true);
+    p.rsen2 = read_component(in.object("rsen2"), Unit::ohm, max_ohm, 0.0, true);
+    p.rout = read_component(in.object("rout"), Unit::ohm, max_ohm, 0.0, true);
+  } else {
+    if (in.has("rsen1") || in.has("rsen2"))
+      in.fail(in.has("rsen1") ? "rsen1" : "rsen2",
+              "a part without CMID (\"cmid_pin\": false) has no RSEN: the internal pole is modelled "
+              "from bandwidth_limit_hz");
+    in.allow_only({"rout"});
+    p.rout = read_component(in.object("rout"), Unit::ohm, max_ohm, 0.0, true);
+    // The model's internal pole (Eq. 1.12): RSEN1 = RSEN2 = ROUT/2, so the demodulator source
+    // carries -S0 per deg/s; the capacitor (Design::cmid) puts the pole at bandwidth_limit_hz.
+    const std::string why = "model of the internal demodulator low-pass (no pin), docs/theory.md Eq. 1.12";
+    p.rsen1 = Component{p.rout.value / 2.0, 0.0, why};
+    p.rsen2 = p.rsen1;
+  }
   return p;
+}
+
+// Eq. 1.13: a ratiometric part's voltages at the design's VRATIO, k = VRATIO / vratio_ref_v.
+void scale_to_vratio(Part& p, double vratio_v) {
+  const double k = vratio_v / p.vratio_ref_v;
+  p.sensitivity_v_per_dps *= k;
+  p.null_v *= k;
+  p.vref_v *= k;
+  p.null_tolerance_v *= k;
+  p.null_tempco_v_per_k *= k;
+  p.output_min_v *= k;
+  p.output_max_v *= k;
+  if (p.self_test) {
+    p.self_test->st1_v = scaled(p.self_test->st1_v, k);
+    p.self_test->st2_v = scaled(p.self_test->st2_v, k);
+  }
+  if (p.temp_output) {
+    p.temp_output->v_at_25c = scaled(p.temp_output->v_at_25c, k);
+    p.temp_output->v_per_k *= k;
+  }
 }
 
 // The optional "simulation" section: ADC and rate-table reference error (docs/simulation.md).
@@ -270,7 +388,7 @@ Design parse_design(const std::string& text, const std::string& origin,
                     const std::vector<std::string>& part_dirs) {
   const json root = detail::parse_json_text(text, origin);
   const JsonReader r(root, origin, "");
-  r.allow_only({"name", "description", "part", "external", "stages", "output", "simulation"});
+  r.allow_only({"name", "description", "part", "vratio_v", "external", "stages", "output", "simulation"});
   Design d;
   d.file = origin;
   d.name = r.string_or("name", std::filesystem::path(origin).stem().string());
@@ -312,9 +430,30 @@ Design parse_design(const std::string& text, const std::string& origin,
     d.part = read_part(JsonReader(pj, origin, "/part"));
   }
 
+  Part& p = d.part;
+  if (p.ratiometric) {
+    const double lo = p.vratio_min_v, hi = p.vratio_max_v;
+    d.vratio_v = r.number_or("vratio_v", Unit::volt, p.vratio_ref_v, Range{lo, hi, lo == 0.0, false});
+    scale_to_vratio(p, *d.vratio_v);
+  } else if (r.has("vratio_v")) {
+    r.fail("vratio_v", "the part " + p.model + " is not ratiometric (its figures are fixed, with VREF = " +
+                           format_shortest(p.vref_v) + " V): remove vratio_v");
+  }
+
   const JsonReader ex = r.object("external");
   ex.allow_only({"cmid", "cout", "rext", "rnull"});
-  d.cmid = read_external(ex, "cmid", Unit::farad, max_farad, 0.10);
+  if (p.cmid_pin) {
+    d.cmid = read_external(ex, "cmid", Unit::farad, max_farad, 0.10);
+  } else {
+    if (ex.has("cmid"))
+      ex.fail("cmid", "the " + p.model + " has no CMID pin (part \"cmid_pin\": false): remove it; its internal "
+                      "demodulator filter is modelled as a pole at bandwidth_limit_hz = " +
+                      format_shortest(p.bandwidth_limit_hz) + " Hz");
+    // Eq. 1.12: the internal capacitor that puts (RSEN1 || RSEN2) C at bandwidth_limit_hz.
+    const double r_par = p.rsen1.value * p.rsen2.value / (p.rsen1.value + p.rsen2.value);
+    d.cmid = Component{1.0 / (two_pi * r_par * p.bandwidth_limit_hz), 0.0,
+                       "model of the internal demodulator low-pass (no pin), docs/theory.md Eq. 1.12"};
+  }
   d.cout = read_external(ex, "cout", Unit::farad, max_farad, 0.10);
   if (ex.has("rext")) d.rext = read_external(ex, "rext", Unit::ohm, max_ohm, 0.01);
   if (ex.has("rnull")) {

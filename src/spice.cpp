@@ -38,6 +38,9 @@ std::string spice_deck(const Design& design, const SpiceOptions& o) {
   if (!design.file.empty()) s << " (" << design.file << ")";
   s << "\n* V(rate) in volts stands for the input rate in deg/s; output node " << design.output
     << "\n* ideal op-amps are VCVS of gain " << num(o.ideal_opamp_gain) << "\n";
+  if (!design.part.cmid_pin)  // theory Eq. 1.12
+    s << "* no CMID pin: RSEN1, CMID, RSEN2 model the internal demodulator low-pass at "
+      << num(design.part.bandwidth_limit_hz) << " Hz (docs/theory.md Eq. 1.12)\n";
   s << "VRATE rate 0 DC 0 AC 1";
   if (!o.tran_pwl.empty()) {
     s << " PWL(";

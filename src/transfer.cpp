@@ -244,7 +244,14 @@ ChainSummary summarize(const Design& design) {
   else
     s.warnings.push_back("noise bandwidth undefined: the response does not roll off to zero");
 
-  if (s.f_mid_hz < s.f_out_hz)
+  if (!p.cmid_pin) {
+    // Eq. 1.12: the internal pole is fixed; only a COUT pole close to it needs a word.
+    if (s.f_mid_hz < 10.0 * s.f_out_hz)
+      s.warnings.push_back(fmt::format(
+          "f_out ({:.4g} Hz) is within 10x of the part's bandwidth limit ({:.4g} Hz, modelled as an internal "
+          "pole, theory Eq. 1.12): a larger COUT lowers f_out",
+          s.f_out_hz, s.f_mid_hz));
+  } else if (s.f_mid_hz < s.f_out_hz)
     s.warnings.push_back(fmt::format(
         "f_mid ({:.4g} Hz) is below f_out ({:.4g} Hz): the CMID pole, not COUT, sets the bandwidth and "
         "costs phase in the rate band; a smaller CMID raises it",

@@ -1,6 +1,7 @@
 // The chain's range: the rate span over which no node leaves its limits (docs/theory.md Eq. 8.1-8.3).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,26 @@ struct RateSpan {
   double max_dps = 0.0;
 };
 RateSpan node_rate_span(double null_v, double gain_v_per_dps, double lo_v, double hi_v) noexcept;
+
+/// The part's rated range beside the chain's swing range (Eq. 1.16): the smaller is "usable".
+struct RatedRange {
+  double rated_dps = 0.0;              ///< the part's rated range after REXT, +/- (deg/s), Eq. 1.16
+  std::optional<double> rated_typ_dps; ///< the sheet's typical range after REXT, where given (deg/s)
+  double multiplier = 1.0;             ///< ROUT/ROUT' (the 4x cap not applied)
+  bool capped = false;                 ///< rated_dps is the part's rate_limit_dps
+  double swing_min_dps = 0.0, swing_max_dps = 0.0;    ///< the chain's range (Eq. 8.2)
+  double usable_min_dps = 0.0, usable_max_dps = 0.0;  ///< the intersection of the two
+};
+
+/// The rated range of a part at ROUT' = rout_eff_ohm beside a swing range [swing_min, swing_max].
+RatedRange rated_range(const Part& part, double rout_eff_ohm, double swing_min_dps, double swing_max_dps);
+
+/// The rated range of the design's part after its REXT, beside the chain's range `swing`.
+RatedRange rated_range(const Design& design, const ChainRange& swing);
+
+/// A warning when a requested span [min_dps, max_dps] reaches past the rated range, naming
+/// both; "" when it stays within.
+std::string rated_range_warning(const RatedRange& r, double min_dps, double max_dps);
 
 /// The chain's range from a linear DC solve of the netlist at two rates (Eq. 2.6, 8.1-8.2).
 /// @throws NumericalError when the circuit has no DC steady state.

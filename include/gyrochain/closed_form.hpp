@@ -90,6 +90,42 @@ constexpr double two_pole_enbw_hz(double f_mid, double f_out) noexcept {
 /// "Range extension"). The calculators refuse a range that needs less.
 constexpr double min_rout_eff_ohm(double rout_ohm) noexcept { return rout_ohm / 4.0; }
 
+/// The part's rated range after a range change (deg/s, +/-), Eq. 1.16: range_dps·ROUT/ROUT',
+/// capped at the part's rate_limit_dps (4x range_dps unless the part file gives its own).
+constexpr double rated_range_dps(const Part& part, double rout_eff_ohm) noexcept {
+  const double r = part.range_dps * part.rout.value / rout_eff_ohm;
+  return r < part.rate_limit_dps ? r : part.rate_limit_dps;
+}
+
+/// The self-test shift at a node (V), Eq. 1.14: ST (V at RATEOUT, nominal ROUT) over S0 is the
+/// rate the self-test force is worth; times the node's DC gain (V/(deg/s)) it is the node's
+/// shift. With no stages the gain is S0·ROUT'/ROUT, so the shift is ST·ROUT'/ROUT.
+constexpr double self_test_shift_v(double st_v, double s0_v_per_dps, double node_gain_v_per_dps) noexcept {
+  return st_v / s0_v_per_dps * node_gain_v_per_dps;
+}
+
+/// The self-test spread (min, typ, max columns) at a node of DC gain node_gain_v_per_dps, Eq. 1.14.
+inline Spread self_test_shift(const Spread& st_v, double s0_v_per_dps, double node_gain_v_per_dps) {
+  auto m = [&](const std::optional<double>& x) {
+    return x ? std::optional<double>(self_test_shift_v(*x, s0_v_per_dps, node_gain_v_per_dps)) : std::nullopt;
+  };
+  return {m(st_v.min), m(st_v.typ), m(st_v.max)};
+}
+
+/// VTEMP at temp_c (V), Eq. 1.15: the sheet's 25 C value (typ) plus its scale factor times
+/// (T - 25 C), into a load of load_ohm (0 = no load) through the output resistance. The sheet
+/// calls the output nonlinear; this straight line holds near 25 C only.
+inline double temp_output_v(const TempOutput& t, double temp_c, double load_ohm = 0.0) {
+  const double v25 = t.v_at_25c.typ ? *t.v_at_25c.typ : 0.5 * (t.v_at_25c.min.value_or(0.0) + t.v_at_25c.max.value_or(0.0));
+  const double open = v25 + t.v_per_k * (temp_c - 25.0);
+  return load_ohm > 0.0 ? open * load_ohm / (load_ohm + t.r_out_ohm) : open;
+}
+
+/// The temperature (C) an unloaded VTEMP reading (V) stands for: Eq. 1.15 solved for T.
+inline double temp_from_output_c(const TempOutput& t, double v) {
+  return 25.0 + (v - temp_output_v(t, 25.0)) / t.v_per_k;
+}
+
 /// The rate span over which RATEOUT stays within its limits.
 struct RateRange {
   double min_dps = 0.0;  ///< (output_min − null)/S (deg/s)

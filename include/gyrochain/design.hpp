@@ -20,6 +20,29 @@ enum class NullRail { gnd, supply };
 /// "gnd" or "supply".
 const char* to_string(NullRail rail);
 
+/// A datasheet figure's min, typ and max columns, each absent where the sheet leaves it blank.
+/// The columns are kept as printed (the ADXRS613 lists ST1 as -500 mV min, -1000 mV typ: the
+/// min is the smallest magnitude), so min <= typ <= max is not implied.
+struct Spread {
+  std::optional<double> min, typ, max;
+};
+
+/// The self-test response (ST1, ST2 pins): a shift of RATEOUT at the part's nominal ROUT and
+/// the part's reference VRATIO (V); it scales with ROUT'/ROUT (docs/theory.md Eq. 1.14).
+struct SelfTest {
+  Spread st1_v;        ///< RATEOUT shift with ST1 asserted (V)
+  Spread st2_v;        ///< RATEOUT shift with ST2 asserted (V)
+  std::string source;  ///< citation, with any disagreement of the sheet
+};
+
+/// The TEMP output: a ratiometric voltage with a Thevenin output resistance (Eq. 1.15).
+struct TempOutput {
+  Spread v_at_25c;            ///< VTEMP at 25 C, the part's reference VRATIO, no load (V)
+  double v_per_k = 0.0;       ///< scale factor at 25 C (V/K)
+  double r_out_ohm = 0.0;     ///< Thevenin output resistance (ohm): r_to_vs || r_to_gnd
+  std::string source;
+};
+
 /// Data of the gyro part itself (designs/parts/*.json).
 struct Part {
   std::string model;                      ///< e.g. "ADXRS150"
@@ -45,6 +68,16 @@ struct Part {
   double null_tempco_v_per_k = 0.0;       ///< null drift at the output, per K from 25 C (V/K)
   double sensitivity_tempco_percent_per_k = 0.0;  ///< sensitivity drift (%/K from 25 C)
   double nonlinearity_percent_fs = 0.0;   ///< best-fit-line nonlinearity over +/-range (% FS), Eq. 4.6
+  // The ADXRS6xx output stage (designs/README.md, "Parts without CMID"; theory Eqs. 1.12-1.15).
+  bool cmid_pin = true;                   ///< false: no CMID/RSEN pins; the internal pole models the demodulator filter
+  double bandwidth_limit_hz = 0.0;        ///< the sheet's bandwidth limit, the internal pole when cmid_pin is false (Hz)
+  bool ratiometric = false;               ///< null, sensitivity, swing, self-test and TEMP scale with VRATIO
+  double vratio_ref_v = 0.0;              ///< VRATIO the part's figures are given at (V); ratiometric parts
+  double vratio_min_v = 0.0;              ///< lowest VRATIO the sheet allows (V); 0 = not given
+  double vratio_max_v = 0.0;              ///< highest VRATIO (V): the supply unless the file says otherwise
+  std::optional<double> range_typ_dps;    ///< the sheet's typical range where it gives one (deg/s)
+  std::optional<SelfTest> self_test;      ///< ST1/ST2 response, where the sheet gives it
+  std::optional<TempOutput> temp_output;  ///< TEMP output, where the sheet gives it
 };
 
 /// An ADC sampling the design's output (the "simulation"/"adc" section of a design).
@@ -89,8 +122,9 @@ struct Design {
   std::string name;         ///< design name
   std::string description;  ///< free text
   std::string file;         ///< file it was read from ("" if parsed from text)
-  Part part;
-  Component cmid;                  ///< external CMID (F)
+  Part part;                       ///< for a ratiometric part: its figures at vratio_v (Eq. 1.13)
+  std::optional<double> vratio_v;  ///< VRATIO of a ratiometric part (V); absent otherwise
+  Component cmid;                  ///< external CMID (F); for a part without CMID the model's internal capacitor (Eq. 1.12)
   Component cout;                  ///< external COUT (F)
   std::optional<Component> rext;   ///< optional REXT, RATEOUT to SUMJ (ohm)
   std::optional<Component> rnull;  ///< optional RNULL, SUMJ to rnull_to (ohm)

@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "json_out.hpp"
+#include "rated.hpp"
 #include "gyrochain/adc_budget.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/transfer.hpp"
@@ -82,7 +83,11 @@ nlohmann::json info_json(const Design& d, const ChainSummary& s) {
       {"output_max_v", d.part.output_max_v},
       {"noise_density_dps_per_rthz", d.part.noise_density_dps_per_rthz},
       {"range_dps", d.part.range_dps},
+      {"cmid_pin", d.part.cmid_pin},
+      {"bandwidth_limit_hz", d.part.cmid_pin ? nlohmann::json(nullptr) : nlohmann::json(d.part.bandwidth_limit_hz)},
+      {"ratiometric", d.part.ratiometric},
   };
+  j["vratio_v"] = rated_opt_json(d.vratio_v);
   j["sensitivity_v_per_dps"] = s.sensitivity_v_per_dps;
   j["sensitivity_mv_per_dps"] = s.sensitivity_v_per_dps * 1e3;
   j["null_v"] = s.null_v;
@@ -95,6 +100,8 @@ nlohmann::json info_json(const Design& d, const ChainSummary& s) {
   j["range_max_dps"] = s.range_max_dps;
   j["range_limit_min"] = limit_json(s.range.limit_min);
   j["range_limit_max"] = limit_json(s.range.limit_max);
+  j["rated_range"] = rated_json(rated_range(d, s.range));  // Eq. 1.16
+  j["self_test"] = self_test_json(d.part, s.sensitivity_v_per_dps);  // Eq. 1.14
   j["noise_bandwidth_hz"] = nullable(s.noise_bandwidth_hz);
   j["noise_rms_dps"] = nullable(s.noise_rms_dps);
   std::string why_not;
@@ -163,10 +170,16 @@ void run_info(const InfoOptions& o) {
                      d.file.empty() ? "" : ", " + d.file);
   if (!d.description.empty()) out += fmt::format("            {}\n", d.description);
   out += "components\n";
-  out += component_line("RSEN1", d.part.rsen1, Unit::ohm);
-  out += component_line("RSEN2", d.part.rsen2, Unit::ohm);
+  if (d.part.cmid_pin) {
+    out += component_line("RSEN1", d.part.rsen1, Unit::ohm);
+    out += component_line("RSEN2", d.part.rsen2, Unit::ohm);
+  }
   out += component_line("ROUT", d.part.rout, Unit::ohm);
-  out += component_line("CMID", d.cmid, Unit::farad);
+  if (d.part.cmid_pin)
+    out += component_line("CMID", d.cmid, Unit::farad);
+  else
+    out += fmt::format("  no CMID pin: internal pole at the bandwidth limit, {:g} Hz (modelled, Eq. 1.12)\n",
+                       d.part.bandwidth_limit_hz);
   out += component_line("COUT", d.cout, Unit::farad);
   out += d.rext ? component_line("REXT", *d.rext, Unit::ohm) : std::string("  REXT           none\n");
   if (d.rnull)
@@ -175,16 +188,22 @@ void run_info(const InfoOptions& o) {
   else
     out += "  RNULL          none\n";
   if (!d.stages.empty()) out += fmt::format("  stages: {} elements, output at node {}\n", d.stages.size(), d.output);
+  if (d.vratio_v)
+    out += fmt::format("VRATIO      {:g} V (ratiometric: null, sensitivity and swing x{:.4g}, Eq. 1.13)\n", *d.vratio_v,
+                       *d.vratio_v / d.part.vratio_ref_v);
   out += fmt::format("sensitivity {:.6g} mV/(deg/s)\n", s.sensitivity_v_per_dps * 1e3);
   out += fmt::format("null        {:.6g} V\n", s.null_v);
   out += fmt::format("ROUT'       {}\n", format_engineering(s.rout_eff_ohm, Unit::ohm, 6));
-  out += fmt::format("f_mid       {:.4g} Hz (CMID pole)\n", s.f_mid_hz);
+  out += fmt::format("f_mid       {:.4g} Hz ({})\n", s.f_mid_hz, d.part.cmid_pin ? "CMID pole" : "internal pole");
   out += fmt::format("f_out       {:.4g} Hz (output pole)\n", s.f_out_hz);
   out += fmt::format("bandwidth   {:.4g} Hz (chain -3 dB)\n", s.bandwidth_hz);
   std::string poles;
   for (double p : s.poles_hz) poles += (poles.empty() ? "" : ", ") + fmt::format("{:.4g}", p);
   out += fmt::format("poles       {} Hz\n", poles.empty() ? "none" : poles);
   out += range_lines(s.range);
+  const RatedRange rr = rated_range(d, s.range);  // Eq. 1.16
+  out += rated_lines(rr, 12);
+  out += self_test_lines(d.part, s.sensitivity_v_per_dps, d.output, 12);
   if (s.noise_rms_dps)
     out += fmt::format("noise       {:.4g} deg/s rms ({:g} deg/s/rtHz over {:.4g} Hz noise bandwidth)\n",
                        *s.noise_rms_dps, d.part.noise_density_dps_per_rthz, *s.noise_bandwidth_hz);

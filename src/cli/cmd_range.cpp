@@ -7,6 +7,7 @@
 #include "common.hpp"
 #include "gyrochain/designer.hpp"
 #include "gyrochain/error.hpp"
+#include "rated.hpp"
 
 namespace gyrochain::cli {
 
@@ -56,6 +57,13 @@ void run_range(const RangeOptions& o) {
     throw InputError((q.full_scale_dps ? "--full-scale: " : "--rext: ") + std::string(e.what()));
   }
   const PredictedCalibration& pc = r.predicted;
+  // Eq. 1.16: the part's rated range at the new ROUT', beside the chain's range after REXT.
+  const RatedRange rated = rated_range(d.part, r.rout_eff_ohm, r.range_min_dps, r.range_max_dps);
+  std::vector<std::string> warnings = r.warnings;
+  if (q.full_scale_dps) {
+    const std::string w = rated_range_warning(rated, -*q.full_scale_dps, *q.full_scale_dps);
+    if (!w.empty()) warnings.push_back(w);
+  }
   if (o.json) {
     nlohmann::json pj = {{"source", pc.source},
                          {"file", q.calibration ? nlohmann::json(q.calibration->file) : nlohmann::json(nullptr)},
@@ -95,7 +103,9 @@ void run_range(const RangeOptions& o) {
                  r.rnull_retrim_to ? nlohmann::json(to_string(*r.rnull_retrim_to)) : nlohmann::json(nullptr)},
                 {"rnull_retrim_e96_ohm", nullable(r.rnull_retrim_e96_ohm)},
                 {"predicted_calibration", pj},
-                {"warnings", r.warnings}});
+                {"rated_range", rated_json(rated)},
+                {"self_test", self_test_json(d.part, r.sensitivity_v_per_dps)},
+                {"warnings", warnings}});
     return;
   }
   std::string out;
@@ -111,6 +121,8 @@ void run_range(const RangeOptions& o) {
   out += fmt::format("range           {:.5g} to {:+.5g} deg/s (null re-trimmed: {:.5g} to {:+.5g})\n",
                      r.range_min_dps, r.range_max_dps, r.range_retrimmed_min_dps, r.range_retrimmed_max_dps);
   out += fmt::format("f_out           {:.5g} Hz, chain bandwidth {:.5g} Hz\n", r.f_out_hz, r.bandwidth_hz);
+  out += rated_lines(rated, 16);
+  out += self_test_lines(d.part, r.sensitivity_v_per_dps, d.output, 16);
   if (r.noise_rms_dps) out += fmt::format("noise           {:.4g} deg/s rms\n", *r.noise_rms_dps);
   out += fmt::format("COUT restore    {} (E12 {}: {:.5g} Hz)\n", format_engineering(r.cout_restore_f, Unit::farad, 5),
                      format_engineering(r.cout_restore_e12_f, Unit::farad, 3), r.cout_restore_e12_bandwidth_hz);
@@ -127,7 +139,7 @@ void run_range(const RangeOptions& o) {
                      pc.slope_high_dps_per_v);
   out += fmt::format("  b'  {:.6g} deg/s\n", pc.intercept_dps);
   out += fmt::format("  null {:.6g} V after re-trim ({:.6g} V without)\n", pc.null_v, pc.null_untrimmed_v);
-  for (const auto& w : r.warnings) out += "warning: " + w + "\n";
+  for (const auto& w : warnings) out += "warning: " + w + "\n";
   print(out);
 }
 

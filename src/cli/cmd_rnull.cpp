@@ -7,6 +7,7 @@
 #include "common.hpp"
 #include "gyrochain/designer.hpp"
 #include "gyrochain/error.hpp"
+#include "rated.hpp"
 
 namespace gyrochain::cli {
 
@@ -62,9 +63,17 @@ void run_rnull(const RnullOptions& o) {
       throw InputError("range_dps", e.detail() + "; --force designs it anyway");
     }
   });
+  // Eq. 1.16: the part's rated range at the new ROUT', beside the swing range at RATEOUT.
+  const RatedRange rated = rated_range(p, r.rout_eff_ohm, r.range_min_dps, r.range_max_dps);
+  std::vector<std::string> warnings = r.warnings;
+  if (q.range_min_dps) {
+    const std::string w = rated_range_warning(rated, *q.range_min_dps, *q.range_max_dps);
+    if (!w.empty()) warnings.push_back(w);
+  }
   if (o.json) {
     print_json({{"design", d.name},
                 {"output_node", "rateout"},
+                {"rated_range", rated_json(rated)},
                 {"null_unadjusted_v", r.null_unadjusted_v},
                 {"null_target_v", r.null_target_v},
                 {"rnull_exact_ohm", opt_json(r.rnull_exact_ohm)},
@@ -77,7 +86,7 @@ void run_rnull(const RnullOptions& o) {
                 {"rext_needed_ohm", opt_json(r.rext_needed_ohm)},
                 {"rout_eff_ohm", r.rout_eff_ohm},
                 {"sensitivity_v_per_dps", r.sensitivity_v_per_dps},
-                {"warnings", r.warnings}});
+                {"warnings", warnings}});
     return;
   }
   std::string out;
@@ -96,7 +105,8 @@ void run_rnull(const RnullOptions& o) {
   out += fmt::format("null result      {:.6g} V\n", r.null_result_v);
   out += fmt::format("range            {:.5g} to {:+.5g} deg/s\n", r.range_min_dps, r.range_max_dps);
   out += fmt::format("fits             {}\n", r.fits ? "yes" : "no");
-  for (const auto& w : r.warnings) out += "warning: " + w + "\n";
+  out += rated_lines(rated, 17);
+  for (const auto& w : warnings) out += "warning: " + w + "\n";
   print(out);
 }
 

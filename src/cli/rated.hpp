@@ -1,0 +1,84 @@
+// The part's rated range beside the chain's swing range, and the self-test shift at the output
+// (docs/theory.md Eqs. 1.14, 1.16): shared by info, range and rnull.
+#pragma once
+
+#include <string>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "gyrochain/chain_range.hpp"
+#include "gyrochain/closed_form.hpp"
+#include "gyrochain/design.hpp"
+
+namespace gyrochain::cli {
+
+inline nlohmann::json rated_opt_json(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+inline nlohmann::json rated_json(const RatedRange& r) {
+  return {{"rated_dps", r.rated_dps},
+          {"rated_typ_dps", rated_opt_json(r.rated_typ_dps)},
+          {"multiplier", r.multiplier},
+          {"capped_at_rate_limit", r.capped},
+          {"swing_min_dps", r.swing_min_dps},
+          {"swing_max_dps", r.swing_max_dps},
+          {"usable_min_dps", r.usable_min_dps},
+          {"usable_max_dps", r.usable_max_dps}};
+}
+
+inline std::string span_text(double lo, double hi) {
+  if (std::abs(lo + hi) < 1e-6 * std::abs(hi)) return fmt::format("+/-{:.4g} deg/s", hi);
+  return fmt::format("{:.4g} to {:+.4g} deg/s", lo, hi);
+}
+
+/// "rated ... / swing ... / usable ..." lines, `label` padded to `width`.
+inline std::string rated_lines(const RatedRange& r, int width) {
+  std::string out;
+  std::string rated = fmt::format("+/-{:.4g} deg/s", r.rated_dps);
+  if (r.rated_typ_dps) rated += fmt::format(" (typ +/-{:.4g})", *r.rated_typ_dps);
+  if (r.multiplier != 1.0) rated += fmt::format(", x{:.4g} by REXT", r.multiplier);
+  if (r.capped) rated += " (capped at the part's rate_limit_dps)";
+  out += fmt::format("{:<{}}{}\n", "rated", width, rated);
+  out += fmt::format("{:<{}}{} (output swing or ADC span)\n", "swing", width, span_text(r.swing_min_dps, r.swing_max_dps));
+  out += fmt::format("{:<{}}{} (the smaller of the two)\n", "usable", width, span_text(r.usable_min_dps, r.usable_max_dps));
+  return out;
+}
+
+/// The self-test shift at the output node of DC gain gain_v_per_dps (Eq. 1.14).
+struct SelfTestAtOutput {
+  Spread st1_v, st2_v;
+};
+
+inline SelfTestAtOutput self_test_at(const Part& p, double gain_v_per_dps) {
+  return {self_test_shift(p.self_test->st1_v, p.sensitivity_v_per_dps, gain_v_per_dps),
+          self_test_shift(p.self_test->st2_v, p.sensitivity_v_per_dps, gain_v_per_dps)};
+}
+
+inline nlohmann::json spread_json(const Spread& s) {
+  return {{"min", rated_opt_json(s.min)}, {"typ", rated_opt_json(s.typ)}, {"max", rated_opt_json(s.max)}};
+}
+
+inline nlohmann::json self_test_json(const Part& p, double gain_v_per_dps) {
+  if (!p.self_test) return nullptr;
+  const SelfTestAtOutput t = self_test_at(p, gain_v_per_dps);
+  return {{"st1_v", spread_json(t.st1_v)}, {"st2_v", spread_json(t.st2_v)}, {"source", p.self_test->source}};
+}
+
+inline std::string spread_mv(const Spread& s) {
+  auto one = [](const std::optional<double>& x) { return x ? fmt::format("{:+.4g}", *x * 1e3) : std::string("-"); };
+  return fmt::format("{} / {} / {} mV", one(s.min), one(s.typ), one(s.max));
+}
+
+/// The self-test lines (min / typ / max, in the sheet's columns), or "" for a part without.
+inline std::string self_test_lines(const Part& p, double gain_v_per_dps, const std::string& node, int width) {
+  if (!p.self_test) return "";
+  const SelfTestAtOutput t = self_test_at(p, gain_v_per_dps);
+  std::string out = fmt::format("{:<{}}shift at node {} (min / typ / max, Eq. 1.14)\n", "self-test", width, node);
+  out += fmt::format("{:<{}}{}\n", "  ST1", width, spread_mv(t.st1_v));
+  out += fmt::format("{:<{}}{}\n", "  ST2", width, spread_mv(t.st2_v));
+  return out;
+}
+
+}  // namespace gyrochain::cli
