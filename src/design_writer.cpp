@@ -38,7 +38,43 @@ ordered_json component_json(const Component& c) {
   return j;
 }
 
-ordered_json part_json(const Part& p) {
+ordered_json spread_json(const Spread& s, double scale_back) {
+  auto one = [scale_back](const std::optional<double>& x) {
+    return x ? ordered_json(scale_back == 1e3 ? millivolts_of(*x) : *x) : ordered_json(nullptr);
+  };
+  return ordered_json::array({one(s.min), one(s.typ), one(s.max)});
+}
+
+// The ADXRS6xx keys (designs/README.md). A ratiometric part's figures are held at the design's
+// VRATIO (Eq. 1.13), so they are written with vratio_ref_v = vratio_v: they read back unscaled.
+void write_6xx_keys(ordered_json& j, const Part& p, const std::optional<double>& vratio_v) {
+  if (!p.cmid_pin) {
+    j["cmid_pin"] = false;
+    j["bandwidth_limit_hz"] = p.bandwidth_limit_hz;
+  }
+  if (p.ratiometric) {
+    j["ratiometric"] = true;
+    j["vratio_ref_v"] = vratio_v ? *vratio_v : p.vratio_ref_v;
+    j["vratio_min_v"] = p.vratio_min_v;
+    j["vratio_max_v"] = p.vratio_max_v;
+  }
+  if (p.range_typ_dps) j["range_typ_dps"] = *p.range_typ_dps;
+  if (p.self_test)
+    j["self_test"] = {{"st1_mv", spread_json(p.self_test->st1_v, 1e3)},
+                      {"st2_mv", spread_json(p.self_test->st2_v, 1e3)},
+                      {"source", p.self_test->source}};
+  if (p.temp_output) {
+    const TempOutput& t = *p.temp_output;
+    // Two equal loads of 2 R_T give back R_T exactly (Eq. 1.15).
+    j["temp_output"] = {{"v_at_25c", spread_json(t.v_at_25c, 1.0)},
+                        {"mv_per_c", millivolts_of(t.v_per_k)},
+                        {"r_to_vs_ohm", 2.0 * t.r_out_ohm},
+                        {"r_to_gnd_ohm", 2.0 * t.r_out_ohm},
+                        {"source", t.source}};
+  }
+}
+
+ordered_json part_json(const Part& p, const std::optional<double>& vratio_v) {
   ordered_json j;
   j["model"] = p.model;
   if (!p.source.empty()) j["source"] = p.source;
@@ -59,13 +95,17 @@ ordered_json part_json(const Part& p) {
   j["null_tempco_v_per_k"] = p.null_tempco_v_per_k;
   j["sensitivity_tempco_percent_per_k"] = p.sensitivity_tempco_percent_per_k;
   j["nonlinearity_percent_fs"] = p.nonlinearity_percent_fs;
+  write_6xx_keys(j, p, vratio_v);
   // The internal components need a source; a part built in code may have none.
   auto internal = [](const Component& c) {
     ordered_json cj = component_json(c);
     if (c.source.empty()) cj["source"] = "unstated";
     return cj;
   };
-  j["internal"] = {{"rsen1", internal(p.rsen1)}, {"rsen2", internal(p.rsen2)}, {"rout", internal(p.rout)}};
+  if (p.cmid_pin)
+    j["internal"] = {{"rsen1", internal(p.rsen1)}, {"rsen2", internal(p.rsen2)}, {"rout", internal(p.rout)}};
+  else  // RSEN1/RSEN2 are the model's (Eq. 1.12), rebuilt from bandwidth_limit_hz on reading
+    j["internal"] = {{"rout", internal(p.rout)}};
   return j;
 }
 
@@ -134,9 +174,10 @@ std::string design_json(const Design& design) {
   ordered_json j;
   j["name"] = design.name;
   if (!design.description.empty()) j["description"] = design.description;
-  j["part"] = part_json(design.part);
+  j["part"] = part_json(design.part, design.vratio_v);
+  if (design.vratio_v) j["vratio_v"] = *design.vratio_v;
   ordered_json ex;
-  ex["cmid"] = component_json(design.cmid);
+  if (design.part.cmid_pin) ex["cmid"] = component_json(design.cmid);
   ex["cout"] = component_json(design.cout);
   if (design.rext) ex["rext"] = component_json(*design.rext);
   if (design.rnull) {

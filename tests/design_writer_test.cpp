@@ -42,6 +42,34 @@ void require_same(const Design& a, const Design& b) {
   CHECK(p.null_tempco_v_per_k == q.null_tempco_v_per_k);
   CHECK(p.sensitivity_tempco_percent_per_k == q.sensitivity_tempco_percent_per_k);
   CHECK(p.nonlinearity_percent_fs == q.nonlinearity_percent_fs);
+  // The ADXRS6xx keys (issue 15). A ratiometric part's figures are held at the design's VRATIO,
+  // so the writer gives them with vratio_ref_v = vratio_v.
+  CHECK(p.cmid_pin == q.cmid_pin);
+  CHECK(p.bandwidth_limit_hz == q.bandwidth_limit_hz);
+  CHECK(p.ratiometric == q.ratiometric);
+  CHECK(a.vratio_v == b.vratio_v);
+  CHECK(q.vratio_ref_v == (a.vratio_v ? *a.vratio_v : p.vratio_ref_v));
+  CHECK(p.vratio_min_v == q.vratio_min_v);
+  CHECK(p.vratio_max_v == q.vratio_max_v);
+  CHECK(p.range_typ_dps == q.range_typ_dps);
+  REQUIRE(p.self_test.has_value() == q.self_test.has_value());
+  if (p.self_test) {
+    for (const auto& [x, y] : {std::pair{p.self_test->st1_v, q.self_test->st1_v}, std::pair{p.self_test->st2_v, q.self_test->st2_v}}) {
+      CHECK(x.min == y.min);
+      CHECK(x.typ == y.typ);
+      CHECK(x.max == y.max);
+    }
+    CHECK(p.self_test->source == q.self_test->source);
+  }
+  REQUIRE(p.temp_output.has_value() == q.temp_output.has_value());
+  if (p.temp_output) {
+    CHECK(p.temp_output->v_at_25c.min == q.temp_output->v_at_25c.min);
+    CHECK(p.temp_output->v_at_25c.typ == q.temp_output->v_at_25c.typ);
+    CHECK(p.temp_output->v_at_25c.max == q.temp_output->v_at_25c.max);
+    CHECK(p.temp_output->v_per_k == q.temp_output->v_per_k);
+    CHECK(p.temp_output->r_out_ohm == q.temp_output->r_out_ohm);
+    CHECK(p.temp_output->source == q.temp_output->source);
+  }
   require_same(p.rsen1, q.rsen1);
   require_same(p.rsen2, q.rsen2);
   require_same(p.rout, q.rout);
