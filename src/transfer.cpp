@@ -106,6 +106,13 @@ std::vector<double> Transfer::pole_magnitudes_hz() const {
   return out;
 }
 
+GainReference Transfer::gain_reference() const {
+  const auto [lo, hi] = detail::bandwidth_search_limits(pole_magnitudes_hz());
+  auto gain = [this](double f_hz) { return std::abs(response(f_hz)); };
+  const detail::GainReference r = detail::gain_reference(detail::gain_grid(lo, hi, gain), gain);
+  return {r.gain, r.frequency_hz};
+}
+
 double Transfer::bandwidth_hz() const {
   const auto [lo, hi] = detail::bandwidth_search_limits(pole_magnitudes_hz());
   if (const auto f = detail::minus_3db_hz(lo, hi, [this](double f_hz) { return std::abs(response(f_hz)); })) return *f;
@@ -120,8 +127,9 @@ double Transfer::group_delay_s(double f_hz) const {
 
 std::optional<double> Transfer::noise_bandwidth_hz() const {
   const Eigen::Index n = ss_.order();
-  const double h0 = std::abs(response(0.0));
-  if (n == 0 || !(h0 > 0.0)) return std::nullopt;
+  if (n == 0) return std::nullopt;
+  const double h0 = gain_reference().gain_v_per_dps;
+  if (!(h0 > 0.0)) return std::nullopt;
   if (std::fabs(ss_.d(out_, 1)) > 1e-12 * h0) return std::nullopt;
   for (const cd& p : poles())
     if (!(p.real() < 0.0)) return std::nullopt;
@@ -137,7 +145,7 @@ std::optional<double> Transfer::noise_bandwidth_hz() const {
   const Eigen::VectorXd pv = k.fullPivLu().solve(rhs);
   const Eigen::Map<const Eigen::MatrixXd> pm(pv.data(), n, n);
   const double two_sided = (ss_.c.row(out_) * pm * ss_.c.row(out_).transpose())(0);
-  return two_sided / 2.0 / (h0 * h0);  // Eq. 2.8: one-sided, normalised to the DC gain
+  return two_sided / 2.0 / (h0 * h0);  // Eq. 2.8: one-sided, normalised to the reference gain (Eq. 2.7a)
 }
 
 namespace {
@@ -204,11 +212,15 @@ void sweep_blocks(const Transfer& tf, double from_hz, double to_hz, long points,
   }
 }
 
-StateSpace chain_state_space(const Design& design) {
+StateSpace chain_state_space(const Design& design) { return chain_state_space(design, {}); }
+
+StateSpace chain_state_space(const Design& design, const std::vector<std::string>& more_outputs) {
   const std::string where = design.file.empty() ? design.name : design.file;
+  std::vector<std::string> outputs = {design.output, "rateout"};
+  outputs.insert(outputs.end(), more_outputs.begin(), more_outputs.end());
   StateSpace ss;
   try {
-    ss = state_space(build_netlist(design), {design.output, "rateout"});
+    ss = state_space(build_netlist(design), outputs);
   } catch (const NumericalError& e) {
     throw NumericalError(where + ": " + e.what());
   }
@@ -240,13 +252,21 @@ ChainSummary summarize(const Design& design) {
   s.range = chain_range(design);  // Eq. 8.2: every limited node, RATEOUT included
   s.range_min_dps = s.range.min_dps;
   s.range_max_dps = s.range.max_dps;
+  s.gain_reference = tf.gain_reference();
   s.noise_bandwidth_hz = tf.noise_bandwidth_hz();
   if (s.noise_bandwidth_hz)
     s.noise_rms_dps = white_noise_rms_dps(p.noise_density_dps_per_rthz, *s.noise_bandwidth_hz);
   else
     s.warnings.push_back("noise bandwidth undefined: the response does not roll off to zero");
 
-  if (s.f_mid_hz < s.f_out_hz)
+  if (!p.cmid_pin) {
+    // Eq. 1.12: the internal pole is fixed; only a COUT pole close to it needs a word.
+    if (s.f_mid_hz < 10.0 * s.f_out_hz)
+      s.warnings.push_back(fmt::format(
+          "f_out ({:.4g} Hz) is within 10x of the part's bandwidth limit ({:.4g} Hz, modelled as an internal "
+          "pole, theory Eq. 1.12): a larger COUT lowers f_out",
+          s.f_out_hz, s.f_mid_hz));
+  } else if (s.f_mid_hz < s.f_out_hz)
     s.warnings.push_back(fmt::format(
         "f_mid ({:.4g} Hz) is below f_out ({:.4g} Hz): the CMID pole, not COUT, sets the bandwidth and "
         "costs phase in the rate band; a smaller CMID raises it",
