@@ -187,7 +187,7 @@ std::vector<ResponsePoint> sweep(const Transfer& tf, double from_hz, double to_h
   const double ratio = log_step(from_hz, to_hz, points);
   std::vector<ResponsePoint> out;
   out.reserve(static_cast<std::size_t>(points));
-  double prev = phase_from_dc_deg(tf, from_hz);
+  double prev = continuous_phase_deg(tf, from_hz);
   for (long i = 0; i < points; ++i) {
     out.push_back(sweep_point(tf, from_hz, to_hz, points, ratio, i, prev));
     prev = out.back().phase_deg;
@@ -201,7 +201,7 @@ void sweep_blocks(const Transfer& tf, double from_hz, double to_hz, long points,
   block = std::clamp<std::size_t>(block, 1, 1 << 20);
   const double ratio = log_step(from_hz, to_hz, points);
   std::vector<ResponsePoint> buf(std::min<std::size_t>(block, static_cast<std::size_t>(points)));
-  double prev = phase_from_dc_deg(tf, from_hz);
+  double prev = continuous_phase_deg(tf, from_hz);
   for (long begin = 0; begin < points; begin += static_cast<long>(block)) {
     const long end = std::min<long>(points, begin + static_cast<long>(block));
     for (long i = begin; i < end; ++i) {

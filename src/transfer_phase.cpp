@@ -31,7 +31,7 @@ double residual_deg(const Transfer& tf, const std::vector<std::complex<double>>&
 
 }  // namespace
 
-double phase_from_dc_deg(const Transfer& tf, double f_hz) {
+double continuous_phase_deg(const Transfer& tf, double f_hz) {
   if (!(f_hz > 0.0) || !std::isfinite(f_hz))
     throw InputError("f_hz", "must be > 0 Hz and finite");
   const std::vector<std::complex<double>> poles = tf.poles();

@@ -330,7 +330,7 @@ TEST_CASE("the phase is continuous from 0 Hz whatever the sweep's start (Eq. 2.1
       const auto pts = sweep(tf, start, 1e4, 11);
       INFO("start " << start << " Hz");
       CHECK(pts.back().phase_deg == Approx(at_1e4).margin(1e-6));
-      CHECK(phase_from_dc_deg(tf, 1e4) == Approx(at_1e4).margin(1e-6));
+      CHECK(continuous_phase_deg(tf, 1e4) == Approx(at_1e4).margin(1e-6));
     }
   }
   // The two-pole design above both poles: near -180, never +180 (issue 13).
@@ -338,5 +338,5 @@ TEST_CASE("the phase is continuous from 0 Hz whatever the sweep's start (Eq. 2.1
   const auto high = sweep(tf, 400.0, 1e4, 5);
   CHECK(high.front().phase_deg < -90.0);
   CHECK(high.back().phase_deg > -180.0);
-  CHECK_THROWS_AS(phase_from_dc_deg(tf, 0.0), InputError);
+  CHECK_THROWS_AS(continuous_phase_deg(tf, 0.0), InputError);
 }

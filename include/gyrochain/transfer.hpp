@@ -74,10 +74,10 @@ struct ResponsePoint {
 /// angles arg(jw - p), plus the numerator's angle unwrapped on a log grid from three decades
 /// below the slowest pole. Two poles give -180 deg far above them whatever frequency one starts at.
 /// @throws InputError("f_hz", ...) for f_hz not > 0 and finite.
-double phase_from_dc_deg(const Transfer& tf, double f_hz);
+double continuous_phase_deg(const Transfer& tf, double f_hz);
 
 /// Log-spaced sweep of `points` frequencies from from_hz to to_hz (both included); the first
-/// point's phase is phase_from_dc_deg (continuous from 0 Hz), the rest unwrapped point to point.
+/// point's phase is continuous_phase_deg (continuous from 0 Hz), the rest unwrapped point to point.
 /// @throws InputError naming "points", "from_hz" or "to_hz": points < 1, a limit not > 0 Hz
 ///         and finite, from_hz > to_hz, or one point with from_hz != to_hz.
 std::vector<ResponsePoint> sweep(const Transfer& tf, double from_hz, double to_hz, long points);
