@@ -9,13 +9,44 @@
 
 #include "gyrochain/error.hpp"
 #include "gyrochain/netlist.hpp"
+#include "gyrochain/transfer.hpp"
 #include "gyrochain/units.hpp"
 
 namespace gyrochain {
 
 namespace {
 
-std::string node(const std::string& n) { return n == "gnd" ? "0" : n; }
+// The deck is referenced to VREF: SPICE node 0 is the chain's vref node and the chain's ground
+// is the node `gnd_0v` (ngspice takes "gnd" for node 0, so it gets another name). The ideal
+// op-amps' VCVS then drive their outputs from VREF, where the chain's signals sit, and the
+// 1/gain error of the VCVS scales with the swing from VREF rather than from ground
+// (docs/simulation.md, "ngspice").
+struct NodeMap {
+  std::string ground = "0";
+  bool vref_is_0 = false;
+  std::string operator()(const std::string& n) const {
+    if (n == "gnd") return ground;
+    if (vref_is_0 && n == "vref") return "0";
+    return n;
+  }
+};
+
+NodeMap node_map(const Netlist& net) {
+  NodeMap m;
+  if (!net.has_node("vref")) return m;
+  m.vref_is_0 = true;
+  m.ground = "gnd_0v";
+  for (;;) {
+    bool clash = false;
+    for (const std::string& n : net.nodes()) {
+      std::string l = n;
+      for (char& c : l) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      clash = clash || l == m.ground;
+    }
+    if (!clash) return m;
+    m.ground += "_";
+  }
+}
 
 std::string spice_name(char letter, const std::string& name) {
   if (!name.empty() && std::toupper(static_cast<unsigned char>(name[0])) == letter) return name;
@@ -29,15 +60,48 @@ std::string lower(std::string s) {
   return s;
 }
 
+// The .options every --tran deck carries, before the user's own (docs/user-guide.md, `spice`).
+constexpr const char* tran_default_options = "interp";
+
+// The default maximum time step of .tran (docs/simulation.md, "ngspice"): STEP/10, and no more
+// than 2e-3/|p| for the fastest pole p that the STEP grid resolves (|p| below pi/STEP), since
+// ngspice's trapezoidal rule errs by about (h|p|)^2/90 of the swing (measured: 8e-8 V on a
+// 1.25 V step at h|p| = 2.2e-3); but no fewer than STOP/1e6 s, so a long profile stays runnable.
+double default_max_step(const Design& design, double step_s, double stop_s) {
+  double fastest = 0.0;
+  try {
+    for (const double f_hz : Transfer(chain_state_space(design)).pole_magnitudes_hz())
+      if (two_pi * f_hz < std::numbers::pi / step_s) fastest = std::max(fastest, two_pi * f_hz);
+  } catch (const Error&) {
+    // no state space (the loader's checks let few such designs through): STEP/10 alone
+  }
+  double tmax = step_s / 10.0;
+  if (fastest > 0.0) tmax = std::min(tmax, std::max(2e-3 / fastest, stop_s / 1e6));
+  // Rounded down to two significant digits, for a deck that reads well.
+  const double scale = std::pow(10.0, 1.0 - std::floor(std::log10(tmax)));
+  return std::floor(tmax * scale) / scale;
+}
+
+// The output's voltage from the chain's ground, as ngspice names the vector.
+std::string output_vector(const NodeMap& node, const std::string& output) {
+  if (node(output) == "0") return "v(" + node.ground + ")*-1";  // output at VREF: 0 - v(ground)
+  return node.ground == "0" ? "v(" + node(output) + ")" : "v(" + node(output) + "," + node.ground + ")";
+}
+
 }  // namespace
 
 std::string spice_deck(const Design& design, const SpiceOptions& o) {
   const Netlist net = build_netlist(design);
+  const NodeMap node = node_map(net);
+  const std::string gnd = node("gnd");
   std::ostringstream s;
   s << "* gyrochain: " << design.part.model << " chain, design " << design.name;
   if (!design.file.empty()) s << " (" << design.file << ")";
   s << "\n* V(rate) in volts stands for the input rate in deg/s; output node " << design.output
-    << "\n* ideal op-amps are VCVS of gain " << num(o.ideal_opamp_gain) << "\n";
+    << "\n* ideal op-amps are VCVS of gain " << num(o.ideal_opamp_gain) << ", their outputs driven from node 0\n";
+  if (node.vref_is_0)
+    s << "* node 0 is VREF; the chain's ground is node " << gnd << ": read a node's voltage as v(node, " << gnd
+      << ")\n";
   s << "VRATE rate 0 DC 0 AC 1";
   if (!o.tran_pwl.empty()) {
     s << " PWL(";
@@ -85,14 +149,18 @@ std::string spice_deck(const Design& design, const SpiceOptions& o) {
           s << spice_name('E', e.name) << " " << out << " 0 " << ip << " " << in << " "
             << num(o.ideal_opamp_gain) << "\n";
         } else if (e.gbw_hz <= 0.0) {
-          s << spice_name('E', e.name) << " " << out << " 0 " << ip << " " << in << " " << num(e.gain) << "\n";
+          // A finite-gain op-amp's output is v(out) = A0 (v+ - v-) from ground, as in the netlist (Eq. 2.2).
+          s << spice_name('E', e.name) << " " << out << " " << gnd << " " << ip << " " << in << " " << num(e.gain)
+            << "\n";
         } else {
-          // A(s) = A0/(1 + s A0/(2 pi GBW)): gain stage, 1-ohm RC pole, unity buffer.
+          // A(s) = A0/(1 + s A0/(2 pi GBW)): gain stage, 1-ohm RC pole, unity buffer, all from ground.
           const std::string x = lower(e.name) + "_x", y = lower(e.name) + "_y";
-          s << spice_name('E', e.name) << " " << x << " 0 " << ip << " " << in << " " << num(e.gain) << "\n";
+          s << spice_name('E', e.name) << " " << x << " " << gnd << " " << ip << " " << in << " " << num(e.gain)
+            << "\n";
           s << "R" << e.name << "_p " << x << " " << y << " 1\n";
-          s << "C" << e.name << "_p " << y << " 0 " << num(e.gain / (2.0 * std::numbers::pi * e.gbw_hz)) << "\n";
-          s << "E" << e.name << "_o " << out << " 0 " << y << " 0 1\n";
+          s << "C" << e.name << "_p " << y << " " << gnd << " " << num(e.gain / (2.0 * std::numbers::pi * e.gbw_hz))
+            << "\n";
+          s << "E" << e.name << "_o " << out << " " << gnd << " " << y << " " << gnd << " 1\n";
         }
         break;
       }
@@ -100,16 +168,19 @@ std::string spice_deck(const Design& design, const SpiceOptions& o) {
   }
   if (o.ac_from_hz && o.ac_to_hz)
     s << ".ac dec " << o.ac_points_per_decade << " " << num(*o.ac_from_hz) << " " << num(*o.ac_to_hz) << "\n";
-  if (o.tran_step_s && o.tran_stop_s)
-  {
-    s << ".tran " << num(*o.tran_step_s) << " " << num(*o.tran_stop_s);
-    if (o.tran_max_step_s) s << " 0 " << num(*o.tran_max_step_s);
-    s << "\n";
+  if (o.tran_step_s && o.tran_stop_s) {
+    // Robust defaults (docs/user-guide.md, `spice`): the maximum step of default_max_step and
+    // the output interpolated onto the STEP grid, measured to hold at reltol 1e-7; a user's
+    // --max-step and --options win.
+    const double tmax =
+        o.tran_max_step_s ? *o.tran_max_step_s : default_max_step(design, *o.tran_step_s, *o.tran_stop_s);
+    s << ".tran " << num(*o.tran_step_s) << " " << num(*o.tran_stop_s) << " 0 " << num(tmax) << "\n";
+    s << ".options " << tran_default_options << "\n";
   }
   if (!o.spice_options.empty()) s << ".options " << o.spice_options << "\n";
   if (!o.wrdata_file.empty()) {
     s << ".control\nset wr_singlescale\nset wr_vecnames\noption numdgt=15\nrun\nwrdata "
-      << o.wrdata_file << " v(" << node(design.output) << ")\nquit\n.endc\n";
+      << o.wrdata_file << " " << output_vector(node, design.output) << "\nquit\n.endc\n";
   }
   s << ".end\n";
   return s.str();

@@ -126,3 +126,44 @@ TEST_CASE("ngspice transient of a profile's PWL agrees with the exact simulation
     CHECK(worst < 1e-5);
   }
 }
+
+TEST_CASE("every shipped design's exported --tran deck runs in ngspice at reltol 1e-7 and agrees with the "
+          "simulation; its operating point is the null", "[spice][ngspice]") {
+  if (!test::have_program("ngspice")) {
+    WARN("ngspice not found: install it (scripts/bootstrap does) to run this cross-check");
+    FAIL("ngspice missing");
+  }
+  // The deck as `gyrochain spice` writes it, with only reltol tightened: its defaults (node 0 at
+  // VREF, ideal op-amps as VCVS of gain 1e12 from VREF, the maximum step and the interpolated
+  // output of docs/user-guide.md) must carry it. Measured: 9.3e-8 V at most (ADXRS401), the null
+  // within 1e-10 V, about 1 s of ngspice per design (with STEP/10 as the maximum step: 3.7e-6 V).
+  const double step = 1e-4, stop = 0.03, rate = 100.0;
+  for (const auto& path : test::shipped_designs()) {
+    INFO(path);
+    const test::TempDir tmp;
+    std::string out;
+    REQUIRE(test::run_command(std::string(GYROCHAIN_CLI) + " spice " + path + " --tran 1e-4:0.03 --rate 100" +
+                                  " --options reltol=1e-7 --wrdata out.txt --out " + tmp.file("deck.cir"),
+                              out) == 0);
+    REQUIRE(test::run_command("cd " + tmp.path.string() + " && ngspice -b deck.cir 2>&1", out) == 0);
+    INFO(out);
+    const auto [ts, vs] = test::read_wrdata(tmp.file("out.txt"));
+    const Design d = load_design(path);
+    const std::size_t count = static_cast<std::size_t>(std::llround(stop / step)) + 1;
+    REQUIRE(ts.size() == count);  // interp: one row per STEP, the run completed
+    std::vector<double> u(count, rate);
+    u[0] = 0.0;  // the deck's PWL(0 0 STEP rate), sample for sample
+    const Eigen::MatrixXd y = simulate_state_space(chain_state_space(d), u, 1.0 / step, Integrator::exact);
+    double worst = 0.0, swing = 0.0;
+    for (std::size_t k = 0; k < count; ++k) {
+      CHECK(ts[k] == Approx(static_cast<double>(k) * step).margin(1e-12));
+      worst = std::max(worst, std::abs(vs[k] - y(0, static_cast<Eigen::Index>(k))));
+      swing = std::max(swing, std::abs(y(0, static_cast<Eigen::Index>(k)) - y(0, 0)));
+    }
+    INFO("max difference " << worst << " V, swing " << swing << " V");
+    CHECK(swing > 0.1);
+    CHECK(worst < 1e-6);
+    // t = 0 is ngspice's operating point at rate 0: the null of `info` (Eq. 2.6).
+    CHECK(std::abs(vs[0] - summarize(d).null_v) < 1e-9);
+  }
+}

@@ -16,13 +16,17 @@ struct SpiceOptions {
   std::optional<double> ac_from_hz, ac_to_hz;  ///< .ac dec PPD FROM TO when set
   int ac_points_per_decade = 100;
   std::optional<double> tran_step_s, tran_stop_s;  ///< .tran STEP STOP when set
-  std::optional<double> tran_max_step_s;  ///< .tran STEP STOP 0 TMAX when set (maximum time step, s)
+  /// Maximum time step TMAX of .tran STEP STOP 0 TMAX (s); when not set, STEP/10 and at most
+  /// 2e-3/|p| for the fastest pole the STEP grid resolves, but at least STOP/1e6.
+  std::optional<double> tran_max_step_s;
   std::string spice_options;  ///< when set, an ".options ..." line with this text (e.g. "reltol=1e-9")
   double tran_rate_dps = 100.0;  ///< rate step for .tran, ramped 0 -> rate over one STEP
   /// When not empty, V(rate) is PWL through these (time s, rate deg/s) points instead of the
   /// step; spice_rate_pwl makes them from a profile.
   std::vector<std::pair<double, double>> tran_pwl;
-  double ideal_opamp_gain = 1e9;  ///< VCVS gain standing in for an ideal op-amp (V/V)
+  /// VCVS gain standing in for an ideal op-amp (V/V); the deck is referenced to VREF, so its
+  /// 1/gain error stays below 1e-11 V on the null at 1e12.
+  double ideal_opamp_gain = 1e12;
   std::string wrdata_file;        ///< when set, a .control block runs and writes v(output)
 };
 
