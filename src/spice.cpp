@@ -102,6 +102,9 @@ std::string spice_deck(const Design& design, const SpiceOptions& o) {
   if (node.vref_is_0)
     s << "* node 0 is VREF; the chain's ground is node " << gnd << ": read a node's voltage as v(node, " << gnd
       << ")\n";
+  if (!design.part.cmid_pin)  // theory Eq. 1.12
+    s << "* no CMID pin: RSEN1, CMID, RSEN2 model the internal demodulator low-pass at "
+      << num(design.part.bandwidth_limit_hz) << " Hz (docs/theory.md Eq. 1.12)\n";
   s << "VRATE rate 0 DC 0 AC 1";
   if (!o.tran_pwl.empty()) {
     s << " PWL(";

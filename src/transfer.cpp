@@ -211,11 +211,15 @@ void sweep_blocks(const Transfer& tf, double from_hz, double to_hz, long points,
   }
 }
 
-StateSpace chain_state_space(const Design& design) {
+StateSpace chain_state_space(const Design& design) { return chain_state_space(design, {}); }
+
+StateSpace chain_state_space(const Design& design, const std::vector<std::string>& more_outputs) {
   const std::string where = design.file.empty() ? design.name : design.file;
+  std::vector<std::string> outputs = {design.output, "rateout"};
+  outputs.insert(outputs.end(), more_outputs.begin(), more_outputs.end());
   StateSpace ss;
   try {
-    ss = state_space(build_netlist(design), {design.output, "rateout"});
+    ss = state_space(build_netlist(design), outputs);
   } catch (const NumericalError& e) {
     throw NumericalError(where + ": " + e.what());
   }
@@ -253,7 +257,14 @@ ChainSummary summarize(const Design& design) {
   else
     s.warnings.push_back("noise bandwidth undefined: the response does not roll off to zero");
 
-  if (s.f_mid_hz < s.f_out_hz)
+  if (!p.cmid_pin) {
+    // Eq. 1.12: the internal pole is fixed; only a COUT pole close to it needs a word.
+    if (s.f_mid_hz < 10.0 * s.f_out_hz)
+      s.warnings.push_back(fmt::format(
+          "f_out ({:.4g} Hz) is within 10x of the part's bandwidth limit ({:.4g} Hz, modelled as an internal "
+          "pole, theory Eq. 1.12): a larger COUT lowers f_out",
+          s.f_out_hz, s.f_mid_hz));
+  } else if (s.f_mid_hz < s.f_out_hz)
     s.warnings.push_back(fmt::format(
         "f_mid ({:.4g} Hz) is below f_out ({:.4g} Hz): the CMID pole, not COUT, sets the bandwidth and "
         "costs phase in the rate band; a smaller CMID raises it",
