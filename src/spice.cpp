@@ -9,7 +9,6 @@
 
 #include "gyrochain/error.hpp"
 #include "gyrochain/netlist.hpp"
-#include "gyrochain/transfer.hpp"
 #include "gyrochain/units.hpp"
 
 namespace gyrochain {
@@ -62,25 +61,6 @@ std::string lower(std::string s) {
 
 // The .options every --tran deck carries, before the user's own (docs/user-guide.md, `spice`).
 constexpr const char* tran_default_options = "interp";
-
-// The default maximum time step of .tran (docs/simulation.md, "ngspice"): STEP/10, and no more
-// than 2e-3/|p| for the fastest pole p that the STEP grid resolves (|p| below pi/STEP), since
-// ngspice's trapezoidal rule errs by about (h|p|)^2/90 of the swing (measured: 8e-8 V on a
-// 1.25 V step at h|p| = 2.2e-3); but no fewer than STOP/1e6 s, so a long profile stays runnable.
-double default_max_step(const Design& design, double step_s, double stop_s) {
-  double fastest = 0.0;
-  try {
-    for (const double f_hz : Transfer(chain_state_space(design)).pole_magnitudes_hz())
-      if (two_pi * f_hz < std::numbers::pi / step_s) fastest = std::max(fastest, two_pi * f_hz);
-  } catch (const Error&) {
-    // no state space (the loader's checks let few such designs through): STEP/10 alone
-  }
-  double tmax = step_s / 10.0;
-  if (fastest > 0.0) tmax = std::min(tmax, std::max(2e-3 / fastest, stop_s / 1e6));
-  // Rounded down to two significant digits, for a deck that reads well.
-  const double scale = std::pow(10.0, 1.0 - std::floor(std::log10(tmax)));
-  return std::floor(tmax * scale) / scale;
-}
 
 // The output's voltage from the chain's ground, as ngspice names the vector.
 std::string output_vector(const NodeMap& node, const std::string& output) {
@@ -172,11 +152,11 @@ std::string spice_deck(const Design& design, const SpiceOptions& o) {
   if (o.ac_from_hz && o.ac_to_hz)
     s << ".ac dec " << o.ac_points_per_decade << " " << num(*o.ac_from_hz) << " " << num(*o.ac_to_hz) << "\n";
   if (o.tran_step_s && o.tran_stop_s) {
-    // Robust defaults (docs/user-guide.md, `spice`): the maximum step of default_max_step and
-    // the output interpolated onto the STEP grid, measured to hold at reltol 1e-7; a user's
-    // --max-step and --options win.
-    const double tmax =
-        o.tran_max_step_s ? *o.tran_max_step_s : default_max_step(design, *o.tran_step_s, *o.tran_stop_s);
+    // Robust defaults (docs/user-guide.md, `spice`): a maximum step of STEP/10 and the output
+    // interpolated onto the STEP grid; a user's --max-step and --options win. (A default of
+    // 2e-3/|p| for the fastest pole made ngspice crawl on long runs: over 60 s instead of 0.2 s
+    // for 0.4 s of a design with a finite-GBW op-amp, so the accuracy setting is --max-step.)
+    const double tmax = o.tran_max_step_s ? *o.tran_max_step_s : *o.tran_step_s / 10.0;
     s << ".tran " << num(*o.tran_step_s) << " " << num(*o.tran_stop_s) << " 0 " << num(tmax) << "\n";
     s << ".options " << tran_default_options << "\n";
   }

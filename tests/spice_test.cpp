@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include <Eigen/Dense>
@@ -134,21 +135,29 @@ TEST_CASE("every shipped design's exported --tran deck runs in ngspice at reltol
     FAIL("ngspice missing");
   }
   // The deck as `gyrochain spice` writes it, with only reltol tightened: its defaults (node 0 at
-  // VREF, ideal op-amps as VCVS of gain 1e12 from VREF, the maximum step and the interpolated
-  // output of docs/user-guide.md) must carry it. Measured: 9.3e-8 V at most (ADXRS401), the null
-  // within 1e-10 V, about 1 s of ngspice per design (with STEP/10 as the maximum step: 3.7e-6 V).
+  // VREF, ideal op-amps as VCVS of gain 1e12 from VREF, the interpolated output) and the maximum
+  // step docs/user-guide.md gives must carry it. Measured on the first 7 designs: 9.3e-8 V at
+  // most (ADXRS401), the null within 1e-10 V; 18 s of ngspice for all 13 (with the default
+  // maximum step STEP/10: 3.7e-6 V).
   const double step = 1e-4, stop = 0.03, rate = 100.0;
   for (const auto& path : test::shipped_designs()) {
     INFO(path);
     const test::TempDir tmp;
     std::string out;
+    // The maximum step docs/user-guide.md gives for 1e-6 V: 2e-3/|p| of the fastest pole below pi/STEP.
+    const Design d = load_design(path);
+    double fastest = 0.0;
+    for (const double f_hz : Transfer(chain_state_space(d)).pole_magnitudes_hz())
+      if (f_hz < 0.5 / step) fastest = std::max(fastest, 2.0 * std::numbers::pi * f_hz);
+    REQUIRE(fastest > 0.0);
+    std::ostringstream max_step;
+    max_step << 2e-3 / fastest;
     REQUIRE(test::run_command(std::string(GYROCHAIN_CLI) + " spice " + path + " --tran 1e-4:0.03 --rate 100" +
-                                  " --options reltol=1e-7 --wrdata out.txt --out " + tmp.file("deck.cir"),
+                                  " --max-step " + max_step.str() + " --options reltol=1e-7 --wrdata out.txt --out " + tmp.file("deck.cir"),
                               out) == 0);
     REQUIRE(test::run_command("cd " + tmp.path.string() + " && ngspice -b deck.cir 2>&1", out) == 0);
     INFO(out);
     const auto [ts, vs] = test::read_wrdata(tmp.file("out.txt"));
-    const Design d = load_design(path);
     const std::size_t count = static_cast<std::size_t>(std::llround(stop / step)) + 1;
     REQUIRE(ts.size() == count);  // interp: one row per STEP, the run completed
     std::vector<double> u(count, rate);

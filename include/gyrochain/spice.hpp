@@ -16,8 +16,7 @@ struct SpiceOptions {
   std::optional<double> ac_from_hz, ac_to_hz;  ///< .ac dec PPD FROM TO when set
   int ac_points_per_decade = 100;
   std::optional<double> tran_step_s, tran_stop_s;  ///< .tran STEP STOP when set
-  /// Maximum time step TMAX of .tran STEP STOP 0 TMAX (s); when not set, STEP/10 and at most
-  /// 2e-3/|p| for the fastest pole the STEP grid resolves, but at least STOP/1e6.
+  /// Maximum time step TMAX of .tran STEP STOP 0 TMAX (s); STEP/10 when not set.
   std::optional<double> tran_max_step_s;
   std::string spice_options;  ///< when set, an ".options ..." line with this text (e.g. "reltol=1e-9")
   double tran_rate_dps = 100.0;  ///< rate step for .tran, ramped 0 -> rate over one STEP
