@@ -13,6 +13,9 @@ option(GYROCHAIN_BUILD_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
 # The core alone (no CLI, tests or install rules): the portable build that .ci/run makes with
 # clang and with emscripten (scripts/build-core).
 option(GYROCHAIN_CORE_ONLY "Build only the gyrochain::core library" OFF)
+# The page (docs/web.md): core, presentation layer and the embind module, with emscripten
+# (scripts/web); no CLI, tests or install rules.
+option(GYROCHAIN_WEB "Build the browser page (emscripten) instead of the CLI" OFF)
 # A folder holding only the header-only dependencies (eigen3/, boost/, nlohmann/, fmt/,
 # dragonbox/): set by scripts/build-core for emscripten, which must not see all of /usr/include.
 set(GYROCHAIN_DEPS_INCLUDE "" CACHE PATH "Header-only dependencies instead of find_package")
@@ -49,7 +52,7 @@ else()
   find_package(Threads REQUIRED)
   find_package(dragonbox REQUIRED)
 endif()
-if(NOT GYROCHAIN_CORE_ONLY)
+if(NOT GYROCHAIN_CORE_ONLY AND NOT GYROCHAIN_WEB)
   find_package(CLI11 REQUIRED)
 endif()
 # Debian's libfmt-dev has no static archive: a static CLI uses fmt header-only, everywhere.
@@ -90,9 +93,28 @@ if(GYROCHAIN_CORE_ONLY)
   return()
 endif()
 
+# The presentation layer: the JSON builders shared by the CLI's --json and the page (core and
+# nlohmann only, no CLI11, no file I/O).
+file(GLOB GYROCHAIN_PRESENT_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/present/*.cpp)
+add_library(gyrochain_present STATIC ${GYROCHAIN_PRESENT_SOURCES})
+target_include_directories(gyrochain_present PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
+target_link_libraries(gyrochain_present PUBLIC gyrochain::core nlohmann_json::nlohmann_json
+  PRIVATE gyrochain_warnings)
+target_compile_definitions(gyrochain_present PRIVATE JSON_DIAGNOSTICS=1)
+# GCC 12 reports -Warray-bounds inside nlohmann's set_parents (JSON_DIAGNOSTICS) once these small
+# builders inline it (as in src/cli/cmd_report.cpp): a false positive, off for this library.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(gyrochain_present PRIVATE -Wno-array-bounds)
+endif()
+
+if(GYROCHAIN_WEB)
+  add_subdirectory(src/web)
+  return()
+endif()
+
 file(GLOB GYROCHAIN_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(gyrochain ${GYROCHAIN_CLI_SOURCES})
-target_link_libraries(gyrochain PRIVATE gyrochain::core CLI11::CLI11 ${GYROCHAIN_FMT}
+target_link_libraries(gyrochain PRIVATE gyrochain_present gyrochain::core CLI11::CLI11 ${GYROCHAIN_FMT}
   nlohmann_json::nlohmann_json gyrochain_warnings)
 target_compile_definitions(gyrochain PRIVATE JSON_DIAGNOSTICS=1)
 if(GYROCHAIN_STATIC_CLI)

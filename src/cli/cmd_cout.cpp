@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "json_out.hpp"
 #include "gyrochain/designer.hpp"
 #include "gyrochain/error.hpp"
 
@@ -36,22 +37,7 @@ void run_cout(const CoutOptions& o) {
     throw InputError(std::string("--bandwidth: ") + e.what());
   }
   if (o.json) {
-    nlohmann::json c = nlohmann::json::array();
-    for (const auto& k : r.candidates)
-      c.push_back({{"series", k.series},
-                   {"side", k.side},
-                   {"cout_f", k.cout_f},
-                   {"bandwidth_hz", k.bandwidth_hz},
-                   {"error_percent", k.error_percent},
-                   {"noise_rms_dps", nullable(k.noise_rms_dps)}});
-    print_json({{"design", d.name},
-                {"series", to_string(series)},
-                {"target_bandwidth_hz", r.target_bandwidth_hz},
-                {"cout_exact_f", r.cout_exact_f},
-                {"f_mid_hz", r.f_mid_hz},
-                {"max_bandwidth_hz", r.max_bandwidth_hz},
-                {"candidates", c},
-                {"warnings", r.warnings}});
+    print_json(cout_json(d, series, r));
     return;
   }
   std::string out;

@@ -15,98 +15,6 @@ namespace gyrochain::cli {
 
 namespace {
 
-nlohmann::json limit_json(const NodeLimit& l) {
-  if (l.key.empty()) return nullptr;  // no limit on that side
-  return {{"node", l.node}, {"limit", l.what}, {"key", l.key}, {"limit_v", l.limit_v}};
-}
-
-// The ADC budget, or the reason there is none; nullopt and "" for a design without an ADC.
-std::optional<AdcBudget> budget_of(const Design& d, const ChainSummary& s, std::string& why_not) {
-  why_not.clear();
-  if (!d.simulation.adc) return std::nullopt;
-  try {
-    return adc_budget(d, s);
-  } catch (const NumericalError& e) {
-    why_not = std::string("no ADC budget: ") + e.what();
-    return std::nullopt;
-  }
-}
-
-nlohmann::json adc_json(const AdcBudget& b) {
-  return {{"output_node", b.output_node},
-          {"bits", b.adc.bits},
-          {"min_v", b.adc.min_v},
-          {"max_v", b.adc.max_v},
-          {"sample_rate_hz", b.adc.sample_rate_hz},
-          {"lsb_v", b.lsb_v},
-          {"lsb_dps", b.lsb_dps},
-          {"codes_per_dps", b.codes_per_dps},
-          {"null_codes", b.null_codes},
-          {"span_used_percent", b.span_used_percent},
-          {"nyquist_hz", b.nyquist_hz},
-          {"attenuation_nyquist_db", b.attenuation_nyquist_db},
-          {"noise_bandwidth_in_band_hz", b.noise_bandwidth_in_band_hz},
-          {"noise_bandwidth_folded_hz", b.noise_bandwidth_folded_hz},
-          {"noise_in_band_dps", b.noise_in_band_dps},
-          {"noise_folded_dps", b.noise_folded_dps},
-          {"noise_total_dps", b.noise_total_dps},
-          {"noise_total_v", b.noise_total_v},
-          {"noise_rms_lsb", b.noise_rms_lsb},
-          {"effective_bits", b.effective_bits}};
-}
-
-}  // namespace
-
-nlohmann::json info_json(const Design& d, const ChainSummary& s) {
-  nlohmann::json j;
-  j["design"] = d.name;
-  j["file"] = d.file;
-  j["model"] = d.part.model;
-  j["output_node"] = d.output;
-  j["components"] = {
-      {"rsen1_ohm", d.part.rsen1.value},
-      {"rsen2_ohm", d.part.rsen2.value},
-      {"rout_ohm", d.part.rout.value},
-      {"cmid_f", d.cmid.value},
-      {"cout_f", d.cout.value},
-      {"rext_ohm", d.rext ? nlohmann::json(d.rext->value) : nlohmann::json(nullptr)},
-      {"rnull_ohm", d.rnull ? nlohmann::json(d.rnull->value) : nlohmann::json(nullptr)},
-      {"rnull_to", d.rnull ? nlohmann::json(to_string(d.rnull_to)) : nlohmann::json(nullptr)},
-  };
-  j["part"] = {
-      {"sensitivity_nominal_v_per_dps", d.part.sensitivity_v_per_dps},
-      {"null_unadjusted_v", d.part.null_v},
-      {"vref_v", d.part.vref_v},
-      {"supply_v", d.part.supply_v},
-      {"output_min_v", d.part.output_min_v},
-      {"output_max_v", d.part.output_max_v},
-      {"noise_density_dps_per_rthz", d.part.noise_density_dps_per_rthz},
-      {"range_dps", d.part.range_dps},
-  };
-  j["sensitivity_v_per_dps"] = s.sensitivity_v_per_dps;
-  j["sensitivity_mv_per_dps"] = s.sensitivity_v_per_dps * 1e3;
-  j["null_v"] = s.null_v;
-  j["rout_eff_ohm"] = s.rout_eff_ohm;
-  j["f_mid_hz"] = s.f_mid_hz;
-  j["f_out_hz"] = s.f_out_hz;
-  j["bandwidth_hz"] = s.bandwidth_hz;
-  j["poles_hz"] = s.poles_hz;
-  j["range_min_dps"] = s.range_min_dps;
-  j["range_max_dps"] = s.range_max_dps;
-  j["range_limit_min"] = limit_json(s.range.limit_min);
-  j["range_limit_max"] = limit_json(s.range.limit_max);
-  j["noise_bandwidth_hz"] = nullable(s.noise_bandwidth_hz);
-  j["noise_rms_dps"] = nullable(s.noise_rms_dps);
-  std::string why_not;
-  const std::optional<AdcBudget> b = budget_of(d, s, why_not);
-  j["adc"] = b ? adc_json(*b) : nlohmann::json(nullptr);
-  j["warnings"] = s.warnings;
-  if (!why_not.empty()) j["warnings"].push_back(why_not);
-  return j;
-}
-
-namespace {
-
 struct InfoOptions {
   std::string design;
   bool json = false;
@@ -189,7 +97,7 @@ void run_info(const InfoOptions& o) {
     out += fmt::format("noise       {:.4g} deg/s rms ({:g} deg/s/rtHz over {:.4g} Hz noise bandwidth)\n",
                        *s.noise_rms_dps, d.part.noise_density_dps_per_rthz, *s.noise_bandwidth_hz);
   std::string why_not;
-  const std::optional<AdcBudget> b = budget_of(d, s, why_not);
+  const std::optional<AdcBudget> b = adc_budget_of(d, s, why_not);
   if (b) out += adc_lines(*b);
   for (const auto& w : s.warnings) out += "warning: " + w + "\n";
   if (!why_not.empty()) out += "warning: " + why_not + "\n";

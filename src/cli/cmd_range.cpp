@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "json_out.hpp"
 #include "gyrochain/designer.hpp"
 #include "gyrochain/error.hpp"
 
@@ -57,45 +58,7 @@ void run_range(const RangeOptions& o) {
   }
   const PredictedCalibration& pc = r.predicted;
   if (o.json) {
-    nlohmann::json pj = {{"source", pc.source},
-                         {"file", q.calibration ? nlohmann::json(q.calibration->file) : nlohmann::json(nullptr)},
-                         {"sensitivity_mv_per_dps", pc.sensitivity_mv_per_dps},
-                         {"slope_dps_per_v", pc.slope_dps_per_v},
-                         {"intercept_dps", pc.intercept_dps},
-                         {"null_v", pc.null_v},
-                         {"null_untrimmed_v", pc.null_untrimmed_v},
-                         {"slope_stderr_dps_per_v", nullable(pc.slope_stderr_dps_per_v)},
-                         {"band",
-                          {{"rout_tolerance_percent", d.part.rout.tolerance * 100.0},
-                           {"rext_tolerance_percent", q.rext_tolerance * 100.0},
-                           {"sensitivity_low_mv_per_dps", pc.sensitivity_low_mv_per_dps},
-                           {"sensitivity_high_mv_per_dps", pc.sensitivity_high_mv_per_dps},
-                           {"slope_low_dps_per_v", pc.slope_low_dps_per_v},
-                           {"slope_high_dps_per_v", pc.slope_high_dps_per_v}}}};
-    print_json({{"design", d.name},
-                {"output_node", d.output},
-                {"rext_ohm", r.rext_ohm},
-                {"rext_exact_ohm", nullable(r.rext_exact_ohm)},
-                {"rout_eff_ohm", r.rout_eff_ohm},
-                {"range_multiplier", r.range_multiplier},
-                {"sensitivity_v_per_dps", r.sensitivity_v_per_dps},
-                {"range_min_dps", r.range_min_dps},
-                {"range_max_dps", r.range_max_dps},
-                {"range_retrimmed_min_dps", r.range_retrimmed_min_dps},
-                {"range_retrimmed_max_dps", r.range_retrimmed_max_dps},
-                {"f_out_hz", r.f_out_hz},
-                {"bandwidth_hz", r.bandwidth_hz},
-                {"noise_rms_dps", nullable(r.noise_rms_dps)},
-                {"cout_restore_f", r.cout_restore_f},
-                {"cout_restore_e12_f", r.cout_restore_e12_f},
-                {"cout_restore_e12_bandwidth_hz", r.cout_restore_e12_bandwidth_hz},
-                {"null_v", r.null_v},
-                {"rnull_retrim_ohm", nullable(r.rnull_retrim_ohm)},
-                {"rnull_retrim_to",
-                 r.rnull_retrim_to ? nlohmann::json(to_string(*r.rnull_retrim_to)) : nlohmann::json(nullptr)},
-                {"rnull_retrim_e96_ohm", nullable(r.rnull_retrim_e96_ohm)},
-                {"predicted_calibration", pj},
-                {"warnings", r.warnings}});
+    print_json(range_json(d, q, r));
     return;
   }
   std::string out;

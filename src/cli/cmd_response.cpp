@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "json_out.hpp"
 #include "gyrochain/error.hpp"
 #include "../numfmt.hpp"
 #include "gyrochain/transfer.hpp"
@@ -95,14 +96,7 @@ void run_response(const ResponseOptions& o) {
   }
   const auto pts = with_flag_names(sweep_flags, [&] { return sweep(tf, from, to, o.points); });
   if (o.json) {
-    nlohmann::json arr = nlohmann::json::array();
-    for (const auto& p : pts)
-      arr.push_back({{"frequency_hz", p.frequency_hz},
-                     {"gain_v_per_dps", p.gain_v_per_dps},
-                     {"magnitude_db", p.magnitude_db},
-                     {"phase_deg", p.phase_deg},
-                     {"group_delay_s", p.group_delay_s}});
-    print_json({{"design", d.name}, {"output_node", d.output}, {"points", arr}});
+    print_json(response_json(d, pts));
     return;
   }
   std::string out;

@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "json_out.hpp"
 #include "gyrochain/designer.hpp"
 #include "gyrochain/error.hpp"
 
@@ -21,8 +22,6 @@ struct RnullOptions {
   bool force = false;
   bool json = false;
 };
-
-nlohmann::json opt_json(const std::optional<double>& v) { return nullable(v); }
 
 void run_rnull(const RnullOptions& o) {
   RnullRequest q;
@@ -63,21 +62,7 @@ void run_rnull(const RnullOptions& o) {
     }
   });
   if (o.json) {
-    print_json({{"design", d.name},
-                {"output_node", "rateout"},
-                {"null_unadjusted_v", r.null_unadjusted_v},
-                {"null_target_v", r.null_target_v},
-                {"rnull_exact_ohm", opt_json(r.rnull_exact_ohm)},
-                {"rnull_to", r.rnull_to ? nlohmann::json(to_string(*r.rnull_to)) : nlohmann::json(nullptr)},
-                {"rnull_e96_ohm", opt_json(r.rnull_e96_ohm)},
-                {"null_result_v", r.null_result_v},
-                {"range_min_dps", r.range_min_dps},
-                {"range_max_dps", r.range_max_dps},
-                {"fits", r.fits},
-                {"rext_needed_ohm", opt_json(r.rext_needed_ohm)},
-                {"rout_eff_ohm", r.rout_eff_ohm},
-                {"sensitivity_v_per_dps", r.sensitivity_v_per_dps},
-                {"warnings", r.warnings}});
+    print_json(rnull_json(d, r));
     return;
   }
   std::string out;

@@ -20,30 +20,6 @@ struct StepOptions {
   bool json = false;
 };
 
-nlohmann::json metrics_json(const StepMetrics& m) {
-  return {{"rise_time_s", m.rise_time_s},
-          {"settling_time_s", m.settling_time_s},
-          {"overshoot_percent", m.overshoot_percent},
-          {"delay_s", m.delay_s}};
-}
-
-}  // namespace
-
-nlohmann::json step_json(const Design& d, const StepComparison& s) {
-  nlohmann::json a = metrics_json(s.analytic);
-  a["method"] = s.analytic_method;
-  return {{"design", d.name},
-          {"rate_dps", s.rate_dps},
-          {"sample_rate_hz", s.sample_rate_hz},
-          {"duration_s", s.duration_s},
-          {"initial_v", s.initial_v},
-          {"final_v", s.final_v},
-          {"simulated", metrics_json(s.simulated)},
-          {"analytic", a}};
-}
-
-namespace {
-
 void run_step(const StepOptions& o) {
   const double rate = option_value("--rate", o.rate, Unit::dps);
   const double fs = o.fs.empty() ? 0.0 : option_value("--fs", o.fs, Unit::hertz);

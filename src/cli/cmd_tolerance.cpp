@@ -56,46 +56,6 @@ ToleranceSpec parse_spec(const std::string& text) {
   return s;
 }
 
-nlohmann::json figure_json(const FigureStatistics& s) {
-  return {{"nominal", s.nominal}, {"mean", s.mean}, {"std", s.std},   {"p01", s.p01},
-          {"p50", s.p50},         {"p99", s.p99},   {"min", s.min},   {"max", s.max},
-          {"worst_low", s.worst_low}, {"worst_high", s.worst_high}};
-}
-
-}  // namespace
-
-nlohmann::json tolerance_json(const Design& d, const ToleranceOptions& t, const ToleranceResult& r) {
-  const auto& names = tolerance_figure_names();
-  nlohmann::json params = nlohmann::json::array();
-  for (const auto& p : r.parameters)
-    params.push_back({{"name", p.name},
-                      {"nominal", p.nominal},
-                      {p.absolute ? "tolerance_v" : "tolerance_percent", p.absolute ? p.half_width : p.half_width * 100.0}});
-  nlohmann::json figs = nlohmann::json::object();
-  for (std::size_t f = 0; f < tolerance_figure_count; ++f) figs[names[f]] = figure_json(r.figures[f]);
-  nlohmann::json specs = nlohmann::json::array();
-  for (std::size_t i = 0; i < t.specs.size(); ++i)
-    specs.push_back({{"figure", names[t.specs[i].figure]},
-                     {"lo", std::isfinite(t.specs[i].lo) ? nlohmann::json(t.specs[i].lo) : nlohmann::json(nullptr)},
-                     {"hi", std::isfinite(t.specs[i].hi) ? nlohmann::json(t.specs[i].hi) : nlohmann::json(nullptr)},
-                     {"yield_percent", r.spec_yield_percent[i]}});
-  return {{"design", d.name},
-          {"trials", r.trials},
-          {"seed", r.seed},
-          {"threads", r.threads},
-          {"method", r.method},
-          {"distribution", "uniform"},
-          {"corner_method", r.corner_method},
-          {"corners", r.corners},
-          {"parameters", params},
-          {"figures", figs},
-          {"specs", specs},
-          {"yield_percent", nullable(r.yield_percent)},
-          {"warnings", r.warnings}};
-}
-
-namespace {
-
 void run_tolerance_cli(const ToleranceCliOptions& o) {
   ToleranceOptions t;
   t.trials = parse_trials(o.trials);

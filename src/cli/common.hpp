@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "present/json_out.hpp"
 #include "gyrochain/design.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/units.hpp"
@@ -66,9 +67,7 @@ void print(std::string_view text);
 /// Print a JSON object (indented, one trailing newline).
 void print_json(const nlohmann::json& j);
 
-/// null for an empty optional.
-inline nlohmann::json nullable(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-}
+/// null for an empty optional (the presentation layer's).
+using present::nullable;
 
 }  // namespace gyrochain::cli

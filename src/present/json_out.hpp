@@ -1,0 +1,61 @@
+// The presentation layer: the JSON objects of the analyses, one builder each, shared by the CLI's
+// --json (src/cli/cmd_*.cpp), `gyrochain report` and the page's bindings (src/web/bindings.cpp).
+// Core and nlohmann only: no CLI11, no file I/O, so it builds for the page too.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "gyrochain/adc_budget.hpp"
+#include "gyrochain/chain_range.hpp"
+#include "gyrochain/design.hpp"
+#include "gyrochain/designer.hpp"
+#include "gyrochain/eseries.hpp"
+#include "gyrochain/step.hpp"
+#include "gyrochain/tolerance.hpp"
+#include "gyrochain/transfer.hpp"
+
+namespace gyrochain::present {
+
+/// null for an empty optional.
+inline nlohmann::json nullable(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+/// What sets one side of the chain's range (info's "range_limit_min"/"range_limit_max"); null
+/// when nothing limits that side.
+nlohmann::json limit_json(const NodeLimit& limit);
+
+/// The ADC budget, or nullopt: for a design without an ADC (why_not "") or when the budget
+/// cannot be computed (why_not "no ADC budget: ...", a warning of info).
+std::optional<AdcBudget> adc_budget_of(const Design& design, const ChainSummary& summary, std::string& why_not);
+
+/// info's "adc" object.
+nlohmann::json adc_json(const AdcBudget& budget);
+
+/// `gyrochain info --json`.
+nlohmann::json info_json(const Design& design, const ChainSummary& summary);
+
+/// `gyrochain response --json`.
+nlohmann::json response_json(const Design& design, const std::vector<ResponsePoint>& points);
+
+/// `gyrochain step --json`.
+nlohmann::json step_json(const Design& design, const StepComparison& step);
+
+/// `gyrochain tolerance --json` (without the CLI's "elapsed_s").
+nlohmann::json tolerance_json(const Design& design, const ToleranceOptions& options,
+                              const ToleranceResult& result);
+
+/// `gyrochain cout --json`.
+nlohmann::json cout_json(const Design& design, ESeries series, const CoutDesign& result);
+
+/// `gyrochain rnull --json`.
+nlohmann::json rnull_json(const Design& design, const RnullDesign& result);
+
+/// `gyrochain range --json`; the request gives the REXT tolerance and the calibration file.
+nlohmann::json range_json(const Design& design, const RangeRequest& request, const RangeDesign& result);
+
+}  // namespace gyrochain::present
