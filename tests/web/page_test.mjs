@@ -1,0 +1,174 @@
+// The page's test (issue 17): headless Debian chromium driven by puppeteer-core (installed by
+// scripts/bootstrap --web into build-web/node) loads build-web/index.html from file:// and checks
+// it against the native CLI (build/gyrochain, or $GYROCHAIN_CLI):
+//   - every shipped design: each summary data-value equals `gyrochain info --json` (strings
+//     exactly, numbers exactly: both are the shortest text of the same double; the test would
+//     allow 1e-12 relative and says so if it ever needs it);
+//   - changing COUT moves the shown bandwidth to the CLI's value for that COUT;
+//   - a bad field (COUT "-22n", "22x") shows the CLI's message next to it and the summary keeps
+//     its last good values;
+//   - the exported design JSON loads in the CLI and gives the same info --json;
+//   - the URL fragment reproduces the state after a reload;
+//   - no console error, no page error.
+// Prints the timings of info(), a 200-point and a 500-point response() and a whole recompute
+// (performance.now() in the page), and saves a screenshot in build-web/test-output/.
+import { execFileSync, spawnSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { createRequire } from 'node:module';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+
+const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+const require = createRequire(path.join(root, 'build-web/node/package.json'));
+const puppeteer = require('puppeteer-core');
+const cli = process.env.GYROCHAIN_CLI || path.join(root, 'build/gyrochain');
+const outDir = path.join(root, 'build-web/test-output');
+fs.mkdirSync(outDir, { recursive: true });
+const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'gyrochain-page-'));
+
+let failures = 0, checks = 0, inexact = 0;
+function check(ok, what) {
+  checks++;
+  if (!ok) { failures++; console.log('FAIL ' + what); }
+}
+function info(file, cwd = root) { return JSON.parse(execFileSync(cli, ['info', '--json', file], { cwd, encoding: 'utf8' })); }
+function cliError(file, cwd) {
+  const r = spawnSync(cli, ['info', file], { cwd, encoding: 'utf8' });
+  return { status: r.status, message: r.stderr.trim().replace(/^gyrochain: error: /, '') };
+}
+function valueAt(obj, dotted) {
+  let o = obj;
+  for (const k of dotted.split('.')) { if (o === null || o === undefined) return undefined; o = o[k]; }
+  return o;
+}
+// Numbers exactly, or within 1e-12 relative (counted as inexact); everything else exactly.
+function same(a, b) {
+  if (typeof a === 'number' && typeof b === 'number') {
+    if (a === b) return true;
+    const ok = Math.abs(a - b) <= 1e-12 * Math.max(Math.abs(a), Math.abs(b));
+    if (ok) inexact++;
+    return ok;
+  }
+  if (Array.isArray(a) && Array.isArray(b)) return a.length === b.length && a.every((x, i) => same(x, b[i]));
+  if (a && b && typeof a === 'object' && typeof b === 'object') {
+    const ka = Object.keys(a).sort(), kb = Object.keys(b).sort();
+    return same(ka, kb) && ka.every(k => same(a[k], b[k]));
+  }
+  return a === b;
+}
+// A copy of a shipped design with one change, at TMP/designs/NAME.json (the part is found in
+// the source tree's designs/parts, as the CLI does), so the CLI's messages name the same path
+// as the page's ("designs/NAME.json").
+function variant(name, edit) {
+  const d = JSON.parse(fs.readFileSync(path.join(root, 'designs', name + '.json'), 'utf8'));
+  edit(d);
+  fs.mkdirSync(path.join(tmp, 'designs'), { recursive: true });
+  fs.writeFileSync(path.join(tmp, 'designs', name + '.json'), JSON.stringify(d, null, 2));
+  return 'designs/' + name + '.json';
+}
+
+const browser = await puppeteer.launch({
+  executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+  headless: true,
+  args: ['--no-sandbox', '--disable-gpu', '--allow-file-access-from-files'],
+});
+const consoleErrors = [];
+async function openPage(url) {
+  const page = await browser.newPage();
+  await page.setViewport({ width: 1280, height: 900 });
+  page.on('console', m => { if (m.type() === 'error') consoleErrors.push(m.text()); });
+  page.on('pageerror', e => consoleErrors.push(String(e)));
+  const t0 = Date.now();
+  await page.goto(url);
+  await page.waitForSelector('body[data-ready="1"]', { timeout: 20000 });
+  return { page, readyMs: Date.now() - t0 };
+}
+const summary = page => page.$$eval('[data-command="info"] [data-key]', els => els.map(e => [e.dataset.key, e.dataset.value]));
+const setField = (page, sel, value) => page.$eval(sel, (el, v) => { el.value = v; el.dispatchEvent(new Event('input', { bubbles: true })); }, value);
+const pickDesign = (page, name) => page.select('#start', name);
+
+const indexUrl = pathToFileURL(path.join(root, 'build-web/index.html')).href;
+const { page, readyMs } = await openPage(indexUrl);
+console.log(`page ready ${readyMs} ms after load from file://`);
+
+// 1. Every shipped design: the summary equals info --json.
+const designs = fs.readdirSync(path.join(root, 'designs')).filter(f => f.endsWith('.json')).map(f => f.slice(0, -5)).sort();
+for (const name of designs) {
+  await pickDesign(page, name);
+  const want = info('designs/' + name + '.json');
+  const got = await summary(page);
+  check(got.length >= 15, `${name}: the summary shows ${got.length} keys`);
+  for (const [key, value] of got) {
+    const w = valueAt(want, key);
+    const g = typeof w === 'string' ? value : JSON.parse(value);
+    check(w !== undefined && same(g, w), `${name}: ${key} page ${value}, CLI ${JSON.stringify(w)}`);
+  }
+  if (want.adc) check(got.some(([k]) => k === 'adc.effective_bits'), `${name}: the ADC budget is shown`);
+}
+console.log(`summary: ${designs.length} designs compared with info --json`);
+
+// 2. COUT moves the bandwidth to the CLI's value for that COUT.
+await pickDesign(page, 'adxrs150');
+await setField(page, '#cout', '47n');
+const bw47 = info(variant('adxrs150', d => { d.external.cout.value = '47n'; }), tmp).bandwidth_hz;
+const shownBw = async () => JSON.parse(await page.$eval('[data-command="info"] [data-key="bandwidth_hz"]', e => e.dataset.value));
+check(await shownBw() === bw47, `COUT 47n: bandwidth ${await shownBw()} Hz, CLI ${bw47} Hz`);
+
+// 3. A bad field shows the CLI's message; the summary keeps its last good values.
+const before = await summary(page);
+for (const bad of ['-22n', '22x']) {
+  await setField(page, '#cout', bad);
+  const want = cliError(variant('adxrs150', d => { d.external.cout.value = bad; }), tmp);
+  const shown = await page.$eval('.err[data-for="/external/cout"]', e => e.textContent);
+  check(want.status === 2 && shown === want.message, `COUT "${bad}": page says "${shown}", CLI "${want.message}"`);
+  check(same(await summary(page), before), `COUT "${bad}": the summary kept its last good values`);
+}
+await setField(page, '#cout', '47n');
+check((await page.$eval('.err[data-for="/external/cout"]', e => e.textContent)) === '', 'a good COUT clears the message');
+
+// 4. The exported design loads in the CLI with the same info --json (but its "file").
+for (const name of designs) {
+  await pickDesign(page, name);
+  await page.click('#export-design');
+  const exp = await page.evaluate(() => window.gyrochain.lastExport);
+  const file = path.join(tmp, 'export_' + name + '.json');
+  fs.writeFileSync(file, exp.content);
+  const a = info(file), b = info('designs/' + name + '.json');
+  delete a.file; delete b.file;
+  check(same(a, b), `${name}: the exported design gives the same info --json`);
+}
+
+// 5. The URL fragment reproduces the state after a reload.
+await pickDesign(page, 'adxrs150_asymmetric');
+await setField(page, '#cout', '33n');
+const state = await summary(page);
+const url = page.url();
+const again = await openPage(url);
+check(same(await summary(again.page), state), 'the URL fragment reproduces the summary after a reload');
+check((await again.page.$eval('#cout', e => e.value)) === '33n', 'the URL fragment reproduces the COUT field');
+await again.page.close();
+
+// Timings: 40 keystrokes on COUT, and 500-point response() calls, measured in the page.
+await pickDesign(page, 'adxrs150');
+await page.evaluate(() => { const t = window.gyrochain.timings; t.info_ms = []; t.response_ms = []; t.recompute_ms = []; });
+for (let i = 0; i < 40; i++) await setField(page, '#cout', ['22n', '27n', '33n', '39n'][i % 4]);
+const t = await page.evaluate(() => {
+  const M = window.gyrochain.module, s = window.gyrochain.state(), d = JSON.stringify(s.design), r500 = [];
+  for (let i = 0; i < 20; i++) { const t0 = performance.now(); M.response(d, s.origin, 0.1, 100000, 500); r500.push(performance.now() - t0); }
+  return { ...window.gyrochain.timings, response500_ms: r500 };
+});
+const median = a => { const s = [...a].sort((x, y) => x - y); return s[Math.floor(s.length / 2)]; };
+console.log(`timings (median of ${t.info_ms.length}): info() ${median(t.info_ms).toFixed(2)} ms, ` +
+  `response() 200 points ${median(t.response_ms).toFixed(2)} ms, response() 500 points ${median(t.response500_ms).toFixed(2)} ms, ` +
+  `whole recompute (info, 200-point Bode, step, three panels, redraw) ${median(t.recompute_ms).toFixed(2)} ms`);
+const size = ['index.html', 'page.js', 'page.css', 'gyrochain.js'].reduce((s, f) => s + fs.statSync(path.join(root, 'build-web', f)).size, 0);
+console.log(`page size (index.html, page.js, page.css, gyrochain.js): ${(size / 1e6).toFixed(2)} MB`);
+
+await page.screenshot({ path: path.join(outDir, 'page.png'), fullPage: true });
+check(consoleErrors.length === 0, 'no console errors: ' + JSON.stringify(consoleErrors));
+await browser.close();
+fs.rmSync(tmp, { recursive: true, force: true });
+console.log(`page_test: ${checks - failures}/${checks} checks passed` + (inexact ? ` (${inexact} numbers within 1e-12, not exact)` : ', every number exact') +
+  `; screenshot ${path.relative(root, path.join(outDir, 'page.png'))}`);
+process.exit(failures ? 1 : 0);
