@@ -82,6 +82,8 @@ nlohmann::json info_json(const Design& d, const ChainSummary& s) {
   j["range_max_dps"] = s.range_max_dps;
   j["range_limit_min"] = limit_json(s.range.limit_min);
   j["range_limit_max"] = limit_json(s.range.limit_max);
+  j["reference_gain_v_per_dps"] = s.gain_reference.gain_v_per_dps;  // Eq. 2.7a
+  j["reference_frequency_hz"] = s.gain_reference.frequency_hz;       // 0: the DC gain
   j["noise_bandwidth_hz"] = nullable(s.noise_bandwidth_hz);
   j["noise_rms_dps"] = nullable(s.noise_rms_dps);
   std::string why_not;
