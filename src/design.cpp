@@ -243,14 +243,7 @@ SimulationSpec read_simulation(const JsonReader& r) {
   r.allow_only({"adc", "table"});
   SimulationSpec s;
   if (r.has("adc")) {
-    const JsonReader a = r.object("adc");
-    a.allow_only({"bits", "min_v", "max_v", "sample_rate_hz"});
-    AdcSpec adc;
-    adc.bits = static_cast<int>(a.integer("bits", 1, 32));
-    adc.min_v = a.number_or("min_v", Unit::volt, 0.0, Range::closed(-1000.0, 1000.0));
-    adc.max_v = a.number("max_v", Unit::volt, Range{adc.min_v, 1000.0, true, false});
-    adc.sample_rate_hz = a.number("sample_rate_hz", Unit::hertz, Range::positive(1e9));
-    s.adc = adc;
+    s.adc = detail::read_adc(r.object("adc"));
   }
   if (r.has("table")) {
     const JsonReader t = r.object("table");
@@ -505,5 +498,19 @@ Design parse_design(const std::string& text, const std::string& origin,
 Design load_design(const std::string& path, const std::vector<std::string>& part_dirs) {
   return parse_design(read_text_file(path), path, part_dirs);
 }
+
+namespace detail {
+
+AdcSpec read_adc(const JsonReader& a) {
+  a.allow_only({"bits", "min_v", "max_v", "sample_rate_hz"});
+  AdcSpec adc;
+  adc.bits = static_cast<int>(a.integer("bits", 1, 32));
+  adc.min_v = a.number_or("min_v", Unit::volt, 0.0, Range::closed(-1000.0, 1000.0));
+  adc.max_v = a.number("max_v", Unit::volt, Range{adc.min_v, 1000.0, true, false});
+  adc.sample_rate_hz = a.number("sample_rate_hz", Unit::hertz, Range::positive(1e9));
+  return adc;
+}
+
+}  // namespace detail
 
 }  // namespace gyrochain

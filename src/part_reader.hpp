@@ -1,5 +1,5 @@
-// Internal: a "part" member resolved the way a design file's is (designs/README.md, "Part"), for
-// every file that names a part (designs, requirements).
+// Internal: the readers that design files and requirements files share: a "part" member resolved
+// the way a design file's is (designs/README.md, "Part"), and an "adc" object.
 #pragma once
 
 #include <string>
@@ -15,5 +15,9 @@ namespace gyrochain::detail {
 /// directories; or a whole part object; or {"base": NAME, overrides...}.
 /// @throws InputError naming the file and the JSON pointer of the bad value.
 Part read_part_member(const JsonReader& r, const std::string& key, const std::vector<std::string>& part_dirs);
+
+/// An ADC object {bits, min_v, max_v, sample_rate_hz} (designs/README.md, "simulation").
+/// @throws InputError naming the file and the JSON pointer of the bad value.
+AdcSpec read_adc(const JsonReader& a);
 
 }  // namespace gyrochain::detail

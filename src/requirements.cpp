@@ -57,16 +57,6 @@ void read_phase(const JsonReader& r, Requirements& q) {
   q.phase_frequency_hz = r.number("at_hz", Unit::hertz, Range::positive(1e6));
 }
 
-AdcSpec read_adc(const JsonReader& a) {
-  a.allow_only({"bits", "min_v", "max_v", "sample_rate_hz"});
-  AdcSpec adc;
-  adc.bits = static_cast<int>(a.integer("bits", 1, 32));
-  adc.min_v = a.number_or("min_v", Unit::volt, 0.0, Range::closed(-1000.0, 1000.0));
-  adc.max_v = a.number("max_v", Unit::volt, Range{adc.min_v, 1000.0, true, false});
-  adc.sample_rate_hz = a.number("sample_rate_hz", Unit::hertz, Range::positive(1e9));
-  return adc;
-}
-
 void read_noise(const JsonReader& r, Requirements& q) {
   r.allow_only({"max_dps", "max_lsb"});
   if (r.has("max_dps") == r.has("max_lsb"))
@@ -98,7 +88,7 @@ Requirements parse_requirements(const std::string& text, const std::string& orig
   read_range(r.object("range_dps"), q);
   read_bandwidth(r.object("bandwidth_hz"), q);
   if (r.has("phase")) read_phase(r.object("phase"), q);
-  q.adc = read_adc(r.object("adc"));
+  q.adc = detail::read_adc(r.object("adc"));
   if (q.bandwidth_max_hz && *q.bandwidth_max_hz >= 0.5 * q.adc.sample_rate_hz)
     r.fail("bandwidth_hz", fmt::format("max {} Hz is not below fs/2 = {} Hz of the ADC",
                                        format_shortest(*q.bandwidth_max_hz), format_shortest(0.5 * q.adc.sample_rate_hz)));
