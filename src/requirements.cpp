@@ -57,16 +57,6 @@ void read_phase(const JsonReader& r, Requirements& q) {
   q.phase_frequency_hz = r.number("at_hz", Unit::hertz, Range::positive(1e6));
 }
 
-AdcSpec read_adc(const JsonReader& a) {
-  a.allow_only({"bits", "min_v", "max_v", "sample_rate_hz"});
-  AdcSpec adc;
-  adc.bits = static_cast<int>(a.integer("bits", 1, 32));
-  adc.min_v = a.number_or("min_v", Unit::volt, 0.0, Range::closed(-1000.0, 1000.0));
-  adc.max_v = a.number("max_v", Unit::volt, Range{adc.min_v, 1000.0, true, false});
-  adc.sample_rate_hz = a.number("sample_rate_hz", Unit::hertz, Range::positive(1e9));
-  return adc;
-}
-
 void read_noise(const JsonReader& r, Requirements& q) {
   r.allow_only({"max_dps", "max_lsb"});
   if (r.has("max_dps") == r.has("max_lsb"))
@@ -98,7 +88,7 @@ Requirements parse_requirements(const std::string& text, const std::string& orig
   read_range(r.object("range_dps"), q);
   read_bandwidth(r.object("bandwidth_hz"), q);
   if (r.has("phase")) read_phase(r.object("phase"), q);
-  q.adc = read_adc(r.object("adc"));
+  q.adc = detail::read_adc(r.object("adc"));
   if (q.bandwidth_max_hz && *q.bandwidth_max_hz >= 0.5 * q.adc.sample_rate_hz)
     r.fail("bandwidth_hz", fmt::format("max {} Hz is not below fs/2 = {} Hz of the ADC",
                                        format_shortest(*q.bandwidth_max_hz), format_shortest(0.5 * q.adc.sample_rate_hz)));
@@ -133,27 +123,6 @@ constexpr double inf = std::numeric_limits<double>::infinity();
 
 RequirementRow row(std::string key, std::string requirement, double target, double achieved, double margin) {
   return {std::move(key), std::move(requirement), target, achieved, margin, margin >= 0.0};
-}
-
-// Eq. 9.4: the phase of H(f)/H(0), followed continuously from well below the slowest pole up to
-// f_hz on a log grid of 100 points a decade, so it never wraps by 360 deg.
-double phase_from_dc_deg(const Transfer& tf, double f_hz) {
-  const std::vector<double> pm = tf.pole_magnitudes_hz();
-  const double f0 = 1e-4 * std::min(f_hz, pm.empty() ? f_hz : std::max(pm.front(), 1e-300));
-  const double h0 = tf.dc_gain();
-  const long n = std::max(2L, static_cast<long>(std::ceil(100.0 * std::log10(f_hz / f0))) + 1);
-  double phase = 0.0, last = std::arg(tf.response(f0) / h0);
-  phase = last;
-  for (long i = 1; i < n; ++i) {
-    const double f = f0 * std::pow(f_hz / f0, static_cast<double>(i) / static_cast<double>(n - 1));
-    const double a = std::arg(tf.response(f) / h0);
-    double d = a - last;
-    while (d > std::numbers::pi) d -= 2.0 * std::numbers::pi;
-    while (d < -std::numbers::pi) d += 2.0 * std::numbers::pi;
-    phase += d;
-    last = a;
-  }
-  return phase * 180.0 / std::numbers::pi;
 }
 
 std::string dps_text(double v) { return fmt::format("{:+.4g} deg/s", v); }

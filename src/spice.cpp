@@ -15,7 +15,37 @@ namespace gyrochain {
 
 namespace {
 
-std::string node(const std::string& n) { return n == "gnd" ? "0" : n; }
+// The deck is referenced to VREF: SPICE node 0 is the chain's vref node and the chain's ground
+// is the node `gnd_0v` (ngspice takes "gnd" for node 0, so it gets another name). The ideal
+// op-amps' VCVS then drive their outputs from VREF, where the chain's signals sit, and the
+// 1/gain error of the VCVS scales with the swing from VREF rather than from ground
+// (docs/simulation.md, "ngspice").
+struct NodeMap {
+  std::string ground = "0";
+  bool vref_is_0 = false;
+  std::string operator()(const std::string& n) const {
+    if (n == "gnd") return ground;
+    if (vref_is_0 && n == "vref") return "0";
+    return n;
+  }
+};
+
+NodeMap node_map(const Netlist& net) {
+  NodeMap m;
+  if (!net.has_node("vref")) return m;
+  m.vref_is_0 = true;
+  m.ground = "gnd_0v";
+  for (;;) {
+    bool clash = false;
+    for (const std::string& n : net.nodes()) {
+      std::string l = n;
+      for (char& c : l) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      clash = clash || l == m.ground;
+    }
+    if (!clash) return m;
+    m.ground += "_";
+  }
+}
 
 std::string spice_name(char letter, const std::string& name) {
   if (!name.empty() && std::toupper(static_cast<unsigned char>(name[0])) == letter) return name;
@@ -29,15 +59,29 @@ std::string lower(std::string s) {
   return s;
 }
 
+// The .options every --tran deck carries, before the user's own (docs/user-guide.md, `spice`).
+constexpr const char* tran_default_options = "interp";
+
+// The output's voltage from the chain's ground, as ngspice names the vector.
+std::string output_vector(const NodeMap& node, const std::string& output) {
+  if (node(output) == "0") return "v(" + node.ground + ")*-1";  // output at VREF: 0 - v(ground)
+  return node.ground == "0" ? "v(" + node(output) + ")" : "v(" + node(output) + "," + node.ground + ")";
+}
+
 }  // namespace
 
 std::string spice_deck(const Design& design, const SpiceOptions& o) {
   const Netlist net = build_netlist(design);
+  const NodeMap node = node_map(net);
+  const std::string gnd = node("gnd");
   std::ostringstream s;
   s << "* gyrochain: " << design.part.model << " chain, design " << design.name;
   if (!design.file.empty()) s << " (" << design.file << ")";
   s << "\n* V(rate) in volts stands for the input rate in deg/s; output node " << design.output
-    << "\n* ideal op-amps are VCVS of gain " << num(o.ideal_opamp_gain) << "\n";
+    << "\n* ideal op-amps are VCVS of gain " << num(o.ideal_opamp_gain) << ", their outputs driven from node 0\n";
+  if (node.vref_is_0)
+    s << "* node 0 is VREF; the chain's ground is node " << gnd << ": read a node's voltage as v(node, " << gnd
+      << ")\n";
   if (!design.part.cmid_pin)  // theory Eq. 1.12
     s << "* no CMID pin: RSEN1, CMID, RSEN2 model the internal demodulator low-pass at "
       << num(design.part.bandwidth_limit_hz) << " Hz (docs/theory.md Eq. 1.12)\n";
@@ -88,14 +132,18 @@ std::string spice_deck(const Design& design, const SpiceOptions& o) {
           s << spice_name('E', e.name) << " " << out << " 0 " << ip << " " << in << " "
             << num(o.ideal_opamp_gain) << "\n";
         } else if (e.gbw_hz <= 0.0) {
-          s << spice_name('E', e.name) << " " << out << " 0 " << ip << " " << in << " " << num(e.gain) << "\n";
+          // A finite-gain op-amp's output is v(out) = A0 (v+ - v-) from ground, as in the netlist (Eq. 2.2).
+          s << spice_name('E', e.name) << " " << out << " " << gnd << " " << ip << " " << in << " " << num(e.gain)
+            << "\n";
         } else {
-          // A(s) = A0/(1 + s A0/(2 pi GBW)): gain stage, 1-ohm RC pole, unity buffer.
+          // A(s) = A0/(1 + s A0/(2 pi GBW)): gain stage, 1-ohm RC pole, unity buffer, all from ground.
           const std::string x = lower(e.name) + "_x", y = lower(e.name) + "_y";
-          s << spice_name('E', e.name) << " " << x << " 0 " << ip << " " << in << " " << num(e.gain) << "\n";
+          s << spice_name('E', e.name) << " " << x << " " << gnd << " " << ip << " " << in << " " << num(e.gain)
+            << "\n";
           s << "R" << e.name << "_p " << x << " " << y << " 1\n";
-          s << "C" << e.name << "_p " << y << " 0 " << num(e.gain / (2.0 * std::numbers::pi * e.gbw_hz)) << "\n";
-          s << "E" << e.name << "_o " << out << " 0 " << y << " 0 1\n";
+          s << "C" << e.name << "_p " << y << " " << gnd << " " << num(e.gain / (2.0 * std::numbers::pi * e.gbw_hz))
+            << "\n";
+          s << "E" << e.name << "_o " << out << " " << gnd << " " << y << " " << gnd << " 1\n";
         }
         break;
       }
@@ -103,16 +151,19 @@ std::string spice_deck(const Design& design, const SpiceOptions& o) {
   }
   if (o.ac_from_hz && o.ac_to_hz)
     s << ".ac dec " << o.ac_points_per_decade << " " << num(*o.ac_from_hz) << " " << num(*o.ac_to_hz) << "\n";
-  if (o.tran_step_s && o.tran_stop_s)
-  {
-    s << ".tran " << num(*o.tran_step_s) << " " << num(*o.tran_stop_s);
-    if (o.tran_max_step_s) s << " 0 " << num(*o.tran_max_step_s);
-    s << "\n";
+  if (o.tran_step_s && o.tran_stop_s) {
+    // Robust defaults (docs/user-guide.md, `spice`): a maximum step of STEP/10 and the output
+    // interpolated onto the STEP grid; a user's --max-step and --options win. (A default of
+    // 2e-3/|p| for the fastest pole made ngspice crawl on long runs: over 60 s instead of 0.2 s
+    // for 0.4 s of a design with a finite-GBW op-amp, so the accuracy setting is --max-step.)
+    const double tmax = o.tran_max_step_s ? *o.tran_max_step_s : *o.tran_step_s / 10.0;
+    s << ".tran " << num(*o.tran_step_s) << " " << num(*o.tran_stop_s) << " 0 " << num(tmax) << "\n";
+    s << ".options " << tran_default_options << "\n";
   }
   if (!o.spice_options.empty()) s << ".options " << o.spice_options << "\n";
   if (!o.wrdata_file.empty()) {
     s << ".control\nset wr_singlescale\nset wr_vecnames\noption numdgt=15\nrun\nwrdata "
-      << o.wrdata_file << " v(" << node(design.output) << ")\nquit\n.endc\n";
+      << o.wrdata_file << " " << output_vector(node, design.output) << "\nquit\n.endc\n";
   }
   s << ".end\n";
   return s.str();

@@ -272,14 +272,12 @@ double attenuation_db(const Design& d, double f_hz) {
   return -20.0 * std::log10(std::abs(tf.response(f_hz)) / std::abs(tf.dc_gain()));
 }
 
-// Does the chain keep its phase lag at the requirement's frequency within the limit? (A lag below
-// 180 deg there, as a limit of interest is; true without a phase requirement.)
+// Does the chain keep its phase lag from DC at the requirement's frequency within the limit
+// (Eq. 9.4, the same figure check_requirements reports)? True without a phase requirement.
 bool phase_ok(const Design& d, const Requirements& req) {
   if (!req.phase_limit_deg || !req.phase_frequency_hz) return true;
   const Transfer tf(chain_state_space(d), 0);
-  double lag = -std::arg(tf.response(*req.phase_frequency_hz) / tf.dc_gain()) * 180.0 / std::numbers::pi;
-  if (lag < 0.0) lag += 360.0;
-  return lag <= *req.phase_limit_deg;
+  return std::fabs(phase_from_dc_deg(tf, *req.phase_frequency_hz)) <= *req.phase_limit_deg;
 }
 
 // Eq. 9.16: COUT for the bandwidth target on the whole chain, the series value on the side that

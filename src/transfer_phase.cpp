@@ -23,15 +23,16 @@ double pole_angles_deg(const std::vector<std::complex<double>>& poles, double f_
   return sum * 180.0 / std::numbers::pi;
 }
 
-// The rest of the phase, arg(H) + the pole angles: the numerator's (zeros' and gain's) angle,
-// wrapped to (-180, 180].
-double residual_deg(const Transfer& tf, const std::vector<std::complex<double>>& poles, double f_hz) {
-  return wrap_deg(std::arg(tf.response(f_hz)) * 180.0 / std::numbers::pi + pole_angles_deg(poles, f_hz));
+// The rest of the phase, arg(H/reference) + the pole angles: the numerator's (zeros' and gain's)
+// angle, wrapped to (-180, 180].
+double residual_deg(const Transfer& tf, const std::vector<std::complex<double>>& poles, double f_hz,
+                    double reference) {
+  return wrap_deg(std::arg(tf.response(f_hz) / reference) * 180.0 / std::numbers::pi +
+                  pole_angles_deg(poles, f_hz));
 }
 
-}  // namespace
-
-double continuous_phase_deg(const Transfer& tf, double f_hz) {
+// Eq. 2.10 for H/reference: reference 1 gives the phase of H, reference H(0) the lag from DC.
+double continuous_phase_of(const Transfer& tf, double f_hz, double reference) {
   if (!(f_hz > 0.0) || !std::isfinite(f_hz))
     throw InputError("f_hz", "must be > 0 Hz and finite");
   const std::vector<std::complex<double>> poles = tf.poles();
@@ -43,14 +44,25 @@ double continuous_phase_deg(const Transfer& tf, double f_hz) {
   lo *= 1e-3;
   const long steps = std::max(1L, static_cast<long>(std::ceil(20.0 * std::log10(f_hz / lo))));
   const double ratio = std::pow(f_hz / lo, 1.0 / static_cast<double>(steps));
-  double prev = residual_deg(tf, poles, lo);
+  double prev = residual_deg(tf, poles, lo, reference);
   double f = lo;
   for (long i = 1; i <= steps; ++i) {
     f = i == steps ? f_hz : f * ratio;
-    const double r = residual_deg(tf, poles, f);
+    const double r = residual_deg(tf, poles, f, reference);
     prev = r - 360.0 * std::round((r - prev) / 360.0);
   }
   return prev - pole_angles_deg(poles, f_hz);
+}
+
+}  // namespace
+
+double continuous_phase_deg(const Transfer& tf, double f_hz) { return continuous_phase_of(tf, f_hz, 1.0); }
+
+double phase_from_dc_deg(const Transfer& tf, double f_hz) {
+  const double h0 = tf.dc_gain();
+  if (!(h0 != 0.0) || !std::isfinite(h0))
+    throw InputError("f_hz", "the phase from DC needs a chain with a finite, non-zero DC gain");
+  return continuous_phase_of(tf, f_hz, h0);
 }
 
 }  // namespace gyrochain

@@ -340,3 +340,19 @@ TEST_CASE("the phase is continuous from 0 Hz whatever the sweep's start (Eq. 2.1
   CHECK(high.back().phase_deg > -180.0);
   CHECK_THROWS_AS(continuous_phase_deg(tf, 0.0), InputError);
 }
+
+TEST_CASE("the phase from DC is 0 at DC and differs from the phase by the sign of H(0) (Eq. 2.10)", "[transfer]") {
+  for (const char* path : {"designs/adxrs150.json", "designs/adxrs150_adc.json", "designs/adxrs620.json"}) {
+    INFO(path);
+    const Transfer tf(chain_state_space(load_design(source_path(path))));
+    CHECK(phase_from_dc_deg(tf, 1e-4) == Approx(0.0).margin(1e-3));
+    const double sign_deg = tf.dc_gain() < 0.0 ? 180.0 : 0.0;
+    for (double f : {1.0, 100.0, 1e4, 1e6}) {
+      const double d = continuous_phase_deg(tf, f) - phase_from_dc_deg(tf, f) - sign_deg;
+      CHECK(d - 360.0 * std::round(d / 360.0) == Approx(0.0).margin(1e-9));
+    }
+    CHECK(phase_from_dc_deg(tf, 1e6) < -90.0);  // lags grow monotonically: never wrapped to a lead
+  }
+  const Transfer ac(chain_state_space(load_design(source_path("tests/data/adxrs150_ac_coupled.json"))));
+  CHECK_THROWS_AS(phase_from_dc_deg(ac, 10.0), InputError);
+}

@@ -76,6 +76,11 @@ struct ResponsePoint {
 /// @throws InputError("f_hz", ...) for f_hz not > 0 and finite.
 double continuous_phase_deg(const Transfer& tf, double f_hz);
 
+/// Phase of H(j 2 pi f_hz)/H(0) (deg), the lag from DC, continuous the same way (Eq. 2.10):
+/// 0 at DC whatever the chain's sign. Used by the requirements' phase limit (Eq. 9.4).
+/// @throws InputError("f_hz", ...) for f_hz not > 0 and finite, or H(0) zero or not finite.
+double phase_from_dc_deg(const Transfer& tf, double f_hz);
+
 /// Log-spaced sweep of `points` frequencies from from_hz to to_hz (both included); the first
 /// point's phase is continuous_phase_deg (continuous from 0 Hz), the rest unwrapped point to point.
 /// @throws InputError naming "points", "from_hz" or "to_hz": points < 1, a limit not > 0 Hz

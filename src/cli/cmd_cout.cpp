@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "json_out.hpp"
 #include "gyrochain/designer.hpp"
 #include "gyrochain/error.hpp"
 
@@ -40,24 +41,7 @@ void run_cout(const CoutOptions& o) {
   }
   if (!o.write_design.empty()) write_output(o.write_design, design_json(apply_cout(d, r, series)));
   if (o.json) {
-    nlohmann::json c = nlohmann::json::array();
-    for (const auto& k : r.candidates)
-      c.push_back({{"series", k.series},
-                   {"side", k.side},
-                   {"cout_f", k.cout_f},
-                   {"bandwidth_hz", k.bandwidth_hz},
-                   {"error_percent", k.error_percent},
-                   {"noise_rms_dps", nullable(k.noise_rms_dps)}});
-    print_json({{"design", d.name},
-                {"output_node", d.output},
-                {"series", to_string(series)},
-                {"target_bandwidth_hz", r.target_bandwidth_hz},
-                {"cout_exact_f", r.cout_exact_f},
-                {"f_mid_hz", r.f_mid_hz},
-                {"max_bandwidth_hz", r.max_bandwidth_hz},
-                {"candidates", c},
-                {"design_written", o.write_design.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.write_design)},
-                {"warnings", r.warnings}});
+    print_json(with_design_written(cout_json(d, series, r), o.write_design));
     return;
   }
   std::string out;

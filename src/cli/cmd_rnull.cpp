@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "json_out.hpp"
 #include "gyrochain/designer.hpp"
 #include "gyrochain/error.hpp"
 #include "rated.hpp"
@@ -24,8 +25,6 @@ struct RnullOptions {
   std::string write_design;  // --write-design FILE
   bool json = false;
 };
-
-nlohmann::json opt_json(const std::optional<double>& v) { return nullable(v); }
 
 void run_rnull(const RnullOptions& o) {
   RnullRequest q;
@@ -58,7 +57,7 @@ void run_rnull(const RnullOptions& o) {
     throw InputError(fmt::format("--null-measured: {} is outside the supply range (0, {:g}) V",
                                  o.null_measured, p.supply_v));
   q.force = o.force;
-  const RnullDesign r = with_flag_names({{"range_dps", "--range"}}, [&] {
+  RnullDesign r = with_flag_names({{"range_dps", "--range"}}, [&] {
     try {
       return design_rnull(d, q);
     } catch (const InputError& e) {
@@ -68,30 +67,14 @@ void run_rnull(const RnullOptions& o) {
   });
   // Eq. 1.16: the part's rated range at the new ROUT', beside the swing range at RATEOUT.
   const RatedRange rated = rated_range(p, r.rout_eff_ohm, r.range_min_dps, r.range_max_dps);
-  std::vector<std::string> warnings = r.warnings;
+  std::vector<std::string>& warnings = r.warnings;
   if (q.range_min_dps) {
     const std::string w = rated_range_warning(rated, *q.range_min_dps, *q.range_max_dps);
     if (!w.empty()) warnings.push_back(w);
   }
   if (!o.write_design.empty()) write_output(o.write_design, design_json(apply_rnull(d, r)));
   if (o.json) {
-    print_json({{"design", d.name},
-                {"output_node", "rateout"},
-                {"rated_range", rated_json(rated)},
-                {"null_unadjusted_v", r.null_unadjusted_v},
-                {"null_target_v", r.null_target_v},
-                {"rnull_exact_ohm", opt_json(r.rnull_exact_ohm)},
-                {"rnull_to", r.rnull_to ? nlohmann::json(to_string(*r.rnull_to)) : nlohmann::json(nullptr)},
-                {"rnull_e96_ohm", opt_json(r.rnull_e96_ohm)},
-                {"null_result_v", r.null_result_v},
-                {"range_min_dps", r.range_min_dps},
-                {"range_max_dps", r.range_max_dps},
-                {"fits", r.fits},
-                {"rext_needed_ohm", opt_json(r.rext_needed_ohm)},
-                {"rout_eff_ohm", r.rout_eff_ohm},
-                {"sensitivity_v_per_dps", r.sensitivity_v_per_dps},
-                {"design_written", o.write_design.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.write_design)},
-                {"warnings", warnings}});
+    print_json(with_design_written(rnull_json(d, r), o.write_design));
     return;
   }
   std::string out;

@@ -117,4 +117,9 @@ void print(std::string_view text) {
 
 void print_json(const nlohmann::json& j) { print(j.dump(2) + "\n"); }
 
+nlohmann::json with_design_written(nlohmann::json j, const std::string& path) {
+  j["design_written"] = path.empty() ? nlohmann::json(nullptr) : nlohmann::json(path);
+  return j;
+}
+
 }  // namespace gyrochain::cli

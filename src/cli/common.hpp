@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "present/json_out.hpp"
 #include "gyrochain/design.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/units.hpp"
@@ -71,9 +72,10 @@ void print(std::string_view text);
 /// Print a JSON object (indented, one trailing newline).
 void print_json(const nlohmann::json& j);
 
-/// null for an empty optional.
-inline nlohmann::json nullable(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-}
+/// `j` with "design_written": the --write-design path, or null when none was asked for.
+nlohmann::json with_design_written(nlohmann::json j, const std::string& path);
+
+/// null for an empty optional (the presentation layer's).
+using present::nullable;
 
 }  // namespace gyrochain::cli
