@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <Eigen/Eigenvalues>
@@ -34,7 +35,8 @@ Transfer::Transfer(StateSpace ss, Eigen::Index output) : ss_(std::move(ss)), out
   // Condition number of the eigenvector matrix in the 1-norm; a defective A (repeated poles)
   // makes it huge and the modal form inaccurate.
   auto norm1 = [](const Eigen::MatrixXcd& m) { return m.cwiseAbs().colwise().sum().maxCoeff(); };
-  if (norm1(v) * norm1(w) > 1e6) return;
+  modal_condition_ = norm1(v) * norm1(w);
+  if (modal_condition_ > 1e6) return;
   const Eigen::RowVectorXcd cv = ss_.c.row(out_).cast<cd>() * v;
   const Eigen::VectorXcd wb = w * ss_.b.col(1).cast<cd>();
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -44,48 +46,57 @@ Transfer::Transfer(StateSpace ss, Eigen::Index output) : ss_(std::move(ss)), out
   modal_ = true;
 }
 
-void Transfer::response_and_derivative(double f_hz, cd& h, cd& dh) const {
-  const Eigen::Index n = ss_.order();
-  const cd s(0.0, two_pi * f_hz);
-  if (modal_) {  // Eq. 2.9
+// Eq. 2.9a: (sI - A) x = B by LU at one frequency, with the derivative from a second solve.
+void Transfer::solve_direct(double f_hz, cd& h, cd* dh) const {
+  if (ss_.order() == 0) {
     h = ss_.d(out_, 1);
-    dh = 0.0;
-    for (std::size_t i = 0; i < modal_poles_.size(); ++i) {
-      const cd d = s - modal_poles_[i];
-      const double inv = 1.0 / std::norm(d);  // 1/d = conj(d)/|d|^2, without __divdc3's rescaling
-      const cd q(d.real() * inv, -d.imag() * inv);
-      h += modal_residues_[i] * q;
-      dh -= modal_residues_[i] * q * q;
-    }
-    return;
-  }
-  if (n == 0) {
-    h = ss_.d(out_, 1);
-    dh = 0.0;
+    if (dh) *dh = 0.0;
     return;
   }
   Eigen::MatrixXcd m = -ss_.a.cast<cd>();
-  m.diagonal().array() += s;
+  m.diagonal().array() += cd(0.0, two_pi * f_hz);
   Eigen::PartialPivLU<Eigen::MatrixXcd> lu(m);
   const Eigen::VectorXcd x1 = lu.solve(ss_.b.col(1).cast<cd>());
-  const Eigen::VectorXcd x2 = lu.solve(x1);
   h = (ss_.c.row(out_).cast<cd>() * x1)(0) + ss_.d(out_, 1);
-  dh = -(ss_.c.row(out_).cast<cd>() * x2)(0);
+  if (dh) *dh = -(ss_.c.row(out_).cast<cd>() * lu.solve(x1))(0);
+}
+
+// Eq. 2.9: the modal sum, trusted only while its rounding bound, eps cond1(V) sum|r_i/(s - p_i)|_1,
+// stays below modal_tolerance of |H| (and of |dH/ds| for the derivative). Deep in the stop band the
+// terms cancel to a small H, and the direct solve, which does not cancel, takes over.
+bool Transfer::modal_sum(double f_hz, cd& h, cd* dh) const {
+  constexpr double modal_tolerance = 1e-13;
+  const cd s(0.0, two_pi * f_hz);
+  h = ss_.d(out_, 1);
+  cd dh_sum = 0.0;
+  auto l1 = [](cd z) { return std::fabs(z.real()) + std::fabs(z.imag()); };  // |z| <= l1 <= sqrt(2)|z|
+  double h_terms = l1(h), dh_terms = 0.0;
+  for (std::size_t i = 0; i < modal_poles_.size(); ++i) {
+    const cd d = s - modal_poles_[i];
+    const double inv = 1.0 / std::norm(d);  // 1/d = conj(d)/|d|^2, without __divdc3's rescaling
+    const cd q(d.real() * inv, -d.imag() * inv);
+    const cd term = modal_residues_[i] * q;
+    h += term;
+    dh_sum -= term * q;
+    h_terms += l1(term);
+    dh_terms += l1(term * q);
+  }
+  const double bound = std::numeric_limits<double>::epsilon() * modal_condition_;
+  if (dh) *dh = dh_sum;
+  return bound * h_terms <= modal_tolerance * std::abs(h) &&
+         (!dh || bound * dh_terms <= modal_tolerance * std::abs(dh_sum));
+}
+
+void Transfer::response_and_derivative(double f_hz, cd& h, cd& dh) const {
+  if (modal_ && modal_sum(f_hz, h, &dh)) return;
+  solve_direct(f_hz, h, &dh);
 }
 
 cd Transfer::response(double f_hz) const {
-  const Eigen::Index n = ss_.order();
-  if (modal_) {
-    cd h, dh;
-    response_and_derivative(f_hz, h, dh);
-    return h;
-  }
-  if (n == 0) return ss_.d(out_, 1);
-  const cd s(0.0, two_pi * f_hz);
-  Eigen::MatrixXcd m = -ss_.a.cast<cd>();
-  m.diagonal().array() += s;
-  const Eigen::VectorXcd x = m.partialPivLu().solve(ss_.b.col(1).cast<cd>());
-  return (ss_.c.row(out_).cast<cd>() * x)(0) + ss_.d(out_, 1);
+  cd h;
+  if (modal_ && modal_sum(f_hz, h, nullptr)) return h;
+  solve_direct(f_hz, h, nullptr);
+  return h;
 }
 
 double Transfer::dc_gain() const {

@@ -269,7 +269,7 @@ TEST_CASE("netlist solver against ngspice on every shipped design", "[transfer][
     const std::string deck = tmp.file("deck.cir"), data = tmp.file("ac.txt");
     std::string out;
     REQUIRE(gyrochain::test::run_command(std::string(GYROCHAIN_CLI) + " spice " + path +
-                                             " --ac 0.1:10k:20 --wrdata " + data + " --out " + deck,
+                                             " --ac 0.1:1e9:10 --wrdata " + data + " --out " + deck,
                                          out) == 0);
     REQUIRE(gyrochain::test::run_command("ngspice -b " + deck + " >/dev/null 2>&1", out) == 0);
     std::ifstream in(data);
@@ -277,17 +277,21 @@ TEST_CASE("netlist solver against ngspice on every shipped design", "[transfer][
     std::getline(in, header);
     const Transfer tf(chain_state_space(load_design(path)));
     int rows = 0;
-    double worst_gain = 0.0, worst_phase = 0.0;
+    double worst = 0.0, worst_at_hz = 0.0, deepest_db = 0.0;
     double f = 0.0, re = 0.0, im = 0.0;
     while (in >> f >> re >> im) {
       ++rows;
       const std::complex<double> hs(re, im), h = tf.response(f);
-      worst_gain = std::max(worst_gain, std::fabs(std::abs(hs) / std::abs(h) - 1.0));
-      worst_phase = std::max(worst_phase, std::fabs(to_deg(std::arg(hs / h))));
+      const double e = std::abs(hs / h - 1.0);  // complex relative error: gain and phase at once
+      if (e > worst) worst = e, worst_at_hz = f;
+      deepest_db = std::min(deepest_db, 20.0 * std::log10(std::abs(h) / std::fabs(tf.dc_gain())));
     }
+    // 0.1 Hz to 1 GHz, 10 a decade: every design reaches -250 dB there, most -300 dB (issue 14
+    // item 3). The deck's VCVS gain of 1e12 leaves about 1e-11; 1e-9 is the issue's bound.
+    INFO("worst " << worst << " at " << worst_at_hz << " Hz; deepest " << deepest_db << " dB");
     CHECK(rows == 101);
-    CHECK(worst_gain < 1e-6);
-    CHECK(worst_phase < 1e-3);
+    CHECK(worst < 1e-9);
+    CHECK(deepest_db < -250.0);
   }
 }
 
@@ -355,4 +359,31 @@ TEST_CASE("the phase from DC is 0 at DC and differs from the phase by the sign o
   }
   const Transfer ac(chain_state_space(load_design(source_path("tests/data/adxrs150_ac_coupled.json"))));
   CHECK_THROWS_AS(phase_from_dc_deg(ac, 10.0), InputError);
+}
+
+TEST_CASE("the response keeps its digits deep in the stop band: the two-pole chain's closed form to -277 dB (Eq. 2.9a)",
+          "[transfer]") {
+  // designs/adxrs150.json is the bare chain: H = S/((1 + jf/f_mid)(1 + jf/f_out)) exactly
+  // (Eqs. 1.5, 1.6). The modal sum alone lost digits as |H| fell (6.8e-10 at 1 GHz, 5e-2 at
+  // 1e8 Hz on the Sallen-Key design); the guarded sum and the direct solve keep ~1e-15.
+  const Design d = load_design(source_path("designs/adxrs150.json"));
+  const ClosedForm cf = closed_form(d);
+  const Transfer tf(chain_state_space(d));
+  double worst = 0.0;
+  for (double f = 0.1; f < 1.01e9; f *= std::pow(10.0, 0.1)) {
+    const std::complex<double> j(0.0, 1.0);
+    const std::complex<double> h = cf.sensitivity_v_per_dps / ((1.0 + j * f / cf.f_mid_hz) * (1.0 + j * f / cf.f_out_hz));
+    worst = std::max(worst, std::abs(tf.response(f) / h - 1.0));
+  }
+  CHECK(worst < 1e-13);
+  // The derivative's path too: the group delay of two real poles, sum of tau/(1 + (w tau)^2).
+  for (double f : {1.0, 1e3, 1e6, 1e9}) {
+    const double w = 2.0 * std::acos(-1.0) * f;
+    double gd = 0.0;
+    for (double fp : {cf.f_mid_hz, cf.f_out_hz}) {
+      const double tau = 1.0 / (2.0 * std::acos(-1.0) * fp);
+      gd += tau / (1.0 + w * tau * w * tau);
+    }
+    CHECK(tf.group_delay_s(f) == Approx(gd).epsilon(1e-12));
+  }
 }

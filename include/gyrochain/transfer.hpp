@@ -55,10 +55,15 @@ class Transfer {
  private:
   StateSpace ss_;
   Eigen::Index out_;
-  // Modal form H(s) = D + sum r_i/(s - p_i), used when A's eigenvectors are well conditioned
-  // (Eq. 2.9); otherwise each evaluation solves (sI - A) x = B directly.
+  // Modal form H(s) = D + sum r_i/(s - p_i), used when A's eigenvectors are well conditioned and
+  // the sum does not cancel (Eq. 2.9); otherwise each evaluation solves (sI - A) x = B directly
+  // (Eq. 2.9a).
   bool modal_ = false;
+  double modal_condition_ = 0.0;  // cond1(V) of the eigenvector matrix
   std::vector<std::complex<double>> modal_poles_, modal_residues_;
+  // dh may be null when only H is wanted.
+  bool modal_sum(double f_hz, std::complex<double>& h, std::complex<double>* dh) const;
+  void solve_direct(double f_hz, std::complex<double>& h, std::complex<double>* dh) const;
 };
 
 /// One point of a frequency sweep.
