@@ -11,6 +11,7 @@
 
 #include "gyrochain/error.hpp"
 #include "gyrochain/profile.hpp"
+#include "gyrochain/units.hpp"
 
 namespace gyrochain {
 
@@ -70,19 +71,21 @@ ReportStep step(const Design& d, const ChainSummary& s) {
   return r;
 }
 
-// The rate-table schedule simulated at 1000 Hz: the readings, their source and the warnings.
+// The rate-table schedule simulated at 1000 Hz (or the ADC's multiple, or --fs): the readings,
+// their source and the warnings.
 void simulate_schedule(const Design& d, const Profile& profile, const ReportOptions& o, Report& r) {
   progress(o, "simulating the rate-table experiment " + profile.name);
   SimulationOptions so;
   so.seed = o.seed;
-  so.sample_rate_hz = 1000.0;
+  so.sample_rate_hz = o.sample_rate_hz > 0.0 ? o.sample_rate_hz : report_sample_rate_hz(d, 1000.0);
   SimulationResult sim = simulate(d, profile, so);
+  r.schedule_sample_rate_hz = so.sample_rate_hz;
   if (sim.readings.empty())
     throw InputError("profile", profile.name + " is not a rate-table schedule (no readings)");
   r.profile_name = profile.name;
   r.readings = Readings{o.readings_origin, sim.readings};
-  r.data_source = fmt::format("simulated: profile {}, seed {}, {} readings ({})", profile.name, o.seed,
-                              sim.readings.size(), std::filesystem::path(o.readings_origin).filename().string());
+  r.data_source = fmt::format("simulated: profile {} at {:g} Hz, seed {}, {} readings ({})", profile.name,
+                              so.sample_rate_hz, o.seed, sim.readings.size(), std::filesystem::path(o.readings_origin).filename().string());
   r.simulated_readings = std::move(sim.readings);
   for (const auto& w : sim.warnings) r.warnings.push_back("simulation: " + w);
 }
@@ -104,14 +107,15 @@ ReportCalibrationSeries calibration_series(const Calibration& cal) {
   return c;
 }
 
-// A zero-rate record, 2000 s at 100 Hz, long enough for the bias floor to show on the curve.
-ReportAllan allan(const Design& d, const ChainSummary& s, std::uint64_t seed) {
+// A zero-rate record, 2000 s at 100 Hz (or the ADC's multiple, or --fs), long enough for the bias
+// floor to show on the curve.
+ReportAllan allan(const Design& d, const ChainSummary& s, std::uint64_t seed, double fs_hz) {
   ReportAllan a;
   Profile still = constant_profile(0.0, 2000.0);
   still.name = "zero_rate_record";
   SimulationOptions so;
   so.seed = seed;
-  so.sample_rate_hz = 100.0;
+  so.sample_rate_hz = fs_hz > 0.0 ? fs_hz : report_sample_rate_hz(d, 100.0);
   const SimulationResult rec = simulate(d, still, so);
   // Output to rate with the design's null and sensitivity (the inverse of Eq. 1.9's form).
   std::vector<double> rate(rec.trace.output_v.size());
@@ -120,7 +124,7 @@ ReportAllan allan(const Design& d, const ChainSummary& s, std::uint64_t seed) {
   a.duration_s = still.duration_s;
   a.sample_rate_hz = so.sample_rate_hz;
   a.seed = so.seed;
-  a.record = fmt::format("simulated zero-rate record, {} s at {} Hz, seed {}", a.duration_s, a.sample_rate_hz, a.seed);
+  a.record = fmt::format("simulated zero-rate record, {:g} s at {:g} Hz, seed {}", a.duration_s, a.sample_rate_hz, a.seed);
   return a;
 }
 
@@ -129,6 +133,19 @@ ReportAllan allan(const Design& d, const ChainSummary& s, std::uint64_t seed) {
 void check_report_options(const ReportOptions& o) {
   if (o.trials < 100 || o.trials > 10'000'000)
     throw InputError("trials", "must be in [100, 10000000], got " + std::to_string(o.trials));
+  // 0 picks the rate; the ceiling keeps the 2000 s zero-rate record within memory (2e9 samples).
+  if (!(o.sample_rate_hz >= 0.0) || !(o.sample_rate_hz <= 1e6))
+    throw InputError("sample_rate_hz", "must be in (0, 1e6] Hz, or 0 to choose it from the design, got " +
+                                           format_shortest(o.sample_rate_hz));
+}
+
+double report_sample_rate_hz(const Design& d, double floor_hz) {
+  if (!(floor_hz > 0.0) || !std::isfinite(floor_hz))
+    throw InputError("floor_hz", "must be > 0 Hz and finite, got " + format_shortest(floor_hz));
+  if (!d.simulation.adc) return floor_hz;
+  const double adc_hz = d.simulation.adc->sample_rate_hz;
+  // The 1e-9 guard keeps a floor that is already a multiple (1000 over 500) from rounding up.
+  return adc_hz * std::max(1.0, std::ceil(floor_hz / adc_hz - 1e-9));
 }
 
 Report build_report(const Design& d, const ReportOptions& o) {
@@ -165,7 +182,7 @@ Report build_report(const Design& d, const ReportOptions& o) {
 
   if (r.data_simulated) {
     progress(o, "simulating a zero-rate record for the Allan deviation");
-    r.allan = allan(d, r.summary, o.seed + 1);
+    r.allan = allan(d, r.summary, o.seed + 1, o.sample_rate_hz);
   } else {
     r.warnings.push_back("Allan deviation: not computed: the measured readings are not a continuous record "
                          "(use `gyrochain allan` on a zero-rate recording).");

@@ -1,6 +1,20 @@
 # CLI tests of `gyrochain report` and the browser test of its HTML.
 gyrochain_cli_test(report.adxrs150 0 "^report: .*/report\\.html$"
   ARGS report designs/adxrs150.json --trials 1000 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/report_adxrs150)
+# Every shipped design gives a report (the ADC design's simulations run at its 1 kHz).
+file(GLOB GYROCHAIN_SHIPPED_DESIGNS RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/designs/*.json)
+foreach(design ${GYROCHAIN_SHIPPED_DESIGNS})
+  get_filename_component(stem ${design} NAME_WE)
+  gyrochain_cli_test(report.shipped.${stem} 0 "^report: .*/report_shipped_${stem}/report\\.html$"
+    ARGS report ${design} --trials 100 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/report_shipped_${stem})
+endforeach()
+gyrochain_cli_test(report.fs_not_adc_multiple 2
+  "--fs: the sample rate (1500 Hz) must be a whole multiple of the ADC rate (1000 Hz)" FIXED
+  NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/report_fs_bad
+  ARGS report designs/adxrs150_adc.json --fs 1500 --trials 100 --out ${CMAKE_CURRENT_BINARY_DIR}/report_fs_bad)
+gyrochain_cli_test(report.fs_zero 2 "--fs: must be > 0 Hz, got \"0\"" FIXED
+  NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/report_fs_zero
+  ARGS report designs/adxrs150.json --fs 0 --out ${CMAKE_CURRENT_BINARY_DIR}/report_fs_zero)
 gyrochain_cli_test(report.measured_data 0 "^report: .*/report\\.html$"
   ARGS report designs/adxrs150.json --data tests/data/calibrate_small.csv --trials 1000 --quiet
        --out ${CMAKE_CURRENT_BINARY_DIR}/report_measured)

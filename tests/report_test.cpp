@@ -136,7 +136,8 @@ TEST_CASE("report: simulated readings and their calibration equal simulate and c
   const SimulationResult sim = simulate(adxrs150(), load_profile(simulated_options().profile_path), so);
   REQUIRE(r.simulated_readings.size() == sim.readings.size());
   for (std::size_t i = 0; i < sim.readings.size(); ++i) CHECK(r.simulated_readings[i].output_v == sim.readings[i].output_v);
-  CHECK(r.data_source == "simulated: profile paper_table1, seed 3, " + std::to_string(sim.readings.size()) +
+  CHECK(r.schedule_sample_rate_hz == 1000.0);
+  CHECK(r.data_source == "simulated: profile paper_table1 at 1000 Hz, seed 3, " + std::to_string(sim.readings.size()) +
                              " readings (readings.csv)");
 
   CalibrationOptions copt;
@@ -263,6 +264,43 @@ TEST_CASE("report: bad options name the parameter or the file", "[report]") {
     CHECK(e.parameter() == "profile");
     CHECK_THAT(e.detail(), Catch::Contains("is not a rate-table schedule"));
   }
+}
+
+TEST_CASE("report: the simulation rate is a whole multiple of the ADC's rate", "[report]") {
+  // No ADC: the floor itself.
+  CHECK(report_sample_rate_hz(adxrs150(), 1000.0) == 1000.0);
+  CHECK(report_sample_rate_hz(adxrs150(), 100.0) == 100.0);
+  // The shipped ADC design converts at 1 kHz.
+  const Design adc = load_design(source_path("designs/adxrs150_adc.json"));
+  REQUIRE(adc.simulation.adc);
+  REQUIRE(adc.simulation.adc->sample_rate_hz == 1000.0);
+  CHECK(report_sample_rate_hz(adc, 100.0) == 1000.0);
+  CHECK(report_sample_rate_hz(adc, 1000.0) == 1000.0);
+  CHECK(report_sample_rate_hz(adc, 1500.0) == 2000.0);
+  CHECK(report_sample_rate_hz(adc, 3000.0) == 3000.0);
+  CHECK_THROWS_AS(report_sample_rate_hz(adc, 0.0), InputError);
+  CHECK_THROWS_AS(report_sample_rate_hz(adc, std::nan("")), InputError);
+
+  // The whole report of the ADC design: both simulations at the ADC's rate.
+  ReportOptions o = simulated_options();
+  o.trials = 100;
+  const Report r = build_report(adc, o);
+  CHECK(r.schedule_sample_rate_hz == 1000.0);
+  REQUIRE(r.allan);
+  CHECK(r.allan->sample_rate_hz == 1000.0);
+  CHECK(r.allan->record == "simulated zero-rate record, 2000 s at 1000 Hz, seed 4");
+
+  // --fs: a rate that is not a multiple of the ADC's is simulate's error, naming sample_rate_hz.
+  o.sample_rate_hz = 1500.0;
+  try {
+    build_report(adc, o);
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(e.parameter() == "sample_rate_hz");
+    CHECK_THAT(e.detail(), Catch::Contains("whole multiple of the ADC rate (1000 Hz)"));
+  }
+  o.sample_rate_hz = -1.0;
+  CHECK_THROWS_AS(check_report_options(o), InputError);
 }
 
 TEST_CASE("report: progress names each stage in order", "[report]") {

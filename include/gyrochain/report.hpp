@@ -20,21 +20,33 @@
 namespace gyrochain {
 
 /// What a report is built from. With data_path empty the calibration data are simulated: the
-/// rate-table schedule of profile_path run at 1000 Hz, and a zero-rate record for the Allan curve.
+/// rate-table schedule of profile_path, and a zero-rate record for the Allan curve, at the rates
+/// report_sample_rate_hz gives.
 struct ReportOptions {
   std::string data_path;     ///< measured readings CSV (read_readings_csv); empty: simulate
   std::string profile_path;  ///< rate-table schedule to simulate; required when data_path is empty
   std::uint64_t seed = 1;    ///< seed of the schedule run (the zero-rate record uses seed + 1) and the Monte Carlo
   long long trials = 20000;  ///< Monte Carlo trials, in [100, 10000000]
+  /// fs of both simulations (Hz); 0: report_sample_rate_hz(design, 1000) for the schedule and
+  /// report_sample_rate_hz(design, 100) for the zero-rate record. With an ADC it must be a whole
+  /// multiple of the ADC's rate (simulate checks it, naming "sample_rate_hz").
+  double sample_rate_hz = 0.0;
   /// How the simulated readings are named in messages (the file a front end writes them to).
   std::string readings_origin = "readings.csv";
   /// Called with a short description before each stage (for a progress display); may be empty.
   std::function<void(const std::string&)> progress;
 };
 
-/// Check the options that need no file: trials.
-/// @throws InputError("trials", ...) when trials is outside [100, 10000000].
+/// Check the options that need no file: trials and the sample rate.
+/// @throws InputError("trials", ...) when trials is outside [100, 10000000];
+///         InputError("sample_rate_hz", ...) when it is negative, not finite or above 1e6 Hz.
 void check_report_options(const ReportOptions& options);
+
+/// The simulation rate the report picks for a design (Hz): floor_hz when the design has no ADC,
+/// else the smallest whole multiple of the ADC's sample rate that is at least floor_hz (the ADC
+/// converts every m-th sample, so the run's rate must be a multiple of it).
+/// @throws InputError("floor_hz", ...) unless floor_hz is positive and finite.
+double report_sample_rate_hz(const Design& design, double floor_hz);
 
 /// The frequency response: a sweep and the gain at a few spot frequencies.
 struct ReportResponse {
@@ -89,6 +101,7 @@ struct Report {
   bool data_simulated = false;  ///< the calibration data come from a simulation
   std::string data_source;      ///< where they come from, in words
   std::string profile_name;     ///< name of the simulated schedule (empty for measured data)
+  double schedule_sample_rate_hz = 0.0;  ///< fs of the schedule's run (Hz; 0 for measured data)
   std::vector<Reading> simulated_readings;  ///< the schedule's readings (empty for measured data)
   Readings readings;            ///< what the calibration was fitted to
   Calibration calibration;      ///< calibrate(readings) with the design's null as fallback

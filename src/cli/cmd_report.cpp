@@ -41,6 +41,7 @@ struct CliReportOptions {
   std::string profile;
   std::uint64_t seed = 1;
   long long trials = 20000;
+  std::string fs;
   bool quiet = false;
   std::string out;
 };
@@ -531,6 +532,10 @@ void run_report(const CliReportOptions& o) {
   ReportOptions ro;
   ro.seed = o.seed;
   ro.trials = o.trials;
+  if (!o.fs.empty()) {
+    ro.sample_rate_hz = option_value("--fs", o.fs, Unit::hertz);
+    if (!(ro.sample_rate_hz > 0.0)) throw InputError("--fs: must be > 0 Hz, got \"" + o.fs + "\"");
+  }
   with_flag_names(flags, [&] { check_report_options(ro); });
   const Progress progress(o.quiet);
   ro.progress = [&progress](const std::string& what) { progress.step(what); };
@@ -568,6 +573,9 @@ void setup_report(CLI::App& app) {
   sub->add_option("--profile", opt->profile, "Rate-table profile to simulate (default: profiles/paper_table1.json)");
   sub->add_option("--seed", opt->seed, "Seed of the simulations and the Monte Carlo")->capture_default_str();
   sub->add_option("--trials", opt->trials, "Monte Carlo trials")->capture_default_str();
+  sub->add_option("--fs", opt->fs,
+                  "Sample rate of the simulations (Hz; default 1000 for the schedule and 100 for the zero-rate "
+                  "record, or the smallest whole multiple of the ADC's rate at least that)");
   sub->add_flag("--quiet", opt->quiet, "No progress on stderr");
   sub->add_option("--out", opt->out, "Report directory (replaced if it exists)")->required();
   sub->callback([opt] { run_report(*opt); });
