@@ -164,6 +164,7 @@ Report build_report(const Design& d, const ReportOptions& o) {
   Report r;
   progress(o, "chain summary and frequency response");
   r.summary = summarize(d);
+  r.bom = bill_of_materials(d);
   r.response = response(d, r.summary);
   progress(o, "step response");
   r.step = step(d, r.summary);

@@ -5,7 +5,7 @@ import json, os, sys
 
 d = sys.argv[1]
 r = json.load(open(os.path.join(d, "report.json")))
-for key in ("info", "response", "step", "calibration", "allan", "tolerance", "figures", "data_source"):
+for key in ("info", "response", "step", "bill_of_materials", "calibration", "allan", "tolerance", "figures", "data_source"):
     assert key in r and r[key] is not None, f"report.json lacks {key}"
 assert abs(r["info"]["sensitivity_v_per_dps"] - 0.0125) < 1e-12, r["info"]["sensitivity_v_per_dps"]
 assert r["data_simulated"] is True
@@ -22,4 +22,14 @@ for f in r["figures"]:
         assert os.path.getsize(p) > 100, f"{p} is empty"
 html = open(os.path.join(d, "report.html")).read()
 assert "simulated" in html and html.count("<figure") == len(r["figures"])
+# The bill of materials: report.json's lines, each a row of the HTML's table with its value.
+bom = r["bill_of_materials"]
+refs = [b["ref"] for b in bom]
+assert "COUT" in refs and "CMID" in refs, refs
+assert '<h2 id="bom">' in html
+table = html[html.index('<table class="bom">'):]
+table = table[:table.index("</table>")]
+assert table.count("<tr>") == len(bom) + 1, table
+for b in bom:
+    assert f'<td class="l">{b["ref"]}</td>' in table and b["value_text"] in table, b
 print(f"report ok: {len(names)} figures, {cal['readings']} readings")

@@ -9,6 +9,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "gyrochain/bom.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/profile.hpp"
 #include "gyrochain/report.hpp"
@@ -263,6 +264,19 @@ TEST_CASE("report: bad options name the parameter or the file", "[report]") {
   } catch (const InputError& e) {
     CHECK(e.parameter() == "profile");
     CHECK_THAT(e.detail(), Catch::Contains("is not a rate-table schedule"));
+  }
+}
+
+TEST_CASE("report: the bill of materials is bill_of_materials's", "[report]") {
+  const Report& r = simulated_report();
+  const std::vector<BomLine> want = bill_of_materials(adxrs150());
+  REQUIRE(r.bom.size() == want.size());
+  REQUIRE(want.size() >= 3);  // the gyro, CMID, COUT at least
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    CHECK(r.bom[i].ref == want[i].ref);
+    CHECK(r.bom[i].value == want[i].value);
+    CHECK(r.bom[i].value_text == want[i].value_text);
+    CHECK(r.bom[i].tolerance == want[i].tolerance);
   }
 }
 

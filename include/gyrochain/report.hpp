@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gyrochain/allan.hpp"
+#include "gyrochain/bom.hpp"
 #include "gyrochain/calibrate.hpp"
 #include "gyrochain/design.hpp"
 #include "gyrochain/simulate.hpp"
@@ -96,6 +97,7 @@ struct ReportHistogram {
 /// Everything a report shows.
 struct Report {
   ChainSummary summary;  ///< summarize(design)
+  std::vector<BomLine> bom;  ///< bill_of_materials(design)
   ReportResponse response;
   ReportStep step;
   bool data_simulated = false;  ///< the calibration data come from a simulation

@@ -12,6 +12,7 @@
 #include "gyrochain/requirements.hpp"
 #include "gyrochain/synthesis.hpp"
 #include "gyrochain/units.hpp"
+#include "json_out.hpp"
 
 namespace gyrochain::cli {
 
@@ -35,10 +36,6 @@ nlohmann::json synthesis_json(const Requirements& req, const Synthesis& s, const
   for (const auto& r : s.check.rows)
     rows.push_back({{"key", r.key}, {"requirement", r.requirement}, {"target", r.target}, {"achieved", r.achieved},
                     {"margin", r.margin}, {"pass", r.pass}});
-  nlohmann::json lines = nlohmann::json::array();
-  for (const auto& b : bom)
-    lines.push_back({{"ref", b.ref}, {"kind", b.kind}, {"value", b.value}, {"value_text", b.value_text},
-                     {"tolerance_percent", b.tolerance * 100.0}, {"series", b.series}, {"role", b.role}});
   std::vector<std::string> warnings = s.warnings;
   warnings.insert(warnings.end(), s.check.warnings.begin(), s.check.warnings.end());
   return {{"requirements_file", req.file},
@@ -56,7 +53,7 @@ nlohmann::json synthesis_json(const Requirements& req, const Synthesis& s, const
             {"trials", s.check.yield_trials},
             {"seed", s.check.yield_seed}}},
           {"pass", s.check.pass},
-          {"bill_of_materials", lines},
+          {"bill_of_materials", present::bom_json(bom)},
           {"warnings", warnings}};
 }
 

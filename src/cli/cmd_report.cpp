@@ -26,6 +26,7 @@
 #include "gyrochain/noise.hpp"
 #include "gyrochain/report.hpp"
 #include "json_out.hpp"
+#include "report_sections.hpp"
 
 namespace gyrochain::cli {
 
@@ -111,20 +112,6 @@ std::string gp_header(const std::string& name, int width = 900, int height = 560
 std::string gq(const std::string& s) {
   std::string out;
   for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out;
-}
-
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
   return out;
 }
 
@@ -388,6 +375,7 @@ json report_json(const Design& d, const Report& r, const Output& out) {
   report["info"] = info_json(d, r.summary);
   report["response"] = response_json(r);
   report["step"] = step_json(d, r.step.metrics);
+  report["bill_of_materials"] = present::bom_json(r.bom);
   report["data_source"] = r.data_source;
   report["data_simulated"] = r.data_simulated;
   report["calibration"] = calibration_json(r.calibration);
@@ -439,6 +427,7 @@ std::string report_html(const Design& d, const Report& r, const std::string& fig
                                   d.part.noise_density_dps_per_rthz, *s.noise_bandwidth_hz));
   h += "</table>\n";
   for (const auto& w : s.warnings) h += "<p class=\"warn\">Warning: " + html_escape(w) + "</p>\n";
+  h += bom_html(r.bom);
   h += "<h2>Calibration</h2>\n<p>Voltages are measured from the null, " + fmt::format("{:.6g} V", cal.null_v) +
        " (" + html_escape(cal.null_source) + "). Per-rate mean sensitivity (paper Table 1):</p>\n<table>\n"
        "<tr><th>rate (°/s)</th><th>readings</th><th>mean V (V)</th><th>k (mV/(°/s))</th><th>ω = (1000/k)·V</th></tr>\n";

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gyrochain/adc_budget.hpp"
+#include "gyrochain/bom.hpp"
 #include "gyrochain/chain_range.hpp"
 #include "gyrochain/design.hpp"
 #include "gyrochain/designer.hpp"
@@ -57,5 +58,8 @@ nlohmann::json rnull_json(const Design& design, const RnullDesign& result);
 
 /// `gyrochain range --json`; the request gives the REXT tolerance and the calibration file.
 nlohmann::json range_json(const Design& design, const RangeRequest& request, const RangeDesign& result);
+
+/// The bill of materials (`gyrochain design --json`'s and report.json's "bill_of_materials").
+nlohmann::json bom_json(const std::vector<BomLine>& bom);
 
 }  // namespace gyrochain::present

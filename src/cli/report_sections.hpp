@@ -1,0 +1,18 @@
+// The design-review sections of `gyrochain report`'s HTML, each presenting what the library
+// computed (src/report.cpp): the bill of materials.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "gyrochain/bom.hpp"
+
+namespace gyrochain::cli {
+
+/// Text with &, <, > and " escaped for HTML.
+std::string html_escape(const std::string& s);
+
+/// The bill of materials as an HTML section: ref, kind, value, tolerance, series, role.
+std::string bom_html(const std::vector<BomLine>& bom);
+
+}  // namespace gyrochain::cli
