@@ -165,6 +165,14 @@ Report build_report(const Design& d, const ReportOptions& o) {
   progress(o, "chain summary and frequency response");
   r.summary = summarize(d);
   r.bom = bill_of_materials(d);
+  if (d.simulation.adc) {
+    try {
+      r.adc = adc_budget(d, r.summary);
+    } catch (const NumericalError& e) {
+      // A chain that does not roll off has no finite folded noise: the rest of the report stands.
+      r.warnings.push_back(std::string("ADC budget: not computed: ") + e.what());
+    }
+  }
   r.response = response(d, r.summary);
   progress(o, "step response");
   r.step = step(d, r.summary);

@@ -8,6 +8,10 @@ foreach(design ${GYROCHAIN_SHIPPED_DESIGNS})
   gyrochain_cli_test(report.shipped.${stem} 0 "^report: .*/report_shipped_${stem}/report\\.html$"
     ARGS report ${design} --trials 100 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/report_shipped_${stem})
 endforeach()
+# The ADC section of the shipped ADC design, checked against its report.json.
+add_test(NAME report.adc_section
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report_review.py ${CMAKE_CURRENT_BINARY_DIR}/report_shipped_adxrs150_adc adc)
+set_tests_properties(report.adc_section PROPERTIES DEPENDS cli.report.shipped.adxrs150_adc)
 gyrochain_cli_test(report.fs_not_adc_multiple 2
   "--fs: the sample rate (1500 Hz) must be a whole multiple of the ADC rate (1000 Hz)" FIXED
   NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/report_fs_bad

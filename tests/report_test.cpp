@@ -280,6 +280,26 @@ TEST_CASE("report: the bill of materials is bill_of_materials's", "[report]") {
   }
 }
 
+TEST_CASE("report: the ADC section is adc_budget's at the output node", "[report]") {
+  CHECK_FALSE(simulated_report().adc);  // adxrs150.json has no ADC
+  const Design adc = load_design(source_path("designs/adxrs150_adc.json"));
+  ReportOptions o = simulated_options();
+  o.trials = 100;
+  const Report r = build_report(adc, o);
+  REQUIRE(r.adc);
+  const AdcBudget want = adc_budget(adc, summarize(adc));
+  CHECK(r.adc->output_node == "adc");
+  CHECK(r.adc->output_node == adc.output);
+  CHECK(r.adc->lsb_v == want.lsb_v);
+  CHECK(r.adc->lsb_dps == want.lsb_dps);
+  CHECK(r.adc->span_used_percent == want.span_used_percent);
+  CHECK(r.adc->null_codes == want.null_codes);
+  CHECK(r.adc->attenuation_nyquist_db == want.attenuation_nyquist_db);
+  CHECK(r.adc->noise_folded_dps == want.noise_folded_dps);
+  CHECK(r.adc->noise_rms_lsb == want.noise_rms_lsb);
+  CHECK(r.adc->effective_bits == want.effective_bits);
+}
+
 TEST_CASE("report: the simulation rate is a whole multiple of the ADC's rate", "[report]") {
   // No ADC: the floor itself.
   CHECK(report_sample_rate_hz(adxrs150(), 1000.0) == 1000.0);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "gyrochain/adc_budget.hpp"
 #include "gyrochain/allan.hpp"
 #include "gyrochain/bom.hpp"
 #include "gyrochain/calibrate.hpp"
@@ -98,6 +99,9 @@ struct ReportHistogram {
 struct Report {
   ChainSummary summary;  ///< summarize(design)
   std::vector<BomLine> bom;  ///< bill_of_materials(design)
+  /// adc_budget(design, summary) at the output node, for a design with an ADC; empty without an
+  /// ADC, or when the budget cannot be computed (then a warning says why).
+  std::optional<AdcBudget> adc;
   ReportResponse response;
   ReportStep step;
   bool data_simulated = false;  ///< the calibration data come from a simulation

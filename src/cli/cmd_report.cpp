@@ -376,6 +376,7 @@ json report_json(const Design& d, const Report& r, const Output& out) {
   report["response"] = response_json(r);
   report["step"] = step_json(d, r.step.metrics);
   report["bill_of_materials"] = present::bom_json(r.bom);
+  report["adc"] = r.adc ? adc_json(*r.adc) : json(nullptr);
   report["data_source"] = r.data_source;
   report["data_simulated"] = r.data_simulated;
   report["calibration"] = calibration_json(r.calibration);
@@ -428,6 +429,7 @@ std::string report_html(const Design& d, const Report& r, const std::string& fig
   h += "</table>\n";
   for (const auto& w : s.warnings) h += "<p class=\"warn\">Warning: " + html_escape(w) + "</p>\n";
   h += bom_html(r.bom);
+  if (r.adc) h += adc_html(*r.adc);
   h += "<h2>Calibration</h2>\n<p>Voltages are measured from the null, " + fmt::format("{:.6g} V", cal.null_v) +
        " (" + html_escape(cal.null_source) + "). Per-rate mean sensitivity (paper Table 1):</p>\n<table>\n"
        "<tr><th>rate (°/s)</th><th>readings</th><th>mean V (V)</th><th>k (mV/(°/s))</th><th>ω = (1000/k)·V</th></tr>\n";

@@ -42,4 +42,25 @@ std::string bom_html(const std::vector<BomLine>& bom) {
   return h + "</table>\n";
 }
 
+std::string adc_html(const AdcBudget& b) {
+  std::string h = fmt::format("<h2 id=\"adc\">ADC</h2>\n<p>The ADC samples node <code>{}</code>: {} bits over {:g} to "
+                              "{:g} V at {:g} Hz (docs/theory.md Eq. 8.3–8.9).</p>\n<table class=\"adc\">\n",
+                              html_escape(b.output_node), b.adc.bits, b.adc.min_v, b.adc.max_v, b.adc.sample_rate_hz);
+  const auto row = [&h](const char* k, const std::string& v) {
+    h += std::string("<tr><th class=\"l\">") + k + "</th><td>" + v + "</td></tr>\n";
+  };
+  row("node", "<code>" + html_escape(b.output_node) + "</code>");
+  row("LSB", fmt::format("{:.4g} mV = {:.4g} °/s", b.lsb_v * 1e3, b.lsb_dps));
+  row("codes per °/s", fmt::format("{:.4g}", b.codes_per_dps));
+  row("span used by the chain's range", fmt::format("{:.3g} %", b.span_used_percent));
+  row("null", fmt::format("{:.1f} codes", b.null_codes));
+  row(fmt::format("attenuation at fs/2 = {:g} Hz", b.nyquist_hz).c_str(), fmt::format("{:.2f} dB", b.attenuation_nyquist_db));
+  row("noise in band (0 to fs/2)", fmt::format("{:.4g} °/s rms", b.noise_in_band_dps));
+  row("noise above fs/2, folded into the band", fmt::format("{:.4g} °/s rms", b.noise_folded_dps));
+  row("total noise at the ADC", fmt::format("{:.4g} °/s rms = {:.4g} mV rms = {:.3g} LSB rms", b.noise_total_dps,
+                                            b.noise_total_v * 1e3, b.noise_rms_lsb));
+  row("effective resolution", fmt::format("{:.2f} bits", b.effective_bits));
+  return h + "</table>\n";
+}
+
 }  // namespace gyrochain::cli

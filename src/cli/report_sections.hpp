@@ -1,10 +1,11 @@
 // The design-review sections of `gyrochain report`'s HTML, each presenting what the library
-// computed (src/report.cpp): the bill of materials.
+// computed (src/report.cpp): the bill of materials and the ADC budget.
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "gyrochain/adc_budget.hpp"
 #include "gyrochain/bom.hpp"
 
 namespace gyrochain::cli {
@@ -14,5 +15,8 @@ std::string html_escape(const std::string& s);
 
 /// The bill of materials as an HTML section: ref, kind, value, tolerance, series, role.
 std::string bom_html(const std::vector<BomLine>& bom);
+
+/// The ADC budget as an HTML section, naming the node the ADC samples.
+std::string adc_html(const AdcBudget& budget);
 
 }  // namespace gyrochain::cli

@@ -1,0 +1,45 @@
+#!/usr/bin/env python3
+"""Check the design-review sections of a report directory against its own report.json:
+   check_report_review.py DIR adc           the ADC section names the node and shows the budget
+   check_report_review.py DIR requirements  the requirements table has every row with pass/FAIL"""
+import json, os, re, sys
+
+d, what = sys.argv[1], sys.argv[2]
+r = json.load(open(os.path.join(d, "report.json")))
+html = open(os.path.join(d, "report.html")).read()
+
+
+def section(anchor):
+    i = html.index(f'<h2 id="{anchor}">')
+    j = html.find("<h2", i + 1)
+    return html[i:j]
+
+
+if what == "adc":
+    a = r["adc"]
+    assert a is not None, "report.json has no adc"
+    assert a["output_node"] == r["info"]["output_node"], a["output_node"]
+    s = section("adc")
+    assert f'<code>{a["output_node"]}</code>' in s
+    for label, text in (("LSB", f'{a["lsb_v"] * 1e3:.4g} mV = {a["lsb_dps"]:.4g} °/s'),
+                        ("span", f'{a["span_used_percent"]:.3g} %'),
+                        ("null", f'{a["null_codes"]:.1f} codes'),
+                        ("attenuation", f'{a["attenuation_nyquist_db"]:.2f} dB'),
+                        ("folded", f'{a["noise_folded_dps"]:.4g} °/s rms'),
+                        ("rms LSB", f'{a["noise_rms_lsb"]:.3g} LSB rms'),
+                        ("effective", f'{a["effective_bits"]:.2f} bits')):
+        assert text in s, f"ADC section lacks {label}: {text}"
+    print(f'adc ok: node {a["output_node"]}, {a["effective_bits"]:.2f} effective bits')
+else:
+    req = r["requirements"]
+    assert req is not None, "report.json has no requirements"
+    s = section("requirements")
+    rows = re.findall(r'<tr class="(pass|fail)"><td class="l">(.*?)</td>', s)
+    assert len(rows) == len(req["rows"]), (len(rows), len(req["rows"]))
+    for (cls, text), row in zip(rows, req["rows"]):
+        assert cls == ("pass" if row["pass"] else "fail"), row
+        assert text == row["requirement"].replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;"), (text, row)
+    y = req["yield"]
+    assert f'Yield {y["percent"]:.2f} %' in s
+    assert ("Overall: <b>pass</b>" in s) == req["pass"]
+    print(f'requirements ok: {len(rows)} rows, yield {y["percent"]:.2f} %')
