@@ -52,8 +52,8 @@ ReportResponse response(const Design& d, const ChainSummary& s) {
 }
 
 // The step: a rate half the smaller side of the range (at most 100 deg/s) stays inside the output
-// limits; the curve is sampled 20 times faster than the fastest pole and runs long enough to show
-// the settled value.
+// limits; the curve is sampled 20 times faster than the fastest pole and runs three (analytic)
+// settling times, so the transient fills the plot and the settled value still shows.
 ReportStep step(const Design& d, const ChainSummary& s) {
   ReportStep r;
   const double rate = std::min(100.0, 0.5 * std::min(std::fabs(s.range_min_dps), std::fabs(s.range_max_dps)));
@@ -62,7 +62,8 @@ ReportStep step(const Design& d, const ChainSummary& s) {
   r.metrics.output_v = {};
   const double fsim = 20.0 * std::max(1.0, s.poles_hz.empty() ? 1.0 : s.poles_hz.back());
   r.sample_rate_hz = std::min(fsim, 1e5);
-  const double duration = std::max(5.0 * r.metrics.analytic.settling_time_s, 10.0 / s.bandwidth_hz);
+  const double settle = r.metrics.analytic.settling_time_s;
+  const double duration = settle > 0.0 ? 3.0 * settle : 10.0 / s.bandwidth_hz;
   StepComparison curve = step_response(d, rate, r.sample_rate_hz, duration);
   r.time_s = std::move(curve.time_s);
   r.output_v = std::move(curve.output_v);

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Check the design-review sections of a report directory against its own report.json:
    check_report_review.py DIR adc           the ADC section names the node and shows the budget
-   check_report_review.py DIR requirements  the requirements table has every row with pass/FAIL"""
+   check_report_review.py DIR requirements  the requirements table has every row with pass/FAIL
+   check_report_review.py DIR measured      readings given by the user are called measured"""
 import json, os, re, sys
 
 d, what = sys.argv[1], sys.argv[2]
@@ -30,6 +31,12 @@ if what == "adc":
                         ("effective", f'{a["effective_bits"]:.2f} bits')):
         assert text in s, f"ADC section lacks {label}: {text}"
     print(f'adc ok: node {a["output_node"]}, {a["effective_bits"]:.2f} effective bits')
+elif what == "measured":
+    # The user's readings are called measured; the simulated report's wording is not used.
+    assert r["data_simulated"] is False
+    assert "Calibration (measured data)" in html and "not taken on a rate table" not in html
+    assert "title 'measured readings'" in open(os.path.join(d, "fig5_rate_vs_voltage.gp")).read()
+    print("measured ok")
 else:
     req = r["requirements"]
     assert req is not None, "report.json has no requirements"

@@ -38,5 +38,9 @@ add_test(NAME report.contents
           ${CMAKE_CURRENT_BINARY_DIR}/report_adxrs150)
 set_tests_properties(report.contents PROPERTIES DEPENDS cli.report.adxrs150)
 
+add_test(NAME report.measured_wording
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report_review.py ${CMAKE_CURRENT_BINARY_DIR}/report_measured measured)
+set_tests_properties(report.measured_wording PROPERTIES DEPENDS cli.report.measured_data)
+
 add_test(NAME report.browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:gyrochain>)
 set_tests_properties(report.browser PROPERTIES TIMEOUT 300)

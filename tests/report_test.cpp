@@ -113,13 +113,18 @@ TEST_CASE("report: the step figures are step_response's and the curve is its sam
   REQUIRE(n > 100);
   REQUIRE(r.step.rate_dps.size() == n);
   REQUIRE(r.step.output_v.size() == n);
-  const double duration = std::max(5.0 * st.analytic.settling_time_s, 10.0 / s.bandwidth_hz);
+  // The time axis fits the settling: three settling times, the simulated one inside the first half.
+  const double duration = 3.0 * st.analytic.settling_time_s;
   CHECK(n == static_cast<std::size_t>(std::ceil(duration * fs)) + 1);
+  CHECK(r.step.time_s.back() == Approx(duration).margin(1.0 / fs));
+  CHECK(st.simulated.settling_time_s < 0.5 * r.step.time_s.back());
+  CHECK(st.simulated.settling_time_s > 0.2 * r.step.time_s.back());
   CHECK(r.step.time_s[1] == 1.0 / fs);
   CHECK(r.step.rate_dps[0] == 0.0);
   CHECK(r.step.rate_dps[n - 1] == rate);
   CHECK(r.step.output_v[0] == Approx(st.initial_v).epsilon(1e-12));
-  CHECK(r.step.output_v[n - 1] == Approx(st.final_v).epsilon(1e-6));
+  // Settled: within 0.01 % of the step of the final value at the end of the axis.
+  CHECK(std::fabs(r.step.output_v[n - 1] - st.final_v) < 1e-4 * std::fabs(st.final_v - st.initial_v));
 
   // The curve is step_response's own simulation at the curve's rate and length.
   const StepComparison curve = step_response(adxrs150(), rate, fs, duration);

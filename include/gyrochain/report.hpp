@@ -61,7 +61,7 @@ struct ReportStep {
   /// step_response(design, rate_dps) at its default sample rate; its samples are dropped.
   StepComparison metrics;
   double sample_rate_hz = 0.0;  ///< fs of the curve: 20 times the fastest pole (at least 20 Hz), at most 1e5 Hz
-  std::vector<double> time_s;   ///< curve sample times (s), over max(5 settling times, 10/bandwidth)
+  std::vector<double> time_s;   ///< curve sample times (s), over 3 analytic settling times (10/bandwidth if none)
   std::vector<double> rate_dps; ///< input rate (deg/s): 0 at the first sample, the step after
   std::vector<double> output_v; ///< simulated output (V)
 };

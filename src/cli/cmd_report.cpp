@@ -172,13 +172,18 @@ void write_response(Output& out, const Design& d, const Report& r) {
   write_text(out.dir / "bode.csv", c.text());
   std::string gp = gp_header("bode", 900, 640);
   gp += "set logscale x\nset format x '10^{%L}'\nset multiplot layout 2,1\n";
-  // Labels at different heights: f_out and the -3 dB point are often close together.
-  const std::array<std::tuple<std::string, double, double>, 3> marks{
-      {{"f_{mid}", s.f_mid_hz, 0.08}, {"f_{out}", s.f_out_hz, 0.08}, {"f_{-3 dB}", s.bandwidth_hz, 0.55}}};
-  for (const auto& [label, f, y] : marks) {
+  // Labels level, each on its own line (0.1 of the panel, more than a text line): f_out and the
+  // -3 dB point are often close together, and rotated labels at one height overlapped. Each sits
+  // left of its line, in ascending frequency from the bottom, on an opaque box.
+  std::vector<std::pair<double, std::string>> marks{
+      {s.f_mid_hz, "f_{mid}"}, {s.f_out_hz, "f_{out}"}, {s.bandwidth_hz, "f_{-3 dB}"}};
+  std::sort(marks.begin(), marks.end());
+  gp += "set style textbox opaque noborder\n";
+  for (std::size_t i = 0; i < marks.size(); ++i) {
+    const double f = marks[i].first;
     gp += fmt::format("set arrow from {0},graph 0 to {0},graph 1 nohead dt 2 lc rgb '#aa3333'\n", num(f));
-    gp += fmt::format("set label '{} {:.4g} Hz' at {},graph {} rotate by 90 offset -1,0 tc rgb '#aa3333'\n",
-                      gq(label), f, num(f), y);
+    gp += fmt::format("set label '{} {:.4g} Hz' at {},graph {:.2f} right offset -0.5,0 boxed front tc rgb '#aa3333'\n",
+                      gq(marks[i].second), f, num(f), 0.08 + 0.1 * static_cast<double>(i));
   }
   gp += "set ylabel 'gain (dB re 1 V/(°/s))'\nset title 'Magnitude'\n"
         "plot 'bode.csv' using 1:3 with lines lw 2 lc rgb '#1f77b4' title '|H|'\n"
@@ -211,16 +216,23 @@ void write_step(Output& out, const Report& r) {
   Csv c("time_s,rate_dps,output_v");
   for (std::size_t k = 0; k < st.time_s.size(); ++k) c.row({st.time_s[k], st.rate_dps[k], st.output_v[k]});
   write_text(out.dir / "step.csv", c.text());
-  std::string gp = gp_header("step");
-  gp += fmt::format("set xlabel 'time (s)'\nset ylabel 'output (V)'\nset title 'Step 0 → {:g} °/s'\n", rate);
-  gp += fmt::format("set arrow from graph 0,first {0} to graph 1,first {0} nohead dt 2 lc rgb '#888888'\n",
-                    num(st.metrics.final_v));
-  gp += "plot 'step.csv' using 1:3 with lines lw 2 lc rgb '#1f77b4' title 'output (exact FOH simulation)'\n";
-  write_text(out.dir / "step.gp", gp);
   const StepMetrics& m = st.metrics.simulated;
+  // The axis in ms over the curve, which spans three settling times; the 2 % band and the instant
+  // the output enters it for good.
+  const double band = 0.02 * std::fabs(st.metrics.final_v - st.metrics.initial_v);
+  std::string gp = gp_header("step");
+  gp += fmt::format("set xlabel 'time (ms)'\nset ylabel 'output (V)'\nset title 'Step 0 → {:g} °/s'\n", rate);
+  gp += fmt::format("set xrange [0:{}]\nset key bottom right box opaque\n", num(st.time_s.back() * 1e3));
+  for (double y : {st.metrics.final_v - band, st.metrics.final_v + band})
+    gp += fmt::format("set arrow from graph 0,first {0} to graph 1,first {0} nohead dt 2 lc rgb '#888888'\n", num(y));
+  gp += fmt::format("set arrow from {0},graph 0 to {0},graph 1 nohead dt 3 lc rgb '#aa3333'\n"
+                    "set label 'settled (2 %) at {1:.4g} ms' at {0},graph 0.5 offset 0.5,0 tc rgb '#aa3333'\n",
+                    num(m.settling_time_s * 1e3), m.settling_time_s * 1e3);
+  gp += "plot 'step.csv' using ($1*1000):3 with lines lw 2 lc rgb '#1f77b4' title 'output (simulated, exact FOH)'\n";
+  write_text(out.dir / "step.gp", gp);
   out.figures.push_back({"step", "Step response",
                          fmt::format("Output for a rate step 0 → {:g} °/s at t = 0: rise time (10–90 %) {:.4g} ms, "
-                                     "settling (2 %) {:.4g} ms, overshoot {:.3g} %, delay (50 %) {:.4g} ms.",
+                                     "settling (2 %) {:.4g} ms, overshoot {:.3g} %, delay (50 %) {:.4g} ms; simulated, dashed: the ±2 % band.",
                                      rate, m.rise_time_s * 1e3, m.settling_time_s * 1e3, m.overshoot_percent,
                                      m.delay_s * 1e3)});
 }
@@ -245,14 +257,15 @@ void write_calibration(Output& out, const Report& r) {
       "set xlabel 'V, output from the null (V)'\nset ylabel 'ω, reference rate (°/s)'\n"
       "set key top left box opaque\n"
       "set title 'ω = {:.5g} V {:+.4g}   (R² = {:.5f}, n = {})'\n"
-      "plot 'fig5_rate_vs_voltage.csv' using 1:2 with points pt 7 ps 0.6 lc rgb '#1f77b4' title 'readings', \\\n"
+      "plot 'fig5_rate_vs_voltage.csv' using 1:2 with points pt 7 ps 0.6 lc rgb '#1f77b4' title '{} readings', \\\n"
       "     {}*x+({}) with lines lw 2 lc rgb '#d62728' title 'least squares (Eq. 4)'\n",
-      cal.fit.slope, cal.fit.intercept, cal.fit.r2, cal.fit.n, num(cal.fit.slope), num(cal.fit.intercept));
+      cal.fit.slope, cal.fit.intercept, cal.fit.r2, cal.fit.n, r.data_simulated ? "simulated" : "measured",
+      num(cal.fit.slope), num(cal.fit.intercept));
   write_text(out.dir / "fig5_rate_vs_voltage.gp", g5);
   out.figures.push_back({"fig5_rate_vs_voltage", "Rate against output (paper Fig. 5)",
-                         fmt::format("Reference rate against the output measured from the null ({:.6g} V, {}), "
+                         fmt::format("Reference rate against the {} output, taken from the null ({:.6g} V, {}), "
                                      "with the least-squares line ω = {:.5g}·V {:+.4g} (paper Eq. 4); R² = {:.5f}.",
-                                     cal.null_v, cal.null_source, cal.fit.slope, cal.fit.intercept, cal.fit.r2)});
+                                     r.data_simulated ? "simulated" : "measured", cal.null_v, cal.null_source, cal.fit.slope, cal.fit.intercept, cal.fit.r2)});
   std::string g6 = gp_header("fig6_errors");
   g6 += "set xlabel 'reading'\nset ylabel 'rate error (% of reference)'\nset key bottom right box opaque\n"
         "set title 'Rate error of each reading under the three relations'\n"
@@ -264,10 +277,11 @@ void write_calibration(Output& out, const Report& r) {
         "     '' using 1:5 with linespoints pt 9 ps 0.5 title '(c) fitted line (Eq. 4)'\n";
   write_text(out.dir / "fig6_errors.gp", g6);
   out.figures.push_back({"fig6_errors", "Error analysis (paper Fig. 6)",
-                         fmt::format("Rate error of every reading in % of its reference rate, with the ±3 % band. "
+                         fmt::format("Rate error of every {} reading in % of its reference rate, with the ±3 % band. "
                                      "Largest: {:.3g} % with each rate's own k (a), {:.3g} % with the mean k (b), "
                                      "{:.3g} % with the fitted line (c).",
-                                     cal.group_max_percent, cal.mean_max_percent, cal.fit_max_percent)});
+                                     r.data_simulated ? "simulated" : "measured", cal.group_max_percent,
+                                     cal.mean_max_percent, cal.fit_max_percent)});
   std::string gr = gp_header("residuals");
   gr += "set xlabel 'reference rate (°/s)'\nset ylabel 'residual (% of full scale)'\n"
         "set title 'Residuals of V = S·ω + V0'\n"
@@ -409,7 +423,8 @@ std::string report_html(const Design& d, const Report& r, const std::string& fig
        html_escape(d.file) + "</code>. " + html_escape(d.description) + "</p>\n<p>Generated " + today() + ".</p>\n";
   if (r.data_simulated)
     h += "<p class=\"banner\"><b>The calibration data in this report are simulated</b> from the design (" +
-         html_escape(r.data_source) + "), not measured. Pass <code>--data readings.csv</code> for measured data.</p>\n";
+         html_escape(r.data_source) + "), not taken on a rate table. Pass <code>--data readings.csv</code> to use "
+         "readings of your own.</p>\n";
   else
     h += "<p>Calibration data: " + html_escape(r.data_source) + ".</p>\n";
   h += "<h2>The chain</h2>\n<table>\n";
@@ -430,7 +445,8 @@ std::string report_html(const Design& d, const Report& r, const std::string& fig
   for (const auto& w : s.warnings) h += "<p class=\"warn\">Warning: " + html_escape(w) + "</p>\n";
   h += bom_html(r.bom);
   if (r.adc) h += adc_html(*r.adc);
-  h += "<h2>Calibration</h2>\n<p>Voltages are measured from the null, " + fmt::format("{:.6g} V", cal.null_v) +
+  h += std::string("<h2>Calibration (") + (r.data_simulated ? "simulated" : "measured") +
+       " data)</h2>\n<p>Voltages are taken from the null, " + fmt::format("{:.6g} V", cal.null_v) +
        " (" + html_escape(cal.null_source) + "). Per-rate mean sensitivity (paper Table 1):</p>\n<table>\n"
        "<tr><th>rate (°/s)</th><th>readings</th><th>mean V (V)</th><th>k (mV/(°/s))</th><th>ω = (1000/k)·V</th></tr>\n";
   for (const auto& g : cal.groups)
