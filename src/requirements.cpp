@@ -125,27 +125,6 @@ RequirementRow row(std::string key, std::string requirement, double target, doub
   return {std::move(key), std::move(requirement), target, achieved, margin, margin >= 0.0};
 }
 
-// Eq. 9.4: the phase of H(f)/H(0), followed continuously from well below the slowest pole up to
-// f_hz on a log grid of 100 points a decade, so it never wraps by 360 deg.
-double phase_from_dc_deg(const Transfer& tf, double f_hz) {
-  const std::vector<double> pm = tf.pole_magnitudes_hz();
-  const double f0 = 1e-4 * std::min(f_hz, pm.empty() ? f_hz : std::max(pm.front(), 1e-300));
-  const double h0 = tf.dc_gain();
-  const long n = std::max(2L, static_cast<long>(std::ceil(100.0 * std::log10(f_hz / f0))) + 1);
-  double phase = 0.0, last = std::arg(tf.response(f0) / h0);
-  phase = last;
-  for (long i = 1; i < n; ++i) {
-    const double f = f0 * std::pow(f_hz / f0, static_cast<double>(i) / static_cast<double>(n - 1));
-    const double a = std::arg(tf.response(f) / h0);
-    double d = a - last;
-    while (d > std::numbers::pi) d -= 2.0 * std::numbers::pi;
-    while (d < -std::numbers::pi) d += 2.0 * std::numbers::pi;
-    phase += d;
-    last = a;
-  }
-  return phase * 180.0 / std::numbers::pi;
-}
-
 std::string dps_text(double v) { return fmt::format("{:+.4g} deg/s", v); }
 
 // The range, bandwidth and phase rows (Eqs. 9.1-9.4).

@@ -16,11 +16,13 @@ namespace {
 
 struct RnullOptions {
   std::string design;
+  std::vector<std::string> sets;  // --set NAME=VALUE
   std::string range;
   std::string null_target;
   std::string null_measured;
   std::string margin = "0";
   bool force = false;
+  std::string write_design;  // --write-design FILE
   bool json = false;
 };
 
@@ -42,7 +44,8 @@ void run_rnull(const RnullOptions& o) {
   if (!o.null_measured.empty()) q.null_measured_v = option_value("--null-measured", o.null_measured, Unit::volt);
   q.margin_v = option_value("--margin", o.margin, Unit::volt);
   if (q.margin_v < 0.0) throw InputError("--margin: must be >= 0 V, got " + o.margin);
-  const Design d = load_design_arg(o.design);
+  if (!o.write_design.empty()) check_output_path(o.write_design);
+  const Design d = load_design_arg(o.design, o.sets);
   const Part& p = d.part;
   if (2.0 * q.margin_v >= p.output_max_v - p.output_min_v)
     throw InputError(fmt::format("--margin: must be below half the output span ({:g} V), got {}",
@@ -69,8 +72,9 @@ void run_rnull(const RnullOptions& o) {
     const std::string w = rated_range_warning(rated, *q.range_min_dps, *q.range_max_dps);
     if (!w.empty()) warnings.push_back(w);
   }
+  if (!o.write_design.empty()) write_output(o.write_design, design_json(apply_rnull(d, r)));
   if (o.json) {
-    print_json(rnull_json(d, r));
+    print_json(with_design_written(rnull_json(d, r), o.write_design));
     return;
   }
   std::string out;
@@ -90,6 +94,7 @@ void run_rnull(const RnullOptions& o) {
   out += fmt::format("range            {:.5g} to {:+.5g} deg/s\n", r.range_min_dps, r.range_max_dps);
   out += fmt::format("fits             {}\n", r.fits ? "yes" : "no");
   out += rated_lines(rated, 17);
+  if (!o.write_design.empty()) out += "design written   " + o.write_design + "\n";
   for (const auto& w : warnings) out += "warning: " + w + "\n";
   print(out);
 }
@@ -100,6 +105,7 @@ void setup_rnull(CLI::App& app) {
   auto opt = std::make_shared<RnullOptions>();
   CLI::App* sub = app.add_subcommand("rnull", "RNULL (and its rail) for a null target or to centre an asymmetric range");
   sub->add_option("design", opt->design, "Design file (JSON)")->required();
+  add_set_option(sub, opt->sets);
   sub->add_option("--range", opt->range, "Rate range MIN:MAX to centre in the output swing (deg/s); "
                                          "write --range=-50:250 for a negative MIN");
   sub->add_option("--null-target", opt->null_target, "Wanted null (V)");
@@ -108,6 +114,8 @@ void setup_rnull(CLI::App& app) {
   sub->add_option("--margin", opt->margin, "Pull the output limits in by this much (V)")->capture_default_str();
   sub->add_flag("--force", opt->force,
                 "Design a range past the part's limits (ROUT' below ROUT/4, rates past rate_limit_dps) anyway");
+  sub->add_option("--write-design", opt->write_design,
+                  "Save the design with the E96 RNULL on its rail (removed when none is needed) and any E96 REXT needed to FILE");
   sub->add_flag("--json", opt->json, "Print one JSON object");
   sub->callback([opt] { run_rnull(*opt); });
 }
