@@ -5,7 +5,7 @@ import json, os, sys
 
 d = sys.argv[1]
 r = json.load(open(os.path.join(d, "report.json")))
-for key in ("info", "response", "step", "calibration", "allan", "tolerance", "figures", "data_source"):
+for key in ("info", "response", "step", "bill_of_materials", "calibration", "allan", "tolerance", "figures", "data_source"):
     assert key in r and r[key] is not None, f"report.json lacks {key}"
 assert abs(r["info"]["sensitivity_v_per_dps"] - 0.0125) < 1e-12, r["info"]["sensitivity_v_per_dps"]
 assert r["data_simulated"] is True
@@ -22,4 +22,30 @@ for f in r["figures"]:
         assert os.path.getsize(p) > 100, f"{p} is empty"
 html = open(os.path.join(d, "report.html")).read()
 assert "simulated" in html and html.count("<figure") == len(r["figures"])
+# The bill of materials: report.json's lines, each a row of the HTML's table with its value.
+bom = r["bill_of_materials"]
+refs = [b["ref"] for b in bom]
+assert "COUT" in refs and "CMID" in refs, refs
+assert '<h2 id="bom">' in html
+table = html[html.index('<table class="bom">'):]
+table = table[:table.index("</table>")]
+assert table.count("<tr>") == len(bom) + 1, table
+for b in bom:
+    assert f'<td class="l">{b["ref"]}</td>' in table and b["value_text"] in table, b
+# Simulated data are never called measured (the user's readings are, see report_measured).
+assert "measured" not in html.lower(), html[max(0, html.lower().index("measured") - 200):][:400]
+assert "Calibration (simulated data)" in html and "title 'simulated readings'" in open(os.path.join(d, "fig5_rate_vs_voltage.gp")).read()
+# The Bode labels do not overlap: level, one per line, each on its own height a text line apart.
+import re
+labels = [l for l in open(os.path.join(d, "bode.gp")).read().splitlines() if l.startswith("set label")]
+assert len(labels) == 3, labels
+assert not any("rotate" in l for l in labels), labels
+heights = sorted(float(re.search(r"graph ([0-9.]+)", l).group(1)) for l in labels)
+assert all(b - a >= 0.1 - 1e-9 for a, b in zip(heights, heights[1:])), heights
+# The step's time axis fits the settling: it ends at 2 to 4 settling times.
+step = r["step"]
+gp = open(os.path.join(d, "step.gp")).read()
+x_end_ms = float(re.search(r"set xrange \[0:([0-9.e+-]+)\]", gp).group(1))
+settle_ms = step["simulated"]["settling_time_s"] * 1e3
+assert 2.0 * settle_ms < x_end_ms < 4.0 * settle_ms, (settle_ms, x_end_ms)
 print(f"report ok: {len(names)} figures, {cal['readings']} readings")

@@ -9,6 +9,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "gyrochain/bom.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/profile.hpp"
 #include "gyrochain/report.hpp"
@@ -112,13 +113,18 @@ TEST_CASE("report: the step figures are step_response's and the curve is its sam
   REQUIRE(n > 100);
   REQUIRE(r.step.rate_dps.size() == n);
   REQUIRE(r.step.output_v.size() == n);
-  const double duration = std::max(5.0 * st.analytic.settling_time_s, 10.0 / s.bandwidth_hz);
+  // The time axis fits the settling: three settling times, the simulated one inside the first half.
+  const double duration = 3.0 * st.analytic.settling_time_s;
   CHECK(n == static_cast<std::size_t>(std::ceil(duration * fs)) + 1);
+  CHECK(r.step.time_s.back() == Approx(duration).margin(1.0 / fs));
+  CHECK(st.simulated.settling_time_s < 0.5 * r.step.time_s.back());
+  CHECK(st.simulated.settling_time_s > 0.2 * r.step.time_s.back());
   CHECK(r.step.time_s[1] == 1.0 / fs);
   CHECK(r.step.rate_dps[0] == 0.0);
   CHECK(r.step.rate_dps[n - 1] == rate);
   CHECK(r.step.output_v[0] == Approx(st.initial_v).epsilon(1e-12));
-  CHECK(r.step.output_v[n - 1] == Approx(st.final_v).epsilon(1e-6));
+  // Settled: within 0.01 % of the step of the final value at the end of the axis.
+  CHECK(std::fabs(r.step.output_v[n - 1] - st.final_v) < 1e-4 * std::fabs(st.final_v - st.initial_v));
 
   // The curve is step_response's own simulation at the curve's rate and length.
   const StepComparison curve = step_response(adxrs150(), rate, fs, duration);
@@ -136,7 +142,8 @@ TEST_CASE("report: simulated readings and their calibration equal simulate and c
   const SimulationResult sim = simulate(adxrs150(), load_profile(simulated_options().profile_path), so);
   REQUIRE(r.simulated_readings.size() == sim.readings.size());
   for (std::size_t i = 0; i < sim.readings.size(); ++i) CHECK(r.simulated_readings[i].output_v == sim.readings[i].output_v);
-  CHECK(r.data_source == "simulated: profile paper_table1, seed 3, " + std::to_string(sim.readings.size()) +
+  CHECK(r.schedule_sample_rate_hz == 1000.0);
+  CHECK(r.data_source == "simulated: profile paper_table1 at 1000 Hz, seed 3, " + std::to_string(sim.readings.size()) +
                              " readings (readings.csv)");
 
   CalibrationOptions copt;
@@ -263,6 +270,76 @@ TEST_CASE("report: bad options name the parameter or the file", "[report]") {
     CHECK(e.parameter() == "profile");
     CHECK_THAT(e.detail(), Catch::Contains("is not a rate-table schedule"));
   }
+}
+
+TEST_CASE("report: the bill of materials is bill_of_materials's", "[report]") {
+  const Report& r = simulated_report();
+  const std::vector<BomLine> want = bill_of_materials(adxrs150());
+  REQUIRE(r.bom.size() == want.size());
+  REQUIRE(want.size() >= 3);  // the gyro, CMID, COUT at least
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    CHECK(r.bom[i].ref == want[i].ref);
+    CHECK(r.bom[i].value == want[i].value);
+    CHECK(r.bom[i].value_text == want[i].value_text);
+    CHECK(r.bom[i].tolerance == want[i].tolerance);
+  }
+}
+
+TEST_CASE("report: the ADC section is adc_budget's at the output node", "[report]") {
+  CHECK_FALSE(simulated_report().adc);  // adxrs150.json has no ADC
+  const Design adc = load_design(source_path("designs/adxrs150_adc.json"));
+  ReportOptions o = simulated_options();
+  o.trials = 100;
+  const Report r = build_report(adc, o);
+  REQUIRE(r.adc);
+  const AdcBudget want = adc_budget(adc, summarize(adc));
+  CHECK(r.adc->output_node == "adc");
+  CHECK(r.adc->output_node == adc.output);
+  CHECK(r.adc->lsb_v == want.lsb_v);
+  CHECK(r.adc->lsb_dps == want.lsb_dps);
+  CHECK(r.adc->span_used_percent == want.span_used_percent);
+  CHECK(r.adc->null_codes == want.null_codes);
+  CHECK(r.adc->attenuation_nyquist_db == want.attenuation_nyquist_db);
+  CHECK(r.adc->noise_folded_dps == want.noise_folded_dps);
+  CHECK(r.adc->noise_rms_lsb == want.noise_rms_lsb);
+  CHECK(r.adc->effective_bits == want.effective_bits);
+}
+
+TEST_CASE("report: the simulation rate is a whole multiple of the ADC's rate", "[report]") {
+  // No ADC: the floor itself.
+  CHECK(report_sample_rate_hz(adxrs150(), 1000.0) == 1000.0);
+  CHECK(report_sample_rate_hz(adxrs150(), 100.0) == 100.0);
+  // The shipped ADC design converts at 1 kHz.
+  const Design adc = load_design(source_path("designs/adxrs150_adc.json"));
+  REQUIRE(adc.simulation.adc);
+  REQUIRE(adc.simulation.adc->sample_rate_hz == 1000.0);
+  CHECK(report_sample_rate_hz(adc, 100.0) == 1000.0);
+  CHECK(report_sample_rate_hz(adc, 1000.0) == 1000.0);
+  CHECK(report_sample_rate_hz(adc, 1500.0) == 2000.0);
+  CHECK(report_sample_rate_hz(adc, 3000.0) == 3000.0);
+  CHECK_THROWS_AS(report_sample_rate_hz(adc, 0.0), InputError);
+  CHECK_THROWS_AS(report_sample_rate_hz(adc, std::nan("")), InputError);
+
+  // The whole report of the ADC design: both simulations at the ADC's rate.
+  ReportOptions o = simulated_options();
+  o.trials = 100;
+  const Report r = build_report(adc, o);
+  CHECK(r.schedule_sample_rate_hz == 1000.0);
+  REQUIRE(r.allan);
+  CHECK(r.allan->sample_rate_hz == 1000.0);
+  CHECK(r.allan->record == "simulated zero-rate record, 2000 s at 1000 Hz, seed 4");
+
+  // --fs: a rate that is not a multiple of the ADC's is simulate's error, naming sample_rate_hz.
+  o.sample_rate_hz = 1500.0;
+  try {
+    build_report(adc, o);
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(e.parameter() == "sample_rate_hz");
+    CHECK_THAT(e.detail(), Catch::Contains("whole multiple of the ADC rate (1000 Hz)"));
+  }
+  o.sample_rate_hz = -1.0;
+  CHECK_THROWS_AS(check_report_options(o), InputError);
 }
 
 TEST_CASE("report: progress names each stage in order", "[report]") {

@@ -1,0 +1,66 @@
+// The design-review sections of the report's HTML (report_sections.hpp): tables only; every
+// number comes from the library's BomLine, AdcBudget and RequirementsCheck.
+#include "report_sections.hpp"
+
+#include <fmt/core.h>
+
+namespace gyrochain::cli {
+
+namespace {
+
+std::string th_row(std::initializer_list<const char*> heads) {
+  std::string h = "<tr>";
+  for (const char* x : heads) h += std::string("<th class=\"l\">") + x + "</th>";
+  return h + "</tr>\n";
+}
+
+}  // namespace
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string bom_html(const std::vector<BomLine>& bom) {
+  std::string h = "<h2 id=\"bom\">Bill of materials</h2>\n<table class=\"bom\">\n" +
+                  th_row({"ref", "kind", "value", "tolerance", "series", "role"});
+  for (const auto& b : bom)
+    h += fmt::format("<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td class=\"l\">{}</td>"
+                     "<td class=\"l\">{}</td></tr>\n",
+                     html_escape(b.ref), html_escape(b.kind), html_escape(b.value_text),
+                     b.tolerance > 0.0 ? fmt::format("±{:g} %", b.tolerance * 100.0) : std::string("–"),
+                     b.series.empty() ? std::string("–") : html_escape(b.series), html_escape(b.role));
+  return h + "</table>\n";
+}
+
+std::string adc_html(const AdcBudget& b) {
+  std::string h = fmt::format("<h2 id=\"adc\">ADC</h2>\n<p>The ADC samples node <code>{}</code>: {} bits over {:g} to "
+                              "{:g} V at {:g} Hz (docs/theory.md Eq. 8.3–8.9).</p>\n<table class=\"adc\">\n",
+                              html_escape(b.output_node), b.adc.bits, b.adc.min_v, b.adc.max_v, b.adc.sample_rate_hz);
+  const auto row = [&h](const char* k, const std::string& v) {
+    h += std::string("<tr><th class=\"l\">") + k + "</th><td>" + v + "</td></tr>\n";
+  };
+  row("node", "<code>" + html_escape(b.output_node) + "</code>");
+  row("LSB", fmt::format("{:.4g} mV = {:.4g} °/s", b.lsb_v * 1e3, b.lsb_dps));
+  row("codes per °/s", fmt::format("{:.4g}", b.codes_per_dps));
+  row("span used by the chain's range", fmt::format("{:.3g} %", b.span_used_percent));
+  row("null", fmt::format("{:.1f} codes", b.null_codes));
+  row(fmt::format("attenuation at fs/2 = {:g} Hz", b.nyquist_hz).c_str(), fmt::format("{:.2f} dB", b.attenuation_nyquist_db));
+  row("noise in band (0 to fs/2)", fmt::format("{:.4g} °/s rms", b.noise_in_band_dps));
+  row("noise above fs/2, folded into the band", fmt::format("{:.4g} °/s rms", b.noise_folded_dps));
+  row("total noise at the ADC", fmt::format("{:.4g} °/s rms = {:.4g} mV rms = {:.3g} LSB rms", b.noise_total_dps,
+                                            b.noise_total_v * 1e3, b.noise_rms_lsb));
+  row("effective resolution", fmt::format("{:.2f} bits", b.effective_bits));
+  return h + "</table>\n";
+}
+
+}  // namespace gyrochain::cli
