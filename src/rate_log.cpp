@@ -5,18 +5,31 @@
 #include <cmath>
 
 #include "csv.hpp"
+#include "gyrochain/closed_form.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/units.hpp"
 
 namespace gyrochain {
 
 RateLog read_rate_log(const std::string& path, const RateLogColumns& columns) {
-  CsvData csv = read_csv(path, {{columns.time, true, false}, {columns.rate, true, false}, {columns.voltage, true, false}});
+  if (!columns.temperature_c.empty() && !columns.temp_v.empty())
+    throw InputError("temperature_c", "give a temperature column in deg C or a TEMP column in volts, not both");
+  if (!columns.temp_v.empty() && !(columns.temp_output && columns.temp_output->v_per_k != 0.0))
+    throw InputError("temp_v", "converting TEMP volts to deg C needs the part's temp_output figures (Eq. 1.15)");
+  std::vector<CsvColumnSpec> specs = {{columns.time, true, false}, {columns.rate, true, false}, {columns.voltage, true, false}};
+  const std::string& temp_column = columns.temperature_c.empty() ? columns.temp_v : columns.temperature_c;
+  if (!temp_column.empty()) specs.push_back({temp_column, true, false});
+  CsvData csv = read_csv(path, specs);
   RateLog log;
   log.origin = path;
   log.time_s = std::move(csv.numbers[0]);
   log.rate_dps = std::move(csv.numbers[1]);
   log.output_v = std::move(csv.numbers[2]);
+  if (!temp_column.empty()) {
+    log.temperature_c = std::move(csv.numbers[3]);
+    if (!columns.temp_v.empty())  // the part's TEMP output, Eq. 1.15 solved for T
+      for (double& t : log.temperature_c) t = temp_from_output_c(*columns.temp_output, t);
+  }
   log.line.resize(csv.rows());
   for (std::size_t i = 0; i < csv.rows(); ++i) {
     log.line[i] = csv.line(i);
@@ -52,16 +65,18 @@ void cut_one(const RateLog& log, std::size_t first, std::size_t last, const Plat
   p.end_s = log.time_s[last];
   const std::string label = std::to_string(p.group);
   std::size_t i = first;
-  double sum_rate = 0.0, sum_v = 0.0, sum_vv = 0.0;
+  const bool temp = !log.temperature_c.empty();
+  double sum_rate = 0.0, sum_v = 0.0, sum_vv = 0.0, sum_t = 0.0;
   for (int k = 0;; ++k) {
     const double a = t0 + k * o.interval_s, b = a + window;
     if (b > log.time_s[last]) break;
     while (i <= last && log.time_s[i] < a) ++i;
-    double sr = 0.0, sv = 0.0;
+    double sr = 0.0, sv = 0.0, st = 0.0;
     std::size_t n = 0, j = i;
     for (; j <= last && log.time_s[j] < b; ++j, ++n) {
       sr += log.rate_dps[j];
       sv += log.output_v[j];
+      if (temp) st += log.temperature_c[j];
     }
     if (n == 0) continue;  // a gap in the log: no sample in this window
     Reading r;
@@ -70,6 +85,10 @@ void cut_one(const RateLog& log, std::size_t first, std::size_t last, const Plat
     r.output_v = sv / static_cast<double>(n);
     r.time_s = 0.5 * (a + b);
     r.line = log.line[i];
+    if (temp) {
+      r.temperature_c = st / static_cast<double>(n);
+      sum_t += *r.temperature_c;
+    }
     cut.readings.list.push_back(r);
     ++p.readings;
     sum_rate += r.rate_ref_dps;
@@ -88,6 +107,7 @@ void cut_one(const RateLog& log, std::size_t first, std::size_t last, const Plat
   const double n = static_cast<double>(p.readings);
   p.rate_dps = sum_rate / n;
   p.mean_v = sum_v / n;
+  if (temp) p.temperature_c = sum_t / n;
   p.std_v = p.readings > 1 ? std::sqrt(std::max(0.0, (sum_vv - n * p.mean_v * p.mean_v) / (n - 1.0))) : 0.0;
   cut.plateaus.push_back(p);
 }

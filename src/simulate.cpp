@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 #include <fmt/core.h>
 
+#include "gyrochain/closed_form.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/noise.hpp"
 #include "numfmt.hpp"
@@ -307,6 +308,14 @@ SimulationResult simulate(const Design& design, const Profile& profile, const Si
         res.adc_conversions, design.output, format_shortest(a.min_v), format_shortest(a.max_v)));
   }
   res.clipped_samples = static_cast<std::size_t>(std::count(tr.clipped.begin(), tr.clipped.end(), 1));
+  if (profile.temperature_start_c != 25.0 || profile.temperature_end_c != 25.0) {
+    tr.temperature_c.resize(plan.count);
+    for (std::size_t k = 0; k < plan.count; ++k) tr.temperature_c[k] = profile.temperature_c(static_cast<double>(k) / plan.fs);
+    if (part.temp_output) {
+      tr.temp_v.resize(plan.count);
+      for (std::size_t k = 0; k < plan.count; ++k) tr.temp_v[k] = temp_output_v(*part.temp_output, tr.temperature_c[k]);
+    }
+  }
   res.readings = take_readings(design, profile, plan, adc_lsb, tr);
   res.groups = group_readings(profile, res.readings);
   return res;

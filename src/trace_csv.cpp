@@ -89,10 +89,11 @@ class TimeColumn {
 void write_trace_csv(const Trace& tr, const std::function<void(std::string_view)>& sink) {
   const std::size_t count = tr.size();
   const bool adc = !tr.adc_code.empty();
-  constexpr std::size_t chunk = 256 * 1024, row_max = 5 * shortest_max_chars + 8;
+  constexpr std::size_t chunk = 256 * 1024, row_max = 7 * shortest_max_chars + 10;
   std::unique_ptr<char[]> buf(new char[chunk]);
-  const std::string_view header =
-      adc ? "time_s,rate_true_dps,rate_ref_dps,output_v,adc_code\n" : "time_s,rate_true_dps,rate_ref_dps,output_v\n";
+  const bool temp = !tr.temperature_c.empty(), temp_v = !tr.temp_v.empty();
+  const std::string header = std::string("time_s,rate_true_dps,rate_ref_dps,output_v") + (adc ? ",adc_code" : "") +
+                             (temp ? ",temperature_c" : "") + (temp_v ? ",temp_v" : "") + "\n";
   char* const begin = buf.get();
   char* const limit = begin + chunk - row_max;
   std::memcpy(begin, header.data(), header.size());
@@ -125,6 +126,14 @@ void write_trace_csv(const Trace& tr, const std::function<void(std::string_view)
       }
       std::memcpy(p, code_text, code_len);
       p += code_len;
+    }
+    if (temp) {
+      *p++ = ',';
+      p = write_shortest(p, tr.temperature_c[k]);
+    }
+    if (temp_v) {
+      *p++ = ',';
+      p = write_shortest(p, tr.temp_v[k]);
     }
     *p++ = '\n';
     if (p >= limit) {

@@ -159,3 +159,29 @@ foreach(key Q N B B_dph K R)
 endforeach()
 gyrochain_cli_test(bad.allan_response_missing 2 "nope.json" FIXED
   ARGS allan tests/data/allan_filtered_1khz.csv --column rate_dps --fs 1k --response nope.json)
+
+# calibrate --log with temperature (Eqs. 1.15, 5.16-5.18).
+set(tlog tests/data/calibrate_log_temp.csv)
+gyrochain_cli_test(calibrate_log_temperature 0 "^temperature linear model, 36 readings, T -38.16 to 83.13 C"
+  ARGS calibrate ${tlog} --log --settle 1 --interval 5 --temperature-column temperature_c)
+gyrochain_cli_test(calibrate_log_temperature_a1 0 "^  a1  1.50019 mV/K \\+/- 0.00033 \\(95 %: 1.49951 to 1.50087\\)$"
+  ARGS calibrate ${tlog} --log --settle 1 --interval 5 --temperature-column temperature_c)
+gyrochain_cli_test(calibrate_log_temperature_residual 0
+  "^  residual rms 54.42 mV \\(4.371 deg/s\\) before compensation, 0.06799 mV \\(0.005433 deg/s\\) after$"
+  ARGS calibrate ${tlog} --log --settle 1 --interval 5 --temperature-column temperature_c)
+gyrochain_cli_test(calibrate_log_temp_volts_quadratic 0
+  "\"source\": \"column temp_v \\(TEMP, V\\) through Eq. 1.15\""
+  ARGS calibrate ${tlog} --log --settle 1 --interval 5 --temp-volts-column temp_v --design designs/adxrs613.json
+       --temp-model quadratic --json)
+gyrochain_cli_test(bad.calibrate_log_temp_nan 2
+  "${b}/calibrate_log_temp_nan.csv: line 3, column 4 (temperature_c): NaN is not allowed" FIXED NO_FILE ${no_out}
+  ARGS calibrate ${b}/calibrate_log_temp_nan.csv --log --settle 0 --temperature-column temperature_c --out ${no_out})
+gyrochain_cli_test(bad.calibrate_log_temp_missing 2 "line 3: no column \"temp_c\" in the header (did you mean \"temp_v\"?)"
+  FIXED NO_FILE ${no_out} ARGS calibrate ${tlog} --log --settle 1 --temperature-column temp_c --out ${no_out})
+gyrochain_cli_test(bad.calibrate_log_temp_volts_no_design 2
+  "--temp-volts-column: needs --design D, whose part gives the TEMP output's figures" FIXED
+  ARGS calibrate ${tlog} --log --settle 1 --temp-volts-column temp_v)
+gyrochain_cli_test(bad.calibrate_temp_model 2 "--temp-model: unknown model \"cubic\" (one of: linear, quadratic)" FIXED
+  ARGS calibrate ${tlog} --log --settle 1 --temperature-column temperature_c --temp-model cubic)
+gyrochain_cli_test(bad.calibrate_temp_no_log 2 "--temperature-column / --temp-volts-column: need --log" FIXED
+  ARGS calibrate tests/data/calibrate_small.csv --temperature-column temperature_c)

@@ -3,9 +3,11 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "gyrochain/design.hpp"
 #include "gyrochain/readings.hpp"
 
 namespace gyrochain {
@@ -16,6 +18,7 @@ struct RateLog {
   std::vector<double> time_s;     ///< sample time (s)
   std::vector<double> rate_dps;   ///< the table's reference rate (deg/s)
   std::vector<double> output_v;   ///< the gyro's output, absolute (V)
+  std::vector<double> temperature_c;  ///< the sensor's temperature (deg C); empty when the log has none
   std::vector<std::size_t> line;  ///< 1-based source line of each row
 };
 
@@ -24,11 +27,21 @@ struct RateLogColumns {
   std::string time = "time_s";        ///< time column (s)
   std::string rate = "rate_ref_dps";  ///< reference rate column (deg/s)
   std::string voltage = "output_v";   ///< output voltage column (V)
+  /// Temperature column in deg C; empty: none read.
+  std::string temperature_c;
+  /// Column of the part's TEMP output (V), converted to deg C with temp_output (Eq. 1.15); empty: none.
+  std::string temp_v;
+  /// The part's TEMP output figures, required with temp_v.
+  std::optional<TempOutput> temp_output;
 };
 
 /// Read a log from a CSV file with a header row (`simulate --out` writes one).
-/// @throws InputError naming the file and line of a malformed value, a missing column, or a time
-///         that does not increase (a repeated or backward time stamp).
+/// With columns.temperature_c or columns.temp_v, the log's temperature_c is filled (a TEMP voltage
+/// through Eq. 1.15 solved for T).
+/// @throws InputError naming the file and line of a malformed value (NaN included), a missing
+///         column, or a time that does not increase (a repeated or backward time stamp);
+///         ("temperature_c") when both temperature columns are named, ("temp_v") when temp_v has no
+///         temp_output to convert it with.
 RateLog read_rate_log(const std::string& path, const RateLogColumns& columns = {});
 
 /// How a log is cut into readings (docs/theory.md Eq. 5.15).
@@ -48,6 +61,7 @@ struct LogPlateau {
   std::size_t readings = 0;    ///< readings cut from it
   double mean_v = 0.0;         ///< mean of its readings' output (V)
   double std_v = 0.0;          ///< sample standard deviation of its readings' output (V); 0 with one reading
+  std::optional<double> temperature_c;  ///< mean temperature of its readings (deg C), when the log has one
 };
 
 /// A log cut into plateaus and readings.

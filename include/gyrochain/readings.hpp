@@ -17,6 +17,7 @@ struct Reading {
   double output_v = 0.0;      ///< mean output, absolute (V); from the ADC codes when an ADC is set
   double time_s = 0.0;        ///< middle of the window (s); 0 for readings read from a CSV
   bool clipped = false;       ///< some sample in the window was clipped; calibrate rejects it
+  std::optional<double> temperature_c;  ///< mean sensor temperature over the window (deg C), when known
   std::size_t line = 0;       ///< 1-based source line in its file; 0 when not read from one
 };
 

@@ -58,6 +58,9 @@ struct Trace {
   std::vector<double> output_v;        ///< design output (V), clipped when RATEOUT is
   std::vector<std::int64_t> adc_code;  ///< last ADC conversion held; empty without an ADC
   std::vector<unsigned char> clipped;  ///< 1 where RATEOUT (or the ADC) is at a limit
+  /// The profile's temperature (deg C), and the part's TEMP output at it (V, Eq. 1.15, when the
+  /// part has temp_output); both empty when the profile stays at 25 C.
+  std::vector<double> temperature_c, temp_v;
   /// Number of samples.
   std::size_t size() const { return output_v.size(); }
 };

@@ -13,6 +13,7 @@
 #include "gyrochain/error.hpp"
 #include "gyrochain/rate_log.hpp"
 #include "gyrochain/step.hpp"
+#include "gyrochain/temp_calibration.hpp"
 #include "gyrochain/transfer.hpp"
 
 namespace gyrochain::cli {
@@ -31,6 +32,8 @@ struct CalibrateOptions {
   bool log = false;
   std::string time_column = "time_s";
   std::string settle_text, interval_text = "30", window_text = "0", tolerance_text = "0.05";
+  // Temperature (Eqs. 5.16-5.18): a deg C column or the part's TEMP output in volts.
+  std::string temperature_column, temp_volts_column, temp_model = "linear";
 };
 
 }  // namespace
@@ -106,6 +109,79 @@ nlohmann::json plateaus_json(const LogCut& cut, const PlateauCutOptions& p) {
           {"rate_tolerance_dps", p.rate_tolerance_dps}, {"plateaus", j}, {"warnings", cut.warnings}};
 }
 
+// Coefficient k of a temperature polynomial, in mV (or uV/(deg/s)) per K^k, with its interval.
+std::string coefficient_text(const TempCoefficient& k, int power, double scale, const char* unit) {
+  const std::string per = power == 0 ? "" : power == 1 ? "/K" : "/K^2";
+  return fmt::format("{:.6g} {}{} +/- {:.2g} (95 %: {:.6g} to {:.6g})", k.value * scale, unit, per,
+                     k.stderr_value * scale, k.ci95[0] * scale, k.ci95[1] * scale);
+}
+
+std::string temperature_table(const TempCalibration& t) {
+  const bool q = t.model == TempModel::quadratic;
+  std::string out = fmt::format("temperature {} model, {} readings, T {:.2f} to {:.2f} C, dT = T - {:g} C (Eq. 5.16)\n",
+                                to_string(t.model), t.readings, t.temperature_min_c, t.temperature_max_c,
+                                t.reference_c);
+  out += q ? "  null(T) = a0 + a1 dT + a2 dT^2 (V);  S(T) = s0 + s1 dT + s2 dT^2 (V/(deg/s))\n"
+           : "  null(T) = a0 + a1 dT (V);  S(T) = s0 + s1 dT (V/(deg/s))\n";
+  out += "  rate = (V - null(T)) / S(T)   (Eq. 5.18)\n";
+  for (std::size_t k = 0; k < t.null_v.size(); ++k)
+    out += fmt::format("  a{}  {}\n", k, coefficient_text(t.null_v[k], static_cast<int>(k), 1e3, "mV"));
+  for (std::size_t k = 0; k < t.sensitivity_v_per_dps.size(); ++k)
+    out += fmt::format("  s{}  {}\n", k,
+                       coefficient_text(t.sensitivity_v_per_dps[k], static_cast<int>(k), 1e3, "mV/(deg/s)"));
+  out += fmt::format("  residual rms {:.4g} mV ({:.4g} deg/s) before compensation, {:.4g} mV ({:.4g} deg/s) after\n",
+                     t.residual_rms_before_v * 1e3, t.residual_rms_before_dps, t.residual_rms_after_v * 1e3,
+                     t.residual_rms_after_dps);
+  return out;
+}
+
+nlohmann::json temperature_json(const TempCalibration& t, const std::string& source) {
+  auto coefficients = [](const std::vector<TempCoefficient>& c) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const TempCoefficient& k : c)
+    {
+      nlohmann::json e;
+      e["value"] = k.value;
+      e["stderr"] = k.stderr_value;
+      e["ci95"] = std::vector<double>{k.ci95[0], k.ci95[1]};
+      j.push_back(e);
+    }
+    return j;
+  };
+  nlohmann::json j;
+  j["model"] = to_string(t.model);
+  j["source"] = source;
+  j["reference_c"] = t.reference_c;
+  j["readings"] = t.readings;
+  j["dof"] = t.dof;
+  j["temperature_min_c"] = t.temperature_min_c;
+  j["temperature_max_c"] = t.temperature_max_c;
+  j["equation"] =
+      "dT = T - reference_c; null_v(T) = sum null_v[k] dT^k; sensitivity_v_per_dps(T) = "
+      "sum sensitivity_v_per_dps[k] dT^k; rate_dps = (V - null_v(T)) / sensitivity_v_per_dps(T)";
+  j["null_v"] = coefficients(t.null_v);
+  j["sensitivity_v_per_dps"] = coefficients(t.sensitivity_v_per_dps);
+  j["residual_rms_before_v"] = t.residual_rms_before_v;
+  j["residual_rms_before_dps"] = t.residual_rms_before_dps;
+  j["residual_rms_after_v"] = t.residual_rms_after_v;
+  j["residual_rms_after_dps"] = t.residual_rms_after_dps;
+  return j;
+}
+
+// The log's temperature columns and the conversion of a TEMP voltage (Eq. 1.15).
+void set_temperature_columns(const CalibrateOptions& o, const std::optional<Design>& design, RateLogColumns& c) {
+  if (!o.temperature_column.empty() && !o.temp_volts_column.empty())
+    throw InputError("--temp-volts-column: give it or --temperature-column, not both");
+  c.temperature_c = o.temperature_column;
+  c.temp_v = o.temp_volts_column;
+  if (o.temp_volts_column.empty()) return;
+  if (!design) throw InputError("--temp-volts-column: needs --design D, whose part gives the TEMP output's figures");
+  if (!design->part.temp_output)
+    throw InputError("--temp-volts-column: the part " + design->part.model + " of " + o.design +
+                     " has no temp_output figures to convert TEMP volts to deg C");
+  c.temp_output = design->part.temp_output;
+}
+
 // The settling dropped at each plateau's start: --settle, else 5 x the design's 2 % settling
 // time (Eq. 5.15).
 double settle_of(const CalibrateOptions& o, const std::optional<Design>& design) {
@@ -124,13 +200,19 @@ void run_calibrate(const CalibrateOptions& o) {
   if (!o.design.empty()) design = load_design_arg(o.design);
   Readings readings;
   std::optional<LogCut> cut;
+  const bool with_temperature = !o.temperature_column.empty() || !o.temp_volts_column.empty();
+  if (with_temperature && !o.log) throw InputError("--temperature-column / --temp-volts-column: need --log");
+  const TempModel temp_model =
+      with_flag_names({{"temp_model", "--temp-model"}}, [&] { return parse_temp_model(o.temp_model); });
   PlateauCutOptions po;
   if (o.log) {
     po.settle_s = settle_of(o, design);
     po.interval_s = option_value("--interval", o.interval_text, Unit::second);
     po.window_s = option_value("--window", o.window_text, Unit::second);
     po.rate_tolerance_dps = option_value("--rate-tolerance", o.tolerance_text, Unit::dps);
-    const RateLog log = read_rate_log(o.readings, {o.time_column, o.rate_column, o.voltage_column});
+    RateLogColumns columns{o.time_column, o.rate_column, o.voltage_column, "", "", std::nullopt};
+    set_temperature_columns(o, design, columns);
+    const RateLog log = read_rate_log(o.readings, columns);
     cut = with_flag_names({{"settle_s", "--settle"}, {"interval_s", "--interval"}, {"window_s", "--window"},
                            {"rate_tolerance_dps", "--rate-tolerance"}},
                           [&] { return cut_plateaus(log, po); });
@@ -148,8 +230,21 @@ void run_calibrate(const CalibrateOptions& o) {
       throw InputError(o.readings + ": no null: the readings have no zero-rate reading; give --null V or --design D");
     }
   }();
+  std::optional<TempCalibration> tc;
+  nlohmann::json tj;
+  if (with_temperature) {
+    tc = fit_temperature(readings, temp_model);
+    tj = temperature_json(*tc, o.temperature_column.empty()
+                                   ? "column " + o.temp_volts_column + " (TEMP, V) through Eq. 1.15"
+                                   : "column " + o.temperature_column + " (deg C)");
+  }
   std::string text;
   if (o.json || !o.out.empty()) text = calibration_file_json(c);
+  if (tc && !text.empty()) {
+    nlohmann::json j = nlohmann::json::parse(text);
+    j["temperature"] = tj;
+    text = j.dump(2) + "\n";
+  }
   if (!o.out.empty()) write_output(o.out, text);
   if (o.json) {
     if (o.out == "-") return;
@@ -161,7 +256,8 @@ void run_calibrate(const CalibrateOptions& o) {
     j["log"] = plateaus_json(*cut, po);
     print_json(j);
   } else if (o.out != "-") {
-    print((cut ? plateau_table(*cut, po) : std::string()) + table(c, o.readings));
+    print((cut ? plateau_table(*cut, po) : std::string()) + table(c, o.readings) +
+          (tc ? temperature_table(*tc) : std::string()));
   }
 }
 
@@ -185,6 +281,12 @@ void setup_calibrate(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--rate-tolerance", opt->tolerance_text,
                   "With --log: a plateau's reference rate stays within this of its first sample (deg/s)")
+      ->capture_default_str();
+  sub->add_option("--temperature-column", opt->temperature_column,
+                  "With --log: sensor temperature column (deg C); fits null and sensitivity against it");
+  sub->add_option("--temp-volts-column", opt->temp_volts_column,
+                  "With --log and --design: the part's TEMP output column (V), converted with its figures (Eq. 1.15)");
+  sub->add_option("--temp-model", opt->temp_model, "Temperature model of null and sensitivity: linear or quadratic")
       ->capture_default_str();
   sub->add_option("--design", opt->design, "Design file whose null is used when no zero-rate readings exist");
   sub->add_option("--null", opt->null_text, "Null voltage (V) the outputs are measured from; overrides the rest");
