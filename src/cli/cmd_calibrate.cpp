@@ -23,6 +23,7 @@ namespace {
 struct CalibrateOptions {
   std::string readings;
   std::string design;
+  std::vector<std::string> sets;  // --set NAME=VALUE
   std::string null_text;
   std::string rate_column = "rate_ref_dps";
   std::string voltage_column = "output_v";
@@ -197,7 +198,7 @@ void run_calibrate(const CalibrateOptions& o) {
     throw InputError("--rate-column and --voltage-column name the same column \"" + o.rate_column + "\"");
   // Validate every input before any output is written.
   std::optional<Design> design;
-  if (!o.design.empty()) design = load_design_arg(o.design);
+  if (!o.design.empty()) design = load_design_arg(o.design, o.sets);
   Readings readings;
   std::optional<LogCut> cut;
   const bool with_temperature = !o.temperature_column.empty() || !o.temp_volts_column.empty();
@@ -288,7 +289,8 @@ void setup_calibrate(CLI::App& app) {
                   "With --log and --design: the part's TEMP output column (V), converted with its figures (Eq. 1.15)");
   sub->add_option("--temp-model", opt->temp_model, "Temperature model of null and sensitivity: linear or quadratic")
       ->capture_default_str();
-  sub->add_option("--design", opt->design, "Design file whose null is used when no zero-rate readings exist");
+  CLI::Option* design_opt = sub->add_option("--design", opt->design, "Design file whose null is used when no zero-rate readings exist");
+  add_set_option(sub, opt->sets)->needs(design_opt);
   sub->add_option("--null", opt->null_text, "Null voltage (V) the outputs are measured from; overrides the rest");
   sub->add_option("--rate-column", opt->rate_column, "Reference rate column (deg/s)")->capture_default_str();
   sub->add_option("--voltage-column", opt->voltage_column, "Output voltage column (V)")->capture_default_str();
