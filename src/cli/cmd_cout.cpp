@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "json_out.hpp"
+#include "present/requests.hpp"
 #include "gyrochain/designer.hpp"
 #include "gyrochain/error.hpp"
 
@@ -21,21 +22,10 @@ struct CoutOptions {
 };
 
 void run_cout(const CoutOptions& o) {
-  const double target = option_value("--bandwidth", o.bandwidth, Unit::hertz);
-  if (!(target > 0.0)) throw InputError("--bandwidth: must be > 0 Hz, got " + o.bandwidth);
-  ESeries series;
-  try {
-    series = parse_eseries(o.series);
-  } catch (const InputError& e) {
-    throw InputError(std::string("--series: ") + e.what());
-  }
+  const double target = present::cout_bandwidth_arg(o.bandwidth);
+  const ESeries series = present::series_arg(o.series);
   const Design d = load_design_arg(o.design);
-  CoutDesign r;
-  try {
-    r = design_cout(d, target, series);
-  } catch (const InputError& e) {
-    throw InputError(std::string("--bandwidth: ") + e.what());
-  }
+  const CoutDesign r = present::run_cout(d, target, series);
   if (o.json) {
     print_json(cout_json(d, series, r));
     return;

@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "json_out.hpp"
+#include "present/requests.hpp"
 #include "gyrochain/designer.hpp"
 #include "gyrochain/error.hpp"
 #include "rated.hpp"
@@ -29,18 +30,11 @@ void run_range(const RangeOptions& o) {
   RangeRequest q;
   if (o.rext.empty() == o.full_scale.empty())
     throw InputError("--rext: give either --rext OHMS or --full-scale DPS");
-  if (!o.rext.empty()) {
-    q.rext_ohm = option_value("--rext", o.rext, Unit::ohm);
-    if (!(*q.rext_ohm > 0.0)) throw InputError("--rext: must be > 0 ohm, got " + o.rext);
-  } else {
-    q.full_scale_dps = option_value("--full-scale", o.full_scale, Unit::dps);
-    if (!(*q.full_scale_dps > 0.0)) throw InputError("--full-scale: must be > 0 deg/s, got " + o.full_scale);
-  }
-  try {
-    q.series = parse_eseries(o.series);
-  } catch (const InputError& e) {
-    throw InputError(std::string("--series: ") + e.what());
-  }
+  if (!o.rext.empty())
+    present::range_rext_arg(q, o.rext);
+  else
+    present::range_full_scale_arg(q, o.full_scale);
+  q.series = present::series_arg(o.series);
   const double tol = option_value("--rext-tolerance", o.rext_tolerance, Unit::percent);
   if (!(tol >= 0.0 && tol < 100.0))
     throw InputError("--rext-tolerance: must be in [0, 100) %, got " + o.rext_tolerance);
@@ -48,23 +42,11 @@ void run_range(const RangeOptions& o) {
   const Design d = load_design_arg(o.design);
   if (!o.calibration.empty()) q.calibration = load_calibration_summary(o.calibration);
   q.force = o.force;
-  RangeDesign r;
-  try {
-    r = design_range(d, q);
-  } catch (const InputError& e) {
-    if (e.parameter() == "rext_ohm" || e.parameter() == "full_scale_dps")  // the refusals (Eq. 1.11)
-      throw InputError((e.parameter() == "rext_ohm" ? "--rext: " : "--full-scale: ") + e.detail() +
-                       "; --force fits it anyway");
-    throw InputError((q.full_scale_dps ? "--full-scale: " : "--rext: ") + std::string(e.what()));
-  }
+  const RangeDesign r = present::run_range(d, q);  // with the rated-range warning
   const PredictedCalibration& pc = r.predicted;
   // Eq. 1.16: the part's rated range at the new ROUT', beside the chain's range after REXT.
   const RatedRange rated = rated_range(d.part, r.rout_eff_ohm, r.range_min_dps, r.range_max_dps);
-  std::vector<std::string>& warnings = r.warnings;
-  if (q.full_scale_dps) {
-    const std::string w = rated_range_warning(rated, -*q.full_scale_dps, *q.full_scale_dps);
-    if (!w.empty()) warnings.push_back(w);
-  }
+  const std::vector<std::string>& warnings = r.warnings;
   if (o.json) {
     print_json(range_json(d, q, r));
     return;

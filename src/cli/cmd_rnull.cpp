@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "json_out.hpp"
+#include "present/requests.hpp"
 #include "gyrochain/designer.hpp"
 #include "gyrochain/error.hpp"
 #include "rated.hpp"
@@ -29,13 +30,7 @@ void run_rnull(const RnullOptions& o) {
   if (o.range.empty() == o.null_target.empty())
     throw InputError("--range: give either --range MIN:MAX or --null-target V");
   if (!o.range.empty()) {
-    const auto parts = split_colon("--range", o.range, 2);
-    q.range_min_dps = option_value("--range", parts[0], Unit::dps);
-    q.range_max_dps = option_value("--range", parts[1], Unit::dps);
-    if (!(*q.range_min_dps < *q.range_max_dps))
-      throw InputError("--range: MIN must be below MAX, got " + o.range);
-    if (*q.range_min_dps > 0.0 || *q.range_max_dps < 0.0)
-      throw InputError("--range: must contain 0 deg/s (the null is the output at rest), got " + o.range);
+    present::rnull_range_arg(q, o.range);
   } else {
     q.null_target_v = option_value("--null-target", o.null_target, Unit::volt);
   }
@@ -54,21 +49,10 @@ void run_rnull(const RnullOptions& o) {
     throw InputError(fmt::format("--null-measured: {} is outside the supply range (0, {:g}) V",
                                  o.null_measured, p.supply_v));
   q.force = o.force;
-  RnullDesign r = with_flag_names({{"range_dps", "--range"}}, [&] {
-    try {
-      return design_rnull(d, q);
-    } catch (const InputError& e) {
-      if (e.parameter() != "range_dps") throw;
-      throw InputError("range_dps", e.detail() + "; --force designs it anyway");
-    }
-  });
+  const RnullDesign r = present::run_rnull(d, q);  // with the rated-range warning
   // Eq. 1.16: the part's rated range at the new ROUT', beside the swing range at RATEOUT.
   const RatedRange rated = rated_range(p, r.rout_eff_ohm, r.range_min_dps, r.range_max_dps);
-  std::vector<std::string>& warnings = r.warnings;
-  if (q.range_min_dps) {
-    const std::string w = rated_range_warning(rated, *q.range_min_dps, *q.range_max_dps);
-    if (!w.empty()) warnings.push_back(w);
-  }
+  const std::vector<std::string>& warnings = r.warnings;
   if (o.json) {
     print_json(rnull_json(d, r));
     return;

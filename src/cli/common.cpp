@@ -8,36 +8,17 @@
 #include <unistd.h>
 
 #include "gyrochain/error.hpp"
+#include "present/requests.hpp"
 
 namespace gyrochain::cli {
 
 double option_value(const std::string& option, const std::string& text, Unit unit) {
-  try {
-    return parse_value(text, unit);
-  } catch (const InputError& e) {
-    throw InputError(option + ": " + e.what());
-  }
+  return present::flag_value(option, text, unit);
 }
 
 std::vector<std::string> split_colon(const std::string& option, const std::string& text,
                                      std::size_t parts) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (true) {
-    const auto pos = text.find(':', start);
-    out.push_back(text.substr(start, pos == std::string::npos ? std::string::npos : pos - start));
-    if (pos == std::string::npos) break;
-    start = pos + 1;
-  }
-  if (out.size() != parts) {
-    std::string form;
-    for (std::size_t i = 0; i < parts; ++i) {
-      if (i) form += ':';
-      form += static_cast<char>('A' + i);
-    }
-    throw InputError(option + ": expected " + form + ", got \"" + text + "\"");
-  }
-  return out;
+  return present::split_colon(option, text, parts);
 }
 
 Design load_design_arg(const std::string& path) { return load_design(path); }

@@ -1,0 +1,51 @@
+// The arguments of cout, rnull --range and range as the user types them, checked once, and the
+// calculator runs whose errors name the flag: shared by the CLI (src/cli/cmd_cout.cpp,
+// cmd_rnull.cpp, cmd_range.cpp) and the page (src/web/bindings.cpp), so both give the same
+// message for the same input, and both add the part's rated-range warning (Eq. 1.16).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "gyrochain/design.hpp"
+#include "gyrochain/designer.hpp"
+#include "gyrochain/eseries.hpp"
+#include "gyrochain/units.hpp"
+
+namespace gyrochain::present {
+
+/// A value given for `flag` in engineering notation ("22n", "4k7") and `unit`.
+/// @throws InputError "FLAG: <parse_value's message>".
+double flag_value(const std::string& flag, const std::string& text, Unit unit);
+
+/// "A:B" (or "A:B:C") split into `parts` texts. @throws InputError "FLAG: expected A:B, got ...".
+std::vector<std::string> split_colon(const std::string& flag, const std::string& text, std::size_t parts);
+
+/// A preferred-value series by name (E6 ... E192). @throws InputError "--series: ...".
+ESeries series_arg(const std::string& text);
+
+/// `cout --bandwidth B`: the target bandwidth (Hz), > 0. @throws InputError "--bandwidth: ...".
+double cout_bandwidth_arg(const std::string& text);
+
+/// design_cout with its errors named by --bandwidth.
+CoutDesign run_cout(const Design& design, double target_hz, ESeries series);
+
+/// `rnull --range MIN:MAX` into q: MIN < MAX (deg/s), the span containing 0.
+/// @throws InputError "--range: ...".
+void rnull_range_arg(RnullRequest& q, const std::string& range_text);
+
+/// design_rnull with "--range" for its range refusals, plus the part's rated-range warning
+/// (Eq. 1.16) when q asks for a range.
+RnullDesign run_rnull(const Design& design, const RnullRequest& q);
+
+/// `range --rext OHMS` into q (> 0 ohm). @throws InputError "--rext: ...".
+void range_rext_arg(RangeRequest& q, const std::string& text);
+
+/// `range --full-scale DPS` into q (> 0 deg/s). @throws InputError "--full-scale: ...".
+void range_full_scale_arg(RangeRequest& q, const std::string& text);
+
+/// design_range with its refusals named by --rext or --full-scale, plus the part's rated-range
+/// warning (Eq. 1.16) when q asks for a full scale.
+RangeDesign run_range(const Design& design, const RangeRequest& q);
+
+}  // namespace gyrochain::present
