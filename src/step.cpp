@@ -191,4 +191,29 @@ StepComparison step_response(const Design& design, double rate_dps, double fs, d
   return r;
 }
 
+StepCurve step_curve(const Design& design, double rate_dps, double duration_s, std::size_t points) {
+  if (!(rate_dps != 0.0) || !std::isfinite(rate_dps) || std::abs(rate_dps) > 1e5)
+    throw InputError("rate_dps", "the step must be non-zero and within +/-1e5 deg/s, got " + format_shortest(rate_dps));
+  if (!(duration_s > 0.0) || !std::isfinite(duration_s))
+    throw InputError("duration_s", "must be > 0 s and finite, got " + format_shortest(duration_s));
+  if (points < 2 || points > 1'000'000)
+    throw InputError("points", "must be in [2, 1e6], got " + std::to_string(points));
+  const StateSpace ss = chain_state_space(design);
+  const Eigen::VectorXd x0 = detail::steady_state(ss, 0.0), xf = detail::steady_state(ss, rate_dps);
+  const double dt = duration_s / static_cast<double>(points - 1);
+  const Eigen::MatrixXd phi = (ss.a * dt).exp();  // Eq. 4.14, one step of dt
+  const Eigen::VectorXd c0 = ss.c.row(0).transpose();
+  const double yd = ss.d(0, 0) + ss.d(0, 1) * rate_dps;
+  StepCurve r;
+  r.time_s.resize(points);
+  r.output_v.resize(points);
+  Eigen::VectorXd e = x0 - xf;
+  for (std::size_t k = 0; k < points; ++k) {
+    r.time_s[k] = static_cast<double>(k) * dt;
+    r.output_v[k] = c0.dot(xf + e) + yd;
+    e = phi * e;
+  }
+  return r;
+}
+
 }  // namespace gyrochain

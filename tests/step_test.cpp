@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -71,4 +72,35 @@ TEST_CASE("step input errors name the library parameter", "[step]") {
   CHECK(parameter_of(d, 2e5, 0.0) == "rate_dps");
   CHECK(parameter_of(d, 100.0, -1.0) == "sample_rate_hz");
   CHECK(parameter_of(d, 100.0, 2e9) == "sample_rate_hz");
+}
+
+TEST_CASE("step_curve: the exact discretization of the ideal step (Eq. 4.14)", "[step]") {
+  // Two-pole chain: Eq. 4.13's closed form at every point.
+  const Design d = design("adxrs150");
+  const ClosedForm cf = closed_form(d);
+  const StepComparison s = step_response(d, 100.0);
+  const double p1 = two_pi * cf.f_mid_hz, p2 = two_pi * cf.f_out_hz;
+  const StepCurve c = step_curve(d, 100.0, 0.05, 501);
+  REQUIRE(c.time_s.size() == 501);
+  REQUIRE(c.output_v.size() == 501);
+  CHECK(c.time_s.back() == Approx(0.05).epsilon(1e-15));
+  for (std::size_t k = 0; k < c.time_s.size(); k += 50) {
+    const double t = c.time_s[k];
+    const double bracket = 1.0 - (p2 * std::exp(-p1 * t) - p1 * std::exp(-p2 * t)) / (p2 - p1);
+    CHECK(c.output_v[k] == Approx(s.initial_v + (s.final_v - s.initial_v) * bracket).epsilon(1e-9));
+  }
+  CHECK(c.output_v.front() == Approx(s.initial_v).epsilon(1e-12));
+  // With stages (state-space path): it ends at the DC value and crosses 50 % at the analytic delay.
+  const Design g = design("adxrs150_adc");
+  const StepComparison gs = step_response(g, 100.0);
+  const StepCurve gc = step_curve(g, 100.0, 20.0 * gs.analytic.delay_s, 20001);
+  CHECK(gc.output_v.back() == Approx(gs.final_v).epsilon(1e-6));
+  const double half = 0.5 * (gs.initial_v + gs.final_v);
+  std::size_t k = 0;
+  while ((gc.output_v[k] - half) * (gs.final_v - gs.initial_v) < 0.0) ++k;
+  CHECK(gc.time_s[k] == Approx(gs.analytic.delay_s).margin(gc.time_s[1]));
+  // Errors name the library parameter.
+  CHECK_THROWS_AS(step_curve(d, 0.0, 0.05, 100), InputError);
+  CHECK_THROWS_AS(step_curve(d, 100.0, 0.0, 100), InputError);
+  CHECK_THROWS_AS(step_curve(d, 100.0, 0.05, 1), InputError);
 }

@@ -47,4 +47,19 @@ struct StepComparison {
 StepComparison step_response(const Design& design, double rate_dps, double sample_rate_hz = 0.0,
                              double duration_s = 0.0);
 
+/// The ideal step response of a design's output, sampled for plotting.
+struct StepCurve {
+  std::vector<double> time_s;    ///< evenly spaced over [0, duration] (s)
+  std::vector<double> output_v;  ///< the output at each instant, the instant after the step at t = 0 (V)
+};
+
+/// The ideal step 0 -> rate_dps (deg/s) at t = 0 at `points` instants over [0, duration_s] (s), by
+/// the exact discretization of Eq. 4.14: x_k = x_f + Phi^k (x_0 - x_f) with Phi = e^{A dt},
+/// dt = duration_s/(points - 1), y_k = C x_k + D [1, rate_dps]. One matrix exponential and a
+/// matrix-vector product per point: cheap enough to redraw on every keystroke.
+/// @throws InputError "rate_dps: ..." as step_response, "duration_s: ..." for a duration not > 0 or
+///         not finite, "points: ..." for fewer than 2 or more than 1e6 points.
+/// @throws NumericalError when the circuit has no DC steady state.
+StepCurve step_curve(const Design& design, double rate_dps, double duration_s, std::size_t points);
+
 }  // namespace gyrochain

@@ -47,7 +47,7 @@ function valueAt(obj, dotted) {
 }
 
 // ---- state ----------------------------------------------------------------------------------
-const G = window.gyrochain = { ready: false, timings: { info_ms: [], response_ms: [], recompute_ms: [] } };
+const G = window.gyrochain = { ready: false, timings: { info_ms: [], response_ms: [], step_ms: [], recompute_ms: [] } };
 let M, parts, designs;
 let state = null;        // {origin, design}: the last good design
 let curves = { response: null, step: null };
@@ -298,11 +298,13 @@ function tryDesign(design, origin) {
   renderSummary(info);
   const [lo, hi] = sweepLimits(info.bandwidth_hz, info.f_mid_hz);
   const tr = performance.now();
-  const resp = call('response', t, origin, lo, hi, 200);
+  const resp = call('response', t, origin, lo, hi, 500);
   G.timings.response_ms.push(performance.now() - tr);
   if (!resp.error) { curves.response = resp; renderBode(resp); }
   const rate = Math.min(100, 0.5 * Math.min(Math.abs(info.range_min_dps), Math.abs(info.range_max_dps)));
+  const ts = performance.now();
   const st = call('step', t, origin, rate);
+  G.timings.step_ms.push(performance.now() - ts);
   if (!st.error) { curves.step = st; renderStep(st); }
   renderPanels();
   history.replaceState(null, '', '#' + encodeURIComponent(JSON.stringify({ origin, design })));

@@ -10,8 +10,9 @@
 //   - the exported design JSON loads in the CLI and gives the same info --json;
 //   - the URL fragment reproduces the state after a reload;
 //   - no console error, no page error.
-// Prints the timings of info(), a 200-point and a 500-point response() and a whole recompute
-// (performance.now() in the page), and saves a screenshot in build-web/test-output/.
+// Prints the timings of info(), the 500-point response(), step() and a whole recompute
+// (performance.now() in the page), checks that the recompute's median is <= 16 ms, and saves a
+// screenshot in build-web/test-output/.
 import { execFileSync, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
@@ -151,7 +152,7 @@ await again.page.close();
 
 // Timings: 40 keystrokes on COUT, and 500-point response() calls, measured in the page.
 await pickDesign(page, 'adxrs150');
-await page.evaluate(() => { const t = window.gyrochain.timings; t.info_ms = []; t.response_ms = []; t.recompute_ms = []; });
+await page.evaluate(() => { const t = window.gyrochain.timings; t.info_ms = []; t.response_ms = []; t.step_ms = []; t.recompute_ms = []; });
 for (let i = 0; i < 40; i++) await setField(page, '#cout', ['22n', '27n', '33n', '39n'][i % 4]);
 const t = await page.evaluate(() => {
   const M = window.gyrochain.module, s = window.gyrochain.state(), d = JSON.stringify(s.design), r500 = [];
@@ -160,8 +161,11 @@ const t = await page.evaluate(() => {
 });
 const median = a => { const s = [...a].sort((x, y) => x - y); return s[Math.floor(s.length / 2)]; };
 console.log(`timings (median of ${t.info_ms.length}): info() ${median(t.info_ms).toFixed(2)} ms, ` +
-  `response() 200 points ${median(t.response_ms).toFixed(2)} ms, response() 500 points ${median(t.response500_ms).toFixed(2)} ms, ` +
-  `whole recompute (info, 200-point Bode, step, three panels, redraw) ${median(t.recompute_ms).toFixed(2)} ms`);
+  `response() 500 points (the Bode's) ${median(t.response_ms).toFixed(2)} ms, 0.1 Hz-100 kHz ${median(t.response500_ms).toFixed(2)} ms, ` +
+  `step() ${median(t.step_ms).toFixed(2)} ms, ` +
+  `whole recompute (info, 500-point Bode, step, three panels, redraw) ${median(t.recompute_ms).toFixed(2)} ms`);
+// Issue 17: a recompute after an input change takes <= 16 ms median (docs/performance.md).
+check(median(t.recompute_ms) <= 16, `a recompute takes ${median(t.recompute_ms).toFixed(2)} ms median, over 16 ms`);
 const size = ['index.html', 'page.js', 'page.css', 'gyrochain.js'].reduce((s, f) => s + fs.statSync(path.join(root, 'build-web', f)).size, 0);
 console.log(`page size (index.html, page.js, page.css, gyrochain.js): ${(size / 1e6).toFixed(2)} MB`);
 
