@@ -5,13 +5,19 @@
 // in the module's file system at build time (/designs, /designs/parts, /parts).
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <optional>
 #include <string>
 
 #include <emscripten/bind.h>
 #include <nlohmann/json.hpp>
 
 #include "present/json_out.hpp"
+#include "present/requests.hpp"
+#include "gyrochain/calibrate.hpp"
+#include "gyrochain/calibration_file.hpp"
 #include "gyrochain/design.hpp"
+#include "gyrochain/readings.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/spice.hpp"
 #include "gyrochain/units.hpp"
@@ -49,15 +55,6 @@ std::string answer(const std::string& origin, F&& f) {
   }
 }
 
-// A numeric argument as the CLI's option_value reads it: engineering suffixes, the flag named.
-double value_of(const std::string& flag, const std::string& text, Unit unit) {
-  try {
-    return parse_value(text, unit);
-  } catch (const InputError& e) {
-    throw InputError(flag + ": " + e.what());
-  }
-}
-
 Design design_of(const std::string& text, const std::string& origin) { return parse_design(text, origin); }
 
 std::string info(const std::string& text, const std::string& origin) {
@@ -77,79 +74,90 @@ std::string response(const std::string& text, const std::string& origin, double 
 }
 
 // step --json's object (step_response at its default sample rate, as the CLI), and a curve to
-// plot as the report draws it: "time_s" and "output_v" sampled 20 times faster than the fastest
-// pole (at most 1e5 Hz) over max(5 settling times, 10/bandwidth).
+// plot: "time_s" and "output_v", the ideal step at 600 instants over 5 settling times by exact
+// discretization (step_curve), so the plot costs no second simulation.
 std::string step(const std::string& text, const std::string& origin, double rate_dps) {
   return answer(origin, [&] {
     const Design d = design_of(text, origin);
-    const ChainSummary s = summarize(d);
-    nlohmann::json j = present::step_json(d, step_response(d, rate_dps));
-    const double fs = std::min(1e5, 20.0 * std::max(1.0, s.poles_hz.empty() ? 1.0 : s.poles_hz.back()));
-    const double duration =
-        std::max(5.0 * j["analytic"]["settling_time_s"].get<double>(), 10.0 / s.bandwidth_hz);
-    const StepComparison curve = step_response(d, rate_dps, fs, duration);
+    const StepComparison s = step_response(d, rate_dps);
+    nlohmann::json j = present::step_json(d, s);
+    const StepCurve curve = step_curve(d, rate_dps, 5.0 * s.analytic.settling_time_s, 600);
     j["time_s"] = curve.time_s;
     j["output_v"] = curve.output_v;
     return j;
   });
 }
 
+// The arguments are checked, and the calculators' errors named by flag, in the presentation
+// layer the CLI uses (src/present/requests.hpp), so a bad value gives the CLI's message.
 std::string cout_for(const std::string& text, const std::string& origin, const std::string& bandwidth,
                      const std::string& series_name) {
   return answer(origin, [&] {
-    const double target = value_of("--bandwidth", bandwidth, Unit::hertz);
-    if (!(target > 0.0)) throw InputError("--bandwidth: must be > 0 Hz, got " + bandwidth);
-    ESeries series;
-    try {
-      series = parse_eseries(series_name);
-    } catch (const InputError& e) {
-      throw InputError(std::string("--series: ") + e.what());
-    }
+    const double target = present::cout_bandwidth_arg(bandwidth);
+    const ESeries series = present::series_arg(series_name);
     const Design d = design_of(text, origin);
-    try {
-      return present::cout_json(d, series, design_cout(d, target, series));
-    } catch (const InputError& e) {
-      throw InputError(std::string("--bandwidth: ") + e.what());
-    }
+    return present::cout_json(d, series, present::run_cout(d, target, series));
   });
 }
 
+// rnull --range MIN:MAX (the page's two fields, joined as the CLI's one flag).
 std::string rnull_for(const std::string& text, const std::string& origin, const std::string& min_dps,
                       const std::string& max_dps) {
   return answer(origin, [&] {
     RnullRequest q;
-    q.range_min_dps = value_of("--range", min_dps, Unit::dps);
-    q.range_max_dps = value_of("--range", max_dps, Unit::dps);
-    if (!(*q.range_min_dps < *q.range_max_dps))
-      throw InputError("--range: MIN must be below MAX, got " + min_dps + ":" + max_dps);
-    if (*q.range_min_dps > 0.0 || *q.range_max_dps < 0.0)
-      throw InputError("--range: must contain 0 deg/s (the null is the output at rest), got " + min_dps + ":" +
-                       max_dps);
+    present::rnull_range_arg(q, min_dps + ":" + max_dps);
     const Design d = design_of(text, origin);
-    try {
-      return present::rnull_json(d, design_rnull(d, q));
-    } catch (const InputError& e) {
-      if (e.parameter() != "range_dps") throw;
-      throw InputError("--range: " + e.detail() + "; --force designs it anyway");
-    }
+    return present::rnull_json(d, present::run_rnull(d, q));
   });
 }
 
+// range --full-scale FS, with the CLI's defaults (--series E96, --rext-tolerance 1 %).
 std::string range_for(const std::string& text, const std::string& origin, const std::string& full_scale) {
   return answer(origin, [&] {
     RangeRequest q;
-    q.full_scale_dps = value_of("--full-scale", full_scale, Unit::dps);
-    if (!(*q.full_scale_dps > 0.0)) throw InputError("--full-scale: must be > 0 deg/s, got " + full_scale);
-    q.series = ESeries::e96;
-    q.rext_tolerance = 0.01;
+    present::range_full_scale_arg(q, full_scale);
     const Design d = design_of(text, origin);
+    return present::range_json(d, q, present::run_range(d, q));
+  });
+}
+
+// calibrate --json READINGS [--design DESIGN] [--null V]: the readings' CSV text, named `origin`
+// as the CLI names the file, is written to the module's file system at that (relative) path and
+// read by the CLI's reader, so every message is the CLI's. An empty design_text or null_text is
+// the flag left out.
+std::string calibrate_for(const std::string& csv_text, const std::string& origin, const std::string& design_text,
+                          const std::string& design_origin, const std::string& null_text) {
+  return answer(origin, [&] {
+    namespace fs = std::filesystem;
+    const fs::path file(origin);
+    if (origin.empty() || file.is_absolute() || origin.find("..") != std::string::npos)
+      throw InputError(origin + ": the readings' name must be a relative path without \"..\"");
+    if (file.has_parent_path()) fs::create_directories(file.parent_path());
+    {
+      std::ofstream out(file, std::ios::binary);
+      out << csv_text;
+    }
+    CalibrationOptions opts;
+    if (!null_text.empty()) opts.null_v = present::flag_value("--null", null_text, Unit::volt);
+    // As the CLI: the design is read before the readings; their null is the design's summary's.
+    std::optional<double> design_null_v;
+    if (!design_text.empty()) design_null_v = summarize(design_of(design_text, design_origin)).null_v;
+    const Readings readings = [&] {
+      try {
+        Readings r = read_readings_csv(origin);
+        fs::remove(file);
+        return r;
+      } catch (...) {
+        fs::remove(file);
+        throw;
+      }
+    }();
+    opts.design_null_v = design_null_v;
     try {
-      return present::range_json(d, q, design_range(d, q));
+      return nlohmann::json::parse(calibration_file_json(calibrate(readings, opts)));
     } catch (const InputError& e) {
-      if (e.parameter() == "rext_ohm" || e.parameter() == "full_scale_dps")
-        throw InputError((e.parameter() == "rext_ohm" ? "--rext: " : "--full-scale: ") + e.detail() +
-                         "; --force fits it anyway");
-      throw InputError("--full-scale: " + std::string(e.what()));
+      if (e.parameter() != "null_v") throw;
+      throw InputError(origin + ": no null: the readings have no zero-rate reading; give --null V or --design D");
     }
   });
 }
@@ -210,6 +218,7 @@ EMSCRIPTEN_BINDINGS(gyrochain) {
   emscripten::function("cout", &cout_for);
   emscripten::function("rnull", &rnull_for);
   emscripten::function("range", &range_for);
+  emscripten::function("calibrate", &calibrate_for);
   emscripten::function("tolerance", &tolerance);
   emscripten::function("spice", &spice);
   emscripten::function("designFile", &design_file);
