@@ -16,18 +16,22 @@ namespace {
 
 struct CoutOptions {
   std::string design;
+  std::vector<std::string> sets;  // --set NAME=VALUE
   std::string bandwidth;
   std::string series = "E12";
+  std::string write_design;  // --write-design FILE
   bool json = false;
 };
 
 void run_cout(const CoutOptions& o) {
   const double target = present::cout_bandwidth_arg(o.bandwidth);
   const ESeries series = present::series_arg(o.series);
-  const Design d = load_design_arg(o.design);
+  if (!o.write_design.empty()) check_output_path(o.write_design);
+  const Design d = load_design_arg(o.design, o.sets);
   const CoutDesign r = present::run_cout(d, target, series);
+  if (!o.write_design.empty()) write_output(o.write_design, design_json(apply_cout(d, r, series)));
   if (o.json) {
-    print_json(cout_json(d, series, r));
+    print_json(with_design_written(cout_json(d, series, r), o.write_design));
     return;
   }
   std::string out;
@@ -42,6 +46,7 @@ void run_cout(const CoutOptions& o) {
     out += fmt::format("{:<7} {:<6} {:>10} {:>14.6g} {:>+10.3f} {:>16}\n", k.series, k.side,
                        format_engineering(k.cout_f, Unit::farad, 3), k.bandwidth_hz, k.error_percent,
                        k.noise_rms_dps ? fmt::format("{:.4g}", *k.noise_rms_dps) : std::string("-"));
+  if (!o.write_design.empty()) out += "design written   " + o.write_design + "\n";
   for (const auto& w : r.warnings) out += "warning: " + w + "\n";
   print(out);
 }
@@ -52,11 +57,14 @@ void setup_cout(CLI::App& app) {
   auto opt = std::make_shared<CoutOptions>();
   CLI::App* sub = app.add_subcommand("cout", "COUT for a target chain bandwidth, with the nearest preferred parts");
   sub->add_option("design", opt->design, "Design file (JSON)")->required();
+  add_set_option(sub, opt->sets);
   sub->add_option("--bandwidth", opt->bandwidth, "Target -3 dB bandwidth of the whole chain (Hz, suffixes allowed)")
       ->required()
       ->allow_extra_args(false);
   sub->add_option("--series", opt->series, "Preferred-value series: E6, E12, E24, E48, E96, E192")
       ->capture_default_str();
+  sub->add_option("--write-design", opt->write_design,
+                  "Save the design with the chosen COUT (the --series part whose bandwidth is nearest the target) to FILE");
   sub->add_flag("--json", opt->json, "Print one JSON object");
   sub->callback([opt] { run_cout(*opt); });
 }

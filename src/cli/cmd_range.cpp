@@ -17,12 +17,14 @@ namespace {
 
 struct RangeOptions {
   std::string design;
+  std::vector<std::string> sets;  // --set NAME=VALUE
   std::string rext;
   std::string full_scale;
   std::string calibration;
   std::string series = "E96";
   std::string rext_tolerance = "1";
   bool force = false;
+  std::string write_design;  // --write-design FILE
   bool json = false;
 };
 
@@ -39,7 +41,8 @@ void run_range(const RangeOptions& o) {
   if (!(tol >= 0.0 && tol < 100.0))
     throw InputError("--rext-tolerance: must be in [0, 100) %, got " + o.rext_tolerance);
   q.rext_tolerance = tol / 100.0;
-  const Design d = load_design_arg(o.design);
+  if (!o.write_design.empty()) check_output_path(o.write_design);
+  const Design d = load_design_arg(o.design, o.sets);
   if (!o.calibration.empty()) q.calibration = load_calibration_summary(o.calibration);
   q.force = o.force;
   const RangeDesign r = present::run_range(d, q);  // with the rated-range warning
@@ -47,8 +50,9 @@ void run_range(const RangeOptions& o) {
   // Eq. 1.16: the part's rated range at the new ROUT', beside the chain's range after REXT.
   const RatedRange rated = rated_range(d.part, r.rout_eff_ohm, r.range_min_dps, r.range_max_dps);
   const std::vector<std::string>& warnings = r.warnings;
+  if (!o.write_design.empty()) write_output(o.write_design, design_json(apply_range(d, r, q.rext_tolerance)));
   if (o.json) {
-    print_json(range_json(d, q, r));
+    print_json(with_design_written(range_json(d, q, r), o.write_design));
     return;
   }
   std::string out;
@@ -60,7 +64,8 @@ void run_range(const RangeOptions& o) {
   out += fmt::format("ROUT'           {} ({:.4g}x range of the bare part)\n",
                      format_engineering(r.rout_eff_ohm, Unit::ohm, 6), r.range_multiplier);
   out += fmt::format("sensitivity     {:.6g} mV/(deg/s)\n", r.sensitivity_v_per_dps * 1e3);
-  out += fmt::format("null            {:.6g} V (design RNULL kept)\n", r.null_v);
+  out += fmt::format("null            {:.6g} V ({}design RNULL kept)\n", r.null_v,
+                     q.calibration ? "the calibrated board's measured null moved by the new REXT, " : "");
   out += fmt::format("range           {:.5g} to {:+.5g} deg/s (null re-trimmed: {:.5g} to {:+.5g})\n",
                      r.range_min_dps, r.range_max_dps, r.range_retrimmed_min_dps, r.range_retrimmed_max_dps);
   out += fmt::format("f_out           {:.5g} Hz, chain bandwidth {:.5g} Hz\n", r.f_out_hz, r.bandwidth_hz);
@@ -82,6 +87,7 @@ void run_range(const RangeOptions& o) {
                      pc.slope_high_dps_per_v);
   out += fmt::format("  b'  {:.6g} deg/s\n", pc.intercept_dps);
   out += fmt::format("  null {:.6g} V after re-trim ({:.6g} V without)\n", pc.null_v, pc.null_untrimmed_v);
+  if (!o.write_design.empty()) out += "design written   " + o.write_design + "\n";
   for (const auto& w : warnings) out += "warning: " + w + "\n";
   print(out);
 }
@@ -92,6 +98,7 @@ void setup_range(CLI::App& app) {
   auto opt = std::make_shared<RangeOptions>();
   CLI::App* sub = app.add_subcommand("range", "Range change by REXT: new chain figures, COUT and RNULL re-trim, predicted calibration");
   sub->add_option("design", opt->design, "Design file (JSON)")->required();
+  add_set_option(sub, opt->sets);
   sub->add_option("--rext", opt->rext, "REXT to fit between RATEOUT and SUMJ (ohm, suffixes allowed)");
   sub->add_option("--full-scale", opt->full_scale, "Wanted full scale each side (deg/s): gives REXT");
   sub->add_option("--calibration", opt->calibration, "Measured calibration (the `gyrochain calibrate --out` file)");
@@ -99,6 +106,8 @@ void setup_range(CLI::App& app) {
   sub->add_option("--rext-tolerance", opt->rext_tolerance, "REXT tolerance (%)")->capture_default_str();
   sub->add_flag("--force", opt->force,
                 "Fit a REXT past the part's limits (ROUT' below ROUT/4, a full scale past rate_limit_dps) anyway");
+  sub->add_option("--write-design", opt->write_design,
+                  "Save the design with the new REXT, the E12 COUT that restores the bandwidth and the E96 RNULL re-trim (removed when none is needed) to FILE");
   sub->add_flag("--json", opt->json, "Print one JSON object");
   sub->callback([opt] { run_range(*opt); });
 }

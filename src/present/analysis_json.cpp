@@ -37,6 +37,7 @@ nlohmann::json step_json(const Design& d, const StepComparison& s) {
   nlohmann::json a = metrics_json(s.analytic);
   a["method"] = s.analytic_method;
   return {{"design", d.name},
+          {"output_node", d.output},
           {"rate_dps", s.rate_dps},
           {"sample_rate_hz", s.sample_rate_hz},
           {"duration_s", s.duration_s},
