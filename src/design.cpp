@@ -30,6 +30,8 @@ using nlohmann::json;
 
 const char* to_string(NullRail rail) { return rail == NullRail::gnd ? "gnd" : "supply"; }
 
+const char* to_string(DistributionKind kind) { return kind == DistributionKind::uniform ? "uniform" : "normal"; }
+
 std::string read_text_file(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file");
@@ -416,11 +418,52 @@ Part read_part_member(const JsonReader& r, const std::string& key, const std::ve
 
 }  // namespace detail
 
+namespace {
+
+// "distributions": {NAME: "uniform" | "normal" | {"type": "normal", "k": K}}, NAME a varied
+// quantity of this design (S0, VNULL0, the chain's parts, a stage element) or "*" for the rest.
+std::map<std::string, Distribution> read_distributions(const JsonReader& r, const Design& d) {
+  std::set<std::string> known = {"*", "S0", "VNULL0", "RSEN1", "RSEN2", "ROUT", "CMID", "COUT"};
+  if (d.rext) known.insert("REXT");
+  if (d.rnull) known.insert("RNULL");
+  for (const auto& e : d.stages) known.insert(upper(e.name));
+  std::map<std::string, Distribution> out;
+  for (const auto& [key, value] : r.json().items()) {
+    const std::string name = upper(key);
+    if (!known.count(name)) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      r.fail(key, "no varied quantity named \"" + key + "\" in this design (allowed: " + list + ")");
+    }
+    Distribution dist;
+    std::string type;
+    if (value.is_string()) {
+      type = value.get<std::string>();
+    } else if (value.is_object()) {
+      const JsonReader o = r.object(key);
+      o.allow_only({"type", "k"});
+      type = o.string("type");
+      if (type == "normal") dist.k_sigma = o.number_or("k", Unit::none, 3.0, Range{0.0, 100.0, true, false});
+      else if (o.has("k")) o.fail("k", "only a normal distribution takes k (the tolerance in standard deviations)");
+    } else {
+      r.fail(key, "must be \"uniform\", \"normal\" or {\"type\": \"normal\", \"k\": K}");
+    }
+    if (type == "normal") dist.kind = DistributionKind::normal;
+    else if (type != "uniform") r.fail(key, "distribution must be \"uniform\" or \"normal\", got \"" + type + "\"");
+    if (out.count(name)) r.fail(key, "\"" + name + "\" is given twice (names are case-insensitive)");
+    out[name] = dist;
+  }
+  return out;
+}
+
+}  // namespace
+
 Design parse_design(const std::string& text, const std::string& origin,
                     const std::vector<std::string>& part_dirs) {
   const json root = detail::parse_json_text(text, origin);
   const JsonReader r(root, origin, "");
-  r.allow_only({"name", "description", "part", "vratio_v", "external", "stages", "output", "simulation"});
+  r.allow_only({"name", "description", "part", "vratio_v", "external", "stages", "output", "simulation",
+                "distributions"});
   Design d;
   d.file = origin;
   d.name = r.string_or("name", std::filesystem::path(origin).stem().string());
@@ -492,6 +535,7 @@ Design parse_design(const std::string& text, const std::string& origin,
       r.fail("output", "no node named \"" + d.output + "\" in the chain or its stages");
   }
   if (r.has("simulation")) d.simulation = read_simulation(r.object("simulation"));
+  if (r.has("distributions")) d.distributions = read_distributions(r.object("distributions"), d);
   return d;
 }
 

@@ -194,6 +194,14 @@ std::string design_json(const Design& design) {
   j["output"] = design.output;
   const ordered_json sim = simulation_json(design.simulation);
   if (!sim.empty()) j["simulation"] = sim;
+  if (!design.distributions.empty()) {
+    ordered_json dj = ordered_json::object();
+    for (const auto& nd : design.distributions)
+      dj[nd.first] = nd.second.kind == DistributionKind::uniform
+                         ? ordered_json("uniform")
+                         : ordered_json{{"type", "normal"}, {"k", nd.second.k_sigma}};
+    j["distributions"] = dj;
+  }
   return j.dump(2) + "\n";
 }
 

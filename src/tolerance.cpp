@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <atomic>
+#include <cctype>
 #include <cmath>
 #include <complex>
 #include <exception>
@@ -23,6 +24,7 @@
 #include "gyrochain/closed_form.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/netlist.hpp"
+#include "gyrochain/noise.hpp"
 #include "gyrochain/statespace.hpp"
 #include "gyrochain/transfer.hpp"
 #include "gyrochain/units.hpp"
@@ -67,10 +69,11 @@ struct Param {
   std::size_t stage = 0;
 };
 
-std::vector<Param> collect(const Design& d) {
+std::vector<Param> collect(const Design& d, const std::optional<Distribution>& all = std::nullopt) {
   std::vector<Param> out;
-  auto add = [&out](const char* name, double nominal, double hw, bool absolute, Slot slot, std::size_t stage = 0) {
-    if (hw > 0.0) out.push_back({{name, nominal, hw, absolute}, slot, stage});
+  auto law = [&d, &all](const std::string& name) { return all ? *all : parameter_distribution(d, name); };
+  auto add = [&out, &law](const char* name, double nominal, double hw, bool absolute, Slot slot, std::size_t stage = 0) {
+    if (hw > 0.0) out.push_back({{name, nominal, hw, absolute, law(name)}, slot, stage});
   };
   const Part& p = d.part;
   add("S0", p.sensitivity_v_per_dps, p.sensitivity_tolerance, false, Slot::s0);
@@ -87,9 +90,26 @@ std::vector<Param> collect(const Design& d) {
     const bool valued = e.kind == StageKind::resistor || e.kind == StageKind::capacitor ||
                         e.kind == StageKind::vsource || e.kind == StageKind::isource;
     if (valued && e.tolerance > 0.0 && e.value != 0.0)
-      out.push_back({{e.name, e.value, e.tolerance, false}, Slot::stage, i});
+      out.push_back({{e.name, e.value, e.tolerance, false, law(e.name)}, Slot::stage, i});
   }
   return out;
+}
+
+// Eq. 7.16: the uniform draws u (2k of them, the first k as Eq. 7.12 takes them) to deviations x;
+// a normal quantity takes z = r cos(2 pi u2) from (1 - u_i)/2 in (0, 1] and (u_{k+i} + 1)/2.
+void deviations(const std::vector<Param>& ps, const double* u, double* x) {
+  const std::size_t k = ps.size();
+  for (std::size_t i = 0; i < k; ++i) {
+    const Distribution& dist = ps[i].p.distribution;
+    if (dist.kind == DistributionKind::uniform) {
+      x[i] = u[i];
+      continue;
+    }
+    const double u1 = (1.0 - u[i]) / 2.0, u2 = (u[k + i] + 1.0) / 2.0;
+    double z[2];
+    box_muller(&u1, &u2, 1, z);
+    x[i] = z[0] / dist.k_sigma;
+  }
 }
 
 double perturbed(const Param& q, double x) {
@@ -160,8 +180,8 @@ std::vector<LimitedNode> limited_nodes(const Design& d) {
 
 class Evaluator {
  public:
-  Evaluator(const Design& d, bool netlist)
-      : design_(d), work_(d), nominal_(chain_values(d)), params_(collect(d)), netlist_(netlist),
+  Evaluator(const Design& d, bool netlist, const std::optional<Distribution>& all = std::nullopt)
+      : design_(d), work_(d), nominal_(chain_values(d)), params_(collect(d, all)), netlist_(netlist),
         limited_(limited_nodes(d)) {
     for (std::size_t i = 0; i < params_.size(); ++i) index_[static_cast<std::size_t>(params_[i].slot)] = static_cast<int>(i);
     for (const LimitedNode& n : limited_) more_outputs_.push_back(n.node);
@@ -320,11 +340,12 @@ TrialTotals run_trials(std::vector<Evaluator>& evs, const ToleranceOptions& o) {
   std::vector<Moments> blocks(static_cast<std::size_t>(nblocks));
   std::vector<long long> pass_all(static_cast<std::size_t>(nblocks), 0), pass_spec(static_cast<std::size_t>(nblocks) * ns, 0);
   for_blocks(evs, nblocks, [&](Evaluator& ev, std::size_t, long long b) {
-    std::vector<double> x(k);
+    std::vector<double> u(2 * k), x(k);
     Moments mo;
     const long long t0 = b * block_trials, t1 = std::min(n, t0 + block_trials);
     for (long long t = t0; t < t1; ++t) {
-      draw(o.seed, t, x.data(), k);
+      draw(o.seed, t, u.data(), 2 * k);
+      deviations(ev.params(), u.data(), x.data());
       const Figures fg = ev(x.data());
       for (std::size_t f = 0; f < nf; ++f)
         if (!std::isfinite(fg[f]))
@@ -469,10 +490,33 @@ std::size_t tolerance_figure_index(const std::string& name) {
   throw InputError("unknown figure \"" + name + "\" (allowed: " + list + ")");
 }
 
-std::vector<ToleranceParameter> tolerance_parameters(const Design& design) {
+Distribution parameter_distribution(const Design& design, const std::string& name) {
+  std::string key = name;
+  for (char& c : key) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (const auto it = design.distributions.find(key); it != design.distributions.end()) return it->second;
+  if (const auto it = design.distributions.find("*"); it != design.distributions.end()) return it->second;
+  return {};
+}
+
+double deviation_sigma(const Distribution& distribution) {
+  return distribution.kind == DistributionKind::uniform ? 1.0 / std::sqrt(3.0) : 1.0 / distribution.k_sigma;
+}
+
+std::vector<ToleranceParameter> tolerance_parameters(const Design& design, const std::optional<Distribution>& distribution) {
   std::vector<ToleranceParameter> out;
-  for (const Param& q : collect(design)) out.push_back(q.p);
+  for (const Param& q : collect(design, distribution)) out.push_back(q.p);
   return out;
+}
+
+std::vector<double> tolerance_deviations(const std::vector<ToleranceParameter>& parameters, std::uint64_t seed,
+                                         long long trial) {
+  std::vector<Param> ps;
+  for (const auto& p : parameters) ps.push_back({p, Slot::stage, 0});
+  const std::size_t k = ps.size();
+  std::vector<double> u(2 * k), x(k);
+  draw(seed, trial, u.data(), 2 * k);
+  deviations(ps, u.data(), x.data());
+  return x;
 }
 
 std::array<double, tolerance_figure_count> tolerance_figures(const Design& design, const std::vector<double>& x,
@@ -500,7 +544,10 @@ ToleranceResult run_tolerance(const Design& design, const ToleranceOptions& o) {
   threads = static_cast<unsigned>(std::min<long long>({static_cast<long long>(threads), nblocks, 256}));
   std::vector<Evaluator> evs;
   evs.reserve(threads);
-  for (unsigned t = 0; t < threads; ++t) evs.emplace_back(design, netlist);
+  if (o.distribution && o.distribution->kind == DistributionKind::normal &&
+      !(o.distribution->k_sigma > 0.0 && o.distribution->k_sigma <= 100.0))
+    throw InputError("k_sigma", fmt::format("must be in (0, 100], got {}", o.distribution->k_sigma));
+  for (unsigned t = 0; t < threads; ++t) evs.emplace_back(design, netlist, o.distribution);
   const std::size_t k = evs[0].size();
 
   ToleranceResult r;
@@ -509,6 +556,12 @@ ToleranceResult run_tolerance(const Design& design, const ToleranceOptions& o) {
   r.threads = threads;
   r.method = netlist ? "netlist" : "closed_form";
   for (const Param& q : evs[0].params()) r.parameters.push_back(q.p);
+  {
+    bool any_uniform = false, any_normal = false;
+    for (const auto& p : r.parameters)
+      (p.distribution.kind == DistributionKind::uniform ? any_uniform : any_normal) = true;
+    r.distribution = any_normal ? (any_uniform ? "mixed" : "normal") : "uniform";
+  }
   if (k == 0) r.warnings.push_back("no component or part figure has a tolerance: every trial is the nominal design");
 
   const std::vector<double> zero(k, 0.0);

@@ -99,6 +99,17 @@ gyrochain_cli_test(tolerance.spec_name 2 "--spec: unknown figure \"gain\"" ARGS 
 gyrochain_cli_test(tolerance.spec_order 2 "--spec: LO must be below HI" ARGS tolerance ${d150} --spec bandwidth_hz=50:40)
 gyrochain_cli_test(tolerance.spec_form 2 "--spec: expected NAME=LO:HI" ARGS tolerance ${d150} --spec bandwidth_hz)
 gyrochain_cli_test(tolerance.threads 2 "--threads: must be <= 256" ARGS tolerance ${d150} --threads 1000)
+# Normal draws (Eq. 7.16): the law and k are stated; the null spread is 0.3 V / 3 = 0.1 V.
+gyrochain_cli_test(tolerance.dist_normal 0 "COUT \\+/-10 % \\(normal, k = 3: sigma = tolerance/3\\)"
+  ARGS tolerance ${d150} --trials 1000 --dist normal)
+gyrochain_cli_test(tolerance.dist_null_sigma 0 "^null_v +2\\.5 +[0-9.]+ +0\\.(1|099[5-9]|10[01]) "
+  ARGS tolerance ${d150} --trials 100000 --dist normal)
+gyrochain_cli_test(tolerance.dist_k_json 0 "\"k_sigma\": 2," ARGS tolerance ${d150} --trials 100 --dist normal --k 2 --json)
+gyrochain_cli_test(tolerance.dist_file 0 "^varied .*VNULL0 \\+/-0\\.3 V \\(uniform\\).*RSEN1 \\+/-35 % \\(normal, k = 2: .*COUT \\+/-10 % \\(normal, k = 3: "
+  ARGS tolerance tests/data/design_normal_cout.json --trials 100)
+gyrochain_cli_test(tolerance.dist_bad 2 "--dist: must be \"uniform\" or \"normal\", got \"gauss\"" ARGS tolerance ${d150} --dist gauss)
+gyrochain_cli_test(tolerance.dist_k_alone 2 "--k: needs --dist normal" ARGS tolerance ${d150} --k 3)
+gyrochain_cli_test(tolerance.dist_k_zero 2 "--k: must be in \\(0, 100\\], got 0" ARGS tolerance ${d150} --dist normal --k 0)
 
 # Every shipped design answers the three questions and the tolerance run.
 file(GLOB shipped_designs RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/designs/*.json)

@@ -276,3 +276,84 @@ TEST_CASE("tolerance: the range figures are the chain's range with the ADC span 
     CHECK(t.figures[5].nominal == Approx(nominal.max_dps).epsilon(1e-9));
   }
 }
+
+namespace {
+
+Design parse(const std::string& text) {
+  return parse_design(text, std::string(GYROCHAIN_SOURCE_DIR) + "/designs/inline.json");
+}
+
+}  // namespace
+
+TEST_CASE("tolerance: normal draws have sigma = tolerance / k (Eq. 7.16)", "[tolerance]") {
+  const Design d = load("adxrs150.json");
+  for (double k : {3.0, 2.0}) {
+    INFO("k = " << k);
+    const auto ps = tolerance_parameters(d, Distribution{DistributionKind::normal, k});
+    REQUIRE(ps.size() == 7);
+    const long long n = 200000;
+    std::vector<double> s1(ps.size()), s2(ps.size()), s4(ps.size());
+    for (long long t = 0; t < n; ++t) {
+      const auto x = tolerance_deviations(ps, 7, t);
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        s1[i] += x[i];
+        s2[i] += x[i] * x[i];
+        s4[i] += x[i] * x[i] * x[i] * x[i];
+      }
+    }
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      INFO(ps[i].name);
+      const double mean = s1[i] / n, var = s2[i] / n - mean * mean;
+      // Sampling errors at n = 2e5: mean 0.7e-3 / k, sigma 0.16 %, kurtosis about 0.01.
+      CHECK(std::fabs(mean) < 4e-3 / k);
+      CHECK(std::sqrt(var) == Approx(1.0 / k).epsilon(0.01));
+      CHECK(s4[i] / n / (var * var) == Approx(3.0).epsilon(0.03));  // uniform would give 1.8
+      CHECK(deviation_sigma(ps[i].distribution) == 1.0 / k);
+    }
+  }
+  // The run itself: without REXT the sensitivity is S0 alone and the null is VNULL0 alone, so
+  // their spreads are S0 * 10 % / 3 and 0.3 V / 3.
+  ToleranceOptions o;
+  o.trials = 200000;
+  o.distribution = Distribution{DistributionKind::normal, 3.0};
+  const ToleranceResult r = run_tolerance(d, o);
+  CHECK(r.distribution == "normal");
+  CHECK(r.figures[0].std == Approx(0.0125 * 0.10 / 3.0).epsilon(0.01));
+  CHECK(r.figures[1].std == Approx(0.3 / 3.0).epsilon(0.01));
+  // The tails pass the tolerance: about 0.27 % of the trials lie beyond 3 sigma.
+  CHECK(r.figures[1].max > 2.8);
+  CHECK(r.figures[1].min < 2.2);
+  // Uniform within the tolerance, for comparison: sigma = 0.3 V / sqrt(3), never past it.
+  o.distribution = Distribution{};
+  const ToleranceResult u = run_tolerance(d, o);
+  CHECK(u.distribution == "uniform");
+  CHECK(u.figures[1].std == Approx(0.3 / std::sqrt(3.0)).epsilon(0.01));
+  CHECK(u.figures[1].max <= 2.8);
+}
+
+TEST_CASE("tolerance: the design's distributions, per quantity and with \"*\"", "[tolerance]") {
+  const std::string head = R"({"part": "adxrs150", "external": {"cmid": "100n", "cout": "22n"})";
+  const Design plain = parse(head + "}");
+  const Design mixed = parse(head + R"(, "distributions": {"cout": "normal", "S0": {"type": "normal", "k": 2}}})");
+  CHECK(parameter_distribution(mixed, "COUT").kind == DistributionKind::normal);
+  CHECK(parameter_distribution(mixed, "COUT").k_sigma == 3.0);
+  CHECK(parameter_distribution(mixed, "S0").k_sigma == 2.0);
+  CHECK(parameter_distribution(mixed, "VNULL0").kind == DistributionKind::uniform);
+  const Design star = parse(head + R"(, "distributions": {"*": "normal", "VNULL0": "uniform"}})");
+  CHECK(parameter_distribution(star, "RSEN1").kind == DistributionKind::normal);
+  CHECK(parameter_distribution(star, "VNULL0").kind == DistributionKind::uniform);
+  ToleranceOptions o;
+  o.trials = 20000;
+  const ToleranceResult a = run_tolerance(plain, o), b = run_tolerance(mixed, o);
+  CHECK(b.distribution == "mixed");
+  // A uniform quantity keeps its draws when another turns normal: VNULL0 alone sets the null.
+  CHECK(a.figures[1].mean == b.figures[1].mean);
+  CHECK(a.figures[1].std == b.figures[1].std);
+  // S0 at k = 2: sigma = 10 % / 2.
+  CHECK(b.figures[0].std == Approx(0.0125 * 0.05).epsilon(0.03));
+  // The run's own --dist replaces the file's laws.
+  o.distribution = Distribution{};
+  CHECK(run_tolerance(mixed, o).figures[0].std == a.figures[0].std);
+  o.distribution = Distribution{DistributionKind::normal, 0.0};
+  CHECK_THROWS_WITH(run_tolerance(mixed, o), "k_sigma: must be in (0, 100], got 0");
+}

@@ -1,6 +1,7 @@
 // The design of a gyro output chain: the part, its internal and external components, stages.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -117,6 +118,19 @@ struct StageElement {
   std::optional<double> swing_max_v;  ///< opamp: highest output it can drive (V), if given
 };
 
+/// The law a tolerance is drawn from in the Monte Carlo (docs/theory.md Eq. 7.12).
+enum class DistributionKind { uniform, normal };
+
+/// "uniform" or "normal".
+const char* to_string(DistributionKind kind);
+
+/// How one tolerance is read: uniform within +/- the tolerance, or normal with the tolerance
+/// at k_sigma standard deviations (sigma = tolerance / k_sigma, Eq. 7.16).
+struct Distribution {
+  DistributionKind kind = DistributionKind::uniform;
+  double k_sigma = 3.0;  ///< normal only: the tolerance is k_sigma standard deviations, in (0, 100]
+};
+
 /// A complete design, as read from designs/*.json.
 struct Design {
   std::string name;         ///< design name
@@ -132,6 +146,9 @@ struct Design {
   std::vector<StageElement> stages;
   std::string output = "rateout";  ///< node whose voltage is the chain's output
   SimulationSpec simulation;       ///< ADC and rate-table settings for `simulate`
+  /// The design file's "distributions": upper-case varied-quantity name (S0, VNULL0, RSEN1, ...,
+  /// COUT, a stage element's name) or "*" (every quantity not named) to its law. Empty: all uniform.
+  std::map<std::string, Distribution> distributions;
 };
 
 /// Read and validate a design file. A "part": "NAME" reference is looked up as

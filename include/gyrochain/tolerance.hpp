@@ -42,19 +42,31 @@ struct ToleranceOptions {
   bool force_netlist = false;  ///< use the netlist solver even where the closed form applies
   /// Return every trial's figures in ToleranceResult::values (for histograms).
   bool keep_values = false;
+  /// One law for every varied quantity, in place of the design's "distributions" (CLI --dist).
+  std::optional<Distribution> distribution;
 };
 
 /// Largest accepted trial count. A run keeps every trial's six figures for the percentiles
 /// (48 bytes a trial, 480 MB at this count).
 constexpr long long max_tolerance_trials = 10'000'000;
 
-/// One varied quantity: uniform in nominal +/- half_width (relative, or volts for the null).
+/// One varied quantity: nominal +/- half_width (relative, or volts for the null), uniform within
+/// it or normal with half_width = k_sigma standard deviations (Eq. 7.12, 7.16).
 struct ToleranceParameter {
   std::string name;         ///< "S0", "VNULL0", "RSEN1", ..., or the stage element's name
   double nominal = 0.0;     ///< SI value
   double half_width = 0.0;  ///< relative half-width, or V for VNULL0
   bool absolute = false;    ///< half_width in volts (VNULL0)
+  Distribution distribution;  ///< from the design's "distributions" or ToleranceOptions::distribution
 };
+
+/// The law of the named quantity in a design: its own entry in design.distributions, else the
+/// "*" entry, else uniform. `name` is matched case-insensitively.
+Distribution parameter_distribution(const Design& design, const std::string& name);
+
+/// Standard deviation of a quantity's relative (or, for VNULL0, absolute) deviation, in units of
+/// its half_width: 1/sqrt(3) for uniform, 1/k_sigma for normal (Eq. 7.16).
+double deviation_sigma(const Distribution& distribution);
 
 /// Statistics of one figure over the trials, and its worst-case corners.
 struct FigureStatistics {
@@ -71,6 +83,7 @@ struct ToleranceResult {
   unsigned threads = 0;
   std::string method;         ///< "closed_form" or "netlist"
   std::string corner_method;  ///< "all_corners" (2^k) or "per_figure_extremes"
+  std::string distribution;   ///< "uniform", "normal" (every quantity) or "mixed"
   long long corners = 0;      ///< corner evaluations made
   std::vector<ToleranceParameter> parameters;
   std::array<FigureStatistics, tolerance_figure_count> figures;
@@ -82,8 +95,17 @@ struct ToleranceResult {
 };
 
 /// The quantities a design's tolerance run varies (tolerance > 0 only): S0, VNULL0, RSEN1,
-/// RSEN2, ROUT, CMID, COUT, REXT, RNULL, then stage R, C, V and I elements.
-std::vector<ToleranceParameter> tolerance_parameters(const Design& design);
+/// RSEN2, ROUT, CMID, COUT, REXT, RNULL, then stage R, C, V and I elements; each with its law
+/// (`distribution`, when given, for all).
+std::vector<ToleranceParameter> tolerance_parameters(const Design& design,
+                                                     const std::optional<Distribution>& distribution = std::nullopt);
+
+/// Trial t's deviations x_i (in units of each half_width) for the given quantities: a uniform
+/// quantity takes u_i in [-1, 1); a normal one z_i / k_sigma, z_i standard normal by Box-Muller
+/// from u_i and a second draw u_{k+i} of the same stream (Eq. 7.12, 7.16). The same (seed, t)
+/// gives the same x on every thread and platform.
+std::vector<double> tolerance_deviations(const std::vector<ToleranceParameter>& parameters, std::uint64_t seed,
+                                         long long trial);
 
 /// The six figures of the design with each parameter at nominal + x_i * half_width (x_i in
 /// [-1, 1], one per tolerance_parameters entry), through the closed form (designs without
@@ -92,7 +114,7 @@ std::vector<ToleranceParameter> tolerance_parameters(const Design& design);
 std::array<double, tolerance_figure_count> tolerance_figures(const Design& design, const std::vector<double>& x,
                                                              bool force_netlist = false);
 
-/// Seeded Monte Carlo (uniform draws, Eq. 7.12-7.13) and worst-case corners of a design.
+/// Seeded Monte Carlo (uniform or normal draws, Eq. 7.12-7.13, 7.16) and worst-case corners of a design.
 /// @throws InputError naming "trials" for trials outside [1, max_tolerance_trials], or for a
 ///         spec with lo > hi;
 ///         NumericalError when a trial's circuit cannot be solved.

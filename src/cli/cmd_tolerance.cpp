@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include <fmt/core.h>
 
@@ -23,7 +24,44 @@ struct ToleranceCliOptions {
   std::vector<std::string> specs;
   bool netlist = false;
   bool json = false;
+  std::string dist;
+  std::string k;
 };
+
+// --dist uniform|normal and --k K: one law for every varied quantity (Eq. 7.16).
+std::optional<Distribution> parse_distribution(const std::string& dist, const std::string& k) {
+  if (dist.empty()) {
+    if (!k.empty()) throw InputError("--k: needs --dist normal (k is the tolerance in standard deviations)");
+    return std::nullopt;
+  }
+  Distribution d;
+  if (dist == "normal") d.kind = DistributionKind::normal;
+  else if (dist != "uniform") throw InputError("--dist: must be \"uniform\" or \"normal\", got \"" + dist + "\"");
+  if (!k.empty()) {
+    if (d.kind != DistributionKind::normal) throw InputError("--k: only --dist normal takes k");
+    d.k_sigma = option_value("--k", k, Unit::none);
+    if (!(d.k_sigma > 0.0 && d.k_sigma <= 100.0)) throw InputError("--k: must be in (0, 100], got " + k);
+  }
+  return d;
+}
+
+std::string varied_text(const std::vector<ToleranceParameter>& ps) {
+  bool all_uniform = true;
+  for (const auto& p : ps) all_uniform = all_uniform && p.distribution.kind == DistributionKind::uniform;
+  std::string varied;
+  for (const auto& p : ps) {
+    varied += (varied.empty() ? "" : ", ") +
+              (p.absolute ? fmt::format("{} +/-{:g} V", p.name, p.half_width)
+                          : fmt::format("{} +/-{:g} %", p.name, p.half_width * 100.0));
+    if (!all_uniform)
+      varied += p.distribution.kind == DistributionKind::uniform
+                    ? std::string(" (uniform)")
+                    : fmt::format(" (normal, k = {:g}: sigma = tolerance/{:g})", p.distribution.k_sigma,
+                                  p.distribution.k_sigma);
+  }
+  if (varied.empty()) return "nothing";
+  return all_uniform ? varied + " (uniform)" : varied;
+}
 
 long long parse_trials(const std::string& text) {
   double v = 0.0;
@@ -64,9 +102,10 @@ void run_tolerance_cli(const ToleranceCliOptions& o) {
   t.threads = o.threads;
   t.force_netlist = o.netlist;
   for (const auto& s : o.specs) t.specs.push_back(parse_spec(s));
+  t.distribution = parse_distribution(o.dist, o.k);
   const Design d = load_design_arg(o.design);
   const auto start = std::chrono::steady_clock::now();
-  const ToleranceResult r = with_flag_names({{"trials", "--trials"}}, [&] { return run_tolerance(d, t); });
+  const ToleranceResult r = with_flag_names({{"trials", "--trials"}, {"k_sigma", "--k"}}, [&] { return run_tolerance(d, t); });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const auto& names = tolerance_figure_names();
   if (o.json) {
@@ -79,12 +118,7 @@ void run_tolerance_cli(const ToleranceCliOptions& o) {
   out += fmt::format("design     {}\n", d.name);
   out += fmt::format("trials     {} (seed {}, {} threads, {} path, {:.3g} s)\n", r.trials, r.seed, r.threads, r.method,
                      seconds);
-  std::string varied;
-  for (const auto& p : r.parameters)
-    varied += (varied.empty() ? "" : ", ") +
-              (p.absolute ? fmt::format("{} +/-{:g} V", p.name, p.half_width)
-                          : fmt::format("{} +/-{:g} %", p.name, p.half_width * 100.0));
-  out += fmt::format("varied     {} (uniform)\n", varied.empty() ? "nothing" : varied);
+  out += fmt::format("varied     {}\n", varied_text(r.parameters));
   out += fmt::format("corners    {} evaluations ({})\n", r.corners, r.corner_method);
   out += fmt::format("{:<22} {:>11} {:>11} {:>10} {:>11} {:>11} {:>11} {:>11} {:>11}\n", "figure", "nominal", "mean",
                      "std", "p01", "p50", "p99", "worst_low", "worst_high");
@@ -116,6 +150,10 @@ void setup_tolerance(CLI::App& app) {
                   "range_min_dps, range_max_dps); LO or HI may be empty; repeatable")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  sub->add_option("--dist", opt->dist,
+                  "Law of every tolerance: uniform (within +/- the tolerance) or normal (tolerance = k sigma); "
+                  "default: the design's \"distributions\", else uniform");
+  sub->add_option("--k", opt->k, "With --dist normal: the tolerance in standard deviations (default 3)");
   sub->add_flag("--netlist", opt->netlist, "Use the netlist solver even where the closed form applies");
   sub->add_flag("--json", opt->json, "Print one JSON object");
   sub->callback([opt] { run_tolerance_cli(*opt); });

@@ -49,10 +49,16 @@ nlohmann::json step_json(const Design& d, const StepComparison& s) {
 nlohmann::json tolerance_json(const Design& d, const ToleranceOptions& t, const ToleranceResult& r) {
   const auto& names = tolerance_figure_names();
   nlohmann::json params = nlohmann::json::array();
-  for (const auto& p : r.parameters)
+  for (const auto& p : r.parameters) {
+    const bool normal = p.distribution.kind == DistributionKind::normal;
     params.push_back({{"name", p.name},
                       {"nominal", p.nominal},
-                      {p.absolute ? "tolerance_v" : "tolerance_percent", p.absolute ? p.half_width : p.half_width * 100.0}});
+                      {p.absolute ? "tolerance_v" : "tolerance_percent", p.absolute ? p.half_width : p.half_width * 100.0},
+                      {"distribution", to_string(p.distribution.kind)},
+                      {"k_sigma", normal ? nlohmann::json(p.distribution.k_sigma) : nlohmann::json(nullptr)},
+                      {p.absolute ? "sigma_v" : "sigma_percent",
+                       (p.absolute ? 1.0 : 100.0) * p.half_width * deviation_sigma(p.distribution)}});
+  }
   nlohmann::json figs = nlohmann::json::object();
   for (std::size_t f = 0; f < tolerance_figure_count; ++f) figs[names[f]] = figure_json(r.figures[f]);
   nlohmann::json specs = nlohmann::json::array();
@@ -66,7 +72,7 @@ nlohmann::json tolerance_json(const Design& d, const ToleranceOptions& t, const 
           {"seed", r.seed},
           {"threads", r.threads},
           {"method", r.method},
-          {"distribution", "uniform"},
+          {"distribution", r.distribution},
           {"corner_method", r.corner_method},
           {"corners", r.corners},
           {"parameters", params},
