@@ -444,6 +444,32 @@ Corners all_corners(std::vector<Evaluator>& evs, const Figures& nominal) {
   return c;
 }
 
+// Eq. 7.17: each quantity alone at +/- its deviation's standard deviation, the others at nominal.
+void contributions(Evaluator& ev, ToleranceResult& r) {
+  const std::size_t k = ev.size();
+  std::vector<double> x(k, 0.0);
+  std::array<double, nf> var{};
+  for (std::size_t i = 0; i < k; ++i) {
+    const double s = deviation_sigma(ev.params()[i].p.distribution);
+    x[i] = s;
+    const Figures up = ev(x.data());
+    x[i] = -s;
+    const Figures dn = ev(x.data());
+    x[i] = 0.0;
+    ToleranceContribution c;
+    c.parameter = ev.params()[i].p.name;
+    for (std::size_t f = 0; f < nf; ++f) {
+      c.sigma[f] = (up[f] - dn[f]) / 2.0;
+      var[f] += c.sigma[f] * c.sigma[f];
+    }
+    r.contributions.push_back(c);
+  }
+  for (std::size_t f = 0; f < nf; ++f) {
+    r.linear_std[f] = std::sqrt(var[f]);
+    for (auto& c : r.contributions) c.share_percent[f] = var[f] > 0.0 ? 100.0 * c.sigma[f] * c.sigma[f] / var[f] : 0.0;
+  }
+}
+
 // Above 12 quantities: per figure, every quantity at the extreme its central difference at
 // +/- half the tolerance points to, both ways.
 Corners per_figure_extremes(Evaluator& ev, const Figures& nominal) {
@@ -569,6 +595,7 @@ ToleranceResult run_tolerance(const Design& design, const ToleranceOptions& o) {
   TrialTotals tt = run_trials(evs, o);
   const Corners corners = k <= 12 ? all_corners(evs, nominal) : per_figure_extremes(evs[0], nominal);
   r.corner_method = corners.method;
+  contributions(evs[0], r);
   r.corners = corners.count;
   const Moments& total = tt.moments;
   for (std::size_t f = 0; f < nf; ++f) {

@@ -107,6 +107,10 @@ gyrochain_cli_test(tolerance.dist_null_sigma 0 "^null_v +2\\.5 +[0-9.]+ +0\\.(1|
 gyrochain_cli_test(tolerance.dist_k_json 0 "\"k_sigma\": 2," ARGS tolerance ${d150} --trials 100 --dist normal --k 2 --json)
 gyrochain_cli_test(tolerance.dist_file 0 "^varied .*VNULL0 \\+/-0\\.3 V \\(uniform\\).*RSEN1 \\+/-35 % \\(normal, k = 2: .*COUT \\+/-10 % \\(normal, k = 3: "
   ARGS tolerance tests/data/design_normal_cout.json --trials 100)
+# Contributions (Eq. 7.17): without REXT, S0 alone sets the sensitivity and VNULL0 alone the null.
+gyrochain_cli_test(tolerance.contrib_s0 0 "^S0 +100\\.0 +0\\.0 +0\\.0 +0\\.0 " ARGS tolerance ${d150} --trials 1000)
+gyrochain_cli_test(tolerance.contrib_vnull0 0 "^VNULL0 +0\\.0 +100\\.0 +0\\.0 +0\\.0 " ARGS tolerance ${d150} --trials 1000)
+gyrochain_cli_test(tolerance.contrib_json 0 "\"share_percent\": \\{" ARGS tolerance ${d150} --trials 100 --json)
 gyrochain_cli_test(tolerance.dist_bad 2 "--dist: must be \"uniform\" or \"normal\", got \"gauss\"" ARGS tolerance ${d150} --dist gauss)
 gyrochain_cli_test(tolerance.dist_k_alone 2 "--k: needs --dist normal" ARGS tolerance ${d150} --k 3)
 gyrochain_cli_test(tolerance.dist_k_zero 2 "--k: must be in \\(0, 100\\], got 0" ARGS tolerance ${d150} --dist normal --k 0)

@@ -357,3 +357,52 @@ TEST_CASE("tolerance: the design's distributions, per quantity and with \"*\"", 
   o.distribution = Distribution{DistributionKind::normal, 0.0};
   CHECK_THROWS_WITH(run_tolerance(mixed, o), "k_sigma: must be in (0, 100], got 0");
 }
+
+TEST_CASE("tolerance: each part's contribution to the spread (Eq. 7.17)", "[tolerance]") {
+  // ADXRS150 with REXT 330k +/-1 %: S = S0 REXT / (ROUT + REXT), so ROUT moves the sensitivity.
+  const Design d = parse(R"({"part": "adxrs150", "external": {"cmid": "100n", "cout": "22n",
+                             "rext": {"value": "330k", "tolerance_percent": 1}}})");
+  ToleranceOptions o;
+  o.trials = 100000;
+  const ToleranceResult r = run_tolerance(d, o);
+  REQUIRE(r.contributions.size() == r.parameters.size());
+  auto find = [&r](const std::string& name) {
+    for (const auto& c : r.contributions)
+      if (c.parameter == name) return c;
+    FAIL("no contribution for " << name);
+    return ToleranceContribution{};
+  };
+  const double s0 = 0.0125, rout = 180e3, rext = 330e3, h = 0.01, s = 1.0 / std::sqrt(3.0);
+  const double sens = s0 * rext / (rout + rext), kk = rext / (rout + rext);
+  // ROUT alone: the secant over +/- s of Eq. 7.17, exactly, and the analytic dS/dROUT * sigma.
+  const double secant = s0 * rext / 2.0 * (1.0 / (rout * (1 + s * h) + rext) - 1.0 / (rout * (1 - s * h) + rext));
+  const double analytic = -s0 * rext * rout * h * s / ((rout + rext) * (rout + rext));
+  CHECK(find("ROUT").sigma[0] == Approx(secant).epsilon(1e-9));
+  CHECK(find("ROUT").sigma[0] == Approx(analytic).epsilon(1e-4));
+  // S0 is linear in S: S * 10 % / sqrt(3); VNULL0 is linear in the null: 0.3 V * k / sqrt(3).
+  CHECK(find("S0").sigma[0] == Approx(sens * 0.10 * s).epsilon(1e-12));
+  CHECK(find("VNULL0").sigma[1] == Approx(0.3 * kk * s).epsilon(1e-12));
+  // RSEN and CMID do not reach the sensitivity (the part's trim, Eq. 7.12).
+  CHECK(find("RSEN1").sigma[0] == 0.0);
+  CHECK(find("CMID").share_percent[0] == 0.0);
+  // Shares add up to 100 % and the linear std matches the trials' where the figure is near-linear.
+  for (std::size_t f : {0u, 1u, 2u}) {
+    double total = 0.0;
+    for (const auto& c : r.contributions) total += c.share_percent[f];
+    CHECK(total == Approx(100.0).epsilon(1e-9));
+    CHECK(r.linear_std[f] == Approx(r.figures[f].std).epsilon(0.02));
+  }
+  CHECK(find("S0").share_percent[0] > 99.0);
+  // Normal, tolerance = 3 sigma: S0 contributes S * 10 % / 3.
+  o.distribution = Distribution{DistributionKind::normal, 3.0};
+  o.trials = 100;
+  const ToleranceResult n = run_tolerance(d, o);
+  CHECK(n.contributions[0].parameter == "S0");
+  CHECK(n.contributions[0].sigma[0] == Approx(sens * 0.10 / 3.0).epsilon(1e-12));
+  // The netlist path gives the same contributions.
+  o.force_netlist = true;
+  const ToleranceResult m = run_tolerance(d, o);
+  for (std::size_t i = 0; i < n.contributions.size(); ++i)
+    for (std::size_t f = 0; f < 4; ++f)
+      CHECK(m.contributions[i].sigma[f] == Approx(n.contributions[i].sigma[f]).epsilon(1e-6).margin(1e-15));
+}

@@ -76,6 +76,17 @@ struct FigureStatistics {
   double worst_low = 0.0, worst_high = 0.0;         ///< over the corners (Eq. 7.14)
 };
 
+/// One varied quantity's share of each figure's spread (Eq. 7.17).
+struct ToleranceContribution {
+  std::string parameter;  ///< ToleranceParameter::name
+  /// (F(x_i = +s_i) - F(x_i = -s_i)) / 2 with every other quantity at nominal, s_i the deviation's
+  /// standard deviation (deviation_sigma): the figure's standard deviation from this quantity
+  /// alone, to first order, signed (positive when the figure rises with the quantity). Figure units.
+  std::array<double, tolerance_figure_count> sigma{};
+  /// 100 sigma_i^2 / sum_j sigma_j^2: the share of the linear variance (0 where that is 0).
+  std::array<double, tolerance_figure_count> share_percent{};
+};
+
 /// Result of run_tolerance.
 struct ToleranceResult {
   long long trials = 0;
@@ -89,6 +100,10 @@ struct ToleranceResult {
   std::array<FigureStatistics, tolerance_figure_count> figures;
   std::optional<double> yield_percent;  ///< all specs met; none without specs
   std::vector<double> spec_yield_percent;  ///< per spec, in the order given
+  /// Each varied quantity's contribution to each figure's spread, in `parameters` order (Eq. 7.17).
+  std::vector<ToleranceContribution> contributions;
+  /// sqrt(sum_i sigma_i^2) per figure: the linear estimate of the spread, beside the trials' std.
+  std::array<double, tolerance_figure_count> linear_std{};
   /// Each figure's value in every trial, in trial order; empty unless options.keep_values.
   std::array<std::vector<double>, tolerance_figure_count> values;
   std::vector<std::string> warnings;

@@ -94,6 +94,29 @@ ToleranceSpec parse_spec(const std::string& text) {
   return s;
 }
 
+// Eq. 7.17: each quantity's share of each figure's variance, and the linear std beside the trials'.
+std::string contributions_text(const ToleranceResult& r) {
+  if (r.contributions.empty()) return "";
+  const std::array<const char*, tolerance_figure_count> head = {"sensitivity", "null", "bandwidth", "f_mid",
+                                                                "range_min", "range_max"};
+  std::string out = "contribution to each figure's variance, % (each part alone at +/-1 sigma, Eq. 7.17)\n";
+  out += fmt::format("{:<22}", "part");
+  for (const char* h : head) out += fmt::format(" {:>11}", h);
+  out += "\n";
+  for (const auto& c : r.contributions) {
+    out += fmt::format("{:<22}", c.parameter);
+    for (double s : c.share_percent) out += fmt::format(" {:>11.1f}", s);
+    out += "\n";
+  }
+  out += fmt::format("{:<22}", "linear std");
+  for (double s : r.linear_std) out += fmt::format(" {:>11.3g}", s);
+  out += "\n";
+  out += fmt::format("{:<22}", "trials std");
+  for (const auto& f : r.figures) out += fmt::format(" {:>11.3g}", f.std);
+  out += "\n";
+  return out;
+}
+
 void run_tolerance_cli(const ToleranceCliOptions& o) {
   ToleranceOptions t;
   t.trials = parse_trials(o.trials);
@@ -127,6 +150,7 @@ void run_tolerance_cli(const ToleranceCliOptions& o) {
     out += fmt::format("{:<22} {:>11.5g} {:>11.5g} {:>10.3g} {:>11.5g} {:>11.5g} {:>11.5g} {:>11.5g} {:>11.5g}\n", names[f],
                        s.nominal, s.mean, s.std, s.p01, s.p50, s.p99, s.worst_low, s.worst_high);
   }
+  out += contributions_text(r);
   for (std::size_t i = 0; i < t.specs.size(); ++i)
     out += fmt::format("spec       {} in [{:g}, {:g}]: {:.4g} % pass\n", names[t.specs[i].figure], t.specs[i].lo,
                        t.specs[i].hi, r.spec_yield_percent[i]);

@@ -67,7 +67,20 @@ nlohmann::json tolerance_json(const Design& d, const ToleranceOptions& t, const 
                      {"lo", std::isfinite(t.specs[i].lo) ? nlohmann::json(t.specs[i].lo) : nlohmann::json(nullptr)},
                      {"hi", std::isfinite(t.specs[i].hi) ? nlohmann::json(t.specs[i].hi) : nlohmann::json(nullptr)},
                      {"yield_percent", r.spec_yield_percent[i]}});
+  nlohmann::json contrib = nlohmann::json::array();
+  for (const auto& c : r.contributions) {
+    nlohmann::json sig = nlohmann::json::object(), share = nlohmann::json::object();
+    for (std::size_t f = 0; f < tolerance_figure_count; ++f) {
+      sig[names[f]] = c.sigma[f];
+      share[names[f]] = c.share_percent[f];
+    }
+    contrib.push_back({{"parameter", c.parameter}, {"sigma", sig}, {"share_percent", share}});
+  }
+  nlohmann::json lin = nlohmann::json::object();
+  for (std::size_t f = 0; f < tolerance_figure_count; ++f) lin[names[f]] = r.linear_std[f];
   return {{"design", d.name},
+          {"contributions", contrib},
+          {"linear_std", lin},
           {"trials", r.trials},
           {"seed", r.seed},
           {"threads", r.threads},
