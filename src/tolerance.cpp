@@ -69,7 +69,8 @@ struct Param {
   std::size_t stage = 0;
 };
 
-std::vector<Param> collect(const Design& d, const std::optional<Distribution>& all = std::nullopt) {
+std::vector<Param> collect(const Design& d, const std::optional<Distribution>& all = std::nullopt,
+                           bool trim = false) {
   std::vector<Param> out;
   auto law = [&d, &all](const std::string& name) { return all ? *all : parameter_distribution(d, name); };
   auto add = [&out, &law](const char* name, double nominal, double hw, bool absolute, Slot slot, std::size_t stage = 0) {
@@ -84,7 +85,10 @@ std::vector<Param> collect(const Design& d, const std::optional<Distribution>& a
   add("CMID", d.cmid.value, d.cmid.tolerance, false, Slot::cmid);
   add("COUT", d.cout.value, d.cout.tolerance, false, Slot::cout);
   if (d.rext) add("REXT", d.rext->value, d.rext->tolerance, false, Slot::rext);
+  // Trimmed per board (Eq. 7.18), RNULL is the part fitted to each board, with its tolerance
+  // (the design's, or the 1 % default of an RNULL in a design file).
   if (d.rnull) add("RNULL", d.rnull->value, d.rnull->tolerance, false, Slot::rnull);
+  else if (trim) add("RNULL", 0.0, 0.01, false, Slot::rnull);
   for (std::size_t i = 0; i < d.stages.size(); ++i) {
     const StageElement& e = d.stages[i];
     const bool valued = e.kind == StageKind::resistor || e.kind == StageKind::capacitor ||
@@ -178,15 +182,23 @@ std::vector<LimitedNode> limited_nodes(const Design& d) {
 
 // ---- one trial --------------------------------------------------------------------------------
 
+struct EvalSettings {
+  std::optional<Distribution> all;
+  bool trim = false;
+  std::optional<ESeries> trim_series;
+};
+
 class Evaluator {
  public:
-  Evaluator(const Design& d, bool netlist, const std::optional<Distribution>& all = std::nullopt)
-      : design_(d), work_(d), nominal_(chain_values(d)), params_(collect(d, all)), netlist_(netlist),
-        limited_(limited_nodes(d)) {
+  Evaluator(const Design& d, bool netlist, const EvalSettings& s = {})
+      : design_(d), work_(d), nominal_(chain_values(d)), params_(collect(d, s.all, s.trim)), netlist_(netlist),
+        limited_(limited_nodes(d)), trim_(s.trim), trim_series_(s.trim_series),
+        target_null_v_(closed_form(d.part, nominal_).null_v) {
     for (std::size_t i = 0; i < params_.size(); ++i) index_[static_cast<std::size_t>(params_[i].slot)] = static_cast<int>(i);
     for (const LimitedNode& n : limited_) more_outputs_.push_back(n.node);
   }
   std::size_t size() const { return params_.size(); }
+  double target_null_v() const { return target_null_v_; }
   const std::vector<Param>& params() const { return params_; }
 
   Figures operator()(const double* x) { return netlist_ ? netlist(x) : closed(x); }
@@ -209,6 +221,11 @@ class Evaluator {
     v.cout_f = value(Slot::cout, v.cout_f, x);
     v.rext_ohm = value(Slot::rext, v.rext_ohm, x);
     v.rnull_ohm = value(Slot::rnull, v.rnull_ohm, x);
+    if (trim_) {
+      const NullTrim t = trim(v.null0_v, v.rout_ohm, v.rext_ohm, x);
+      v.rnull_ohm = t.rnull_ohm.value_or(0.0);
+      v.rnull_to = t.rail;
+    }
     const ClosedForm f = closed_form(design_.part, v);
     // The closed form serves designs whose only limited node is RATEOUT (Eq. 7.15): its swing
     // and, when the design has an ADC there, the ADC span (Eq. 8.2).
@@ -227,9 +244,18 @@ class Evaluator {
     work_.cmid.value = value(Slot::cmid, design_.cmid.value, x);
     work_.cout.value = value(Slot::cout, design_.cout.value, x);
     if (work_.rext) work_.rext->value = value(Slot::rext, design_.rext->value, x);
-    if (work_.rnull) work_.rnull->value = value(Slot::rnull, design_.rnull->value, x);
+    if (work_.rnull && design_.rnull) work_.rnull->value = value(Slot::rnull, design_.rnull->value, x);
     for (std::size_t i = 0; i < params_.size(); ++i)
       if (params_[i].slot == Slot::stage) work_.stages[params_[i].stage].value = perturbed(params_[i], x[i]);
+    if (trim_) {
+      const NullTrim t = trim(p.null_v, p.rout.value, work_.rext ? work_.rext->value : 0.0, x);
+      if (t.rnull_ohm) {
+        work_.rnull = Component{*t.rnull_ohm, 0.0, "trimmed per board"};
+        work_.rnull_to = t.rail;
+      } else {
+        work_.rnull.reset();
+      }
+    }
     const StateSpace ss = chain_state_space(work_, more_outputs_);
     const Eigen::VectorXd y0 = dc_output(ss, 0.0), y1 = dc_output(ss, 1.0);
     Figures out;
@@ -249,6 +275,18 @@ class Evaluator {
     return out;
   }
 
+  // Eq. 7.18: the board's null at RATEOUT without RNULL (Eq. 1.4 with its own V_NULL0, ROUT and
+  // REXT: the closed form the netlist reproduces), the RNULL that trim_rnull picks for it, and
+  // that part's own tolerance.
+  NullTrim trim(double null0_v, double rout_ohm, double rext_ohm, const double* x) const {
+    const double rout_eff = rext_ohm > 0.0 ? rout_parallel_ohm(rout_ohm, rext_ohm) : rout_ohm;
+    const double measured = chain_null_v(design_.part.vref_v, null0_v, rout_eff / rout_ohm, 0.0);
+    NullTrim t = trim_rnull(design_, measured, target_null_v_, trim_series_);
+    const int i = index_[static_cast<std::size_t>(Slot::rnull)];
+    if (t.rnull_ohm && i >= 0) *t.rnull_ohm *= 1.0 + x[i] * params_[static_cast<std::size_t>(i)].p.half_width;
+    return t;
+  }
+
   const Design& design_;
   Design work_;
   ChainValues nominal_;
@@ -257,6 +295,9 @@ class Evaluator {
   std::vector<LimitedNode> limited_;
   std::vector<std::string> more_outputs_;
   std::array<int, 10> index_{-1, -1, -1, -1, -1, -1, -1, -1, -1, -1};
+  bool trim_ = false;
+  std::optional<ESeries> trim_series_;
+  double target_null_v_ = 0.0;
 };
 
 // Eq. 7.15: the closed form serves designs without stages whose output is RATEOUT (so RATEOUT,
@@ -516,6 +557,13 @@ std::size_t tolerance_figure_index(const std::string& name) {
   throw InputError("unknown figure \"" + name + "\" (allowed: " + list + ")");
 }
 
+NullTrim trim_rnull(const Design& design, double measured_null_v, double target_null_v,
+                    const std::optional<ESeries>& series) {
+  NullTrim t = rnull_for_shift(design.part, rout_eff_ohm(design), target_null_v - measured_null_v);  // Eq. 7.6
+  if (t.rnull_ohm && series) t.rnull_ohm = eseries_nearest(*t.rnull_ohm, *series);
+  return t;
+}
+
 Distribution parameter_distribution(const Design& design, const std::string& name) {
   std::string key = name;
   for (char& c : key) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
@@ -573,7 +621,8 @@ ToleranceResult run_tolerance(const Design& design, const ToleranceOptions& o) {
   if (o.distribution && o.distribution->kind == DistributionKind::normal &&
       !(o.distribution->k_sigma > 0.0 && o.distribution->k_sigma <= 100.0))
     throw InputError("k_sigma", fmt::format("must be in (0, 100], got {}", o.distribution->k_sigma));
-  for (unsigned t = 0; t < threads; ++t) evs.emplace_back(design, netlist, o.distribution);
+  const EvalSettings settings{o.distribution, o.trim_null, o.trim_series};
+  for (unsigned t = 0; t < threads; ++t) evs.emplace_back(design, netlist, settings);
   const std::size_t k = evs[0].size();
 
   ToleranceResult r;
@@ -582,6 +631,10 @@ ToleranceResult run_tolerance(const Design& design, const ToleranceOptions& o) {
   r.threads = threads;
   r.method = netlist ? "netlist" : "closed_form";
   for (const Param& q : evs[0].params()) r.parameters.push_back(q.p);
+  if (o.trim_null) {
+    r.trim_target_null_v = evs[0].target_null_v();
+    r.trim_series = o.trim_series ? to_string(*o.trim_series) : "exact";
+  }
   {
     bool any_uniform = false, any_normal = false;
     for (const auto& p : r.parameters)

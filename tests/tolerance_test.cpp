@@ -406,3 +406,55 @@ TEST_CASE("tolerance: each part's contribution to the spread (Eq. 7.17)", "[tole
     for (std::size_t f = 0; f < 4; ++f)
       CHECK(m.contributions[i].sigma[f] == Approx(n.contributions[i].sigma[f]).epsilon(1e-6).margin(1e-15));
 }
+
+TEST_CASE("tolerance: the null trimmed per board (Eq. 7.18)", "[tolerance]") {
+  const Design d = load("adxrs150.json");
+  ToleranceOptions o;
+  o.trials = 2000;
+  o.keep_values = true;
+  o.trim_null = true;
+  const double vref = 2.5, vs = 5.0, rout = 180e3;
+  for (const std::optional<ESeries> series : {std::optional<ESeries>{}, std::optional<ESeries>{ESeries::e96}}) {
+    o.trim_series = series;
+    const ToleranceResult r = run_tolerance(d, o);
+    REQUIRE(r.trim_target_null_v);
+    CHECK(*r.trim_target_null_v == 2.5);
+    CHECK(r.trim_series == (series ? "E96" : "exact"));
+    std::size_t iv = 99, ir = 99, in = 99;
+    for (std::size_t i = 0; i < r.parameters.size(); ++i) {
+      if (r.parameters[i].name == "VNULL0") iv = i;
+      if (r.parameters[i].name == "ROUT") ir = i;
+      if (r.parameters[i].name == "RNULL") in = i;
+    }
+    REQUIRE(in == r.parameters.size() - 1);
+    CHECK(r.parameters[in].half_width == 0.01);
+    // Each trial by hand: the board's null V0, the RNULL of Eq. 7.6 for 2.5 V - V0 with the nominal
+    // ROUT (snapped), that part at its own +/-1 %, and the null it gives with the board's ROUT.
+    for (long long t = 0; t < o.trials; ++t) {
+      const auto x = tolerance_deviations(r.parameters, o.seed, t);
+      const double v0 = 2.5 + 0.3 * x[iv], rout_t = rout * (1 + 0.01 * x[ir]), delta = 2.5 - v0;
+      double expected = v0;
+      if (std::fabs(delta) >= 1e-6) {
+        double rn = delta > 0 ? vref * rout / delta : (vs - vref) * rout / -delta;
+        if (series) rn = eseries_nearest(rn, *series);
+        rn *= 1 + 0.01 * x[in];
+        expected += delta > 0 ? vref * rout_t / rn : -(vs - vref) * rout_t / rn;
+      }
+      INFO("trial " << t);
+      REQUIRE(r.values[1][static_cast<std::size_t>(t)] == Approx(expected).epsilon(1e-12));
+    }
+    // The residual is the trim's: RNULL's and ROUT's 1 % (and the E96 step) of a shift of at most
+    // 0.3 V, against 0.3 V / sqrt(3) untrimmed.
+    CHECK(r.figures[1].std < (series ? 6e-3 : 3e-3));
+    CHECK(r.figures[1].worst_high - 2.5 < (series ? 0.011 : 0.0061));
+    // The netlist path trims the same way.
+    ToleranceOptions n = o;
+    n.force_netlist = true;
+    n.trials = 200;
+    const ToleranceResult m = run_tolerance(d, n);
+    for (std::size_t t = 0; t < 200; ++t) CHECK(m.values[1][t] == Approx(r.values[1][t]).epsilon(1e-9));
+  }
+  // Without the trim the null spreads over V_NULL0's 0.3 V.
+  o.trim_null = false;
+  CHECK(run_tolerance(d, o).figures[1].std > 0.15);
+}

@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "gyrochain/design.hpp"
+#include "gyrochain/designer.hpp"
+#include "gyrochain/eseries.hpp"
 
 namespace gyrochain {
 
@@ -44,6 +46,11 @@ struct ToleranceOptions {
   bool keep_values = false;
   /// One law for every varied quantity, in place of the design's "distributions" (CLI --dist).
   std::optional<Distribution> distribution;
+  /// The "trimmed per board" scenario (Eq. 7.18): each trial's RNULL is chosen after its null
+  /// without RNULL is measured at RATEOUT, to bring it back to the design's nominal null.
+  bool trim_null = false;
+  /// Series the trimmed RNULL is snapped to; none: the exact value.
+  std::optional<ESeries> trim_series = ESeries::e96;
 };
 
 /// Largest accepted trial count. A run keeps every trial's six figures for the percentiles
@@ -102,6 +109,9 @@ struct ToleranceResult {
   std::vector<double> spec_yield_percent;  ///< per spec, in the order given
   /// Each varied quantity's contribution to each figure's spread, in `parameters` order (Eq. 7.17).
   std::vector<ToleranceContribution> contributions;
+  /// With trim_null: the null at RATEOUT every board is trimmed to (V), the design's nominal one.
+  std::optional<double> trim_target_null_v;
+  std::string trim_series;  ///< with trim_null: "E96", ..., or "exact"
   /// sqrt(sum_i sigma_i^2) per figure: the linear estimate of the spread, beside the trials' std.
   std::array<double, tolerance_figure_count> linear_std{};
   /// Each figure's value in every trial, in trial order; empty unless options.keep_values.
@@ -114,6 +124,12 @@ struct ToleranceResult {
 /// (`distribution`, when given, for all).
 std::vector<ToleranceParameter> tolerance_parameters(const Design& design,
                                                      const std::optional<Distribution>& distribution = std::nullopt);
+
+/// The RNULL a board is trimmed with (Eq. 7.18): the null shift target_null_v - measured_null_v
+/// at RATEOUT through Eq. 7.6 with the design's nominal ROUT', snapped to `series` (none: exact).
+/// No RNULL (nullopt in rnull_ohm) when the shift is below 1 uV.
+NullTrim trim_rnull(const Design& design, double measured_null_v, double target_null_v,
+                    const std::optional<ESeries>& series);
 
 /// Trial t's deviations x_i (in units of each half_width) for the given quantities: a uniform
 /// quantity takes u_i in [-1, 1); a normal one z_i / k_sigma, z_i standard normal by Box-Muller

@@ -26,6 +26,8 @@ struct ToleranceCliOptions {
   bool json = false;
   std::string dist;
   std::string k;
+  bool trim_null = false;
+  std::string trim_series = "E96";
 };
 
 // --dist uniform|normal and --k K: one law for every varied quantity (Eq. 7.16).
@@ -126,6 +128,15 @@ void run_tolerance_cli(const ToleranceCliOptions& o) {
   t.force_netlist = o.netlist;
   for (const auto& s : o.specs) t.specs.push_back(parse_spec(s));
   t.distribution = parse_distribution(o.dist, o.k);
+  t.trim_null = o.trim_null;
+  if (o.trim_series == "exact") t.trim_series.reset();
+  else {
+    try {
+      t.trim_series = parse_eseries(o.trim_series);
+    } catch (const InputError& e) {
+      throw InputError(std::string("--trim-series: ") + e.what() + " or exact");
+    }
+  }
   const Design d = load_design_arg(o.design);
   const auto start = std::chrono::steady_clock::now();
   const ToleranceResult r = with_flag_names({{"trials", "--trials"}, {"k_sigma", "--k"}}, [&] { return run_tolerance(d, t); });
@@ -150,6 +161,10 @@ void run_tolerance_cli(const ToleranceCliOptions& o) {
     out += fmt::format("{:<22} {:>11.5g} {:>11.5g} {:>10.3g} {:>11.5g} {:>11.5g} {:>11.5g} {:>11.5g} {:>11.5g}\n", names[f],
                        s.nominal, s.mean, s.std, s.p01, s.p50, s.p99, s.worst_low, s.worst_high);
   }
+  if (r.trim_target_null_v)
+    out += fmt::format("trim       RNULL fitted per board after its null is measured at RATEOUT, to {:.4g} V "
+                       "({} part, Eq. 7.18): the null_v spread is the trim's residual\n",
+                       *r.trim_target_null_v, r.trim_series);
   out += contributions_text(r);
   for (std::size_t i = 0; i < t.specs.size(); ++i)
     out += fmt::format("spec       {} in [{:g}, {:g}]: {:.4g} % pass\n", names[t.specs[i].figure], t.specs[i].lo,
@@ -178,6 +193,11 @@ void setup_tolerance(CLI::App& app) {
                   "Law of every tolerance: uniform (within +/- the tolerance) or normal (tolerance = k sigma); "
                   "default: the design's \"distributions\", else uniform");
   sub->add_option("--k", opt->k, "With --dist normal: the tolerance in standard deviations (default 3)");
+  sub->add_flag("--trim-null", opt->trim_null,
+                "Trimmed per board: each board's RNULL chosen after its null is measured (rnull's formula), so the "
+                "null spread is the trim's residual");
+  sub->add_option("--trim-series", opt->trim_series, "With --trim-null: series of the fitted RNULL (E6 ... E192, or exact)")
+      ->capture_default_str();
   sub->add_flag("--netlist", opt->netlist, "Use the netlist solver even where the closed form applies");
   sub->add_flag("--json", opt->json, "Print one JSON object");
   sub->callback([opt] { run_tolerance_cli(*opt); });

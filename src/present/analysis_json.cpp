@@ -80,6 +80,10 @@ nlohmann::json tolerance_json(const Design& d, const ToleranceOptions& t, const 
   for (std::size_t f = 0; f < tolerance_figure_count; ++f) lin[names[f]] = r.linear_std[f];
   return {{"design", d.name},
           {"contributions", contrib},
+          {"trim_null", r.trim_target_null_v ? nlohmann::json{{"target_null_v", *r.trim_target_null_v},
+                                                               {"series", r.trim_series},
+                                                               {"node", "rateout"}}
+                                             : nlohmann::json(nullptr)},
           {"linear_std", lin},
           {"trials", r.trials},
           {"seed", r.seed},
