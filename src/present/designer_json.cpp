@@ -15,6 +15,7 @@ nlohmann::json cout_json(const Design& d, ESeries series, const CoutDesign& r) {
                  {"error_percent", k.error_percent},
                  {"noise_rms_dps", nullable(k.noise_rms_dps)}});
   return nlohmann::json({{"design", d.name},
+                         {"output_node", d.output},
                          {"series", to_string(series)},
                          {"target_bandwidth_hz", r.target_bandwidth_hz},
                          {"cout_exact_f", r.cout_exact_f},
