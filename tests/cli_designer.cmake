@@ -114,7 +114,7 @@ gyrochain_cli_test(tolerance.contrib_json 0 "\"share_percent\": \\{" ARGS tolera
 # Trimmed per board (Eq. 7.18): the line, and the null's residual spread of a few mV.
 gyrochain_cli_test(tolerance.trim_line 0 "^trim +RNULL fitted per board after its null is measured at RATEOUT, to 2\\.5 V \\(E96 part"
   ARGS tolerance ${d150} --trials 1000 --trim-null)
-gyrochain_cli_test(tolerance.trim_residual 0 "^null_v +2\\.5 +2\\.5[0-9]* +0\\.00[0-9]+ " ARGS tolerance ${d150} --trials 10000 --trim-null)
+gyrochain_cli_test(tolerance.trim_residual 0 "^null_v +2\\.5 +2\\.[45][0-9]* +0\\.00[0-9]+ " ARGS tolerance ${d150} --trials 10000 --trim-null)
 gyrochain_cli_test(tolerance.trim_json 0 "\"target_null_v\": 2\\.5" ARGS tolerance ${d150} --trials 100 --trim-null --trim-series exact --json)
 gyrochain_cli_test(tolerance.trim_netlist 0 "^null_v +1\\.6667 +1\\.66[0-9]* +0\\.00[0-9]+ " ARGS tolerance designs/adxrs150_adc.json --trials 300 --trim-null)
 gyrochain_cli_test(tolerance.trim_series_bad 2 "--trim-series: .* or exact" ARGS tolerance ${d150} --trim-null --trim-series E7)

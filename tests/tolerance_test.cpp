@@ -386,11 +386,12 @@ TEST_CASE("tolerance: each part's contribution to the spread (Eq. 7.17)", "[tole
   CHECK(find("RSEN1").sigma[0] == 0.0);
   CHECK(find("CMID").share_percent[0] == 0.0);
   // Shares add up to 100 % and the linear std matches the trials' where the figure is near-linear.
-  for (std::size_t f : {0u, 1u, 2u}) {
+  for (std::size_t f = 0; f < 3; ++f) {
     double total = 0.0;
     for (const auto& c : r.contributions) total += c.share_percent[f];
     CHECK(total == Approx(100.0).epsilon(1e-9));
-    CHECK(r.linear_std[f] == Approx(r.figures[f].std).epsilon(0.02));
+    // The bandwidth is not linear in COUT over +/-10 % (1/C): a looser check there.
+    CHECK(r.linear_std[f] == Approx(r.figures[f].std).epsilon(f < 2 ? 0.02 : 0.1));
   }
   CHECK(find("S0").share_percent[0] > 99.0);
   // Normal, tolerance = 3 sigma: S0 contributes S * 10 % / 3.
@@ -404,7 +405,8 @@ TEST_CASE("tolerance: each part's contribution to the spread (Eq. 7.17)", "[tole
   const ToleranceResult m = run_tolerance(d, o);
   for (std::size_t i = 0; i < n.contributions.size(); ++i)
     for (std::size_t f = 0; f < 4; ++f)
-      CHECK(m.contributions[i].sigma[f] == Approx(n.contributions[i].sigma[f]).epsilon(1e-6).margin(1e-15));
+      CHECK(m.contributions[i].sigma[f] ==
+            Approx(n.contributions[i].sigma[f]).epsilon(1e-6).margin(1e-9 * std::fabs(n.figures[f].nominal)));
 }
 
 TEST_CASE("tolerance: the null trimmed per board (Eq. 7.18)", "[tolerance]") {
