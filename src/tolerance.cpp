@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <atomic>
+#include <cctype>
 #include <cmath>
 #include <complex>
 #include <exception>
@@ -23,6 +24,7 @@
 #include "gyrochain/closed_form.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/netlist.hpp"
+#include "gyrochain/noise.hpp"
 #include "gyrochain/statespace.hpp"
 #include "gyrochain/transfer.hpp"
 #include "gyrochain/units.hpp"
@@ -67,10 +69,12 @@ struct Param {
   std::size_t stage = 0;
 };
 
-std::vector<Param> collect(const Design& d) {
+std::vector<Param> collect(const Design& d, const std::optional<Distribution>& all = std::nullopt,
+                           bool trim = false) {
   std::vector<Param> out;
-  auto add = [&out](const char* name, double nominal, double hw, bool absolute, Slot slot, std::size_t stage = 0) {
-    if (hw > 0.0) out.push_back({{name, nominal, hw, absolute}, slot, stage});
+  auto law = [&d, &all](const std::string& name) { return all ? *all : parameter_distribution(d, name); };
+  auto add = [&out, &law](const char* name, double nominal, double hw, bool absolute, Slot slot, std::size_t stage = 0) {
+    if (hw > 0.0) out.push_back({{name, nominal, hw, absolute, law(name)}, slot, stage});
   };
   const Part& p = d.part;
   add("S0", p.sensitivity_v_per_dps, p.sensitivity_tolerance, false, Slot::s0);
@@ -81,15 +85,35 @@ std::vector<Param> collect(const Design& d) {
   add("CMID", d.cmid.value, d.cmid.tolerance, false, Slot::cmid);
   add("COUT", d.cout.value, d.cout.tolerance, false, Slot::cout);
   if (d.rext) add("REXT", d.rext->value, d.rext->tolerance, false, Slot::rext);
+  // Trimmed per board (Eq. 7.18), RNULL is the part fitted to each board, with its tolerance
+  // (the design's, or the 1 % default of an RNULL in a design file).
   if (d.rnull) add("RNULL", d.rnull->value, d.rnull->tolerance, false, Slot::rnull);
+  else if (trim) add("RNULL", 0.0, 0.01, false, Slot::rnull);
   for (std::size_t i = 0; i < d.stages.size(); ++i) {
     const StageElement& e = d.stages[i];
     const bool valued = e.kind == StageKind::resistor || e.kind == StageKind::capacitor ||
                         e.kind == StageKind::vsource || e.kind == StageKind::isource;
     if (valued && e.tolerance > 0.0 && e.value != 0.0)
-      out.push_back({{e.name, e.value, e.tolerance, false}, Slot::stage, i});
+      out.push_back({{e.name, e.value, e.tolerance, false, law(e.name)}, Slot::stage, i});
   }
   return out;
+}
+
+// Eq. 7.16: the uniform draws u (2k of them, the first k as Eq. 7.12 takes them) to deviations x;
+// a normal quantity takes z = r cos(2 pi u2) from (1 - u_i)/2 in (0, 1] and (u_{k+i} + 1)/2.
+void deviations(const std::vector<Param>& ps, const double* u, double* x) {
+  const std::size_t k = ps.size();
+  for (std::size_t i = 0; i < k; ++i) {
+    const Distribution& dist = ps[i].p.distribution;
+    if (dist.kind == DistributionKind::uniform) {
+      x[i] = u[i];
+      continue;
+    }
+    const double u1 = (1.0 - u[i]) / 2.0, u2 = (u[k + i] + 1.0) / 2.0;
+    double z[2];
+    box_muller(&u1, &u2, 1, z);
+    x[i] = z[0] / dist.k_sigma;
+  }
 }
 
 double perturbed(const Param& q, double x) {
@@ -158,15 +182,23 @@ std::vector<LimitedNode> limited_nodes(const Design& d) {
 
 // ---- one trial --------------------------------------------------------------------------------
 
+struct EvalSettings {
+  std::optional<Distribution> all;
+  bool trim = false;
+  std::optional<ESeries> trim_series;
+};
+
 class Evaluator {
  public:
-  Evaluator(const Design& d, bool netlist)
-      : design_(d), work_(d), nominal_(chain_values(d)), params_(collect(d)), netlist_(netlist),
-        limited_(limited_nodes(d)) {
+  Evaluator(const Design& d, bool netlist, const EvalSettings& s = {})
+      : design_(d), work_(d), nominal_(chain_values(d)), params_(collect(d, s.all, s.trim)), netlist_(netlist),
+        limited_(limited_nodes(d)), trim_(s.trim), trim_series_(s.trim_series),
+        target_null_v_(closed_form(d.part, nominal_).null_v) {
     for (std::size_t i = 0; i < params_.size(); ++i) index_[static_cast<std::size_t>(params_[i].slot)] = static_cast<int>(i);
     for (const LimitedNode& n : limited_) more_outputs_.push_back(n.node);
   }
   std::size_t size() const { return params_.size(); }
+  double target_null_v() const { return target_null_v_; }
   const std::vector<Param>& params() const { return params_; }
 
   Figures operator()(const double* x) { return netlist_ ? netlist(x) : closed(x); }
@@ -189,6 +221,11 @@ class Evaluator {
     v.cout_f = value(Slot::cout, v.cout_f, x);
     v.rext_ohm = value(Slot::rext, v.rext_ohm, x);
     v.rnull_ohm = value(Slot::rnull, v.rnull_ohm, x);
+    if (trim_) {
+      const NullTrim t = trim(v.null0_v, v.rout_ohm, v.rext_ohm, x);
+      v.rnull_ohm = t.rnull_ohm.value_or(0.0);
+      v.rnull_to = t.rail;
+    }
     const ClosedForm f = closed_form(design_.part, v);
     // The closed form serves designs whose only limited node is RATEOUT (Eq. 7.15): its swing
     // and, when the design has an ADC there, the ADC span (Eq. 8.2).
@@ -207,9 +244,18 @@ class Evaluator {
     work_.cmid.value = value(Slot::cmid, design_.cmid.value, x);
     work_.cout.value = value(Slot::cout, design_.cout.value, x);
     if (work_.rext) work_.rext->value = value(Slot::rext, design_.rext->value, x);
-    if (work_.rnull) work_.rnull->value = value(Slot::rnull, design_.rnull->value, x);
+    if (work_.rnull && design_.rnull) work_.rnull->value = value(Slot::rnull, design_.rnull->value, x);
     for (std::size_t i = 0; i < params_.size(); ++i)
       if (params_[i].slot == Slot::stage) work_.stages[params_[i].stage].value = perturbed(params_[i], x[i]);
+    if (trim_) {
+      const NullTrim t = trim(p.null_v, p.rout.value, work_.rext ? work_.rext->value : 0.0, x);
+      if (t.rnull_ohm) {
+        work_.rnull = Component{*t.rnull_ohm, 0.0, "trimmed per board"};
+        work_.rnull_to = t.rail;
+      } else {
+        work_.rnull.reset();
+      }
+    }
     const StateSpace ss = chain_state_space(work_, more_outputs_);
     const Eigen::VectorXd y0 = dc_output(ss, 0.0), y1 = dc_output(ss, 1.0);
     Figures out;
@@ -229,6 +275,18 @@ class Evaluator {
     return out;
   }
 
+  // Eq. 7.18: the board's null at RATEOUT without RNULL (Eq. 1.4 with its own V_NULL0, ROUT and
+  // REXT: the closed form the netlist reproduces), the RNULL that trim_rnull picks for it, and
+  // that part's own tolerance.
+  NullTrim trim(double null0_v, double rout_ohm, double rext_ohm, const double* x) const {
+    const double rout_eff = rext_ohm > 0.0 ? rout_parallel_ohm(rout_ohm, rext_ohm) : rout_ohm;
+    const double measured = chain_null_v(design_.part.vref_v, null0_v, rout_eff / rout_ohm, 0.0);
+    NullTrim t = trim_rnull(design_, measured, target_null_v_, trim_series_);
+    const int i = index_[static_cast<std::size_t>(Slot::rnull)];
+    if (t.rnull_ohm && i >= 0) *t.rnull_ohm *= 1.0 + x[i] * params_[static_cast<std::size_t>(i)].p.half_width;
+    return t;
+  }
+
   const Design& design_;
   Design work_;
   ChainValues nominal_;
@@ -237,6 +295,9 @@ class Evaluator {
   std::vector<LimitedNode> limited_;
   std::vector<std::string> more_outputs_;
   std::array<int, 10> index_{-1, -1, -1, -1, -1, -1, -1, -1, -1, -1};
+  bool trim_ = false;
+  std::optional<ESeries> trim_series_;
+  double target_null_v_ = 0.0;
 };
 
 // Eq. 7.15: the closed form serves designs without stages whose output is RATEOUT (so RATEOUT,
@@ -320,11 +381,12 @@ TrialTotals run_trials(std::vector<Evaluator>& evs, const ToleranceOptions& o) {
   std::vector<Moments> blocks(static_cast<std::size_t>(nblocks));
   std::vector<long long> pass_all(static_cast<std::size_t>(nblocks), 0), pass_spec(static_cast<std::size_t>(nblocks) * ns, 0);
   for_blocks(evs, nblocks, [&](Evaluator& ev, std::size_t, long long b) {
-    std::vector<double> x(k);
+    std::vector<double> u(2 * k), x(k);
     Moments mo;
     const long long t0 = b * block_trials, t1 = std::min(n, t0 + block_trials);
     for (long long t = t0; t < t1; ++t) {
-      draw(o.seed, t, x.data(), k);
+      draw(o.seed, t, u.data(), 2 * k);
+      deviations(ev.params(), u.data(), x.data());
       const Figures fg = ev(x.data());
       for (std::size_t f = 0; f < nf; ++f)
         if (!std::isfinite(fg[f]))
@@ -423,6 +485,32 @@ Corners all_corners(std::vector<Evaluator>& evs, const Figures& nominal) {
   return c;
 }
 
+// Eq. 7.17: each quantity alone at +/- its deviation's standard deviation, the others at nominal.
+void contributions(Evaluator& ev, ToleranceResult& r) {
+  const std::size_t k = ev.size();
+  std::vector<double> x(k, 0.0);
+  std::array<double, nf> var{};
+  for (std::size_t i = 0; i < k; ++i) {
+    const double s = deviation_sigma(ev.params()[i].p.distribution);
+    x[i] = s;
+    const Figures up = ev(x.data());
+    x[i] = -s;
+    const Figures dn = ev(x.data());
+    x[i] = 0.0;
+    ToleranceContribution c;
+    c.parameter = ev.params()[i].p.name;
+    for (std::size_t f = 0; f < nf; ++f) {
+      c.sigma[f] = (up[f] - dn[f]) / 2.0;
+      var[f] += c.sigma[f] * c.sigma[f];
+    }
+    r.contributions.push_back(c);
+  }
+  for (std::size_t f = 0; f < nf; ++f) {
+    r.linear_std[f] = std::sqrt(var[f]);
+    for (auto& c : r.contributions) c.share_percent[f] = var[f] > 0.0 ? 100.0 * c.sigma[f] * c.sigma[f] / var[f] : 0.0;
+  }
+}
+
 // Above 12 quantities: per figure, every quantity at the extreme its central difference at
 // +/- half the tolerance points to, both ways.
 Corners per_figure_extremes(Evaluator& ev, const Figures& nominal) {
@@ -469,10 +557,40 @@ std::size_t tolerance_figure_index(const std::string& name) {
   throw InputError("unknown figure \"" + name + "\" (allowed: " + list + ")");
 }
 
-std::vector<ToleranceParameter> tolerance_parameters(const Design& design) {
+NullTrim trim_rnull(const Design& design, double measured_null_v, double target_null_v,
+                    const std::optional<ESeries>& series) {
+  NullTrim t = rnull_for_shift(design.part, rout_eff_ohm(design), target_null_v - measured_null_v);  // Eq. 7.6
+  if (t.rnull_ohm && series) t.rnull_ohm = eseries_nearest(*t.rnull_ohm, *series);
+  return t;
+}
+
+Distribution parameter_distribution(const Design& design, const std::string& name) {
+  std::string key = name;
+  for (char& c : key) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (const auto it = design.distributions.find(key); it != design.distributions.end()) return it->second;
+  if (const auto it = design.distributions.find("*"); it != design.distributions.end()) return it->second;
+  return {};
+}
+
+double deviation_sigma(const Distribution& distribution) {
+  return distribution.kind == DistributionKind::uniform ? 1.0 / std::sqrt(3.0) : 1.0 / distribution.k_sigma;
+}
+
+std::vector<ToleranceParameter> tolerance_parameters(const Design& design, const std::optional<Distribution>& distribution) {
   std::vector<ToleranceParameter> out;
-  for (const Param& q : collect(design)) out.push_back(q.p);
+  for (const Param& q : collect(design, distribution)) out.push_back(q.p);
   return out;
+}
+
+std::vector<double> tolerance_deviations(const std::vector<ToleranceParameter>& parameters, std::uint64_t seed,
+                                         long long trial) {
+  std::vector<Param> ps;
+  for (const auto& p : parameters) ps.push_back({p, Slot::stage, 0});
+  const std::size_t k = ps.size();
+  std::vector<double> u(2 * k), x(k);
+  draw(seed, trial, u.data(), 2 * k);
+  deviations(ps, u.data(), x.data());
+  return x;
 }
 
 std::array<double, tolerance_figure_count> tolerance_figures(const Design& design, const std::vector<double>& x,
@@ -500,7 +618,11 @@ ToleranceResult run_tolerance(const Design& design, const ToleranceOptions& o) {
   threads = static_cast<unsigned>(std::min<long long>({static_cast<long long>(threads), nblocks, 256}));
   std::vector<Evaluator> evs;
   evs.reserve(threads);
-  for (unsigned t = 0; t < threads; ++t) evs.emplace_back(design, netlist);
+  if (o.distribution && o.distribution->kind == DistributionKind::normal &&
+      !(o.distribution->k_sigma > 0.0 && o.distribution->k_sigma <= 100.0))
+    throw InputError("k_sigma", fmt::format("must be in (0, 100], got {}", o.distribution->k_sigma));
+  const EvalSettings settings{o.distribution, o.trim_null, o.trim_series};
+  for (unsigned t = 0; t < threads; ++t) evs.emplace_back(design, netlist, settings);
   const std::size_t k = evs[0].size();
 
   ToleranceResult r;
@@ -509,6 +631,16 @@ ToleranceResult run_tolerance(const Design& design, const ToleranceOptions& o) {
   r.threads = threads;
   r.method = netlist ? "netlist" : "closed_form";
   for (const Param& q : evs[0].params()) r.parameters.push_back(q.p);
+  if (o.trim_null) {
+    r.trim_target_null_v = evs[0].target_null_v();
+    r.trim_series = o.trim_series ? to_string(*o.trim_series) : "exact";
+  }
+  {
+    bool any_uniform = false, any_normal = false;
+    for (const auto& p : r.parameters)
+      (p.distribution.kind == DistributionKind::uniform ? any_uniform : any_normal) = true;
+    r.distribution = any_normal ? (any_uniform ? "mixed" : "normal") : "uniform";
+  }
   if (k == 0) r.warnings.push_back("no component or part figure has a tolerance: every trial is the nominal design");
 
   const std::vector<double> zero(k, 0.0);
@@ -516,6 +648,7 @@ ToleranceResult run_tolerance(const Design& design, const ToleranceOptions& o) {
   TrialTotals tt = run_trials(evs, o);
   const Corners corners = k <= 12 ? all_corners(evs, nominal) : per_figure_extremes(evs[0], nominal);
   r.corner_method = corners.method;
+  contributions(evs[0], r);
   r.corners = corners.count;
   const Moments& total = tt.moments;
   for (std::size_t f = 0; f < nf; ++f) {

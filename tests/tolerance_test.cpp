@@ -276,3 +276,187 @@ TEST_CASE("tolerance: the range figures are the chain's range with the ADC span 
     CHECK(t.figures[5].nominal == Approx(nominal.max_dps).epsilon(1e-9));
   }
 }
+
+namespace {
+
+Design parse(const std::string& text) {
+  return parse_design(text, std::string(GYROCHAIN_SOURCE_DIR) + "/designs/inline.json");
+}
+
+}  // namespace
+
+TEST_CASE("tolerance: normal draws have sigma = tolerance / k (Eq. 7.16)", "[tolerance]") {
+  const Design d = load("adxrs150.json");
+  for (double k : {3.0, 2.0}) {
+    INFO("k = " << k);
+    const auto ps = tolerance_parameters(d, Distribution{DistributionKind::normal, k});
+    REQUIRE(ps.size() == 7);
+    const long long n = 200000;
+    std::vector<double> s1(ps.size()), s2(ps.size()), s4(ps.size());
+    for (long long t = 0; t < n; ++t) {
+      const auto x = tolerance_deviations(ps, 7, t);
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        s1[i] += x[i];
+        s2[i] += x[i] * x[i];
+        s4[i] += x[i] * x[i] * x[i] * x[i];
+      }
+    }
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      INFO(ps[i].name);
+      const double mean = s1[i] / n, var = s2[i] / n - mean * mean;
+      // Sampling errors at n = 2e5: mean 0.7e-3 / k, sigma 0.16 %, kurtosis about 0.01.
+      CHECK(std::fabs(mean) < 4e-3 / k);
+      CHECK(std::sqrt(var) == Approx(1.0 / k).epsilon(0.01));
+      CHECK(s4[i] / n / (var * var) == Approx(3.0).epsilon(0.03));  // uniform would give 1.8
+      CHECK(deviation_sigma(ps[i].distribution) == 1.0 / k);
+    }
+  }
+  // The run itself: without REXT the sensitivity is S0 alone and the null is VNULL0 alone, so
+  // their spreads are S0 * 10 % / 3 and 0.3 V / 3.
+  ToleranceOptions o;
+  o.trials = 200000;
+  o.distribution = Distribution{DistributionKind::normal, 3.0};
+  const ToleranceResult r = run_tolerance(d, o);
+  CHECK(r.distribution == "normal");
+  CHECK(r.figures[0].std == Approx(0.0125 * 0.10 / 3.0).epsilon(0.01));
+  CHECK(r.figures[1].std == Approx(0.3 / 3.0).epsilon(0.01));
+  // The tails pass the tolerance: about 0.27 % of the trials lie beyond 3 sigma.
+  CHECK(r.figures[1].max > 2.8);
+  CHECK(r.figures[1].min < 2.2);
+  // Uniform within the tolerance, for comparison: sigma = 0.3 V / sqrt(3), never past it.
+  o.distribution = Distribution{};
+  const ToleranceResult u = run_tolerance(d, o);
+  CHECK(u.distribution == "uniform");
+  CHECK(u.figures[1].std == Approx(0.3 / std::sqrt(3.0)).epsilon(0.01));
+  CHECK(u.figures[1].max <= 2.8);
+}
+
+TEST_CASE("tolerance: the design's distributions, per quantity and with \"*\"", "[tolerance]") {
+  const std::string head = R"({"part": "adxrs150", "external": {"cmid": "100n", "cout": "22n"})";
+  const Design plain = parse(head + "}");
+  const Design mixed = parse(head + R"(, "distributions": {"cout": "normal", "S0": {"type": "normal", "k": 2}}})");
+  CHECK(parameter_distribution(mixed, "COUT").kind == DistributionKind::normal);
+  CHECK(parameter_distribution(mixed, "COUT").k_sigma == 3.0);
+  CHECK(parameter_distribution(mixed, "S0").k_sigma == 2.0);
+  CHECK(parameter_distribution(mixed, "VNULL0").kind == DistributionKind::uniform);
+  const Design star = parse(head + R"(, "distributions": {"*": "normal", "VNULL0": "uniform"}})");
+  CHECK(parameter_distribution(star, "RSEN1").kind == DistributionKind::normal);
+  CHECK(parameter_distribution(star, "VNULL0").kind == DistributionKind::uniform);
+  ToleranceOptions o;
+  o.trials = 20000;
+  const ToleranceResult a = run_tolerance(plain, o), b = run_tolerance(mixed, o);
+  CHECK(b.distribution == "mixed");
+  // A uniform quantity keeps its draws when another turns normal: VNULL0 alone sets the null.
+  CHECK(a.figures[1].mean == b.figures[1].mean);
+  CHECK(a.figures[1].std == b.figures[1].std);
+  // S0 at k = 2: sigma = 10 % / 2.
+  CHECK(b.figures[0].std == Approx(0.0125 * 0.05).epsilon(0.03));
+  // The run's own --dist replaces the file's laws.
+  o.distribution = Distribution{};
+  CHECK(run_tolerance(mixed, o).figures[0].std == a.figures[0].std);
+  o.distribution = Distribution{DistributionKind::normal, 0.0};
+  CHECK_THROWS_WITH(run_tolerance(mixed, o), "k_sigma: must be in (0, 100], got 0");
+}
+
+TEST_CASE("tolerance: each part's contribution to the spread (Eq. 7.17)", "[tolerance]") {
+  // ADXRS150 with REXT 330k +/-1 %: S = S0 REXT / (ROUT + REXT), so ROUT moves the sensitivity.
+  const Design d = parse(R"({"part": "adxrs150", "external": {"cmid": "100n", "cout": "22n",
+                             "rext": {"value": "330k", "tolerance_percent": 1}}})");
+  ToleranceOptions o;
+  o.trials = 100000;
+  const ToleranceResult r = run_tolerance(d, o);
+  REQUIRE(r.contributions.size() == r.parameters.size());
+  auto find = [&r](const std::string& name) {
+    for (const auto& c : r.contributions)
+      if (c.parameter == name) return c;
+    FAIL("no contribution for " << name);
+    return ToleranceContribution{};
+  };
+  const double s0 = 0.0125, rout = 180e3, rext = 330e3, h = 0.01, s = 1.0 / std::sqrt(3.0);
+  const double sens = s0 * rext / (rout + rext), kk = rext / (rout + rext);
+  // ROUT alone: the secant over +/- s of Eq. 7.17, exactly, and the analytic dS/dROUT * sigma.
+  const double secant = s0 * rext / 2.0 * (1.0 / (rout * (1 + s * h) + rext) - 1.0 / (rout * (1 - s * h) + rext));
+  const double analytic = -s0 * rext * rout * h * s / ((rout + rext) * (rout + rext));
+  CHECK(find("ROUT").sigma[0] == Approx(secant).epsilon(1e-9));
+  CHECK(find("ROUT").sigma[0] == Approx(analytic).epsilon(1e-4));
+  // S0 is linear in S: S * 10 % / sqrt(3); VNULL0 is linear in the null: 0.3 V * k / sqrt(3).
+  CHECK(find("S0").sigma[0] == Approx(sens * 0.10 * s).epsilon(1e-12));
+  CHECK(find("VNULL0").sigma[1] == Approx(0.3 * kk * s).epsilon(1e-12));
+  // RSEN and CMID do not reach the sensitivity (the part's trim, Eq. 7.12).
+  CHECK(find("RSEN1").sigma[0] == 0.0);
+  CHECK(find("CMID").share_percent[0] == 0.0);
+  // Shares add up to 100 % and the linear std matches the trials' where the figure is near-linear.
+  for (std::size_t f = 0; f < 3; ++f) {
+    double total = 0.0;
+    for (const auto& c : r.contributions) total += c.share_percent[f];
+    CHECK(total == Approx(100.0).epsilon(1e-9));
+    // The bandwidth is not linear in COUT over +/-10 % (1/C): a looser check there.
+    CHECK(r.linear_std[f] == Approx(r.figures[f].std).epsilon(f < 2 ? 0.02 : 0.1));
+  }
+  CHECK(find("S0").share_percent[0] > 99.0);
+  // Normal, tolerance = 3 sigma: S0 contributes S * 10 % / 3.
+  o.distribution = Distribution{DistributionKind::normal, 3.0};
+  o.trials = 100;
+  const ToleranceResult n = run_tolerance(d, o);
+  CHECK(n.contributions[0].parameter == "S0");
+  CHECK(n.contributions[0].sigma[0] == Approx(sens * 0.10 / 3.0).epsilon(1e-12));
+  // The netlist path gives the same contributions.
+  o.force_netlist = true;
+  const ToleranceResult m = run_tolerance(d, o);
+  for (std::size_t i = 0; i < n.contributions.size(); ++i)
+    for (std::size_t f = 0; f < 4; ++f)
+      CHECK(m.contributions[i].sigma[f] ==
+            Approx(n.contributions[i].sigma[f]).epsilon(1e-6).margin(1e-9 * std::fabs(n.figures[f].nominal)));
+}
+
+TEST_CASE("tolerance: the null trimmed per board (Eq. 7.18)", "[tolerance]") {
+  const Design d = load("adxrs150.json");
+  ToleranceOptions o;
+  o.trials = 2000;
+  o.keep_values = true;
+  o.trim_null = true;
+  const double vref = 2.5, vs = 5.0, rout = 180e3;
+  for (const std::optional<ESeries> series : {std::optional<ESeries>{}, std::optional<ESeries>{ESeries::e96}}) {
+    o.trim_series = series;
+    const ToleranceResult r = run_tolerance(d, o);
+    REQUIRE(r.trim_target_null_v);
+    CHECK(*r.trim_target_null_v == 2.5);
+    CHECK(r.trim_series == (series ? "E96" : "exact"));
+    std::size_t iv = 99, ir = 99, in = 99;
+    for (std::size_t i = 0; i < r.parameters.size(); ++i) {
+      if (r.parameters[i].name == "VNULL0") iv = i;
+      if (r.parameters[i].name == "ROUT") ir = i;
+      if (r.parameters[i].name == "RNULL") in = i;
+    }
+    REQUIRE(in == r.parameters.size() - 1);
+    CHECK(r.parameters[in].half_width == 0.01);
+    // Each trial by hand: the board's null V0, the RNULL of Eq. 7.6 for 2.5 V - V0 with the nominal
+    // ROUT (snapped), that part at its own +/-1 %, and the null it gives with the board's ROUT.
+    for (long long t = 0; t < o.trials; ++t) {
+      const auto x = tolerance_deviations(r.parameters, o.seed, t);
+      const double v0 = 2.5 + 0.3 * x[iv], rout_t = rout * (1 + 0.01 * x[ir]), delta = 2.5 - v0;
+      double expected = v0;
+      if (std::fabs(delta) >= 1e-6) {
+        double rn = delta > 0 ? vref * rout / delta : (vs - vref) * rout / -delta;
+        if (series) rn = eseries_nearest(rn, *series);
+        rn *= 1 + 0.01 * x[in];
+        expected += delta > 0 ? vref * rout_t / rn : -(vs - vref) * rout_t / rn;
+      }
+      INFO("trial " << t);
+      REQUIRE(r.values[1][static_cast<std::size_t>(t)] == Approx(expected).epsilon(1e-12));
+    }
+    // The residual is the trim's: RNULL's and ROUT's 1 % (and the E96 step) of a shift of at most
+    // 0.3 V, against 0.3 V / sqrt(3) untrimmed.
+    CHECK(r.figures[1].std < (series ? 6e-3 : 3e-3));
+    CHECK(r.figures[1].worst_high - 2.5 < (series ? 0.011 : 0.0061));
+    // The netlist path trims the same way.
+    ToleranceOptions n = o;
+    n.force_netlist = true;
+    n.trials = 200;
+    const ToleranceResult m = run_tolerance(d, n);
+    for (std::size_t t = 0; t < 200; ++t) CHECK(m.values[1][t] == Approx(r.values[1][t]).epsilon(1e-9));
+  }
+  // Without the trim the null spreads over V_NULL0's 0.3 V.
+  o.trim_null = false;
+  CHECK(run_tolerance(d, o).figures[1].std > 0.15);
+}

@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "gyrochain/design.hpp"
+#include "gyrochain/designer.hpp"
+#include "gyrochain/eseries.hpp"
 
 namespace gyrochain {
 
@@ -42,19 +44,36 @@ struct ToleranceOptions {
   bool force_netlist = false;  ///< use the netlist solver even where the closed form applies
   /// Return every trial's figures in ToleranceResult::values (for histograms).
   bool keep_values = false;
+  /// One law for every varied quantity, in place of the design's "distributions" (CLI --dist).
+  std::optional<Distribution> distribution;
+  /// The "trimmed per board" scenario (Eq. 7.18): each trial's RNULL is chosen after its null
+  /// without RNULL is measured at RATEOUT, to bring it back to the design's nominal null.
+  bool trim_null = false;
+  /// Series the trimmed RNULL is snapped to; none: the exact value.
+  std::optional<ESeries> trim_series = ESeries::e96;
 };
 
 /// Largest accepted trial count. A run keeps every trial's six figures for the percentiles
 /// (48 bytes a trial, 480 MB at this count).
 constexpr long long max_tolerance_trials = 10'000'000;
 
-/// One varied quantity: uniform in nominal +/- half_width (relative, or volts for the null).
+/// One varied quantity: nominal +/- half_width (relative, or volts for the null), uniform within
+/// it or normal with half_width = k_sigma standard deviations (Eq. 7.12, 7.16).
 struct ToleranceParameter {
   std::string name;         ///< "S0", "VNULL0", "RSEN1", ..., or the stage element's name
   double nominal = 0.0;     ///< SI value
   double half_width = 0.0;  ///< relative half-width, or V for VNULL0
   bool absolute = false;    ///< half_width in volts (VNULL0)
+  Distribution distribution;  ///< from the design's "distributions" or ToleranceOptions::distribution
 };
+
+/// The law of the named quantity in a design: its own entry in design.distributions, else the
+/// "*" entry, else uniform. `name` is matched case-insensitively.
+Distribution parameter_distribution(const Design& design, const std::string& name);
+
+/// Standard deviation of a quantity's relative (or, for VNULL0, absolute) deviation, in units of
+/// its half_width: 1/sqrt(3) for uniform, 1/k_sigma for normal (Eq. 7.16).
+double deviation_sigma(const Distribution& distribution);
 
 /// Statistics of one figure over the trials, and its worst-case corners.
 struct FigureStatistics {
@@ -64,6 +83,17 @@ struct FigureStatistics {
   double worst_low = 0.0, worst_high = 0.0;         ///< over the corners (Eq. 7.14)
 };
 
+/// One varied quantity's share of each figure's spread (Eq. 7.17).
+struct ToleranceContribution {
+  std::string parameter;  ///< ToleranceParameter::name
+  /// (F(x_i = +s_i) - F(x_i = -s_i)) / 2 with every other quantity at nominal, s_i the deviation's
+  /// standard deviation (deviation_sigma): the figure's standard deviation from this quantity
+  /// alone, to first order, signed (positive when the figure rises with the quantity). Figure units.
+  std::array<double, tolerance_figure_count> sigma{};
+  /// 100 sigma_i^2 / sum_j sigma_j^2: the share of the linear variance (0 where that is 0).
+  std::array<double, tolerance_figure_count> share_percent{};
+};
+
 /// Result of run_tolerance.
 struct ToleranceResult {
   long long trials = 0;
@@ -71,19 +101,42 @@ struct ToleranceResult {
   unsigned threads = 0;
   std::string method;         ///< "closed_form" or "netlist"
   std::string corner_method;  ///< "all_corners" (2^k) or "per_figure_extremes"
+  std::string distribution;   ///< "uniform", "normal" (every quantity) or "mixed"
   long long corners = 0;      ///< corner evaluations made
   std::vector<ToleranceParameter> parameters;
   std::array<FigureStatistics, tolerance_figure_count> figures;
   std::optional<double> yield_percent;  ///< all specs met; none without specs
   std::vector<double> spec_yield_percent;  ///< per spec, in the order given
+  /// Each varied quantity's contribution to each figure's spread, in `parameters` order (Eq. 7.17).
+  std::vector<ToleranceContribution> contributions;
+  /// With trim_null: the null at RATEOUT every board is trimmed to (V), the design's nominal one.
+  std::optional<double> trim_target_null_v;
+  std::string trim_series;  ///< with trim_null: "E96", ..., or "exact"
+  /// sqrt(sum_i sigma_i^2) per figure: the linear estimate of the spread, beside the trials' std.
+  std::array<double, tolerance_figure_count> linear_std{};
   /// Each figure's value in every trial, in trial order; empty unless options.keep_values.
   std::array<std::vector<double>, tolerance_figure_count> values;
   std::vector<std::string> warnings;
 };
 
 /// The quantities a design's tolerance run varies (tolerance > 0 only): S0, VNULL0, RSEN1,
-/// RSEN2, ROUT, CMID, COUT, REXT, RNULL, then stage R, C, V and I elements.
-std::vector<ToleranceParameter> tolerance_parameters(const Design& design);
+/// RSEN2, ROUT, CMID, COUT, REXT, RNULL, then stage R, C, V and I elements; each with its law
+/// (`distribution`, when given, for all).
+std::vector<ToleranceParameter> tolerance_parameters(const Design& design,
+                                                     const std::optional<Distribution>& distribution = std::nullopt);
+
+/// The RNULL a board is trimmed with (Eq. 7.18): the null shift target_null_v - measured_null_v
+/// at RATEOUT through Eq. 7.6 with the design's nominal ROUT', snapped to `series` (none: exact).
+/// No RNULL (nullopt in rnull_ohm) when the shift is below 1 uV.
+NullTrim trim_rnull(const Design& design, double measured_null_v, double target_null_v,
+                    const std::optional<ESeries>& series);
+
+/// Trial t's deviations x_i (in units of each half_width) for the given quantities: a uniform
+/// quantity takes u_i in [-1, 1); a normal one z_i / k_sigma, z_i standard normal by Box-Muller
+/// from u_i and a second draw u_{k+i} of the same stream (Eq. 7.12, 7.16). The same (seed, t)
+/// gives the same x on every thread and platform.
+std::vector<double> tolerance_deviations(const std::vector<ToleranceParameter>& parameters, std::uint64_t seed,
+                                         long long trial);
 
 /// The six figures of the design with each parameter at nominal + x_i * half_width (x_i in
 /// [-1, 1], one per tolerance_parameters entry), through the closed form (designs without
@@ -92,7 +145,7 @@ std::vector<ToleranceParameter> tolerance_parameters(const Design& design);
 std::array<double, tolerance_figure_count> tolerance_figures(const Design& design, const std::vector<double>& x,
                                                              bool force_netlist = false);
 
-/// Seeded Monte Carlo (uniform draws, Eq. 7.12-7.13) and worst-case corners of a design.
+/// Seeded Monte Carlo (uniform or normal draws, Eq. 7.12-7.13, 7.16) and worst-case corners of a design.
 /// @throws InputError naming "trials" for trials outside [1, max_tolerance_trials], or for a
 ///         spec with lo > hi;
 ///         NumericalError when a trial's circuit cannot be solved.
