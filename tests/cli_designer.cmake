@@ -104,7 +104,7 @@ gyrochain_cli_test(tolerance.dist_normal 0 "COUT \\+/-10 % \\(normal, k = 3: sig
   ARGS tolerance ${d150} --trials 1000 --dist normal)
 gyrochain_cli_test(tolerance.dist_null_sigma 0 "^null_v +2\\.5 +[0-9.]+ +0\\.(1|099[5-9]|10[01]) "
   ARGS tolerance ${d150} --trials 100000 --dist normal)
-gyrochain_cli_test(tolerance.dist_k_json 0 "\"k_sigma\": 2," ARGS tolerance ${d150} --trials 100 --dist normal --k 2 --json)
+gyrochain_cli_test(tolerance.dist_k_json 0 "\"k_sigma\": 2\\.0," ARGS tolerance ${d150} --trials 100 --dist normal --k 2 --json)
 gyrochain_cli_test(tolerance.dist_file 0 "^varied .*VNULL0 \\+/-0\\.3 V \\(uniform\\).*RSEN1 \\+/-35 % \\(normal, k = 2: .*COUT \\+/-10 % \\(normal, k = 3: "
   ARGS tolerance tests/data/design_normal_cout.json --trials 100)
 # Contributions (Eq. 7.17): without REXT, S0 alone sets the sensitivity and VNULL0 alone the null.

@@ -304,8 +304,9 @@ TEST_CASE("tolerance: normal draws have sigma = tolerance / k (Eq. 7.16)", "[tol
     for (std::size_t i = 0; i < ps.size(); ++i) {
       INFO(ps[i].name);
       const double mean = s1[i] / n, var = s2[i] / n - mean * mean;
-      // Sampling errors at n = 2e5: mean 0.7e-3 / k, sigma 0.16 %, kurtosis about 0.01.
-      CHECK(std::fabs(mean) < 4e-3 / k);
+      // Sampling errors at n = 2e5: mean 2.2e-3 / k (one standard error), sigma 0.16 %, kurtosis
+      // about 0.01. The mean gets 5 standard errors: 7 quantities at 1.8 failed one seed in five.
+      CHECK(std::fabs(mean) < 5.0 / (k * std::sqrt(static_cast<double>(n))));
       CHECK(std::sqrt(var) == Approx(1.0 / k).epsilon(0.01));
       CHECK(s4[i] / n / (var * var) == Approx(3.0).epsilon(0.03));  // uniform would give 1.8
       CHECK(deviation_sigma(ps[i].distribution) == 1.0 / k);
