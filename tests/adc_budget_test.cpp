@@ -15,19 +15,10 @@
 #include "test_util.hpp"
 
 using namespace gyrochain;
+using gyrochain::test::el;
 using gyrochain::test::source_path;
 
 namespace {
-
-Element el(ElementKind k, const char* name, std::vector<std::string> nodes, double value, double rate_gain = 0.0) {
-  Element e;
-  e.kind = k;
-  e.name = name;
-  e.nodes = std::move(nodes);
-  e.value = value;
-  e.rate_gain = rate_gain;
-  return e;
-}
 
 // One pole at fc: 1 V + 2 V per deg/s through R = 1 kOhm into C = 1/(2 pi fc R).
 Transfer one_pole(double fc_hz) {

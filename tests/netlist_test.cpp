@@ -7,23 +7,10 @@
 #include "gyrochain/netlist.hpp"
 #include "gyrochain/statespace.hpp"
 #include "gyrochain/transfer.hpp"
+#include "test_util.hpp"
 
 using namespace gyrochain;
-
-namespace {
-
-Element el(ElementKind k, const char* name, std::vector<std::string> nodes, double value,
-           double rate_gain = 0.0) {
-  Element e;
-  e.kind = k;
-  e.name = name;
-  e.nodes = std::move(nodes);
-  e.value = value;
-  e.rate_gain = rate_gain;
-  return e;
-}
-
-}  // namespace
+using gyrochain::test::el;
 
 TEST_CASE("an RC low-pass driven by the rate: DC gain, pole, state matrix", "[netlist]") {
   Netlist n;

@@ -15,18 +15,9 @@
 #include "test_util.hpp"
 
 using namespace gyrochain;
+using gyrochain::test::el;
 
 namespace {
-
-Element el(ElementKind k, const char* name, std::vector<std::string> nodes, double value, double rate_gain = 0.0) {
-  Element e;
-  e.kind = k;
-  e.name = name;
-  e.nodes = std::move(nodes);
-  e.value = value;
-  e.rate_gain = rate_gain;
-  return e;
-}
 
 // V1 (1 V + 2 V per deg/s) -> R1 = 1 kOhm -> out, C1 = 1 uF to ground.
 Netlist rc_lowpass() {

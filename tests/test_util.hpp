@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "gyrochain/netlist.hpp"
+
 namespace gyrochain::test {
 
 /// Path of a file in the source tree.
@@ -82,6 +84,18 @@ inline bool run_ngspice(const TempDir& dir, const std::string& deck, std::vector
   if (run_command("cd " + dir.path.string() + " && ngspice -b deck.cir 2>&1", log) != 0) return false;
   std::tie(ts, vs) = read_wrdata(dir.file("out.txt"));
   return true;
+}
+
+/// A netlist element for hand-built test circuits (value in ohm, F, V or A).
+inline Element el(ElementKind kind, const char* name, std::vector<std::string> nodes, double value,
+                  double rate_gain = 0.0) {
+  Element e;
+  e.kind = kind;
+  e.name = name;
+  e.nodes = std::move(nodes);
+  e.value = value;
+  e.rate_gain = rate_gain;
+  return e;
 }
 
 }  // namespace gyrochain::test
