@@ -11,6 +11,7 @@
 
 #include <fmt/core.h>
 
+#include "gyrochain/chain_range.hpp"
 #include "gyrochain/closed_form.hpp"
 #include "gyrochain/designer.hpp"
 #include "gyrochain/error.hpp"
@@ -510,6 +511,17 @@ Synthesis synthesize_design(const Requirements& req) {
   if (s.check.yield_percent < req.yield_target_percent)
     s.warnings.push_back(fmt::format("the yield {:.2f} % stays below the {:g} % target", s.check.yield_percent,
                                      req.yield_target_percent));
+  // Eq. 1.16: the part's rated range at the chosen ROUT', beside the chain's range at its output.
+  const RatedRange rated = rated_range(s.design, chain_range(s.design));
+  const std::string by = rated.multiplier != 1.0 ? fmt::format(" x ROUT/ROUT' {:.4g}", rated.multiplier) : "";
+  s.choices.push_back({"rated range", fmt::format("+/-{:.4g} deg/s", rated.rated_dps),
+                       fmt::format("the {}'s rated range{}{} (Eq. 1.16); usable {:.4g} to {:+.4g} deg/s at node {}, "
+                                   "the smaller of it and the chain's {:.4g} to {:+.4g} deg/s",
+                                   s.design.part.model, by, rated.capped ? ", capped at the rate limit" : "",
+                                   rated.usable_min_dps, rated.usable_max_dps, s.design.output, rated.swing_min_dps,
+                                   rated.swing_max_dps)});
+  const std::string w = rated_range_warning(rated, req.range_min_dps, req.range_max_dps);
+  if (!w.empty()) s.warnings.push_back(w);
   return s;
 }
 

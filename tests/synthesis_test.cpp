@@ -272,3 +272,39 @@ TEST_CASE("design --out writes a file info loads, and ngspice agrees with its at
     if (r.at("key") == "range_min_dps") CHECK(r.at("achieved").get<double>() == Approx(cr.min_dps).epsilon(1e-12));
   }
 }
+
+TEST_CASE("design gives the part's rated range after REXT and warns past it (Eq. 1.16, issue 15 item 4)",
+          "[synthesis]") {
+  auto rated_choice = [](const Synthesis& s) -> const DesignChoice* {
+    for (const auto& c : s.choices)
+      if (c.part == "rated range") return &c;
+    return nullptr;
+  };
+  auto has_rated_warning = [](const Synthesis& s) {
+    for (const auto& w : s.warnings)
+      if (w.find("rated range") != std::string::npos) return true;
+    return false;
+  };
+  // The example's REXT scales the ADXRS150's +/-150 deg/s by ROUT/ROUT' past the asked +/-300.
+  const Synthesis s = synthesize_design(example());
+  REQUIRE(s.design.rext);
+  const double multiplier = s.design.part.rout.value / rout_eff_ohm(s.design);
+  const DesignChoice* c = rated_choice(s);
+  REQUIRE(c != nullptr);
+  CHECK(rated_range(s.design, chain_range(s.design)).rated_dps == Approx(150.0 * multiplier).epsilon(1e-12));
+  CHECK(150.0 * multiplier > 300.0);
+  CHECK(c->reason.find("node adc") != std::string::npos);
+  CHECK_FALSE(has_rated_warning(s));
+  // The ADXRS401 is rated +/-75 deg/s while its swing reaches about +/-150 deg/s: +/-90 needs no
+  // REXT, so the rated range stays +/-75 and the design warns, naming both.
+  const Requirements wide = parse_requirements(
+      R"({"part": "adxrs401", "range_dps": {"min": -90, "max": 90}, "bandwidth_hz": {"min": 40},
+          "adc": {"bits": 12, "min_v": 0, "max_v": 5, "sample_rate_hz": 1000}, "alias_rejection_db": 20,
+          "yield": {"target_percent": 90, "trials": 500, "seed": 1}})",
+      source_path("designs/requirements/inline.json"));
+  const Synthesis w = synthesize_design(wide);
+  CHECK_FALSE(w.design.rext);
+  REQUIRE(rated_choice(w) != nullptr);
+  CHECK(rated_choice(w)->choice == "+/-75 deg/s");
+  CHECK(has_rated_warning(w));
+}
