@@ -161,6 +161,8 @@ Report build_report(const Design& d, const ReportOptions& o) {
     throw InputError("profile", "required when no data file is given");
   else
     profile = load_profile(o.profile_path);
+  std::optional<Requirements> req;
+  if (!o.requirements_path.empty()) req = load_requirements(o.requirements_path);
 
   Report r;
   progress(o, "chain summary and frequency response");
@@ -205,6 +207,11 @@ Report build_report(const Design& d, const ReportOptions& o) {
   r.tolerance = run_tolerance(d, r.tolerance_options);
   for (std::size_t f = 0; f < tolerance_figure_count; ++f)
     r.tolerance_histograms[f] = histogram(r.tolerance.values[f], histogram_bins);
+  if (req) {
+    progress(o, fmt::format("requirements check of {}, {}-trial yield", req->file, req->yield_trials));
+    r.requirements_check = check_requirements(d, *req);
+    r.requirements = std::move(req);
+  }
   return r;
 }
 

@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """Check the design-review sections of a report directory against its own report.json:
    check_report_review.py DIR adc           the ADC section names the node and shows the budget
-   check_report_review.py DIR requirements  the requirements table has every row with pass/FAIL
+   check_report_review.py DIR requirements pass|fail [DESIGN_JSON]
+                                            the requirements table has every row with pass/FAIL,
+                                            overall pass or fail as given, and (with the output of
+                                            `gyrochain design --json`) the same rows and yield
    check_report_review.py DIR measured      readings given by the user are called measured"""
 import json, os, re, sys
 
@@ -49,4 +52,13 @@ else:
     y = req["yield"]
     assert f'Yield {y["percent"]:.2f} %' in s
     assert ("Overall: <b>pass</b>" in s) == req["pass"]
+    want = sys.argv[3]
+    assert req["pass"] == (want == "pass"), f'overall {req["pass"]}, expected {want}: {req["rows"]}'
+    if want == "fail":
+        assert any(not row["pass"] for row in req["rows"]) and "<td class=\"l\">FAIL</td>" in s
+    if len(sys.argv) > 4:
+        # The same rows and yield `gyrochain design --json` printed for the design it wrote.
+        design = json.load(open(sys.argv[4]))
+        assert req["rows"] == design["requirements"], (req["rows"], design["requirements"])
+        assert req["yield"] == design["yield"], (req["yield"], design["yield"])
     print(f'requirements ok: {len(rows)} rows, yield {y["percent"]:.2f} %')

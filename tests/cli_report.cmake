@@ -19,6 +19,36 @@ gyrochain_cli_test(report.fs_not_adc_multiple 2
 gyrochain_cli_test(report.fs_zero 2 "--fs: must be > 0 Hz, got \"0\"" FIXED
   NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/report_fs_zero
   ARGS report designs/adxrs150.json --fs 0 --out ${CMAKE_CURRENT_BINARY_DIR}/report_fs_zero)
+# The requirements table (issue 13 item 6): the design `gyrochain design` writes for the issue's
+# example, reported against the same requirements, has the rows and yield `design --json` printed
+# for it, all passing; the shipped ADC design against them fails some rows.
+set(report_req designs/requirements/adxrs150_300dps_12bit.json)
+set(report_req_design ${CMAKE_CURRENT_BINARY_DIR}/report_req_design.json)
+add_test(NAME report.requirements_design
+  COMMAND sh -c "\"$1\" design \"$2\" --out \"$3\" --json > \"$3.stdout\"" sh $<TARGET_FILE:gyrochain>
+          ${report_req} ${report_req_design}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(report.requirements_design PROPERTIES FIXTURES_SETUP report_req_design)
+gyrochain_cli_test(report.requirements 0 "^report: .*/report_requirements/report\\.html$"
+  ARGS report ${report_req_design} --requirements ${report_req} --profile designs/profiles/paper_table1.json
+       --trials 100 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/report_requirements)
+set_tests_properties(cli.report.requirements PROPERTIES FIXTURES_REQUIRED report_req_design FIXTURES_SETUP report_req)
+add_test(NAME report.requirements_table
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report_review.py ${CMAKE_CURRENT_BINARY_DIR}/report_requirements
+          requirements pass ${report_req_design}.stdout)
+set_tests_properties(report.requirements_table PROPERTIES FIXTURES_REQUIRED report_req)
+gyrochain_cli_test(report.requirements_adc 0 "^report: .*/report_requirements_adc/report\\.html$"
+  ARGS report designs/adxrs150_adc.json --requirements ${report_req}
+       --trials 100 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/report_requirements_adc)
+set_tests_properties(cli.report.requirements_adc PROPERTIES FIXTURES_SETUP report_req_adc)
+add_test(NAME report.requirements_table_fail
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report_review.py ${CMAKE_CURRENT_BINARY_DIR}/report_requirements_adc
+          requirements fail)
+set_tests_properties(report.requirements_table_fail PROPERTIES FIXTURES_REQUIRED report_req_adc)
+gyrochain_cli_test(report.bad_requirements 2 "nope_requirements.json" FIXED
+  NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/report_bad_requirements
+  ARGS report designs/adxrs150.json --requirements nope_requirements.json --trials 100
+       --out ${CMAKE_CURRENT_BINARY_DIR}/report_bad_requirements)
 gyrochain_cli_test(report.measured_data 0 "^report: .*/report\\.html$"
   ARGS report designs/adxrs150.json --data tests/data/calibrate_small.csv --trials 1000 --quiet
        --out ${CMAKE_CURRENT_BINARY_DIR}/report_measured)

@@ -305,6 +305,38 @@ TEST_CASE("report: the ADC section is adc_budget's at the output node", "[report
   CHECK(r.adc->effective_bits == want.effective_bits);
 }
 
+TEST_CASE("report: the requirements table is check_requirements's", "[report]") {
+  CHECK_FALSE(simulated_report().requirements_check);
+  const Design adc = load_design(source_path("designs/adxrs150_adc.json"));
+  ReportOptions o = simulated_options();
+  o.trials = 100;
+  o.requirements_path = source_path("designs/requirements/adxrs150_300dps_12bit.json");
+  const Report r = build_report(adc, o);
+  REQUIRE(r.requirements);
+  REQUIRE(r.requirements_check);
+  const RequirementsCheck want = check_requirements(adc, load_requirements(o.requirements_path));
+  REQUIRE(r.requirements_check->rows.size() == want.rows.size());
+  for (std::size_t i = 0; i < want.rows.size(); ++i) {
+    CHECK(r.requirements_check->rows[i].key == want.rows[i].key);
+    CHECK(r.requirements_check->rows[i].achieved == want.rows[i].achieved);
+    CHECK(r.requirements_check->rows[i].pass == want.rows[i].pass);
+  }
+  CHECK(r.requirements_check->yield_percent == want.yield_percent);
+  CHECK(r.requirements_check->pass == want.pass);
+
+  // A bad requirements file fails before any analysis, naming the file.
+  o.requirements_path = source_path("tests/data/no_such_requirements.json");
+  std::vector<std::string> stages;
+  o.progress = [&stages](const std::string& what) { stages.push_back(what); };
+  try {
+    build_report(adc, o);
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("no_such_requirements.json"));
+  }
+  CHECK(stages.empty());
+}
+
 TEST_CASE("report: the simulation rate is a whole multiple of the ADC's rate", "[report]") {
   // No ADC: the floor itself.
   CHECK(report_sample_rate_hz(adxrs150(), 1000.0) == 1000.0);

@@ -14,6 +14,7 @@
 #include "gyrochain/bom.hpp"
 #include "gyrochain/calibrate.hpp"
 #include "gyrochain/design.hpp"
+#include "gyrochain/requirements.hpp"
 #include "gyrochain/simulate.hpp"
 #include "gyrochain/step.hpp"
 #include "gyrochain/tolerance.hpp"
@@ -27,6 +28,7 @@ namespace gyrochain {
 struct ReportOptions {
   std::string data_path;     ///< measured readings CSV (read_readings_csv); empty: simulate
   std::string profile_path;  ///< rate-table schedule to simulate; required when data_path is empty
+  std::string requirements_path;  ///< requirements file to check the design against; empty: none
   std::uint64_t seed = 1;    ///< seed of the schedule run (the zero-rate record uses seed + 1) and the Monte Carlo
   long long trials = 20000;  ///< Monte Carlo trials, in [100, 10000000]
   /// fs of both simulations (Hz); 0: report_sample_rate_hz(design, 1000) for the schedule and
@@ -117,11 +119,15 @@ struct Report {
   ToleranceResult tolerance;
   /// 40-bin histograms of tolerance.values, one per figure (tolerance_figure_names order).
   std::array<ReportHistogram, tolerance_figure_count> tolerance_histograms;
+  std::optional<Requirements> requirements;           ///< load_requirements(requirements_path), if given
+  std::optional<RequirementsCheck> requirements_check;  ///< check_requirements(design, *requirements)
   std::vector<std::string> warnings;  ///< notes for the reader (simulation warnings, omitted sections)
 };
 
 /// Build a report of a design. Stages in order: summary and sweep, step, the calibration data
-/// (read or simulated), calibration, Allan record (simulated data only), tolerance.
+/// (read or simulated), calibration, Allan record (simulated data only), tolerance, and the
+/// requirements check when requirements_path is given (load_requirements reads it first, with the
+/// other inputs, so a bad file fails before any analysis).
 /// @throws InputError("trials", ...) as check_report_options; naming data_path when it cannot be
 ///         read; InputError("profile", ...) when no profile is given for simulated data or it is
 ///         not a rate-table schedule; whatever the analyses throw (load_profile, step_response,

@@ -32,10 +32,6 @@ nlohmann::json synthesis_json(const Requirements& req, const Synthesis& s, const
                               const std::string& out) {
   nlohmann::json choices = nlohmann::json::array();
   for (const auto& c : s.choices) choices.push_back({{"part", c.part}, {"choice", c.choice}, {"reason", c.reason}});
-  nlohmann::json rows = nlohmann::json::array();
-  for (const auto& r : s.check.rows)
-    rows.push_back({{"key", r.key}, {"requirement", r.requirement}, {"target", r.target}, {"achieved", r.achieved},
-                    {"margin", r.margin}, {"pass", r.pass}});
   std::vector<std::string> warnings = s.warnings;
   warnings.insert(warnings.end(), s.check.warnings.begin(), s.check.warnings.end());
   return {{"requirements_file", req.file},
@@ -44,14 +40,8 @@ nlohmann::json synthesis_json(const Requirements& req, const Synthesis& s, const
           {"opamp", {{"open_loop_gain", 1e5}, {"gbw_hz", 1e6}}},
           {"design_file", out.empty() ? nlohmann::json(nullptr) : nlohmann::json(out)},
           {"choices", choices},
-          {"requirements", rows},
-          {"yield",
-           {{"percent", s.check.yield_percent},
-            {"low_percent", s.check.yield_low_percent},
-            {"high_percent", s.check.yield_high_percent},
-            {"target_percent", req.yield_target_percent},
-            {"trials", s.check.yield_trials},
-            {"seed", s.check.yield_seed}}},
+          {"requirements", present::requirements_rows_json(s.check)},
+          {"yield", present::yield_json(req, s.check)},
           {"pass", s.check.pass},
           {"bill_of_materials", present::bom_json(bom)},
           {"warnings", warnings}};

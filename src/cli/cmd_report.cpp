@@ -41,6 +41,7 @@ struct CliReportOptions {
   std::vector<std::string> sets;  // --set NAME=VALUE
   std::string data;
   std::string profile;
+  std::string requirements;
   std::uint64_t seed = 1;
   long long trials = 20000;
   std::string fs;
@@ -392,6 +393,8 @@ json report_json(const Design& d, const Report& r, const Output& out) {
   report["step"] = step_json(d, r.step.metrics);
   report["bill_of_materials"] = present::bom_json(r.bom);
   report["adc"] = r.adc ? adc_json(*r.adc) : json(nullptr);
+  report["requirements"] =
+      r.requirements_check ? present::requirements_json(*r.requirements, *r.requirements_check) : json(nullptr);
   report["data_source"] = r.data_source;
   report["data_simulated"] = r.data_simulated;
   report["calibration"] = calibration_json(r.calibration);
@@ -446,6 +449,7 @@ std::string report_html(const Design& d, const Report& r, const std::string& fig
   for (const auto& w : s.warnings) h += "<p class=\"warn\">Warning: " + html_escape(w) + "</p>\n";
   h += bom_html(r.bom);
   if (r.adc) h += adc_html(*r.adc);
+  if (r.requirements_check) h += requirements_html(*r.requirements, *r.requirements_check);
   h += std::string("<h2>Calibration (") + (r.data_simulated ? "simulated" : "measured") +
        " data)</h2>\n<p>Voltages are taken from the null, " + fmt::format("{:.6g} V", cal.null_v) +
        " (" + html_escape(cal.null_source) + "). Per-rate mean sensitivity (paper Table 1):</p>\n<table>\n"
@@ -551,6 +555,7 @@ void run_report(const CliReportOptions& o) {
   check_target(o.out);
   const fs::path target(o.out);
   ro.data_path = o.data;
+  ro.requirements_path = o.requirements;
   if (o.data.empty()) ro.profile_path = o.profile.empty() ? default_profile(d) : o.profile;
   PartialDir tmp(target);
   ro.readings_origin = (tmp.path() / "readings.csv").string();
@@ -579,6 +584,8 @@ void setup_report(CLI::App& app) {
   sub->add_option("design", opt->design, "Design file (JSON)")->required();
   add_set_option(sub, opt->sets);
   sub->add_option("--data", opt->data, "Measured readings CSV (default: simulate the design's experiment)");
+  sub->add_option("--requirements", opt->requirements,
+                  "Requirements file (JSON): adds the requirements table with pass/fail and the yield");
   sub->add_option("--profile", opt->profile, "Rate-table profile to simulate (default: profiles/paper_table1.json)");
   sub->add_option("--seed", opt->seed, "Seed of the simulations and the Monte Carlo")->capture_default_str();
   sub->add_option("--trials", opt->trials, "Monte Carlo trials")->capture_default_str();

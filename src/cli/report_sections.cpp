@@ -63,4 +63,22 @@ std::string adc_html(const AdcBudget& b) {
   return h + "</table>\n";
 }
 
+std::string requirements_html(const Requirements& req, const RequirementsCheck& c) {
+  std::string h = fmt::format("<h2 id=\"requirements\">Requirements</h2>\n<p>Checked against <code>{}</code> ({}) on the "
+                              "whole netlist, with the requirements' ADC ({} bits, {:g} to {:g} V at {:g} Hz). "
+                              "Overall: <b>{}</b>.</p>\n<table class=\"requirements\">\n",
+                              html_escape(req.file), html_escape(req.part.model), req.adc.bits, req.adc.min_v,
+                              req.adc.max_v, req.adc.sample_rate_hz, c.pass ? "pass" : "FAIL");
+  h += "<tr><th class=\"l\">requirement</th><th>achieved</th><th>margin</th><th class=\"l\">result</th></tr>\n";
+  for (const auto& r : c.rows)
+    h += fmt::format("<tr class=\"{}\"><td class=\"l\">{}</td><td>{:.6g}</td><td>{:+.4g}</td><td class=\"l\">{}</td></tr>\n",
+                     r.pass ? "pass" : "fail", html_escape(r.requirement), r.achieved, r.margin, r.pass ? "pass" : "FAIL");
+  h += fmt::format("</table>\n<p>Yield {:.2f} % (95 % interval {:.2f} to {:.2f} %; target {:g} %), {} trials, seed {}.</p>\n",
+                   c.yield_percent, c.yield_low_percent, c.yield_high_percent, req.yield_target_percent, c.yield_trials,
+                   c.yield_seed);
+  for (const auto& w : c.warnings) h += "<p class=\"warn\">Warning: " + html_escape(w) + "</p>\n";
+  return h;
+}
+
+
 }  // namespace gyrochain::cli

@@ -1,5 +1,6 @@
 // The design-review sections of `gyrochain report`'s HTML, each presenting what the library
-// computed (src/report.cpp): the bill of materials and the ADC budget.
+// computed (src/report.cpp): the bill of materials, the ADC budget and the
+// requirements table.
 #pragma once
 
 #include <string>
@@ -7,6 +8,7 @@
 
 #include "gyrochain/adc_budget.hpp"
 #include "gyrochain/bom.hpp"
+#include "gyrochain/requirements.hpp"
 
 namespace gyrochain::cli {
 
@@ -18,5 +20,8 @@ std::string bom_html(const std::vector<BomLine>& bom);
 
 /// The ADC budget as an HTML section, naming the node the ADC samples.
 std::string adc_html(const AdcBudget& budget);
+
+/// The requirements table (the rows `gyrochain design` prints) with pass/fail and the yield.
+std::string requirements_html(const Requirements& req, const RequirementsCheck& check);
 
 }  // namespace gyrochain::cli

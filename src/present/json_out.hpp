@@ -15,6 +15,7 @@
 #include "gyrochain/design.hpp"
 #include "gyrochain/designer.hpp"
 #include "gyrochain/eseries.hpp"
+#include "gyrochain/requirements.hpp"
 #include "gyrochain/step.hpp"
 #include "gyrochain/tolerance.hpp"
 #include "gyrochain/transfer.hpp"
@@ -58,6 +59,15 @@ nlohmann::json rnull_json(const Design& design, const RnullDesign& result);
 
 /// `gyrochain range --json`; the request gives the REXT tolerance and the calibration file.
 nlohmann::json range_json(const Design& design, const RangeRequest& request, const RangeDesign& result);
+
+/// The requirements table's rows (`gyrochain design --json`'s and report.json's "requirements").
+nlohmann::json requirements_rows_json(const RequirementsCheck& check);
+
+/// The Monte Carlo yield of a requirements check, with its interval, target, trials and seed.
+nlohmann::json yield_json(const Requirements& req, const RequirementsCheck& check);
+
+/// report.json's "requirements": the file, the rows, the yield and the overall pass.
+nlohmann::json requirements_json(const Requirements& req, const RequirementsCheck& check);
 
 /// The bill of materials (`gyrochain design --json`'s and report.json's "bill_of_materials").
 nlohmann::json bom_json(const std::vector<BomLine>& bom);

@@ -3,6 +3,28 @@
 
 namespace gyrochain::present {
 
+nlohmann::json requirements_rows_json(const RequirementsCheck& check) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& r : check.rows)
+    rows.push_back({{"key", r.key}, {"requirement", r.requirement}, {"target", r.target}, {"achieved", r.achieved},
+                    {"margin", r.margin}, {"pass", r.pass}});
+  return rows;
+}
+
+nlohmann::json yield_json(const Requirements& req, const RequirementsCheck& check) {
+  return {{"percent", check.yield_percent},
+          {"low_percent", check.yield_low_percent},
+          {"high_percent", check.yield_high_percent},
+          {"target_percent", req.yield_target_percent},
+          {"trials", check.yield_trials},
+          {"seed", check.yield_seed}};
+}
+
+nlohmann::json requirements_json(const Requirements& req, const RequirementsCheck& check) {
+  return {{"file", req.file}, {"rows", requirements_rows_json(check)}, {"yield", yield_json(req, check)},
+          {"pass", check.pass}};
+}
+
 nlohmann::json bom_json(const std::vector<BomLine>& bom) {
   nlohmann::json lines = nlohmann::json::array();
   for (const auto& b : bom)
