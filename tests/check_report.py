@@ -14,7 +14,7 @@ assert cal["readings"] == 50, cal["readings"]
 assert 12.0 < cal["mean_sensitivity_mv_per_dps"] < 13.0
 assert r["allan"]["arw_dps_per_rt_s"] is not None
 names = [f["name"] for f in r["figures"]]
-for want in ("bode", "step", "fig5_rate_vs_voltage", "fig6_errors", "residuals", "allan", "tolerance_histograms"):
+for want in ("bode", "step", "fig5_rate_vs_voltage", "fig6_errors", "residuals", "allan", "tolerance_histograms", "tolerance_contributions"):
     assert want in names, f"figure {want} missing"
 for f in r["figures"]:
     for k in ("csv", "script", "svg"):

@@ -5,6 +5,7 @@
                                             the requirements table has every row with pass/FAIL,
                                             overall pass or fail as given, and (with the output of
                                             `gyrochain design --json`) the same rows and yield
+   check_report_review.py DIR tolerance     the contributions table and bar chart are report.json's
    check_report_review.py DIR measured      readings given by the user are called measured"""
 import json, os, re, sys
 
@@ -34,6 +35,41 @@ if what == "adc":
                         ("effective", f'{a["effective_bits"]:.2f} bits')):
         assert text in s, f"ADC section lacks {label}: {text}"
     print(f'adc ok: node {a["output_node"]}, {a["effective_bits"]:.2f} effective bits')
+elif what == "tolerance":
+    t = r["tolerance"]
+    # tolerance_figure_names() order (JSON objects come back sorted by key).
+    names = ["sensitivity_v_per_dps", "null_v", "bandwidth_hz", "f_mid_hz", "range_min_dps", "range_max_dps"]
+    assert sorted(names) == sorted(t["linear_std"].keys()), t["linear_std"]
+    scale = {n: (1e3 if n in ("sensitivity_v_per_dps", "null_v") else 1.0) for n in names}
+    contrib = t["contributions"]
+    assert len(contrib) >= 5, contrib
+    s = section("tolerance")
+    rows = re.findall(r'<tr><td class="l">(.*?)</td>((?:<td>.*?</td>)+)</tr>', s)
+    assert len(rows) == len(contrib), (len(rows), len(contrib))
+    for (name, cells), c in zip(rows, contrib):
+        assert name == c["parameter"], (name, c)
+        want = "".join(f'<td>{c["sigma"][n] * scale[n]:+.3g} ({c["share_percent"][n]:.1f} %)</td>' for n in names)
+        assert cells == want, (cells, want)
+    for label, key in (("linear std", None), ("trials std", "std")):
+        row = re.search(rf'<tr class="total"><td class="l">{label}.*?</td>((?:<td>.*?</td>)+)</tr>', s).group(1)
+        vals = [t["linear_std"][n] if key is None else t["figures"][n]["std"] for n in names]
+        assert row == "".join(f"<td>{v * scale[n]:.3g}</td>" for v, n in zip(vals, names)), (label, row)
+    # The chart's data are the table's, at full precision; one panel per figure on its share column.
+    import csv
+    with open(os.path.join(d, "tolerance_contributions.csv")) as f:
+        lines = list(csv.DictReader(f))
+    assert [l["parameter"] for l in lines] == [c["parameter"] for c in contrib]
+    for l, c in zip(lines, contrib):
+        for n in names:
+            assert float(l[n + "_sigma"]) == c["sigma"][n] and float(l[n + "_share_percent"]) == c["share_percent"][n]
+    header = open(os.path.join(d, "tolerance_contributions.csv")).readline().strip().split(",")
+    gp = open(os.path.join(d, "tolerance_contributions.gp")).read()
+    cols = [int(x) for x in re.findall(r"using 0:(\d+):xtic\(1\) with boxes", gp)]
+    assert [header[i - 1] for i in cols] == [n + "_share_percent" for n in names], cols
+    assert "tolerance_contributions" in [f["name"] for f in r["figures"]]
+    svg = open(os.path.join(d, "tolerance_contributions.svg")).read()
+    assert all(c["parameter"] in svg for c in contrib), "bar labels missing from the SVG"
+    print(f"tolerance ok: {len(contrib)} parts x {len(names)} figures")
 elif what == "measured":
     # The user's readings are called measured; the simulated report's wording is not used.
     assert r["data_simulated"] is False

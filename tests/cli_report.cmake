@@ -68,6 +68,10 @@ add_test(NAME report.contents
           ${CMAKE_CURRENT_BINARY_DIR}/report_adxrs150)
 set_tests_properties(report.contents PROPERTIES DEPENDS cli.report.adxrs150)
 
+# The tolerance contributions: table and bar chart (issue 13 item 7).
+add_test(NAME report.tolerance_contributions
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report_review.py ${CMAKE_CURRENT_BINARY_DIR}/report_adxrs150 tolerance)
+set_tests_properties(report.tolerance_contributions PROPERTIES DEPENDS cli.report.adxrs150)
 add_test(NAME report.measured_wording
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report_review.py ${CMAKE_CURRENT_BINARY_DIR}/report_measured measured)
 set_tests_properties(report.measured_wording PROPERTIES DEPENDS cli.report.measured_data)

@@ -361,6 +361,25 @@ void write_tolerance(Output& out, const Report& r) {
                                      tr.trials, tr.method, sb.p01, sb.p99, sn.p01, sn.p99)});
 }
 
+// Eq. 7.17: each part's share of each figure's spread, as a bar chart beside the table.
+void write_contributions(Output& out, const Report& r) {
+  const ToleranceResult& tr = r.tolerance;
+  if (tr.contributions.empty()) return;
+  write_text(out.dir / "tolerance_contributions.csv", contributions_csv(tr));
+  write_text(out.dir / "tolerance_contributions.gp", gp_header("tolerance_contributions", 1000, 640) +
+                                                          contributions_gp(tr, "tolerance_contributions.csv"));
+  const auto largest = [&tr](ToleranceFigure f) {
+    const auto i = static_cast<std::size_t>(f);
+    const auto it = std::max_element(tr.contributions.begin(), tr.contributions.end(),
+                                     [i](const auto& a, const auto& b) { return a.share_percent[i] < b.share_percent[i]; });
+    return fmt::format("{} {:.3g} %", it->parameter, it->share_percent[i]);
+  };
+  out.figures.push_back({"tolerance_contributions", "Tolerance contributions",
+                         fmt::format("Share of each figure's variance from each part alone at ±1 σ (Eq. 7.17; the "
+                                     "table above). Largest: the bandwidth's {}, the null's {}.",
+                                     largest(ToleranceFigure::bandwidth), largest(ToleranceFigure::null))});
+}
+
 // Render each figure with gnuplot when it is installed; the figures' HTML.
 std::string render_figures(Output& out, const Progress& progress) {
   const bool gnuplot = have_gnuplot();
@@ -475,6 +494,7 @@ std::string report_html(const Design& d, const Report& r, const std::string& fig
                                          : std::string("not defined (one sign of rate only)"));
   h += "</table>\n";
   if (!cal.rejected.empty()) h += fmt::format("<p>{} readings rejected as clipped.</p>\n", cal.rejected.size());
+  if (!r.tolerance.contributions.empty()) h += tolerance_html(r.tolerance);
   h += "<h2>Figures</h2>\n" + figures;
   h += "<h2>Notes</h2>\n<ul>\n<li>Noise convention: the noise density n (°/s/√Hz) is the one-sided amplitude spectral "
        "density; rms noise in a band is n·√ENBW, white-noise Allan deviation σ(τ) = n/√(2τ), so the IEEE angle random "
@@ -569,6 +589,7 @@ void run_report(const CliReportOptions& o) {
   write_calibration(out, r);
   if (r.allan) write_allan(out, *r.allan);
   write_tolerance(out, r);
+  write_contributions(out, r);
   const std::string figures_html = render_figures(out, progress);
   write_text(out.dir / "report.json", report_json(d, r, out).dump(2) + "\n");
   write_text(out.dir / "report.html", report_html(d, r, figures_html, out.notes));

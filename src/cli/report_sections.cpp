@@ -1,8 +1,12 @@
 // The design-review sections of the report's HTML (report_sections.hpp): tables only; every
-// number comes from the library's BomLine, AdcBudget and RequirementsCheck.
+// number comes from the library's BomLine, AdcBudget, RequirementsCheck and ToleranceResult.
 #include "report_sections.hpp"
 
+#include <array>
+
 #include <fmt/core.h>
+
+#include "gyrochain/units.hpp"
 
 namespace gyrochain::cli {
 
@@ -80,5 +84,73 @@ std::string requirements_html(const Requirements& req, const RequirementsCheck& 
   return h;
 }
 
+
+namespace {
+
+// The figures in the units the report prints them in: V/(°/s) and V as mV.
+struct FigureUnit {
+  const char* label;
+  double scale;
+};
+constexpr std::array<FigureUnit, tolerance_figure_count> figure_units{{{"sensitivity (mV/(°/s))", 1e3},
+                                                                       {"null (mV)", 1e3},
+                                                                       {"bandwidth (Hz)", 1.0},
+                                                                       {"f_mid (Hz)", 1.0},
+                                                                       {"range min (°/s)", 1.0},
+                                                                       {"range max (°/s)", 1.0}}};
+
+}  // namespace
+
+std::string tolerance_html(const ToleranceResult& r) {
+  std::string h = fmt::format(
+      "<h2 id=\"tolerance\">Tolerance contributions</h2>\n<p>Each varied part alone at ±1 σ of its own law, "
+      "every other at nominal (docs/theory.md Eq. 7.17): its signed contribution to each figure's standard "
+      "deviation and, in brackets, its share of the linear variance. Below them the linear estimate √(Σσ²) and "
+      "the standard deviation over the {} trials (seed {}, {}); where the two differ the figure is not linear "
+      "in the parts over their tolerances.</p>\n<table class=\"contributions\">\n<tr><th class=\"l\">part</th>",
+      r.trials, r.seed, html_escape(r.method));
+  for (const auto& u : figure_units) h += fmt::format("<th>{}</th>", html_escape(u.label));
+  h += "</tr>\n";
+  for (const auto& c : r.contributions) {
+    h += "<tr><td class=\"l\">" + html_escape(c.parameter) + "</td>";
+    for (std::size_t f = 0; f < tolerance_figure_count; ++f)
+      h += fmt::format("<td>{:+.3g} ({:.1f} %)</td>", c.sigma[f] * figure_units[f].scale, c.share_percent[f]);
+    h += "</tr>\n";
+  }
+  h += "<tr class=\"total\"><td class=\"l\">linear std √(Σσ²)</td>";
+  for (std::size_t f = 0; f < tolerance_figure_count; ++f)
+    h += fmt::format("<td>{:.3g}</td>", r.linear_std[f] * figure_units[f].scale);
+  h += "</tr>\n<tr class=\"total\"><td class=\"l\">trials std</td>";
+  for (std::size_t f = 0; f < tolerance_figure_count; ++f)
+    h += fmt::format("<td>{:.3g}</td>", r.figures[f].std * figure_units[f].scale);
+  return h + "</tr>\n</table>\n";
+}
+
+std::string contributions_csv(const ToleranceResult& r) {
+  const auto& names = tolerance_figure_names();
+  std::string t = "parameter";
+  for (const char* n : names) t += std::string(",") + n + "_sigma";
+  for (const char* n : names) t += std::string(",") + n + "_share_percent";
+  t += "\n";
+  for (const auto& c : r.contributions) {
+    t += c.parameter;  // names are identifiers (S0, RSEN1, a stage element's name): no quoting needed
+    for (double s : c.sigma) t += "," + format_shortest(s);
+    for (double s : c.share_percent) t += "," + format_shortest(s);
+    t += "\n";
+  }
+  return t;
+}
+
+std::string contributions_gp(const ToleranceResult& r, const std::string& csv_name) {
+  std::string g = fmt::format(
+      "set multiplot layout 2,3 title 'Share of the variance of each figure, each part alone at ±1 σ (Eq. 7.17)'\n"
+      "set style fill solid 0.6\nset boxwidth 0.7\nunset key\nset yrange [0:100]\nset ylabel 'share (%)'\n"
+      "set xtics rotate by 45 right noenhanced\nset xrange [-0.6:{}]\n",
+      format_shortest(static_cast<double>(r.contributions.size()) - 0.4));
+  for (std::size_t f = 0; f < tolerance_figure_count; ++f)
+    g += fmt::format("set title '{}'\nplot '{}' using 0:{}:xtic(1) with boxes lc rgb '#1f77b4'\n",
+                     figure_units[f].label, csv_name, 2 + tolerance_figure_count + f);
+  return g + "unset multiplot\n";
+}
 
 }  // namespace gyrochain::cli

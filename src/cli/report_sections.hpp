@@ -1,6 +1,6 @@
 // The design-review sections of `gyrochain report`'s HTML, each presenting what the library
-// computed (src/report.cpp): the bill of materials, the ADC budget and the
-// requirements table.
+// computed (src/report.cpp): the bill of materials, the ADC budget, the
+// requirements table and the tolerance contributions.
 #pragma once
 
 #include <string>
@@ -9,6 +9,7 @@
 #include "gyrochain/adc_budget.hpp"
 #include "gyrochain/bom.hpp"
 #include "gyrochain/requirements.hpp"
+#include "gyrochain/tolerance.hpp"
 
 namespace gyrochain::cli {
 
@@ -23,5 +24,18 @@ std::string adc_html(const AdcBudget& budget);
 
 /// The requirements table (the rows `gyrochain design` prints) with pass/fail and the yield.
 std::string requirements_html(const Requirements& req, const RequirementsCheck& check);
+
+/// The tolerance contributions (Eq. 7.17) as an HTML section: each varied part's signed one-sigma
+/// contribution to each figure's spread with its share of the linear variance, then the linear
+/// std and the trials' std.
+std::string tolerance_html(const ToleranceResult& result);
+
+/// The contributions as CSV: parameter, each figure's sigma (figure units, tolerance_figure_names
+/// order), then each figure's share (%).
+std::string contributions_csv(const ToleranceResult& result);
+
+/// The gnuplot commands, after the header, of the contributions' bar chart: one panel per figure,
+/// a bar per part, its share (%), from the CSV named csv_name.
+std::string contributions_gp(const ToleranceResult& result, const std::string& csv_name);
 
 }  // namespace gyrochain::cli
