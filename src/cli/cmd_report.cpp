@@ -41,6 +41,7 @@ struct CliReportOptions {
   std::vector<std::string> sets;  // --set NAME=VALUE
   std::string data;
   std::string profile;
+  std::string requirements;
   std::uint64_t seed = 1;
   long long trials = 20000;
   std::string fs;
@@ -360,6 +361,25 @@ void write_tolerance(Output& out, const Report& r) {
                                      tr.trials, tr.method, sb.p01, sb.p99, sn.p01, sn.p99)});
 }
 
+// Eq. 7.17: each part's share of each figure's spread, as a bar chart beside the table.
+void write_contributions(Output& out, const Report& r) {
+  const ToleranceResult& tr = r.tolerance;
+  if (tr.contributions.empty()) return;
+  write_text(out.dir / "tolerance_contributions.csv", contributions_csv(tr));
+  write_text(out.dir / "tolerance_contributions.gp", gp_header("tolerance_contributions", 1000, 640) +
+                                                          contributions_gp(tr, "tolerance_contributions.csv"));
+  const auto largest = [&tr](ToleranceFigure f) {
+    const auto i = static_cast<std::size_t>(f);
+    const auto it = std::max_element(tr.contributions.begin(), tr.contributions.end(),
+                                     [i](const auto& a, const auto& b) { return a.share_percent[i] < b.share_percent[i]; });
+    return fmt::format("{} {:.3g} %", it->parameter, it->share_percent[i]);
+  };
+  out.figures.push_back({"tolerance_contributions", "Tolerance contributions",
+                         fmt::format("Share of each figure's variance from each part alone at ±1 σ (Eq. 7.17; the "
+                                     "table above). Largest: the bandwidth's {}, the null's {}.",
+                                     largest(ToleranceFigure::bandwidth), largest(ToleranceFigure::null))});
+}
+
 // Render each figure with gnuplot when it is installed; the figures' HTML.
 std::string render_figures(Output& out, const Progress& progress) {
   const bool gnuplot = have_gnuplot();
@@ -392,6 +412,8 @@ json report_json(const Design& d, const Report& r, const Output& out) {
   report["step"] = step_json(d, r.step.metrics);
   report["bill_of_materials"] = present::bom_json(r.bom);
   report["adc"] = r.adc ? adc_json(*r.adc) : json(nullptr);
+  report["requirements"] =
+      r.requirements_check ? present::requirements_json(*r.requirements, *r.requirements_check) : json(nullptr);
   report["data_source"] = r.data_source;
   report["data_simulated"] = r.data_simulated;
   report["calibration"] = calibration_json(r.calibration);
@@ -446,6 +468,7 @@ std::string report_html(const Design& d, const Report& r, const std::string& fig
   for (const auto& w : s.warnings) h += "<p class=\"warn\">Warning: " + html_escape(w) + "</p>\n";
   h += bom_html(r.bom);
   if (r.adc) h += adc_html(*r.adc);
+  if (r.requirements_check) h += requirements_html(*r.requirements, *r.requirements_check);
   h += std::string("<h2>Calibration (") + (r.data_simulated ? "simulated" : "measured") +
        " data)</h2>\n<p>Voltages are taken from the null, " + fmt::format("{:.6g} V", cal.null_v) +
        " (" + html_escape(cal.null_source) + "). Per-rate mean sensitivity (paper Table 1):</p>\n<table>\n"
@@ -471,6 +494,7 @@ std::string report_html(const Design& d, const Report& r, const std::string& fig
                                          : std::string("not defined (one sign of rate only)"));
   h += "</table>\n";
   if (!cal.rejected.empty()) h += fmt::format("<p>{} readings rejected as clipped.</p>\n", cal.rejected.size());
+  if (!r.tolerance.contributions.empty()) h += tolerance_html(r.tolerance);
   h += "<h2>Figures</h2>\n" + figures;
   h += "<h2>Notes</h2>\n<ul>\n<li>Noise convention: the noise density n (°/s/√Hz) is the one-sided amplitude spectral "
        "density; rms noise in a band is n·√ENBW, white-noise Allan deviation σ(τ) = n/√(2τ), so the IEEE angle random "
@@ -551,6 +575,7 @@ void run_report(const CliReportOptions& o) {
   check_target(o.out);
   const fs::path target(o.out);
   ro.data_path = o.data;
+  ro.requirements_path = o.requirements;
   if (o.data.empty()) ro.profile_path = o.profile.empty() ? default_profile(d) : o.profile;
   PartialDir tmp(target);
   ro.readings_origin = (tmp.path() / "readings.csv").string();
@@ -564,6 +589,7 @@ void run_report(const CliReportOptions& o) {
   write_calibration(out, r);
   if (r.allan) write_allan(out, *r.allan);
   write_tolerance(out, r);
+  write_contributions(out, r);
   const std::string figures_html = render_figures(out, progress);
   write_text(out.dir / "report.json", report_json(d, r, out).dump(2) + "\n");
   write_text(out.dir / "report.html", report_html(d, r, figures_html, out.notes));
@@ -579,6 +605,8 @@ void setup_report(CLI::App& app) {
   sub->add_option("design", opt->design, "Design file (JSON)")->required();
   add_set_option(sub, opt->sets);
   sub->add_option("--data", opt->data, "Measured readings CSV (default: simulate the design's experiment)");
+  sub->add_option("--requirements", opt->requirements,
+                  "Requirements file (JSON): adds the requirements table with pass/fail and the yield");
   sub->add_option("--profile", opt->profile, "Rate-table profile to simulate (default: profiles/paper_table1.json)");
   sub->add_option("--seed", opt->seed, "Seed of the simulations and the Monte Carlo")->capture_default_str();
   sub->add_option("--trials", opt->trials, "Monte Carlo trials")->capture_default_str();
