@@ -1,7 +1,10 @@
 // The page's module (embind): a thin layer like the CLI, JSON text in and JSON text out, through
 // the same builders as the CLI's --json (src/present/). Every call returns a JSON text; a bad
 // input returns {"error": "<the CLI's message>", "field": "<JSON pointer or flag>"} instead of
-// throwing, so no exception crosses into the page. The shipped designs and parts are embedded
+// throwing, so no exception crosses into the page. The two plot curves (bode, stepCurve) are
+// the exception: they return a JavaScript object of Float64Arrays (or the same error object),
+// since printing and parsing 500 JSON objects per keystroke was the recompute's largest cost
+// (docs/performance.md "The page"). The shipped designs and parts are embedded
 // in the module's file system at build time (/designs, /designs/parts, /parts).
 #include <algorithm>
 #include <filesystem>
@@ -10,6 +13,7 @@
 #include <string>
 
 #include <emscripten/bind.h>
+#include <emscripten/val.h>
 #include <nlohmann/json.hpp>
 
 #include "present/json_out.hpp"
@@ -41,11 +45,10 @@ std::string error_text(const std::string& message, const std::string& field) {
   return nlohmann::json({{"error", message}, {"field", field}}).dump();
 }
 
-// Run f (which returns the answer's JSON) and turn every error into the error object.
-template <class F>
-std::string answer(const std::string& origin, F&& f) {
+// The error object of the exception being handled (called inside a catch block).
+std::string error_in_flight(const std::string& origin) {
   try {
-    return f().dump();
+    throw;
   } catch (const InputError& e) {
     return error_text(e.what(), e.parameter().empty() ? field_of(e.what(), origin) : e.parameter());
   } catch (const Error& e) {
@@ -55,11 +58,54 @@ std::string answer(const std::string& origin, F&& f) {
   }
 }
 
-Design design_of(const std::string& text, const std::string& origin) { return parse_design(text, origin); }
+// Run f (which returns the answer's JSON) and turn every error into the error object.
+template <class F>
+std::string answer(const std::string& origin, F&& f) {
+  try {
+    return f().dump();
+  } catch (const std::exception&) {
+    return error_in_flight(origin);
+  }
+}
+
+// As answer, for a call that returns a JavaScript object: the error object as a JavaScript object.
+template <class F>
+emscripten::val answer_val(const std::string& origin, F&& f) {
+  try {
+    return f();
+  } catch (const std::exception&) {
+    const nlohmann::json e = nlohmann::json::parse(error_in_flight(origin));
+    emscripten::val r = emscripten::val::object();
+    r.set("error", e["error"].get<std::string>());
+    r.set("field", e["field"].get<std::string>());
+    return r;
+  }
+}
+
+// A copy of v as a Float64Array (the view into the module's memory is copied at once, so the
+// array stays valid after v is gone and after the memory grows).
+emscripten::val float64_array(const std::vector<double>& v) {
+  return emscripten::val::global("Float64Array").new_(emscripten::typed_memory_view(v.size(), v.data()));
+}
+
+// The design of (text, origin), parsed once: the page sends the same design to every call of a
+// recompute (info, bode, stepCurve, step, cout, rnull, range), so the last good parse is kept and
+// reused while text and origin are the same. A text that fails to parse is never kept.
+const Design& design_of(const std::string& text, const std::string& origin) {
+  static std::optional<Design> last;
+  static std::string last_text, last_origin;
+  if (!last || text != last_text || origin != last_origin) {
+    last.reset();
+    last = parse_design(text, origin);
+    last_text = text;
+    last_origin = origin;
+  }
+  return *last;
+}
 
 std::string info(const std::string& text, const std::string& origin) {
   return answer(origin, [&] {
-    const Design d = design_of(text, origin);
+    const Design& d = design_of(text, origin);
     return present::info_json(d, summarize(d));
   });
 }
@@ -67,9 +113,45 @@ std::string info(const std::string& text, const std::string& origin) {
 std::string response(const std::string& text, const std::string& origin, double from_hz, double to_hz,
                      int points) {
   return answer(origin, [&] {
-    const Design d = design_of(text, origin);
+    const Design& d = design_of(text, origin);
     const Transfer tf(chain_state_space(d), 0);
     return present::response_json(d, sweep(tf, from_hz, to_hz, points));
+  });
+}
+
+// The Bode curve for the plot: response's sweep as Float64Arrays frequency_hz, magnitude_db and
+// phase_deg, the same doubles as response's points (tests/web/module_test.mjs compares them).
+emscripten::val bode(const std::string& text, const std::string& origin, double from_hz, double to_hz, int points) {
+  return answer_val(origin, [&] {
+    const Design& d = design_of(text, origin);
+    const Transfer tf(chain_state_space(d), 0);
+    const std::vector<ResponsePoint> pts = sweep(tf, from_hz, to_hz, points);
+    std::vector<double> f(pts.size()), db(pts.size()), deg(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      f[i] = pts[i].frequency_hz;
+      db[i] = pts[i].magnitude_db;
+      deg[i] = pts[i].phase_deg;
+    }
+    emscripten::val r = emscripten::val::object();
+    r.set("frequency_hz", float64_array(f));
+    r.set("magnitude_db", float64_array(db));
+    r.set("phase_deg", float64_array(deg));
+    return r;
+  });
+}
+
+// The step curve for the plot: step_curve (Eq. 4.14's exact discretization) at `points` instants
+// over [0, duration_s], as Float64Arrays time_s and output_v. No simulation: the step figures
+// (step --json's object) come from step(), which the page calls after it has drawn.
+emscripten::val step_curve_of(const std::string& text, const std::string& origin, double rate_dps, double duration_s,
+                              int points) {
+  return answer_val(origin, [&] {
+    if (points < 2) throw InputError("points", "must be in [2, 1e6], got " + std::to_string(points));
+    const StepCurve c = step_curve(design_of(text, origin), rate_dps, duration_s, static_cast<std::size_t>(points));
+    emscripten::val r = emscripten::val::object();
+    r.set("time_s", float64_array(c.time_s));
+    r.set("output_v", float64_array(c.output_v));
+    return r;
   });
 }
 
@@ -78,7 +160,7 @@ std::string response(const std::string& text, const std::string& origin, double 
 // discretization (step_curve), so the plot costs no second simulation.
 std::string step(const std::string& text, const std::string& origin, double rate_dps) {
   return answer(origin, [&] {
-    const Design d = design_of(text, origin);
+    const Design& d = design_of(text, origin);
     const StepComparison s = step_response(d, rate_dps);
     nlohmann::json j = present::step_json(d, s);
     const StepCurve curve = step_curve(d, rate_dps, 5.0 * s.analytic.settling_time_s, 600);
@@ -88,6 +170,13 @@ std::string step(const std::string& text, const std::string& origin, double rate
   });
 }
 
+// cout, rnull and range --json carry "design_written" (their --write-design path, src/cli/
+// common.hpp); the page writes no design, so it is null as in the CLI without the flag.
+nlohmann::json with_no_design_written(nlohmann::json j) {
+  j["design_written"] = nullptr;
+  return j;
+}
+
 // The arguments are checked, and the calculators' errors named by flag, in the presentation
 // layer the CLI uses (src/present/requests.hpp), so a bad value gives the CLI's message.
 std::string cout_for(const std::string& text, const std::string& origin, const std::string& bandwidth,
@@ -95,8 +184,8 @@ std::string cout_for(const std::string& text, const std::string& origin, const s
   return answer(origin, [&] {
     const double target = present::cout_bandwidth_arg(bandwidth);
     const ESeries series = present::series_arg(series_name);
-    const Design d = design_of(text, origin);
-    return present::cout_json(d, series, present::run_cout(d, target, series));
+    const Design& d = design_of(text, origin);
+    return with_no_design_written(present::cout_json(d, series, present::run_cout(d, target, series)));
   });
 }
 
@@ -106,8 +195,8 @@ std::string rnull_for(const std::string& text, const std::string& origin, const 
   return answer(origin, [&] {
     RnullRequest q;
     present::rnull_range_arg(q, min_dps + ":" + max_dps);
-    const Design d = design_of(text, origin);
-    return present::rnull_json(d, present::run_rnull(d, q));
+    const Design& d = design_of(text, origin);
+    return with_no_design_written(present::rnull_json(d, present::run_rnull(d, q)));
   });
 }
 
@@ -116,8 +205,8 @@ std::string range_for(const std::string& text, const std::string& origin, const 
   return answer(origin, [&] {
     RangeRequest q;
     present::range_full_scale_arg(q, full_scale);
-    const Design d = design_of(text, origin);
-    return present::range_json(d, q, present::run_range(d, q));
+    const Design& d = design_of(text, origin);
+    return with_no_design_written(present::range_json(d, q, present::run_range(d, q)));
   });
 }
 
@@ -168,14 +257,14 @@ std::string tolerance(const std::string& text, const std::string& origin, int tr
     t.trials = trials;
     t.seed = static_cast<std::uint64_t>(seed);
     t.threads = 1;  // the page has no workers
-    const Design d = design_of(text, origin);
+    const Design& d = design_of(text, origin);
     return present::tolerance_json(d, t, run_tolerance(d, t));
   });
 }
 
 std::string spice(const std::string& text, const std::string& origin) {
   return answer(origin, [&] {
-    const Design d = design_of(text, origin);
+    const Design& d = design_of(text, origin);
     return nlohmann::json({{"deck", spice_deck(d, SpiceOptions{})}});
   });
 }
@@ -214,6 +303,8 @@ EMSCRIPTEN_BINDINGS(gyrochain) {
   using namespace gyrochain::web;
   emscripten::function("info", &info);
   emscripten::function("response", &response);
+  emscripten::function("bode", &bode);
+  emscripten::function("stepCurve", &step_curve_of);
   emscripten::function("step", &step);
   emscripten::function("cout", &cout_for);
   emscripten::function("rnull", &rnull_for);

@@ -47,7 +47,7 @@ function valueAt(obj, dotted) {
 }
 
 // ---- state ----------------------------------------------------------------------------------
-const G = window.gyrochain = { ready: false, timings: { info_ms: [], response_ms: [], step_ms: [], recompute_ms: [] } };
+const G = window.gyrochain = { ready: false, timings: { info_ms: [], response_ms: [], step_ms: [], recompute_ms: [], step_metrics_ms: [], deferred_ms: [] } };
 let M, parts, designs;
 let state = null;        // {origin, design}: the last good design
 let curves = { response: null, step: null };
@@ -181,10 +181,10 @@ function niceTicks(lo, hi, n = 5) {
 // One panel: x (log or linear) against one or two y series, with its axes and units.
 function panel(o) {
   const W = 620, H = o.height || 170, L = 58, R = 10, T = 8, B = 30;
-  const xs = o.x, xl = o.logx ? xs.map(Math.log10) : xs;
+  const xs = o.x, xl = o.logx ? Array.from(xs, Math.log10) : xs;
   const x0 = xl[0], x1 = xl[xl.length - 1];
-  const ys = o.y.flat().filter(isFinite);
-  let y0 = Math.min(...ys), y1 = Math.max(...ys);
+  let y0 = Infinity, y1 = -Infinity;
+  for (const ys1 of o.y) for (const v of ys1) if (isFinite(v)) { if (v < y0) y0 = v; if (v > y1) y1 = v; }
   const yt = niceTicks(y0, y1);
   y0 = Math.min(y0, yt[0]); y1 = Math.max(y1, yt[yt.length - 1]);
   const X = v => L + (v - x0) / (x1 - x0 || 1) * (W - L - R);
@@ -195,25 +195,29 @@ function panel(o) {
   for (const t of yt) s += `<line class="grid" x1="${L}" x2="${W - R}" y1="${Y(t)}" y2="${Y(t)}"/><text x="${L - 4}" y="${Y(t) + 4}" text-anchor="end">${num(t, '', 4)}</text>`;
   s += `<rect class="axis" x="${L}" y="${T}" width="${W - L - R}" height="${H - T - B}"/>`;
   o.y.forEach((ys1, k) => {
-    const pts = ys1.map((v, i) => `${X(xl[i]).toFixed(1)},${Y(v).toFixed(1)}`).join(' ');
+    let pts = '';
+    for (let i = 0; i < ys1.length; i++) pts += (i ? ' ' : '') + X(xl[i]).toFixed(1) + ',' + Y(ys1[i]).toFixed(1);
     s += `<polyline class="${k ? 'curve2' : 'curve'}" points="${pts}"/>`;
   });
   s += `<text x="${(L + W - R) / 2}" y="${H - 3}" text-anchor="middle">${o.xlabel}</text>`;
   s += `<text x="12" y="${(T + H - B) / 2}" transform="rotate(-90 12 ${(T + H - B) / 2})" text-anchor="middle">${o.ylabel}</text>`;
   return s + '</svg>';
 }
-function renderBode(resp) {
-  const f = resp.points.map(p => p.frequency_hz);
+// The Bode curve: bode()'s Float64Arrays (frequency_hz, magnitude_db, phase_deg).
+function renderBode(b) {
+  const f = b.frequency_hz;
   $('#bode').innerHTML =
-    panel({ x: f, logx: true, y: [resp.points.map(p => p.magnitude_db)], xlabel: 'frequency (Hz)', ylabel: 'magnitude (dB re 1 V/(°/s))' }) +
-    panel({ x: f, logx: true, y: [resp.points.map(p => p.phase_deg)], xlabel: 'frequency (Hz)', ylabel: 'phase (°)' });
+    panel({ x: f, logx: true, y: [b.magnitude_db], xlabel: 'frequency (Hz)', ylabel: 'magnitude (dB re 1 V/(°/s))' }) +
+    panel({ x: f, logx: true, y: [b.phase_deg], xlabel: 'frequency (Hz)', ylabel: 'phase (°)' });
 }
-function renderStep(st) {
-  const n = st.time_s.length, k = Math.max(1, Math.floor(n / 600));
-  const t = [], v = [];
-  for (let i = 0; i < n; i += k) { t.push(st.time_s[i] * 1e3); v.push(st.output_v[i]); }
-  $('#step-label').textContent = `(0 → ${num(st.rate_dps, DPS, 4)} at t = 0)`;
-  $('#step').innerHTML = panel({ x: t, y: [v], xlabel: 'time (ms)', ylabel: `output at ${state.design.output || 'rateout'} (V)`, height: 190 });
+// The step curve: stepCurve()'s Float64Arrays (time_s, output_v), drawn at once.
+function renderStepCurve(c, rate) {
+  $('#step-label').textContent = `(0 → ${num(rate, DPS, 4)} at t = 0)`;
+  $('#step').innerHTML = panel({ x: Array.from(c.time_s, v => v * 1e3), y: [c.output_v], xlabel: 'time (ms)',
+                                 ylabel: `output at ${state.design.output || 'rateout'} (V)`, height: 190 });
+}
+// The step figures: step()'s object, the CLI's step --json (simulated and analytic).
+function renderStepMetrics(st) {
   const m = $('#step-metrics');
   m.dataset.command = 'step';
   m.innerHTML = '<table class="small"><tr><th></th><th>simulated</th><th>analytic</th></tr></table>';
@@ -280,8 +284,20 @@ function sweepLimits(bw, fmid) {
   const hi = Math.pow(10, Math.ceil(Math.log10(Math.max(bw, fmid) * 30)));
   return [lo, hi];
 }
-// Try a design: on success it becomes the state and everything is redrawn; on a bad field its
-// message shows next to the field and every result keeps its last good value.
+// The step's plot span: 10 time constants of the slowest pole (poles_hz), 1 s without a pole.
+function stepSpan(poles_hz) {
+  const slowest = poles_hz.length ? Math.min(...poles_hz.map(Math.abs)) : 0;
+  return slowest > 0 ? 10 / (2 * Math.PI * slowest) : 1;
+}
+// Try a design: on success it becomes the state and the summary, the Bode plot and the step
+// curve are redrawn at once (the recompute, timed in G.timings.recompute_ms); on a bad field its
+// message shows next to the field and every result keeps its last good value. The URL fragment
+// (history.replaceState costs Chromium about 8 ms), the step's figures (step(): the CLI's 100 kHz
+// simulation, the largest cost) and the three panels follow in the next task, once the new plots
+// are on screen, and are skipped when another input arrived in between (docs/performance.md
+// "The page").
+let generation = 0;
+function lap(name, t0) { (G.timings[name] = G.timings[name] || []).push(performance.now() - t0); }
 function tryDesign(design, origin) {
   const t0 = performance.now();
   const t = JSON.stringify(design);
@@ -295,20 +311,42 @@ function tryDesign(design, origin) {
   G.lastError = null;
   state = { origin, design };
   $('#summary').dataset.command = 'info';
+  const tsum = performance.now();
   renderSummary(info);
+  lap('summary_draw_ms', tsum);
   const [lo, hi] = sweepLimits(info.bandwidth_hz, info.f_mid_hz);
   const tr = performance.now();
-  const resp = call('response', t, origin, lo, hi, 500);
+  const bode = M.bode(t, origin, lo, hi, 500);
   G.timings.response_ms.push(performance.now() - tr);
-  if (!resp.error) { curves.response = resp; renderBode(resp); }
+  const tb = performance.now();
+  if (!bode.error) { curves.response = { lo, hi, points: 500 }; renderBode(bode); }
+  lap('bode_draw_ms', tb);
   const rate = Math.min(100, 0.5 * Math.min(Math.abs(info.range_min_dps), Math.abs(info.range_max_dps)));
   const ts = performance.now();
-  const st = call('step', t, origin, rate);
+  const curve = M.stepCurve(t, origin, rate, stepSpan(info.poles_hz), 600);
   G.timings.step_ms.push(performance.now() - ts);
-  if (!st.error) { curves.step = st; renderStep(st); }
-  renderPanels();
-  history.replaceState(null, '', '#' + encodeURIComponent(JSON.stringify({ origin, design })));
+  const tsd = performance.now();
+  if (!curve.error) { curves.step = curve; renderStepCurve(curve, rate); }
+  lap('step_draw_ms', tsd);
   G.timings.recompute_ms.push(performance.now() - t0);
+  const mine = ++generation;
+  $('#step-metrics').classList.add('pending');
+  G.pending = true;
+  setTimeout(() => {
+    if (mine !== generation) return;
+    const tu = performance.now();
+    history.replaceState(null, '', '#' + encodeURIComponent(JSON.stringify({ origin, design })));
+    lap('url_ms', tu);
+    const td = performance.now();
+    const st = call('step', t, origin, rate);
+    G.timings.step_metrics_ms.push(performance.now() - td);
+    $('#step-metrics').classList.toggle('stale', !!st.error);
+    if (!st.error) renderStepMetrics(st);
+    renderPanels();
+    $('#step-metrics').classList.remove('pending');
+    G.timings.deferred_ms.push(performance.now() - td);
+    G.pending = false;
+  }, 0);
   return true;
 }
 function onInput() {
@@ -343,7 +381,9 @@ function exportSpice() {
 }
 function exportCsv() {
   let csv = 'frequency_hz,gain_v_per_dps,magnitude_db,phase_deg,group_delay_s\n';
-  for (const p of curves.response.points) csv += [p.frequency_hz, p.gain_v_per_dps, p.magnitude_db, p.phase_deg, p.group_delay_s].join(',') + '\n';
+  const c = curves.response, resp = call('response', text(), state.origin, c.lo, c.hi, c.points);
+  if (resp.error) return showError(resp);
+  for (const p of resp.points) csv += [p.frequency_hz, p.gain_v_per_dps, p.magnitude_db, p.phase_deg, p.group_delay_s].join(',') + '\n';
   csv += '\ntime_s,output_v\n';
   for (let i = 0; i < curves.step.time_s.length; i++) csv += curves.step.time_s[i] + ',' + curves.step.output_v[i] + '\n';
   download((state.design.name || 'design') + '_curves.csv', csv, 'text/csv');

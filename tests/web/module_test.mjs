@@ -92,6 +92,20 @@ for (const f of designs) {
   compare(`${f} response`, M.response(text, file, 0.1, 1e5, 500),
     ['response', '--json', file, '--from', '0.1', '--to', '100000', '--points', '500']);
   compare(`${f} step`, M.step(text, file, 50), ['step', '--json', file, '--rate', '50'], ['time_s', 'output_v']);
+  // The plots' typed-array calls: bode() is response()'s sweep and stepCurve() is step()'s curve,
+  // double for double (both are the module's own numbers, so exactly).
+  {
+    const r = JSON.parse(M.response(text, file, 0.1, 1e5, 500)).points, b = M.bode(text, file, 0.1, 1e5, 500);
+    const same = (arr, key) => arr instanceof Float64Array && arr.length === r.length && r.every((p, i) => p[key] === arr[i]);
+    check(same(b.frequency_hz, 'frequency_hz') && same(b.magnitude_db, 'magnitude_db') && same(b.phase_deg, 'phase_deg'),
+      `${f} bode: its Float64Arrays are response's frequency_hz, magnitude_db and phase_deg`);
+    const st = JSON.parse(M.step(text, file, 50));
+    if (st.error === undefined) {
+      const c = M.stepCurve(text, file, 50, 5 * st.analytic.settling_time_s, 600);
+      const eq = (arr, want) => arr instanceof Float64Array && arr.length === want.length && want.every((v, i) => v === arr[i]);
+      check(eq(c.time_s, st.time_s) && eq(c.output_v, st.output_v), `${f} stepCurve: its Float64Arrays are step's curve`);
+    }
+  }
   // COUT for half and twice the design's bandwidth (the second may be past what CMID allows:
   // then both refuse with the same message).
   for (const k of [0.5, 2]) {
@@ -115,6 +129,19 @@ for (const f of designs) {
     compare(`rnull --range ${lo}:${hi}`, M.rnull(text, file, lo, hi), ['rnull', '--json', file, `--range=${lo}:${hi}`]);
   for (const full of ['0', '-3', '1e9'])
     compare(`range --full-scale ${full}`, M.range(text, file, full), ['range', '--json', file, `--full-scale=${full}`]);
+}
+// The typed-array calls refuse as response and step do, with the same error object.
+{
+  const file = 'designs/adxrs150.json', text = fs.readFileSync(path.join(root, file), 'utf8');
+  const b = M.bode(text, file, 0.1, 1e5, 0), r = JSON.parse(M.response(text, file, 0.1, 1e5, 0));
+  check(r.error !== undefined && b.error === r.error && b.field === r.field, `bode --points 0: "${b.error}" vs response "${r.error}"`);
+  const c = M.stepCurve(text, file, 0, 0.1, 600), s = JSON.parse(M.step(text, file, 0));
+  check(s.error !== undefined && c.error === s.error && c.field === s.field, `stepCurve --rate 0: "${c.error}" vs step "${s.error}"`);
+  const bad = text.replace(/"cout"\s*:\s*\{\s*"value"\s*:\s*"[^"]*"/, '"cout": {"value": "22x"');
+  const bi = JSON.parse(M.info(bad, file)), bb = M.bode(bad, file, 0.1, 1e5, 500);
+  check(bad !== text && bi.error !== undefined && bb.error === bi.error, `bode on a bad design: "${bb.error}" vs info "${bi.error}"`);
+  // The parsed design is kept between calls: the good design again after the bad one is the good one.
+  check(diff(JSON.parse(M.info(text, file)), runCli(['info', '--json', file])) === '', 'info after a bad design is the design\'s');
 }
 // calibrate without a design, and with --null.
 compare('calibrate', M.calibrate(readings, readingsFile, '', '', ''), ['calibrate', '--json', readingsFile]);

@@ -4,7 +4,8 @@
 //   - every shipped design: each summary data-value equals `gyrochain info --json` (strings
 //     exactly, numbers exactly: both are the shortest text of the same double; the test would
 //     allow 1e-12 relative and says so if it ever needs it);
-//   - changing COUT moves the shown bandwidth to the CLI's value for that COUT;
+//   - changing COUT moves the shown bandwidth to the CLI's value for that COUT, and the step's
+//     figures, shown in the task after the plots, to step --json's;
 //   - a bad field (COUT "-22n", "22x") shows the CLI's message next to it and the summary keeps
 //     its last good values;
 //   - the exported design JSON loads in the CLI and gives the same info --json;
@@ -115,6 +116,17 @@ await setField(page, '#cout', '47n');
 const bw47 = info(variant('adxrs150', d => { d.external.cout.value = '47n'; }), tmp).bandwidth_hz;
 const shownBw = async () => JSON.parse(await page.$eval('[data-command="info"] [data-key="bandwidth_hz"]', e => e.dataset.value));
 check(await shownBw() === bw47, `COUT 47n: bandwidth ${await shownBw()} Hz, CLI ${bw47} Hz`);
+// The step's figures follow the plots in the next task: once shown, they are step --json's.
+{
+  const file47 = variant('adxrs150', d => { d.external.cout.value = '47n'; });
+  const i47 = info(file47, tmp);
+  const rate = Math.min(100, 0.5 * Math.min(Math.abs(i47.range_min_dps), Math.abs(i47.range_max_dps)));
+  const want = JSON.parse(execFileSync(cli, ['step', '--json', file47, '--rate', String(rate)], { cwd: tmp, encoding: 'utf8' }));
+  await page.waitForFunction(() => window.gyrochain.pending === false, { timeout: 5000 });
+  const got = await page.$$eval('[data-command="step"] [data-key]', els => els.map(e => [e.dataset.key, e.dataset.value]));
+  check(got.length === 8, `COUT 47n: the step shows ${got.length} figures`);
+  for (const [key, value] of got) check(same(JSON.parse(value), valueAt(want, key)), `COUT 47n: step ${key} page ${value}, CLI ${JSON.stringify(valueAt(want, key))}`);
+}
 
 // 3. A bad field shows the CLI's message; the summary keeps its last good values.
 const before = await summary(page);
@@ -144,6 +156,7 @@ for (const name of designs) {
 await pickDesign(page, 'adxrs150_asymmetric');
 await setField(page, '#cout', '33n');
 const state = await summary(page);
+await page.waitForFunction(() => window.gyrochain.pending === false, { timeout: 5000 });  // the fragment is written in the task after the plots
 const url = page.url();
 const again = await openPage(url);
 check(same(await summary(again.page), state), 'the URL fragment reproduces the summary after a reload');
@@ -152,18 +165,23 @@ await again.page.close();
 
 // Timings: 40 keystrokes on COUT, and 500-point response() calls, measured in the page.
 await pickDesign(page, 'adxrs150');
-await page.evaluate(() => { const t = window.gyrochain.timings; t.info_ms = []; t.response_ms = []; t.step_ms = []; t.recompute_ms = []; });
+await page.evaluate(() => { const t = window.gyrochain.timings; t.info_ms = []; t.response_ms = []; t.step_ms = []; t.recompute_ms = []; t.step_metrics_ms = []; t.deferred_ms = []; t.summary_draw_ms = []; t.bode_draw_ms = []; t.step_draw_ms = []; t.url_ms = []; });
 for (let i = 0; i < 40; i++) await setField(page, '#cout', ['22n', '27n', '33n', '39n'][i % 4]);
 const t = await page.evaluate(() => {
   const M = window.gyrochain.module, s = window.gyrochain.state(), d = JSON.stringify(s.design), r500 = [];
-  for (let i = 0; i < 20; i++) { const t0 = performance.now(); M.response(d, s.origin, 0.1, 100000, 500); r500.push(performance.now() - t0); }
-  return { ...window.gyrochain.timings, response500_ms: r500 };
+  const b500 = [];
+  for (let i = 0; i < 20; i++) { const t0 = performance.now(); JSON.parse(M.response(d, s.origin, 0.1, 100000, 500)); r500.push(performance.now() - t0); }
+  for (let i = 0; i < 20; i++) { const t0 = performance.now(); M.bode(d, s.origin, 0.1, 100000, 500); b500.push(performance.now() - t0); }
+  return { ...window.gyrochain.timings, response500_ms: r500, bode500_ms: b500 };
 });
 const median = a => { const s = [...a].sort((x, y) => x - y); return s[Math.floor(s.length / 2)]; };
-console.log(`timings (median of ${t.info_ms.length}): info() ${median(t.info_ms).toFixed(2)} ms, ` +
-  `response() 500 points (the Bode's) ${median(t.response_ms).toFixed(2)} ms, 0.1 Hz-100 kHz ${median(t.response500_ms).toFixed(2)} ms, ` +
-  `step() ${median(t.step_ms).toFixed(2)} ms, ` +
-  `whole recompute (info, 500-point Bode, step, three panels, redraw) ${median(t.recompute_ms).toFixed(2)} ms`);
+console.log(`timings (median of ${t.info_ms.length} keystrokes): info() ${median(t.info_ms).toFixed(2)} ms, ` +
+  `bode() 500 points (the Bode's) ${median(t.response_ms).toFixed(2)} ms, stepCurve() ${median(t.step_ms).toFixed(2)} ms, ` +
+  `recompute (info, summary, 500-point Bode, step curve, redraw) ${median(t.recompute_ms).toFixed(2)} ms; ` +
+  `then in the next task step() ${median(t.step_metrics_ms).toFixed(2)} ms and with the three panels ${median(t.deferred_ms).toFixed(2)} ms (${t.deferred_ms.length} run)`);
+console.log(`drawing (median): summary ${median(t.summary_draw_ms).toFixed(2)} ms, Bode ${median(t.bode_draw_ms).toFixed(2)} ms, ` +
+  `step curve ${median(t.step_draw_ms).toFixed(2)} ms; the URL fragment (next task) ${median(t.url_ms).toFixed(2)} ms`);
+console.log(`0.1 Hz-100 kHz at 500 points (median of 20): response() + JSON.parse ${median(t.response500_ms).toFixed(2)} ms, bode() ${median(t.bode500_ms).toFixed(2)} ms`);
 // Issue 17: a recompute after an input change takes <= 16 ms median (docs/performance.md).
 // A measurement, not a check: a timing depends on the machine's load, and speed goals are judged
 // in benchmarks (the brief), so this line reports against the goal and never fails the run.
