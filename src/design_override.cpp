@@ -1,5 +1,6 @@
 // Design overrides (`--set NAME=VALUE`): a JSON merge patch on the design file, before validation.
 #include <cctype>
+#include <cmath>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -30,12 +31,15 @@ std::string text_of(const DesignOverride& o) { return o.name + "=" + o.value; }
 // A VALUE as JSON: "none" is null (the merge patch removes the key), a plain decimal number is a
 // number (so integer keys such as adc.bits read), anything else a string the loader parses
 // ("27n", "1.2M", "supply").
-json value_json(const std::string& v, bool text_only) {
+json value_json(const DesignOverride& o, bool text_only) {
+  const std::string& v = o.value;
   if (v == "none") return nullptr;
   if (!text_only) {
     double x = 0.0;
     const auto r = parse_double(v.data(), v.data() + v.size(), x);
     if (r.ec == std::errc() && r.ptr == v.data() + v.size()) {
+      // JSON has no NaN or infinity: a merge patch would carry it as null and drop the key.
+      if (!std::isfinite(x)) fail(o, "the value must be a finite number");
       if (x == static_cast<double>(static_cast<long long>(x)) && v.find_first_of(".eE") == std::string::npos)
         return static_cast<long long>(x);
       return x;
@@ -94,13 +98,13 @@ std::string apply_one(json& root, const DesignOverride& o) {
   std::string key;
   if (head == "cmid" || head == "cout" || head == "rext") {
     if (!component_key(sub, key)) fail(o, "unknown key \"" + sub + "\" (allowed: tolerance_percent, source)");
-    set_external(root, head, key, value_json(o.value, key == "source"));
+    set_external(root, head, key, value_json(o, key == "source"));
     return "/external/" + head;
   }
   if (head == "rnull") {
     if (sub == "to") key = "to";
     else if (!component_key(sub, key)) fail(o, "unknown key \"" + sub + "\" (allowed: to, tolerance_percent, source)");
-    const json v = value_json(o.value, key == "source" || key == "to");
+    const json v = value_json(o, key == "source" || key == "to");
     json& ex = root["external"];
     if (key == "value" && v.is_null()) {
       if (ex.is_object()) ex.erase("rnull");
@@ -125,7 +129,7 @@ std::string apply_one(json& root, const DesignOverride& o) {
     json& sec = sim[head];
     if (sec.is_null()) sec = json::object();
     if (!sec.is_object()) return "/simulation/" + head;
-    sec[sub] = value_json(o.value, false);
+    sec[sub] = value_json(o, false);
     if (sec[sub].is_null()) sec.erase(sub);
     return "/simulation/" + head + "/" + sub;
   }
@@ -140,10 +144,10 @@ std::string apply_one(json& root, const DesignOverride& o) {
     if (pkey == "rsen1" || pkey == "rsen2" || pkey == "rout") {
       const std::string csub = dot2 == std::string::npos ? "" : psub.substr(dot2 + 1);
       if (!component_key(csub, key)) fail(o, "unknown key \"" + csub + "\" (allowed: tolerance_percent, source)");
-      p["internal"][pkey][key] = value_json(o.value, key == "source");
+      p["internal"][pkey][key] = value_json(o, key == "source");
       return "/part/internal/" + pkey;
     }
-    p[psub] = value_json(o.value, psub == "model" || psub == "source");
+    p[psub] = value_json(o, psub == "model" || psub == "source");
     return "/part/" + psub;
   }
   if (root.contains("stages") && root.at("stages").is_array()) {
@@ -156,7 +160,7 @@ std::string apply_one(json& root, const DesignOverride& o) {
       if (k.empty()) k = e.value("type", "") == "vcvs" ? "gain" : "value";
       if (k == "type" || k == "name") fail(o, "the element's " + k + " cannot be changed");
       const bool text = k == "source" || k == "in_p" || k == "in_n" || k == "out";
-      e[k] = value_json(o.value, text);
+      e[k] = value_json(o, text);
       if (e[k].is_null()) e.erase(k);
       return "/stages/" + std::to_string(i) + "/" + k;
     }

@@ -9,6 +9,7 @@
 
 #include "gyrochain/error.hpp"
 #include "gyrochain/netlist.hpp"
+#include "gyrochain/transfer.hpp"
 #include "gyrochain/units.hpp"
 
 namespace gyrochain {
@@ -60,7 +61,10 @@ std::string lower(std::string s) {
 }
 
 // The .options every --tran deck carries, before the user's own (docs/user-guide.md, `spice`).
-constexpr const char* tran_default_options = "interp";
+// ngspice's output interpolated onto the STEP grid, and the second-order Gear rule: the
+// trapezoidal rule rings on a finite-GBW op-amp's MHz pole and crawls (0.4 s of
+// designs/adxrs150_adc.json: over 300 s at TMAX 1e-5 s, 0.42 s with Gear; docs/user-guide.md).
+constexpr const char* tran_default_options = "interp method=gear";
 
 // The output's voltage from the chain's ground, as ngspice names the vector.
 std::string output_vector(const NodeMap& node, const std::string& output) {
@@ -152,11 +156,12 @@ std::string spice_deck(const Design& design, const SpiceOptions& o) {
   if (o.ac_from_hz && o.ac_to_hz)
     s << ".ac dec " << o.ac_points_per_decade << " " << num(*o.ac_from_hz) << " " << num(*o.ac_to_hz) << "\n";
   if (o.tran_step_s && o.tran_stop_s) {
-    // Robust defaults (docs/user-guide.md, `spice`): a maximum step of STEP/10 and the output
-    // interpolated onto the STEP grid; a user's --max-step and --options win. (A default of
-    // 2e-3/|p| for the fastest pole made ngspice crawl on long runs: over 60 s instead of 0.2 s
-    // for 0.4 s of a design with a finite-GBW op-amp, so the accuracy setting is --max-step.)
-    const double tmax = o.tran_max_step_s ? *o.tran_max_step_s : *o.tran_step_s / 10.0;
+    // Robust defaults (docs/user-guide.md, `spice`); a user's --max-step and --options win.
+    const double tmax = o.tran_max_step_s ? *o.tran_max_step_s
+                                          : spice_default_max_step_s(design, *o.tran_step_s, *o.tran_stop_s);
+    if (!o.tran_max_step_s)
+      s << "* TMAX: min(STEP/10, 2e-3/|p|) for the fastest pole p below pi/STEP, at least STOP/2e6"
+           " (docs/user-guide.md)\n";
     s << ".tran " << num(*o.tran_step_s) << " " << num(*o.tran_stop_s) << " 0 " << num(tmax) << "\n";
     s << ".options " << tran_default_options << "\n";
   }
@@ -167,6 +172,25 @@ std::string spice_deck(const Design& design, const SpiceOptions& o) {
   }
   s << ".end\n";
   return s.str();
+}
+
+double spice_default_max_step_s(const Design& design, double step_s, double stop_s) {
+  if (!(step_s > 0.0) || !(stop_s >= step_s) || !std::isfinite(stop_s))
+    throw InputError("step_s", "need 0 < step_s <= stop_s, got " + num(step_s) + " s and " + num(stop_s) + " s");
+  double fastest_rad_s = 0.0;  // the fastest pole the STEP grid resolves
+  for (const double f_hz : Transfer(chain_state_space(design)).pole_magnitudes_hz()) {
+    const double w = 2.0 * std::numbers::pi * f_hz;
+    if (w < std::numbers::pi / step_s) fastest_rad_s = std::max(fastest_rad_s, w);
+  }
+  double tmax = step_s / 10.0;
+  if (fastest_rad_s > 0.0) tmax = std::min(tmax, 2e-3 / fastest_rad_s);
+  tmax = std::max(tmax, stop_s / 2e6);
+  // Two significant digits, rounded down; dividing by an exact power of ten keeps the deck's
+  // number short (5e-6, not 5.000000000000001e-6).
+  const double digits = 1.0 - std::floor(std::log10(tmax));
+  if (digits < 0.0) return tmax;
+  const double scale = std::pow(10.0, digits);
+  return std::floor(tmax * scale + 1e-9) / scale;
 }
 
 std::vector<std::pair<double, double>> spice_rate_pwl(const Profile& profile, double step_s, double stop_s) {

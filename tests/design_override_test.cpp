@@ -82,6 +82,12 @@ TEST_CASE("an override's bad value gets the loader's message, naming the overrid
   CHECK(unknown.rfind("set|foo=1: unknown name \"foo\" (allowed: cmid, cout, rext, rnull", 0) == 0);
   CHECK(unknown.find("RAA, CAA, UBUF, RDIV1, RDIV2") != std::string::npos);
   CHECK(error_of("designs/adxrs150.json", {"cout.value2=1"}).rfind("set|cout.value2=1: unknown key", 0) == 0);
+  // JSON has no NaN or infinity: an override of one is refused, not dropped (an optional part
+  // key would silently fall back to its default).
+  CHECK(error_of("designs/adxrs150.json", {"cout=nan"}) == "set|cout=nan: the value must be a finite number");
+  CHECK(error_of("designs/adxrs150.json", {"part.null_tempco_v_per_k=nan"}) ==
+        "set|part.null_tempco_v_per_k=nan: the value must be a finite number");
+  CHECK(error_of("designs/adxrs150.json", {"rext=inf"}) == "set|rext=inf: the value must be a finite number");
   CHECK_THROWS_WITH(parse_override("cout"), "set: cout: expected NAME=VALUE (e.g. cout=27n)");
   CHECK_THROWS_AS(parse_override("=1"), InputError);
   CHECK_THROWS_AS(parse_override("cout="), InputError);

@@ -128,6 +128,32 @@ TEST_CASE("ngspice transient of a profile's PWL agrees with the exact simulation
   }
 }
 
+TEST_CASE("the default --tran maximum step follows the fastest pole the STEP grid resolves", "[spice]") {
+  const Design d = load_design(test::source_path("designs/adxrs150.json"));
+  double fastest_hz = 0.0;  // the ADXRS150's CMID pole, 353.68 Hz (its output pole is 40.19 Hz)
+  for (const double f_hz : Transfer(chain_state_space(d)).pole_magnitudes_hz()) fastest_hz = std::max(fastest_hz, f_hz);
+  REQUIRE(fastest_hz == Approx(353.68).epsilon(1e-4));
+  // 2e-3/|p| = 9.0e-7 s, below STEP/10 = 1e-5 s; two significant digits, rounded down.
+  const double by_pole = 2e-3 / (2.0 * std::numbers::pi * fastest_hz);
+  CHECK(spice_default_max_step_s(d, 1e-4, 0.03) <= by_pole);
+  CHECK(spice_default_max_step_s(d, 1e-4, 0.03) == Approx(by_pole).epsilon(0.012));
+  // A fine STEP: STEP/10 is the smaller one.
+  CHECK(spice_default_max_step_s(d, 1e-7, 0.01) == Approx(1e-8).epsilon(1e-12));
+  // A STEP too coarse to resolve the 353.68 Hz pole (pi/STEP = 2*pi*250 rad/s): the 40.19 Hz
+  // pole sets it, 2e-3/(2*pi*40.19) = 7.9e-6 s.
+  CHECK(spice_default_max_step_s(d, 2e-3, 1.0) == Approx(7.9e-6).epsilon(1e-12));
+  // A long run: no more than about 2e6 steps, STOP/2e6.
+  CHECK(spice_default_max_step_s(d, 1e-4, 10.0) == Approx(5e-6).epsilon(1e-12));
+  // The deck writes it and names the rule; --max-step (tran_max_step_s) wins.
+  SpiceOptions so;
+  so.tran_step_s = 1e-4;
+  so.tran_stop_s = 10.0;
+  CHECK_THAT(spice_deck(d, so), Catch::Contains(".tran 0.0001 10 0 5e-6\n.options interp method=gear\n"));
+  so.tran_max_step_s = 1e-5;
+  CHECK_THAT(spice_deck(d, so), Catch::Contains(".tran 0.0001 10 0 0.00001\n"));
+  CHECK_THROWS_AS(spice_default_max_step_s(d, 0.0, 1.0), InputError);
+}
+
 TEST_CASE("every shipped design's exported --tran deck runs in ngspice at reltol 1e-7 and agrees with the "
           "simulation; its operating point is the null", "[spice][ngspice]") {
   if (!test::have_program("ngspice")) {
@@ -135,25 +161,18 @@ TEST_CASE("every shipped design's exported --tran deck runs in ngspice at reltol
     FAIL("ngspice missing");
   }
   // The deck as `gyrochain spice` writes it, with only reltol tightened: its defaults (node 0 at
-  // VREF, ideal op-amps as VCVS of gain 1e12 from VREF, the interpolated output) and the maximum
-  // step docs/user-guide.md gives must carry it. Measured on the first 7 designs: 9.3e-8 V at
-  // most (ADXRS401), the null within 1e-10 V; 18 s of ngspice for all 13 (with the default
-  // maximum step STEP/10: 3.7e-6 V).
+  // VREF, ideal op-amps as VCVS of gain 1e12 from VREF, the interpolated output, Gear's rule and
+  // the default TMAX of spice_default_max_step_s) must carry it. Measured 2026-12-21: 1.9e-7 V
+  // at most (ADXRS401), against a converged ngspice run (TMAX 2e-8 s, reltol 1e-9); with the old
+  // default (trapezoidal rule, TMAX = STEP/10) 1.4e-6 to 1.7e-5 V.
   const double step = 1e-4, stop = 0.03, rate = 100.0;
   for (const auto& path : test::shipped_designs()) {
     INFO(path);
     const test::TempDir tmp;
     std::string out;
-    // The maximum step docs/user-guide.md gives for 1e-6 V: 2e-3/|p| of the fastest pole below pi/STEP.
     const Design d = load_design(path);
-    double fastest = 0.0;
-    for (const double f_hz : Transfer(chain_state_space(d)).pole_magnitudes_hz())
-      if (f_hz < 0.5 / step) fastest = std::max(fastest, 2.0 * std::numbers::pi * f_hz);
-    REQUIRE(fastest > 0.0);
-    std::ostringstream max_step;
-    max_step << 2e-3 / fastest;
     REQUIRE(test::run_command(std::string(GYROCHAIN_CLI) + " spice " + path + " --tran 1e-4:0.03 --rate 100" +
-                                  " --max-step " + max_step.str() + " --options reltol=1e-7 --wrdata out.txt --out " + tmp.file("deck.cir"),
+                                  " --options reltol=1e-7 --wrdata out.txt --out " + tmp.file("deck.cir"),
                               out) == 0);
     REQUIRE(test::run_command("cd " + tmp.path.string() + " && ngspice -b deck.cir 2>&1", out) == 0);
     INFO(out);

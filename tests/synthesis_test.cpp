@@ -251,7 +251,7 @@ TEST_CASE("design --out writes a file info loads, and ngspice agrees with its at
   // rate span within the ADC's 0-3.3 V (Eq. 8.1), to compare with the claimed range at node adc.
   const std::string tdeck = tmp.file("tran.cir"), tdata = tmp.file("tran.txt");
   REQUIRE(gyrochain::test::run_command(std::string(GYROCHAIN_CLI) + " spice " + file +
-                                           " --tran 1m:0.4 --rate 100 --wrdata " + tdata +
+                                           " --tran 1m:0.4 --rate 100 --max-step 1e-4 --wrdata " + tdata +
                                            " --out " + tdeck,
                                        out) == 0);
   REQUIRE(gyrochain::test::run_command("ngspice -b " + tdeck + " >/dev/null 2>&1", out) == 0);

@@ -16,7 +16,7 @@ struct SpiceOptions {
   std::optional<double> ac_from_hz, ac_to_hz;  ///< .ac dec PPD FROM TO when set
   int ac_points_per_decade = 100;
   std::optional<double> tran_step_s, tran_stop_s;  ///< .tran STEP STOP when set
-  /// Maximum time step TMAX of .tran STEP STOP 0 TMAX (s); STEP/10 when not set.
+  /// Maximum time step TMAX of .tran STEP STOP 0 TMAX (s); spice_default_max_step_s when not set.
   std::optional<double> tran_max_step_s;
   std::string spice_options;  ///< when set, an ".options ..." line with this text (e.g. "reltol=1e-9")
   double tran_rate_dps = 100.0;  ///< rate step for .tran, ramped 0 -> rate over one STEP
@@ -28,6 +28,12 @@ struct SpiceOptions {
   double ideal_opamp_gain = 1e12;
   std::string wrdata_file;        ///< when set, a .control block runs and writes v(output)
 };
+
+/// The default TMAX of a --tran deck (docs/user-guide.md, `spice`): min(STEP/10, 2e-3/|p|) for
+/// the fastest pole p of the chain that the STEP grid resolves (|p| < pi/STEP), so that ngspice's
+/// second-order Gear rule errs by less than 1e-6 V on the shipped designs; never below STOP/2e6,
+/// which bounds the run to about 2e6 steps (a long run then trades accuracy for time).
+double spice_default_max_step_s(const Design& design, double step_s, double stop_s);
 
 /// The ngspice deck of the design's netlist. Element names are those of the netlist; a stage
 /// name whose first letter is not its SPICE type letter gets that letter prefixed. V(rate), in
