@@ -1,5 +1,8 @@
-"""Whole-process comparisons for scripts/bench beyond the response sweep: each returns
-(name, gyrochain command, reference name, reference command, target ratio or None)."""
+"""Whole-process rows for scripts/bench beyond its own: cases() gives comparisons against a
+reference tool, (name, gyrochain command, reference name, reference command, target ratio or None);
+limits() gives whole processes held to a wall time and a peak memory, (name, command, limit s,
+limit bytes or None, runs, prepare: called once before the row runs, or None)."""
+import json
 import os
 import subprocess
 
@@ -37,3 +40,44 @@ def cases(gyro, root, tmp):
                 "numpy loadtxt + cumsum OADEV", f"/usr/bin/python3 {root}/scripts/bench_allan_numpy.py {data} rate_dps 100",
                 2.0))
     return out
+
+
+# Issue 16's long log: 3.7 h at 2 kHz (26.64·10^6 rows), a rate-table run over both directions
+# with 5 s ramps between twelve plateaus while the sensor warms from -40 to +85 C.
+LOG_RATES_DPS = [0, 30, -30, 60, -60, 90, -90, 120, -120, 140, -140, 0]
+LOG_HOLD_S, LOG_RAMP_S, LOG_FS_HZ = 1105, 5, 2000
+LOG_TEMPCOS = ["part.null_tempco_v_per_k=0.4m", "part.sensitivity_tempco_percent_per_k=0.02"]
+
+
+def long_log(gyro, root, tmp):
+    """Write the log (simulate --out) into tmp once."""
+    path = f"{tmp}/long_log.csv"
+    if os.path.exists(path):
+        return
+    segments = []
+    for i, rate in enumerate(LOG_RATES_DPS):
+        if i:
+            segments.append({"duration_s": LOG_RAMP_S, "end_rate_dps": rate})
+        segments.append({"duration_s": LOG_HOLD_S + (LOG_RAMP_S if i == len(LOG_RATES_DPS) - 1 else 0),
+                         "rate_dps": rate})
+    profile = {"type": "segments", "name": "bench_long_log",
+               "description": "3.7 h rate-table run, 12 plateaus, -40 to +85 C",
+               "temperature": {"start_c": -40, "end_c": 85}, "segments": segments}
+    with open(f"{tmp}/long_log.json", "w") as f:
+        json.dump(profile, f)
+    sets = " ".join(f"--set {s}" for s in LOG_TEMPCOS)
+    sh(f"{gyro} simulate {root}/designs/adxrs613.json {sets} --profile {tmp}/long_log.json "
+       f"--fs {LOG_FS_HZ} --out {path}")
+
+
+def limits(gyro, root, tmp):
+    log = f"{tmp}/long_log.csv"
+    design = f"{root}/designs/adxrs613.json"
+    duration_s = len(LOG_RATES_DPS) * (LOG_HOLD_S + LOG_RAMP_S)
+    what = f"{duration_s / 3600:.1f} h log at {LOG_FS_HZ / 1e3:g} kHz ({duration_s * LOG_FS_HZ / 1e6:.2f}·10^6 rows)"
+    prepare = lambda: long_log(gyro, root, tmp)
+    return [(f"`calibrate --log` with a quadratic temperature fit, {what}",
+             f"{gyro} calibrate {log} --log --design {design} --temperature-column temperature_c "
+             f"--temp-model quadratic --json", 15.0, 2e9, 3, prepare),
+            (f"`allan` of output_v through the design, {what}",
+             f"{gyro} allan {log} --column output_v --design {design} --json", 10.0, 2e9, 3, prepare)]
