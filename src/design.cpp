@@ -163,7 +163,8 @@ Part read_part(const JsonReader& r) {
                 "output_max_v", "noise_density_dps_per_rthz", "range_dps", "rate_limit_dps",
                 "internal", "bias_instability_dps", "bias_floor_tau_max_s",
                 "rate_random_walk_dps_per_rt_s", "null_tempco_v_per_k",
-                "sensitivity_tempco_percent_per_k", "nonlinearity_percent_fs", "cmid_pin",
+                "sensitivity_tempco_percent_per_k", "null_tempco2_v_per_k2",
+                "sensitivity_tempco2_percent_per_k2", "nonlinearity_percent_fs", "cmid_pin",
                 "bandwidth_limit_hz", "ratiometric", "vratio_ref_v", "vratio_min_v", "vratio_max_v",
                 "range_typ_dps", "self_test", "temp_output"});
   Part p;
@@ -195,6 +196,9 @@ Part read_part(const JsonReader& r) {
   p.null_tempco_v_per_k = r.number_or("null_tempco_v_per_k", Unit::none, 0.0, Range::closed(-1.0, 1.0));
   p.sensitivity_tempco_percent_per_k =
       r.number_or("sensitivity_tempco_percent_per_k", Unit::none, 0.0, Range::closed(-10.0, 10.0));
+  p.null_tempco2_v_per_k2 = r.number_or("null_tempco2_v_per_k2", Unit::none, 0.0, Range::closed(-0.1, 0.1));
+  p.sensitivity_tempco2_percent_per_k2 =
+      r.number_or("sensitivity_tempco2_percent_per_k2", Unit::none, 0.0, Range::closed(-1.0, 1.0));
   p.nonlinearity_percent_fs =
       r.number_or("nonlinearity_percent_fs", Unit::none, 0.0, Range::closed(-10.0, 10.0));
   read_6xx_keys(r, p);
@@ -228,6 +232,7 @@ void scale_to_vratio(Part& p, double vratio_v) {
   p.vref_v *= k;
   p.null_tolerance_v *= k;
   p.null_tempco_v_per_k *= k;
+  p.null_tempco2_v_per_k2 *= k;
   p.output_min_v *= k;
   p.output_max_v *= k;
   if (p.self_test) {

@@ -94,6 +94,8 @@ ordered_json part_json(const Part& p, const std::optional<double>& vratio_v) {
   j["rate_random_walk_dps_per_rt_s"] = p.rate_random_walk_dps_per_rt_s;
   j["null_tempco_v_per_k"] = p.null_tempco_v_per_k;
   j["sensitivity_tempco_percent_per_k"] = p.sensitivity_tempco_percent_per_k;
+  j["null_tempco2_v_per_k2"] = p.null_tempco2_v_per_k2;
+  j["sensitivity_tempco2_percent_per_k2"] = p.sensitivity_tempco2_percent_per_k2;
   j["nonlinearity_percent_fs"] = p.nonlinearity_percent_fs;
   write_6xx_keys(j, p, vratio_v);
   // The internal components need a source; a part built in code may have none.

@@ -57,7 +57,8 @@ class InputSource {
         profile_(profile),
         fs_(fs),
         nl_(fx.nonlinearity ? 1.5 * part.nonlinearity_percent_fs / 100.0 / part.range_dps : 0.0),  // Eq. 4.6
-        temp_(fx.temperature && (part.null_tempco_v_per_k != 0.0 || part.sensitivity_tempco_percent_per_k != 0.0)),
+        temp_(fx.temperature && (part.null_tempco_v_per_k != 0.0 || part.sensitivity_tempco_percent_per_k != 0.0 ||
+                                 part.null_tempco2_v_per_k2 != 0.0 || part.sensitivity_tempco2_percent_per_k2 != 0.0)),
         jitter_(fx.table_jitter ? design.simulation.table.rate_jitter_dps : 0.0),
         quantum_(fx.photogate ? design.simulation.table.photogate_resolution_dps : 0.0),
         constant_(profile.kind == ProfileKind::constant),
@@ -82,8 +83,10 @@ class InputSource {
       double v = true_rate;
       if (temp_) {
         const double dt_k = profile_.temperature_c(t) - 25.0;  // Eq. 4.7
-        v = v * (1.0 + part_.sensitivity_tempco_percent_per_k / 100.0 * dt_k) +
-            part_.null_tempco_v_per_k * dt_k / part_.sensitivity_v_per_dps;
+        const double dt2_k2 = dt_k * dt_k;
+        v = v * (1.0 + (part_.sensitivity_tempco_percent_per_k * dt_k +
+                        part_.sensitivity_tempco2_percent_per_k2 * dt2_k2) / 100.0) +
+            (part_.null_tempco_v_per_k * dt_k + part_.null_tempco2_v_per_k2 * dt2_k2) / part_.sensitivity_v_per_dps;
       }
       if (nl_ != 0.0) v += nl_ * true_rate * true_rate;
       if (!bias_.empty()) v += bias_.next();

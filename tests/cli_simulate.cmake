@@ -103,3 +103,11 @@ foreach(d ${sim_designs})
 endforeach()
 gyrochain_cli_test(simulate.bad_seed 2 "--seed: must be an integer" ARGS simulate designs/adxrs150.json --constant 1 --seed -1)
 gyrochain_cli_test(simulate.off_repeated 0 "\"samples\": 11" ARGS simulate designs/adxrs150.json --off white_noise --off clipping --constant 0 --duration 0.01 --json)
+
+# The part's second-order tempcos (Eq. 4.7): their ranges are checked like every part key.
+gyrochain_cli_test(bad.simulate_null_tempco2_range 2
+  "--set part.null_tempco2_v_per_k2=0.5: /part/null_tempco2_v_per_k2: must be <= 0.1, got 0.5" FIXED
+  ARGS simulate designs/adxrs613.json --constant 0 --set part.null_tempco2_v_per_k2=0.5)
+gyrochain_cli_test(bad.simulate_sensitivity_tempco2_range 2
+  "--set part.sensitivity_tempco2_percent_per_k2=-2: /part/sensitivity_tempco2_percent_per_k2: must be >= -1, got -2"
+  FIXED ARGS simulate designs/adxrs613.json --constant 0 --set part.sensitivity_tempco2_percent_per_k2=-2)

@@ -41,6 +41,8 @@ void require_same(const Design& a, const Design& b) {
   CHECK(p.rate_random_walk_dps_per_rt_s == q.rate_random_walk_dps_per_rt_s);
   CHECK(p.null_tempco_v_per_k == q.null_tempco_v_per_k);
   CHECK(p.sensitivity_tempco_percent_per_k == q.sensitivity_tempco_percent_per_k);
+  CHECK(p.null_tempco2_v_per_k2 == q.null_tempco2_v_per_k2);
+  CHECK(p.sensitivity_tempco2_percent_per_k2 == q.sensitivity_tempco2_percent_per_k2);
   CHECK(p.nonlinearity_percent_fs == q.nonlinearity_percent_fs);
   // The ADXRS6xx keys (issue 15). A ratiometric part's figures are held at the design's VRATIO,
   // so the writer gives them with vratio_ref_v = vratio_v.

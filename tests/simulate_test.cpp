@@ -258,6 +258,17 @@ TEST_CASE("non-idealities: tempco, nonlinearity, table reference error, ADC", "[
     p.temperature_start_c = p.temperature_end_c = 35.0;
     CHECK(simulate(d, p, o).trace.output_v.back() == Approx(2.5 + 1.25 * 1.01).epsilon(1e-9));
   }
+  SECTION("second-order tempcos (Eq. 4.7)") {
+    d.part.null_tempco_v_per_k = 1e-3;
+    d.part.null_tempco2_v_per_k2 = 1e-4;
+    d.part.sensitivity_tempco_percent_per_k = 0.1;
+    d.part.sensitivity_tempco2_percent_per_k2 = 0.01;
+    Profile p = constant_profile(100.0, 5.0);
+    p.temperature_start_c = p.temperature_end_c = 35.0;  // dT = 10 K: 1 % + 1 % on S, 10 mV + 10 mV on the null
+    CHECK(simulate(d, p, o).trace.output_v.back() == Approx(2.5 + 1.25 * 1.02 + 0.02).epsilon(1e-9));
+    p.temperature_start_c = p.temperature_end_c = 15.0;  // dT = -10 K: the squares keep their sign
+    CHECK(simulate(d, p, o).trace.output_v.back() == Approx(2.5 + 1.25 * 1.0 + 0.0).epsilon(1e-9));
+  }
   SECTION("nonlinearity: the stated % FS is the largest deviation from the best-fit line") {
     d.part.nonlinearity_percent_fs = 0.1;
     o.effects.nonlinearity = true;

@@ -129,12 +129,17 @@ TEST_CASE("a log's temperature column, in deg C or in TEMP volts", "[temperature
   std::filesystem::remove(path);
 }
 
-// The round trip of the issue: a simulated log over -40..+85 C with known tempcos, written as
-// CSV with its temperature columns, read back, cut, and fitted.
-TEST_CASE("a simulated log over -40..+85 C gives its tempcos back within their intervals", "[temperature]") {
+namespace {
+
+// The round trip of the issue: a simulated log over -40..+85 C with known tempcos (Eq. 4.7),
+// written as CSV with its temperature columns, read back, cut, and fitted with `model`; 20 seeds.
+// The count of the coefficients whose 95 % interval holds the truth, out of 20 x (2 + 2 per order).
+int temperature_round_trip(TempModel model, double null2_v_per_k2, double sens2_percent_per_k2) {
   Design d = load_design(test::source_path("designs/adxrs613.json"));
   d.part.null_tempco_v_per_k = 1.5e-3;              // within DS613's +/-250 mV over temperature
   d.part.sensitivity_tempco_percent_per_k = 0.02;   // 2.5 % over 125 K, within its +/-3 %
+  d.part.null_tempco2_v_per_k2 = null2_v_per_k2;
+  d.part.sensitivity_tempco2_percent_per_k2 = sens2_percent_per_k2;
   Profile p;
   p.kind = ProfileKind::segments;
   p.name = "temperature";
@@ -151,13 +156,14 @@ TEST_CASE("a simulated log over -40..+85 C gives its tempcos back within their i
   p.temperature_end_c = 85.0;
   const ChainSummary sum = summarize(d);
   const double s0 = sum.sensitivity_v_per_dps, n0 = sum.null_v;
-  const double truth[4] = {n0, 1.5e-3, s0, s0 * 0.02 / 100.0};
+  const std::vector<double> null_truth = {n0, 1.5e-3, null2_v_per_k2},
+                            sens_truth = {s0, s0 * 0.02 / 100.0, s0 * sens2_percent_per_k2 / 100.0};
   const double window_s = 5.0;
   // The noise of one reading: white rate noise n averaged over the window, n/sqrt(2 tau) (Eq. 4.5).
   const double noise_dps = d.part.noise_density_dps_per_rthz / std::sqrt(2.0 * window_s);
   const std::string path = std::filesystem::temp_directory_path() / "gyrochain_temp_roundtrip.csv";
-  int covered = 0, runs = 20;
-  for (int seed = 1; seed <= runs; ++seed) {
+  int covered = 0;
+  for (int seed = 1; seed <= 20; ++seed) {
     SimulationOptions so;
     so.sample_rate_hz = 200.0;
     so.seed = static_cast<std::uint64_t>(seed);
@@ -184,15 +190,29 @@ TEST_CASE("a simulated log over -40..+85 C gives its tempcos back within their i
     o.interval_s = window_s;
     const LogCut cut = cut_plateaus(log, o);
     REQUIRE(cut.readings.list.size() == 48);
-    const TempCalibration t = fit_temperature(cut.readings, TempModel::linear);
-    covered += inside(t.null_v[0], truth[0]) + inside(t.null_v[1], truth[1]) +
-               inside(t.sensitivity_v_per_dps[0], truth[2]) + inside(t.sensitivity_v_per_dps[1], truth[3]);
+    const TempCalibration t = fit_temperature(cut.readings, model);
+    REQUIRE(t.null_v.size() == (model == TempModel::linear ? 2u : 3u));
+    for (std::size_t k = 0; k < t.null_v.size(); ++k)
+      covered += inside(t.null_v[k], null_truth[k]) + inside(t.sensitivity_v_per_dps[k], sens_truth[k]);
     // The compensated residual is the noise; before compensation the drift dominates.
     CHECK(t.residual_rms_after_dps < 1.5 * noise_dps);
     CHECK(t.residual_rms_after_dps > 0.5 * noise_dps);
     CHECK(t.residual_rms_before_dps > 50.0 * noise_dps);
   }
   std::filesystem::remove(path);
+  return covered;
+}
+
+}  // namespace
+
+TEST_CASE("a simulated log over -40..+85 C gives its tempcos back within their intervals", "[temperature]") {
   // 80 trials at 95 %: 76 expected.
-  CHECK(covered >= 70);
+  CHECK(temperature_round_trip(TempModel::linear, 0.0, 0.0) >= 70);
+}
+
+TEST_CASE("a simulated log with second-order tempcos gives them back through the quadratic model", "[temperature]") {
+  // 4 uV/K^2 bows the null by 17 mV at -40 C; -2e-4 %/K^2 the sensitivity by -0.85 %. No sheet
+  // gives such coefficients: these are test values, inside DS613's bounds over temperature.
+  // 120 trials at 95 %: 114 expected, binomial sd 2.4.
+  CHECK(temperature_round_trip(TempModel::quadratic, 4e-6, -2e-4) >= 106);
 }

@@ -66,8 +66,10 @@ struct Part {
   double bias_instability_dps = 0.0;      ///< IEEE 952 B: the bias's ADEV floor is 0.664 B (deg/s), Eq. 4.8
   double bias_floor_tau_max_s = 1000.0;   ///< the floor holds up to this tau (s), Eq. 4.8
   double rate_random_walk_dps_per_rt_s = 0.0;  ///< rate random walk K (deg/s/sqrt(s)), Eq. 4.9
-  double null_tempco_v_per_k = 0.0;       ///< null drift at the output, per K from 25 C (V/K)
-  double sensitivity_tempco_percent_per_k = 0.0;  ///< sensitivity drift (%/K from 25 C)
+  double null_tempco_v_per_k = 0.0;       ///< null drift at the output, per K from 25 C (V/K), Eq. 4.7
+  double sensitivity_tempco_percent_per_k = 0.0;  ///< sensitivity drift (%/K from 25 C), Eq. 4.7
+  double null_tempco2_v_per_k2 = 0.0;     ///< second-order null drift, per K^2 from 25 C (V/K^2), Eq. 4.7
+  double sensitivity_tempco2_percent_per_k2 = 0.0;  ///< second-order sensitivity drift (%/K^2 from 25 C), Eq. 4.7
   double nonlinearity_percent_fs = 0.0;   ///< best-fit-line nonlinearity over +/-range (% FS), Eq. 4.6
   // The ADXRS6xx output stage (designs/README.md, "Parts without CMID"; theory Eqs. 1.12-1.15).
   bool cmid_pin = true;                   ///< false: no CMID/RSEN pins; the internal pole models the demodulator filter
