@@ -264,6 +264,15 @@ void ieee_figures(const Kept& k, Calibration& c) {
 
 }  // namespace
 
+LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
+  if (x.size() != y.size() || x.size() < 2)
+    throw InputError("x", "a line needs at least two (x, y) pairs of equal count, got " + std::to_string(x.size()) +
+                              " x and " + std::to_string(y.size()) + " y");
+  const Sums s = centred_sums(x, y, [](std::size_t) { return true; }, true);
+  if (!(s.sxx > 0.0)) throw NumericalError("x: does not vary; the line cannot be fitted");
+  return line_fit(s);
+}
+
 double student_t_quantile(double alpha, double dof) {
   if (!(dof > 0.0) || !(alpha > 0.0 && alpha < 1.0))
     throw InputError("Student t quantile: needs dof > 0 and 0 < alpha < 1");

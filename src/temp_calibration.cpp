@@ -90,8 +90,9 @@ TempCalibration fit_temperature(const Readings& readings, TempModel model) {
   c.dof = static_cast<std::size_t>(n - p);
   c.temperature_min_c = c.temperature_max_c = *used[0]->temperature_c;
   // Eq. 5.16: columns 1, dT, (dT²), omega, omega·dT, (omega·dT²).
-  Eigen::MatrixXd x(n, p), x0(n, 2);
+  Eigen::MatrixXd x(n, p);
   Eigen::VectorXd y(n);
+  std::vector<double> rate(static_cast<std::size_t>(n)), out(static_cast<std::size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i) {
     const Reading& r = *used[static_cast<std::size_t>(i)];
     c.temperature_min_c = std::min(c.temperature_min_c, *r.temperature_c);
@@ -102,9 +103,8 @@ TempCalibration fit_temperature(const Readings& readings, TempModel model) {
       x(i, k) = pw;
       x(i, terms + k) = r.rate_ref_dps * pw;
     }
-    x0(i, 0) = 1.0;
-    x0(i, 1) = r.rate_ref_dps;
-    y(i) = r.output_v;
+    rate[static_cast<std::size_t>(i)] = r.rate_ref_dps;
+    out[static_cast<std::size_t>(i)] = y(i) = r.output_v;
   }
   const LeastSquares fit = least_squares(x, y, origin, std::string(to_string(model)) + " temperature");
   const double t = student_t_quantile(0.05, static_cast<double>(n - p));
@@ -115,10 +115,11 @@ TempCalibration fit_temperature(const Readings& readings, TempModel model) {
     k.ci95 = {k.value - t * k.stderr_value, k.value + t * k.stderr_value};
     (j < terms ? c.null_v : c.sensitivity_v_per_dps).push_back(k);
   }
-  // Eq. 5.18: residuals of the fit without temperature terms, and of the compensated model.
-  const LeastSquares flat = least_squares(x0, y, origin, "zero-temperature-coefficient");
-  c.residual_rms_before_v = rms(flat.residual);
-  c.residual_rms_before_dps = c.residual_rms_before_v / std::abs(flat.beta(1));
+  // Eq. 5.18: residuals of the line without temperature terms (calibrate's V = S·omega + V0, Eq.
+  // 5.10), and of the compensated model.
+  const LineFit flat = fit_line(rate, out);
+  c.residual_rms_before_v = flat.residual_rms;
+  c.residual_rms_before_dps = c.residual_rms_before_v / std::abs(flat.slope);
   c.residual_rms_after_v = rms(fit.residual);
   Eigen::VectorXd rate_error(n);
   for (Eigen::Index i = 0; i < n; ++i) {

@@ -238,6 +238,29 @@ TEST_CASE("every figure matches sums computed independently on random data", "[c
   CHECK(*c.asymmetry_percent == Approx(100.0 * (sp - sn) / ((sp + sn) / 2)).epsilon(1e-7));
 }
 
+TEST_CASE("fit_line is calibrate's inverse line, and refuses what it cannot fit", "[calibrate]") {
+  std::mt19937_64 gen(7);
+  std::normal_distribution<double> noise(0.0, 0.002);
+  Readings r;
+  std::vector<double> w, v;
+  for (int rep = 0; rep < 5; ++rep)
+    for (double rate : {0.0, 50.0, -50.0, 100.0, -100.0}) {
+      w.push_back(rate);
+      v.push_back(2.5 + 0.0125 * rate + noise(gen));
+      r.list.push_back({{}, rate, v.back(), 0.0, false, std::nullopt, 0});
+    }
+  const Calibration c = calibrate(r, {});
+  const LineFit f = fit_line(w, v);  // V = S omega + V0 on the absolute output
+  CHECK(f.slope == Approx(c.inverse_fit.slope).epsilon(1e-12));
+  CHECK(f.intercept == Approx(c.inverse_offset_abs_v).epsilon(1e-12));
+  CHECK(f.residual_rms == Approx(c.inverse_fit.residual_rms).epsilon(1e-9));
+  CHECK(*f.slope_stderr == Approx(*c.inverse_fit.slope_stderr).epsilon(1e-9));
+  CHECK(f.n == 25);
+  CHECK_THROWS_WITH(fit_line({1.0}, {2.0}), Catch::StartsWith("x: a line needs at least two"));
+  CHECK_THROWS_WITH(fit_line({1.0, 2.0}, {2.0}), Catch::StartsWith("x: a line needs at least two"));
+  CHECK_THROWS_AS(fit_line({1.0, 1.0, 1.0}, {2.0, 3.0, 4.0}), NumericalError);
+}
+
 TEST_CASE("exact-line data: R^2 = 1, nonlinearity 0, asymmetry 0", "[calibrate]") {
   const auto w = symmetric_rates();
   std::vector<double> v;

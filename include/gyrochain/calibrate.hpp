@@ -102,6 +102,13 @@ struct Calibration {
 /// @throws NumericalError when the voltages do not vary (a singular fit).
 Calibration calibrate(const Readings& readings, const CalibrationOptions& options);
 
+/// The least-squares line y = slope·x + intercept over the pairs (x_i, y_i), from centred sums
+/// (Eq. 5.5-5.9): the one line fit of calibrate (Eq. 4 and its inverse) and of the temperature
+/// fit's uncompensated model (Eq. 5.18).
+/// @throws InputError ("x") when the sizes differ or there are fewer than two pairs;
+///         NumericalError ("x: ...") when x does not vary.
+LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y);
+
 /// Two-sided Student t quantile t_{1-alpha/2, dof} (e.g. 95 %: alpha = 0.05).
 double student_t_quantile(double alpha, double dof);
 
