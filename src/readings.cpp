@@ -15,13 +15,20 @@ namespace gyrochain {
 Readings read_readings_csv(const std::string& path, const ReadingColumns& columns) {
   if (columns.rate == columns.voltage)
     throw InputError("voltage_column", "names the same column as rate_column, \"" + columns.rate + "\"");
-  CsvData csv = read_csv(path, {{columns.rate, true, false},
-                                {columns.voltage, true, false},
-                                {"group", false, true},
-                                {"clipped", false, false}});
+  const std::string& temp = columns.temperature_c;
+  if (!temp.empty() && (temp == columns.rate || temp == columns.voltage))
+    throw InputError("temperature_c", "names the same column as " +
+                                          std::string(temp == columns.rate ? "rate_column" : "voltage_column") +
+                                          ", \"" + temp + "\"");
+  std::vector<CsvColumnSpec> specs = {
+      {columns.rate, true, false}, {columns.voltage, true, false}, {"group", false, true}, {"clipped", false, false}};
+  if (!temp.empty()) specs.push_back({temp, true, false});
+  CsvData csv = read_csv(path, specs);
   const bool grouped = csv.present[2], has_clipped = csv.present[3];
-  const auto clipped_column = static_cast<std::size_t>(
-      std::find(csv.header.begin(), csv.header.end(), "clipped") - csv.header.begin() + 1);
+  const auto column_number = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(csv.header.begin(), csv.header.end(), name) - csv.header.begin() + 1);
+  };
+  const std::size_t clipped_column = column_number("clipped");
   Readings r;
   r.origin = path;
   r.list.resize(csv.rows());
@@ -36,6 +43,14 @@ Readings read_readings_csv(const std::string& path, const ReadingColumns& column
         throw InputError(path + ": line " + std::to_string(csv.line(i)) + ", column " +
                          std::to_string(clipped_column) + " (clipped): " + format_shortest(c) + " is not 0 or 1");
       x.clipped = c != 0.0;
+    }
+    if (!temp.empty()) {
+      const double t = csv.numbers[4][i];
+      if (t < -273.15)
+        throw InputError(path + ": line " + std::to_string(csv.line(i)) + ", column " +
+                         std::to_string(column_number(temp)) + " (" + temp + "): " + format_shortest(t) +
+                         " deg C is below absolute zero");
+      x.temperature_c = t;
     }
     x.line = csv.line(i);
   }

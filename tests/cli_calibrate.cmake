@@ -169,6 +169,16 @@ gyrochain_cli_test(calibrate_log_temperature_a1 0 "^  a1  1.50019 mV/K \\+/- 0.0
 gyrochain_cli_test(calibrate_log_temperature_residual 0
   "^  residual rms 54.42 mV \\(4.371 deg/s\\) before compensation, 0.06799 mV \\(0.005433 deg/s\\) after$"
   ARGS calibrate ${tlog} --log --settle 1 --interval 5 --temperature-column temperature_c)
+# The plateau table's mean temperature per plateau (text and JSON).
+gyrochain_cli_test(calibrate_log_temperature_plateau_c 0
+  "^     18         -100    222.002    233.907        2     1.321033   2.24e-03    81.79$"
+  ARGS calibrate ${tlog} --log --settle 1 --interval 5 --temperature-column temperature_c)
+gyrochain_cli_test(calibrate_log_temperature_plateau_header 0 "std V   mean C$"
+  ARGS calibrate ${tlog} --log --settle 1 --interval 5 --temperature-column temperature_c)
+gyrochain_cli_test(calibrate_log_temperature_plateau_json 0 "\"temperature_c\": -36.8082260"
+  ARGS calibrate ${tlog} --log --settle 1 --interval 5 --temperature-column temperature_c --json)
+gyrochain_cli_test(calibrate_log_no_temperature_no_column 0 "std V$"
+  ARGS calibrate ${tlog} --log --settle 1 --interval 5)
 gyrochain_cli_test(calibrate_log_temp_volts_quadratic 0
   "\"source\": \"column temp_v \\(TEMP, V\\) through Eq. 1.15\""
   ARGS calibrate ${tlog} --log --settle 1 --interval 5 --temp-volts-column temp_v --design designs/adxrs613.json
@@ -183,5 +193,29 @@ gyrochain_cli_test(bad.calibrate_log_temp_volts_no_design 2
   ARGS calibrate ${tlog} --log --settle 1 --temp-volts-column temp_v)
 gyrochain_cli_test(bad.calibrate_temp_model 2 "--temp-model: unknown model \"cubic\" (one of: linear, quadratic)" FIXED
   ARGS calibrate ${tlog} --log --settle 1 --temperature-column temperature_c --temp-model cubic)
-gyrochain_cli_test(bad.calibrate_temp_no_log 2 "--temperature-column / --temp-volts-column: need --log" FIXED
-  ARGS calibrate tests/data/calibrate_small.csv --temperature-column temperature_c)
+
+# calibrate READINGS.csv --temperature-column: the same fit on pre-cut readings. The readings were
+# cut from ${tlog} outside gyrochain, so the coefficients match the --log path's above.
+set(treadings tests/data/calibrate_readings_temp.csv)
+gyrochain_cli_test(calibrate_readings_temperature 0 "^temperature linear model, 36 readings, T -38.16 to 83.13 C"
+  ARGS calibrate ${treadings} --temperature-column "Sensor temperature (C)")
+gyrochain_cli_test(calibrate_readings_temperature_a1 0 "^  a1  1.50019 mV/K \\+/- 0.00033 \\(95 %: 1.49951 to 1.50087\\)$"
+  ARGS calibrate ${treadings} --temperature-column "Sensor temperature (C)")
+gyrochain_cli_test(calibrate_readings_temperature_json 0 "\"source\": \"column Sensor temperature \\(C\\) \\(deg C\\)\""
+  ARGS calibrate ${treadings} --temperature-column "Sensor temperature (C)" --temp-model quadratic --json)
+gyrochain_cli_test(bad.calibrate_readings_temp_missing 2
+  "tests/data/calibrate_small.csv: line 2: no column \"temperature_c\" in the header" FIXED NO_FILE ${no_out}
+  ARGS calibrate tests/data/calibrate_small.csv --temperature-column temperature_c --out ${no_out})
+gyrochain_cli_test(bad.calibrate_readings_temp_nan 2
+  "${b}/calibrate_readings_temp_nan.csv: line 3, column 3 (temperature_c): NaN is not allowed" FIXED NO_FILE ${no_out}
+  ARGS calibrate ${b}/calibrate_readings_temp_nan.csv --temperature-column temperature_c --out ${no_out})
+gyrochain_cli_test(bad.calibrate_readings_temp_below_zero 2
+  "${b}/calibrate_readings_temp_below_zero.csv: line 3, column 3 (temperature_c): -300 deg C is below absolute zero"
+  FIXED NO_FILE ${no_out}
+  ARGS calibrate ${b}/calibrate_readings_temp_below_zero.csv --temperature-column temperature_c --out ${no_out})
+gyrochain_cli_test(bad.calibrate_readings_temp_same_column 2
+  "--temperature-column: names the same column as --voltage-column, \"output_v\"" FIXED
+  ARGS calibrate tests/data/calibrate_small.csv --temperature-column output_v)
+gyrochain_cli_test(bad.calibrate_temp_volts_no_log 2
+  "--temp-volts-column: needs --log (a readings CSV takes --temperature-column in deg C)" FIXED
+  ARGS calibrate tests/data/calibrate_small.csv --temp-volts-column temp_v)

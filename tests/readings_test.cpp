@@ -82,6 +82,27 @@ TEST_CASE("read_readings_csv errors name the file, line and column", "[readings]
   }
 }
 
+TEST_CASE("a readings CSV's temperature column fills each reading's temperature_c", "[readings]") {
+  const test::TempDir dir;
+  const std::string path = write(dir, "t.csv", "rate_ref_dps,output_v,\"T (C)\"\n0,2.5,-40\n100,3.75,85.5\n");
+  ReadingColumns c;
+  CHECK_FALSE(read_readings_csv(path, c).list[0].temperature_c.has_value());  // not asked: not read
+  c.temperature_c = "T (C)";
+  const Readings r = read_readings_csv(path, c);
+  REQUIRE(r.list.size() == 2);
+  CHECK(r.list[0].temperature_c == -40.0);
+  CHECK(r.list[1].temperature_c == 85.5);
+  c.temperature_c = "t (c)";
+  CHECK(error_of(path, c) == path + ": line 1: no column \"t (c)\" in the header (did you mean \"T (C)\"?)");
+  c.temperature_c = "T (C)";
+  const std::string cold = write(dir, "cold.csv", "rate_ref_dps,output_v,T (C)\n0,2.5,-273.16\n");
+  CHECK(error_of(cold, c) == cold + ": line 2, column 3 (T (C)): -273.16 deg C is below absolute zero");
+  const std::string nan = write(dir, "nan.csv", "rate_ref_dps,output_v,T (C)\n0,2.5,nan\n");
+  CHECK(error_of(nan, c) == nan + ": line 2, column 3 (T (C)): NaN is not allowed");
+  c.temperature_c = "output_v";
+  CHECK(error_of(path, c) == "temperature_c: names the same column as voltage_column, \"output_v\"");
+}
+
 TEST_CASE("read_csv_column reads one numeric column", "[readings]") {
   const test::TempDir dir;
   const std::string path = write(dir, "y.csv", "t,y\n0,1.5\n1,skip\n");

@@ -39,13 +39,17 @@ struct ReadingGroup {
 struct ReadingColumns {
   std::string rate = "rate_ref_dps";  ///< reference rate column (deg/s)
   std::string voltage = "output_v";   ///< absolute output voltage column (V)
+  /// Sensor temperature column (deg C), read into each reading's temperature_c; empty: none read.
+  std::string temperature_c;
 };
 
-/// Read readings from a CSV file with a header row: the rate and voltage columns, and the
-/// `group` (text) and `clipped` (0 or 1) columns when present. Every reading keeps its source line.
+/// Read readings from a CSV file with a header row: the rate and voltage columns, the
+/// temperature column when one is named, and the `group` (text) and `clipped` (0 or 1) columns
+/// when present. Every reading keeps its source line.
 /// The CSV rules (comments, quotes, spacing) are those of docs/file-formats.md.
-/// @throws InputError ("voltage_column: ...") when both columns have the same name; naming the
-///         file, line and column of a malformed value, a missing column or a `clipped` not 0 or 1.
+/// @throws InputError ("voltage_column: ...", "temperature_c: ...") when two columns have the same
+///         name; naming the file, line and column of a malformed value (NaN included), a missing
+///         column, a temperature below absolute zero or a `clipped` not 0 or 1.
 Readings read_readings_csv(const std::string& path, const ReadingColumns& columns = {});
 
 /// The readings as CSV: group,rate_ref_dps,output_v,time_s,clipped with shortest round-trip

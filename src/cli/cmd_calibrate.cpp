@@ -88,24 +88,29 @@ std::string table(const Calibration& c, const std::string& origin) {
   return out;
 }
 
-// The plateau table of a cut log: what was found, so the user can check the cut.
+// The plateau table of a cut log: what was found, so the user can check the cut; with the mean
+// temperature of each plateau's readings when the log has a temperature column.
 std::string plateau_table(const LogCut& cut, const PlateauCutOptions& p) {
+  const bool temp = !cut.plateaus.empty() && cut.plateaus.front().temperature_c;
   std::string out = fmt::format("log         {} plateaus, {} readings (settle {:.4g} s, a reading every {:.4g} s)\n",
                                 cut.plateaus.size(), cut.readings.list.size(), p.settle_s, p.interval_s);
-  out += fmt::format("  {:>5} {:>12} {:>10} {:>10} {:>8} {:>12} {:>10}\n", "group", "rate deg/s", "from s",
-                     "to s", "readings", "mean V", "std V");
+  out += fmt::format("  {:>5} {:>12} {:>10} {:>10} {:>8} {:>12} {:>10}{}\n", "group", "rate deg/s", "from s",
+                     "to s", "readings", "mean V", "std V", temp ? fmt::format(" {:>8}", "mean C") : "");
   for (const LogPlateau& q : cut.plateaus)
-    out += fmt::format("  {:>5} {:>12.6g} {:>10.6g} {:>10.6g} {:>8} {:>12.6f} {:>10.2e}\n", q.group, q.rate_dps,
-                       q.start_s, q.end_s, q.readings, q.mean_v, q.std_v);
+    out += fmt::format("  {:>5} {:>12.6g} {:>10.6g} {:>10.6g} {:>8} {:>12.6f} {:>10.2e}{}\n", q.group, q.rate_dps,
+                       q.start_s, q.end_s, q.readings, q.mean_v, q.std_v,
+                       q.temperature_c ? fmt::format(" {:>8.2f}", *q.temperature_c) : "");
   for (const auto& w : cut.warnings) out += "warning: " + w + "\n";
   return out;
 }
 
 nlohmann::json plateaus_json(const LogCut& cut, const PlateauCutOptions& p) {
   nlohmann::json j = nlohmann::json::array();
-  for (const LogPlateau& q : cut.plateaus)
+  for (const LogPlateau& q : cut.plateaus) {
     j.push_back({{"group", q.group}, {"rate_dps", q.rate_dps}, {"start_s", q.start_s}, {"end_s", q.end_s},
                  {"readings", q.readings}, {"mean_v", q.mean_v}, {"std_v", q.std_v}});
+    if (q.temperature_c) j.back()["temperature_c"] = *q.temperature_c;
+  }
   return {{"settle_s", p.settle_s}, {"interval_s", p.interval_s}, {"window_s", p.window_s > 0.0 ? p.window_s : p.interval_s},
           {"rate_tolerance_dps", p.rate_tolerance_dps}, {"plateaus", j}, {"warnings", cut.warnings}};
 }
@@ -202,7 +207,8 @@ void run_calibrate(const CalibrateOptions& o) {
   Readings readings;
   std::optional<LogCut> cut;
   const bool with_temperature = !o.temperature_column.empty() || !o.temp_volts_column.empty();
-  if (with_temperature && !o.log) throw InputError("--temperature-column / --temp-volts-column: need --log");
+  if (!o.temp_volts_column.empty() && !o.log)
+    throw InputError("--temp-volts-column: needs --log (a readings CSV takes --temperature-column in deg C)");
   const TempModel temp_model =
       with_flag_names({{"temp_model", "--temp-model"}}, [&] { return parse_temp_model(o.temp_model); });
   PlateauCutOptions po;
@@ -219,7 +225,11 @@ void run_calibrate(const CalibrateOptions& o) {
                           [&] { return cut_plateaus(log, po); });
     readings = cut->readings;
   } else {
-    readings = read_readings_csv(o.readings, {o.rate_column, o.voltage_column});
+    if (!o.temperature_column.empty() && (o.temperature_column == o.rate_column || o.temperature_column == o.voltage_column))
+      throw InputError("--temperature-column: names the same column as --" +
+                       std::string(o.temperature_column == o.rate_column ? "rate" : "voltage") + "-column, \"" +
+                       o.temperature_column + "\"");
+    readings = read_readings_csv(o.readings, {o.rate_column, o.voltage_column, o.temperature_column});
   }
   if (design) opts.design_null_v = summarize(*design).null_v;
   // The library names its options; a CLI user sets them with --null or --design.
@@ -284,7 +294,8 @@ void setup_calibrate(CLI::App& app) {
                   "With --log: a plateau's reference rate stays within this of its first sample (deg/s)")
       ->capture_default_str();
   sub->add_option("--temperature-column", opt->temperature_column,
-                  "With --log: sensor temperature column (deg C); fits null and sensitivity against it");
+                  "Sensor temperature column (deg C), of the readings or with --log of the log; fits null and "
+                  "sensitivity against it");
   sub->add_option("--temp-volts-column", opt->temp_volts_column,
                   "With --log and --design: the part's TEMP output column (V), converted with its figures (Eq. 1.15)");
   sub->add_option("--temp-model", opt->temp_model, "Temperature model of null and sensitivity: linear or quadratic")
