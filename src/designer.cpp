@@ -387,6 +387,7 @@ RnullDesign design_rnull(const Design& design, const RnullRequest& q) {
   out.range_min_dps = range.min_dps;
   out.range_max_dps = range.max_dps;
   out.fits = fits_with(dc);
+  out.rated = rated_range(p, out.rout_eff_ohm, out.range_min_dps, out.range_max_dps);  // Eq. 1.16, at RATEOUT
   // The null is shown to 6 significant digits: an E96 error below half its last digit is
   // rounding, not a figure worth a warning.
   const double null_error_v = out.null_result_v - out.null_target_v;
@@ -399,6 +400,9 @@ RnullDesign design_rnull(const Design& design, const RnullRequest& q) {
     out.warnings.push_back(by_range ? "the range does not fit within the output limits less the margin"
                                     : "the null lies outside the output limits less the margin");
   for (auto& w : summarize(d).warnings) out.warnings.push_back(std::move(w));
+  if (by_range)
+    if (std::string w = rated_range_warning(out.rated, *q.range_min_dps, *q.range_max_dps); !w.empty())
+      out.warnings.push_back(std::move(w));
   return out;
 }
 
@@ -471,6 +475,8 @@ RangeDesign design_range(const Design& as_designed, const RangeRequest& q) {
   out.bandwidth_hz = after.bandwidth_hz;
   out.noise_rms_dps = after.noise_rms_dps;
   out.null_v = after.null_v;
+  out.rated = after.rated;  // Eq. 1.16 at the new ROUT', beside the chain's range after REXT
+  out.self_test = after.self_test;  // Eq. 1.14
 
   const CoutDesign restore = design_cout(d, before.bandwidth_hz, ESeries::e12);
   out.cout_restore_f = restore.cout_exact_f;
@@ -539,6 +545,9 @@ RangeDesign design_range(const Design& as_designed, const RangeRequest& q) {
   if (!(out.range_multiplier > 4.0) && out.range_multiplier > 3.5)
     out.warnings.push_back(fmt::format("range multiplier {:.3g}x is close to the 4x headroom limit",
                                        out.range_multiplier));
+  if (q.full_scale_dps)
+    if (std::string w = rated_range_warning(out.rated, -*q.full_scale_dps, *q.full_scale_dps); !w.empty())
+      out.warnings.push_back(std::move(w));
   return out;
 }
 

@@ -113,6 +113,30 @@ double Profile::rate(double t) const {
   return 0.0;
 }
 
+const char* to_string(SelfTestPin pin) {
+  switch (pin) {
+    case SelfTestPin::none: return "none";
+    case SelfTestPin::st1: return "st1";
+    case SelfTestPin::st2: return "st2";
+  }
+  return "?";
+}
+
+SelfTestPin Profile::self_test(double t) const {
+  if (kind != ProfileKind::segments || segments.empty()) return SelfTestPin::none;
+  double t0 = 0.0;
+  for (const Segment& s : segments) {
+    if (t < t0 + s.duration_s) return s.self_test;
+    t0 += s.duration_s;
+  }
+  return segments.back().self_test;
+}
+
+bool Profile::asserts_self_test() const {
+  return std::any_of(segments.begin(), segments.end(),
+                     [](const Segment& s) { return s.self_test != SelfTestPin::none; });
+}
+
 double Profile::temperature_c(double t) const {
   const double f = std::clamp(t / duration_s, 0.0, 1.0);
   return temperature_start_c + (temperature_end_c - temperature_start_c) * f;
@@ -142,7 +166,7 @@ void read_segments(const JsonReader& r, const std::string& origin, Profile& p) {
   p.duration_s = 0.0;
   for (std::size_t i = 0; i < segs.size(); ++i) {
     const JsonReader sr(segs[i], origin, "/segments/" + std::to_string(i));
-    sr.allow_only({"duration_s", "rate_dps", "start_rate_dps", "end_rate_dps"});
+    sr.allow_only({"duration_s", "rate_dps", "start_rate_dps", "end_rate_dps", "self_test"});
     Segment s;
     s.duration_s = sr.number("duration_s", Unit::second, duration_range);
     if (sr.has("rate_dps")) {
@@ -154,6 +178,15 @@ void read_segments(const JsonReader& r, const std::string& origin, Profile& p) {
       s.end_rate_dps = sr.number("end_rate_dps", Unit::dps, rate_range);
     } else {
       sr.fail_here("needs rate_dps (a hold) or end_rate_dps (a ramp from the previous rate)");
+    }
+    if (sr.has("self_test")) {  // the part's ST1/ST2 input during this segment (Eq. 1.14)
+      const std::string pin = sr.string("self_test");
+      if (pin == "st1")
+        s.self_test = SelfTestPin::st1;
+      else if (pin == "st2")
+        s.self_test = SelfTestPin::st2;
+      else if (pin != "none")
+        sr.fail("self_test", "must be \"st1\", \"st2\" or \"none\", got \"" + pin + "\"");
     }
     prev = s.end_rate_dps;
     p.duration_s += s.duration_s;

@@ -237,6 +237,7 @@ RequirementsCheck check_requirements(const Design& design, const Requirements& r
   const ChainSummary s = summarize(d);
   for (const auto& w : s.warnings) c.warnings.push_back(w);
   for (const auto& w : s.range.warnings) c.warnings.push_back(w);
+  c.rated = s.rated;
   chain_rows(d, req, s, c);
   adc_rows(d, req, s, c);
   yield_row(d, req, c);

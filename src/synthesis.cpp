@@ -512,7 +512,8 @@ Synthesis synthesize_design(const Requirements& req) {
     s.warnings.push_back(fmt::format("the yield {:.2f} % stays below the {:g} % target", s.check.yield_percent,
                                      req.yield_target_percent));
   // Eq. 1.16: the part's rated range at the chosen ROUT', beside the chain's range at its output.
-  const RatedRange rated = rated_range(s.design, chain_range(s.design));
+  s.rated = s.check.rated;  // the check's summary of s.design: no second chain-range solve
+  const RatedRange& rated = s.rated;
   const std::string by = rated.multiplier != 1.0 ? fmt::format(" x ROUT/ROUT' {:.4g}", rated.multiplier) : "";
   s.choices.push_back({"rated range", fmt::format("+/-{:.4g} deg/s", rated.rated_dps),
                        fmt::format("the {}'s rated range{}{} (Eq. 1.16); usable {:.4g} to {:+.4g} deg/s at node {}, "

@@ -263,6 +263,8 @@ ChainSummary summarize(const Design& design) {
   s.range = chain_range(design);  // Eq. 8.2: every limited node, RATEOUT included
   s.range_min_dps = s.range.min_dps;
   s.range_max_dps = s.range.max_dps;
+  s.rated = rated_range(design, s.range);  // Eq. 1.16
+  s.self_test = self_test_at(design.part, design.output, s.sensitivity_v_per_dps);  // Eq. 1.14
   s.gain_reference = tf.gain_reference();
   s.noise_bandwidth_hz = tf.noise_bandwidth_hz();
   if (s.noise_bandwidth_hz)

@@ -97,11 +97,16 @@ constexpr double rated_range_dps(const Part& part, double rout_eff_ohm) noexcept
   return r < part.rate_limit_dps ? r : part.rate_limit_dps;
 }
 
-/// The self-test shift at a node (V), Eq. 1.14: ST (V at RATEOUT, nominal ROUT) over S0 is the
-/// rate the self-test force is worth; times the node's DC gain (V/(deg/s)) it is the node's
-/// shift. With no stages the gain is S0·ROUT'/ROUT, so the shift is ST·ROUT'/ROUT.
+/// The rate the self-test force is worth (deg/s), Eq. 1.14: ST (V at RATEOUT, nominal ROUT)
+/// over S0. The simulator adds it to the rate input while a profile asserts the pin.
+constexpr double self_test_equivalent_rate_dps(double st_v, double s0_v_per_dps) noexcept {
+  return st_v / s0_v_per_dps;
+}
+
+/// The self-test shift at a node (V), Eq. 1.14: the equivalent rate ST/S0 times the node's DC
+/// gain (V/(deg/s)). With no stages the gain is S0·ROUT'/ROUT, so the shift is ST·ROUT'/ROUT.
 constexpr double self_test_shift_v(double st_v, double s0_v_per_dps, double node_gain_v_per_dps) noexcept {
-  return st_v / s0_v_per_dps * node_gain_v_per_dps;
+  return self_test_equivalent_rate_dps(st_v, s0_v_per_dps) * node_gain_v_per_dps;
 }
 
 /// The self-test spread (min, typ, max columns) at a node of DC gain node_gain_v_per_dps, Eq. 1.14.

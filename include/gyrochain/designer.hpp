@@ -7,8 +7,10 @@
 #include <vector>
 
 #include "gyrochain/calibration_file.hpp"
+#include "gyrochain/chain_range.hpp"
 #include "gyrochain/design.hpp"
 #include "gyrochain/eseries.hpp"
+#include "gyrochain/self_test.hpp"
 
 namespace gyrochain {
 
@@ -79,7 +81,8 @@ struct RnullDesign {
   std::optional<double> rext_needed_ohm;  ///< E96 REXT when the span needs a range extension
   double rout_eff_ohm = 0.0;              ///< ROUT' in the result (ohm)
   double sensitivity_v_per_dps = 0.0;     ///< at RATEOUT in the result
-  std::vector<std::string> warnings;
+  RatedRange rated;                       ///< the part's rated range at ROUT' beside the range at RATEOUT (Eq. 1.16)
+  std::vector<std::string> warnings;      ///< with the rated-range warning when a range asked for reaches past it
 };
 
 /// Size RNULL (and REXT when the span does not fit) for a range or a null target.
@@ -88,6 +91,7 @@ struct RnullDesign {
 ///         request.force, InputError("range_dps", ...) for a range that needs ROUT' below the
 ///         part's limit ROUT/4 (Eq. 1.11) or reaches beyond its rate_limit_dps, naming the
 ///         widest range that is possible. Without force no REXT below that limit is fitted.
+///         A range past the part's rated range (Eq. 1.16) is a warning naming both.
 RnullDesign design_rnull(const Design& design, const RnullRequest& request);
 
 /// What design_range is asked.
@@ -137,7 +141,9 @@ struct RangeDesign {
   std::optional<NullRail> rnull_retrim_to;
   std::optional<double> rnull_retrim_e96_ohm;
   PredictedCalibration predicted;
-  std::vector<std::string> warnings;
+  RatedRange rated;  ///< the part's rated range at the new ROUT' beside the chain's range (Eq. 1.16)
+  std::optional<SelfTestShift> self_test;  ///< ST1/ST2 shift at the output node after the change (Eq. 1.14)
+  std::vector<std::string> warnings;  ///< with the rated-range warning when a full scale asked for reaches past it
 };
 
 /// The chain after fitting a REXT (replacing any REXT of the design). With a calibration, the
@@ -148,6 +154,7 @@ struct RangeDesign {
 ///         InputError("rext_ohm", ...) for a REXT that puts ROUT' below ROUT/4 (Eq. 1.11) or
 ///         InputError("full_scale_dps", ...) for a full scale that needs it or is beyond the
 ///         part's rate_limit_dps, naming the smallest REXT or the widest full scale possible.
+///         A full scale past the part's rated range (Eq. 1.16) is a warning naming both.
 RangeDesign design_range(const Design& design, const RangeRequest& request);
 
 /// The design with the COUT of design_cout's answer `r`: the `series` candidate whose bandwidth

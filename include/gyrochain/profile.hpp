@@ -12,11 +12,18 @@ enum class ProfileKind { constant, step, ramp, sine, chirp, segments, schedule }
 /// "constant", "step", "ramp", "sine", "chirp", "segments" or "schedule".
 const char* to_string(ProfileKind kind);
 
+/// The self-test pin a profile asserts (the part's ST1 or ST2 input), or none.
+enum class SelfTestPin { none, st1, st2 };
+
+/// "none", "st1" or "st2".
+const char* to_string(SelfTestPin pin);
+
 /// One piece of a "segments" profile: the rate moves linearly from start to end over duration.
 struct Segment {
   double duration_s = 0.0;      ///< length of the segment (s)
   double start_rate_dps = 0.0;  ///< rate at the segment's start (deg/s)
   double end_rate_dps = 0.0;    ///< rate at its end (deg/s); equal to start for a hold
+  SelfTestPin self_test = SelfTestPin::none;  ///< self-test pin asserted during the segment (Eq. 1.14)
 };
 
 /// One plateau of a rate-table schedule: the table steps to rate_dps, waits settle_s, then
@@ -66,6 +73,12 @@ struct Profile {
   double rate(double t_s) const;
   /// Ambient temperature at time t_s (deg C), linear from start to end.
   double temperature_c(double t_s) const;
+  /// The self-test pin asserted at time t_s: the segment's that holds t_s (the boundary sample
+  /// belongs to the later segment, as for rate), the last segment's beyond the end; none for
+  /// the other kinds.
+  SelfTestPin self_test(double t_s) const;
+  /// True when some segment asserts a self-test pin.
+  bool asserts_self_test() const;
   /// Reading windows of a schedule (empty for the other kinds), in time order.
   std::vector<ReadingWindow> reading_windows() const;
 };

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "gyrochain/chain_range.hpp"
 #include "gyrochain/design.hpp"
 #include "gyrochain/eseries.hpp"
 #include "gyrochain/tolerance.hpp"
@@ -73,6 +74,7 @@ struct RequirementsCheck {
   long long yield_trials = 0;
   std::uint64_t yield_seed = 0;
   bool pass = false;  ///< every row passes
+  RatedRange rated;   ///< the part's rated range at the design's ROUT' beside its chain range (Eq. 1.16)
   std::vector<std::string> warnings;
 };
 

@@ -23,6 +23,7 @@ struct Synthesis {
   Design design;                     ///< snapped to the requirements' series; output at the ADC node
   std::vector<DesignChoice> choices;
   RequirementsCheck check;           ///< check_requirements(design, req)
+  RatedRange rated;                  ///< the part's rated range at the chosen ROUT' (Eq. 1.16), = check.rated
   std::vector<std::string> warnings;
 };
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "gyrochain/chain_range.hpp"
+#include "gyrochain/self_test.hpp"
 #include "gyrochain/closed_form.hpp"  // ChainSummary carries closed-form figures; closed_form() was declared here
 #include "gyrochain/design.hpp"
 #include "gyrochain/statespace.hpp"
@@ -113,6 +114,8 @@ struct ChainSummary {
   double range_min_dps = 0.0;  ///< the chain's range (Eq. 8.2), = range.min_dps (deg/s)
   double range_max_dps = 0.0;  ///< = range.max_dps (deg/s)
   ChainRange range;            ///< the chain's range with the node and limit that set each side
+  RatedRange rated;            ///< the part's rated range at ROUT' beside `range` (Eq. 1.16)
+  std::optional<SelfTestShift> self_test;  ///< ST1/ST2 shift at the output node (Eq. 1.14); none without figures
   GainReference gain_reference;  ///< what bandwidth_hz and the noise figures are referenced to (Eq. 2.7a)
   std::optional<double> noise_bandwidth_hz;  ///< Eq. 2.8, referenced to gain_reference
   std::optional<double> noise_rms_dps;       ///< input-referred through gain_reference (deg/s rms)

@@ -110,9 +110,8 @@ void run_info(const InfoOptions& o) {
   for (double p : s.poles_hz) poles += (poles.empty() ? "" : ", ") + fmt::format("{:.4g}", p);
   out += fmt::format("poles       {} Hz\n", poles.empty() ? "none" : poles);
   out += range_lines(s.range);
-  const RatedRange rr = rated_range(d, s.range);  // Eq. 1.16
-  out += rated_lines(rr, 12);
-  out += self_test_lines(d.part, s.sensitivity_v_per_dps, d.output, 12);
+  out += rated_lines(s.rated, 12);       // Eq. 1.16
+  out += self_test_lines(s.self_test, 12);  // Eq. 1.14
   if (s.noise_rms_dps)
     out += fmt::format("noise       {:.4g} deg/s rms ({:g} deg/s/rtHz over {:.4g} Hz noise bandwidth)\n",
                        *s.noise_rms_dps, d.part.noise_density_dps_per_rthz, *s.noise_bandwidth_hz) +

@@ -47,8 +47,6 @@ void run_range(const RangeOptions& o) {
   q.force = o.force;
   const RangeDesign r = present::run_range(d, q);  // with the rated-range warning
   const PredictedCalibration& pc = r.predicted;
-  // Eq. 1.16: the part's rated range at the new ROUT', beside the chain's range after REXT.
-  const RatedRange rated = rated_range(d.part, r.rout_eff_ohm, r.range_min_dps, r.range_max_dps);
   const std::vector<std::string>& warnings = r.warnings;
   if (!o.write_design.empty()) write_output(o.write_design, design_json(apply_range(d, r, q.rext_tolerance)));
   if (o.json) {
@@ -69,8 +67,8 @@ void run_range(const RangeOptions& o) {
   out += fmt::format("range           {:.5g} to {:+.5g} deg/s (null re-trimmed: {:.5g} to {:+.5g})\n",
                      r.range_min_dps, r.range_max_dps, r.range_retrimmed_min_dps, r.range_retrimmed_max_dps);
   out += fmt::format("f_out           {:.5g} Hz, chain bandwidth {:.5g} Hz\n", r.f_out_hz, r.bandwidth_hz);
-  out += rated_lines(rated, 16);
-  out += self_test_lines(d.part, r.sensitivity_v_per_dps, d.output, 16);
+  out += rated_lines(r.rated, 16);          // Eq. 1.16
+  out += self_test_lines(r.self_test, 16);  // Eq. 1.14
   if (r.noise_rms_dps) out += fmt::format("noise           {:.4g} deg/s rms\n", *r.noise_rms_dps);
   out += fmt::format("COUT restore    {} (E12 {}: {:.5g} Hz)\n", format_engineering(r.cout_restore_f, Unit::farad, 5),
                      format_engineering(r.cout_restore_e12_f, Unit::farad, 3), r.cout_restore_e12_bandwidth_hz);

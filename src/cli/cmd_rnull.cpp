@@ -53,8 +53,6 @@ void run_rnull(const RnullOptions& o) {
                                  o.null_measured, p.supply_v));
   q.force = o.force;
   const RnullDesign r = present::run_rnull(d, q);  // with the rated-range warning
-  // Eq. 1.16: the part's rated range at the new ROUT', beside the swing range at RATEOUT.
-  const RatedRange rated = rated_range(p, r.rout_eff_ohm, r.range_min_dps, r.range_max_dps);
   const std::vector<std::string>& warnings = r.warnings;
   if (!o.write_design.empty()) write_output(o.write_design, design_json(apply_rnull(d, r)));
   if (o.json) {
@@ -77,7 +75,7 @@ void run_rnull(const RnullOptions& o) {
   out += fmt::format("null result      {:.6g} V\n", r.null_result_v);
   out += fmt::format("range            {:.5g} to {:+.5g} deg/s\n", r.range_min_dps, r.range_max_dps);
   out += fmt::format("fits             {}\n", r.fits ? "yes" : "no");
-  out += rated_lines(rated, 17);
+  out += rated_lines(r.rated, 17);  // Eq. 1.16
   if (!o.write_design.empty()) out += "design written   " + o.write_design + "\n";
   for (const auto& w : warnings) out += "warning: " + w + "\n";
   print(out);

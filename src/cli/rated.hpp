@@ -13,9 +13,6 @@
 
 namespace gyrochain::cli {
 
-using present::self_test_at;
-using present::SelfTestAtOutput;
-
 inline std::string span_text(double lo, double hi) {
   if (std::abs(lo + hi) < 1e-6 * std::abs(hi)) return fmt::format("+/-{:.4g} deg/s", hi);
   return fmt::format("{:.4g} to {:+.4g} deg/s", lo, hi);
@@ -40,12 +37,11 @@ inline std::string spread_mv(const Spread& s) {
 }
 
 /// The self-test lines (min / typ / max, in the sheet's columns), or "" for a part without.
-inline std::string self_test_lines(const Part& p, double gain_v_per_dps, const std::string& node, int width) {
-  if (!p.self_test) return "";
-  const SelfTestAtOutput t = self_test_at(p, gain_v_per_dps);
-  std::string out = fmt::format("{:<{}}shift at node {} (min / typ / max, Eq. 1.14)\n", "self-test", width, node);
-  out += fmt::format("{:<{}}{}\n", "  ST1", width, spread_mv(t.st1_v));
-  out += fmt::format("{:<{}}{}\n", "  ST2", width, spread_mv(t.st2_v));
+inline std::string self_test_lines(const std::optional<SelfTestShift>& t, int width) {
+  if (!t) return "";
+  std::string out = fmt::format("{:<{}}shift at node {} (min / typ / max, Eq. 1.14)\n", "self-test", width, t->node);
+  out += fmt::format("{:<{}}{}\n", "  ST1", width, spread_mv(t->st1_v));
+  out += fmt::format("{:<{}}{}\n", "  ST2", width, spread_mv(t->st2_v));
   return out;
 }
 

@@ -28,7 +28,7 @@ nlohmann::json cout_json(const Design& d, ESeries series, const CoutDesign& r) {
 nlohmann::json rnull_json(const Design& d, const RnullDesign& r) {
   return nlohmann::json({{"design", d.name},
                          {"output_node", "rateout"},
-                         {"rated_range", rated_json(rated_range(d.part, r.rout_eff_ohm, r.range_min_dps, r.range_max_dps))},  // Eq. 1.16
+                         {"rated_range", rated_json(r.rated)},  // Eq. 1.16
                          {"null_unadjusted_v", r.null_unadjusted_v},
                          {"null_target_v", r.null_target_v},
                          {"rnull_exact_ohm", nullable(r.rnull_exact_ohm)},
@@ -84,8 +84,8 @@ nlohmann::json range_json(const Design& d, const RangeRequest& q, const RangeDes
                           r.rnull_retrim_to ? nlohmann::json(to_string(*r.rnull_retrim_to)) : nlohmann::json(nullptr)},
                          {"rnull_retrim_e96_ohm", nullable(r.rnull_retrim_e96_ohm)},
                          {"predicted_calibration", pj},
-                         {"rated_range", rated_json(rated_range(d.part, r.rout_eff_ohm, r.range_min_dps, r.range_max_dps))},  // Eq. 1.16
-                         {"self_test", self_test_json(d.part, r.sensitivity_v_per_dps)},  // Eq. 1.14
+                         {"rated_range", rated_json(r.rated)},  // Eq. 1.16
+                         {"self_test", self_test_json(r.self_test)},  // Eq. 1.14
                          {"warnings", r.warnings}});
 }
 

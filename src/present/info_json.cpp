@@ -89,8 +89,8 @@ nlohmann::json info_json(const Design& d, const ChainSummary& s) {
   j["range_limit_max"] = limit_json(s.range.limit_max);
   j["reference_gain_v_per_dps"] = s.gain_reference.gain_v_per_dps;  // Eq. 2.7a
   j["reference_frequency_hz"] = s.gain_reference.frequency_hz;       // 0: the DC gain
-  j["rated_range"] = rated_json(rated_range(d, s.range));            // Eq. 1.16
-  j["self_test"] = self_test_json(d.part, s.sensitivity_v_per_dps);  // Eq. 1.14
+  j["rated_range"] = rated_json(s.rated);          // Eq. 1.16
+  j["self_test"] = self_test_json(s.self_test);  // Eq. 1.14
   j["noise_bandwidth_hz"] = nullable(s.noise_bandwidth_hz);
   j["noise_rms_dps"] = nullable(s.noise_rms_dps);
   std::string why_not;

@@ -7,6 +7,7 @@
 #include "gyrochain/chain_range.hpp"
 #include "gyrochain/closed_form.hpp"
 #include "gyrochain/design.hpp"
+#include "gyrochain/self_test.hpp"
 
 namespace gyrochain::present {
 
@@ -25,24 +26,14 @@ inline nlohmann::json rated_json(const RatedRange& r) {
           {"usable_max_dps", r.usable_max_dps}};
 }
 
-/// The self-test shift at the output node of DC gain gain_v_per_dps (Eq. 1.14).
-struct SelfTestAtOutput {
-  Spread st1_v, st2_v;
-};
-
-inline SelfTestAtOutput self_test_at(const Part& p, double gain_v_per_dps) {
-  return {self_test_shift(p.self_test->st1_v, p.sensitivity_v_per_dps, gain_v_per_dps),
-          self_test_shift(p.self_test->st2_v, p.sensitivity_v_per_dps, gain_v_per_dps)};
-}
-
 inline nlohmann::json spread_json(const Spread& s) {
   return {{"min", rated_opt_json(s.min)}, {"typ", rated_opt_json(s.typ)}, {"max", rated_opt_json(s.max)}};
 }
 
-inline nlohmann::json self_test_json(const Part& p, double gain_v_per_dps) {
-  if (!p.self_test) return nullptr;
-  const SelfTestAtOutput t = self_test_at(p, gain_v_per_dps);
-  return {{"st1_v", spread_json(t.st1_v)}, {"st2_v", spread_json(t.st2_v)}, {"source", p.self_test->source}};
+/// The library's self-test shift at the output node (Eq. 1.14), null for a part without figures.
+inline nlohmann::json self_test_json(const std::optional<SelfTestShift>& t) {
+  if (!t) return nullptr;
+  return {{"st1_v", spread_json(t->st1_v)}, {"st2_v", spread_json(t->st2_v)}, {"source", t->source}};
 }
 
 }  // namespace gyrochain::present

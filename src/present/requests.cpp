@@ -1,7 +1,6 @@
 // The checked arguments and flag-named runs of cout, rnull and range (see requests.hpp).
 #include "present/requests.hpp"
 
-#include "gyrochain/chain_range.hpp"
 #include "gyrochain/error.hpp"
 
 namespace gyrochain::present {
@@ -73,12 +72,6 @@ RnullDesign run_rnull(const Design& design, const RnullRequest& q) {
     if (e.parameter() != "range_dps") throw;
     throw InputError("--range: " + e.detail() + "; --force designs it anyway");
   }
-  if (q.range_min_dps && q.range_max_dps) {
-    // Eq. 1.16: the part's rated range at the new ROUT', beside the swing range at RATEOUT.
-    const RatedRange rated = rated_range(design.part, r.rout_eff_ohm, r.range_min_dps, r.range_max_dps);
-    const std::string w = rated_range_warning(rated, *q.range_min_dps, *q.range_max_dps);
-    if (!w.empty()) r.warnings.push_back(w);
-  }
   return r;
 }
 
@@ -101,12 +94,6 @@ RangeDesign run_range(const Design& design, const RangeRequest& q) {
       throw InputError((e.parameter() == "rext_ohm" ? "--rext: " : "--full-scale: ") + e.detail() +
                        "; --force fits it anyway");
     throw InputError((q.full_scale_dps ? "--full-scale: " : "--rext: ") + std::string(e.what()));
-  }
-  if (q.full_scale_dps) {
-    // Eq. 1.16: the part's rated range at the new ROUT', beside the chain's range after REXT.
-    const RatedRange rated = rated_range(design.part, r.rout_eff_ohm, r.range_min_dps, r.range_max_dps);
-    const std::string w = rated_range_warning(rated, -*q.full_scale_dps, *q.full_scale_dps);
-    if (!w.empty()) r.warnings.push_back(w);
   }
   return r;
 }

@@ -1,7 +1,7 @@
 // The arguments of cout, rnull --range and range as the user types them, checked once, and the
 // calculator runs whose errors name the flag: shared by the CLI (src/cli/cmd_cout.cpp,
 // cmd_rnull.cpp, cmd_range.cpp) and the page (src/web/bindings.cpp), so both give the same
-// message for the same input, and both add the part's rated-range warning (Eq. 1.16).
+// message for the same input (the rated-range warning, Eq. 1.16, is the library's).
 #pragma once
 
 #include <string>
@@ -34,8 +34,7 @@ CoutDesign run_cout(const Design& design, double target_hz, ESeries series);
 /// @throws InputError "--range: ...".
 void rnull_range_arg(RnullRequest& q, const std::string& range_text);
 
-/// design_rnull with "--range" for its range refusals, plus the part's rated-range warning
-/// (Eq. 1.16) when q asks for a range.
+/// design_rnull with "--range" for its range refusals.
 RnullDesign run_rnull(const Design& design, const RnullRequest& q);
 
 /// `range --rext OHMS` into q (> 0 ohm). @throws InputError "--rext: ...".
@@ -44,8 +43,7 @@ void range_rext_arg(RangeRequest& q, const std::string& text);
 /// `range --full-scale DPS` into q (> 0 deg/s). @throws InputError "--full-scale: ...".
 void range_full_scale_arg(RangeRequest& q, const std::string& text);
 
-/// design_range with its refusals named by --rext or --full-scale, plus the part's rated-range
-/// warning (Eq. 1.16) when q asks for a full scale.
+/// design_range with its refusals named by --rext or --full-scale.
 RangeDesign run_range(const Design& design, const RangeRequest& q);
 
 }  // namespace gyrochain::present
