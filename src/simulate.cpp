@@ -52,7 +52,7 @@ enum Stream : std::uint64_t { white_stream = 1, bias_stream = 2, walk_stream = 3
 class InputSource {
  public:
   InputSource(const Part& part, const Design& design, const Profile& profile, const Effects& fx, double fs,
-              std::uint64_t seed)
+              std::uint64_t seed, const SelfTestRun* self_test)
       : part_(part),
         profile_(profile),
         fs_(fs),
@@ -67,11 +67,14 @@ class InputSource {
               1.0 / fs, NormalStream(seed, bias_stream)),
         walk_(fx.rate_random_walk ? part.rate_random_walk_dps_per_rt_s : 0.0, fs, NormalStream(seed, walk_stream)),
         table_(table_jitter_terms(jitter_, design.simulation.table.jitter_correlation_s), 1.0 / fs,
-               NormalStream(seed, jitter_stream)) {}
+               NormalStream(seed, jitter_stream)),
+        self_test_(self_test != nullptr),
+        st1_dps_(self_test ? self_test->rates.rate_dps(SelfTestPin::st1) : 0.0),
+        st2_dps_(self_test ? self_test->rates.rate_dps(SelfTestPin::st2) : 0.0) {}
 
-  // Samples [k0, k0 + m), called for consecutive pieces: the true and reference rates (deg/s) and
-  // the input w of the state space.
-  void fill(std::size_t k0, std::size_t m, double* rate_true, double* rate_ref, double* w) {
+  // Samples [k0, k0 + m), called for consecutive pieces: the true and reference rates (deg/s),
+  // the input w of the state space and, when the profile asserts self-test, the pin (0, 1, 2).
+  void fill(std::size_t k0, std::size_t m, double* rate_true, double* rate_ref, double* w, unsigned char* pin) {
     const bool white = white_.sigma_dps() > 0.0, walk = walk_.step_dps() > 0.0;
     for (std::size_t i = 0; i < m; ++i) {
       const double t = static_cast<double>(k0 + i) / fs_;
@@ -86,6 +89,12 @@ class InputSource {
             part_.null_tempco_v_per_k * dt_k / part_.sensitivity_v_per_dps;
       }
       if (nl_ != 0.0) v += nl_ * true_rate * true_rate;
+      if (self_test_) {
+        // Eq. 1.14: the asserted pin is worth the rate ST/S0 at the input (the part's 25 C figure).
+        const SelfTestPin p = profile_.self_test(t);
+        pin[i] = static_cast<unsigned char>(p);
+        if (p != SelfTestPin::none) v += p == SelfTestPin::st1 ? st1_dps_ : st2_dps_;
+      }
       if (!bias_.empty()) v += bias_.next();
       if (walk) v += walk_.next();
       // The white term is added last, as in the sample-by-sample sum of Eqs. 4.5 to 4.10.
@@ -104,6 +113,8 @@ class InputSource {
   GaussMarkovSum bias_;
   RateRandomWalk walk_;
   GaussMarkovSum table_;
+  bool self_test_;
+  double st1_dps_, st2_dps_;
 };
 
 // Clipping at RATEOUT (output 1, Eq. 4.11): y holds outputs 0 and 1 of each sample, `stride`
@@ -144,7 +155,8 @@ void run_exact(const StateSpace& ss, InputSource& src, double fs, Trace& tr, Cli
   const std::size_t count = tr.size();
   for (std::size_t k0 = 0; k0 < count; k0 += block) {
     const std::size_t m = std::min(block, count - k0);
-    src.fill(k0, m, tr.rate_true_dps.data() + k0, tr.rate_ref_dps.data() + k0, w.data());
+    src.fill(k0, m, tr.rate_true_dps.data() + k0, tr.rate_ref_dps.data() + k0, w.data(),
+             tr.self_test.empty() ? nullptr : tr.self_test.data() + k0);
     rec.run(w.data(), m, 2, y.data());
     clip.apply(y.data(), 2, m, tr.output_v.data() + k0, tr.clipped.data() + k0);
   }
@@ -154,7 +166,8 @@ void run_odeint(const StateSpace& ss, InputSource& src, double fs, Integrator me
                 std::string& stepper) {
   const std::size_t count = tr.size();
   std::vector<double> input(count);
-  src.fill(0, count, tr.rate_true_dps.data(), tr.rate_ref_dps.data(), input.data());
+  src.fill(0, count, tr.rate_true_dps.data(), tr.rate_ref_dps.data(), input.data(),
+           tr.self_test.empty() ? nullptr : tr.self_test.data());
   const Eigen::MatrixXd y = simulate_state_space(ss, input, fs, method, &stepper);
   clip.apply(y.data(), static_cast<std::size_t>(y.rows()), count, tr.output_v.data(), tr.clipped.data());
 }
@@ -287,7 +300,11 @@ SimulationResult simulate(const Design& design, const Profile& profile, const Si
   tr.clipped.resize(plan.count);
 
   const Part& part = design.part;
-  InputSource src(part, design, profile, opt.effects, plan.fs, opt.seed);
+  if (auto rates = self_test_rates(part, profile, opt.self_test_column)) {  // Eq. 1.14
+    res.self_test = SelfTestRun{*rates, 0};
+    tr.self_test.resize(plan.count);
+  }
+  InputSource src(part, design, profile, opt.effects, plan.fs, opt.seed, res.self_test ? &*res.self_test : nullptr);
   const StateSpace ss = chain_state_space(design);
   Clipper clip{opt.effects.clipping, design.output == "rateout", part.output_min_v, part.output_max_v};
   if (ss.c.rows() < 2) throw NumericalError("the chain state space lacks the RATEOUT output");
@@ -308,6 +325,8 @@ SimulationResult simulate(const Design& design, const Profile& profile, const Si
         res.adc_conversions, design.output, format_shortest(a.min_v), format_shortest(a.max_v)));
   }
   res.clipped_samples = static_cast<std::size_t>(std::count(tr.clipped.begin(), tr.clipped.end(), 1));
+  if (res.self_test)
+    res.self_test->samples = tr.size() - static_cast<std::size_t>(std::count(tr.self_test.begin(), tr.self_test.end(), 0));
   if (profile.temperature_start_c != 25.0 || profile.temperature_end_c != 25.0) {
     tr.temperature_c.resize(plan.count);
     for (std::size_t k = 0; k < plan.count; ++k) tr.temperature_c[k] = profile.temperature_c(static_cast<double>(k) / plan.fs);

@@ -169,7 +169,11 @@ std::string spice_deck(const Design& design, const SpiceOptions& o) {
   return s.str();
 }
 
-std::vector<std::pair<double, double>> spice_rate_pwl(const Profile& profile, double step_s, double stop_s) {
+namespace {
+
+// The PWL points of rate(t) sampled at k * step_s (see spice_rate_pwl).
+template <class Rate>
+std::vector<std::pair<double, double>> sampled_pwl(const Rate& rate, double step_s, double stop_s) {
   if (!(step_s > 0.0) || !(stop_s >= step_s) || !std::isfinite(stop_s))
     throw InputError("step_s", "need 0 < step_s <= stop_s, got " + num(step_s) + " s and " + num(stop_s) + " s");
   const double span = stop_s / step_s;
@@ -179,7 +183,7 @@ std::vector<std::pair<double, double>> spice_rate_pwl(const Profile& profile, do
   const double fs = 1.0 / step_s;
   auto at = [&](std::size_t k) {
     const double t = static_cast<double>(k) / fs;
-    return std::pair<double, double>{t, profile.rate(t)};
+    return std::pair<double, double>{t, rate(t)};
   };
   // Keep a sample unless the line from the last kept sample through its successor passes
   // within 1e-12 deg/s (relative to rates above 1 deg/s) of it: the PWL then differs from the
@@ -201,6 +205,20 @@ std::vector<std::pair<double, double>> spice_rate_pwl(const Profile& profile, do
   }
   if (last >= 1) pts.push_back(at(last));
   return pts;
+}
+
+}  // namespace
+
+std::vector<std::pair<double, double>> spice_rate_pwl(const Profile& profile, double step_s, double stop_s) {
+  return sampled_pwl([&profile](double t) { return profile.rate(t); }, step_s, stop_s);
+}
+
+std::vector<std::pair<double, double>> spice_rate_pwl(const Profile& profile, double step_s, double stop_s,
+                                                      const Part& part, SpreadColumn column) {
+  const std::optional<SelfTestRates> st = self_test_rates(part, profile, column);  // Eq. 1.14
+  if (!st) return spice_rate_pwl(profile, step_s, stop_s);
+  return sampled_pwl([&](double t) { return profile.rate(t) + st->rate_dps(profile.self_test(t)); },
+      step_s, stop_s);
 }
 
 }  // namespace gyrochain

@@ -89,11 +89,12 @@ class TimeColumn {
 void write_trace_csv(const Trace& tr, const std::function<void(std::string_view)>& sink) {
   const std::size_t count = tr.size();
   const bool adc = !tr.adc_code.empty();
-  constexpr std::size_t chunk = 256 * 1024, row_max = 7 * shortest_max_chars + 10;
+  constexpr std::size_t chunk = 256 * 1024, row_max = 7 * shortest_max_chars + 12;
   std::unique_ptr<char[]> buf(new char[chunk]);
-  const bool temp = !tr.temperature_c.empty(), temp_v = !tr.temp_v.empty();
+  const bool temp = !tr.temperature_c.empty(), temp_v = !tr.temp_v.empty(), self_test = !tr.self_test.empty();
   const std::string header = std::string("time_s,rate_true_dps,rate_ref_dps,output_v") + (adc ? ",adc_code" : "") +
-                             (temp ? ",temperature_c" : "") + (temp_v ? ",temp_v" : "") + "\n";
+                             (temp ? ",temperature_c" : "") + (temp_v ? ",temp_v" : "") +
+                             (self_test ? ",self_test" : "") + "\n";
   char* const begin = buf.get();
   char* const limit = begin + chunk - row_max;
   std::memcpy(begin, header.data(), header.size());
@@ -134,6 +135,10 @@ void write_trace_csv(const Trace& tr, const std::function<void(std::string_view)
     if (temp_v) {
       *p++ = ',';
       p = write_shortest(p, tr.temp_v[k]);
+    }
+    if (self_test) {  // 0 none, 1 ST1, 2 ST2
+      *p++ = ',';
+      *p++ = static_cast<char>('0' + tr.self_test[k]);
     }
     *p++ = '\n';
     if (p >= limit) {

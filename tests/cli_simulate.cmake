@@ -103,3 +103,22 @@ foreach(d ${sim_designs})
 endforeach()
 gyrochain_cli_test(simulate.bad_seed 2 "--seed: must be an integer" ARGS simulate designs/adxrs150.json --constant 1 --seed -1)
 gyrochain_cli_test(simulate.off_repeated 0 "\"samples\": 11" ARGS simulate designs/adxrs150.json --off white_noise --off clipping --constant 0 --duration 0.01 --json)
+
+# Self-test asserted by a profile (issue 15 item 5): the pins' equivalent rates ST/S0 (Eq. 1.14),
+# the trace's self_test column, and the errors.
+gyrochain_cli_test(simulate.self_test_620 0 "^self-test: ST1 -75 deg/s, ST2 \\+75 deg/s equivalent input \\(typ column, Eq\\. 1\\.14\\), asserted in 1000 samples$"
+  ARGS simulate designs/adxrs620.json --profile designs/profiles/self_test.json --no-noise)
+gyrochain_cli_test(simulate.self_test_620_min 0 "\"st1_dps\": -108\\.33"
+  ARGS simulate designs/adxrs620.json --profile designs/profiles/self_test.json --no-noise --self-test-column min --json)
+gyrochain_cli_test(simulate.self_test_header 0 "^time_s,rate_true_dps,rate_ref_dps,output_v,self_test$"
+  ARGS simulate designs/adxrs620.json --profile designs/profiles/self_test.json --no-noise --out -)
+gyrochain_cli_test(simulate.self_test_row 0 "^0\\.25,0,0,2\\.[0-9]+,1$"
+  ARGS simulate designs/adxrs620.json --profile designs/profiles/self_test.json --no-noise --out -)
+gyrochain_cli_test(simulate.self_test_no_figures 2 "self_test: /segments/1/self_test: the profile asserts st1 but the part ADXRS150 has no self_test figures"
+  NO_FILE ${sim_out} ARGS simulate designs/adxrs150.json --profile designs/profiles/self_test.json --out ${sim_out})
+gyrochain_cli_test(simulate.self_test_blank_column 2 "self_test: /segments/1/self_test: the part ADXRS613 gives no max figure for st1"
+  NO_FILE ${sim_out} ARGS simulate designs/adxrs613.json --profile designs/profiles/self_test.json --self-test-column max --out ${sim_out})
+gyrochain_cli_test(simulate.self_test_bad_column 2 "--self-test-column: must be min, typ or max, got \"median\""
+  NO_FILE ${sim_out} ARGS simulate designs/adxrs620.json --profile designs/profiles/self_test.json --self-test-column median --out ${sim_out})
+gyrochain_cli_test(simulate.bad_profile_self_test 2 "profile_self_test_pin\\.json: /segments/1/self_test: must be \"st1\", \"st2\" or \"none\", got \"st3\""
+  NO_FILE ${sim_out} ARGS simulate designs/adxrs620.json --profile tests/data/bad/profile_self_test_pin.json --out ${sim_out})

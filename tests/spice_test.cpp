@@ -176,3 +176,43 @@ TEST_CASE("every shipped design's exported --tran deck runs in ngspice at reltol
     CHECK(std::abs(vs[0] - summarize(d).null_v) < 1e-9);
   }
 }
+
+TEST_CASE("the spice PWL carries a profile's self-test: ngspice's settled shift is info's (Eq. 1.14)",
+          "[spice][ngspice][self_test]") {
+  if (!test::have_program("ngspice")) {
+    WARN("ngspice is not installed: the self-test PWL comparison is skipped");
+    return;
+  }
+  const Profile p = load_profile(test::source_path("designs/profiles/self_test.json"));
+  // The PWL is the profile's rate plus each pin's ST/S0 while it is asserted: 4 corners per pin.
+  const Design d620 = load_design(test::source_path("designs/adxrs620.json"));
+  const auto pts = spice_rate_pwl(p, 1e-3, p.duration_s, d620.part, SpreadColumn::typ);
+  CHECK(pts.size() == 10);
+  CHECK(pwl_at(pts, 0.5) == Approx(-75.0).epsilon(1e-12));  // -450 mV / 6 mV/(deg/s)
+  CHECK(pwl_at(pts, 1.5) == Approx(75.0).epsilon(1e-12));
+  CHECK(spice_rate_pwl(p, 1e-3, p.duration_s).size() == 2);  // without the part: the zero-rate hold alone
+  CHECK_THROWS_WITH(spice_rate_pwl(p, 1e-3, p.duration_s, load_design(test::source_path("designs/adxrs150.json")).part,
+                                   SpreadColumn::typ),
+                    Catch::StartsWith("self_test: /segments/1/self_test: the profile asserts st1 but the part ADXRS150"));
+  // The deck `gyrochain spice --profile` writes, run in ngspice: the shift at the end of each
+  // asserted segment against the prediction, on a 6xx part and after REXT and a stage.
+  for (const char* name : {"adxrs620", "adxrs642_range"}) {
+    INFO(name);
+    const std::string path = test::source_path(std::string("designs/") + name + ".json");
+    const test::TempDir tmp;
+    std::string out;
+    REQUIRE(test::run_command(std::string(GYROCHAIN_CLI) + " spice " + path + " --profile " +
+                                  test::source_path("designs/profiles/self_test.json") +
+                                  " --tran 1e-4:2 --options reltol=1e-7 --wrdata out.txt --out " + tmp.file("deck.cir"),
+                              out) == 0);
+    REQUIRE(test::run_command("cd " + tmp.path.string() + " && ngspice -b deck.cir 2>&1", out) == 0);
+    const auto [ts, vs] = test::read_wrdata(tmp.file("out.txt"));
+    REQUIRE(ts.size() == 20001);
+    const ChainSummary s = summarize(load_design(path));
+    REQUIRE(s.self_test);
+    const double st1 = vs[7499] - vs[2499], st2 = vs[17499] - vs[12499];  // ends of ST1, ST2 and the rests before
+    INFO("ngspice ST1 " << st1 << " V, ST2 " << st2 << " V");
+    CHECK(st1 == Approx(*s.self_test->st1_v.typ).epsilon(1e-6));
+    CHECK(st2 == Approx(*s.self_test->st2_v.typ).epsilon(1e-6));
+  }
+}

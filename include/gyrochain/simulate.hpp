@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "gyrochain/design.hpp"
 #include "gyrochain/profile.hpp"
 #include "gyrochain/readings.hpp"
+#include "gyrochain/self_test.hpp"
 #include "gyrochain/statespace.hpp"
 
 namespace gyrochain {
@@ -48,6 +50,8 @@ struct SimulationOptions {
   std::uint64_t seed = 1;       ///< seed of the std::mt19937_64 generator
   Integrator method = Integrator::exact;
   Effects effects;
+  /// Which column of the part's self-test figures a pin the profile asserts gives (Eq. 1.14).
+  SpreadColumn self_test_column = SpreadColumn::typ;
 };
 
 /// The sampled signals of a run; sample k is at t = k / sample_rate_hz.
@@ -61,8 +65,17 @@ struct Trace {
   /// The profile's temperature (deg C), and the part's TEMP output at it (V, Eq. 1.15, when the
   /// part has temp_output); both empty when the profile stays at 25 C.
   std::vector<double> temperature_c, temp_v;
+  /// The self-test pin asserted at each sample: 0 none, 1 ST1, 2 ST2; empty when the profile
+  /// asserts none.
+  std::vector<unsigned char> self_test;
   /// Number of samples.
   std::size_t size() const { return output_v.size(); }
+};
+
+/// The self-test a run asserted: the equivalent rate of each pin it used (Eq. 1.14).
+struct SelfTestRun {
+  SelfTestRates rates;      ///< the equivalent rate of each pin it asserts (deg/s)
+  std::size_t samples = 0;  ///< samples with a pin asserted
 };
 
 /// Everything a run produces.
@@ -78,12 +91,17 @@ struct SimulationResult {
   Integrator method = Integrator::exact;
   std::string stepper;               ///< "foh_exact", "runge_kutta_dopri5" or "rosenbrock4"
   std::uint64_t seed = 0;
+  std::optional<SelfTestRun> self_test;  ///< when the profile asserts a self-test pin
   std::vector<std::string> warnings;
 };
 
-/// Simulate a design driven by a profile (docs/theory.md section 4).
+/// Simulate a design driven by a profile (docs/theory.md section 4). While the profile asserts a
+/// self-test pin, the pin's equivalent rate ST/S0 (Eq. 1.14) is added to the rate input, so it
+/// passes through the chain's dynamics like a rate.
 /// @throws InputError for a sample rate out of (0, 1e9] Hz, more than 2e8 samples, an ADC rate
-///         that does not divide the sample rate, or an averaging window with no sample in it.
+///         that does not divide the sample rate, an averaging window with no sample in it, or a
+///         self-test pin the part has no figure for in options.self_test_column ("PROFILE:
+///         /segments/N/self_test: ...").
 /// @throws NumericalError when the circuit has no DC steady state to start from.
 SimulationResult simulate(const Design& design, const Profile& profile, const SimulationOptions& options);
 

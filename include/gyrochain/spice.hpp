@@ -8,6 +8,7 @@
 
 #include "gyrochain/design.hpp"
 #include "gyrochain/profile.hpp"
+#include "gyrochain/self_test.hpp"
 
 namespace gyrochain {
 
@@ -41,5 +42,12 @@ std::string spice_deck(const Design& design, const SpiceOptions& options);
 /// @throws InputError naming "step_s" when step_s <= 0 or stop_s < step_s (or is not finite),
 ///         naming "stop_s" when there would be more than 1e7 samples.
 std::vector<std::pair<double, double>> spice_rate_pwl(const Profile& profile, double step_s, double stop_s);
+
+/// The same with the self-test the profile asserts added, as the simulation adds it: while a
+/// segment asserts ST1 or ST2, the rate is the profile's plus the pin's equivalent rate ST/S0 of
+/// `part` in `column` (Eq. 1.14).
+/// @throws InputError as spice_rate_pwl, and as simulate for a pin the part has no figure for.
+std::vector<std::pair<double, double>> spice_rate_pwl(const Profile& profile, double step_s, double stop_s,
+                                                      const Part& part, SpreadColumn column);
 
 }  // namespace gyrochain

@@ -23,6 +23,7 @@ struct SimulateOptions {
   std::string fs;
   std::string seed = "1";
   std::string method = "exact";
+  std::string self_test_column = "typ";
   bool no_noise = false;
   std::vector<std::string> off;
   std::string out, readings;
@@ -109,6 +110,8 @@ void run_simulate(const SimulateOptions& o) {
     if (o.seed.empty() || o.seed[0] == '-' || o.seed[0] == '+' || res.ec != std::errc() || res.ptr != e)
       throw InputError("--seed: must be an integer in [0, 18446744073709551615], got \"" + o.seed + "\"");
   }
+  so.self_test_column = with_flag_names({{"self_test_column", "--self-test-column"}},
+                                         [&] { return parse_spread_column(o.self_test_column); });
   if (o.no_noise) so.effects.disable_random();
   for (const std::string& item : o.off)
     for (const std::string& name : split_list(item)) switch_off(so.effects, name);
@@ -132,6 +135,12 @@ void run_simulate(const SimulateOptions& o) {
     nlohmann::json groups = nlohmann::json::array();
     for (const ReadingGroup& g : r.groups)
       groups.push_back({{"group", g.group}, {"rate_dps", g.rate_dps}, {"count", g.count}, {"mean_output_v", g.mean_output_v}});
+    nlohmann::json st = nullptr;
+    if (r.self_test)
+      st = {{"column", to_string(r.self_test->rates.column)},
+            {"st1_dps", r.self_test->rates.st1_dps ? nlohmann::json(*r.self_test->rates.st1_dps) : nlohmann::json(nullptr)},
+            {"st2_dps", r.self_test->rates.st2_dps ? nlohmann::json(*r.self_test->rates.st2_dps) : nlohmann::json(nullptr)},
+            {"samples", r.self_test->samples}};
     print_json({{"design", d.name},
                 {"profile", profile.name},
                 {"samples", r.samples},
@@ -144,6 +153,7 @@ void run_simulate(const SimulateOptions& o) {
                 {"output_node", d.output},
                 {"adc_conversions", r.adc_conversions},
                 {"adc_clipped_conversions", r.adc_clipped_conversions},
+                {"self_test", st},
                 {"readings", r.readings.size()},
                 {"groups", groups},
                 {"warnings", r.warnings}});
@@ -153,6 +163,14 @@ void run_simulate(const SimulateOptions& o) {
       "design {}, profile {} ({}), {} samples at {} Hz over {} s, method {} ({}), seed {}\nclipped samples: {}\n",
       d.name, profile.name, to_string(profile.kind), r.samples, r.trace.sample_rate_hz, r.duration_s,
       to_string(r.method), r.stepper, r.seed, r.clipped_samples);
+  if (r.self_test) {
+    // Eq. 1.14: each asserted pin is the rate ST/S0 at the input.
+    std::string pins;
+    for (const auto& [name, rate] : {std::pair{"ST1", r.self_test->rates.st1_dps}, std::pair{"ST2", r.self_test->rates.st2_dps}})
+      if (rate) pins += fmt::format("{}{} {:+.6g} deg/s", pins.empty() ? "" : ", ", name, *rate);
+    text += fmt::format("self-test: {} equivalent input ({} column, Eq. 1.14), asserted in {} samples\n", pins,
+                        to_string(r.self_test->rates.column), r.self_test->samples);
+  }
   if (!r.groups.empty()) {
     text += fmt::format("{:>6} {:>12} {:>8} {:>16}\n", "group", "rate_dps", "count", "mean_output_v");
     for (const ReadingGroup& g : r.groups)
@@ -178,13 +196,16 @@ void setup_simulate(CLI::App& app) {
   sub->add_option("--fs", opt->fs, "Sample rate (Hz; default the ADC's rate, else 1000)");
   sub->add_option("--seed", opt->seed, "Seed of the random generator")->capture_default_str();
   sub->add_option("--method", opt->method, "Integrator: exact or odeint")->capture_default_str();
+  sub->add_option("--self-test-column", opt->self_test_column,
+                  "Column of the part's self-test figures a profile's self_test segments assert: min, typ or max")
+      ->capture_default_str();
   sub->add_flag("--no-noise", opt->no_noise, "Turn off every random term");
   sub->add_option("--off", opt->off,
                   "Turn off effects (comma list): white_noise, bias_instability, rate_random_walk, temperature, "
                   "nonlinearity, clipping, adc, table_jitter, photogate")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  sub->add_option("--out", opt->out, "Trace CSV: time_s,rate_true_dps,rate_ref_dps,output_v[,adc_code][,temperature_c[,temp_v]] (- for stdout)");
+  sub->add_option("--out", opt->out, "Trace CSV: time_s,rate_true_dps,rate_ref_dps,output_v[,adc_code][,temperature_c[,temp_v]][,self_test] (- for stdout)");
   sub->add_option("--readings", opt->readings, "Readings CSV: group,rate_ref_dps,output_v,time_s,clipped");
   sub->add_flag("--json", opt->json, "Print the summary as JSON");
   sub->callback([opt] { run_simulate(*opt); });

@@ -19,6 +19,7 @@ struct SpiceCliOptions {
   std::string rate = "100";
   bool rate_given = false;
   std::string profile;
+  std::string self_test_column = "typ";
   std::string max_step;
   std::string options;
   std::string wrdata;
@@ -62,8 +63,11 @@ void run_spice(const SpiceCliOptions& o) {
     if (o.rate_given) throw InputError("--rate: the rate comes from --profile, give one or the other");
     const Profile p = load_profile(o.profile);
     // The CLI has checked 0 < STEP < STOP, so only the sample count can fail here.
+    // A profile's self_test segments add the pin's equivalent rate (Eq. 1.14), as simulate does.
+    const SpreadColumn column = with_flag_names({{"self_test_column", "--self-test-column"}},
+                                                [&] { return parse_spread_column(o.self_test_column); });
     so.tran_pwl = with_flag_names({{"step_s", "--tran"}, {"stop_s", "--tran"}},
-                                  [&] { return spice_rate_pwl(p, *so.tran_step_s, *so.tran_stop_s); });
+                                  [&] { return spice_rate_pwl(p, *so.tran_step_s, *so.tran_stop_s, d.part, column); });
   }
   so.wrdata_file = o.wrdata;
   write_output(o.out, spice_deck(d, so));
@@ -83,6 +87,9 @@ void setup_spice(CLI::App& app) {
       ->each([opt](const std::string&) { opt->rate_given = true; });
   sub->add_option("--profile", opt->profile,
                   "Rate profile (JSON) for --tran: V(rate) is PWL through its samples at STEP");
+  sub->add_option("--self-test-column", opt->self_test_column,
+                  "Column of the part's self-test figures the profile's self_test segments assert: min, typ or max")
+      ->capture_default_str();
   sub->add_option("--max-step", opt->max_step, "Maximum time step of --tran (s): .tran STEP STOP 0 TMAX");
   sub->add_option("--options", opt->options, "Text of an .options line, e.g. \"reltol=1e-8 interp\"");
   sub->add_option("--wrdata", opt->wrdata, "Add a .control block that runs and writes v(output) to this file");
