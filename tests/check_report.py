@@ -22,6 +22,8 @@ for f in r["figures"]:
         assert os.path.getsize(p) > 100, f"{p} is empty"
 html = open(os.path.join(d, "report.html")).read()
 assert "simulated" in html and html.count("<figure") == len(r["figures"])
+# No self-test figures for the ADXRS150, so no production-test section (the 6xx reports have one).
+assert r["info"]["self_test"] is None and 'id="self-test"' not in html
 # The bill of materials: report.json's lines, each a row of the HTML's table with its value.
 bom = r["bill_of_materials"]
 refs = [b["ref"] for b in bom]

@@ -6,7 +6,10 @@
                                             overall pass or fail as given, and (with the output of
                                             `gyrochain design --json`) the same rows and yield
    check_report_review.py DIR tolerance     the contributions table and bar chart are report.json's
-   check_report_review.py DIR measured      readings given by the user are called measured"""
+   check_report_review.py DIR measured      readings given by the user are called measured
+   check_report_review.py DIR self_test INFO_JSON
+                                            the self-test section names the output node and has
+                                            the ST1/ST2 limits `gyrochain info --json` printed"""
 import json, os, re, sys
 
 d, what = sys.argv[1], sys.argv[2]
@@ -70,6 +73,21 @@ elif what == "tolerance":
     svg = open(os.path.join(d, "tolerance_contributions.svg")).read()
     assert all(c["parameter"] in svg for c in contrib), "bar labels missing from the SVG"
     print(f"tolerance ok: {len(contrib)} parts x {len(names)} figures")
+elif what == "self_test":
+    # The production-test limits: the shift info --json predicts at the output node (Eq. 1.14).
+    info = json.load(open(sys.argv[3]))
+    st = info["self_test"]
+    assert st is not None, "info --json has no self_test"
+    assert r["info"]["self_test"] == st, (r["info"]["self_test"], st)
+    s = section("self-test")
+    assert f'node <code>{info["output_node"]}</code>' in s, s
+    rows = re.findall(r'<tr><td class="l">(ST[12])</td>((?:<td>.*?</td>){3})</tr>', s)
+    assert [p for p, _ in rows] == ["ST1", "ST2"], rows
+    for pin, cells in rows:
+        col = st[pin.lower() + "_v"]
+        want = "".join("<td>–</td>" if col[k] is None else f"<td>{col[k] * 1e3:+.4g}</td>" for k in ("min", "typ", "max"))
+        assert cells == want, (pin, cells, want)
+    print(f'self_test ok: node {info["output_node"]}, ST1 typ {st["st1_v"]["typ"] * 1e3:+.4g} mV')
 elif what == "measured":
     # The user's readings are called measured; the simulated report's wording is not used.
     assert r["data_simulated"] is False

@@ -78,3 +78,17 @@ set_tests_properties(report.measured_wording PROPERTIES DEPENDS cli.report.measu
 
 add_test(NAME report.browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:gyrochain>)
 set_tests_properties(report.browser PROPERTIES TIMEOUT 300)
+# The self-test section (issue 15 item 5): the production-test limits at the output node are the
+# shifts `info --json` predicts, on the ADXRS620 and on the ADXRS642 after REXT = 225 kOhm.
+foreach(stem adxrs620 adxrs642_range)
+  add_test(NAME report.self_test_info.${stem}
+    COMMAND sh -c "\"$1\" info \"$2\" --json > \"$3\"" sh $<TARGET_FILE:gyrochain>
+            designs/${stem}.json ${CMAKE_CURRENT_BINARY_DIR}/report_self_test_info_${stem}.json
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(report.self_test_info.${stem} PROPERTIES FIXTURES_SETUP self_test_info_${stem})
+  add_test(NAME report.self_test_section.${stem}
+    COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report_review.py ${CMAKE_CURRENT_BINARY_DIR}/report_shipped_${stem}
+            self_test ${CMAKE_CURRENT_BINARY_DIR}/report_self_test_info_${stem}.json)
+  set_tests_properties(report.self_test_section.${stem} PROPERTIES DEPENDS cli.report.shipped.${stem}
+    FIXTURES_REQUIRED self_test_info_${stem})
+endforeach()

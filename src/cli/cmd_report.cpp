@@ -466,6 +466,7 @@ std::string report_html(const Design& d, const Report& r, const std::string& fig
                                   d.part.noise_density_dps_per_rthz, *s.noise_bandwidth_hz));
   h += "</table>\n";
   for (const auto& w : s.warnings) h += "<p class=\"warn\">Warning: " + html_escape(w) + "</p>\n";
+  if (s.self_test) h += self_test_html(*s.self_test);
   h += bom_html(r.bom);
   if (r.adc) h += adc_html(*r.adc);
   if (r.requirements_check) h += requirements_html(*r.requirements, *r.requirements_check);

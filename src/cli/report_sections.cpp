@@ -1,5 +1,6 @@
 // The design-review sections of the report's HTML (report_sections.hpp): tables only; every
-// number comes from the library's BomLine, AdcBudget, RequirementsCheck and ToleranceResult.
+// number comes from the library's BomLine, AdcBudget, RequirementsCheck, SelfTestShift and
+// ToleranceResult.
 #include "report_sections.hpp"
 
 #include <array>
@@ -84,6 +85,23 @@ std::string requirements_html(const Requirements& req, const RequirementsCheck& 
   return h;
 }
 
+std::string self_test_html(const SelfTestShift& t) {
+  std::string h = fmt::format(
+      "<h2 id=\"self-test\">Self-test: production-test limits</h2>\n<p>Asserting ST1 or ST2 shifts node "
+      "<code>{}</code> by the amounts below: the part's self-test figures over its nominal sensitivity S0 are the "
+      "rate the self-test is worth, and times the chain's DC gain to that node they give its shift, so REXT "
+      "(ROUT′/ROUT) and the stages are included (docs/theory.md Eq. 1.14). These are the limits a production test "
+      "of this board should check the measured shift against. Columns as the datasheet prints them "
+      "(– where it is blank); source: {}.</p>\n<table class=\"self-test\">\n",
+      html_escape(t.node), html_escape(t.source));
+  h += "<tr><th class=\"l\">pin</th><th>min (mV)</th><th>typ (mV)</th><th>max (mV)</th></tr>\n";
+  const auto cell = [](const std::optional<double>& v) {
+    return v ? fmt::format("<td>{:+.4g}</td>", *v * 1e3) : std::string("<td>–</td>");
+  };
+  for (const auto& [pin, s] : {std::pair<const char*, const Spread&>{"ST1", t.st1_v}, {"ST2", t.st2_v}})
+    h += std::string("<tr><td class=\"l\">") + pin + "</td>" + cell(s.min) + cell(s.typ) + cell(s.max) + "</tr>\n";
+  return h + "</table>\n";
+}
 
 namespace {
 

@@ -1,6 +1,6 @@
 // The design-review sections of `gyrochain report`'s HTML, each presenting what the library
 // computed (src/report.cpp): the bill of materials, the ADC budget, the
-// requirements table and the tolerance contributions.
+// requirements table, the self-test limits and the tolerance contributions.
 #pragma once
 
 #include <string>
@@ -9,6 +9,7 @@
 #include "gyrochain/adc_budget.hpp"
 #include "gyrochain/bom.hpp"
 #include "gyrochain/requirements.hpp"
+#include "gyrochain/self_test.hpp"
 #include "gyrochain/tolerance.hpp"
 
 namespace gyrochain::cli {
@@ -24,6 +25,10 @@ std::string adc_html(const AdcBudget& budget);
 
 /// The requirements table (the rows `gyrochain design` prints) with pass/fail and the yield.
 std::string requirements_html(const Requirements& req, const RequirementsCheck& check);
+
+/// The production-test limits of the self-test (Eq. 1.14): the ST1 and ST2 shift at the output
+/// node, min / typ / max in the sheet's columns, after REXT and the stages (ChainSummary::self_test).
+std::string self_test_html(const SelfTestShift& shift);
 
 /// The tolerance contributions (Eq. 7.17) as an HTML section: each varied part's signed one-sigma
 /// contribution to each figure's spread with its share of the linear variance, then the linear
