@@ -212,7 +212,8 @@ TEST_CASE("the spice PWL carries a profile's self-test: ngspice's settled shift 
     REQUIRE(s.self_test);
     const double st1 = vs[7499] - vs[2499], st2 = vs[17499] - vs[12499];  // ends of ST1, ST2 and the rests before
     INFO("ngspice ST1 " << st1 << " V, ST2 " << st2 << " V");
-    CHECK(st1 == Approx(*s.self_test->st1_v.typ).epsilon(1e-6));
-    CHECK(st2 == Approx(*s.self_test->st2_v.typ).epsilon(1e-6));
+    // Measured: 2.1e-12 relative on the ADXRS620, 1.7e-12 on the ADXRS642 (3 s of ngspice each).
+    CHECK(st1 == Approx(*s.self_test->st1_v.typ).epsilon(1e-9));
+    CHECK(st2 == Approx(*s.self_test->st2_v.typ).epsilon(1e-9));
   }
 }
