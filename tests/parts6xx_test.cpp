@@ -6,6 +6,7 @@
 #include "gyrochain/chain_range.hpp"
 #include "gyrochain/closed_form.hpp"
 #include "gyrochain/design.hpp"
+#include "gyrochain/designer.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/netlist.hpp"
 #include "gyrochain/tolerance.hpp"
@@ -197,4 +198,40 @@ TEST_CASE("every 6xx part file loads and keeps the figures of its sheet", "[part
     CHECK(d.part.temp_output);
     CHECK(d.part.rout.value == 180e3);
   }
+}
+
+TEST_CASE("the library gives the rated range and its warning: summarize, design_rnull, design_range (Eq. 1.16)",
+          "[parts6xx][designer]") {
+  const Design d = load_design(source_path("designs/adxrs401.json"));
+  auto warned = [](const std::vector<std::string>& ws) {
+    for (const auto& w : ws)
+      if (w.find("reaches past the part's rated range") != std::string::npos) return true;
+    return false;
+  };
+  const ChainSummary s = summarize(d);
+  CHECK(s.rated.rated_dps == 75.0);
+  CHECK(s.rated.swing_max_dps == s.range.max_dps);
+  RnullRequest q;
+  q.range_min_dps = -100.0;
+  q.range_max_dps = 100.0;
+  const RnullDesign rn = design_rnull(d, q);
+  const RatedRange at = rated_range(d.part, rn.rout_eff_ohm, rn.range_min_dps, rn.range_max_dps);
+  CHECK(rn.rated.rated_dps == at.rated_dps);
+  CHECK(rn.rated.swing_max_dps == rn.range_max_dps);  // RNULL's range is RATEOUT's
+  CHECK(warned(rn.warnings));
+  q.range_min_dps = -60.0;
+  q.range_max_dps = 60.0;
+  CHECK_FALSE(warned(design_rnull(d, q).warnings));
+  RangeRequest fs;
+  fs.full_scale_dps = 200.0;
+  const RangeDesign rg = design_range(d, fs);
+  CHECK(rg.rated.rated_dps == Approx(75.0 * rg.range_multiplier).epsilon(1e-12));
+  CHECK(rg.rated.swing_min_dps == rg.range_min_dps);
+  CHECK(rg.rated.rated_dps < 200.0);
+  REQUIRE(warned(rg.warnings));
+  CHECK(rg.warnings.back().find("rated range of +/-100.2 deg/s") != std::string::npos);  // the last, as before
+  // A REXT alone asks for no range: no rated-range warning.
+  RangeRequest rx;
+  rx.rext_ohm = 180e3;
+  CHECK_FALSE(warned(design_range(d, rx).warnings));
 }

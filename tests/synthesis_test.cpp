@@ -293,6 +293,13 @@ TEST_CASE("design gives the part's rated range after REXT and warns past it (Eq.
   REQUIRE(c != nullptr);
   CHECK(rated_range(s.design, chain_range(s.design)).rated_dps == Approx(150.0 * multiplier).epsilon(1e-12));
   CHECK(150.0 * multiplier > 300.0);
+  // The rated range synthesis reports is its check's (no second chain-range solve), and the same
+  // as a fresh solve of the design it wrote.
+  const RatedRange fresh = rated_range(s.design, chain_range(s.design));
+  CHECK(s.rated.rated_dps == fresh.rated_dps);
+  CHECK(s.rated.swing_min_dps == fresh.swing_min_dps);
+  CHECK(s.rated.swing_max_dps == fresh.swing_max_dps);
+  CHECK(s.check.rated.usable_max_dps == fresh.usable_max_dps);
   CHECK(c->reason.find("node adc") != std::string::npos);
   CHECK_FALSE(has_rated_warning(s));
   // The ADXRS401 is rated +/-75 deg/s while its swing reaches about +/-150 deg/s: +/-90 needs no
