@@ -9,6 +9,7 @@
 
 #include <fmt/core.h>
 
+#include "gyrochain/allan_record.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/profile.hpp"
 #include "gyrochain/units.hpp"
@@ -129,6 +130,41 @@ ReportAllan allan(const Design& d, const ChainSummary& s, std::uint64_t seed, do
   return a;
 }
 
+// The user's static log, converted through the design as `gyrochain allan LOG --design D` does:
+// volts (or the ADC's codes) to rate with the design's S and null (Eq. 6.10), the design's poles
+// as the response that limits the fit (Eq. 6.12).
+ReportAllan measured_allan(const Design& d, const ChainSummary& s, const ReportOptions& o) {
+  if (o.allan_codes && !d.simulation.adc)
+    throw InputError("allan_codes", "the design " + d.file + " has no ADC (simulation.adc), so its codes have no volts");
+  AllanRecordRequest q;
+  q.path = o.allan_data_path;
+  q.column = o.allan_column;
+  q.time_column = o.allan_time_column;
+  q.sample_rate_hz = o.allan_sample_rate_hz;
+  const RateConversion volts = volts_by_design(s.sensitivity_v_per_dps, s.null_v);
+  q.conversion = o.allan_codes ? codes_through_adc(*d.simulation.adc, volts) : volts;
+  q.response.poles_rad_s = Transfer(chain_state_space(d)).poles();
+  AllanRecord rec;
+  try {
+    rec = allan_of_record(q);
+  } catch (const InputError& e) {
+    if (e.parameter() == "sample_rate_hz") throw InputError("allan_sample_rate_hz", e.detail());
+    throw;
+  }
+  ReportAllan a;
+  a.result = std::move(rec.result);
+  a.measured = true;
+  a.file = o.allan_data_path;
+  a.column = o.allan_column;
+  a.fs_source = rec.fs_source;
+  a.sample_rate_hz = rec.sample_rate_hz;
+  a.duration_s = static_cast<double>(a.result.samples) / a.sample_rate_hz;
+  a.record = fmt::format("measured log {} column {} ({}), {} samples, {:g} s at {:g} Hz ({})", a.file, a.column,
+                         o.allan_codes ? "ADC codes" : "volts", a.result.samples, a.duration_s, a.sample_rate_hz,
+                         a.fs_source);
+  return a;
+}
+
 }  // namespace
 
 void check_report_options(const ReportOptions& o) {
@@ -167,6 +203,10 @@ Report build_report(const Design& d, const ReportOptions& o) {
   Report r;
   progress(o, "chain summary and frequency response");
   r.summary = summarize(d);
+  if (!o.allan_data_path.empty()) {
+    progress(o, "Allan deviation of the measured log " + o.allan_data_path);
+    r.allan = measured_allan(d, r.summary, o);
+  }
   r.bom = bill_of_materials(d);
   if (d.simulation.adc) {
     try {
@@ -192,12 +232,14 @@ Report build_report(const Design& d, const ReportOptions& o) {
   r.calibration = calibrate(r.readings, copt);
   r.calibration_series = calibration_series(r.calibration);
 
-  if (r.data_simulated) {
+  if (r.allan) {
+    // The measured log's: analysed with the inputs above.
+  } else if (r.data_simulated) {
     progress(o, "simulating a zero-rate record for the Allan deviation");
     r.allan = allan(d, r.summary, o.seed + 1, o.sample_rate_hz);
   } else {
     r.warnings.push_back("Allan deviation: not computed: the measured readings are not a continuous record "
-                         "(use `gyrochain allan` on a zero-rate recording).");
+                         "(give a zero-rate log with --allan-data).");
   }
 
   progress(o, fmt::format("Monte Carlo tolerance analysis, {} trials", o.trials));

@@ -128,7 +128,7 @@ gyrochain_cli_test(allan.json_key.bias_instability_dph 0 "\"bias_instability_dph
 gyrochain_cli_test(allan.json_key.conversion 0 "\"conversion\": \\{" ARGS allan tests/data/nbs14.csv --column y --fs 1 --json)
 gyrochain_cli_test(bad.allan_fs_mismatch 2 "--fs: 1000 Hz differs by more than 1 % from the 100 Hz of the time column time_s in tests/data/allan_bom_time.csv" FIXED
   ARGS allan tests/data/allan_bom_time.csv --column rate_dps --fs 1k)
-gyrochain_cli_test(bad.allan_no_fs 2 "--fs: give the sample rate, or a time column (time_s, or --time-column NAME) in tests/data/nbs14.csv" FIXED
+gyrochain_cli_test(bad.allan_no_fs 2 "--fs: give the sample rate, or a time column (time_s) in tests/data/nbs14.csv" FIXED
   ARGS allan tests/data/nbs14.csv --column y)
 gyrochain_cli_test(bad.allan_time_column 2 "tests/data/nbs14.csv: line 2: no column \"t\" in the header (columns: y)" FIXED
   ARGS allan tests/data/nbs14.csv --column y --time-column t)

@@ -78,3 +78,41 @@ set_tests_properties(report.measured_wording PROPERTIES DEPENDS cli.report.measu
 
 add_test(NAME report.browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:gyrochain>)
 set_tests_properties(report.browser PROPERTIES TIMEOUT 300)
+# --allan-data (issue 13 item 6): a measured static log (tests/data/allan_static_adxrs150.csv,
+# from `gyrochain simulate designs/adxrs150.json --constant 0`) gives the report's Allan section,
+# the same numbers `allan --json` prints for that file through the same design, called measured.
+set(report_allan_log tests/data/allan_static_adxrs150.csv)
+gyrochain_cli_test(report.allan_data 0 "^report: .*/report_allan_data/report\\.html$"
+  ARGS report designs/adxrs150.json --allan-data ${report_allan_log} --trials 100 --quiet
+       --out ${CMAKE_CURRENT_BINARY_DIR}/report_allan_data)
+set_tests_properties(cli.report.allan_data PROPERTIES FIXTURES_SETUP report_allan)
+add_test(NAME report.allan_data_json
+  COMMAND sh -c "\"$1\" allan \"$2\" --column output_v --design designs/adxrs150.json --json > \"$3\"" sh
+          $<TARGET_FILE:gyrochain> ${report_allan_log} ${CMAKE_CURRENT_BINARY_DIR}/report_allan_data.allan.json
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(report.allan_data_json PROPERTIES FIXTURES_SETUP report_allan)
+add_test(NAME report.allan_data_matches_allan
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report_allan.py ${CMAKE_CURRENT_BINARY_DIR}/report_allan_data
+          ${CMAKE_CURRENT_BINARY_DIR}/report_allan_data.allan.json ${CMAKE_CURRENT_BINARY_DIR}/report_adxrs150)
+set_tests_properties(report.allan_data_matches_allan PROPERTIES FIXTURES_REQUIRED report_allan
+  DEPENDS cli.report.adxrs150)
+# Bad logs: one line, exit 2, no report directory left behind.
+gyrochain_cli_test(report.allan_missing 2 "nope_log.csv" NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/report_allan_missing
+  ARGS report designs/adxrs150.json --allan-data nope_log.csv --trials 100
+       --out ${CMAKE_CURRENT_BINARY_DIR}/report_allan_missing)
+gyrochain_cli_test(report.allan_bad_column 2 "allan_static_adxrs150.csv: .*no column \"volts\"" NO_FILE
+  ${CMAKE_CURRENT_BINARY_DIR}/report_allan_bad_column
+  ARGS report designs/adxrs150.json --allan-data ${report_allan_log} --allan-column volts --trials 100
+       --out ${CMAKE_CURRENT_BINARY_DIR}/report_allan_bad_column)
+gyrochain_cli_test(report.allan_nan 2 "allan_nan.csv: line 3.*NaN" NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/report_allan_nan
+  ARGS report designs/adxrs150.json --allan-data tests/data/bad/allan_nan.csv --allan-column rate_dps --trials 100
+       --out ${CMAKE_CURRENT_BINARY_DIR}/report_allan_nan)
+gyrochain_cli_test(report.allan_fs_mismatch 2
+  "--allan-fs: 100 Hz differs by more than 1 % from the 1000 Hz of the time column time_s in tests/data/allan_static_adxrs150.csv" FIXED
+  NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/report_allan_fs
+  ARGS report designs/adxrs150.json --allan-data ${report_allan_log} --allan-fs 100 --trials 100
+       --out ${CMAKE_CURRENT_BINARY_DIR}/report_allan_fs)
+gyrochain_cli_test(report.allan_codes_no_adc 2 "--allan-codes: the design designs/adxrs150.json has no ADC" NO_FILE
+  ${CMAKE_CURRENT_BINARY_DIR}/report_allan_codes
+  ARGS report designs/adxrs150.json --allan-data ${report_allan_log} --allan-codes --trials 100
+       --out ${CMAKE_CURRENT_BINARY_DIR}/report_allan_codes)

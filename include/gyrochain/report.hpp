@@ -29,6 +29,16 @@ struct ReportOptions {
   std::string data_path;     ///< measured readings CSV (read_readings_csv); empty: simulate
   std::string profile_path;  ///< rate-table schedule to simulate; required when data_path is empty
   std::string requirements_path;  ///< requirements file to check the design against; empty: none
+  /// A measured static (zero-rate) log for the Allan section, a CSV with a header row; empty:
+  /// the Allan section analyses a simulated zero-rate record. Its column holds volts at the
+  /// design's output node (ADC codes with allan_codes), converted to deg/s through the design
+  /// and analysed with the design's poles as the response, as `gyrochain allan LOG --design D`
+  /// does (allan_of_record).
+  std::string allan_data_path;
+  std::string allan_column = "output_v";  ///< the log's column
+  std::string allan_time_column;          ///< its time column (s); empty: time_s when present
+  bool allan_codes = false;               ///< the column holds codes of the design's ADC
+  double allan_sample_rate_hz = 0.0;      ///< the log's sample rate (Hz); 0: from its time column
   std::uint64_t seed = 1;    ///< seed of the schedule run (the zero-rate record uses seed + 1) and the Monte Carlo
   long long trials = 20000;  ///< Monte Carlo trials, in [100, 10000000]
   /// fs of both simulations (Hz); 0: report_sample_rate_hz(design, 1000) for the schedule and
@@ -80,12 +90,17 @@ struct ReportCalibrationSeries {
   std::vector<double> residual_percent_fs;  ///< ReadingError::residual_v in % of S·full scale (Eq. 5.12)
 };
 
-/// The Allan deviation of a simulated zero-rate record, converted to rate (deg/s).
+/// The Allan deviation of a zero-rate record, converted to rate (deg/s): simulated, or the
+/// measured log the user gave (ReportOptions::allan_data_path).
 struct ReportAllan {
   AllanResult result;           ///< allan_deviation of the record
+  bool measured = false;        ///< the record is the user's log, not a simulation
+  std::string file;             ///< the log (measured only)
+  std::string column;           ///< its column (measured only)
+  std::string fs_source;        ///< where its sample rate came from (measured only; allan_of_record)
   double duration_s = 0.0;      ///< record length (s)
   double sample_rate_hz = 0.0;  ///< record sample rate (Hz)
-  std::uint64_t seed = 0;       ///< seed of its simulation
+  std::uint64_t seed = 0;       ///< seed of its simulation (0 for a measured log)
   std::string record;           ///< the record described in words
 };
 
@@ -114,7 +129,9 @@ struct Report {
   Readings readings;            ///< what the calibration was fitted to
   Calibration calibration;      ///< calibrate(readings) with the design's null as fallback
   ReportCalibrationSeries calibration_series;
-  std::optional<ReportAllan> allan;  ///< empty for measured data (readings are no continuous record)
+  /// The measured log's analysis when allan_data_path is given; else a simulated record's with
+  /// simulated calibration data, and empty with measured readings (no continuous record).
+  std::optional<ReportAllan> allan;
   ToleranceOptions tolerance_options;  ///< as run (trials, seed, values kept)
   ToleranceResult tolerance;
   /// 40-bin histograms of tolerance.values, one per figure (tolerance_figure_names order).
@@ -125,12 +142,15 @@ struct Report {
 };
 
 /// Build a report of a design. Stages in order: summary and sweep, step, the calibration data
-/// (read or simulated), calibration, Allan record (simulated data only), tolerance, and the
-/// requirements check when requirements_path is given (load_requirements reads it first, with the
-/// other inputs, so a bad file fails before any analysis).
+/// (read or simulated), calibration, Allan record (the measured log, else simulated with simulated
+/// data), tolerance, and the requirements check when requirements_path is given
+/// (load_requirements reads it first, and the Allan log is read and analysed first, with the
+/// other inputs, so a bad file fails before any long analysis).
 /// @throws InputError("trials", ...) as check_report_options; naming data_path when it cannot be
 ///         read; InputError("profile", ...) when no profile is given for simulated data or it is
-///         not a rate-table schedule; whatever the analyses throw (load_profile, step_response,
+///         not a rate-table schedule; allan_of_record's errors for the Allan log, with
+///         "allan_sample_rate_hz" for its "sample_rate_hz", and InputError("allan_codes", ...)
+///         when the design has no ADC; whatever the analyses throw (load_profile, step_response,
 ///         simulate, calibrate, allan_deviation, run_tolerance).
 /// @throws NumericalError from the analyses (e.g. a circuit with no DC steady state).
 Report build_report(const Design& design, const ReportOptions& options);

@@ -9,11 +9,11 @@
 #include "common.hpp"
 #include "json_out.hpp"
 #include "gyrochain/allan.hpp"
+#include "gyrochain/allan_record.hpp"
 #include "gyrochain/calibration_file.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/noise.hpp"
 #include "gyrochain/rate_conversion.hpp"
-#include "gyrochain/readings.hpp"
 #include "gyrochain/transfer.hpp"
 
 namespace gyrochain::cli {
@@ -195,30 +195,6 @@ nlohmann::json conversion_json(const RateConversion& c, const AllanOptions& o) {
   return j;
 }
 
-// The sample rate: --fs, checked against the time column when the file has one, or the time
-// column's (Eq. 6.11). Writes where it came from into `source`.
-double sample_rate(const AllanOptions& o, const RateRecord& rec, std::string& source) {
-  if (o.fs_text.empty()) {
-    if (!rec.sample_rate_hz)
-      throw InputError("--fs: give the sample rate, or a time column (" +
-                       std::string(o.time_column.empty() ? "time_s, or --time-column NAME" : o.time_column) +
-                       ") in " + o.data);
-    source = "time column " + rec.time_column;
-    return *rec.sample_rate_hz;
-  }
-  const double fs = option_value("--fs", o.fs_text, Unit::hertz);
-  if (!(fs > 0.0)) throw InputError("--fs: the sample rate must be positive, got " + o.fs_text);
-  source = "--fs";
-  if (rec.sample_rate_hz) {
-    // A logger's clock may be off by a few 100 ppm; a wrong --fs is off by far more.
-    if (std::abs(fs / *rec.sample_rate_hz - 1.0) > 0.01)
-      throw InputError(fmt::format("--fs: {:g} Hz differs by more than 1 % from the {:.6g} Hz of the time column {} in {}",
-                                   fs, *rec.sample_rate_hz, rec.time_column, o.data));
-    source = "--fs, checked against the time column " + rec.time_column;
-  }
-  return fs;
-}
-
 // The chain's response the record went through (Eq. 6.12): the poles of --response D, or of
 // --design D; none without either. `source` names the file.
 AllanResponse response_of(const AllanOptions& o, std::string& source) {
@@ -273,27 +249,32 @@ std::string terms_text(const AllanResult& r, const std::string& response_file) {
 void run_allan(const AllanOptions& o) {
   if (o.per_decade < 0 || o.per_decade > 1000)
     throw InputError("--per-decade: " + std::to_string(o.per_decade) + " is outside 1 to 1000 (0 or absent: octaves)");
-  const RateConversion conv = conversion_of(o);
-  RateRecord rec = read_rate_record(o.data, o.column, o.time_column.empty() ? "time_s" : o.time_column,
-                                    !o.time_column.empty());
-  std::string fs_source;
-  const double fs = sample_rate(o, rec, fs_source);
-  std::vector<double>& y = rec.samples;
-  if (y.size() < 3)
-    throw InputError(o.data + ": column \"" + o.column + "\" has " + std::to_string(y.size()) +
-                     " samples; the Allan deviation needs at least 3");
-  apply_conversion(conv, y);
-  // The samples are not needed afterwards: their array becomes the cumulative sums.
+  AllanRecordRequest q;
+  q.path = o.data;
+  q.column = o.column;
+  q.time_column = o.time_column;
+  q.conversion = conversion_of(o);
+  q.per_decade = o.per_decade;
+  if (!o.fs_text.empty()) {
+    q.sample_rate_hz = option_value("--fs", o.fs_text, Unit::hertz);
+    if (!(q.sample_rate_hz > 0.0)) throw InputError("--fs: the sample rate must be positive, got " + o.fs_text);
+  }
   std::string response_file;
-  const AllanResponse response = response_of(o, response_file);
-  const AllanResult r = with_flag_names({{"sample_rate_hz", "--fs"}, {"per_decade", "--per-decade"}},
-                                        [&] { return allan_deviation_in_place(y, fs, o.per_decade, response); });
+  q.response = response_of(o, response_file);
+  const AllanRecord rec = with_flag_names({{"sample_rate_hz", "--fs"}, {"per_decade", "--per-decade"}},
+                                          [&] { return allan_of_record(q); });
+  const AllanResult& r = rec.result;
+  const RateConversion& conv = q.conversion;
+  const double fs = rec.sample_rate_hz;
+  // The library says "given" for the rate the caller passed: here, --fs.
+  const std::string fs_source =
+      rec.fs_source.rfind("given", 0) == 0 ? "--fs" + rec.fs_source.substr(5) : rec.fs_source;
   if (o.json) {
     nlohmann::json j = allan_json(r, o.column);
     j["file"] = o.data;
     j["fs_source"] = fs_source;
     j["time_column"] = rec.time_column.empty() ? nlohmann::json() : nlohmann::json(rec.time_column);
-    j["fs_from_time_hz"] = nullable(rec.sample_rate_hz);
+    j["fs_from_time_hz"] = nullable(rec.fs_from_time_hz);
     j["conversion"] = conversion_json(conv, o);
     j["response"] = response_file.empty() ? nlohmann::json() : nlohmann::json(response_file);
     print_json(j);

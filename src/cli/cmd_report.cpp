@@ -42,6 +42,11 @@ struct CliReportOptions {
   std::string data;
   std::string profile;
   std::string requirements;
+  std::string allan_data;
+  std::string allan_column = "output_v";
+  std::string allan_time_column;
+  bool allan_codes = false;
+  std::string allan_fs;
   std::uint64_t seed = 1;
   long long trials = 20000;
   std::string fs;
@@ -302,8 +307,10 @@ void write_allan(Output& out, const ReportAllan& a) {
   write_text(out.dir / "allan.csv", c.text());
   std::string g = gp_header("allan");
   g += "set logscale xy\nset format x '10^{%L}'\nset format y '10^{%L}'\n"
-       "set xlabel 'τ (s)'\nset ylabel 'σ(τ) (°/s)'\nset title 'Overlapping Allan deviation'\n"
-       "plot 'allan.csv' using 1:2:3:4 with yerrorbars pt 7 ps 0.5 lc rgb '#1f77b4' title 'OADEV with interval'";
+       "set xlabel 'τ (s)'\nset ylabel 'σ(τ) (°/s)'\nset title 'Overlapping Allan deviation'\n";
+  g += fmt::format("plot 'allan.csv' using 1:2:3:4 with yerrorbars pt 7 ps 0.5 lc rgb '#1f77b4' title 'OADEV "
+                   "({}) with interval'",
+                   a.measured ? "measured" : "simulated");
   if (al.arw) g += fmt::format(", \\\n     {}/sqrt(x) dt 2 lw 1.5 lc rgb '#d62728' title 'N/√τ'", num(*al.arw));
   if (al.bias_instability)
     g += fmt::format(", \\\n     0.664*{} dt 3 lw 1.5 lc rgb '#2ca02c' title '0.664 B'", num(*al.bias_instability));
@@ -318,10 +325,13 @@ void write_allan(Output& out, const ReportAllan& a) {
                          *al.arw, per_rt_s_to_per_rt_h(*al.arw), *al.noise_density, per_rt_s_to_per_rt_h(*al.noise_density));
   if (al.bias_instability) terms += fmt::format("{}B = {:.4g} °/s", terms.empty() ? "" : "; ", *al.bias_instability);
   if (al.rrw) terms += fmt::format("{}K = {:.4g} °/s/√s", terms.empty() ? "" : "; ", *al.rrw);
-  out.figures.push_back({"allan", "Allan deviation",
-                         fmt::format("Overlapping Allan deviation of a simulated zero-rate record ({:g} s at {:g} Hz) "
-                                     "with its confidence intervals and the asymptotes of the identified terms",
-                                     a.duration_s, a.sample_rate_hz) +
+  const std::string record =
+      a.measured ? fmt::format("the measured log {}, column {} ({:g} s at {:g} Hz, converted through the design)",
+                               a.file, a.column, a.duration_s, a.sample_rate_hz)
+                 : fmt::format("a simulated zero-rate record ({:g} s at {:g} Hz)", a.duration_s, a.sample_rate_hz);
+  out.figures.push_back({"allan", a.measured ? "Allan deviation (measured)" : "Allan deviation (simulated)",
+                         "Overlapping Allan deviation of " + record +
+                             " with its confidence intervals and the asymptotes of the identified terms" +
                              (terms.empty() ? std::string(".") : ": " + terms + ".")});
 }
 
@@ -418,8 +428,12 @@ json report_json(const Design& d, const Report& r, const Output& out) {
   report["data_simulated"] = r.data_simulated;
   report["calibration"] = calibration_json(r.calibration);
   if (r.allan) {
-    report["allan"] = allan_json(r.allan->result, "rate_dps");
-    report["allan"]["record"] = r.allan->record;
+    const ReportAllan& a = *r.allan;
+    report["allan"] = allan_json(a.result, a.measured ? a.column : "rate_dps");
+    report["allan"]["record"] = a.record;
+    report["allan"]["measured"] = a.measured;
+    report["allan"]["file"] = a.measured ? json(a.file) : json(nullptr);
+    report["allan"]["fs_source"] = a.measured ? json(a.fs_source) : json(nullptr);
   } else {
     report["allan"] = nullptr;
   }
@@ -450,6 +464,8 @@ std::string report_html(const Design& d, const Report& r, const std::string& fig
          "readings of your own.</p>\n";
   else
     h += "<p>Calibration data: " + html_escape(r.data_source) + ".</p>\n";
+  if (r.allan)
+    h += "<p>Allan deviation: " + html_escape(r.allan->record) + ".</p>\n";
   h += "<h2>The chain</h2>\n<table>\n";
   auto row = [&h](const std::string& k, const std::string& v) {
     h += "<tr><th class=\"l\">" + html_escape(k) + "</th><td>" + html_escape(v) + "</td></tr>\n";
@@ -560,7 +576,11 @@ void check_target(const std::string& out) {
 
 void run_report(const CliReportOptions& o) {
   if (o.out.empty()) throw InputError("--out: required (the report directory)");
-  const std::initializer_list<FlagName> flags{{"trials", "--trials"}, {"profile", "--profile"}, {"sample_rate_hz", "--fs"}};
+  const std::initializer_list<FlagName> flags{{"trials", "--trials"},
+                                              {"profile", "--profile"},
+                                              {"sample_rate_hz", "--fs"},
+                                              {"allan_sample_rate_hz", "--allan-fs"},
+                                              {"allan_codes", "--allan-codes"}};
   ReportOptions ro;
   ro.seed = o.seed;
   ro.trials = o.trials;
@@ -568,6 +588,14 @@ void run_report(const CliReportOptions& o) {
     ro.sample_rate_hz = option_value("--fs", o.fs, Unit::hertz);
     if (!(ro.sample_rate_hz > 0.0)) throw InputError("--fs: must be > 0 Hz, got \"" + o.fs + "\"");
   }
+  if (!o.allan_fs.empty()) {
+    ro.allan_sample_rate_hz = option_value("--allan-fs", o.allan_fs, Unit::hertz);
+    if (!(ro.allan_sample_rate_hz > 0.0)) throw InputError("--allan-fs: must be > 0 Hz, got \"" + o.allan_fs + "\"");
+  }
+  ro.allan_data_path = o.allan_data;
+  ro.allan_column = o.allan_column;
+  ro.allan_time_column = o.allan_time_column;
+  ro.allan_codes = o.allan_codes;
   with_flag_names(flags, [&] { check_report_options(ro); });
   const Progress progress(o.quiet);
   ro.progress = [&progress](const std::string& what) { progress.step(what); };
@@ -607,6 +635,21 @@ void setup_report(CLI::App& app) {
   sub->add_option("--data", opt->data, "Measured readings CSV (default: simulate the design's experiment)");
   sub->add_option("--requirements", opt->requirements,
                   "Requirements file (JSON): adds the requirements table with pass/fail and the yield");
+  CLI::Option* allan_opt = sub->add_option(
+      "--allan-data", opt->allan_data,
+      "Measured zero-rate log (CSV) for the Allan section, converted through the design as `allan --design` does "
+      "(default: a simulated record)");
+  sub->add_option("--allan-column", opt->allan_column, "Column of --allan-data (volts at the output node, or codes)")
+      ->capture_default_str()
+      ->needs(allan_opt);
+  sub->add_option("--allan-time-column", opt->allan_time_column,
+                  "Time column (s) of --allan-data that gives or checks its rate (default: time_s if present)")
+      ->needs(allan_opt);
+  sub->add_flag("--allan-codes", opt->allan_codes, "The --allan-data column holds codes of the design's ADC")
+      ->needs(allan_opt);
+  sub->add_option("--allan-fs", opt->allan_fs,
+                  "Sample rate of --allan-data (Hz; default: from its time column, checked against it)")
+      ->needs(allan_opt);
   sub->add_option("--profile", opt->profile, "Rate-table profile to simulate (default: profiles/paper_table1.json)");
   sub->add_option("--seed", opt->seed, "Seed of the simulations and the Monte Carlo")->capture_default_str();
   sub->add_option("--trials", opt->trials, "Monte Carlo trials")->capture_default_str();

@@ -1,0 +1,48 @@
+// The Allan analysis of a recorded column: read it from a CSV, settle its sample rate, convert it
+// to rate and take its Allan deviation. `gyrochain allan` and `gyrochain report --allan-data`
+// both run it, so the same file gives the same numbers.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "gyrochain/allan.hpp"
+#include "gyrochain/rate_conversion.hpp"
+
+namespace gyrochain {
+
+/// What to analyse: a column of a CSV file with a header row, and how it becomes a rate.
+struct AllanRecordRequest {
+  std::string path;    ///< CSV file (read_rate_record)
+  std::string column;  ///< column holding the samples
+  /// Time column (s) that gives or checks the sample rate; empty: "time_s" when the file has it.
+  std::string time_column;
+  /// Sample rate (Hz); 0: from the time column. Given with a time column, the two must agree
+  /// to 1 % (a logger's clock is off by a few 100 ppm; a wrong rate by far more).
+  double sample_rate_hz = 0.0;
+  RateConversion conversion;  ///< column to deg/s (Eq. 6.10)
+  AllanResponse response;     ///< poles of the chain the record went through (Eq. 6.12); none: empty
+  int per_decade = 0;         ///< tau points per decade; 0: octaves
+};
+
+/// The analysis and where its sample rate came from.
+struct AllanRecord {
+  AllanResult result;                    ///< allan_deviation of the converted column
+  double sample_rate_hz = 0.0;           ///< the rate used (Hz)
+  std::string fs_source;                 ///< "given", "given, checked against the time column X" or "time column X"
+  std::string time_column;               ///< the time column read; empty when the file has none
+  std::optional<double> fs_from_time_hz; ///< the rate the time column gives (Eq. 6.11)
+};
+
+/// Read request.column of request.path, settle the sample rate (Eq. 6.11), convert the samples
+/// to deg/s (Eq. 6.10) and take their overlapping Allan deviation with the response's fit limit
+/// (Eq. 6.12).
+/// @throws InputError naming the file, line and column of a malformed value (NaN included), a
+///         missing column or a bad time stamp (read_rate_record); naming the file when the
+///         column has fewer than 3 samples; InputError("sample_rate_hz", ...) when no rate is
+///         given and the file has no time column, when the given rate is not positive, or when
+///         it differs from the time column's by more than 1 %; ("per_decade", ...) outside 0 to
+///         1000; whatever allan_deviation throws.
+AllanRecord allan_of_record(const AllanRecordRequest& request);
+
+}  // namespace gyrochain
