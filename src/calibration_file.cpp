@@ -10,12 +10,18 @@
 
 #include "gyrochain/design.hpp"
 #include "json_reader.hpp"
+#include "gyrochain/units.hpp"
 
 namespace gyrochain {
 
 namespace {
 
 nlohmann::json nullable(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+// A sensitivity (V per deg/s) as the file writes every sensitivity: in mV/(deg/s).
+nlohmann::json mv_or_null(const std::optional<double>& v_per_dps) {
+  return v_per_dps ? nlohmann::json(to_mv_per_dps(*v_per_dps)) : nlohmann::json(nullptr);
+}
 
 nlohmann::json interval(const std::optional<std::array<double, 2>>& ci) {
   return ci ? nlohmann::json::array({(*ci)[0], (*ci)[1]}) : nlohmann::json(nullptr);
@@ -72,8 +78,8 @@ std::string calibration_file_json(const Calibration& c) {
               {"r", c.fit.r},
               {"r2", c.fit.r2},
               {"residual_rms_dps", c.fit.residual_rms}};
-  j["inverse_fit"] = {{"sensitivity_v_per_dps", c.inverse_fit.slope},
-                      {"sensitivity_stderr_v_per_dps", nullable(c.inverse_fit.slope_stderr)},
+  j["inverse_fit"] = {{"sensitivity_mv_per_dps", to_mv_per_dps(c.inverse_fit.slope)},
+                      {"sensitivity_stderr_mv_per_dps", mv_or_null(c.inverse_fit.slope_stderr)},
                       {"offset_v", c.inverse_offset_abs_v},
                       {"offset_from_null_v", c.inverse_fit.intercept},
                       {"offset_stderr_v", nullable(c.inverse_fit.intercept_stderr)},
@@ -82,8 +88,8 @@ std::string calibration_file_json(const Calibration& c) {
   j["full_scale_dps"] = c.full_scale_dps;
   j["nonlinearity_percent_fs"] = c.nonlinearity_percent_fs;
   j["asymmetry_percent"] = nullable(c.asymmetry_percent);
-  j["sensitivity_pos_v_per_dps"] = nullable(c.sensitivity_pos_v_per_dps);
-  j["sensitivity_neg_v_per_dps"] = nullable(c.sensitivity_neg_v_per_dps);
+  j["sensitivity_pos_mv_per_dps"] = mv_or_null(c.sensitivity_pos_v_per_dps);
+  j["sensitivity_neg_mv_per_dps"] = mv_or_null(c.sensitivity_neg_v_per_dps);
   nlohmann::json rejected = nlohmann::json::array();
   for (const auto& r : c.rejected)
     rejected.push_back(

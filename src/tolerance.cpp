@@ -230,7 +230,7 @@ class Evaluator {
     // The closed form serves designs whose only limited node is RATEOUT (Eq. 7.15): its swing
     // and, when the design has an ADC there, the ADC span (Eq. 8.2).
     const RateSpan range = node_rate_span(f.null_v, f.sensitivity_v_per_dps, limited_[0].lo_v, limited_[0].hi_v);
-    return {f.sensitivity_v_per_dps, f.null_v, f.bandwidth_hz, f.f_mid_hz, range.min_dps, range.max_dps};
+    return {to_mv_per_dps(f.sensitivity_v_per_dps), f.null_v, f.bandwidth_hz, f.f_mid_hz, range.min_dps, range.max_dps};
   }
 
   Figures netlist(const double* x) {
@@ -259,7 +259,7 @@ class Evaluator {
     const StateSpace ss = chain_state_space(work_, more_outputs_);
     const Eigen::VectorXd y0 = dc_output(ss, 0.0), y1 = dc_output(ss, 1.0);
     Figures out;
-    out[0] = y1(0) - y0(0);
+    out[0] = to_mv_per_dps(y1(0) - y0(0));
     out[1] = y0(0);
     out[2] = fast_bandwidth_hz(ss);
     out[3] = f_mid_hz(p.rsen1.value, p.rsen2.value, work_.cmid.value);  // Eq. 1.5
@@ -544,7 +544,7 @@ Corners per_figure_extremes(Evaluator& ev, const Figures& nominal) {
 
 const std::array<const char*, tolerance_figure_count>& tolerance_figure_names() {
   static const std::array<const char*, tolerance_figure_count> names = {
-      "sensitivity_v_per_dps", "null_v", "bandwidth_hz", "f_mid_hz", "range_min_dps", "range_max_dps"};
+      "sensitivity_mv_per_dps", "null_v", "bandwidth_hz", "f_mid_hz", "range_min_dps", "range_max_dps"};
   return names;
 }
 
@@ -552,6 +552,10 @@ std::size_t tolerance_figure_index(const std::string& name) {
   const auto& n = tolerance_figure_names();
   for (std::size_t i = 0; i < n.size(); ++i)
     if (name == n[i]) return i;
+  // Every sensitivity a command prints or takes is in mV/(deg/s) (docs/file-formats.md).
+  if (name == "sensitivity_v_per_dps")
+    throw InputError("unknown figure \"sensitivity_v_per_dps\": the sensitivity figure is sensitivity_mv_per_dps, "
+                     "in mV/(deg/s)");
   std::string list;
   for (const char* s : n) list += (list.empty() ? "" : ", ") + std::string(s);
   throw InputError("unknown figure \"" + name + "\" (allowed: " + list + ")");

@@ -7,7 +7,7 @@ d = sys.argv[1]
 r = json.load(open(os.path.join(d, "report.json")))
 for key in ("info", "response", "step", "bill_of_materials", "calibration", "allan", "tolerance", "figures", "data_source"):
     assert key in r and r[key] is not None, f"report.json lacks {key}"
-assert abs(r["info"]["sensitivity_v_per_dps"] - 0.0125) < 1e-12, r["info"]["sensitivity_v_per_dps"]
+assert abs(r["info"]["sensitivity_mv_per_dps"] - 12.5) < 1e-9, r["info"]["sensitivity_mv_per_dps"]
 assert r["data_simulated"] is True
 cal = r["calibration"]
 assert cal["readings"] == 50, cal["readings"]

@@ -38,9 +38,9 @@ if what == "adc":
 elif what == "tolerance":
     t = r["tolerance"]
     # tolerance_figure_names() order (JSON objects come back sorted by key).
-    names = ["sensitivity_v_per_dps", "null_v", "bandwidth_hz", "f_mid_hz", "range_min_dps", "range_max_dps"]
+    names = ["sensitivity_mv_per_dps", "null_v", "bandwidth_hz", "f_mid_hz", "range_min_dps", "range_max_dps"]
     assert sorted(names) == sorted(t["linear_std"].keys()), t["linear_std"]
-    scale = {n: (1e3 if n in ("sensitivity_v_per_dps", "null_v") else 1.0) for n in names}
+    scale = {n: (1e3 if n == "null_v" else 1.0) for n in names}
     contrib = t["contributions"]
     assert len(contrib) >= 5, contrib
     s = section("tolerance")

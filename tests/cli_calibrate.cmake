@@ -17,7 +17,7 @@ gyrochain_cli_test(calibrate.design_null 0 "\\(from design\\)" ARGS calibrate ${
 foreach(key "\"readings\": 5" "\"null_source\": \"option\"" "\"sensitivity_mv_per_dps\": 12\\.50" "\"slope_dps_per_v\": 79\\.94"
             "\"mean_sensitivity_mv_per_dps\": 12\\.4915" "\"mean_slope_dps_per_v\": 80\\.05" "\"slope_ci95\": \\["
             "\"intercept_ci95\": \\[" "\"slope_stderr_dps_per_v\": [0-9]" "\"intercept_stderr_dps\": [0-9]"
-            "\"r2\": 0\\.99994" "\"residual_rms_dps\"" "\"sensitivity_v_per_dps\": 0\\.0125" "\"offset_v\": 2\\.49"
+            "\"r2\": 0\\.99994" "\"residual_rms_dps\"" "\"sensitivity_mv_per_dps\": 12\\.5" "\"offset_v\": 2\\.49"
             "\"group_max_percent\": [0-9]" "\"mean_max_percent\": 0\\.2" "\"fit_max_percent\": 0\\.26"
             "\"nonlinearity_percent_fs\"" "\"asymmetry_percent\": null" "\"rejected\": \\[\\]" "\"std_v\": null")
   string(REGEX REPLACE "[^a-z0-9_]+" "_" tag "${key}")

@@ -44,7 +44,7 @@ gyrochain_cli_test(rnull.margin_big 2 "--margin: must be below half" ARGS rnull 
 gyrochain_cli_test(rnull.measured_bad 2 "--null-measured: " ARGS rnull ${d150} --null-target 2.4 --null-measured 7)
 
 # range: REXT 330k, full scale, calibration file, keys.
-gyrochain_cli_test(range.sensitivity 0 "\"sensitivity_v_per_dps\": 0\\.008088" ARGS range ${d150} --rext 330k --json)
+gyrochain_cli_test(range.sensitivity 0 "\"sensitivity_mv_per_dps\": 8\\.088" ARGS range ${d150} --rext 330k --json)
 gyrochain_cli_test(range.cout_restore 0 "\"cout_restore_e12_f\": 3\\.3e-08" ARGS range ${d150} --rext 330k --json)
 gyrochain_cli_test(range.retrim 0 "\"rnull_retrim_to\": \"supply\"" ARGS range designs/adxrs150_asymmetric.json --rext 330k --json)
 gyrochain_cli_test(range.full_scale 0 "\"rext_ohm\": 267000" ARGS range ${d150} --full-scale 300 --json)
@@ -56,7 +56,7 @@ gyrochain_cli_test(range.refuse_full_scale 2 "--full-scale: 100000 deg/s needs R
 gyrochain_cli_test(range.force 0 "REXT +324 ohm" ARGS range ${d150} --full-scale 1e5 --force)
 gyrochain_cli_test(range.refuse_rext 2 "--rext: 40 kohm gives ROUT' = 32.73 kohm, below .*the smallest REXT is 60 kohm" ARGS range ${d150} --rext 40k)
 foreach(key rext_ohm rout_eff_ohm range_min_dps range_max_dps f_out_hz bandwidth_hz noise_rms_dps cout_restore_f
-            null_v rnull_retrim_ohm predicted_calibration sensitivity_mv_per_dps slope_dps_per_v intercept_dps)
+            null_untrimmed_v null_retrimmed_v rnull_retrim_ohm predicted_calibration sensitivity_mv_per_dps slope_dps_per_v intercept_dps)
   gyrochain_cli_test(range.key_${key} 0 "\"${key}\":" ARGS range ${d150} --rext 330k --json)
 endforeach()
 gyrochain_cli_test(range.rext_zero 2 "--rext: must be > 0 ohm" ARGS range ${d150} --rext 0)
@@ -83,7 +83,7 @@ foreach(entry ${bad_designer_cal})
 endforeach()
 
 # tolerance: keys, yield, bad options.
-foreach(key sensitivity_v_per_dps null_v bandwidth_hz f_mid_hz range_min_dps range_max_dps nominal mean std p01 p50
+foreach(key sensitivity_mv_per_dps null_v bandwidth_hz f_mid_hz range_min_dps range_max_dps nominal mean std p01 p50
             p99 min max worst_low worst_high yield_percent)
   gyrochain_cli_test(tolerance.key_${key} 0 "\"${key}\":" ARGS tolerance ${d150} --trials 2000 --spec bandwidth_hz=35:45 --json)
 endforeach()

@@ -7,7 +7,7 @@ foreach(design ${GYROCHAIN_SHIPPED_DESIGNS})
   get_filename_component(stem ${design} NAME_WE)
   gyrochain_cli_test(info.${stem} 0 "^sensitivity +[0-9.]+ mV/\\(deg/s\\)" ARGS info ${design})
   gyrochain_cli_test(info_json.${stem} 0 "\"bandwidth_hz\": [0-9.]+" ARGS info ${design} --json)
-  gyrochain_cli_test(response.${stem} 0 "^frequency_hz,gain_v_per_dps,magnitude_db,phase_deg,group_delay_s$"
+  gyrochain_cli_test(response.${stem} 0 "^frequency_hz,gain_mv_per_dps,magnitude_db,phase_deg,group_delay_s$"
     ARGS response ${design} --from 0.1 --to 10k --points 41 --csv)
   gyrochain_cli_test(response_json.${stem} 0 "\"points\": \\["
     ARGS response ${design} --from 1 --to 1k --points 4 --json)

@@ -7,7 +7,7 @@ set(dadc designs/adxrs150_adc.json)
 
 # --set: the change reaches the figures; 27 nF instead of 22 nF lowers f_out to 32.75 Hz.
 gyrochain_cli_test(set.info_cout 0 "\"f_out_hz\": 32\\.74" ARGS info ${d150} --set cout=27n --json)
-gyrochain_cli_test(set.info_rext 0 "\"sensitivity_v_per_dps\": 0\\.0074664" ARGS info ${d150} --set rext=267k --json)
+gyrochain_cli_test(set.info_rext 0 "\"sensitivity_mv_per_dps\": 7\\.4664" ARGS info ${d150} --set rext=267k --json)
 gyrochain_cli_test(set.info_rnull 0 "\"rnull_ohm\": 1200000" ARGS info ${d150} --set rnull=1.2M --set rnull.to=supply --json)
 gyrochain_cli_test(set.stage 0 "RAA rateout aa 12000" ARGS spice ${dadc} --set RAA=12k)
 gyrochain_cli_test(set.adc_bits 0 "\"bits\": 16" ARGS info ${dadc} --set adc.bits=16 --json)

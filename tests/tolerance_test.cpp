@@ -8,6 +8,7 @@
 #include "gyrochain/netlist.hpp"
 #include "gyrochain/tolerance.hpp"
 #include "gyrochain/transfer.hpp"
+#include "gyrochain/units.hpp"
 
 using namespace gyrochain;
 
@@ -95,7 +96,7 @@ TEST_CASE("tolerance: closed form and netlist paths agree trial by trial", "[tol
     // Nominal: the same figures as summarize().
     const auto nom = tolerance_figures(d, std::vector<double>(k, 0.0), true);
     const ChainSummary s = summarize(d);
-    CHECK(nom[0] == Approx(s.sensitivity_v_per_dps).epsilon(1e-12));
+    CHECK(nom[0] == Approx(to_mv_per_dps(s.sensitivity_v_per_dps)).epsilon(1e-12));
     CHECK(nom[2] == Approx(s.bandwidth_hz).epsilon(1e-9));
     CHECK(nom[4] == Approx(s.range_min_dps).epsilon(1e-9));
   }
@@ -129,23 +130,23 @@ TEST_CASE("tolerance: corners, statistics and yield on the ADXRS150", "[toleranc
   ToleranceOptions o;
   o.trials = 200000;
   o.seed = 3;
-  // sensitivity uniform in 12.5 mV +/-10 %: half the trials within +/-5 %.
-  o.specs = {{0, 0.0125 * 0.95, 0.0125 * 1.05}, {1, 2.2, 2.8}};
+  // sensitivity uniform in 12.5 mV/(deg/s) +/-10 % (the figure is in mV/(deg/s)): half the trials within +/-5 %.
+  o.specs = {{0, 12.5 * 0.95, 12.5 * 1.05}, {1, 2.2, 2.8}};
   const ToleranceResult r = run_tolerance(d, o);
   CHECK(r.method == "closed_form");
   CHECK(r.corner_method == "all_corners");
   CHECK(r.corners == 128);
   const auto& s = r.figures[0];
-  CHECK(s.nominal == Approx(0.0125));
-  CHECK(s.worst_low == Approx(0.0125 * 0.9).epsilon(1e-12));
-  CHECK(s.worst_high == Approx(0.0125 * 1.1).epsilon(1e-12));
+  CHECK(s.nominal == Approx(12.5));
+  CHECK(s.worst_low == Approx(12.5 * 0.9).epsilon(1e-12));
+  CHECK(s.worst_high == Approx(12.5 * 1.1).epsilon(1e-12));
   CHECK(s.min >= s.worst_low);
   CHECK(s.max <= s.worst_high);
-  CHECK(std::fabs(s.mean - 0.0125) < 4.0 * s.std / std::sqrt(200000.0));
-  CHECK(s.std == Approx(0.0125 * 0.1 / std::sqrt(3.0)).epsilon(0.01));  // uniform: hw/sqrt(3)
-  CHECK(s.p50 == Approx(0.0125).epsilon(0.002));
-  CHECK(s.p01 == Approx(0.0125 * (1.0 - 0.098)).epsilon(0.002));
-  CHECK(s.p99 == Approx(0.0125 * (1.0 + 0.098)).epsilon(0.002));
+  CHECK(std::fabs(s.mean - 12.5) < 4.0 * s.std / std::sqrt(200000.0));
+  CHECK(s.std == Approx(12.5 * 0.1 / std::sqrt(3.0)).epsilon(0.01));  // uniform: hw/sqrt(3)
+  CHECK(s.p50 == Approx(12.5).epsilon(0.002));
+  CHECK(s.p01 == Approx(12.5 * (1.0 - 0.098)).epsilon(0.002));
+  CHECK(s.p99 == Approx(12.5 * (1.0 + 0.098)).epsilon(0.002));
   CHECK(r.figures[1].worst_low == Approx(2.2).epsilon(1e-12));
   CHECK(r.figures[1].worst_high == Approx(2.8).epsilon(1e-12));
   REQUIRE(r.yield_percent);
@@ -163,7 +164,7 @@ TEST_CASE("tolerance: the netlist path on a design with stages", "[tolerance]") 
   CHECK(r.parameters.size() == 11);
   CHECK(r.corners == 2048);
   const ChainSummary s = summarize(d);
-  CHECK(r.figures[0].nominal == Approx(s.sensitivity_v_per_dps).epsilon(1e-9));
+  CHECK(r.figures[0].nominal == Approx(to_mv_per_dps(s.sensitivity_v_per_dps)).epsilon(1e-9));
   CHECK(r.figures[2].nominal == Approx(s.bandwidth_hz).epsilon(1e-9));
   CHECK(r.figures[2].worst_low < r.figures[2].p01);
   CHECK(r.figures[2].worst_high > r.figures[2].p99);
@@ -182,6 +183,10 @@ TEST_CASE("tolerance: bad options", "[tolerance]") {
   CHECK_THROWS_AS(run_tolerance(d, o), InputError);
   CHECK_THROWS_AS(tolerance_figure_index("gain"), InputError);
   CHECK(tolerance_figure_index("bandwidth_hz") == 2);
+  CHECK(tolerance_figure_index("sensitivity_mv_per_dps") == 0);
+  // The old name of the sensitivity figure (in V/(deg/s)) is refused, naming the new one.
+  CHECK_THROWS_WITH(tolerance_figure_index("sensitivity_v_per_dps"),
+                    Catch::Contains("sensitivity_mv_per_dps, in mV/(deg/s)"));
 }
 
 TEST_CASE("tolerance: keep_values returns every trial, in trial order, whatever the thread count", "[tolerance]") {
@@ -319,7 +324,7 @@ TEST_CASE("tolerance: normal draws have sigma = tolerance / k (Eq. 7.16)", "[tol
   o.distribution = Distribution{DistributionKind::normal, 3.0};
   const ToleranceResult r = run_tolerance(d, o);
   CHECK(r.distribution == "normal");
-  CHECK(r.figures[0].std == Approx(0.0125 * 0.10 / 3.0).epsilon(0.01));
+  CHECK(r.figures[0].std == Approx(12.5 * 0.10 / 3.0).epsilon(0.01));
   CHECK(r.figures[1].std == Approx(0.3 / 3.0).epsilon(0.01));
   // The tails pass the tolerance: about 0.27 % of the trials lie beyond 3 sigma.
   CHECK(r.figures[1].max > 2.8);
@@ -351,7 +356,7 @@ TEST_CASE("tolerance: the design's distributions, per quantity and with \"*\"", 
   CHECK(a.figures[1].mean == b.figures[1].mean);
   CHECK(a.figures[1].std == b.figures[1].std);
   // S0 at k = 2: sigma = 10 % / 2.
-  CHECK(b.figures[0].std == Approx(0.0125 * 0.05).epsilon(0.03));
+  CHECK(b.figures[0].std == Approx(12.5 * 0.05).epsilon(0.03));
   // The run's own --dist replaces the file's laws.
   o.distribution = Distribution{};
   CHECK(run_tolerance(mixed, o).figures[0].std == a.figures[0].std);
@@ -373,7 +378,8 @@ TEST_CASE("tolerance: each part's contribution to the spread (Eq. 7.17)", "[tole
     FAIL("no contribution for " << name);
     return ToleranceContribution{};
   };
-  const double s0 = 0.0125, rout = 180e3, rext = 330e3, h = 0.01, s = 1.0 / std::sqrt(3.0);
+  // s0 in mV/(deg/s), the unit of the sensitivity figure.
+  const double s0 = 12.5, rout = 180e3, rext = 330e3, h = 0.01, s = 1.0 / std::sqrt(3.0);
   const double sens = s0 * rext / (rout + rext), kk = rext / (rout + rext);
   // ROUT alone: the secant over +/- s of Eq. 7.17, exactly, and the analytic dS/dROUT * sigma.
   const double secant = s0 * rext / 2.0 * (1.0 / (rout * (1 + s * h) + rext) - 1.0 / (rout * (1 - s * h) + rext));

@@ -19,11 +19,13 @@ namespace gyrochain {
 enum class ToleranceFigure { sensitivity, null, bandwidth, f_mid, range_min, range_max };
 constexpr std::size_t tolerance_figure_count = 6;
 
-/// JSON names of the figures: sensitivity_v_per_dps, null_v, bandwidth_hz, f_mid_hz,
-/// range_min_dps, range_max_dps.
+/// JSON names of the figures, which also give their units: sensitivity_mv_per_dps (the
+/// sensitivity figure is in mV/(deg/s), the unit of every sensitivity the commands print), null_v,
+/// bandwidth_hz, f_mid_hz, range_min_dps, range_max_dps.
 const std::array<const char*, tolerance_figure_count>& tolerance_figure_names();
 
-/// Index of a figure from its name. @throws InputError (no context) listing the names.
+/// Index of a figure from its name. @throws InputError (no context) listing the names; for the
+/// old name sensitivity_v_per_dps, naming sensitivity_mv_per_dps.
 std::size_t tolerance_figure_index(const std::string& name);
 
 /// An acceptance window on one figure (units of the figure); either side may be infinite.

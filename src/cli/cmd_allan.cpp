@@ -15,6 +15,7 @@
 #include "gyrochain/noise.hpp"
 #include "gyrochain/rate_conversion.hpp"
 #include "gyrochain/transfer.hpp"
+#include "gyrochain/units.hpp"
 
 namespace gyrochain::cli {
 
@@ -178,7 +179,8 @@ nlohmann::json conversion_json(const RateConversion& c, const AllanOptions& o) {
   j["offset_dps"] = c.offset_dps;
   j["design"] = o.design.empty() ? nlohmann::json() : nlohmann::json(o.design);
   j["calibration"] = o.calibration.empty() ? nlohmann::json() : nlohmann::json(o.calibration);
-  j["sensitivity_v_per_dps"] = nullable(c.sensitivity_v_per_dps);
+  j["sensitivity_mv_per_dps"] =
+      c.sensitivity_v_per_dps ? nlohmann::json(to_mv_per_dps(*c.sensitivity_v_per_dps)) : nlohmann::json(nullptr);
   j["null_v"] = nullable(c.null_v);
   j["slope_dps_per_v"] = nullable(c.slope_dps_per_v);
   j["intercept_dps"] = nullable(c.intercept_dps);

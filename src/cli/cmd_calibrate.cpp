@@ -15,6 +15,7 @@
 #include "gyrochain/step.hpp"
 #include "gyrochain/temp_calibration.hpp"
 #include "gyrochain/transfer.hpp"
+#include "gyrochain/units.hpp"
 
 namespace gyrochain::cli {
 
@@ -137,14 +138,15 @@ std::string temperature_table(const TempCalibration& t) {
 }
 
 nlohmann::json temperature_json(const TempCalibration& t, const std::string& source) {
-  auto coefficients = [](const std::vector<TempCoefficient>& c) {
+  // `scale` turns the fit's unit into the printed one (V to mV for the sensitivity).
+  auto coefficients = [](const std::vector<TempCoefficient>& c, double scale) {
     nlohmann::json j = nlohmann::json::array();
     for (const TempCoefficient& k : c)
     {
       nlohmann::json e;
-      e["value"] = k.value;
-      e["stderr"] = k.stderr_value;
-      e["ci95"] = std::vector<double>{k.ci95[0], k.ci95[1]};
+      e["value"] = k.value * scale;
+      e["stderr"] = k.stderr_value * scale;
+      e["ci95"] = std::vector<double>{k.ci95[0] * scale, k.ci95[1] * scale};
       j.push_back(e);
     }
     return j;
@@ -158,10 +160,10 @@ nlohmann::json temperature_json(const TempCalibration& t, const std::string& sou
   j["temperature_min_c"] = t.temperature_min_c;
   j["temperature_max_c"] = t.temperature_max_c;
   j["equation"] =
-      "dT = T - reference_c; null_v(T) = sum null_v[k] dT^k; sensitivity_v_per_dps(T) = "
-      "sum sensitivity_v_per_dps[k] dT^k; rate_dps = (V - null_v(T)) / sensitivity_v_per_dps(T)";
-  j["null_v"] = coefficients(t.null_v);
-  j["sensitivity_v_per_dps"] = coefficients(t.sensitivity_v_per_dps);
+      "dT = T - reference_c; null_v(T) = sum null_v[k] dT^k; sensitivity_mv_per_dps(T) = "
+      "sum sensitivity_mv_per_dps[k] dT^k; rate_dps = 1000 (V - null_v(T)) / sensitivity_mv_per_dps(T)";
+  j["null_v"] = coefficients(t.null_v, 1.0);
+  j["sensitivity_mv_per_dps"] = coefficients(t.sensitivity_v_per_dps, to_mv_per_dps(1.0));
   j["residual_rms_before_v"] = t.residual_rms_before_v;
   j["residual_rms_before_dps"] = t.residual_rms_before_dps;
   j["residual_rms_after_v"] = t.residual_rms_after_v;

@@ -27,6 +27,7 @@
 #include "gyrochain/report.hpp"
 #include "json_out.hpp"
 #include "report_sections.hpp"
+#include "gyrochain/units.hpp"
 
 namespace gyrochain::cli {
 
@@ -174,8 +175,8 @@ struct Output {
 
 void write_response(Output& out, const Design& d, const Report& r) {
   const ChainSummary& s = r.summary;
-  Csv c("frequency_hz,gain_v_per_dps,magnitude_db,phase_deg,group_delay_s");
-  for (const auto& p : r.response.sweep) c.row({p.frequency_hz, p.gain_v_per_dps, p.magnitude_db, p.phase_deg, p.group_delay_s});
+  Csv c("frequency_hz,gain_mv_per_dps,magnitude_db,phase_deg,group_delay_s");
+  for (const auto& p : r.response.sweep) c.row({p.frequency_hz, to_mv_per_dps(p.gain_v_per_dps), p.magnitude_db, p.phase_deg, p.group_delay_s});
   write_text(out.dir / "bode.csv", c.text());
   std::string gp = gp_header("bode", 900, 640);
   gp += "set logscale x\nset format x '10^{%L}'\nset multiplot layout 2,1\n";
@@ -208,10 +209,10 @@ json response_json(const Report& r) {
   json resp;
   resp["bandwidth_hz"] = r.summary.bandwidth_hz;
   resp["poles_hz"] = r.summary.poles_hz;
-  resp["dc_gain_v_per_dps"] = r.summary.sensitivity_v_per_dps;
+  resp["dc_gain_mv_per_dps"] = to_mv_per_dps(r.summary.sensitivity_v_per_dps);
   json at = json::array();
   for (const auto& p : r.response.spot)
-    at.push_back({{"frequency_hz", p.frequency_hz}, {"gain_v_per_dps", p.gain_v_per_dps}, {"phase_deg", p.phase_deg},
+    at.push_back({{"frequency_hz", p.frequency_hz}, {"gain_mv_per_dps", to_mv_per_dps(p.gain_v_per_dps)}, {"phase_deg", p.phase_deg},
                   {"group_delay_s", p.group_delay_s}});
   resp["points"] = at;
   return resp;
@@ -356,7 +357,7 @@ void write_tolerance(Output& out, const Report& r) {
   std::string g = gp_header("tolerance_histograms", 1000, 640);
   g += "set multiplot layout 2,3 title 'Monte Carlo: " + std::to_string(tr.trials) + " trials, seed " +
        std::to_string(tr.seed) + "'\nset style fill solid 0.6\nunset key\nset ylabel 'trials'\n";
-  const char* labels[] = {"sensitivity (V/(°/s))", "null (V)", "bandwidth (Hz)", "f_{mid} (Hz)",
+  const char* labels[] = {"sensitivity (mV/(°/s))", "null (V)", "bandwidth (Hz)", "f_{mid} (Hz)",
                           "range min (°/s)", "range max (°/s)"};
   for (std::size_t f = 0; f < tolerance_figure_count; ++f)
     g += fmt::format("set xlabel '{}'\nset xtics rotate by 30 right\nplot 'tolerance_histograms.csv' using {}:{} with boxes lc rgb '#1f77b4'\n",

@@ -14,6 +14,7 @@
 #include "gyrochain/error.hpp"
 #include "../numfmt.hpp"
 #include "gyrochain/transfer.hpp"
+#include "gyrochain/units.hpp"
 
 namespace gyrochain::cli {
 
@@ -36,7 +37,7 @@ struct ResponseOptions {
 constexpr std::size_t csv_block = 1024;
 constexpr std::size_t csv_row_room = 5 * (shortest_max_chars + 1);
 
-constexpr std::string_view csv_header = "frequency_hz,gain_v_per_dps,magnitude_db,phase_deg,group_delay_s\n";
+constexpr std::string_view csv_header = "frequency_hz,gain_mv_per_dps,magnitude_db,phase_deg,group_delay_s\n";
 
 struct CsvStream {
   std::unique_ptr<char[]> buffer = std::make_unique_for_overwrite<char[]>(csv_header.size() + csv_block * csv_row_room);
@@ -55,7 +56,7 @@ void write_csv_block(void* context, const ResponsePoint* pts, std::size_t count)
     const auto& pt = pts[i];
     p = write_shortest(p, pt.frequency_hz);
     *p++ = ',';
-    p = write_shortest(p, pt.gain_v_per_dps);
+    p = write_shortest(p, to_mv_per_dps(pt.gain_v_per_dps));
     *p++ = ',';
     p = write_shortest(p, pt.magnitude_db);
     *p++ = ',';

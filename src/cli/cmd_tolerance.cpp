@@ -187,7 +187,7 @@ void setup_tolerance(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--threads", opt->threads, "Worker threads (0 = all cores)")->capture_default_str();
   sub->add_option("--spec", opt->specs,
-                  "Acceptance window NAME=LO:HI on a figure (sensitivity_v_per_dps, null_v, bandwidth_hz, f_mid_hz, "
+                  "Acceptance window NAME=LO:HI on a figure (sensitivity_mv_per_dps, null_v, bandwidth_hz, f_mid_hz, "
                   "range_min_dps, range_max_dps); LO or HI may be empty; repeatable")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);

@@ -87,12 +87,13 @@ std::string requirements_html(const Requirements& req, const RequirementsCheck& 
 
 namespace {
 
-// The figures in the units the report prints them in: V/(°/s) and V as mV.
+// The figures in the units the report prints them in: the null in mV (the sensitivity is in
+// mV/(°/s) already, tolerance_figure_names).
 struct FigureUnit {
   const char* label;
   double scale;
 };
-constexpr std::array<FigureUnit, tolerance_figure_count> figure_units{{{"sensitivity (mV/(°/s))", 1e3},
+constexpr std::array<FigureUnit, tolerance_figure_count> figure_units{{{"sensitivity (mV/(°/s))", 1.0},
                                                                        {"null (mV)", 1e3},
                                                                        {"bandwidth (Hz)", 1.0},
                                                                        {"f_mid (Hz)", 1.0},

@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "json_out.hpp"
+#include "gyrochain/units.hpp"
 
 namespace gyrochain::present {
 
@@ -26,7 +27,7 @@ nlohmann::json response_json(const Design& d, const std::vector<ResponsePoint>& 
   nlohmann::json arr = nlohmann::json::array();
   for (const auto& p : pts)
     arr.push_back({{"frequency_hz", p.frequency_hz},
-                   {"gain_v_per_dps", p.gain_v_per_dps},
+                   {"gain_mv_per_dps", to_mv_per_dps(p.gain_v_per_dps)},
                    {"magnitude_db", p.magnitude_db},
                    {"phase_deg", p.phase_deg},
                    {"group_delay_s", p.group_delay_s}});

@@ -2,6 +2,7 @@
 // REXT for a range (with the predicted calibration).
 #include "json_out.hpp"
 #include "rated_json.hpp"
+#include "gyrochain/units.hpp"
 
 namespace gyrochain::present {
 
@@ -40,7 +41,7 @@ nlohmann::json rnull_json(const Design& d, const RnullDesign& r) {
                          {"fits", r.fits},
                          {"rext_needed_ohm", nullable(r.rext_needed_ohm)},
                          {"rout_eff_ohm", r.rout_eff_ohm},
-                         {"sensitivity_v_per_dps", r.sensitivity_v_per_dps},
+                         {"sensitivity_mv_per_dps", to_mv_per_dps(r.sensitivity_v_per_dps)},
                          {"warnings", r.warnings}});
 }
 
@@ -51,7 +52,7 @@ nlohmann::json range_json(const Design& d, const RangeRequest& q, const RangeDes
                        {"sensitivity_mv_per_dps", pc.sensitivity_mv_per_dps},
                        {"slope_dps_per_v", pc.slope_dps_per_v},
                        {"intercept_dps", pc.intercept_dps},
-                       {"null_v", pc.null_v},
+                       {"null_retrimmed_v", pc.null_v},
                        {"null_untrimmed_v", pc.null_untrimmed_v},
                        {"slope_stderr_dps_per_v", nullable(pc.slope_stderr_dps_per_v)},
                        {"band",
@@ -67,7 +68,7 @@ nlohmann::json range_json(const Design& d, const RangeRequest& q, const RangeDes
                          {"rext_exact_ohm", nullable(r.rext_exact_ohm)},
                          {"rout_eff_ohm", r.rout_eff_ohm},
                          {"range_multiplier", r.range_multiplier},
-                         {"sensitivity_v_per_dps", r.sensitivity_v_per_dps},
+                         {"sensitivity_mv_per_dps", to_mv_per_dps(r.sensitivity_v_per_dps)},
                          {"range_min_dps", r.range_min_dps},
                          {"range_max_dps", r.range_max_dps},
                          {"range_retrimmed_min_dps", r.range_retrimmed_min_dps},
@@ -78,7 +79,7 @@ nlohmann::json range_json(const Design& d, const RangeRequest& q, const RangeDes
                          {"cout_restore_f", r.cout_restore_f},
                          {"cout_restore_e12_f", r.cout_restore_e12_f},
                          {"cout_restore_e12_bandwidth_hz", r.cout_restore_e12_bandwidth_hz},
-                         {"null_v", r.null_v},
+                         {"null_untrimmed_v", r.null_v},
                          {"rnull_retrim_ohm", nullable(r.rnull_retrim_ohm)},
                          {"rnull_retrim_to",
                           r.rnull_retrim_to ? nlohmann::json(to_string(*r.rnull_retrim_to)) : nlohmann::json(nullptr)},

@@ -3,6 +3,7 @@
 #include "rated_json.hpp"
 
 #include "gyrochain/error.hpp"
+#include "gyrochain/units.hpp"
 
 namespace gyrochain::present {
 
@@ -62,7 +63,7 @@ nlohmann::json info_json(const Design& d, const ChainSummary& s) {
       {"rnull_to", d.rnull ? nlohmann::json(to_string(d.rnull_to)) : nlohmann::json(nullptr)},
   };
   j["part"] = {
-      {"sensitivity_nominal_v_per_dps", d.part.sensitivity_v_per_dps},
+      {"sensitivity_nominal_mv_per_dps", to_mv_per_dps(d.part.sensitivity_v_per_dps)},
       {"null_unadjusted_v", d.part.null_v},
       {"vref_v", d.part.vref_v},
       {"supply_v", d.part.supply_v},
@@ -75,8 +76,7 @@ nlohmann::json info_json(const Design& d, const ChainSummary& s) {
       {"ratiometric", d.part.ratiometric},
   };
   j["vratio_v"] = rated_opt_json(d.vratio_v);
-  j["sensitivity_v_per_dps"] = s.sensitivity_v_per_dps;
-  j["sensitivity_mv_per_dps"] = s.sensitivity_v_per_dps * 1e3;
+  j["sensitivity_mv_per_dps"] = to_mv_per_dps(s.sensitivity_v_per_dps);
   j["null_v"] = s.null_v;
   j["rout_eff_ohm"] = s.rout_eff_ohm;
   j["f_mid_hz"] = s.f_mid_hz;
@@ -87,7 +87,7 @@ nlohmann::json info_json(const Design& d, const ChainSummary& s) {
   j["range_max_dps"] = s.range_max_dps;
   j["range_limit_min"] = limit_json(s.range.limit_min);
   j["range_limit_max"] = limit_json(s.range.limit_max);
-  j["reference_gain_v_per_dps"] = s.gain_reference.gain_v_per_dps;  // Eq. 2.7a
+  j["reference_gain_mv_per_dps"] = to_mv_per_dps(s.gain_reference.gain_v_per_dps);  // Eq. 2.7a
   j["reference_frequency_hz"] = s.gain_reference.frequency_hz;       // 0: the DC gain
   j["rated_range"] = rated_json(rated_range(d, s.range));            // Eq. 1.16
   j["self_test"] = self_test_json(d.part, s.sensitivity_v_per_dps);  // Eq. 1.14

@@ -135,7 +135,6 @@ function renderSummary(j) {
   row(tb, 'part', 'model', j.model, j.model);
   row(tb, 'output node', 'output_node', j.output_node, j.output_node);
   row(tb, 'sensitivity', 'sensitivity_mv_per_dps', j.sensitivity_mv_per_dps, num(j.sensitivity_mv_per_dps, 'mV/(°/s)', 6));
-  row(tb, 'sensitivity (V)', 'sensitivity_v_per_dps', j.sensitivity_v_per_dps, num(j.sensitivity_v_per_dps, 'V/(°/s)', 6));
   row(tb, 'null', 'null_v', j.null_v, num(j.null_v, 'V', 6));
   row(tb, `range min (node ${j.output_node})`, 'range_min_dps', j.range_min_dps, num(j.range_min_dps, DPS, 5));
   row(tb, `range max (node ${j.output_node})`, 'range_max_dps', j.range_max_dps, num(j.range_max_dps, DPS, 5));
@@ -270,7 +269,7 @@ function renderPanels() {
   panelCall('#range-result', '--full-scale', 'range', () => call('range', t, o, $('#range-fs').value), (box, r) => kv(box, 'range', [
     ['REXT (E96)', 'rext_ohm', r.rext_ohm, eng(r.rext_ohm, 'Ω', 4)],
     ['REXT exact', 'rext_exact_ohm', r.rext_exact_ohm, r.rext_exact_ohm === null ? '—' : eng(r.rext_exact_ohm, 'Ω', 6)],
-    ['sensitivity', 'sensitivity_v_per_dps', r.sensitivity_v_per_dps, num(r.sensitivity_v_per_dps * 1e3, 'mV/(°/s)', 6)],
+    ['sensitivity', 'sensitivity_mv_per_dps', r.sensitivity_mv_per_dps, num(r.sensitivity_mv_per_dps, 'mV/(°/s)', 6)],
     [`range min (${r.output_node})`, 'range_min_dps', r.range_min_dps, num(r.range_min_dps, DPS)],
     [`range max (${r.output_node})`, 'range_max_dps', r.range_max_dps, num(r.range_max_dps, DPS)],
     ['bandwidth', 'bandwidth_hz', r.bandwidth_hz, eng(r.bandwidth_hz, 'Hz')],
@@ -380,10 +379,10 @@ function exportSpice() {
   download((state.design.name || 'design') + '.cir', r.deck, 'text/plain');
 }
 function exportCsv() {
-  let csv = 'frequency_hz,gain_v_per_dps,magnitude_db,phase_deg,group_delay_s\n';
+  let csv = 'frequency_hz,gain_mv_per_dps,magnitude_db,phase_deg,group_delay_s\n';
   const c = curves.response, resp = call('response', text(), state.origin, c.lo, c.hi, c.points);
   if (resp.error) return showError(resp);
-  for (const p of resp.points) csv += [p.frequency_hz, p.gain_v_per_dps, p.magnitude_db, p.phase_deg, p.group_delay_s].join(',') + '\n';
+  for (const p of resp.points) csv += [p.frequency_hz, p.gain_mv_per_dps, p.magnitude_db, p.phase_deg, p.group_delay_s].join(',') + '\n';
   csv += '\ntime_s,output_v\n';
   for (let i = 0; i < curves.step.time_s.length; i++) csv += curves.step.time_s[i] + ',' + curves.step.output_v[i] + '\n';
   download((state.design.name || 'design') + '_curves.csv', csv, 'text/csv');

@@ -46,10 +46,11 @@ function diff(a, b, at = '') {
     if (a === b) return '';
     const rel = Math.abs(a - b) / Math.max(Math.abs(a), Math.abs(b));
     // Far above the poles the gain and the group delay fall as 1/f^n while their rounding stays
-    // that of the low-frequency values (1e-2 V/(deg/s), ms): absolute floors of 1e-15 (gain) and
-    // 1e-12 (delay: at -200 dB, in the ADC design's 5-pole chain) of those.
-    // (1e-8 dB and 1e-9 deg for the magnitude and phase: the gain is 1e-10 at -200 dB.)
-    const floor = { group_delay_s: 1e-15, gain_v_per_dps: 1e-17, magnitude_db: 1e-8, phase_deg: 1e-9 }[at.split('/').pop()] || 0;
+    // that of the low-frequency values (12.5 mV/(deg/s), ms): absolute floors of about 1e-15 of
+    // those (1e-14 mV/(deg/s), the old 1e-17 V/(deg/s)) and 1e-12 (delay: at -200 dB, in the ADC
+    // design's 5-pole chain). (1e-8 dB and 1e-9 deg for the magnitude and phase: the gain is
+    // 1e-10 at -200 dB.)
+    const floor = { group_delay_s: 1e-15, gain_mv_per_dps: 1e-14, magnitude_db: 1e-8, phase_deg: 1e-9 }[at.split('/').pop()] || 0;
     if (!(rel <= 1e-11 || Math.abs(a - b) <= floor)) return `${at}: ${a} vs ${b} (${rel.toExponential(1)} relative)`;
     inexact++;
     if (rel > worst.rel) worst = { rel, at: currentWhat + ' ' + at };
