@@ -143,16 +143,28 @@ double fast_bandwidth_hz(const StateSpace& ss) {
     pm[static_cast<std::size_t>(i)] = std::abs(lam(i)) / two_pi;
   }
   const double dterm = ss.d(0, 1);
+  // r/(jw - p) as r·conj(jw - p)/|jw - p|^2 in real arithmetic, and |H| as sqrt(re^2 + im^2):
+  // the library's complex division (__divdc3, with its inf/NaN cases) and hypot were most of a
+  // 10^4-trial yield run (scripts/bench, `design`). No pole sits on the axis (a stable chain).
   auto h = [&](double f) {
-    const cd s(0.0, two_pi * f);
-    cd sum = dterm;
-    for (std::size_t i = 0; i < res.size(); ++i) sum += res[i] / (s - pol[i]);
-    return std::abs(sum);
+    const double w = two_pi * f;
+    double re = dterm, im = 0.0;
+    for (std::size_t i = 0; i < res.size(); ++i) {
+      const double dr = -pol[i].real(), di = w - pol[i].imag();
+      const double inv = 1.0 / (dr * dr + di * di);
+      re += (res[i].real() * dr + res[i].imag() * di) * inv;
+      im += (res[i].imag() * dr - res[i].real() * di) * inv;
+    }
+    return std::sqrt(re * re + im * im);
   };
   std::sort(pm.begin(), pm.end());
+  // The search compares |H| with |H(0)|/sqrt(2), so the modal form must hold to 1e-10 of the DC
+  // gain, not of |H| itself: at a far pole (an op-amp's GBW, 1 MHz) |H| is 1e-17 of the DC gain
+  // and the sum's rounding there, far below the -3 dB level, is no error in the bandwidth.
+  const double dc = std::abs(tf.response(0.0));
   for (double f : {0.0, pm.front(), pm.back()}) {
-    const double direct = std::abs(tf.response(f));
-    if (!(std::fabs(h(f) - direct) <= 1e-10 * direct + 1e-300)) return tf.bandwidth_hz();
+    const double direct = f == 0.0 ? dc : std::abs(tf.response(f));
+    if (!(std::fabs(h(f) - direct) <= 1e-10 * std::max(direct, dc) + 1e-300)) return tf.bandwidth_hz();
   }
   const auto [lo, hi] = detail::bandwidth_search_limits(pm);
   if (const auto f = detail::minus_3db_hz(lo, hi, h)) return *f;
