@@ -31,7 +31,7 @@ elif cmd == "range":
     close(info["rext_ohm"], calc["rext_ohm"], "rext_ohm", 0)
     close(info["cout_f"], calc["cout_restore_e12_f"], "cout_f", 0)
     close(info["bandwidth_hz"], calc["cout_restore_e12_bandwidth_hz"], "bandwidth_hz")
-    close(info["sensitivity_v_per_dps"], calc["sensitivity_v_per_dps"], "sensitivity_v_per_dps")
+    close(info["sensitivity_mv_per_dps"], calc["sensitivity_mv_per_dps"], "sensitivity_mv_per_dps")
     if calc["rnull_retrim_e96_ohm"] is not None:
         close(info["rnull_ohm"], calc["rnull_retrim_e96_ohm"], "rnull_ohm", 0)
         assert info["rnull_to"] == calc["rnull_retrim_to"]
