@@ -143,16 +143,28 @@ double fast_bandwidth_hz(const StateSpace& ss) {
     pm[static_cast<std::size_t>(i)] = std::abs(lam(i)) / two_pi;
   }
   const double dterm = ss.d(0, 1);
+  // r/(jw - p) as r·conj(jw - p)/|jw - p|^2 in real arithmetic, and |H| as sqrt(re^2 + im^2):
+  // the library's complex division (__divdc3, with its inf/NaN cases) and hypot were most of a
+  // 10^4-trial yield run (scripts/bench, `design`). No pole sits on the axis (a stable chain).
   auto h = [&](double f) {
-    const cd s(0.0, two_pi * f);
-    cd sum = dterm;
-    for (std::size_t i = 0; i < res.size(); ++i) sum += res[i] / (s - pol[i]);
-    return std::abs(sum);
+    const double w = two_pi * f;
+    double re = dterm, im = 0.0;
+    for (std::size_t i = 0; i < res.size(); ++i) {
+      const double dr = -pol[i].real(), di = w - pol[i].imag();
+      const double inv = 1.0 / (dr * dr + di * di);
+      re += (res[i].real() * dr + res[i].imag() * di) * inv;
+      im += (res[i].imag() * dr - res[i].real() * di) * inv;
+    }
+    return std::sqrt(re * re + im * im);
   };
   std::sort(pm.begin(), pm.end());
+  // The search compares |H| with |H(0)|/sqrt(2), so the modal form must hold to 1e-10 of the DC
+  // gain, not of |H| itself: at a far pole (an op-amp's GBW, 1 MHz) |H| is 1e-17 of the DC gain
+  // and the sum's rounding there, far below the -3 dB level, is no error in the bandwidth.
+  const double dc = std::abs(tf.response(0.0));
   for (double f : {0.0, pm.front(), pm.back()}) {
-    const double direct = std::abs(tf.response(f));
-    if (!(std::fabs(h(f) - direct) <= 1e-10 * direct + 1e-300)) return tf.bandwidth_hz();
+    const double direct = f == 0.0 ? dc : std::abs(tf.response(f));
+    if (!(std::fabs(h(f) - direct) <= 1e-10 * std::max(direct, dc) + 1e-300)) return tf.bandwidth_hz();
   }
   const auto [lo, hi] = detail::bandwidth_search_limits(pm);
   if (const auto f = detail::minus_3db_hz(lo, hi, h)) return *f;
@@ -230,7 +242,7 @@ class Evaluator {
     // The closed form serves designs whose only limited node is RATEOUT (Eq. 7.15): its swing
     // and, when the design has an ADC there, the ADC span (Eq. 8.2).
     const RateSpan range = node_rate_span(f.null_v, f.sensitivity_v_per_dps, limited_[0].lo_v, limited_[0].hi_v);
-    return {f.sensitivity_v_per_dps, f.null_v, f.bandwidth_hz, f.f_mid_hz, range.min_dps, range.max_dps};
+    return {to_mv_per_dps(f.sensitivity_v_per_dps), f.null_v, f.bandwidth_hz, f.f_mid_hz, range.min_dps, range.max_dps};
   }
 
   Figures netlist(const double* x) {
@@ -259,7 +271,7 @@ class Evaluator {
     const StateSpace ss = chain_state_space(work_, more_outputs_);
     const Eigen::VectorXd y0 = dc_output(ss, 0.0), y1 = dc_output(ss, 1.0);
     Figures out;
-    out[0] = y1(0) - y0(0);
+    out[0] = to_mv_per_dps(y1(0) - y0(0));
     out[1] = y0(0);
     out[2] = fast_bandwidth_hz(ss);
     out[3] = f_mid_hz(p.rsen1.value, p.rsen2.value, work_.cmid.value);  // Eq. 1.5
@@ -544,7 +556,7 @@ Corners per_figure_extremes(Evaluator& ev, const Figures& nominal) {
 
 const std::array<const char*, tolerance_figure_count>& tolerance_figure_names() {
   static const std::array<const char*, tolerance_figure_count> names = {
-      "sensitivity_v_per_dps", "null_v", "bandwidth_hz", "f_mid_hz", "range_min_dps", "range_max_dps"};
+      "sensitivity_mv_per_dps", "null_v", "bandwidth_hz", "f_mid_hz", "range_min_dps", "range_max_dps"};
   return names;
 }
 
@@ -552,6 +564,10 @@ std::size_t tolerance_figure_index(const std::string& name) {
   const auto& n = tolerance_figure_names();
   for (std::size_t i = 0; i < n.size(); ++i)
     if (name == n[i]) return i;
+  // Every sensitivity a command prints or takes is in mV/(deg/s) (docs/file-formats.md).
+  if (name == "sensitivity_v_per_dps")
+    throw InputError("unknown figure \"sensitivity_v_per_dps\": the sensitivity figure is sensitivity_mv_per_dps, "
+                     "in mV/(deg/s)");
   std::string list;
   for (const char* s : n) list += (list.empty() ? "" : ", ") + std::string(s);
   throw InputError("unknown figure \"" + name + "\" (allowed: " + list + ")");
