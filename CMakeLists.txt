@@ -99,7 +99,7 @@ file(GLOB GYROCHAIN_PRESENT_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/
 add_library(gyrochain_present STATIC ${GYROCHAIN_PRESENT_SOURCES})
 target_include_directories(gyrochain_present PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 target_link_libraries(gyrochain_present PUBLIC gyrochain::core nlohmann_json::nlohmann_json
-  PRIVATE gyrochain_warnings)
+  PRIVATE ${GYROCHAIN_FMT} gyrochain_warnings)
 target_compile_definitions(gyrochain_present PRIVATE JSON_DIAGNOSTICS=1)
 # GCC 12 reports -Warray-bounds inside nlohmann's set_parents (JSON_DIAGNOSTICS) once these small
 # builders inline it (as in src/cli/cmd_report.cpp): a false positive, off for this library.

@@ -13,6 +13,7 @@
 #include "gyrochain/synthesis.hpp"
 #include "gyrochain/units.hpp"
 #include "json_out.hpp"
+#include "present/requests.hpp"
 
 namespace gyrochain::cli {
 
@@ -26,25 +27,6 @@ struct DesignOptions {
 
 std::string percent_text(double tolerance) {
   return tolerance > 0.0 ? fmt::format("{:g} %", tolerance * 100.0) : std::string("-");
-}
-
-nlohmann::json synthesis_json(const Requirements& req, const Synthesis& s, const std::vector<BomLine>& bom,
-                              const std::string& out) {
-  nlohmann::json choices = nlohmann::json::array();
-  for (const auto& c : s.choices) choices.push_back({{"part", c.part}, {"choice", c.choice}, {"reason", c.reason}});
-  std::vector<std::string> warnings = s.warnings;
-  warnings.insert(warnings.end(), s.check.warnings.begin(), s.check.warnings.end());
-  return {{"requirements_file", req.file},
-          {"design", s.design.name},
-          {"output_node", s.design.output},
-          {"opamp", {{"open_loop_gain", 1e5}, {"gbw_hz", 1e6}}},
-          {"design_file", out.empty() ? nlohmann::json(nullptr) : nlohmann::json(out)},
-          {"choices", choices},
-          {"requirements", present::requirements_rows_json(s.check)},
-          {"yield", present::yield_json(req, s.check)},
-          {"pass", s.check.pass},
-          {"bill_of_materials", present::bom_json(bom)},
-          {"warnings", warnings}};
 }
 
 std::string synthesis_text(const Requirements& req, const Synthesis& s, const std::vector<BomLine>& bom,
@@ -76,15 +58,9 @@ std::string synthesis_text(const Requirements& req, const Synthesis& s, const st
 void run_design(const DesignOptions& o) {
   if (!o.out.empty()) check_output_path(o.out);
   const Requirements req = load_requirements(o.requirements);
-  const Synthesis s = synthesize_design(req);
-  if (!s.check.pass) {
-    // The best design found still misses a requirement: say which, by how much, and write nothing.
-    std::string failed;
-    for (const auto& r : s.check.rows)
-      if (!r.pass)
-        failed += fmt::format("{}{} {:.6g} (limit {:.6g})", failed.empty() ? "" : ", ", r.key, r.achieved, r.target);
-    throw InputError(fmt::format("{}: no design meets every requirement; the best found misses {}", req.file, failed));
-  }
+  // The best design found may still miss a requirement: run_design says which, by how much, and
+  // nothing is written.
+  const Synthesis s = present::run_design(req);
   const std::vector<BomLine> bom = bill_of_materials(s.design);
   if (!o.out.empty()) write_output(o.out, design_json(s.design));
   if (o.json) {

@@ -1,11 +1,11 @@
 // `gyrochain simulate DESIGN`: time simulation driven by a rate profile; trace, readings, summary.
-#include <charconv>
 #include <memory>
 
 #include <fmt/core.h>
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "present/requests.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/profile.hpp"
 #include "gyrochain/simulate.hpp"
@@ -102,14 +102,7 @@ void run_simulate(const SimulateOptions& o) {
     so.sample_rate_hz = option_value("--fs", o.fs, Unit::hertz);
     if (!(so.sample_rate_hz > 0.0)) throw InputError("--fs: must be > 0 Hz, got \"" + o.fs + "\"");
   }
-  {
-    // Digits only: CLI11 would wrap "-1" to 2^64 - 1.
-    const char* b = o.seed.data();
-    const char* e = b + o.seed.size();
-    const auto res = std::from_chars(b, e, so.seed);
-    if (o.seed.empty() || o.seed[0] == '-' || o.seed[0] == '+' || res.ec != std::errc() || res.ptr != e)
-      throw InputError("--seed: must be an integer in [0, 18446744073709551615], got \"" + o.seed + "\"");
-  }
+  so.seed = present::seed_arg(o.seed);
   so.self_test_column = with_flag_names({{"self_test_column", "--self-test-column"}},
                                          [&] { return parse_spread_column(o.self_test_column); });
   if (o.no_noise) so.effects.disable_random();

@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "json_out.hpp"
+#include "present/requests.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/tolerance.hpp"
 
@@ -20,7 +21,7 @@ struct ToleranceCliOptions {
   std::string design;
   std::vector<std::string> sets;  // --set NAME=VALUE
   std::string trials = "10000";
-  std::uint64_t seed = 1;
+  std::string seed = "1";
   unsigned threads = 0;
   std::vector<std::string> specs;
   bool netlist = false;
@@ -66,37 +67,6 @@ std::string varied_text(const std::vector<ToleranceParameter>& ps) {
   return all_uniform ? varied + " (uniform)" : varied;
 }
 
-long long parse_trials(const std::string& text) {
-  double v = 0.0;
-  try {
-    v = parse_value(text, Unit::none);
-  } catch (const InputError&) {
-    throw InputError("--trials: must be a positive integer, got \"" + text + "\"");
-  }
-  if (!(v >= 1.0) || v != std::floor(v))
-    throw InputError(fmt::format("--trials: must be an integer in [1, {}], got {}", max_tolerance_trials, text));
-  if (v > static_cast<double>(max_tolerance_trials))
-    throw InputError(fmt::format("--trials: at most {}, got {}", max_tolerance_trials, text));
-  return static_cast<long long>(v);
-}
-
-ToleranceSpec parse_spec(const std::string& text) {
-  const auto eq = text.find('=');
-  if (eq == std::string::npos) throw InputError("--spec: expected NAME=LO:HI, got \"" + text + "\"");
-  ToleranceSpec s;
-  try {
-    s.figure = tolerance_figure_index(text.substr(0, eq));
-  } catch (const InputError& e) {
-    throw InputError(std::string("--spec: ") + e.what());
-  }
-  const auto parts = split_colon("--spec", text.substr(eq + 1), 2);
-  if (parts[0].empty() && parts[1].empty()) throw InputError("--spec: give LO, HI or both in \"" + text + "\"");
-  if (!parts[0].empty()) s.lo = option_value("--spec", parts[0], Unit::none);
-  if (!parts[1].empty()) s.hi = option_value("--spec", parts[1], Unit::none);
-  if (!(s.lo < s.hi)) throw InputError("--spec: LO must be below HI in \"" + text + "\"");
-  return s;
-}
-
 // Eq. 7.17: each quantity's share of each figure's variance, and the linear std beside the trials'.
 std::string contributions_text(const ToleranceResult& r) {
   if (r.contributions.empty()) return "";
@@ -122,12 +92,12 @@ std::string contributions_text(const ToleranceResult& r) {
 
 void run_tolerance_cli(const ToleranceCliOptions& o) {
   ToleranceOptions t;
-  t.trials = parse_trials(o.trials);
-  t.seed = o.seed;
+  t.trials = present::tolerance_trials_arg(o.trials);
+  t.seed = present::seed_arg(o.seed);
   if (o.threads > 256) throw InputError("--threads: must be <= 256, got " + std::to_string(o.threads));
   t.threads = o.threads;
   t.force_netlist = o.netlist;
-  for (const auto& s : o.specs) t.specs.push_back(parse_spec(s));
+  for (const auto& s : o.specs) t.specs.push_back(present::tolerance_spec_arg(s));
   t.distribution = parse_distribution(o.dist, o.k);
   t.trim_null = o.trim_null;
   if (o.trim_series == "exact") t.trim_series.reset();

@@ -17,6 +17,7 @@
 #include "gyrochain/eseries.hpp"
 #include "gyrochain/requirements.hpp"
 #include "gyrochain/step.hpp"
+#include "gyrochain/synthesis.hpp"
 #include "gyrochain/tolerance.hpp"
 #include "gyrochain/transfer.hpp"
 
@@ -71,5 +72,10 @@ nlohmann::json requirements_json(const Requirements& req, const RequirementsChec
 
 /// The bill of materials (`gyrochain design --json`'s and report.json's "bill_of_materials").
 nlohmann::json bom_json(const std::vector<BomLine>& bom);
+
+/// `gyrochain design --json`: the synthesis of `req` (choices, requirements table, yield, BOM,
+/// warnings); `design_file` is the --out path, null when empty.
+nlohmann::json synthesis_json(const Requirements& req, const Synthesis& synthesis, const std::vector<BomLine>& bom,
+                              const std::string& design_file);
 
 }  // namespace gyrochain::present

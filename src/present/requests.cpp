@@ -1,5 +1,11 @@
-// The checked arguments and flag-named runs of cout, rnull and range (see requests.hpp).
+// The checked arguments and flag-named runs of cout, rnull, range, tolerance and design (see
+// requests.hpp).
 #include "present/requests.hpp"
+
+#include <charconv>
+#include <cmath>
+
+#include <fmt/core.h>
 
 #include "gyrochain/error.hpp"
 
@@ -96,6 +102,60 @@ RangeDesign run_range(const Design& design, const RangeRequest& q) {
     throw InputError((q.full_scale_dps ? "--full-scale: " : "--rext: ") + std::string(e.what()));
   }
   return r;
+}
+
+std::uint64_t seed_arg(const std::string& text) {
+  std::uint64_t seed = 0;
+  const char* b = text.data();
+  const char* e = b + text.size();
+  const auto res = std::from_chars(b, e, seed);
+  if (text.empty() || text[0] == '-' || text[0] == '+' || res.ec != std::errc() || res.ptr != e)
+    throw InputError("--seed: must be an integer in [0, 18446744073709551615], got \"" + text + "\"");
+  return seed;
+}
+
+long long tolerance_trials_arg(const std::string& text) {
+  double v = 0.0;
+  try {
+    v = parse_value(text, Unit::none);
+  } catch (const InputError&) {
+    throw InputError("--trials: must be a positive integer, got \"" + text + "\"");
+  }
+  if (!(v >= 1.0) || v != std::floor(v))
+    throw InputError(fmt::format("--trials: must be an integer in [1, {}], got {}", max_tolerance_trials, text));
+  if (v > static_cast<double>(max_tolerance_trials))
+    throw InputError(fmt::format("--trials: at most {}, got {}", max_tolerance_trials, text));
+  return static_cast<long long>(v);
+}
+
+ToleranceSpec tolerance_spec_arg(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos) throw InputError("--spec: expected NAME=LO:HI, got \"" + text + "\"");
+  ToleranceSpec s;
+  try {
+    s.figure = tolerance_figure_index(text.substr(0, eq));
+  } catch (const InputError& e) {
+    throw InputError(std::string("--spec: ") + e.what());
+  }
+  const auto parts = split_colon("--spec", text.substr(eq + 1), 2);
+  if (parts[0].empty() && parts[1].empty()) throw InputError("--spec: give LO, HI or both in \"" + text + "\"");
+  if (!parts[0].empty()) s.lo = flag_value("--spec", parts[0], Unit::none);
+  if (!parts[1].empty()) s.hi = flag_value("--spec", parts[1], Unit::none);
+  if (!(s.lo < s.hi)) throw InputError("--spec: LO must be below HI in \"" + text + "\"");
+  return s;
+}
+
+Synthesis run_design(const Requirements& req) {
+  Synthesis s = synthesize_design(req);
+  if (!s.check.pass) {
+    // The best design found still misses a requirement: say which and by how much.
+    std::string failed;
+    for (const auto& r : s.check.rows)
+      if (!r.pass)
+        failed += fmt::format("{}{} {:.6g} (limit {:.6g})", failed.empty() ? "" : ", ", r.key, r.achieved, r.target);
+    throw InputError(fmt::format("{}: no design meets every requirement; the best found misses {}", req.file, failed));
+  }
+  return s;
 }
 
 }  // namespace gyrochain::present

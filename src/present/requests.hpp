@@ -1,15 +1,20 @@
-// The arguments of cout, rnull --range and range as the user types them, checked once, and the
-// calculator runs whose errors name the flag: shared by the CLI (src/cli/cmd_cout.cpp,
-// cmd_rnull.cpp, cmd_range.cpp) and the page (src/web/bindings.cpp), so both give the same
-// message for the same input (the rated-range warning, Eq. 1.16, is the library's).
+// The arguments of cout, rnull --range, range and tolerance as the user types them, checked once,
+// and the calculator runs whose errors name the flag or the file: shared by the CLI
+// (src/cli/cmd_cout.cpp, cmd_rnull.cpp, cmd_range.cpp, cmd_tolerance.cpp, cmd_design.cpp) and
+// the page (src/web/bindings.cpp), so both give the same message for the same input (the
+// rated-range warning, Eq. 1.16, is the library's).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "gyrochain/design.hpp"
 #include "gyrochain/designer.hpp"
 #include "gyrochain/eseries.hpp"
+#include "gyrochain/requirements.hpp"
+#include "gyrochain/synthesis.hpp"
+#include "gyrochain/tolerance.hpp"
 #include "gyrochain/units.hpp"
 
 namespace gyrochain::present {
@@ -45,5 +50,20 @@ void range_full_scale_arg(RangeRequest& q, const std::string& text);
 
 /// design_range with its refusals named by --rext or --full-scale.
 RangeDesign run_range(const Design& design, const RangeRequest& q);
+
+/// `--seed N` of simulate and tolerance: digits only, in [0, 2^64 - 1] (CLI11 would wrap "-1").
+/// @throws InputError "--seed: must be an integer in [0, 18446744073709551615], got ...".
+std::uint64_t seed_arg(const std::string& text);
+
+/// `tolerance --trials N`: an integer in [1, max_tolerance_trials]. @throws InputError "--trials: ...".
+long long tolerance_trials_arg(const std::string& text);
+
+/// `tolerance --spec NAME=LO:HI` (LO or HI may be empty, not both). @throws InputError "--spec: ...".
+ToleranceSpec tolerance_spec_arg(const std::string& text);
+
+/// `gyrochain design`'s synthesis: synthesize_design, refusing a best design that still misses
+/// a requirement. @throws InputError "FILE: no design meets every requirement; the best found
+/// misses KEY ACHIEVED (limit TARGET), ..." (and synthesize_design's own refusals).
+Synthesis run_design(const Requirements& req);
 
 }  // namespace gyrochain::present

@@ -1,4 +1,5 @@
-// The design-review JSON shared by `gyrochain design --json` and `gyrochain report`'s report.json.
+// The design-review JSON shared by `gyrochain design --json` (the CLI and the page's `design`)
+// and `gyrochain report`'s report.json.
 #include "json_out.hpp"
 
 namespace gyrochain::present {
@@ -31,6 +32,25 @@ nlohmann::json bom_json(const std::vector<BomLine>& bom) {
     lines.push_back({{"ref", b.ref}, {"kind", b.kind}, {"value", b.value}, {"value_text", b.value_text},
                      {"tolerance_percent", b.tolerance * 100.0}, {"series", b.series}, {"role", b.role}});
   return lines;
+}
+
+nlohmann::json synthesis_json(const Requirements& req, const Synthesis& s, const std::vector<BomLine>& bom,
+                              const std::string& design_file) {
+  nlohmann::json choices = nlohmann::json::array();
+  for (const auto& c : s.choices) choices.push_back({{"part", c.part}, {"choice", c.choice}, {"reason", c.reason}});
+  std::vector<std::string> warnings = s.warnings;
+  warnings.insert(warnings.end(), s.check.warnings.begin(), s.check.warnings.end());
+  return {{"requirements_file", req.file},
+          {"design", s.design.name},
+          {"output_node", s.design.output},
+          {"opamp", {{"open_loop_gain", 1e5}, {"gbw_hz", 1e6}}},
+          {"design_file", design_file.empty() ? nlohmann::json(nullptr) : nlohmann::json(design_file)},
+          {"choices", choices},
+          {"requirements", requirements_rows_json(s.check)},
+          {"yield", yield_json(req, s.check)},
+          {"pass", s.check.pass},
+          {"bill_of_materials", bom_json(bom)},
+          {"warnings", warnings}};
 }
 
 }  // namespace gyrochain::present

@@ -15,10 +15,17 @@ target_compile_definitions(gyrochain_web PRIVATE JSON_DIAGNOSTICS=1)
 # design named NAME.json (its parts/ folder is ./parts).
 file(GLOB GYROCHAIN_WEB_DESIGNS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/designs/*.json)
 file(GLOB GYROCHAIN_WEB_PARTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/designs/parts/*.json)
+file(GLOB GYROCHAIN_WEB_REQUIREMENTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/designs/requirements/*.json)
 set(embed "")
 foreach(f ${GYROCHAIN_WEB_DESIGNS})
   get_filename_component(n ${f} NAME)
   list(APPEND embed "SHELL:--embed-file ${f}@/designs/${n}")
+endforeach()
+# The shipped requirements files at designs/requirements/NAME.json: their "part" is found in
+# designs/parts, as the CLI finds it from the source tree.
+foreach(f ${GYROCHAIN_WEB_REQUIREMENTS})
+  get_filename_component(n ${f} NAME)
+  list(APPEND embed "SHELL:--embed-file ${f}@/designs/requirements/${n}")
 endforeach()
 foreach(f ${GYROCHAIN_WEB_PARTS})
   get_filename_component(n ${f} NAME)
@@ -29,7 +36,7 @@ target_link_options(gyrochain_web PRIVATE --bind -fexceptions ${embed}
   -sENVIRONMENT=web,node -sFILESYSTEM=1)
 set_target_properties(gyrochain_web PROPERTIES OUTPUT_NAME gyrochain SUFFIX ".js"
   RUNTIME_OUTPUT_DIRECTORY "${GYROCHAIN_WEB_OUT}"
-  LINK_DEPENDS "${GYROCHAIN_WEB_DESIGNS};${GYROCHAIN_WEB_PARTS}")
+  LINK_DEPENDS "${GYROCHAIN_WEB_DESIGNS};${GYROCHAIN_WEB_PARTS};${GYROCHAIN_WEB_REQUIREMENTS}")
 set(page_files "")
 foreach(f index.html page.js page.css)
   add_custom_command(OUTPUT "${GYROCHAIN_WEB_OUT}/${f}"

@@ -5,7 +5,8 @@
 // the exception: they return a JavaScript object of Float64Arrays (or the same error object),
 // since printing and parsing 500 JSON objects per keystroke was the recompute's largest cost
 // (docs/performance.md "The page"). The shipped designs and parts are embedded
-// in the module's file system at build time (/designs, /designs/parts, /parts).
+// in the module's file system at build time (/designs, /designs/parts, /parts), and the shipped
+// requirements files (/designs/requirements).
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -23,6 +24,9 @@
 #include "gyrochain/design.hpp"
 #include "gyrochain/readings.hpp"
 #include "gyrochain/error.hpp"
+#include "gyrochain/histogram.hpp"
+#include "gyrochain/requirements.hpp"
+#include "gyrochain/bom.hpp"
 #include "gyrochain/spice.hpp"
 #include "gyrochain/units.hpp"
 #include "gyrochain/version.hpp"
@@ -200,47 +204,44 @@ std::string rnull_for(const std::string& text, const std::string& origin, const 
   });
 }
 
-// range --full-scale FS, with the CLI's defaults (--series E96, --rext-tolerance 1 %).
-std::string range_for(const std::string& text, const std::string& origin, const std::string& full_scale) {
-  return answer(origin, [&] {
-    RangeRequest q;
-    present::range_full_scale_arg(q, full_scale);
-    const Design& d = design_of(text, origin);
-    return with_no_design_written(present::range_json(d, q, present::run_range(d, q)));
-  });
+// The user's text at `origin` (a relative path without "..") in the module's file system while f
+// runs, so that the CLI's file readers (readings CSV, calibration file) read it and every message
+// is the CLI's; the file is removed afterwards, whatever f does.
+template <class F>
+auto with_file(const std::string& origin, const std::string& text, const char* what, F&& f) {
+  namespace fs = std::filesystem;
+  const fs::path file(origin);
+  if (origin.empty() || file.is_absolute() || origin.find("..") != std::string::npos)
+    throw InputError(origin + ": the " + what + "'s name must be a relative path without \"..\"");
+  // Never over a shipped design, part or requirements file of the module's file system.
+  if (fs::exists(file)) throw InputError(origin + ": the " + what + "'s name is that of a shipped file; rename it");
+  if (file.has_parent_path()) fs::create_directories(file.parent_path());
+  {
+    std::ofstream out(file, std::ios::binary);
+    out << text;
+  }
+  try {
+    auto r = f();
+    fs::remove(file);
+    return r;
+  } catch (...) {
+    fs::remove(file);
+    throw;
+  }
 }
 
 // calibrate --json READINGS [--design DESIGN] [--null V]: the readings' CSV text, named `origin`
-// as the CLI names the file, is written to the module's file system at that (relative) path and
-// read by the CLI's reader, so every message is the CLI's. An empty design_text or null_text is
-// the flag left out.
+// as the CLI names the file, read by the CLI's reader (with_file). An empty design_text or
+// null_text is the flag left out.
 std::string calibrate_for(const std::string& csv_text, const std::string& origin, const std::string& design_text,
                           const std::string& design_origin, const std::string& null_text) {
   return answer(origin, [&] {
-    namespace fs = std::filesystem;
-    const fs::path file(origin);
-    if (origin.empty() || file.is_absolute() || origin.find("..") != std::string::npos)
-      throw InputError(origin + ": the readings' name must be a relative path without \"..\"");
-    if (file.has_parent_path()) fs::create_directories(file.parent_path());
-    {
-      std::ofstream out(file, std::ios::binary);
-      out << csv_text;
-    }
     CalibrationOptions opts;
     if (!null_text.empty()) opts.null_v = present::flag_value("--null", null_text, Unit::volt);
     // As the CLI: the design is read before the readings; their null is the design's summary's.
     std::optional<double> design_null_v;
     if (!design_text.empty()) design_null_v = summarize(design_of(design_text, design_origin)).null_v;
-    const Readings readings = [&] {
-      try {
-        Readings r = read_readings_csv(origin);
-        fs::remove(file);
-        return r;
-      } catch (...) {
-        fs::remove(file);
-        throw;
-      }
-    }();
+    const Readings readings = with_file(origin, csv_text, "readings", [&] { return read_readings_csv(origin); });
     opts.design_null_v = design_null_v;
     try {
       return nlohmann::json::parse(calibration_file_json(calibrate(readings, opts)));
@@ -251,14 +252,65 @@ std::string calibrate_for(const std::string& csv_text, const std::string& origin
   });
 }
 
-std::string tolerance(const std::string& text, const std::string& origin, int trials, double seed) {
+// range --full-scale FS [--calibration CAL], with the CLI's defaults (--series E96,
+// --rext-tolerance 1 %). The calibration file's text (calibrate --out's JSON, or the page's own
+// calibrate() answer), named cal_origin, is read by the CLI's reader; an empty text is the flag
+// left out.
+std::string range_for(const std::string& text, const std::string& origin, const std::string& full_scale,
+                      const std::string& cal_text, const std::string& cal_origin) {
+  return answer(origin, [&] {
+    RangeRequest q;
+    present::range_full_scale_arg(q, full_scale);
+    const Design& d = design_of(text, origin);
+    if (!cal_text.empty())
+      q.calibration = with_file(cal_origin, cal_text, "calibration", [&] { return load_calibration_summary(cal_origin); });
+    return with_no_design_written(present::range_json(d, q, present::run_range(d, q)));
+  });
+}
+
+// The page's histograms: 40 bins (as the report's) over each figure's trials.
+constexpr int tolerance_histogram_bins = 40;
+
+// tolerance --json --trials N --seed S [--spec NAME=LO:HI ...] on one thread (without the CLI's
+// elapsed_s), plus "histograms": each figure's trials in 40 equal bins from its min to its max
+// ({lo, width, centre, counts}, gyrochain/histogram.hpp). specs_json is a JSON array of the
+// --spec texts. The arguments are checked as the CLI's flags (src/present/requests.hpp).
+std::string tolerance(const std::string& text, const std::string& origin, const std::string& trials,
+                      const std::string& seed, const std::string& specs_json) {
   return answer(origin, [&] {
     ToleranceOptions t;
-    t.trials = trials;
-    t.seed = static_cast<std::uint64_t>(seed);
+    t.trials = present::tolerance_trials_arg(trials);
+    t.seed = present::seed_arg(seed);
+    for (const auto& spec : nlohmann::json::parse(specs_json.empty() ? "[]" : specs_json))
+      t.specs.push_back(present::tolerance_spec_arg(spec.get<std::string>()));
     t.threads = 1;  // the page has no workers
+    t.keep_values = true;
     const Design& d = design_of(text, origin);
-    return present::tolerance_json(d, t, run_tolerance(d, t));
+    ToleranceResult r = run_tolerance(d, t);
+    nlohmann::json j = present::tolerance_json(d, t, r);
+    nlohmann::json h = nlohmann::json::object();
+    const auto& names = tolerance_figure_names();
+    for (std::size_t f = 0; f < tolerance_figure_count; ++f) {
+      const Histogram g = histogram(r.values[f], tolerance_histogram_bins);
+      h[names[f]] = {{"lo", g.lo}, {"width", g.width}, {"centre", g.centre}, {"counts", g.counts}};
+    }
+    j["histograms"] = h;
+    return j;
+  });
+}
+
+// gyrochain design --json REQUIREMENTS (the requirements' JSON text, named `origin`: a shipped
+// file is "designs/requirements/NAME.json", whose "part" is found in designs/parts as the CLI
+// finds it), plus "design_json": the designed design's exact file (design --out's), which the
+// page loads into its inputs. A best design that misses a requirement is refused with the
+// CLI's message (present::run_design).
+std::string design_for(const std::string& text, const std::string& origin) {
+  return answer(origin, [&] {
+    const Requirements req = parse_requirements(text, origin);
+    const Synthesis s = present::run_design(req);
+    nlohmann::json j = present::synthesis_json(req, s, bill_of_materials(s.design), "");
+    j["design_json"] = design_json(s.design);
+    return j;
   });
 }
 
@@ -293,6 +345,10 @@ std::string designs() {
   return answer("", [] { return folder_json("/designs"); });
 }
 
+std::string requirements() {
+  return answer("", [] { return folder_json("/designs/requirements"); });
+}
+
 std::string version() { return gyrochain::version; }
 
 }  // namespace
@@ -311,6 +367,8 @@ EMSCRIPTEN_BINDINGS(gyrochain) {
   emscripten::function("range", &range_for);
   emscripten::function("calibrate", &calibrate_for);
   emscripten::function("tolerance", &tolerance);
+  emscripten::function("design", &design_for);
+  emscripten::function("requirements", &requirements);
   emscripten::function("spice", &spice);
   emscripten::function("designFile", &design_file);
   emscripten::function("parts", &parts);

@@ -118,6 +118,13 @@ function cell(key, value, shown) {
   td.textContent = shown;
   return td;
 }
+function valueSpan(key, value, shown) {
+  const e = document.createElement('span');
+  e.dataset.key = key;
+  e.dataset.value = typeof value === 'string' ? value : JSON.stringify(value);
+  e.textContent = shown;
+  return e;
+}
 function row(tbody, label, key, value, shown) {
   const tr = document.createElement('tr');
   const th = document.createElement('td');
@@ -266,7 +273,18 @@ function renderPanels() {
     ['range max', 'range_max_dps', r.range_max_dps, num(r.range_max_dps, DPS)],
     ['fits', 'fits', r.fits, r.fits ? 'yes' : 'no'],
     ['REXT needed', 'rext_needed_ohm', r.rext_needed_ohm, r.rext_needed_ohm === null ? '—' : eng(r.rext_needed_ohm, 'Ω', 3)]]));
-  panelCall('#range-result', '--full-scale', 'range', () => call('range', t, o, $('#range-fs').value), (box, r) => kv(box, 'range', [
+  const cal = calibrationInput(t, o);
+  const rr = cal.error ? null : call('range', t, o, $('#range-fs').value, cal.text, cal.origin);
+  // A message about the calibration (the file's name starts it) shows under its field, any
+  // other under --full-scale.
+  const calErr = cal.error ? cal : (rr.error && cal.origin && rr.error.startsWith(cal.origin + ': ') ? rr : null);
+  $('.err[data-for="--calibration"]').textContent = calErr ? calErr.error : '';
+  $('.err[data-for="--full-scale"]').textContent = rr && rr.error && !calErr ? rr.error : '';
+  $('#range-result').classList.toggle('stale', !rr || !!rr.error);
+  $('#range-cal-result').classList.toggle('stale', !rr || !!rr.error);
+  if (!rr || rr.error) return;
+  const r = rr;
+  kv($('#range-result'), 'range', [
     ['REXT (E96)', 'rext_ohm', r.rext_ohm, eng(r.rext_ohm, 'Ω', 4)],
     ['REXT exact', 'rext_exact_ohm', r.rext_exact_ohm, r.rext_exact_ohm === null ? '—' : eng(r.rext_exact_ohm, 'Ω', 6)],
     ['sensitivity', 'sensitivity_mv_per_dps', r.sensitivity_mv_per_dps, num(r.sensitivity_mv_per_dps, 'mV/(°/s)', 6)],
@@ -274,7 +292,38 @@ function renderPanels() {
     [`range max (${r.output_node})`, 'range_max_dps', r.range_max_dps, num(r.range_max_dps, DPS)],
     ['bandwidth', 'bandwidth_hz', r.bandwidth_hz, eng(r.bandwidth_hz, 'Hz')],
     ['COUT to restore (E12)', 'cout_restore_e12_f', r.cout_restore_e12_f, eng(r.cout_restore_e12_f, 'F', 3)],
-    ['RNULL re-trim', 'rnull_retrim_ohm', r.rnull_retrim_ohm, r.rnull_retrim_ohm === null ? 'none needed' : eng(r.rnull_retrim_ohm, 'Ω', 5) + ' to ' + r.rnull_retrim_to]]));
+    ['RNULL re-trim', 'rnull_retrim_ohm', r.rnull_retrim_ohm, r.rnull_retrim_ohm === null ? 'none needed' : eng(r.rnull_retrim_ohm, 'Ω', 5) + ' to ' + r.rnull_retrim_to]]);
+  // The predicted calibration of the new range (range --json's predicted_calibration): scaled
+  // from the measured calibration when one is given, else from the design.
+  const pc = r.predicted_calibration, P = 'predicted_calibration.';
+  $('#range-cal-source').textContent = pc.file ? `(from ${pc.source}, ${pc.file})` : `(from ${pc.source})`;
+  kv($('#range-cal-result'), 'range', [
+    ['source', P + 'source', pc.source, pc.source],
+    ["k′ sensitivity", P + 'sensitivity_mv_per_dps', pc.sensitivity_mv_per_dps, num(pc.sensitivity_mv_per_dps, 'mV/(°/s)', 6)],
+    ["  band low", P + 'band.sensitivity_low_mv_per_dps', pc.band.sensitivity_low_mv_per_dps, num(pc.band.sensitivity_low_mv_per_dps, 'mV/(°/s)', 6)],
+    ["  band high", P + 'band.sensitivity_high_mv_per_dps', pc.band.sensitivity_high_mv_per_dps, num(pc.band.sensitivity_high_mv_per_dps, 'mV/(°/s)', 6)],
+    ["a′ slope", P + 'slope_dps_per_v', pc.slope_dps_per_v, num(pc.slope_dps_per_v, '(°/s)/V', 6)],
+    ["b′ intercept", P + 'intercept_dps', pc.intercept_dps, num(pc.intercept_dps, DPS, 6)],
+    ['null after re-trim', P + 'null_retrimmed_v', pc.null_retrimmed_v, num(pc.null_retrimmed_v, 'V', 6)],
+    ['null without re-trim', P + 'null_untrimmed_v', pc.null_untrimmed_v, num(pc.null_untrimmed_v, 'V', 6)],
+    ['slope std error', P + 'slope_stderr_dps_per_v', pc.slope_stderr_dps_per_v,
+     pc.slope_stderr_dps_per_v === null ? '—' : num(pc.slope_stderr_dps_per_v, '(°/s)/V', 3)]]);
+}
+
+// ---- the measured calibration of the range panel --------------------------------------------
+// The calibration range --calibration reads: the text in #range-cal (pasted, or an uploaded
+// file's), a calibration JSON (`calibrate --out`) as it is, or a readings CSV fitted here by
+// calibrate() with the page's design (`calibrate READINGS --design`) into that JSON. Returns
+// {text, origin} ('' for none) or the fit's error object.
+let calName = '';
+function calibrationInput(t, o) {
+  const raw = $('#range-cal').value;
+  if (raw.trim() === '') return { text: '', origin: '' };
+  if (raw.trim().startsWith('{')) return { text: raw, origin: calName || 'calibration.json' };
+  const csvName = calName || 'readings.csv';
+  const fit = call('calibrate', raw, csvName, t, o, '');
+  if (fit.error) return fit;
+  return { text: JSON.stringify(fit), origin: csvName.replace(/\.[^./]*$/, '') + '_calibration.json' };
 }
 
 // ---- recompute ------------------------------------------------------------------------------
@@ -309,6 +358,7 @@ function tryDesign(design, origin) {
   $('#results').classList.remove('stale');
   G.lastError = null;
   state = { origin, design };
+  $('#tol-result').classList.toggle('stale', tolFor !== null && tolFor !== t);
   $('#summary').dataset.command = 'info';
   const tsum = performance.now();
   renderSummary(info);
@@ -359,6 +409,193 @@ function load(design, origin) {
   if (!tryDesign(design, origin)) state = { origin, design };
 }
 
+// ---- tolerance Monte Carlo ------------------------------------------------------------------
+// Runs on its button only (10^4 trials of a design with stages take seconds in the page), on the
+// page's design; the result is marked stale when the design changes afterwards.
+const TOL_FIGURES = [['bandwidth_hz', 'bandwidth', 'Hz', '#tol-bw'], ['sensitivity_mv_per_dps', 'sensitivity', 'mV/(°/s)', '#tol-s'],
+                     ['null_v', 'null', 'V', '#tol-n']];
+let tolFor = null;
+function toleranceSpecs() {
+  const specs = [];
+  for (const [key, , , id] of TOL_FIGURES) {
+    const lo = $(id + '-lo').value.trim(), hi = $(id + '-hi').value.trim();
+    if (lo !== '' || hi !== '') specs.push(`${key}=${lo}:${hi}`);
+  }
+  return specs;
+}
+function histogramSvg(h, nominal, spec, label) {
+  const W = 300, H = 150, L = 36, R = 6, T = 6, B = 30, n = h.counts.length;
+  const x0 = h.lo, x1 = h.lo + n * h.width, ymax = Math.max(1, ...h.counts);
+  const X = v => L + (v - x0) / (x1 - x0 || 1) * (W - L - R), Y = c => T + (1 - c / ymax) * (H - T - B);
+  let s = `<svg viewBox="0 0 ${W} ${H}" xmlns="http://www.w3.org/2000/svg">`;
+  for (const t of niceTicks(0, ymax, 4)) if (t <= ymax) s += `<line class="grid" x1="${L}" x2="${W - R}" y1="${Y(t)}" y2="${Y(t)}"/><text x="${L - 3}" y="${Y(t) + 4}" text-anchor="end">${t}</text>`;
+  h.counts.forEach((c, i) => { if (c) s += `<rect class="bar" x="${X(h.lo + i * h.width).toFixed(2)}" y="${Y(c).toFixed(2)}" width="${(X(h.lo + (i + 1) * h.width) - X(h.lo + i * h.width)).toFixed(2)}" height="${(Y(0) - Y(c)).toFixed(2)}"/>`; });
+  for (const t of niceTicks(x0, x1, 4)) if (t >= x0 && t <= x1) s += `<text x="${X(t)}" y="${H - B + 12}" text-anchor="middle">${num(t, '', 4)}</text>`;
+  if (nominal >= x0 && nominal <= x1) s += `<line class="nominal" x1="${X(nominal)}" x2="${X(nominal)}" y1="${T}" y2="${H - B}"/>`;
+  if (spec) for (const v of [spec.lo, spec.hi]) if (v !== null && v >= x0 && v <= x1) s += `<line class="limit" x1="${X(v)}" x2="${X(v)}" y1="${T}" y2="${H - B}"/>`;
+  s += `<rect class="axis" x="${L}" y="${T}" width="${W - L - R}" height="${H - T - B}"/>`;
+  s += `<text x="${(L + W - R) / 2}" y="${H - 3}" text-anchor="middle">${label}</text>`;
+  return s + '</svg>';
+}
+function runTolerance() {
+  for (const f of ['--trials', '--seed', '--spec']) $(`.err[data-for="${f}"]`).textContent = '';
+  const t = text(), o = state.origin;
+  const t0 = performance.now();
+  const r = call('tolerance', t, o, $('#tol-trials').value.trim(), $('#tol-seed').value.trim(), JSON.stringify(toleranceSpecs()));
+  const ms = performance.now() - t0;
+  (G.timings.tolerance_ms = G.timings.tolerance_ms || []).push(ms);
+  const box = $('#tol-result');
+  if (r.error) {
+    const e = $(`.err[data-for="${r.field}"]`) || $('.err[data-for="--trials"]');
+    e.textContent = r.error;
+    box.classList.add('stale');
+    $('#tol-status').textContent = '';
+    return r;
+  }
+  tolFor = t;
+  box.classList.remove('stale');
+  box.dataset.command = 'tolerance';
+  $('#tol-status').textContent = `${r.trials} trials, seed ${r.seed}, ${r.method} path, ${num(ms / 1e3, 's', 3)} in the page`;
+  const stats = [['nominal', 'nominal'], ['mean', 'mean'], ['std', 'std'], ['p01', '1 %'], ['p50', 'median'], ['p99', '99 %'],
+                 ['min', 'min'], ['max', 'max'], ['worst_low', 'corner low'], ['worst_high', 'corner high']];
+  let html = '<table class="small"><tr><th class="left">figure</th>' + stats.map(([, l]) => `<th>${l}</th>`).join('') + '</tr></table>';
+  box.innerHTML = html + '<div class="specs"></div><div class="hists"></div>';
+  const tb = $('table', box);
+  for (const [key, label, unit] of TOL_FIGURES) {
+    const tr = document.createElement('tr');
+    const th = document.createElement('td'); th.className = 'left'; th.textContent = `${label} (${unit})`; tr.append(th);
+    for (const [st] of stats) tr.append(cell(`figures.${key}.${st}`, r.figures[key][st], num(r.figures[key][st], '', 5)));
+    tb.append(tr);
+  }
+  const sp = $('.specs', box);
+  const st = document.createElement('table'); st.className = 'small';
+  r.specs.forEach((x, i) => {
+    const tr = document.createElement('tr'); const th = document.createElement('td'); th.className = 'left';
+    th.textContent = `${x.figure} in [${x.lo === null ? '−∞' : x.lo}, ${x.hi === null ? '+∞' : x.hi}]`;
+    tr.append(th, cell(`specs.${i}.yield_percent`, x.yield_percent, num(x.yield_percent, '% pass', 5))); st.append(tr);
+  });
+  const tr = document.createElement('tr'); const th = document.createElement('td'); th.className = 'left'; th.textContent = 'yield (every limit)';
+  tr.append(th, cell('yield_percent', r.yield_percent, r.yield_percent === null ? 'no limits given' : num(r.yield_percent, '%', 5))); st.append(tr);
+  sp.append(st);
+  const hs = $('.hists', box);
+  for (const [key, label, unit] of TOL_FIGURES) {
+    const d = document.createElement('div');
+    d.className = 'plot';
+    d.setAttribute('role', 'img');
+    d.setAttribute('aria-label', `histogram of ${label}`);
+    d.dataset.key = `histograms.${key}.counts`;
+    d.dataset.value = JSON.stringify(r.histograms[key].counts);
+    const spec = r.specs.find(x => x.figure === key);
+    d.innerHTML = histogramSvg(r.histograms[key], r.figures[key].nominal, spec, `${label} (${unit}), ${r.trials} trials`);
+    hs.append(d);
+  }
+  return r;
+}
+
+// ---- requirements -> design -----------------------------------------------------------------
+// The requirements JSON in #req-json is what is designed (its text goes to design() as the file's
+// text, so a bad one gets the CLI's message); the fields edit it and follow it. Runs on its
+// button only: the 10^4-trial yield takes seconds in the page (the CLI about 0.7 s).
+let reqOrigin = 'requirements.json', requirementsFiles = {}, lastDesign = null;
+const REQ_KEY_FIELD = { range_min_dps: '/range_dps', range_max_dps: '/range_dps', bandwidth_min_hz: '/bandwidth_hz',
+  bandwidth_max_hz: '/bandwidth_hz', alias_rejection_db: '/alias_rejection_db', yield_percent: '/yield' };
+function fillReqFields(req) {
+  for (const el of $$('[data-req]')) {
+    const v = getPtr(req, el.dataset.req);
+    el.value = v === undefined ? '' : String(v);
+  }
+}
+function reqFromFields() {
+  let req;
+  try { req = JSON.parse($('#req-json').value); } catch (e) { req = {}; }
+  if (req === null || typeof req !== 'object' || Array.isArray(req)) req = {};
+  for (const el of $$('[data-req]')) {
+    const t = el.value.trim();
+    if (t === '') { setPtr(req, el.dataset.req, undefined); continue; }
+    setPtr(req, el.dataset.req, el.dataset.req === '/part' || el.tagName === 'SELECT' || !isFinite(Number(t)) ? t : Number(t));
+  }
+  return req;
+}
+function clearReqErrors() { for (const e of $$('[data-rfor]')) e.textContent = ''; for (const e of $$('[data-req].bad')) e.classList.remove('bad'); }
+function showReqError(r) {
+  let field = r.field || '';
+  if (REQ_KEY_FIELD[field]) field = REQ_KEY_FIELD[field];
+  let best = null;
+  for (const e of $$('[data-rfor]')) {
+    const f = e.dataset.rfor;
+    if (f && (field === f || field.startsWith(f + '/')) && (!best || f.length > best.dataset.rfor.length)) best = e;
+  }
+  (best || $('#req-error')).textContent = r.error;
+  for (const el of $$('[data-req]')) if (field && (el.dataset.req === field || el.dataset.req.startsWith(field + '/') || field.startsWith(el.dataset.req + '/'))) el.classList.add('bad');
+}
+function loadRequirements(name) {
+  reqOrigin = `designs/requirements/${name}.json`;
+  $('#req-json').value = requirementsFiles[name];
+  fillReqFields(JSON.parse(requirementsFiles[name]));
+  clearReqErrors();
+}
+function table(headers, rows) {
+  const t = document.createElement('table'); t.className = 'small';
+  const h = document.createElement('tr');
+  for (const x of headers) { const th = document.createElement('th'); th.textContent = x; th.className = 'left'; h.append(th); }
+  t.append(h);
+  for (const r of rows) { const tr = document.createElement('tr'); for (const c of r) tr.append(c); t.append(tr); }
+  return t;
+}
+function textCell(s) { const td = document.createElement('td'); td.className = 'left'; td.textContent = s; return td; }
+function runDesign() {
+  clearReqErrors();
+  const t0 = performance.now();
+  const r = call('design', $('#req-json').value, reqOrigin);
+  const ms = performance.now() - t0;
+  (G.timings.design_ms = G.timings.design_ms || []).push(ms);
+  const box = $('#req-result');
+  $('#req-status').textContent = '';
+  if (r.error) { showReqError(r); box.classList.add('stale'); $('#req-load').disabled = true; lastDesign = null; return r; }
+  lastDesign = r;
+  box.classList.remove('stale');
+  $('#req-load').disabled = false;
+  $('#req-status').textContent = `designed in ${num(ms / 1e3, 's', 3)} in the page`;
+  box.dataset.command = 'design';
+  const head = document.createElement('p');
+  head.textContent = `${r.design}, output at node ${r.output_node}: ${r.pass ? 'every requirement passes' : 'a requirement fails'}`;
+  head.dataset.key = 'pass'; head.dataset.value = JSON.stringify(r.pass);
+  const h3 = x => { const e = document.createElement('h3'); e.textContent = x; return e; };
+  const reqRows = r.requirements.map((q, i) => {
+    const res = cell(`requirements.${i}.pass`, q.pass, q.pass ? 'pass' : 'FAIL');
+    if (!q.pass) res.classList.add('fail');
+    const name = textCell(q.requirement); name.dataset.key = `requirements.${i}.key`; name.dataset.value = q.key;
+    return [name, cell(`requirements.${i}.achieved`, q.achieved, num(q.achieved, '', 6)),
+            cell(`requirements.${i}.margin`, q.margin, (q.margin >= 0 ? '+' : '') + num(q.margin, '', 4)), res];
+  });
+  const y = r.yield;
+  const yieldP = document.createElement('p');
+  yieldP.append('yield ', valueSpan('yield.percent', y.percent, num(y.percent, '%', 5)),
+    ` (95 % interval ${num(y.low_percent, '%', 4)} to ${num(y.high_percent, '%', 4)}; target ${num(y.target_percent, '%', 4)}), ${y.trials} trials, seed ${y.seed}`);
+  const bomRows = r.bill_of_materials.map((b, i) => {
+    const v = textCell(b.value_text); v.dataset.key = `bill_of_materials.${i}.value`; v.dataset.value = JSON.stringify(b.value);
+    const ref = textCell(b.ref); ref.dataset.key = `bill_of_materials.${i}.ref`; ref.dataset.value = b.ref;
+    return [ref, textCell(b.kind), v, cell(`bill_of_materials.${i}.tolerance_percent`, b.tolerance_percent, b.tolerance_percent ? num(b.tolerance_percent, '%', 3) : '—'),
+            textCell(b.series || '—'), textCell(b.role)];
+  });
+  const choiceRows = r.choices.map((c, i) => {
+    const ch = textCell(c.choice); ch.dataset.key = `choices.${i}.choice`; ch.dataset.value = c.choice;
+    return [textCell(c.part), ch, textCell(c.reason)];
+  });
+  const warn = document.createElement('ul'); warn.className = 'warnings';
+  warn.dataset.key = 'warnings'; warn.dataset.value = JSON.stringify(r.warnings);
+  for (const w of r.warnings) { const li = document.createElement('li'); li.textContent = 'warning: ' + w; warn.append(li); }
+  box.replaceChildren(head, h3('Requirements'), table(['requirement', 'achieved', 'margin', 'result'], reqRows), yieldP,
+    h3('Bill of materials'), table(['ref', 'kind', 'value', 'tol', 'series', 'role'], bomRows),
+    h3('Choices'), table(['part', 'choice', 'why'], choiceRows), warn);
+  return r;
+}
+// Run a slow call after the status has painted (two frames), so the button's "running" shows.
+function afterPaint(status, f) {
+  $(status).textContent = 'running…';
+  requestAnimationFrame(() => setTimeout(f, 0));
+}
+
 // ---- import and export ----------------------------------------------------------------------
 function download(name, content, type) {
   G.lastExport = { name, content };
@@ -407,6 +644,41 @@ async function start() {
   for (const el of $$('[data-pointer]')) el.addEventListener(el.tagName === 'SELECT' ? 'change' : 'input', onInput);
   for (const id of ['#cout-target', '#cout-series', '#rnull-min', '#rnull-max', '#range-fs'])
     $(id).addEventListener(id.endsWith('series') ? 'change' : 'input', renderPanels);
+  $('#range-cal').addEventListener('input', () => { if ($('#range-cal').value.trim() === '') { calName = ''; $('#range-cal-name').textContent = ''; } renderPanels(); });
+  $('#range-cal-btn').addEventListener('click', () => $('#range-cal-file').click());
+  $('#range-cal-file').addEventListener('change', async e => {
+    const f = e.target.files[0];
+    if (!f) return;
+    G.setCalibration(await f.text(), f.name);
+  });
+  G.setCalibration = (content, fileName) => {
+    calName = fileName || '';
+    $('#range-cal-name').textContent = calName;
+    $('#range-cal').value = content;
+    renderPanels();
+  };
+  $('#tol-run').addEventListener('click', () => afterPaint('#tol-status', runTolerance));
+  G.runTolerance = runTolerance;
+  requirementsFiles = call('requirements');
+  const rsel = $('#req-start');
+  for (const n of Object.keys(requirementsFiles)) rsel.add(new Option(n, n));
+  const rpart = $('[data-req="/part"]');
+  for (const name of Object.keys(parts)) rpart.add(new Option(JSON.parse(parts[name]).model + ' (' + name + ')', name));
+  rsel.addEventListener('change', () => loadRequirements(rsel.value));
+  for (const el of $$('[data-req]')) el.addEventListener(el.tagName === 'SELECT' ? 'change' : 'input', () => {
+    $('#req-json').value = JSON.stringify(reqFromFields(), null, 1);
+  });
+  $('#req-json').addEventListener('input', () => {
+    let req = null;
+    try { req = JSON.parse($('#req-json').value); } catch (e) { req = null; }
+    if (req && typeof req === 'object') fillReqFields(req);
+  });
+  $('#req-run').addEventListener('click', () => afterPaint('#req-status', runDesign));
+  $('#req-load').addEventListener('click', () => { if (lastDesign) load(JSON.parse(lastDesign.design_json), lastDesign.design + '.json'); });
+  G.runDesign = runDesign;
+  G.loadRequirements = loadRequirements;
+  rsel.value = 'adxrs150_300dps_12bit';
+  loadRequirements(rsel.value);
   $('#import-btn').addEventListener('click', () => $('#import').click());
   $('#import').addEventListener('change', async e => { const f = e.target.files[0]; if (f) G.importText(await f.text(), f.name); });
   $('#export-design').addEventListener('click', exportDesign);
