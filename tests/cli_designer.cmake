@@ -95,6 +95,8 @@ gyrochain_cli_test(tolerance.trials_big 2 "--trials: at most 10000000, got 1e12"
 gyrochain_cli_test(tolerance.trials_zero 2 "--trials: must be an integer" ARGS tolerance ${d150} --trials 0)
 gyrochain_cli_test(tolerance.trials_frac 2 "--trials: must be an integer" ARGS tolerance ${d150} --trials 2.5)
 gyrochain_cli_test(tolerance.trials_text 2 "--trials: must be a positive integer" ARGS tolerance ${d150} --trials many)
+gyrochain_cli_test(tolerance.seed_negative 2 "--seed: must be an integer in \\[0, 18446744073709551615\\], got \"-1\"" ARGS tolerance ${d150} --seed -1)
+gyrochain_cli_test(tolerance.seed_text 2 "--seed: must be an integer" ARGS tolerance ${d150} --seed x)
 gyrochain_cli_test(tolerance.spec_name 2 "--spec: unknown figure \"gain\"" ARGS tolerance ${d150} --spec gain=1:2)
 gyrochain_cli_test(tolerance.spec_order 2 "--spec: LO must be below HI" ARGS tolerance ${d150} --spec bandwidth_hz=50:40)
 gyrochain_cli_test(tolerance.spec_form 2 "--spec: expected NAME=LO:HI" ARGS tolerance ${d150} --spec bandwidth_hz)

@@ -1,9 +1,11 @@
 // The module's test in Node, no browser (issue 17, "Node runs the module on every shipped
 // design"): build-web/gyrochain.js against the native CLI (build/gyrochain, or $GYROCHAIN_CLI).
 // For every design in designs/*.json it compares the module's info, response, step, cout, rnull,
-// range and calibrate with the CLI's --json for the same arguments: both answer with the same
-// JSON, or both refuse with the same message (the module's "error" is the CLI's line after
-// "gyrochain: error: ").
+// range (with and without --calibration), calibrate and tolerance with the CLI's --json for the
+// same arguments, and for every requirements file in designs/requirements/*.json the module's
+// design with `gyrochain design --json` (and its design_json with design --out's file): both
+// answer with the same JSON, or both refuse with the same message (the module's "error" is the
+// CLI's line after "gyrochain: error: ").
 //
 // Tolerance: numbers agree to 1e-11 relative (|a - b| <= 1e-11 max(|a|, |b|)); strings, keys,
 // array lengths, nulls and booleans exactly. Why not exact: the module is built from the same
@@ -50,7 +52,12 @@ function diff(a, b, at = '') {
     // those (1e-14 mV/(deg/s), the old 1e-17 V/(deg/s)) and 1e-12 (delay: at -200 dB, in the ADC
     // design's 5-pole chain). (1e-8 dB and 1e-9 deg for the magnitude and phase: the gain is
     // 1e-10 at -200 dB.)
-    const floor = { group_delay_s: 1e-15, gain_mv_per_dps: 1e-14, magnitude_db: 1e-8, phase_deg: 1e-9 }[at.split('/').pop()] || 0;
+    // tolerance's contributions (Eq. 7.17) are central differences (F(+s) - F(-s)) / 2 that
+    // cancel where a part barely moves a figure: sigma is allowed 1e-12 absolute (figure units:
+    // 1e-13 of a 10 Hz bandwidth, measured 5e-14 Hz against 0 on adxrs150_adc), its share
+    // 1e-12 % (1e-14 of the variance).
+    const floor = at.includes('/contributions/') && (at.includes('/share_percent/') || at.includes('/sigma/')) ? 1e-12
+      : { group_delay_s: 1e-15, gain_mv_per_dps: 1e-14, magnitude_db: 1e-8, phase_deg: 1e-9 }[at.split('/').pop()] || 0;
     if (!(rel <= 1e-11 || Math.abs(a - b) <= floor)) return `${at}: ${a} vs ${b} (${rel.toExponential(1)} relative)`;
     inexact++;
     if (rel > worst.rel) worst = { rel, at: currentWhat + ' ' + at };
@@ -70,10 +77,11 @@ function diff(a, b, at = '') {
   return a === b ? '' : `${at}: ${JSON.stringify(a)} vs ${JSON.stringify(b)}`;
 }
 // One comparison: the module's answer (JSON text) against the CLI's for `args`.
-function compare(what, moduleText, args, drop = []) {
+function compare(what, moduleText, args, drop = [], dropCli = []) {
   currentWhat = what;
   const got = JSON.parse(moduleText), want = runCli(args);
   for (const k of drop) delete got[k];
+  for (const k of dropCli) delete want[k];
   if (want.error !== undefined) {
     check(want.status === 2 && got.error === want.error,
       `${what}: CLI exit ${want.status} "${want.error}", module ${JSON.stringify(got.error ?? got).slice(0, 200)}`);
@@ -82,6 +90,26 @@ function compare(what, moduleText, args, drop = []) {
   const d = got.error !== undefined ? `module error "${got.error}"` : diff(got, want);
   check(d === '', `${what}: ${d}`);
   return want;
+}
+
+// Files the CLI reads that the module gets as text (calibration files), under the build tree.
+const work = path.join(root, 'build-web/test-output/module');
+fs.mkdirSync(work, { recursive: true });
+const workRel = path.relative(root, work);
+// tolerance's histograms (the module's only addition to tolerance --json): 40 bins from each
+// figure's min to its max holding every trial.
+function checkHistograms(what, got) {
+  if (got.error !== undefined) return;
+  for (const [name, fig] of Object.entries(got.figures)) {
+    const h = got.histograms && got.histograms[name];
+    // A figure that no tolerance moves (f_mid without CMID and RSEN tolerances) has every trial
+    // in the first bin, 1e-9 of the value wide.
+    const span = fig.max === fig.min ? h.counts[0] === got.trials && h.width > 0
+                                     : Math.abs(h.lo + 40 * h.width - fig.max) <= 1e-12 * Math.abs(fig.max - fig.min);
+    const ok = h && h.counts.length === 40 && h.centre.length === 40 && h.counts.reduce((a, b) => a + b, 0) === got.trials &&
+      h.lo === fig.min && span;
+    check(ok, `${what}: histogram of ${name}: 40 bins from min ${fig.min} to max ${fig.max} holding ${got.trials} trials`);
+  }
 }
 
 const readingsFile = 'designs/data/paper_like_readings.csv';
@@ -116,20 +144,91 @@ for (const f of designs) {
   for (const [lo, hi] of [['-100', '200'], ['-30', '30']])
     compare(`${f} rnull ${lo}:${hi}`, M.rnull(text, file, lo, hi), ['rnull', '--json', file, `--range=${lo}:${hi}`]);
   for (const full of ['100', '400'])
-    compare(`${f} range ${full}`, M.range(text, file, full), ['range', '--json', file, '--full-scale', full]);
-  compare(`${f} calibrate`, M.calibrate(readings, readingsFile, text, file, ''),
+    compare(`${f} range ${full}`, M.range(text, file, full, '', ''), ['range', '--json', file, '--full-scale', full]);
+  const cal = compare(`${f} calibrate`, M.calibrate(readings, readingsFile, text, file, ''),
     ['calibrate', '--json', readingsFile, '--design', file]);
+  // range --calibration: the measured calibration scaled to the new range (the page's path for
+  // a readings CSV: calibrate()'s JSON handed to range() as the file's text).
+  if (cal.error === undefined) {
+    const calFile = path.join(workRel, `${f.slice(0, -5)}_calibration.json`);
+    fs.writeFileSync(path.join(root, calFile), JSON.stringify(cal, null, 2));
+    for (const full of ['100', '400'])
+      compare(`${f} range ${full} --calibration`, M.range(text, file, full, JSON.stringify(cal), calFile),
+        ['range', '--json', file, '--full-scale', full, '--calibration', calFile]);
+  }
+  // tolerance on one thread, with a yield window on the bandwidth (the CLI's numbers do not
+  // depend on the thread count); the module adds the histograms.
+  {
+    const bwSpec = `bandwidth_hz=${Number((0.95 * info.bandwidth_hz).toPrecision(4))}:`;
+    const got = JSON.parse(M.tolerance(text, file, '2000', '7', JSON.stringify([bwSpec, 'null_v=:2.6'])));
+    checkHistograms(`${f} tolerance`, got);
+    compare(`${f} tolerance`, JSON.stringify(got), ['tolerance', '--json', file, '--threads', '1', '--trials', '2000',
+      '--seed', '7', '--spec', bwSpec, '--spec', 'null_v=:2.6'], ['histograms'], ['elapsed_s']);
+  }
 }
-// Bad arguments: the CLI's message word for word (src/present/requests.hpp checks them for both).
+// design: every shipped requirements file, as the CLI (the infeasible one refuses with the CLI's
+// message), and the designed design's file is design --out's, byte for byte.
+const requirementsFiles = fs.readdirSync(path.join(root, 'designs/requirements')).filter(f => f.endsWith('.json')).sort();
+for (const f of requirementsFiles) {
+  const file = 'designs/requirements/' + f, text = fs.readFileSync(path.join(root, file), 'utf8');
+  const got = JSON.parse(M.design(text, file));
+  const designJson = got.design_json;
+  const want = compare(`design ${f}`, JSON.stringify(got), ['design', '--json', file], ['design_json']);
+  if (want.error === undefined) {
+    const out = path.join(work, f.slice(0, -5) + '_designed.json');
+    check(spawnSync(cli, ['design', file, '--out', out], { cwd: root }).status === 0, `design ${f} --out ${out}`);
+    check(designJson === fs.readFileSync(out, 'utf8'), `design ${f}: design_json is design --out's file`);
+  }
+}
+check(requirementsFiles.some(f => JSON.parse(M.design(fs.readFileSync(path.join(root, 'designs/requirements', f), 'utf8'),
+  'designs/requirements/' + f)).error), 'one shipped requirements file is infeasible (the refusal is compared)');
+check(JSON.stringify(Object.keys(JSON.parse(M.requirements())).sort()) === JSON.stringify(requirementsFiles.map(f => f.slice(0, -5))),
+  'requirements() lists every shipped requirements file');
+// Bad requirements: a field the reader refuses, and a best design that misses a requirement
+// (the phase limit), each as the CLI says it for the same file.
+{
+  const base = JSON.parse(fs.readFileSync(path.join(root, 'designs/requirements/adxrs150_no_rext.json'), 'utf8'));
+  const bad = [['range_reversed', r => { r.range_dps = { min: 300, max: -300 }; }],
+               ['bits_text', r => { r.adc.bits = 'twelve'; }],
+               ['phase_tight', r => { r.phase = { max_deg: 1, at_hz: 20 }; }],
+               // the best design found misses a requirement (present::run_design's refusal)
+               ['misses', r => { r.yield = { target_percent: 100, trials: 2000, seed: 1 }; r.tolerance_percent = { resistor: 5, capacitor: 20 }; }],
+               ['not_json', null]];
+  // At TMP/designs/requirements/, named designs/requirements/NAME.json for both, so that the CLI
+  // (run in TMP) finds the part as the module does.
+  const tmp = fs.mkdtempSync(path.join(work, 'req-'));
+  fs.mkdirSync(path.join(tmp, 'designs/requirements'), { recursive: true });
+  for (const [name, edit] of bad) {
+    const rel = `designs/requirements/bad_${name}.json`;
+    let t;
+    if (edit) { const r = structuredClone(base); edit(r); t = JSON.stringify(r, null, 2); } else t = '{"part": "adxrs150",';
+    fs.writeFileSync(path.join(tmp, rel), t);
+    const r = spawnSync(cli, ['design', '--json', rel], { cwd: tmp, encoding: 'utf8' });
+    const want = r.stderr.trim().replace(/^gyrochain: error: /, ''), got = JSON.parse(M.design(t, rel));
+    check(r.status === 2 && got.error === want, `design (${name}): CLI exit ${r.status} "${want}", module "${got.error}"`);
+    if (name === 'misses') check(/no design meets every requirement; the best found misses /.test(want), `design (${name}): "${want}"`);
+  }
+  fs.rmSync(tmp, { recursive: true, force: true });
+}
+// tolerance's arguments and range's calibration file, refused as the CLI refuses them.
 {
   const file = 'designs/adxrs150.json', text = fs.readFileSync(path.join(root, file), 'utf8');
-  for (const bw of ['-5', '22x', '0'])
-    compare(`cout --bandwidth ${bw}`, M.cout(text, file, bw, 'E12'), ['cout', '--json', file, `--bandwidth=${bw}`]);
-  compare('cout --series E7', M.cout(text, file, '40', 'E7'), ['cout', '--json', file, '--bandwidth', '40', '--series', 'E7']);
-  for (const [lo, hi] of [['5', '-5'], ['10', '20'], ['x', '5']])
-    compare(`rnull --range ${lo}:${hi}`, M.rnull(text, file, lo, hi), ['rnull', '--json', file, `--range=${lo}:${hi}`]);
-  for (const full of ['0', '-3', '1e9'])
-    compare(`range --full-scale ${full}`, M.range(text, file, full), ['range', '--json', file, `--full-scale=${full}`]);
+  for (const [trials, seed, specs] of [['0', '1', []], ['2.5', '1', []], ['many', '1', []], ['1e12', '1', []], ['10', '-1', []],
+                                       ['10', 'x', []], ['10', '1', ['gain=1:2']], ['10', '1', ['bandwidth_hz=50:40']],
+                                       ['10', '1', ['bandwidth_hz=:']], ['10', '1', ['bandwidth_hz']]])
+    compare(`tolerance --trials ${trials} --seed ${seed} ${specs.map(x => '--spec ' + x).join(' ')}`,
+      M.tolerance(text, file, trials, seed, JSON.stringify(specs)),
+      ['tolerance', '--json', file, '--threads', '1', `--trials=${trials}`, `--seed=${seed}`, ...specs.map(x => `--spec=${x}`)]);
+  const calFile = path.join(workRel, 'bad_calibration.json');
+  for (const t of ['{"null_v": 2.5}', '{', '[]']) {
+    fs.writeFileSync(path.join(root, calFile), t);
+    const want = compare(`range --calibration ${t}`, M.range(text, file, '300', t, calFile),
+      ['range', '--json', file, '--full-scale', '300', '--calibration', calFile]);
+    check(want.error !== undefined, `range --calibration ${t}: the CLI refuses it`);
+  }
+  const shipped = JSON.parse(M.range(text, file, '300', '{}', 'designs/adxrs150.json'));
+  check(shipped.error !== undefined && JSON.parse(M.info(fs.readFileSync(path.join(root, 'designs/adxrs300.json'), 'utf8'), 'designs/adxrs300.json')).error === undefined,
+    `a calibration named as a shipped file is refused and the shipped files stay: "${shipped.error}"`);
 }
 // The typed-array calls refuse as response and step do, with the same error object.
 {
@@ -148,6 +247,6 @@ for (const f of designs) {
 compare('calibrate', M.calibrate(readings, readingsFile, '', '', ''), ['calibrate', '--json', readingsFile]);
 compare('calibrate --null', M.calibrate(readings, readingsFile, '', '', '2.51'), ['calibrate', '--json', readingsFile, '--null', '2.51']);
 
-console.log(`module_test: ${checks - failures}/${checks} comparisons with the CLI passed on ${designs.length} designs` +
+console.log(`module_test: ${checks - failures}/${checks} comparisons with the CLI passed on ${designs.length} designs and ${requirementsFiles.length} requirements files` +
   `; ${inexact} numbers differ within 1e-11 relative` + (inexact ? `, the largest ${worst.rel.toExponential(2)} at ${worst.at}` : ''));
 process.exit(failures ? 1 : 0);
