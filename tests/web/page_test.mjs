@@ -10,6 +10,13 @@
 //     its last good values;
 //   - the exported design JSON loads in the CLI and gives the same info --json;
 //   - the URL fragment reproduces the state after a reload;
+//   - the requirements -> design panel: every shown data-value equals `gyrochain design --json`,
+//     its "load" button puts design --out's design in the page (the same info --json), an
+//     infeasible file and a bad field show the CLI's message;
+//   - the tolerance panel: every shown data-value equals `gyrochain tolerance --json` (one
+//     thread), the histograms hold every trial, a bad trial count shows the CLI's message;
+//   - the range panel's predicted calibration from a readings CSV (fitted in the page) and from
+//     a calibration JSON equals `range --calibration`'s, a bad calibration shows the CLI's message;
 //   - no console error, no page error.
 // Prints the timings of info(), the 500-point response(), step() and a whole recompute
 // (performance.now() in the page), reports the recompute's median against the 16 ms goal, and saves a
@@ -162,6 +169,133 @@ const again = await openPage(url);
 check(same(await summary(again.page), state), 'the URL fragment reproduces the summary after a reload');
 check((await again.page.$eval('#cout', e => e.value)) === '33n', 'the URL fragment reproduces the COUT field');
 await again.page.close();
+
+// The data-key/data-value pairs of one command's containers, against that command's CLI JSON.
+async function compareKeys(what, command, want, skip = () => false) {
+  const got = await page.$$eval(`[data-command="${command}"] [data-key]`, els => els.map(e => [e.dataset.key, e.dataset.value]));
+  let n = 0;
+  for (const [key, value] of got) {
+    if (skip(key)) continue;
+    const w = valueAt(want, key);
+    const g = typeof w === 'string' ? value : JSON.parse(value);
+    check(w !== undefined && same(g, w), `${what}: ${key} page ${value}, CLI ${JSON.stringify(w)}`);
+    n++;
+  }
+  return n;
+}
+const runCliIn = (args, cwd = root) => {
+  const r = spawnSync(cli, args, { cwd, encoding: 'utf8' });
+  return r.status === 0 ? JSON.parse(r.stdout) : { status: r.status, error: r.stderr.trim().replace(/^gyrochain: error: /, '') };
+};
+const settled = (sel) => page.waitForFunction(s => document.querySelector(s).textContent !== 'running…', { timeout: 120000 }, sel);
+
+// 6. Requirements -> design: the shipped example, then its design loaded into the page.
+{
+  await page.select('#req-start', 'adxrs150_300dps_12bit');
+  await page.click('#req-run');
+  await settled('#req-status');
+  const file = 'designs/requirements/adxrs150_300dps_12bit.json';
+  const want = runCliIn(['design', '--json', file]);
+  const n = await compareKeys('design', 'design', want);
+  check(n >= 4 * want.requirements.length + 3 * want.bill_of_materials.length, `design: ${n} values shown`);
+  const out = path.join(tmp, 'designed.json');
+  execFileSync(cli, ['design', file, '--out', out], { cwd: root });
+  await page.click('#req-load');
+  const a = info(out), got = await summary(page);
+  for (const [key, value] of got) {
+    const w = valueAt(a, key), g = typeof w === 'string' ? value : JSON.parse(value);
+    check(w !== undefined && same(g, w), `design loaded: ${key} page ${value}, CLI info of design --out ${JSON.stringify(w)}`);
+  }
+  // An infeasible requirements file: the CLI's message, under the field it names.
+  await page.select('#req-start', 'adxrs150_infeasible');
+  await page.click('#req-run');
+  await settled('#req-status');
+  const inf = runCliIn(['design', '--json', 'designs/requirements/adxrs150_infeasible.json']);
+  const shown = await page.$eval('.err[data-rfor="/range_dps"]', e => e.textContent);
+  check(inf.status === 2 && shown === inf.error, `infeasible requirements: page says "${shown}", CLI "${inf.error}"`);
+  check(await page.$eval('#req-load', e => e.disabled), 'infeasible requirements: nothing to load');
+  // A bad field: the CLI's message for the same file at the same path.
+  await page.select('#req-start', 'adxrs150_300dps_12bit');
+  await setField(page, '[data-req="/range_dps/min"]', '300');
+  await page.click('#req-run');
+  await settled('#req-status');
+  const req = JSON.parse(await page.$eval('#req-json', e => e.value));
+  fs.mkdirSync(path.join(tmp, 'designs/requirements'), { recursive: true });
+  fs.writeFileSync(path.join(tmp, file), JSON.stringify(req));
+  const bad = runCliIn(['design', '--json', file], tmp);
+  const shownBad = await page.$eval('.err[data-rfor="/range_dps"]', e => e.textContent);
+  check(bad.status === 2 && shownBad === bad.error, `requirements range min 300: page says "${shownBad}", CLI "${bad.error}"`);
+  const t = await page.evaluate(() => window.gyrochain.timings.design_ms);
+  console.log(`design: ${n} values equal design --json; design() in the page ${t.map(x => (x / 1e3).toFixed(2)).join(', ')} s ` +
+    `(the 10^4-trial yield; on its button only)`);
+}
+
+// 7. Tolerance Monte Carlo of the page's design, with limits on the bandwidth and the null.
+{
+  await pickDesign(page, 'adxrs150_adc');
+  await page.$eval('#tol-trials', e => { e.value = '4000'; });
+  await page.$eval('#tol-seed', e => { e.value = '3'; });
+  await page.$eval('#tol-bw-lo', e => { e.value = '50'; });
+  await page.$eval('#tol-n-lo', e => { e.value = '2.2'; });
+  await page.$eval('#tol-n-hi', e => { e.value = '2.8'; });
+  await page.click('#tol-run');
+  await settled('#tol-status');
+  const want = runCliIn(['tolerance', '--json', 'designs/adxrs150_adc.json', '--threads', '1', '--trials', '4000', '--seed', '3',
+    '--spec', 'bandwidth_hz=50:', '--spec', 'null_v=2.2:2.8']);
+  const n = await compareKeys('tolerance', 'tolerance', want, k => k.startsWith('histograms.'));
+  check(n === 3 * 10 + 3, `tolerance: ${n} values shown (3 figures x 10 statistics, 2 limits, the yield)`);
+  const hist = await page.$$eval('[data-command="tolerance"] [data-key^="histograms."]', els => els.map(e => JSON.parse(e.dataset.value)));
+  check(hist.length === 3 && hist.every(h => h.length === 40 && h.reduce((a, b) => a + b, 0) === 4000), 'tolerance: three 40-bin histograms of 4000 trials');
+  check(await page.$eval('#tol-result svg', e => e.querySelectorAll('rect.bar').length > 10), 'tolerance: the histograms are drawn');
+  const ms = await page.evaluate(() => window.gyrochain.timings.tolerance_ms.slice(-1)[0]);
+  console.log(`tolerance: ${n} values equal tolerance --json; 4000 trials of adxrs150_adc (netlist path) ${(ms / 1e3).toFixed(2)} s in the page`);
+  await page.$eval('#tol-trials', e => { e.value = '0'; });
+  await page.click('#tol-run');
+  await settled('#tol-status');
+  const badT = runCliIn(['tolerance', '--json', 'designs/adxrs150_adc.json', '--trials', '0']);
+  const shown = await page.$eval('.err[data-for="--trials"]', e => e.textContent);
+  check(badT.status === 2 && shown === badT.error, `tolerance --trials 0: page says "${shown}", CLI "${badT.error}"`);
+  await page.$eval('#tol-trials', e => { e.value = '10000'; });
+}
+
+// 8. Range change -> predicted calibration, from a readings CSV (the page fits it) and from a
+// calibration JSON, against range --calibration.
+{
+  await pickDesign(page, 'adxrs150');
+  await setField(page, '#range-fs', '300');
+  const readingsName = 'paper_like_readings.csv';
+  const csv = fs.readFileSync(path.join(root, 'designs/data', readingsName), 'utf8');
+  fs.writeFileSync(path.join(tmp, readingsName), csv);
+  fs.mkdirSync(path.join(tmp, 'designs/parts'), { recursive: true });
+  fs.copyFileSync(path.join(root, 'designs/adxrs150.json'), path.join(tmp, 'designs/adxrs150.json'));
+  const calFile = 'paper_like_readings_calibration.json';
+  execFileSync(cli, ['calibrate', readingsName, '--design', 'designs/adxrs150.json', '--out', calFile], { cwd: tmp });
+  const want = runCliIn(['range', '--json', 'designs/adxrs150.json', '--full-scale', '300', '--calibration', calFile], tmp);
+  await page.evaluate((t, n) => window.gyrochain.setCalibration(t, n), csv, readingsName);
+  const n = await compareKeys('range --calibration (readings CSV)', 'range', want);
+  check(n >= 17, `range --calibration: ${n} values shown`);
+  check((await page.$eval('[data-key="predicted_calibration.source"]', e => e.dataset.value)) === 'calibration',
+    'range: the predicted calibration is scaled from the measured one');
+  // The calibration file itself, pasted as JSON under its name.
+  await page.evaluate((t, n) => window.gyrochain.setCalibration(t, n), fs.readFileSync(path.join(tmp, calFile), 'utf8'), calFile);
+  await compareKeys('range --calibration (calibration JSON)', 'range', want);
+  // A bad calibration file: the CLI's message under the calibration field.
+  fs.writeFileSync(path.join(tmp, 'bad_cal.json'), '{"null_v": 2.5}');
+  const bad = runCliIn(['range', '--json', 'designs/adxrs150.json', '--full-scale', '300', '--calibration', 'bad_cal.json'], tmp);
+  await page.evaluate(() => window.gyrochain.setCalibration('{"null_v": 2.5}', 'bad_cal.json'));
+  const shown = await page.$eval('.err[data-for="--calibration"]', e => e.textContent);
+  check(bad.status === 2 && shown === bad.error, `range --calibration bad_cal.json: page says "${shown}", CLI "${bad.error}"`);
+  // A readings CSV that does not parse: calibrate's message.
+  await page.evaluate(() => window.gyrochain.setCalibration('rate_dps,voltage_v\n0,x\n', 'bad.csv'));
+  fs.writeFileSync(path.join(tmp, 'bad.csv'), 'rate_dps,voltage_v\n0,x\n');
+  const badCsv = runCliIn(['calibrate', '--json', 'bad.csv', '--design', 'designs/adxrs150.json'], tmp);
+  const shownCsv = await page.$eval('.err[data-for="--calibration"]', e => e.textContent);
+  check(badCsv.status === 2 && shownCsv === badCsv.error, `readings bad.csv: page says "${shownCsv}", CLI "${badCsv.error}"`);
+  await page.evaluate(() => window.gyrochain.setCalibration('', ''));
+  check((await page.$eval('[data-key="predicted_calibration.source"]', e => e.dataset.value)) === 'design' &&
+        (await page.$eval('.err[data-for="--calibration"]', e => e.textContent)) === '', 'range: no calibration, predicted from the design');
+  console.log(`range --calibration: ${n} values equal the CLI's, from the readings CSV fitted in the page and from the calibration JSON`);
+}
 
 // Timings: 40 keystrokes on COUT, and 500-point response() calls, measured in the page.
 await pickDesign(page, 'adxrs150');
