@@ -36,7 +36,8 @@ const outDir = path.join(root, 'build-web/test-output');
 fs.mkdirSync(outDir, { recursive: true });
 const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'gyrochain-page-'));
 
-let failures = 0, checks = 0, inexact = 0;
+let failures = 0, checks = 0, inexact = 0, where = '';
+const inexactWhere = {};  // where the numbers within 1e-12 (not exact) were, with their count
 function check(ok, what) {
   checks++;
   if (!ok) { failures++; console.log('FAIL ' + what); }
@@ -51,12 +52,13 @@ function valueAt(obj, dotted) {
   for (const k of dotted.split('.')) { if (o === null || o === undefined) return undefined; o = o[k]; }
   return o;
 }
-// Numbers exactly, or within 1e-12 relative (counted as inexact); everything else exactly.
+// Numbers exactly, or within 1e-12 relative (counted as inexact, and printed with
+// SHOW_INEXACT=1); everything else exactly.
 function same(a, b) {
   if (typeof a === 'number' && typeof b === 'number') {
     if (a === b) return true;
     const ok = Math.abs(a - b) <= 1e-12 * Math.max(Math.abs(a), Math.abs(b));
-    if (ok) inexact++;
+    if (ok) { inexact++; inexactWhere[where] = (inexactWhere[where] || 0) + 1; if (process.env.SHOW_INEXACT) console.log("inexact", where, a, b); }
     return ok;
   }
   if (Array.isArray(a) && Array.isArray(b)) return a.length === b.length && a.every((x, i) => same(x, b[i]));
@@ -105,6 +107,7 @@ console.log(`page ready ${readyMs} ms after load from file://`);
 const designs = fs.readdirSync(path.join(root, 'designs')).filter(f => f.endsWith('.json')).map(f => f.slice(0, -5)).sort();
 for (const name of designs) {
   await pickDesign(page, name);
+  where = 'summary';
   const want = info('designs/' + name + '.json');
   const got = await summary(page);
   check(got.length >= 15, `${name}: the summary shows ${got.length} keys`);
@@ -130,6 +133,7 @@ check(await shownBw() === bw47, `COUT 47n: bandwidth ${await shownBw()} Hz, CLI 
   const rate = Math.min(100, 0.5 * Math.min(Math.abs(i47.range_min_dps), Math.abs(i47.range_max_dps)));
   const want = JSON.parse(execFileSync(cli, ['step', '--json', file47, '--rate', String(rate)], { cwd: tmp, encoding: 'utf8' }));
   await page.waitForFunction(() => window.gyrochain.pending === false, { timeout: 5000 });
+  where = 'step';
   const got = await page.$$eval('[data-command="step"] [data-key]', els => els.map(e => [e.dataset.key, e.dataset.value]));
   check(got.length === 8, `COUT 47n: the step shows ${got.length} figures`);
   for (const [key, value] of got) check(same(JSON.parse(value), valueAt(want, key)), `COUT 47n: step ${key} page ${value}, CLI ${JSON.stringify(valueAt(want, key))}`);
@@ -154,6 +158,7 @@ for (const name of designs) {
   const exp = await page.evaluate(() => window.gyrochain.lastExport);
   const file = path.join(tmp, 'export_' + name + '.json');
   fs.writeFileSync(file, exp.content);
+  where = 'export';
   const a = info(file), b = info('designs/' + name + '.json');
   delete a.file; delete b.file;
   check(same(a, b), `${name}: the exported design gives the same info --json`);
@@ -172,6 +177,7 @@ await again.page.close();
 
 // The data-key/data-value pairs of one command's containers, against that command's CLI JSON.
 async function compareKeys(what, command, want, skip = () => false) {
+  where = what;
   const got = await page.$$eval(`[data-command="${command}"] [data-key]`, els => els.map(e => [e.dataset.key, e.dataset.value]));
   let n = 0;
   for (const [key, value] of got) {
@@ -201,6 +207,7 @@ const settled = (sel) => page.waitForFunction(s => document.querySelector(s).tex
   const out = path.join(tmp, 'designed.json');
   execFileSync(cli, ['design', file, '--out', out], { cwd: root });
   await page.click('#req-load');
+  where = 'the loaded design\'s summary';
   const a = info(out), got = await summary(page);
   for (const [key, value] of got) {
     const w = valueAt(a, key), g = typeof w === 'string' ? value : JSON.parse(value);
@@ -328,6 +335,7 @@ await page.screenshot({ path: path.join(outDir, 'page.png'), fullPage: true });
 check(consoleErrors.length === 0, 'no console errors: ' + JSON.stringify(consoleErrors));
 await browser.close();
 fs.rmSync(tmp, { recursive: true, force: true });
-console.log(`page_test: ${checks - failures}/${checks} checks passed` + (inexact ? ` (${inexact} numbers within 1e-12, not exact)` : ', every number exact') +
+console.log(`page_test: ${checks - failures}/${checks} checks passed` +
+  (inexact ? ` (${inexact} numbers within 1e-12, not exact: ${Object.entries(inexactWhere).map(([w, n]) => `${n} in ${w}`).join(', ')})` : ', every number exact') +
   `; screenshot ${path.relative(root, path.join(outDir, 'page.png'))}`);
 process.exit(failures ? 1 : 0);
