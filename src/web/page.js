@@ -57,6 +57,10 @@ function call(name, ...args) { return JSON.parse(M[name](...args)); }
 
 // ---- the inputs -----------------------------------------------------------------------------
 function fillInputs(design) {
+  fillPointerInputs(design);
+  renderStageList();
+}
+function fillPointerInputs(design) {
   for (const el of $$('[data-pointer]')) {
     const p = el.dataset.pointer;
     if (p === '/part') { fillPartPicker(design.part); continue; }
@@ -93,10 +97,99 @@ function designFromInputs() {
   return { design: d, jsonErrors };
 }
 
+// ---- the stage list: the stages as fields, beside their JSON ---------------------------------
+// Each row edits one element of the stages array (designs/README.md): its name, its nodes, its
+// value (a VCVS's or op-amp's gain, an op-amp's GBW) and a resistor's or capacitor's tolerance.
+// An edit writes the array into the stages' JSON textarea, which stays what the design is read
+// from, and recomputes; a key the row does not show (an op-amp's swing, a source note) is kept.
+const STAGE_FIELDS = {
+  resistor: [['/nodes/0', 'node'], ['/nodes/1', 'node'], ['/value', 'value'], ['/tolerance_percent', 'tol']],
+  capacitor: [['/nodes/0', 'node'], ['/nodes/1', 'node'], ['/value', 'value'], ['/tolerance_percent', 'tol']],
+  vsource: [['/nodes/0', 'node'], ['/nodes/1', 'node'], ['/value', 'value']],
+  isource: [['/nodes/0', 'node'], ['/nodes/1', 'node'], ['/value', 'value']],
+  vcvs: [['/nodes/0', 'node'], ['/nodes/1', 'node'], ['/control/0', 'node'], ['/control/1', 'node'], ['/gain', 'value']],
+  opamp: [['/in_p', 'node'], ['/in_n', 'node'], ['/out', 'node'], ['/gain', 'value'], ['/gbw_hz', 'value']],
+};
+const STAGE_LABEL = { '/nodes/0': 'node p', '/nodes/1': 'node n', '/control/0': 'control +', '/control/1': 'control −',
+  '/in_p': 'in+', '/in_n': 'in−', '/out': 'out', '/value': 'value', '/gain': 'gain', '/gbw_hz': 'GBW (Hz)', '/tolerance_percent': 'tolerance (%)' };
+// The stages as the textarea has them; null when its text is not a JSON array.
+function stagesFromText() {
+  const t = $('#stages').value.trim();
+  if (t === '') return [];
+  try { const a = JSON.parse(t); return Array.isArray(a) ? a : null; } catch (e) { return null; }
+}
+function stagesToText(stages) {
+  $('#stages').value = stages.length ? JSON.stringify(stages, null, 1).replace(/\n\s*/g, ' ').replace(/\}, \{/g, '},\n{') : '';
+}
+function renderStageList() {
+  const stages = stagesFromText();
+  const tb = $('#stage-list tbody');
+  tb.replaceChildren();
+  $('#stage-list').classList.toggle('stale', stages === null);
+  if (stages === null) return;
+  stages.forEach((st, i) => {
+    const tr = document.createElement('tr');
+    const type = document.createElement('td');
+    type.textContent = { resistor: 'R', capacitor: 'C', vsource: 'V', isource: 'I', vcvs: 'E', opamp: 'op' }[st.type] || String(st.type ?? '?');
+    type.title = String(st.type ?? '');
+    const name = document.createElement('td'); name.append(stageInput(i, '/name', st.name, 'name', `stage ${i + 1} name`));
+    const nodes = document.createElement('td'), value = document.createElement('td'), tol = document.createElement('td');
+    for (const [ptr, kind] of STAGE_FIELDS[st.type] || []) {
+      const el = stageInput(i, ptr, getPtr(st, ptr), kind, `stage ${i + 1} (${st.name || st.type}) ${STAGE_LABEL[ptr]}`);
+      (kind === 'node' ? nodes : kind === 'tol' ? tol : value).append(el);
+    }
+    const del = document.createElement('td'), b = document.createElement('button');
+    b.type = 'button'; b.textContent = '✕'; b.title = 'Remove this stage';
+    b.setAttribute('aria-label', `remove stage ${i + 1} (${st.name || st.type})`);
+    b.addEventListener('click', () => { const a = stagesFromText(); if (a) { a.splice(i, 1); stagesToText(a); renderStageList(); onInput(); } });
+    del.append(b);
+    tr.append(type, name, nodes, value, tol, del);
+    tb.append(tr);
+  });
+}
+function stageInput(i, ptr, v, kind, label) {
+  const el = document.createElement('input');
+  el.value = v === undefined || v === null ? '' : String(v);
+  el.dataset.stagePtr = `/stages/${i}${ptr}`;
+  el.className = kind;
+  el.setAttribute('aria-label', label);
+  el.addEventListener('input', () => {
+    const a = stagesFromText();
+    if (!a || !a[i]) return;
+    const t = el.value.trim();
+    // A gain or a tolerance is a number in the file; a value keeps its engineering text ("10k").
+    const numeric = ptr === '/gain' || ptr === '/tolerance_percent';
+    setPtr(a[i], ptr, t === '' ? undefined : numeric && isFinite(Number(t)) ? Number(t) : t);
+    stagesToText(a);
+    onInput();
+  });
+  return el;
+}
+// A new element of `type`, on the output node, named with the first free NAME<n>.
+function addStage(type) {
+  const a = stagesFromText();
+  if (!a) return;
+  const names = new Set(a.map(e => String(e.name || '').toUpperCase()));
+  const prefix = { resistor: 'R', capacitor: 'C', vsource: 'V', isource: 'I', vcvs: 'E', opamp: 'U' }[type];
+  let n = 1;
+  while (names.has(`${prefix}S${n}`)) n++;
+  const name = `${prefix}S${n}`, node = state.design.output || 'rateout', fresh = `n${name.toLowerCase()}`;
+  const e = { resistor: { type, name, nodes: [node, 'gnd'], value: '100k', tolerance_percent: 1 },
+              capacitor: { type, name, nodes: [node, 'gnd'], value: '1n', tolerance_percent: 10 },
+              vsource: { type, name, nodes: [fresh, 'gnd'], value: '2.5' },
+              isource: { type, name, nodes: [node, 'gnd'], value: '0' },
+              vcvs: { type, name, nodes: [fresh, 'gnd'], control: [node, 'gnd'], gain: 1 },
+              opamp: { type, name, in_p: node, in_n: fresh, out: fresh, gain: 100000, gbw_hz: '1Meg' } }[type];
+  a.push(e);
+  stagesToText(a);
+  renderStageList();
+  onInput();
+}
+
 // ---- errors: the CLI's message next to its field ---------------------------------------------
 function clearErrors(scope) {
   for (const e of $$('.err[data-for]')) if (!scope || scope(e.dataset.for)) e.textContent = '';
-  for (const e of $$('.bad')) if (!scope || scope(e.dataset.pointer || e.id)) e.classList.remove('bad');
+  for (const e of $$(".bad")) if (!scope || scope(e.dataset.pointer || e.dataset.stagePtr || e.id)) e.classList.remove("bad");
 }
 function showError(r) {
   const field = r.field || '';
@@ -107,6 +200,7 @@ function showError(r) {
   }
   (best || $('#design-error')).textContent = r.error;
   for (const el of $$('[data-pointer]')) if (field && (el.dataset.pointer === field || field.startsWith(el.dataset.pointer + '/'))) el.classList.add('bad');
+  for (const el of $$('[data-stage-ptr]')) if (field && (el.dataset.stagePtr === field || field.startsWith(el.dataset.stagePtr + '/'))) el.classList.add('bad');
   G.lastError = r;
 }
 
@@ -679,6 +773,8 @@ async function start() {
   G.loadRequirements = loadRequirements;
   rsel.value = 'adxrs150_300dps_12bit';
   loadRequirements(rsel.value);
+  $('#stages').addEventListener('input', renderStageList);
+  $('#stage-add').addEventListener('click', () => addStage($('#stage-type').value));
   $('#import-btn').addEventListener('click', () => $('#import').click());
   $('#import').addEventListener('change', async e => { const f = e.target.files[0]; if (f) G.importText(await f.text(), f.name); });
   $('#export-design').addEventListener('click', exportDesign);

@@ -15,6 +15,8 @@
 //     infeasible file and a bad field show the CLI's message;
 //   - the tolerance panel: every shown data-value equals `gyrochain tolerance --json` (one
 //     thread), the histograms hold every trial, a bad trial count shows the CLI's message;
+//   - the stage list: editing a stage's value, adding and removing a stage give the CLI's info
+//     for the same stages, a bad value shows the CLI's message and marks the field;
 //   - the range panel's predicted calibration from a readings CSV (fitted in the page) and from
 //     a calibration JSON equals `range --calibration`'s, a bad calibration shows the CLI's message;
 //   - no console error, no page error.
@@ -302,6 +304,43 @@ const settled = (sel) => page.waitForFunction(s => document.querySelector(s).tex
   check((await page.$eval('[data-key="predicted_calibration.source"]', e => e.dataset.value)) === 'design' &&
         (await page.$eval('.err[data-for="--calibration"]', e => e.textContent)) === '', 'range: no calibration, predicted from the design');
   console.log(`range --calibration: ${n} values equal the CLI's, from the readings CSV fitted in the page and from the calibration JSON`);
+}
+
+// 9. The stage list: edit, add, remove, and a bad value, against info --json of the same design.
+{
+  const summaryIs = async (what, want) => {
+    where = what;
+    const got = await summary(page);
+    check(got.length >= 15, `${what}: the summary shows ${got.length} keys`);
+    for (const [key, value] of got) {
+      const w = valueAt(want, key), g = typeof w === 'string' ? value : JSON.parse(value);
+      check(w !== undefined && same(g, w), `${what}: ${key} page ${value}, CLI ${JSON.stringify(w)}`);
+    }
+  };
+  await pickDesign(page, 'adxrs150_adc');
+  const rows = () => page.$$eval('#stage-list tbody tr', trs => trs.length);
+  const n0 = await rows();
+  check(n0 === JSON.parse(fs.readFileSync(path.join(root, 'designs/adxrs150_adc.json'), 'utf8')).stages.length, `stage list: ${n0} rows`);
+  await setField(page, '[data-stage-ptr="/stages/0/value"]', '12k');
+  await summaryIs('stage RAA 12k', info(variant('adxrs150_adc', d => { d.stages[0].value = '12k'; }), tmp));
+  await page.select('#stage-type', 'capacitor');
+  await page.click('#stage-add');
+  const added = JSON.parse(await page.$eval('#stages', e => e.value)).slice(-1)[0];
+  check(added.type === 'capacitor' && (await rows()) === n0 + 1, `stage list: a capacitor added (${JSON.stringify(added)})`);
+  await summaryIs('stage added', info(variant('adxrs150_adc', d => { d.stages[0].value = '12k'; d.stages.push(added); }), tmp));
+  await page.click('#stage-list tbody tr:last-child button');
+  check((await rows()) === n0, 'stage list: the added stage removed');
+  await summaryIs('stage removed', info(variant('adxrs150_adc', d => { d.stages[0].value = '12k'; }), tmp));
+  const before = await summary(page);
+  await setField(page, '[data-stage-ptr="/stages/1/value"]', '47x');
+  const want = cliError(variant('adxrs150_adc', d => { d.stages[0].value = '12k'; d.stages[1].value = '47x'; }), tmp);
+  const shown = await page.$eval('.err[data-for="/stages"]', e => e.textContent);
+  check(want.status === 2 && shown === want.message, `stage CAA "47x": page says "${shown}", CLI "${want.message}"`);
+  check(await page.$eval('[data-stage-ptr="/stages/1/value"]', e => e.classList.contains('bad')), 'stage CAA "47x": the field is marked');
+  check(same(await summary(page), before), 'stage CAA "47x": the summary kept its last good values');
+  await setField(page, '[data-stage-ptr="/stages/1/value"]', '47n');
+  check((await page.$eval('.err[data-for="/stages"]', e => e.textContent)) === '', 'a good stage value clears the message');
+  console.log('stage list: edit, add and remove equal info --json of the same stages; a bad value shows the CLI\'s message');
 }
 
 // Timings: 40 keystrokes on COUT, and 500-point response() calls, measured in the page.
