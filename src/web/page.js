@@ -531,11 +531,12 @@ function histogramSvg(h, nominal, spec, label) {
   s += `<text x="${(L + W - R) / 2}" y="${H - 3}" text-anchor="middle">${label}</text>`;
   return s + '</svg>';
 }
-function runTolerance() {
+async function runTolerance() {
   for (const f of ['--trials', '--seed', '--spec']) $(`.err[data-for="${f}"]`).textContent = '';
   const t = text(), o = state.origin;
   const t0 = performance.now();
-  const r = call('tolerance', t, o, $('#tol-trials').value.trim(), $('#tol-seed').value.trim(), JSON.stringify(toleranceSpecs()));
+  const r = await slowCall('#tol-run', '#tol-status', 'tolerance', t, o, $('#tol-trials').value.trim(), $('#tol-seed').value.trim(),
+                           JSON.stringify(toleranceSpecs()));
   const ms = performance.now() - t0;
   (G.timings.tolerance_ms = G.timings.tolerance_ms || []).push(ms);
   const box = $('#tol-result');
@@ -547,7 +548,7 @@ function runTolerance() {
     return r;
   }
   tolFor = t;
-  box.classList.remove('stale');
+  box.classList.toggle('stale', text() !== t);  // the design changed while the trials ran
   box.dataset.command = 'tolerance';
   $('#tol-status').textContent = `${r.trials} trials, seed ${r.seed}, ${r.method} path, ${num(ms / 1e3, 's', 3)} in the page`;
   const stats = [['nominal', 'nominal'], ['mean', 'mean'], ['std', 'std'], ['p01', '1 %'], ['p50', 'median'], ['p99', '99 %'],
@@ -637,10 +638,10 @@ function table(headers, rows) {
   return t;
 }
 function textCell(s) { const td = document.createElement('td'); td.className = 'left'; td.textContent = s; return td; }
-function runDesign() {
+async function runDesign() {
   clearReqErrors();
   const t0 = performance.now();
-  const r = call('design', $('#req-json').value, reqOrigin);
+  const r = await slowCall('#req-run', '#req-status', 'design', $('#req-json').value, reqOrigin);
   const ms = performance.now() - t0;
   (G.timings.design_ms = G.timings.design_ms || []).push(ms);
   const box = $('#req-result');
@@ -684,10 +685,47 @@ function runDesign() {
     h3('Choices'), table(['part', 'choice', 'why'], choiceRows), warn);
   return r;
 }
-// Run a slow call after the status has painted (two frames), so the button's "running" shows.
-function afterPaint(status, f) {
+// ---- the slow calls: design and tolerance in a worker ---------------------------------------
+// design() (the 10^4-trial yield: seconds) and tolerance() run in a Web Worker holding a second
+// instance of the module, so the page keeps recomputing while they run. The worker is made on
+// first use from the module's own factory function (GyrochainModule.toString(): the one file
+// holds the WebAssembly, so a blob: worker needs no fetch and works from file://). Where no
+// worker can be made, the call runs on the page's thread after the status has painted.
+let worker, workerCalls = new Map(), workerSeq = 0;
+function makeWorker() {
+  const src = 'var _scriptDir = undefined;\nvar GyrochainModule = ' + GyrochainModule.toString() + ';\n' +
+    'const ready = GyrochainModule();\n' +
+    'onmessage = async e => {\n' +
+    '  const M = await ready, { id, fn, args } = e.data;\n' +
+    '  let r;\n' +
+    '  try { r = M[fn](...args); } catch (x) { r = JSON.stringify({ error: "internal error: " + x, field: "" }); }\n' +
+    '  postMessage({ id, r });\n' +
+    '};\n';
+  const w = new Worker(URL.createObjectURL(new Blob([src], { type: 'text/javascript' })));
+  w.onmessage = e => { const f = workerCalls.get(e.data.id); workerCalls.delete(e.data.id); if (f) f.resolve(JSON.parse(e.data.r)); };
+  w.onerror = e => {
+    // The worker failed (it could not start, say): its calls run here instead, and so do later ones.
+    e.preventDefault();
+    worker = null;
+    for (const [, f] of workerCalls) f.resolve(call(f.fn, ...f.args));
+    workerCalls.clear();
+  };
+  return w;
+}
+function slowCall(button, status, fn, ...args) {
+  $(button).disabled = true;
   $(status).textContent = 'running…';
-  requestAnimationFrame(() => setTimeout(f, 0));
+  const done = r => { $(button).disabled = false; return r; };
+  if (worker === undefined) {
+    try { worker = makeWorker(); } catch (e) { worker = null; }
+  }
+  G.worker = !!worker;
+  if (!worker) return new Promise(res => requestAnimationFrame(() => setTimeout(() => res(done(call(fn, ...args))), 0)));
+  return new Promise(resolve => {
+    const id = ++workerSeq;
+    workerCalls.set(id, { resolve: r => resolve(done(r)), fn, args });
+    worker.postMessage({ id, fn, args });
+  });
 }
 
 // ---- import and export ----------------------------------------------------------------------
@@ -751,7 +789,7 @@ async function start() {
     $('#range-cal').value = content;
     renderPanels();
   };
-  $('#tol-run').addEventListener('click', () => afterPaint('#tol-status', runTolerance));
+  $('#tol-run').addEventListener('click', runTolerance);
   G.runTolerance = runTolerance;
   requirementsFiles = call('requirements');
   const rsel = $('#req-start');
@@ -767,7 +805,7 @@ async function start() {
     try { req = JSON.parse($('#req-json').value); } catch (e) { req = null; }
     if (req && typeof req === 'object') fillReqFields(req);
   });
-  $('#req-run').addEventListener('click', () => afterPaint('#req-status', runDesign));
+  $('#req-run').addEventListener('click', runDesign);
   $('#req-load').addEventListener('click', () => { if (lastDesign) load(JSON.parse(lastDesign.design_json), lastDesign.design + '.json'); });
   G.runDesign = runDesign;
   G.loadRequirements = loadRequirements;

@@ -200,8 +200,18 @@ const settled = (sel) => page.waitForFunction(s => document.querySelector(s).tex
 // 6. Requirements -> design: the shipped example, then its design loaded into the page.
 {
   await page.select('#req-start', 'adxrs150_300dps_12bit');
+  await pickDesign(page, 'adxrs150');
   await page.click('#req-run');
+  // The design runs in a worker: a COUT typed meanwhile is recomputed at once.
+  const t0 = Date.now();
+  await setField(page, '#cout', '47n');
+  const typedMs = Date.now() - t0;
+  const whileRunning = (await page.$eval('#req-status', e => e.textContent)) === 'running…';
+  check(await shownBw() === bw47, `COUT 47n typed while the design runs: bandwidth ${await shownBw()} Hz, CLI ${bw47} Hz`);
+  check(await page.evaluate(() => window.gyrochain.worker === true), 'design runs in a worker');
   await settled('#req-status');
+  console.log(`design in a worker: a keystroke during it recomputed in ${typedMs} ms (round trip)` +
+    (whileRunning ? ', the design still running' : ', the design had already finished'));
   const file = 'designs/requirements/adxrs150_300dps_12bit.json';
   const want = runCliIn(['design', '--json', file]);
   const n = await compareKeys('design', 'design', want);
@@ -236,7 +246,7 @@ const settled = (sel) => page.waitForFunction(s => document.querySelector(s).tex
   check(bad.status === 2 && shownBad === bad.error, `requirements range min 300: page says "${shownBad}", CLI "${bad.error}"`);
   const t = await page.evaluate(() => window.gyrochain.timings.design_ms);
   console.log(`design: ${n} values equal design --json; design() in the page ${t.map(x => (x / 1e3).toFixed(2)).join(', ')} s ` +
-    `(the 10^4-trial yield; on its button only)`);
+    `(the 10^4-trial yield, in a worker; the first includes starting it)`);
 }
 
 // 7. Tolerance Monte Carlo of the page's design, with limits on the bandwidth and the null.
