@@ -126,6 +126,7 @@ function renderStageList() {
   const tb = $('#stage-list tbody');
   tb.replaceChildren();
   $('#stage-list').classList.toggle('stale', stages === null);
+  $('#stage-list').classList.toggle('empty', !stages || stages.length === 0);
   if (stages === null) return;
   stages.forEach((st, i) => {
     const tr = document.createElement('tr');
