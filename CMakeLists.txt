@@ -66,6 +66,14 @@ endif()
 add_library(gyrochain_warnings INTERFACE)
 target_compile_options(gyrochain_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion)
+# GCC 12 at -O2 reports -Warray-bounds inside libstdc++'s std::map when nlohmann::json's
+# constructors are inlined, and -Wrestrict inside std::string's operator+: both point into the
+# standard library's headers, not at this code, and hid real warnings in the Release build's
+# output. The sanitizer build (scripts/test --sanitize) checks bounds at run time.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
+   AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(gyrochain_warnings INTERFACE -Wno-array-bounds -Wno-restrict)
+endif()
 
 file(GLOB GYROCHAIN_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 add_library(gyrochain_core ${GYROCHAIN_CORE_SOURCES})

@@ -147,10 +147,10 @@ double fast_bandwidth_hz(const StateSpace& ss) {
   // the library's complex division (__divdc3, with its inf/NaN cases) and hypot were most of a
   // 10^4-trial yield run (scripts/bench, `design`). No pole sits on the axis (a stable chain).
   auto h = [&](double f) {
-    const double w = two_pi * f;
+    const double omega = two_pi * f;
     double re = dterm, im = 0.0;
     for (std::size_t i = 0; i < res.size(); ++i) {
-      const double dr = -pol[i].real(), di = w - pol[i].imag();
+      const double dr = -pol[i].real(), di = omega - pol[i].imag();
       const double inv = 1.0 / (dr * dr + di * di);
       re += (res[i].real() * dr + res[i].imag() * di) * inv;
       im += (res[i].imag() * dr - res[i].real() * di) * inv;
