@@ -365,25 +365,41 @@ StageElement read_stage(const JsonReader& r) {
   return e;
 }
 
-std::filesystem::path find_part(const std::string& name, const std::filesystem::path& design_dir,
-                                const std::vector<std::string>& part_dirs) {
-  std::vector<std::filesystem::path> dirs;
-  dirs.push_back(design_dir / "parts");
-  dirs.push_back(design_dir.parent_path() / "parts");
-  for (const auto& d : part_dirs) dirs.emplace_back(d);
-  if (const char* env = std::getenv("GYROCHAIN_PARTS_DIR"); env != nullptr && *env != '\0')
-    dirs.emplace_back(env);
+// The folders searched for a shipped data file under `sub` (parts, profiles): beside the design,
+// its parent, `extra`, then the source tree's and the installed designs/ folder.
+std::vector<std::filesystem::path> data_dirs(const std::string& sub, const std::filesystem::path& design_dir,
+                                             const std::vector<std::filesystem::path>& extra) {
+  std::vector<std::filesystem::path> dirs{design_dir / sub, design_dir.parent_path() / sub};
+  dirs.insert(dirs.end(), extra.begin(), extra.end());
   for (const char* data : {GYROCHAIN_BUILD_DATA_DIR, GYROCHAIN_INSTALL_DATA_DIR})
-    if (*data != '\0') dirs.push_back(std::filesystem::path(data) / "parts");
+    if (*data != '\0') dirs.push_back(std::filesystem::path(data) / sub);
+  return dirs;
+}
+
+std::filesystem::path first_file(const std::vector<std::filesystem::path>& dirs, const std::string& name) {
   std::error_code ec;
   for (const auto& d : dirs) {
-    auto p = d / (name + ".json");
+    auto p = d / name;
     if (std::filesystem::is_regular_file(p, ec)) return p;
   }
   return {};
 }
 
+std::filesystem::path find_part(const std::string& name, const std::filesystem::path& design_dir,
+                                const std::vector<std::string>& part_dirs) {
+  std::vector<std::filesystem::path> extra(part_dirs.begin(), part_dirs.end());
+  if (const char* env = std::getenv("GYROCHAIN_PARTS_DIR"); env != nullptr && *env != '\0')
+    extra.emplace_back(env);
+  return first_file(data_dirs("parts", design_dir, extra), name + ".json");
+}
+
 }  // namespace
+
+std::string find_shipped_file(const std::string& relative, const std::string& design_file) {
+  const std::filesystem::path rel(relative);
+  const std::filesystem::path dir = std::filesystem::path(design_file).parent_path();
+  return first_file(data_dirs(rel.parent_path().string(), dir, {}), rel.filename().string()).string();
+}
 
 namespace detail {
 

@@ -33,6 +33,11 @@ gyrochain_cli_test(report.requirements 0 "^report: .*/report_requirements/report
   ARGS report ${report_req_design} --requirements ${report_req} --profile designs/profiles/paper_table1.json
        --trials 100 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/report_requirements)
 set_tests_properties(cli.report.requirements PROPERTIES FIXTURES_REQUIRED report_req_design FIXTURES_SETUP report_req)
+# A design written outside designs/ (here the build folder) has no profiles/ beside it: the
+# report takes the shipped paper_table1.json profile, as the part comes from the shipped parts.
+gyrochain_cli_test(report.written_design_default_profile 0 "^report: .*/report_written_design/report\\.html$"
+  ARGS report ${report_req_design} --trials 100 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/report_written_design)
+set_tests_properties(cli.report.written_design_default_profile PROPERTIES FIXTURES_REQUIRED report_req_design)
 add_test(NAME report.requirements_table
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report_review.py ${CMAKE_CURRENT_BINARY_DIR}/report_requirements
           requirements pass ${report_req_design}.stdout)

@@ -158,6 +158,11 @@ struct Design {
 /// @throws InputError naming the file and the JSON pointer of the bad value.
 Design load_design(const std::string& path, const std::vector<std::string>& part_dirs = {});
 
+/// A shipped data file, `relative` to the designs/ folder (for example
+/// "profiles/paper_table1.json"): looked up beside the design file, in its parent folder, then in
+/// the source tree's and the installed designs/ folder, as part files are. Empty when none holds it.
+std::string find_shipped_file(const std::string& relative, const std::string& design_file);
+
 /// Parse and validate a design from JSON text; `origin` names it in messages and its directory
 /// is where part references are looked up.
 /// @throws InputError naming origin and the JSON pointer of the bad value.

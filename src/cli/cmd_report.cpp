@@ -152,17 +152,14 @@ std::string today() {
   return buf;
 }
 
-// The default experiment of a design: profiles/paper_table1.json beside it, else the
-// installed one.
+// The default experiment of a design: profiles/paper_table1.json beside it, else the shipped one
+// (find_shipped_file), so a design written anywhere by `gyrochain design` has a report.
 std::string default_profile(const Design& d) {
-  const fs::path dir = fs::path(d.file).parent_path();
-  for (const fs::path& p : {dir / "profiles" / "paper_table1.json",
-                            dir.parent_path() / "profiles" / "paper_table1.json"}) {
-    std::error_code ec;
-    if (fs::is_regular_file(p, ec)) return p.string();
-  }
-  throw InputError("--profile: no default profile (profiles/paper_table1.json beside " + d.file +
-                   "); give --profile FILE or --data FILE");
+  const std::string p = find_shipped_file("profiles/paper_table1.json", d.file);
+  if (p.empty())
+    throw InputError("--profile: no default profile (profiles/paper_table1.json beside " + d.file +
+                     " or in the installed designs folder); give --profile FILE or --data FILE");
+  return p;
 }
 
 // What the writers below share: the directory they write into, the figures they add and the
