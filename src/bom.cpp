@@ -60,8 +60,9 @@ std::vector<BomLine> bill_of_materials(const Design& d) {
   out.push_back({"U1", "gyro", 0.0, 0.0, d.part.model, "",
                  fmt::format("rate gyro, S0 {:.4g} mV/(deg/s), rated +/-{:.4g} deg/s",
                              d.part.sensitivity_v_per_dps * 1e3, d.part.range_dps)});
-  out.push_back(passive("CMID", "capacitor", Unit::farad, d.cmid.value, d.cmid.tolerance,
-                        "with RSEN1 || RSEN2 sets the demodulator pole f_mid (Eq. 1.5)"));
+  if (d.part.cmid_pin)  // a part without the pin has its internal pole instead (Eq. 1.12)
+    out.push_back(passive("CMID", "capacitor", Unit::farad, d.cmid.value, d.cmid.tolerance,
+                          "with RSEN1 || RSEN2 sets the demodulator pole f_mid (Eq. 1.5)"));
   out.push_back(passive("COUT", "capacitor", Unit::farad, d.cout.value, d.cout.tolerance,
                         "with ROUT' sets the output pole f_out (Eq. 1.6)"));
   if (d.rext)

@@ -395,6 +395,13 @@ std::filesystem::path find_part(const std::string& name, const std::filesystem::
 
 }  // namespace
 
+Component internal_cmid(const Part& p) {
+  // Eq. 1.12: the internal capacitor that puts (RSEN1 || RSEN2) C at bandwidth_limit_hz.
+  const double r_par = p.rsen1.value * p.rsen2.value / (p.rsen1.value + p.rsen2.value);
+  return Component{1.0 / (two_pi * r_par * p.bandwidth_limit_hz), 0.0,
+                   "model of the internal demodulator low-pass (no pin), docs/theory.md Eq. 1.12"};
+}
+
 std::string find_shipped_file(const std::string& relative, const std::string& design_file) {
   const std::filesystem::path rel(relative);
   const std::filesystem::path dir = std::filesystem::path(design_file).parent_path();
@@ -511,10 +518,7 @@ Design parse_design(const std::string& text, const std::string& origin,
       ex.fail("cmid", "the " + p.model + " has no CMID pin (part \"cmid_pin\": false): remove it; its internal "
                       "demodulator filter is modelled as a pole at bandwidth_limit_hz = " +
                       format_shortest(p.bandwidth_limit_hz) + " Hz");
-    // Eq. 1.12: the internal capacitor that puts (RSEN1 || RSEN2) C at bandwidth_limit_hz.
-    const double r_par = p.rsen1.value * p.rsen2.value / (p.rsen1.value + p.rsen2.value);
-    d.cmid = Component{1.0 / (two_pi * r_par * p.bandwidth_limit_hz), 0.0,
-                       "model of the internal demodulator low-pass (no pin), docs/theory.md Eq. 1.12"};
+    d.cmid = internal_cmid(p);
   }
   d.cout = read_external(ex, "cout", Unit::farad, max_farad, 0.10);
   if (ex.has("rext")) d.rext = read_external(ex, "rext", Unit::ohm, max_ohm, 0.01);

@@ -96,7 +96,9 @@ Design base_design(const Requirements& req) {
   d.description = "Synthesized by gyrochain design from " + (req.file.empty() ? req.name : req.file) +
                   (req.description.empty() ? "" : ": " + req.description);
   d.part = req.part;
-  d.cmid = component(100e-9, req.capacitor_tolerance, "100 nF, the datasheet's CMID");
+  // A part without a CMID pin (the ADXRS6xx) has its internal pole instead (Eq. 1.12).
+  d.cmid = req.part.cmid_pin ? component(100e-9, req.capacitor_tolerance, "100 nF, the datasheet's CMID")
+                             : internal_cmid(req.part);
   d.cout = component(22e-9, req.capacitor_tolerance, "placeholder");
   d.output = "adc";
   d.simulation.adc = req.adc;

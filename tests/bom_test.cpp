@@ -61,3 +61,15 @@ TEST_CASE("bom: REXT and RNULL, and the smallest series that holds each value", 
     CHECK(bill_of_materials(d)[3].series == series);
   }
 }
+
+TEST_CASE("bom: a part without a CMID pin lists no CMID (its pole is internal, Eq. 1.12)", "[bom]") {
+  for (const char* f : {"designs/adxrs620.json", "designs/adxrs646.json", "designs/adxrs613.json"}) {
+    const Design d = load_design(source_path(f));
+    REQUIRE_FALSE(d.part.cmid_pin);
+    const auto bom = bill_of_materials(d);
+    REQUIRE(bom.size() >= 2);
+    CHECK(bom[0].ref == "U1");
+    CHECK(bom[1].ref == "COUT");
+    for (const auto& line : bom) CHECK(line.ref != "CMID");
+  }
+}

@@ -147,6 +147,28 @@ TEST_CASE("a span that fits S0 needs no REXT, and the phase limit holds", "[synt
   CHECK(s.choices.front().choice == "none");
 }
 
+TEST_CASE("a part without a CMID pin (ADXRS620) is designed with its internal pole, and the file loads",
+          "[synthesis]") {
+  // Before: the synthesis put the ADXRS150's 100 nF CMID on every part, so on the 6xx parts the
+  // chain could not reach any bandwidth and every requirement was refused ("40 Hz cannot be
+  // reached by the chain"), and a written design would carry a CMID the loader refuses.
+  Requirements req = shipped("adxrs620_200dps_16bit");
+  req.yield_trials = 2000;
+  REQUIRE_FALSE(req.part.cmid_pin);
+  const Synthesis s = synthesize_design(req);
+  for (const auto& r : s.check.rows) {
+    INFO(r.key << " achieved " << r.achieved << " margin " << r.margin);
+    CHECK(r.pass);
+  }
+  CHECK(s.design.cmid.value == Approx(internal_cmid(req.part).value).epsilon(1e-15));
+  const std::string text = design_json(s.design);
+  CHECK(nlohmann::json::parse(text).at("external").count("cmid") == 0);
+  const Design back = parse_design(text, source_path("designs/synthesized_adxrs620.json"));
+  CHECK(back.cmid.value == s.design.cmid.value);
+  CHECK(back.cout.value == s.design.cout.value);
+  CHECK(check_requirements(back, req).pass);
+}
+
 TEST_CASE("a range past the part's rate limit is refused naming the requirement", "[synthesis]") {
   const Requirements req = shipped("adxrs150_infeasible");  // +/-2000 deg/s
   try {

@@ -158,6 +158,10 @@ struct Design {
 /// @throws InputError naming the file and the JSON pointer of the bad value.
 Design load_design(const std::string& path, const std::vector<std::string>& part_dirs = {});
 
+/// The model capacitor of a part without a CMID pin (cmid_pin false): the one that puts
+/// (RSEN1 || RSEN2) C at the part's bandwidth_limit_hz, docs/theory.md Eq. 1.12. Tolerance 0.
+Component internal_cmid(const Part& part);
+
 /// A shipped data file, `relative` to the designs/ folder (for example
 /// "profiles/paper_table1.json"): looked up beside the design file, in its parent folder, then in
 /// the source tree's and the installed designs/ folder, as part files are. Empty when none holds it.
