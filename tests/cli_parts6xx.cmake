@@ -8,6 +8,7 @@ gyrochain_cli_test(info_json.rated_401 0 "\"rated_dps\": 75\\.0" ARGS info desig
 # ADXRS620 COUT 10 nF: f_out 88.42 Hz, internal pole 2500 Hz [DS620 p.3, p.9].
 gyrochain_cli_test(info.fout_620 0 "^f_out +88\\.42 Hz" ARGS info designs/adxrs620.json)
 gyrochain_cli_test(info.fmid_620 0 "^f_mid +2500 Hz \\(internal pole\\)" ARGS info designs/adxrs620.json)
+gyrochain_cli_test(cout.fmid_620 0 "^f_mid +2500 Hz \\(internal pole\\)" ARGS cout designs/adxrs620.json --bandwidth 40)
 gyrochain_cli_test(info.nocmid_620 0 "no CMID pin: internal pole at the bandwidth limit, 2500 Hz" ARGS info designs/adxrs620.json)
 gyrochain_cli_test(info.selftest_620 0 "^  ST1 +-650 / -450 / -250 mV$" ARGS info designs/adxrs620.json)
 # ADXRS652 REXT 1.07 MOhm: 5.99 mV/(deg/s) [DS652 p.9].
