@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <limits>
 
+#include <fmt/core.h>
+
 #include "gyrochain/error.hpp"
 #include "gyrochain/noise.hpp"
 #include "gyrochain/units.hpp"
@@ -375,20 +377,10 @@ void set_intervals(AllanResult& r, const Fit* f, double nx) {
   }
 }
 
-// Eq. 6.12: the index of the first point not shaped by the chain. With a response, past the last
-// point whose white_shape departs from 1 by more than max_departure in sigma; without, past a
-// leading run whose local slope (to the point at twice its tau or more) exceeds -1/2 by more than
-// slope_tolerance, when that run is at most half the curve.
-std::size_t first_unshaped(AllanResult& r, const AllanResponse& response) {
-  std::size_t first = 0;
-  if (!response.poles_rad_s.empty()) {
-    for (std::size_t i = 0; i < r.points.size(); ++i)
-      if (std::abs(std::sqrt(r.points[i].white_shape) - 1.0) > response.max_departure) first = i + 1;
-    r.min_fit_tau_source = "response";
-    return first;
-  }
-  r.min_fit_tau_source = "none";
-  const auto& pts = r.points;
+// Eq. 6.12, from the data: the length of a leading run whose local slope (to the point at twice its
+// tau or more) exceeds -1/2 by more than slope_tolerance, when that run is at most half the curve;
+// 0 when there is none.
+std::size_t data_shaped_run(const std::vector<AllanPoint>& pts) {
   std::size_t i = 0;
   while (i + 1 < pts.size()) {
     std::size_t j = i + 1;
@@ -399,10 +391,38 @@ std::size_t first_unshaped(AllanResult& r, const AllanResponse& response) {
     if (slope <= -0.5 + slope_tolerance) break;
     ++i;
   }
-  if (i > 0 && i + 1 < pts.size() && i <= pts.size() / 2) {
-    first = i;
+  return i > 0 && i + 1 < pts.size() && i <= pts.size() / 2 ? i : 0;
+}
+
+// Eq. 6.12: the index of the first point not shaped by the chain. With a response, past the last
+// point whose white_shape departs from 1 by more than max_departure in sigma; and where sampling
+// folds noise in (white_shape_limit departs from 1 by as much), the short-tau shape depends on
+// whether the logger filtered before sampling, which the response does not say, so past the
+// data's filter-shaped run too when that is longer. Without a response, past the data's run.
+std::size_t first_unshaped(AllanResult& r, const AllanResponse& response) {
+  const auto& pts = r.points;
+  std::size_t first = 0;
+  if (!response.poles_rad_s.empty()) {
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      if (std::abs(std::sqrt(pts[i].white_shape) - 1.0) > response.max_departure) first = i + 1;
+    r.min_fit_tau_source = "response";
+    if (std::abs(std::sqrt(r.white_shape_limit) - 1.0) <= response.max_departure) return first;
+    const std::size_t run = data_shaped_run(pts);
+    if (run > first) {
+      first = run;
+      r.min_fit_tau_source = "data";
+      r.warnings.push_back("the " + std::to_string(run) + " shortest tau (below " + format_shortest(pts[run].tau_s) +
+                           " s) fall off more slowly than white noise, further than the response alone makes them "
+                           "(the record's own filtering before sampling), and are left out of the noise fit");
+    }
+    return first;
+  }
+  r.min_fit_tau_source = "none";
+  const std::size_t run = data_shaped_run(pts);
+  if (run > 0) {
+    first = run;
     r.min_fit_tau_source = "data";
-    r.warnings.push_back("the " + std::to_string(i) + " shortest tau (below " + format_shortest(pts[i].tau_s) +
+    r.warnings.push_back("the " + std::to_string(run) + " shortest tau (below " + format_shortest(pts[run].tau_s) +
                          " s) fall off more slowly than white noise, as a low-pass filter makes them, and are left "
                          "out of the noise fit; give the chain's design for the exact limit");
   }
@@ -433,13 +453,26 @@ AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>&
   r.ci_level = ci_level_one_sigma;
   r.significance = term_significance;
   const double nx = static_cast<double>(n + 1);  // phase points
+  if (!response.poles_rad_s.empty()) {
+    r.white_shape_limit = filtered_white_shape_limit(response.poles_rad_s, sample_rate_hz);
+    if (std::abs(std::sqrt(r.white_shape_limit) - 1.0) > response.max_departure)
+      r.warnings.push_back(fmt::format(
+          "at {:g} Hz the chain's noise above fs/2 can fold into the record: point-sampled white noise through "
+          "the response has {:.4g} times its variance at long tau (Eq. 6.12a). N is the white level the record "
+          "shows; if the logger sampled without an anti-alias filter, the sensor's N is {:.4g} times it. Record at "
+          "a rate well above the chain's poles to avoid the question",
+          sample_rate_hz, r.white_shape_limit, 1.0 / std::sqrt(r.white_shape_limit)));
+  }
   for (const std::size_t m : grid) {
     AllanPoint p;
     p.m = m;
     p.tau_s = static_cast<double>(m) / sample_rate_hz;
     p.adev = oadev_from_cumsum(cum, m);
     p.clusters = n / m;
-    if (!response.poles_rad_s.empty()) p.white_shape = filtered_white_shape(response.poles_rad_s, sample_rate_hz, m);
+    // Relative to the long-tau limit (Eq. 6.12a): near the poles the limit is above 1, and a shape
+    // held against 1 would leave every tau out of the fit.
+    if (!response.poles_rad_s.empty())
+      p.white_shape = filtered_white_shape(response.poles_rad_s, sample_rate_hz, m) / r.white_shape_limit;
     r.points.push_back(p);
   }
   set_intervals(r, nullptr, nx);
@@ -491,23 +524,38 @@ AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>&
 
 }  // namespace
 
-double filtered_white_shape(const std::vector<std::complex<double>>& poles_rad_s, double sample_rate_hz, std::size_t m) {
+namespace {
+
+// White noise of one-sided density 1 through the all-pole response, sampled every h: the
+// autocovariance R(t) = sum_j c_j e^{p_j |t|} and z_j = e^{p_j h} (Eq. 6.12).
+// 1 - e^x without cancellation for small x.
+std::complex<double> one_minus_exp(std::complex<double> x) {
+  return std::abs(x) < 1e-4 ? -(x + x * x / 2.0 + x * x * x / 6.0) : 1.0 - std::exp(x);
+}
+
+struct SampledWhite {
+  std::vector<std::complex<double>> p, c, z, one_minus_z;
+  double h = 0.0;
+};
+
+SampledWhite sampled_white(const std::vector<std::complex<double>>& poles_rad_s, double sample_rate_hz) {
   using cd = std::complex<double>;
   if (!(sample_rate_hz > 0.0) || !std::isfinite(sample_rate_hz))
     throw InputError("sample_rate_hz", "the sample rate must be positive and finite");
-  if (m == 0) throw InputError("m", "the averaging factor must be at least 1");
-  std::vector<cd> p = poles_rad_s;
+  SampledWhite w;
+  w.p = poles_rad_s;
+  std::vector<cd>& p = w.p;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (!(p[i].real() < 0.0) || !std::isfinite(p[i].real()) || !std::isfinite(p[i].imag()))
       throw InputError("poles_rad_s", "pole " + std::to_string(i + 1) + " is not stable (real part < 0) and finite");
     for (std::size_t j = 0; j < i; ++j)
       if (std::abs(p[i] - p[j]) <= 1e-9 * std::abs(p[i])) p[i] *= 1.0 + 1e-6 * static_cast<double>(i);
   }
-  if (p.empty()) return 1.0;
   // H(s) = prod(-p_j) / prod(s - p_j) = sum_i k_i/(s - p_i); white input of two-sided density 1/2
   // (one-sided n = 1) gives the autocovariance R(t) = sum_j c_j e^{p_j |t|}, c_j = k_j/2 sum_i k_i/(-p_i - p_j).
   const std::size_t q = p.size();
-  std::vector<cd> k(q), c(q, cd(0.0));
+  std::vector<cd> k(q);
+  w.c.assign(q, cd(0.0));
   cd dc(1.0);
   for (const cd& pj : p) dc *= -pj;
   for (std::size_t i = 0; i < q; ++i) {
@@ -516,28 +564,47 @@ double filtered_white_shape(const std::vector<std::complex<double>>& poles_rad_s
       if (j != i) den *= p[i] - p[j];
     k[i] = dc / den;
   }
+  w.h = 1.0 / sample_rate_hz;
   for (std::size_t j = 0; j < q; ++j) {
-    for (std::size_t i = 0; i < q; ++i) c[j] += k[i] / (-p[i] - p[j]);
-    c[j] *= 0.5 * k[j];
+    for (std::size_t i = 0; i < q; ++i) w.c[j] += k[i] / (-p[i] - p[j]);
+    w.c[j] *= 0.5 * k[j];
+    w.z.push_back(std::exp(p[j] * w.h));
+    w.one_minus_z.push_back(one_minus_exp(p[j] * w.h));
   }
+  return w;
+}
+
+}  // namespace
+
+double filtered_white_shape(const std::vector<std::complex<double>>& poles_rad_s, double sample_rate_hz, std::size_t m) {
+  using cd = std::complex<double>;
+  if (m == 0) throw InputError("m", "the averaging factor must be at least 1");
+  const SampledWhite w = sampled_white(poles_rad_s, sample_rate_hz);
+  if (w.p.empty()) return 1.0;
   // Phi(m) = sum_{a,b<m} R(|a - b| h) = m R(0) + 2 sum_l (m - l) R(l h), the geometric sum
   // sum_{l=1}^{m-1} (m - l) z^l = z (m (1 - z) - (1 - z^m)) / (1 - z)^2, z = e^{p h}.
-  const double h = 1.0 / sample_rate_hz;
-  const auto one_minus_exp = [](cd x) {  // 1 - e^x without cancellation for small x
-    return std::abs(x) < 1e-4 ? -(x + x * x / 2.0 + x * x * x / 6.0) : 1.0 - std::exp(x);
-  };
   const auto phi = [&](double mm) {
     cd s(0.0);
-    for (std::size_t j = 0; j < q; ++j) {
-      const cd z = std::exp(p[j] * h), omz = one_minus_exp(p[j] * h);
-      s += c[j] * (mm + 2.0 * z * (mm * omz - one_minus_exp(p[j] * h * mm)) / (omz * omz));
+    for (std::size_t j = 0; j < w.p.size(); ++j) {
+      const cd omz = w.one_minus_z[j];
+      s += w.c[j] * (mm + 2.0 * w.z[j] * (mm * omz - one_minus_exp(w.p[j] * w.h * mm)) / (omz * omz));
     }
     return s.real();
   };
   const double md = static_cast<double>(m);
   // Eq. 6.12: sigma^2 = (4 Phi(m) - Phi(2m)) / (2 m^2), over the unfiltered n^2/(2 m h).
   const double var = (4.0 * phi(md) - phi(2.0 * md)) / (2.0 * md * md);
-  return var * 2.0 * md * h;
+  return var * 2.0 * md * w.h;
+}
+
+double filtered_white_shape_limit(const std::vector<std::complex<double>>& poles_rad_s, double sample_rate_hz) {
+  const SampledWhite w = sampled_white(poles_rad_s, sample_rate_hz);
+  if (w.p.empty()) return 1.0;
+  // Eq. 6.12a: Phi(m)/m -> R(0) + 2 sum_{l>=1} R(l h) = sum_j c_j (1 + z_j)/(1 - z_j), so
+  // sigma^2 -> that sum / m, over n^2/(2 m h).
+  std::complex<double> s(0.0);
+  for (std::size_t j = 0; j < w.p.size(); ++j) s += w.c[j] * (1.0 + w.z[j]) / w.one_minus_z[j];
+  return 2.0 * w.h * s.real();
 }
 
 }  // namespace gyrochain

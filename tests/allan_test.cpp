@@ -1,6 +1,7 @@
 // Tests of the Allan deviation: the NBS14 vector, the definition, chi-squared quantiles, the grid,
 // and round trips on seeded white noise plus rate random walk.
 #include <cmath>
+#include <complex>
 #include <random>
 #include <vector>
 
@@ -290,6 +291,86 @@ TEST_CASE("filtered white noise: N within 1 % and its interval, no B, with the c
   for (const auto& p : r.points)
     if (p.fitted) CHECK(std::abs(std::sqrt(p.white_shape) - 1.0) <= 0.02);
   CHECK(r.min_fit_tau_s > 0.05);
+}
+
+// Eq. 6.12a: the long-tau limit is the sampled white noise's aliased DC density, 1 + 2 sum_k |H(k fs)|^2
+// for a point-sampled record (an independent path: the response summed over its aliases).
+TEST_CASE("filtered_white_shape_limit: the sum over the aliases, and the shape's own limit", "[allan]") {
+  const AllanResponse two = adxrs150_poles();
+  const auto h2 = [&](double f) {
+    std::complex<double> h(1.0);
+    for (const auto& p : two.poles_rad_s) h *= -p / (std::complex<double>(0.0, 2.0 * M_PI * f) - p);
+    return std::norm(h);
+  };
+  for (double fs : {100.0, 250.0, 1000.0}) {
+    INFO("fs " << fs << " Hz");
+    double aliases = 1.0;
+    for (int k = 1; k <= 200000; ++k) aliases += 2.0 * h2(k * fs);
+    const double lim = filtered_white_shape_limit(two.poles_rad_s, fs);
+    CHECK(lim == Approx(aliases).epsilon(1e-6));
+    CHECK(filtered_white_shape(two.poles_rad_s, fs, 1u << 24) == Approx(lim).epsilon(1e-6));
+  }
+  CHECK(filtered_white_shape_limit(two.poles_rad_s, 100.0) == Approx(1.356).epsilon(1e-3));
+  CHECK(filtered_white_shape_limit({}, 100.0) == 1.0);
+  CHECK_THROWS_AS(filtered_white_shape_limit({{1.0, 0.0}}, 100.0), InputError);
+}
+
+// The issue's record logged at 100 Hz: the chain's 353.7 Hz pole is above fs/2 and the shape tends
+// to 1.356, not 1. Held against 1, every tau was left out and no term was fitted (before the fix).
+// A point-sampled record of continuous noise (two_pole_white) follows the shape exactly: the fit
+// starts where the shape is within 2 % of its limit and gives the record's level N sqrt(1.356).
+TEST_CASE("filtered white noise sampled at 100 Hz: the fit keeps the tau past the response, with a warning",
+          "[allan]") {
+  const double n = 0.05, fs = 100.0, truth = n / std::sqrt(2.0);
+  const auto y = two_pole_white(400000, fs, n, 40.19, 353.7, 18);
+  const AllanResult r = allan_deviation(y, fs, 0, adxrs150_poles());
+  REQUIRE(r.arw.has_value());
+  CHECK(r.white_shape_limit == Approx(1.356).epsilon(1e-3));
+  const double level = truth * std::sqrt(r.white_shape_limit);
+  INFO("N " << *r.arw << " [" << *r.arw_term.low << ", " << *r.arw_term.high << "], record level " << level);
+  CHECK(*r.arw == Approx(level).epsilon(0.01));
+  CHECK(std::abs(*r.arw - level) <= 1.5 * (*r.arw_term.high - *r.arw_term.low));  // 3 sigma
+  // The response keeps tau from 0.08 s (1.7 % there, 3.4 % at 0.04 s); the data's slope test,
+  // applied too where noise folds in, may start later.
+  CHECK(r.min_fit_tau_s >= 0.08);
+  for (const auto& p : r.points)
+    if (p.fitted) CHECK(std::abs(std::sqrt(p.white_shape) - 1.0) <= 0.02);
+  REQUIRE_FALSE(r.warnings.empty());
+  CHECK(r.warnings.front().find("1.356 times") != std::string::npos);
+  // At 1 kHz the folding is 0.04 % in variance: no warning.
+  const AllanResult k = allan_deviation(two_pole_white(400000, 1000.0, n, 40.19, 353.7, 19), 1000.0, 0, adxrs150_poles());
+  CHECK(k.warnings.empty());
+}
+
+// The simulator's noise is sampled at its own rate and joined linearly (DESIGN.md section 4): band-limited
+// before the chain, so no noise folds in and its short-tau shape is not the point-sampled one. At
+// 100 Hz the data's own test sets the fit's start, and N is the part's.
+TEST_CASE("a simulated 100 Hz record through the design: the fit starts where the data are white, N is the part's",
+          "[allan][simulate]") {
+  const Design d = load_design(std::string(GYROCHAIN_SOURCE_DIR) + "/designs/adxrs150.json");
+  SimulationOptions o;
+  o.sample_rate_hz = 100.0;
+  o.seed = 1;
+  o.effects.disable_random();
+  o.effects.white_noise = true;
+  o.effects.temperature = false;
+  o.effects.nonlinearity = false;
+  const SimulationResult sim = simulate(d, constant_profile(0.0, 2000.0), o);
+  const ChainSummary cs = summarize(d);
+  std::vector<double> rate(sim.trace.size());
+  for (std::size_t k = 0; k < rate.size(); ++k) rate[k] = (sim.trace.output_v[k] - cs.null_v) / cs.sensitivity_v_per_dps;
+  AllanResponse resp;
+  resp.poles_rad_s = Transfer(chain_state_space(d)).poles();
+  const AllanResult r = allan_deviation(rate, 100.0, 0, resp);
+  const double truth = d.part.noise_density_dps_per_rthz / std::sqrt(2.0);
+  REQUIRE(r.arw.has_value());
+  INFO("N " << *r.arw << " [" << *r.arw_term.low << ", " << *r.arw_term.high << "], truth " << truth << ", from "
+            << r.min_fit_tau_s << " s");
+  CHECK(*r.arw == Approx(truth).epsilon(0.02));
+  CHECK(*r.arw_term.low <= truth);
+  CHECK(truth <= *r.arw_term.high);
+  CHECK(r.min_fit_tau_source == "data");
+  CHECK(r.warnings.size() == 2);
 }
 
 TEST_CASE("filtered white noise without the poles: the filter's region is found from the data", "[allan]") {

@@ -20,7 +20,9 @@ struct AllanPoint {
   double ci_high = 0.0;      ///< upper limit
   std::size_t clusters = 0;  ///< independent clusters floor(N/m)
   bool fitted = false;       ///< used in the noise-term fit (Eq. 6.5): not shaped by the chain, >= 4 clusters
-  double white_shape = 1.0;  ///< sigma^2 of white noise through the chain's response / its unfiltered n^2/(2 tau) (Eq. 6.12); 1 without a response
+  /// sigma^2 of white noise through the chain's response, sampled at fs, over its long-tau level
+  /// s_inf n^2/(2 tau) (Eq. 6.12, 6.12a): filtered_white_shape / AllanResult::white_shape_limit; 1 without a response
+  double white_shape = 1.0;
   std::string edf_noise;     ///< the noise whose edf formula set edf (Eq. 6.3): the fitted model's dominant term
 };
 
@@ -52,6 +54,9 @@ struct AllanResult {
   AllanTerm rrw_term;         ///< K (units/s^½)
   AllanTerm rate_ramp;        ///< R (units/s): sigma^2 = R^2 tau^2 / 2
   double significance = 0.0;  ///< a term is identified when its significance is at least this (Eq. 6.13)
+  /// s_inf: the long-tau limit of every point's white_shape, the variance the chain's noise above
+  /// fs/2 folds into a point-sampled record (Eq. 6.12a); 1 without a response
+  double white_shape_limit = 1.0;
   double min_fit_tau_s = 0.0; ///< the shortest tau of the fit
   std::string min_fit_tau_source;  ///< "response" (the chain's poles, Eq. 6.12), "data" (the slope test) or "none"
   std::vector<std::string> warnings;
@@ -61,16 +66,23 @@ struct AllanResult {
 /// gain through which the record's white noise passed; empty when unknown.
 struct AllanResponse {
   std::vector<std::complex<double>> poles_rad_s;
-  /// A tau is left out of the fit where white noise through the response departs from the
-  /// unfiltered N/sqrt(tau) by more than this fraction of sigma (Eq. 6.12).
+  /// A tau is left out of the fit where white noise through the response departs from its
+  /// long-tau level sqrt(s_inf) N/sqrt(tau) by more than this fraction of sigma (Eq. 6.12).
   double max_departure = 0.02;
 };
 
 /// sigma^2(m) of white noise through the all-pole response `poles_rad_s` (unit DC gain), sampled at
 /// sample_rate_hz and averaged over m samples, divided by the unfiltered n^2/(2 m / fs) (Eq. 6.12).
-/// Tends to 1 at long tau. Repeated poles are separated by 1e-6 of their magnitude.
+/// Tends to filtered_white_shape_limit at long tau (1 when fs is far above the poles). Repeated
+/// poles are separated by 1e-6 of their magnitude.
 /// @throws InputError ("poles_rad_s: ...") for a pole with real part >= 0 or not finite.
 double filtered_white_shape(const std::vector<std::complex<double>>& poles_rad_s, double sample_rate_hz, std::size_t m);
+
+/// The long-tau limit s_inf of filtered_white_shape (Eq. 6.12a): 2 h sum_j c_j (1 + z_j)/(1 - z_j),
+/// z_j = e^{p_j h}, h = 1/fs. It exceeds 1 by the noise above fs/2 that sampling folds into the
+/// record: 1.0004 for the ADXRS150's 40.19 and 353.7 Hz poles at 1 kHz, 1.356 at 100 Hz.
+/// @throws InputError as filtered_white_shape.
+double filtered_white_shape_limit(const std::vector<std::complex<double>>& poles_rad_s, double sample_rate_hz);
 
 /// Averaging factors m of the tau grid: octaves (1, 2, 4, ...) when per_decade is 0, else
 /// round(10^(i/per_decade)) without repeats; all with at least two clusters (m <= N/2).
@@ -95,8 +107,8 @@ std::vector<double> allan_cumsum(std::span<const double> samples);
 /// noise terms. Samples are rates (e.g. deg/s) at sample_rate_hz (Hz).
 /// @throws InputError ("sample_rate_hz: ...") when sample_rate_hz is not positive and finite; as
 ///         allan_grid; when a sample is not finite.
-/// With a response (poles given), the tau where it shapes sigma by more than max_departure are left
-/// out of the fit and the white term of the rest follows white_shape (Eq. 6.12); without one, a
+/// With a response (poles given), the tau where it shapes sigma by more than max_departure from its
+/// long-tau level (white_shape against white_shape_limit) are left out of the fit and the white term of the rest follows white_shape (Eq. 6.12); without one, a
 /// leading run flatter than white noise is found from the data and left out (Eq. 6.12, warnings).
 AllanResult allan_deviation(std::span<const double> samples, double sample_rate_hz, int per_decade = 0,
                             const AllanResponse& response = {});

@@ -1,5 +1,6 @@
 // `gyrochain allan DATA.csv --column NAME [--fs HZ]`: overlapping Allan deviation and noise terms,
 // of a column in deg/s or converted from volts or codes.
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -96,6 +97,7 @@ nlohmann::json allan_json(const AllanResult& r, const std::string& column) {
   j["significance"] = r.significance;
   j["min_fit_tau_s"] = r.min_fit_tau_s;
   j["min_fit_tau_source"] = r.min_fit_tau_source;
+  j["white_shape_limit"] = r.white_shape_limit;
   nlohmann::json pts = nlohmann::json::array();
   for (const auto& p : r.points) {
     // Key by key rather than from an initializer list, which trips a GCC 12 -Warray-bounds
@@ -218,8 +220,14 @@ std::string term_line(const char* label, const AllanTerm& t, const char* unit, c
 // The fit's range and the noise terms as text (rounded).
 std::string terms_text(const AllanResult& r, const std::string& response_file) {
   std::string out;
-  if (r.min_fit_tau_source == "response")
+  const bool fitted = std::any_of(r.points.begin(), r.points.end(), [](const AllanPoint& p) { return p.fitted; });
+  if (!fitted)
+    out += "fit from    no tau: none has at least 4 clusters past the filter-shaped region\n";
+  else if (r.min_fit_tau_source == "response")
     out += fmt::format("fit from    tau = {:.4g} s: below it the poles of {} shape sigma(tau) of white noise by more than 2 %\n",
+                       r.min_fit_tau_s, response_file);
+  else if (r.min_fit_tau_source == "data" && !response_file.empty())
+    out += fmt::format("fit from    tau = {:.4g} s: below it sigma(tau) falls off more slowly than white noise, past where the poles of {} shape it (found from the data: at this sample rate the logger's own filtering matters)\n",
                        r.min_fit_tau_s, response_file);
   else if (r.min_fit_tau_source == "data")
     out += fmt::format("fit from    tau = {:.4g} s: below it sigma(tau) falls off more slowly than white noise (a filter, found from the data; give --response DESIGN for the exact limit)\n",

@@ -1,0 +1,26 @@
+# CLI tests of `gyrochain allan` on logs `gyrochain simulate` writes: a 100 Hz log of the ADXRS150,
+# logged below the chain's 353.7 Hz pole (the fit used to keep no tau, Eq. 6.12a), and a codes log
+# of the ADC design read as codes and as volts, by `allan` and by `report --allan-data`
+# (tests/check_allan_codes.py). Included by tests/CMakeLists.txt.
+
+set(allan_log_100hz ${CMAKE_CURRENT_BINARY_DIR}/allan_log_100hz.csv)
+add_test(NAME allan.log_100hz_simulate
+  COMMAND $<TARGET_FILE:gyrochain> simulate designs/adxrs150.json --constant 0 --duration 2000 --fs 100
+          --out ${allan_log_100hz}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(allan.log_100hz_simulate PROPERTIES FIXTURES_SETUP allan_log_100hz)
+# The part's N = 0.05/sqrt(2) = 0.03536 deg/s/sqrt(s) (measured 0.035218; before the fix: "not
+# identified (too few fitted points (0))").
+gyrochain_cli_test(allan.log_100hz_fits 0 "^ARW N +0\\.035[0-9]* deg/s/sqrt\\(s\\)"
+  ARGS allan ${allan_log_100hz} --column output_v --design designs/adxrs150.json)
+gyrochain_cli_test(allan.log_100hz_folding 0 "^warning: at 100 Hz the chain's noise above fs/2 can fold into the record: point-sampled white noise through the response has 1\\.356 times"
+  ARGS allan ${allan_log_100hz} --column output_v --design designs/adxrs150.json)
+gyrochain_cli_test(allan.log_100hz_limit_json 0 "\"white_shape_limit\": 1\\.356"
+  ARGS allan ${allan_log_100hz} --column output_v --design designs/adxrs150.json --json)
+set_tests_properties(cli.allan.log_100hz_fits cli.allan.log_100hz_folding cli.allan.log_100hz_limit_json
+  PROPERTIES FIXTURES_REQUIRED allan_log_100hz)
+
+add_test(NAME allan.codes_log
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_allan_codes.py $<TARGET_FILE:gyrochain>
+          ${CMAKE_CURRENT_BINARY_DIR}/allan_codes_log
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
