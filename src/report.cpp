@@ -70,6 +70,7 @@ ReportStep step(const Design& d, const ChainSummary& s) {
   r.output_v = std::move(curve.output_v);
   r.rate_dps.assign(r.time_s.size(), rate);
   r.rate_dps[0] = 0.0;
+  r.settling_band_v = step_settling_band * std::fabs(r.metrics.final_v - r.metrics.initial_v);
   return r;
 }
 
@@ -174,6 +175,17 @@ void check_report_options(const ReportOptions& o) {
   if (!(o.sample_rate_hz >= 0.0) || !(o.sample_rate_hz <= 1e6))
     throw InputError("sample_rate_hz", "must be in (0, 1e6] Hz, or 0 to choose it from the design, got " +
                                            format_shortest(o.sample_rate_hz));
+}
+
+std::string default_report_profile(const Design& d) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(d.file).parent_path();
+  for (const fs::path& p : {dir / "profiles" / "paper_table1.json",
+                            dir.parent_path() / "profiles" / "paper_table1.json"}) {
+    std::error_code ec;
+    if (fs::is_regular_file(p, ec)) return p.string();
+  }
+  throw InputError("profile", "no default profile (profiles/paper_table1.json beside " + d.file + ")");
 }
 
 double report_sample_rate_hz(const Design& d, double floor_hz) {

@@ -71,9 +71,9 @@ StepMetrics metrics_refined(const std::vector<double>& t, const std::vector<doub
   m.overshoot_percent = std::max(0.0, (peak - 1.0) * 100.0);
   m.settling_time_s = 0.0;
   for (std::size_t i = s.size(); i-- > 0;) {
-    if (std::abs(s[i] - 1.0) > 0.02) {
+    if (std::abs(s[i] - 1.0) > step_settling_band) {
       if (i + 1 >= s.size()) throw NumericalError("the step response has not settled to 2 % by the end of the run");
-      const double level = s[i] > 1.0 ? 1.02 : 0.98;
+      const double level = s[i] > 1.0 ? 1.0 + step_settling_band : 1.0 - step_settling_band;
       m.settling_time_s = bisect(f, t[i], t[i + 1], level);
       break;
     }
@@ -98,9 +98,9 @@ StepMetrics step_metrics(const std::vector<double>& t, const std::vector<double>
   const double peak = *std::max_element(s.begin(), s.end());
   m.overshoot_percent = std::max(0.0, (peak - 1.0) * 100.0);
   for (std::size_t i = s.size(); i-- > 0;) {
-    if (std::abs(s[i] - 1.0) > 0.02) {
+    if (std::abs(s[i] - 1.0) > step_settling_band) {
       if (i + 1 >= s.size()) throw NumericalError("the step response has not settled to 2 % by the end of the run");
-      const double level = s[i] > 1.0 ? 1.02 : 0.98;
+      const double level = s[i] > 1.0 ? 1.0 + step_settling_band : 1.0 - step_settling_band;
       // Crossing of the band edge between samples i and i+1.
       const double ds = s[i + 1] - s[i];
       m.settling_time_s = ds == 0.0 ? t[i + 1] : t[i] + (level - s[i]) / ds * (t[i + 1] - t[i]);

@@ -560,6 +560,13 @@ const std::array<const char*, tolerance_figure_count>& tolerance_figure_names() 
   return names;
 }
 
+const ToleranceContribution& largest_contribution(const ToleranceResult& r, ToleranceFigure figure) {
+  if (r.contributions.empty()) throw InputError("contributions", "the tolerance result has no contributions");
+  const auto i = static_cast<std::size_t>(figure);
+  return *std::max_element(r.contributions.begin(), r.contributions.end(),
+                           [i](const auto& a, const auto& b) { return a.share_percent[i] < b.share_percent[i]; });
+}
+
 std::size_t tolerance_figure_index(const std::string& name) {
   const auto& n = tolerance_figure_names();
   for (std::size_t i = 0; i < n.size(); ++i)

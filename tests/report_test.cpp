@@ -2,6 +2,7 @@
 // run independently here, and the series have their documented lengths and units.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <numeric>
 #include <string>
@@ -125,6 +126,17 @@ TEST_CASE("report: the step figures are step_response's and the curve is its sam
   CHECK(r.step.output_v[0] == Approx(st.initial_v).epsilon(1e-12));
   // Settled: within 0.01 % of the step of the final value at the end of the axis.
   CHECK(std::fabs(r.step.output_v[n - 1] - st.final_v) < 1e-4 * std::fabs(st.final_v - st.initial_v));
+
+  // The settling band the figure draws: the curve leaves it for the last time at the settling time
+  // and stays inside after it (the simulated metrics' own run has another rate, so 1 % of the band).
+  const double band = r.step.settling_band_v;
+  CHECK(band == Approx(0.02 * std::fabs(st.final_v - st.initial_v)).epsilon(1e-15));
+  std::size_t last_out = 0;
+  for (std::size_t k = 0; k < n; ++k)
+    if (std::fabs(r.step.output_v[k] - st.final_v) > band) last_out = k;
+  const double settle = st.simulated.settling_time_s, tol = 0.01 * settle;
+  CHECK(r.step.time_s[last_out] <= settle + tol);
+  CHECK(r.step.time_s[last_out + 1] >= settle - tol);
 
   // The curve is step_response's own simulation at the curve's rate and length.
   const StepComparison curve = step_response(adxrs150(), rate, fs, duration);
@@ -383,4 +395,19 @@ TEST_CASE("report: progress names each stage in order", "[report]") {
   CHECK(stages.front() == "chain summary and frequency response");
   CHECK(stages[2] == "simulating the rate-table experiment paper_table1");
   CHECK(stages.back() == "Monte Carlo tolerance analysis, 1000 trials");
+}
+
+TEST_CASE("report: the default profile is the shipped schedule beside the design, or none", "[report]") {
+  CHECK(std::filesystem::equivalent(default_report_profile(adxrs150()),
+                                    source_path("designs/profiles/paper_table1.json")));
+  gyrochain::test::TempDir tmp;
+  Design lonely = adxrs150();
+  lonely.file = tmp.file("lonely.json");
+  try {
+    (void)default_report_profile(lonely);
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(e.parameter() == "profile");
+    CHECK(std::string(e.what()).find("lonely.json") != std::string::npos);
+  }
 }

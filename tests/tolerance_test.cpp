@@ -401,6 +401,14 @@ TEST_CASE("tolerance: each part's contribution to the spread (Eq. 7.17)", "[tole
     CHECK(r.linear_std[f] == Approx(r.figures[f].std).epsilon(f < 2 ? 0.02 : 0.1));
   }
   CHECK(find("S0").share_percent[0] > 99.0);
+  // The largest share per figure: S0 for the sensitivity, COUT for the bandwidth, VNULL0 for the null.
+  CHECK(largest_contribution(r, ToleranceFigure::sensitivity).parameter == "S0");
+  CHECK(largest_contribution(r, ToleranceFigure::bandwidth).parameter == "COUT");
+  CHECK(largest_contribution(r, ToleranceFigure::null).parameter == "VNULL0");
+  for (std::size_t f = 0; f < tolerance_figure_count; ++f)
+    for (const auto& c : r.contributions)
+      CHECK(c.share_percent[f] <= largest_contribution(r, static_cast<ToleranceFigure>(f)).share_percent[f]);
+  CHECK_THROWS_AS(largest_contribution(ToleranceResult{}, ToleranceFigure::null), InputError);
   // Normal, tolerance = 3 sigma: S0 contributes S * 10 % / 3.
   o.distribution = Distribution{DistributionKind::normal, 3.0};
   o.trials = 100;

@@ -56,6 +56,11 @@ struct ReportOptions {
 ///         InputError("sample_rate_hz", ...) when it is negative, not finite or above 1e6 Hz.
 void check_report_options(const ReportOptions& options);
 
+/// The rate-table profile a report simulates when none is given: profiles/paper_table1.json in
+/// the design file's directory, else in its parent (the shipped layout, designs/profiles/).
+/// @throws InputError("profile", ...) when neither exists.
+std::string default_report_profile(const Design& design);
+
 /// The simulation rate the report picks for a design (Hz): floor_hz when the design has no ADC,
 /// else the smallest whole multiple of the ADC's sample rate that is at least floor_hz (the ADC
 /// converts every m-th sample, so the run's rate must be a multiple of it).
@@ -76,6 +81,9 @@ struct ReportStep {
   std::vector<double> time_s;   ///< curve sample times (s), over 3 analytic settling times (10/bandwidth if none)
   std::vector<double> rate_dps; ///< input rate (deg/s): 0 at the first sample, the step after
   std::vector<double> output_v; ///< simulated output (V)
+  /// Half-width of the settling band around the final output (V): step_settling_band times the
+  /// step's size |final_v - initial_v|.
+  double settling_band_v = 0.0;
 };
 
 /// Per-reading series of the calibration (paper Fig. 5 and 6), one entry per entry of

@@ -9,6 +9,9 @@
 
 namespace gyrochain {
 
+/// The settling band: a response has settled once |s - 1| stays within this fraction (2 %).
+inline constexpr double step_settling_band = 0.02;
+
 /// Step-response figures of a normalized response s = (y - y0)/(y_final - y0).
 struct StepMetrics {
   double rise_time_s = 0.0;        ///< 10 % to 90 % (s)

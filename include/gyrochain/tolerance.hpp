@@ -147,6 +147,11 @@ std::vector<double> tolerance_deviations(const std::vector<ToleranceParameter>& 
 std::array<double, tolerance_figure_count> tolerance_figures(const Design& design, const std::vector<double>& x,
                                                              bool force_netlist = false);
 
+/// The contribution with the largest share of figure's linear variance (Eq. 7.17); the first of
+/// equals, in `parameters` order.
+/// @throws InputError("contributions", ...) when the result has none.
+const ToleranceContribution& largest_contribution(const ToleranceResult& result, ToleranceFigure figure);
+
 /// Seeded Monte Carlo (uniform or normal draws, Eq. 7.12-7.13, 7.16) and worst-case corners of a design.
 /// @throws InputError naming "trials" for trials outside [1, max_tolerance_trials], or for a
 ///         spec with lo > hi;
