@@ -178,8 +178,17 @@ double log_step(double from_hz, double to_hz, long points) {
   return points > 1 ? std::log(to_hz / from_hz) / static_cast<double>(points - 1) : 0.0;
 }
 
+// The finest log step the phase is unwrapped over (ln of the frequency ratio: 20 per decade, as
+// continuous_phase_deg): a coarser sweep unwraps through frequencies in between, since a step
+// across poles can turn the phase by more than 180 degrees (2 points from 0.1 Hz to 1 kHz on the
+// ADC design gave +130.4 deg at 1 kHz for -229.6).
+constexpr double max_unwrap_log_step = 2.302585092994046 / 20.0;
+
+double unwrap_deg(double phase_deg, double prev_deg) { return phase_deg - 360.0 * std::round((phase_deg - prev_deg) / 360.0); }
+
 // Point i of the log-spaced grid; the phase is unwrapped against the previous point's (for the
-// first point, the phase continuous from 0 Hz).
+// first point, the phase continuous from 0 Hz), through the frequencies in between when the step
+// is coarser than max_unwrap_log_step.
 ResponsePoint sweep_point(const Transfer& tf, double from_hz, double to_hz, long points, double ratio, long i,
                           double prev_phase_deg) {
   const double f = i == points - 1 ? to_hz : from_hz * std::exp(ratio * static_cast<double>(i));
@@ -187,7 +196,15 @@ ResponsePoint sweep_point(const Transfer& tf, double from_hz, double to_hz, long
   tf.response_and_derivative(f, h, dh);
   const double mag = std::abs(h);
   ResponsePoint pt{f, mag, 20.0 * std::log10(mag), to_deg(std::arg(h)), -(dh / h).real()};
-  pt.phase_deg -= 360.0 * std::round((pt.phase_deg - prev_phase_deg) / 360.0);
+  if (i > 0 && ratio > max_unwrap_log_step) {
+    const double f_prev = from_hz * std::exp(ratio * static_cast<double>(i - 1));
+    const long steps = static_cast<long>(std::ceil(std::log(f / f_prev) / max_unwrap_log_step));
+    const double sub = std::log(f / f_prev) / static_cast<double>(steps);
+    for (long k = 1; k < steps; ++k)
+      prev_phase_deg = unwrap_deg(to_deg(std::arg(tf.response(f_prev * std::exp(sub * static_cast<double>(k))))),
+                                  prev_phase_deg);
+  }
+  pt.phase_deg = unwrap_deg(pt.phase_deg, prev_phase_deg);
   return pt;
 }
 

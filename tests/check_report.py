@@ -37,17 +37,5 @@ for b in bom:
 # Simulated data are never called measured (the user's readings are, see report_measured).
 assert "measured" not in html.lower(), html[max(0, html.lower().index("measured") - 200):][:400]
 assert "Calibration (simulated data)" in html and "title 'simulated readings'" in open(os.path.join(d, "fig5_rate_vs_voltage.gp")).read()
-# The Bode labels do not overlap: level, one per line, each on its own height a text line apart.
-import re
-labels = [l for l in open(os.path.join(d, "bode.gp")).read().splitlines() if l.startswith("set label")]
-assert len(labels) == 3, labels
-assert not any("rotate" in l for l in labels), labels
-heights = sorted(float(re.search(r"graph ([0-9.]+)", l).group(1)) for l in labels)
-assert all(b - a >= 0.1 - 1e-9 for a, b in zip(heights, heights[1:])), heights
-# The step's time axis fits the settling: it ends at 2 to 4 settling times.
-step = r["step"]
-gp = open(os.path.join(d, "step.gp")).read()
-x_end_ms = float(re.search(r"set xrange \[0:([0-9.e+-]+)\]", gp).group(1))
-settle_ms = step["simulated"]["settling_time_s"] * 1e3
-assert 2.0 * settle_ms < x_end_ms < 4.0 * settle_ms, (settle_ms, x_end_ms)
+# The Bode labels and the step axis: tests/check_report_figures.py, on every shipped design.
 print(f"report ok: {len(names)} figures, {cal['readings']} readings")

@@ -7,6 +7,11 @@ foreach(design ${GYROCHAIN_SHIPPED_DESIGNS})
   get_filename_component(stem ${design} NAME_WE)
   gyrochain_cli_test(report.shipped.${stem} 0 "^report: .*/report_shipped_${stem}/report\\.html$"
     ARGS report ${design} --trials 100 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/report_shipped_${stem})
+  # Its figures read well: Bode labels apart, the step axis fitted to the settling time.
+  add_test(NAME report.figures.${stem}
+    COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report_figures.py ${CMAKE_CURRENT_BINARY_DIR}/report_shipped_${stem})
+  set_tests_properties(cli.report.shipped.${stem} PROPERTIES FIXTURES_SETUP report_shipped_${stem})
+  set_tests_properties(report.figures.${stem} PROPERTIES FIXTURES_REQUIRED report_shipped_${stem})
 endforeach()
 # The ADC section of the shipped ADC design, checked against its report.json.
 add_test(NAME report.adc_section

@@ -52,3 +52,15 @@ gyrochain_cli_test(range.cal_null 0 "null +2\\.46765 V \\(the calibrated board" 
 gyrochain_cli_test(range.cal_retrim 0 "RNULL re-trim +16\\.5 Mohm to supply" ARGS range ${d150} --rext 330k --calibration tests/data/calibration_null_2450.json)
 gyrochain_cli_test(range.cal_range 0 "\"range_min_dps\": -274\\.18" ARGS range ${d150} --rext 330k --calibration tests/data/calibration_null_2450.json --json)
 gyrochain_cli_test(set.unknown_cout 2 "^gyrochain: error: --set foo=1: unknown name" ARGS cout ${d150} --bandwidth 30 --set foo=1)
+# Text output rounded (issue 13 item 8): no number with more than 10 significant digits in the
+# readable output of any command on any shipped design.
+add_test(NAME text.rounded
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_text_rounding.py $<TARGET_FILE:gyrochain>
+          ${CMAKE_CURRENT_BINARY_DIR}/text_rounded
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# The phase continuous from 0 Hz at every point of a coarse sweep: 2 points from 0.1 Hz to 1 kHz
+# on the ADC design give -229.57 deg at 1 kHz, as a sweep from 1 kHz does (was +130.43).
+gyrochain_cli_test(phase.coarse_sweep 0 "^ +1000 +0\\.0357892 +-88\\.9250 +-229\\.5707 "
+  ARGS response ${dadc} --from 0.1 --to 1k --points 2)
+gyrochain_cli_test(phase.from_1k 0 "^ +1000 +0\\.0357892 +-88\\.9250 +-229\\.5707 "
+  ARGS response ${dadc} --from 1k --to 10k --points 2)

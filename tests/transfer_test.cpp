@@ -345,6 +345,20 @@ TEST_CASE("the phase is continuous from 0 Hz whatever the sweep's start (Eq. 2.1
   CHECK_THROWS_AS(continuous_phase_deg(tf, 0.0), InputError);
 }
 
+TEST_CASE("a coarse sweep's phase is continuous from 0 Hz at every point, not only the first (Eq. 2.10)",
+          "[transfer]") {
+  // Two points from 0.1 Hz to 1 kHz on the ADC design turn the phase by 229.6 degrees: unwrapped
+  // point to point, 1 kHz read +130.4 deg (before the fix).
+  for (const char* path : {"designs/adxrs150.json", "designs/adxrs150_adc.json", "designs/adxrs642_range.json"}) {
+    INFO(path);
+    const Transfer tf(chain_state_space(load_design(source_path(path))));
+    for (long n : {2L, 3L, 7L}) {
+      const auto pts = sweep(tf, 0.1, 1e5, n);
+      for (const auto& p : pts) CHECK(p.phase_deg == Approx(continuous_phase_deg(tf, p.frequency_hz)).margin(1e-6));
+    }
+  }
+}
+
 TEST_CASE("the phase from DC is 0 at DC and differs from the phase by the sign of H(0) (Eq. 2.10)", "[transfer]") {
   for (const char* path : {"designs/adxrs150.json", "designs/adxrs150_adc.json", "designs/adxrs620.json"}) {
     INFO(path);

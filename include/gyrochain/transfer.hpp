@@ -88,7 +88,8 @@ double continuous_phase_deg(const Transfer& tf, double f_hz);
 double phase_from_dc_deg(const Transfer& tf, double f_hz);
 
 /// Log-spaced sweep of `points` frequencies from from_hz to to_hz (both included); the first
-/// point's phase is continuous_phase_deg (continuous from 0 Hz), the rest unwrapped point to point.
+/// point's phase is continuous_phase_deg (continuous from 0 Hz), the rest unwrapped point to point
+/// (through frequencies in between, 20 per decade, where the grid is coarser).
 /// @throws InputError naming "points", "from_hz" or "to_hz": points < 1, a limit not > 0 Hz
 ///         and finite, from_hz > to_hz, or one point with from_hz != to_hz.
 std::vector<ResponsePoint> sweep(const Transfer& tf, double from_hz, double to_hz, long points);
