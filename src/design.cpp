@@ -365,25 +365,48 @@ StageElement read_stage(const JsonReader& r) {
   return e;
 }
 
-std::filesystem::path find_part(const std::string& name, const std::filesystem::path& design_dir,
-                                const std::vector<std::string>& part_dirs) {
-  std::vector<std::filesystem::path> dirs;
-  dirs.push_back(design_dir / "parts");
-  dirs.push_back(design_dir.parent_path() / "parts");
-  for (const auto& d : part_dirs) dirs.emplace_back(d);
-  if (const char* env = std::getenv("GYROCHAIN_PARTS_DIR"); env != nullptr && *env != '\0')
-    dirs.emplace_back(env);
+// The folders searched for a shipped data file under `sub` (parts, profiles): beside the design,
+// its parent, `extra`, then the source tree's and the installed designs/ folder.
+std::vector<std::filesystem::path> data_dirs(const std::string& sub, const std::filesystem::path& design_dir,
+                                             const std::vector<std::filesystem::path>& extra) {
+  std::vector<std::filesystem::path> dirs{design_dir / sub, design_dir.parent_path() / sub};
+  dirs.insert(dirs.end(), extra.begin(), extra.end());
   for (const char* data : {GYROCHAIN_BUILD_DATA_DIR, GYROCHAIN_INSTALL_DATA_DIR})
-    if (*data != '\0') dirs.push_back(std::filesystem::path(data) / "parts");
+    if (*data != '\0') dirs.push_back(std::filesystem::path(data) / sub);
+  return dirs;
+}
+
+std::filesystem::path first_file(const std::vector<std::filesystem::path>& dirs, const std::string& name) {
   std::error_code ec;
   for (const auto& d : dirs) {
-    auto p = d / (name + ".json");
+    auto p = d / name;
     if (std::filesystem::is_regular_file(p, ec)) return p;
   }
   return {};
 }
 
+std::filesystem::path find_part(const std::string& name, const std::filesystem::path& design_dir,
+                                const std::vector<std::string>& part_dirs) {
+  std::vector<std::filesystem::path> extra(part_dirs.begin(), part_dirs.end());
+  if (const char* env = std::getenv("GYROCHAIN_PARTS_DIR"); env != nullptr && *env != '\0')
+    extra.emplace_back(env);
+  return first_file(data_dirs("parts", design_dir, extra), name + ".json");
+}
+
 }  // namespace
+
+Component internal_cmid(const Part& p) {
+  // Eq. 1.12: the internal capacitor that puts (RSEN1 || RSEN2) C at bandwidth_limit_hz.
+  const double r_par = p.rsen1.value * p.rsen2.value / (p.rsen1.value + p.rsen2.value);
+  return Component{1.0 / (two_pi * r_par * p.bandwidth_limit_hz), 0.0,
+                   "model of the internal demodulator low-pass (no pin), docs/theory.md Eq. 1.12"};
+}
+
+std::string find_shipped_file(const std::string& relative, const std::string& design_file) {
+  const std::filesystem::path rel(relative);
+  const std::filesystem::path dir = std::filesystem::path(design_file).parent_path();
+  return first_file(data_dirs(rel.parent_path().string(), dir, {}), rel.filename().string()).string();
+}
 
 namespace detail {
 
@@ -495,10 +518,7 @@ Design parse_design(const std::string& text, const std::string& origin,
       ex.fail("cmid", "the " + p.model + " has no CMID pin (part \"cmid_pin\": false): remove it; its internal "
                       "demodulator filter is modelled as a pole at bandwidth_limit_hz = " +
                       format_shortest(p.bandwidth_limit_hz) + " Hz");
-    // Eq. 1.12: the internal capacitor that puts (RSEN1 || RSEN2) C at bandwidth_limit_hz.
-    const double r_par = p.rsen1.value * p.rsen2.value / (p.rsen1.value + p.rsen2.value);
-    d.cmid = Component{1.0 / (two_pi * r_par * p.bandwidth_limit_hz), 0.0,
-                       "model of the internal demodulator low-pass (no pin), docs/theory.md Eq. 1.12"};
+    d.cmid = internal_cmid(p);
   }
   d.cout = read_external(ex, "cout", Unit::farad, max_farad, 0.10);
   if (ex.has("rext")) d.rext = read_external(ex, "rext", Unit::ohm, max_ohm, 0.01);

@@ -178,14 +178,13 @@ void check_report_options(const ReportOptions& o) {
 }
 
 std::string default_report_profile(const Design& d) {
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::path(d.file).parent_path();
-  for (const fs::path& p : {dir / "profiles" / "paper_table1.json",
-                            dir.parent_path() / "profiles" / "paper_table1.json"}) {
-    std::error_code ec;
-    if (fs::is_regular_file(p, ec)) return p.string();
-  }
-  throw InputError("profile", "no default profile (profiles/paper_table1.json beside " + d.file + ")");
+  // Beside the design, else the shipped one (find_shipped_file), so a design written anywhere by
+  // `gyrochain design` has a report.
+  const std::string p = find_shipped_file("profiles/paper_table1.json", d.file);
+  if (p.empty())
+    throw InputError("profile", "no default profile (profiles/paper_table1.json beside " + d.file +
+                                    " or in the installed designs folder)");
+  return p;
 }
 
 double report_sample_rate_hz(const Design& d, double floor_hz) {

@@ -397,17 +397,12 @@ TEST_CASE("report: progress names each stage in order", "[report]") {
   CHECK(stages.back() == "Monte Carlo tolerance analysis, 1000 trials");
 }
 
-TEST_CASE("report: the default profile is the shipped schedule beside the design, or none", "[report]") {
-  CHECK(std::filesystem::equivalent(default_report_profile(adxrs150()),
-                                    source_path("designs/profiles/paper_table1.json")));
+TEST_CASE("report: the default profile is the schedule beside the design, else the shipped one", "[report]") {
+  const std::string shipped = source_path("designs/profiles/paper_table1.json");
+  CHECK(std::filesystem::equivalent(default_report_profile(adxrs150()), shipped));
+  // A design written elsewhere (as `gyrochain design` does) takes the shipped schedule.
   gyrochain::test::TempDir tmp;
-  Design lonely = adxrs150();
-  lonely.file = tmp.file("lonely.json");
-  try {
-    (void)default_report_profile(lonely);
-    FAIL("no error");
-  } catch (const InputError& e) {
-    CHECK(e.parameter() == "profile");
-    CHECK(std::string(e.what()).find("lonely.json") != std::string::npos);
-  }
+  Design elsewhere = adxrs150();
+  elsewhere.file = tmp.file("elsewhere.json");
+  CHECK(std::filesystem::equivalent(default_report_profile(elsewhere), shipped));
 }

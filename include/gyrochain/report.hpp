@@ -56,9 +56,10 @@ struct ReportOptions {
 ///         InputError("sample_rate_hz", ...) when it is negative, not finite or above 1e6 Hz.
 void check_report_options(const ReportOptions& options);
 
-/// The rate-table profile a report simulates when none is given: profiles/paper_table1.json in
-/// the design file's directory, else in its parent (the shipped layout, designs/profiles/).
-/// @throws InputError("profile", ...) when neither exists.
+/// The rate-table profile a report simulates when none is given: profiles/paper_table1.json
+/// beside the design file, else the shipped one (find_shipped_file: the parent, the source tree,
+/// the installed designs folder).
+/// @throws InputError("profile", ...) when there is none.
 std::string default_report_profile(const Design& design);
 
 /// The simulation rate the report picks for a design (Hz): floor_hz when the design has no ADC,
