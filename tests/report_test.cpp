@@ -213,7 +213,7 @@ TEST_CASE("report: tolerance results and histograms are run_tolerance's", "[repo
   for (std::size_t f = 0; f < tolerance_figure_count; ++f) {
     CHECK(r.tolerance.figures[f].p01 == tr.figures[f].p01);
     CHECK(r.tolerance.figures[f].p99 == tr.figures[f].p99);
-    const ReportHistogram& h = r.tolerance_histograms[f];
+    const Histogram& h = r.tolerance_histograms[f];
     REQUIRE(h.counts.size() == 40);
     REQUIRE(h.centre.size() == 40);
     CHECK(std::accumulate(h.counts.begin(), h.counts.end(), 0LL) == 1000);

@@ -1,5 +1,5 @@
-// Equal-width histograms of a sample: the tolerance run's trials as the page draws them
-// (src/web/bindings.cpp `tolerance`).
+// Equal-width histograms of a sample: the tolerance run's trials as the report
+// (report.hpp, tolerance_histograms) and the page (src/web/bindings.cpp `tolerance`) draw them.
 #pragma once
 
 #include <vector>

@@ -14,6 +14,7 @@
 #include "gyrochain/bom.hpp"
 #include "gyrochain/calibrate.hpp"
 #include "gyrochain/design.hpp"
+#include "gyrochain/histogram.hpp"
 #include "gyrochain/requirements.hpp"
 #include "gyrochain/simulate.hpp"
 #include "gyrochain/step.hpp"
@@ -113,14 +114,6 @@ struct ReportAllan {
   std::string record;           ///< the record described in words
 };
 
-/// A histogram of equal-width bins.
-struct ReportHistogram {
-  double lo = 0.0;                 ///< lower edge of the first bin (units of the values)
-  double width = 0.0;              ///< bin width (units of the values)
-  std::vector<double> centre;      ///< bin centres lo + (i + 0.5) width
-  std::vector<long long> counts;   ///< values in each bin; the largest value falls in the last
-};
-
 /// Everything a report shows.
 struct Report {
   ChainSummary summary;  ///< summarize(design)
@@ -144,7 +137,7 @@ struct Report {
   ToleranceOptions tolerance_options;  ///< as run (trials, seed, values kept)
   ToleranceResult tolerance;
   /// 40-bin histograms of tolerance.values, one per figure (tolerance_figure_names order).
-  std::array<ReportHistogram, tolerance_figure_count> tolerance_histograms;
+  std::array<Histogram, tolerance_figure_count> tolerance_histograms;
   std::optional<Requirements> requirements;           ///< load_requirements(requirements_path), if given
   std::optional<RequirementsCheck> requirements_check;  ///< check_requirements(design, *requirements)
   std::vector<std::string> warnings;  ///< notes for the reader (simulation warnings, omitted sections)
