@@ -206,20 +206,17 @@ function showError(r) {
 }
 
 // ---- results --------------------------------------------------------------------------------
-function cell(key, value, shown) {
-  const td = document.createElement('td');
-  td.dataset.key = key;
-  td.dataset.value = typeof value === 'string' ? value : JSON.stringify(value);
-  td.textContent = shown;
-  return td;
-}
-function valueSpan(key, value, shown) {
-  const e = document.createElement('span');
+// A result element: the CLI's JSON key and its full-precision value (docs/web.md, the data-key
+// contract), showing the rounded text.
+function valueElement(tag, key, value, shown) {
+  const e = document.createElement(tag);
   e.dataset.key = key;
   e.dataset.value = typeof value === 'string' ? value : JSON.stringify(value);
   e.textContent = shown;
   return e;
 }
+const cell = (key, value, shown) => valueElement('td', key, value, shown);
+const valueSpan = (key, value, shown) => valueElement('span', key, value, shown);
 function row(tbody, label, key, value, shown) {
   const tr = document.createElement('tr');
   const th = document.createElement('td');
