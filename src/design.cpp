@@ -410,6 +410,19 @@ std::string find_shipped_file(const std::string& relative, const std::string& de
 
 namespace detail {
 
+std::optional<double> read_vratio(const JsonReader& r, Part& p) {
+  if (!p.ratiometric) {
+    if (r.has("vratio_v"))
+      r.fail("vratio_v", "the part " + p.model + " is not ratiometric (its figures are fixed, with VREF = " +
+                             format_shortest(p.vref_v) + " V): remove vratio_v");
+    return std::nullopt;
+  }
+  const double lo = p.vratio_min_v, hi = p.vratio_max_v;
+  const double v = r.number_or("vratio_v", Unit::volt, p.vratio_ref_v, Range{lo, hi, lo == 0.0, false});
+  scale_to_vratio(p, v);
+  return v;
+}
+
 Part read_part_member(const JsonReader& r, const std::string& key, const std::vector<std::string>& part_dirs) {
   // The part: a name (parts/NAME.json) or an object, optionally {"base": NAME, overrides...}.
   if (!r.has(key)) r.fail(key, "missing (a part name such as \"adxrs150\" or a part object)");
@@ -499,15 +512,8 @@ Design parse_design(const std::string& text, const std::string& origin,
 
   d.part = detail::read_part_member(r, "part", part_dirs);
 
+  d.vratio_v = detail::read_vratio(r, d.part);
   Part& p = d.part;
-  if (p.ratiometric) {
-    const double lo = p.vratio_min_v, hi = p.vratio_max_v;
-    d.vratio_v = r.number_or("vratio_v", Unit::volt, p.vratio_ref_v, Range{lo, hi, lo == 0.0, false});
-    scale_to_vratio(p, *d.vratio_v);
-  } else if (r.has("vratio_v")) {
-    r.fail("vratio_v", "the part " + p.model + " is not ratiometric (its figures are fixed, with VREF = " +
-                           format_shortest(p.vref_v) + " V): remove vratio_v");
-  }
 
   const JsonReader ex = r.object("external");
   ex.allow_only({"cmid", "cout", "rext", "rnull"});

@@ -2,6 +2,7 @@
 // the way a design file's is (designs/README.md, "Part"), and an "adc" object.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,12 @@ namespace gyrochain::detail {
 /// directories; or a whole part object; or {"base": NAME, overrides...}.
 /// @throws InputError naming the file and the JSON pointer of the bad value.
 Part read_part_member(const JsonReader& r, const std::string& key, const std::vector<std::string>& part_dirs);
+
+/// The member "vratio_v" of `r` for the part `p` (designs/README.md, "Parts without CMID"): on a
+/// ratiometric part its supply (default vratio_ref_v, within vratio_min_v..vratio_max_v), with
+/// p's voltages scaled to it (Eq. 1.13); nullopt on a part with fixed figures, which refuses it.
+/// @throws InputError naming the file and "/vratio_v".
+std::optional<double> read_vratio(const JsonReader& r, Part& p);
 
 /// An ADC object {bits, min_v, max_v, sample_rate_hz} (designs/README.md, "simulation").
 /// @throws InputError naming the file and the JSON pointer of the bad value.

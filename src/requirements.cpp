@@ -78,13 +78,14 @@ Requirements parse_requirements(const std::string& text, const std::string& orig
                                 const std::vector<std::string>& part_dirs) {
   const nlohmann::json root = detail::parse_json_text(text, origin);
   const JsonReader r(root, origin, "");
-  r.allow_only({"name", "description", "part", "range_dps", "bandwidth_hz", "phase", "adc",
+  r.allow_only({"name", "description", "part", "vratio_v", "range_dps", "bandwidth_hz", "phase", "adc",
                 "alias_rejection_db", "noise", "series", "tolerance_percent", "yield"});
   Requirements q;
   q.file = origin;
   q.name = r.string_or("name", std::filesystem::path(origin).stem().string());
   q.description = r.string_or("description", "");
   q.part = detail::read_part_member(r, "part", part_dirs);
+  q.vratio_v = detail::read_vratio(r, q.part);
   read_range(r.object("range_dps"), q);
   read_bandwidth(r.object("bandwidth_hz"), q);
   if (r.has("phase")) read_phase(r.object("phase"), q);

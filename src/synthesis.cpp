@@ -95,7 +95,8 @@ Design base_design(const Requirements& req) {
   d.name = req.name;
   d.description = "Synthesized by gyrochain design from " + (req.file.empty() ? req.name : req.file) +
                   (req.description.empty() ? "" : ": " + req.description);
-  d.part = req.part;
+  d.part = req.part;  // at the requirement's VRATIO already (Eq. 1.13)
+  d.vratio_v = req.vratio_v;
   // A part without a CMID pin (the ADXRS6xx) has its internal pole instead (Eq. 1.12).
   d.cmid = req.part.cmid_pin ? component(100e-9, req.capacitor_tolerance, "100 nF, the datasheet's CMID")
                              : internal_cmid(req.part);

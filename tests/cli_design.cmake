@@ -37,3 +37,14 @@ foreach(req adxrs150_no_rext adxrs300_asymmetric adxrs620_200dps_16bit)
 endforeach()
 gyrochain_cli_test(design.out_dir_missing 2 "no_such_dir" ARGS design ${req_example} --out /no_such_dir/d.json)
 gyrochain_cli_test(design.no_args 2 "requirements" ARGS design)
+# A ratiometric part's supply (vratio_v, Eq. 1.13): the design written carries it, and info on it
+# gives the part's figures at 3.3 V (6 x 0.66 = 3.96 mV/(deg/s) at RATEOUT [DS620 p.10]).
+set(design_3v3 ${CMAKE_CURRENT_BINARY_DIR}/design_3v3.json)
+add_test(NAME design.vratio_write
+  COMMAND $<TARGET_FILE:gyrochain> design tests/data/requirements_adxrs620_3v3.json --out ${design_3v3}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(design.vratio_write PROPERTIES FIXTURES_SETUP design_3v3)
+gyrochain_cli_test(design.vratio_info 0 "^VRATIO +3\\.3 V \\(ratiometric" ARGS info ${design_3v3})
+set_tests_properties(cli.design.vratio_info PROPERTIES FIXTURES_REQUIRED design_3v3)
+gyrochain_cli_test(design.vratio_fixed_part 2 "requirements_vratio_fixed_part\\.json: /vratio_v: the part ADXRS150 is not ratiometric"
+  NO_FILE ${design_out} ARGS design tests/data/bad/requirements_vratio_fixed_part.json --out ${design_out})

@@ -169,6 +169,39 @@ TEST_CASE("a part without a CMID pin (ADXRS620) is designed with its internal po
   CHECK(check_requirements(back, req).pass);
 }
 
+TEST_CASE("a ratiometric part at the requirement's vratio_v: scaled figures, and the file carries it (Eq. 1.13)",
+          "[synthesis]") {
+  const Requirements req = load_requirements(source_path("tests/data/requirements_adxrs620_3v3.json"));
+  REQUIRE(req.vratio_v);
+  CHECK(*req.vratio_v == 3.3);
+  CHECK(req.part.sensitivity_v_per_dps == Approx(6e-3 * 3.3 / 5.0).epsilon(1e-12));  // 3.96 mV/(deg/s) [DS620 p.10]
+  const Synthesis s = synthesize_design(req);
+  for (const auto& r : s.check.rows) {
+    INFO(r.key << " achieved " << r.achieved << " margin " << r.margin);
+    CHECK(r.pass);
+  }
+  const Design back = parse_design(design_json(s.design), source_path("designs/synthesized_adxrs620_3v3.json"));
+  REQUIRE(back.vratio_v);
+  CHECK(*back.vratio_v == 3.3);
+  CHECK(back.part.sensitivity_v_per_dps == s.design.part.sensitivity_v_per_dps);
+  CHECK(back.part.null_v == Approx(1.65).epsilon(1e-12));
+  CHECK(check_requirements(back, req).pass);
+  // Without vratio_v the part runs at its 5 V reference: the same requirement gets 6 mV/(deg/s).
+  std::ifstream in(source_path("tests/data/requirements_adxrs620_3v3.json"));
+  nlohmann::json j = nlohmann::json::parse(in);
+  j.erase("vratio_v");
+  const Requirements at5 = parse_requirements(j.dump(), source_path("tests/data/requirements_at5.json"));
+  CHECK(at5.vratio_v == 5.0);
+  CHECK(at5.part.sensitivity_v_per_dps == 6e-3);
+}
+
+TEST_CASE("vratio_v is refused on a part with fixed figures and outside the part's supply range", "[synthesis]") {
+  CHECK_THROWS_WITH(load_requirements(source_path("tests/data/bad/requirements_vratio_fixed_part.json")),
+                    Catch::Contains("/vratio_v") && Catch::Contains("not ratiometric"));
+  CHECK_THROWS_WITH(load_requirements(source_path("tests/data/bad/requirements_vratio_out_of_range.json")),
+                    Catch::Contains("/vratio_v") && Catch::Contains("got 9 V"));
+}
+
 TEST_CASE("a range past the part's rate limit is refused naming the requirement", "[synthesis]") {
   const Requirements req = shipped("adxrs150_infeasible");  // +/-2000 deg/s
   try {

@@ -20,7 +20,8 @@ struct Requirements {
   std::string name;         ///< requirements name (file stem by default)
   std::string description;  ///< free text
   std::string file;         ///< file it was read from
-  Part part;                ///< the gyro part, resolved like a design's "part"
+  Part part;                ///< the gyro part, resolved like a design's "part" (at vratio_v)
+  std::optional<double> vratio_v;  ///< a ratiometric part's supply (V), as a design's "vratio_v"
   double range_min_dps = 0.0;  ///< lowest rate to measure (deg/s), may be asymmetric
   double range_max_dps = 0.0;  ///< highest rate to measure (deg/s)
   double range_margin_percent = 0.0;  ///< extra span on each side, as % of the requested side
