@@ -401,32 +401,25 @@ std::size_t data_shaped_run(const std::vector<AllanPoint>& pts) {
 // data's filter-shaped run too when that is longer. Without a response, past the data's run.
 std::size_t first_unshaped(AllanResult& r, const AllanResponse& response) {
   const auto& pts = r.points;
+  const bool have_response = !response.poles_rad_s.empty();
   std::size_t first = 0;
-  if (!response.poles_rad_s.empty()) {
+  r.min_fit_tau_source = "none";
+  if (have_response) {
     for (std::size_t i = 0; i < pts.size(); ++i)
       if (std::abs(std::sqrt(pts[i].white_shape) - 1.0) > response.max_departure) first = i + 1;
     r.min_fit_tau_source = "response";
     if (std::abs(std::sqrt(r.white_shape_limit) - 1.0) <= response.max_departure) return first;
-    const std::size_t run = data_shaped_run(pts);
-    if (run > first) {
-      first = run;
-      r.min_fit_tau_source = "data";
-      r.warnings.push_back("the " + std::to_string(run) + " shortest tau (below " + format_shortest(pts[run].tau_s) +
-                           " s) fall off more slowly than white noise, further than the response alone makes them "
-                           "(the record's own filtering before sampling), and are left out of the noise fit");
-    }
-    return first;
   }
-  r.min_fit_tau_source = "none";
   const std::size_t run = data_shaped_run(pts);
-  if (run > 0) {
-    first = run;
-    r.min_fit_tau_source = "data";
-    r.warnings.push_back("the " + std::to_string(run) + " shortest tau (below " + format_shortest(pts[run].tau_s) +
-                         " s) fall off more slowly than white noise, as a low-pass filter makes them, and are left "
-                         "out of the noise fit; give the chain's design for the exact limit");
-  }
-  return first;
+  if (run <= first) return first;
+  r.min_fit_tau_source = "data";
+  r.warnings.push_back("the " + std::to_string(run) + " shortest tau (below " + format_shortest(pts[run].tau_s) +
+                       " s) fall off more slowly than white noise, " +
+                       (have_response ? "further than the response alone makes them (the record's own filtering "
+                                        "before sampling), and are left out of the noise fit"
+                                      : "as a low-pass filter makes them, and are left out of the noise fit; give "
+                                        "the chain's design for the exact limit"));
+  return run;
 }
 
 // A term's value and interval from its coefficient c and standard error s: value(c), interval
