@@ -140,3 +140,8 @@ gyrochain_cli_test(report.allan_codes_no_adc 2 "--allan-codes: the design design
   ${CMAKE_CURRENT_BINARY_DIR}/report_allan_codes
   ARGS report designs/adxrs150.json --allan-data ${report_allan_log} --allan-codes --trials 100
        --out ${CMAKE_CURRENT_BINARY_DIR}/report_allan_codes)
+# A negative seed is refused as simulate and tolerance refuse it (it wrapped to 2^64 - 1), and no
+# report directory is left.
+gyrochain_cli_test(report.seed_negative 2 "--seed: must be an integer in \\[0, 18446744073709551615\\], got \"-1\""
+  NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/report_seed_bad
+  ARGS report designs/adxrs150.json --seed -1 --out ${CMAKE_CURRENT_BINARY_DIR}/report_seed_bad)

@@ -15,6 +15,7 @@
 #include "gyrochain/readings.hpp"
 #include "gyrochain/report.hpp"
 #include "gyrochain/units.hpp"
+#include "present/requests.hpp"
 #include "report_document.hpp"
 #include "report_figures.hpp"
 
@@ -36,7 +37,7 @@ struct CliReportOptions {
   std::string allan_time_column;
   bool allan_codes = false;
   std::string allan_fs;
-  std::uint64_t seed = 1;
+  std::string seed = "1";
   long long trials = 20000;
   std::string fs;
   bool quiet = false;
@@ -109,7 +110,7 @@ void run_report(const CliReportOptions& o) {
                                               {"allan_sample_rate_hz", "--allan-fs"},
                                               {"allan_codes", "--allan-codes"}};
   ReportOptions ro;
-  ro.seed = o.seed;
+  ro.seed = present::seed_arg(o.seed);
   ro.trials = o.trials;
   if (!o.fs.empty()) {
     ro.sample_rate_hz = option_value("--fs", o.fs, Unit::hertz);
