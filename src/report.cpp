@@ -18,8 +18,6 @@ namespace gyrochain {
 
 namespace {
 
-constexpr int histogram_bins = 40;
-
 void progress(const ReportOptions& o, const std::string& what) {
   if (o.progress) o.progress(what);
 }
@@ -240,7 +238,7 @@ Report build_report(const Design& d, const ReportOptions& o) {
   r.tolerance_options.keep_values = true;
   r.tolerance = run_tolerance(d, r.tolerance_options);
   for (std::size_t f = 0; f < tolerance_figure_count; ++f)
-    r.tolerance_histograms[f] = histogram(r.tolerance.values[f], histogram_bins);
+    r.tolerance_histograms[f] = histogram(r.tolerance.values[f], tolerance_histogram_bins);
   if (req) {
     progress(o, fmt::format("requirements check of {}, {}-trial yield", req->file, req->yield_trials));
     r.requirements_check = check_requirements(d, *req);

@@ -14,6 +14,9 @@ struct Histogram {
   std::vector<long long> counts;  ///< values in each bin, [lo + i width, lo + (i + 1) width); the maximum in the last
 };
 
+/// The bins a tolerance figure's trials are drawn in, by the report and the page alike.
+inline constexpr int tolerance_histogram_bins = 40;
+
 /// `bins` equal-width bins over [min, max] of `values`. A sample whose values are all equal gets
 /// bins of width 1e-9 of the value (1e-300 at 0), so that every bin has a width; an empty sample
 /// gets zero counts from lo = 0.

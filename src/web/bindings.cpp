@@ -268,9 +268,6 @@ std::string range_for(const std::string& text, const std::string& origin, const 
   });
 }
 
-// The page's histograms: 40 bins (as the report's) over each figure's trials.
-constexpr int tolerance_histogram_bins = 40;
-
 // tolerance --json --trials N --seed S [--spec NAME=LO:HI ...] on one thread (without the CLI's
 // elapsed_s), plus "histograms": each figure's trials in 40 equal bins from its min to its max
 // ({lo, width, centre, counts}, gyrochain/histogram.hpp). specs_json is a JSON array of the
