@@ -1,6 +1,5 @@
 // `gyrochain export DESIGN --format F --out FILE`: a hand-off file of the design (the formats of
 // include/gyrochain/export.hpp); this file only reads the options and writes the text.
-#include <ctime>
 #include <filesystem>
 #include <memory>
 
@@ -11,6 +10,7 @@
 #include "gyrochain/calibration_file.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/export.hpp"
+#include "present/export_args.hpp"
 
 namespace gyrochain::cli {
 
@@ -28,16 +28,6 @@ struct ExportCliOptions {
   std::string date;
   bool list = false;
 };
-
-// Today's date in UTC, "YYYY-MM-DD".
-std::string today_utc() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char text[16];
-  std::strftime(text, sizeof text, "%Y-%m-%d", &tm);
-  return text;
-}
 
 // An output that is one of the command's inputs would be destroyed by the write.
 void refuse_input_as_output(const std::string& out, const std::vector<std::pair<const char*, std::string>>& inputs) {
@@ -73,37 +63,13 @@ void run_export(const ExportCliOptions& o) {
   if (o.design.empty()) throw InputError("design: a design file is required (or --list for the formats)");
   if (o.format.empty()) throw InputError("--format: required, one of the formats of --list");
   if (o.out.empty()) throw InputError("--out: required, the file to write (- for stdout)");
-  with_flag_names({{"format", "--format"}}, [&] { return export_format(o.format); });
+  present::check_export_format(o.format);
   refuse_input_as_output(o.out, {{"design file", o.design}, {"calibration file", o.calibration}, {"Allan file", o.allan}});
   check_output_path(o.out);
 
   const Design d = load_design_arg(o.design, o.sets);
-  std::map<std::string, std::string> params;
-  for (const std::string& p : o.params) {
-    const auto eq = p.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == p.size())
-      throw InputError("--param " + p + ": must be NAME=VALUE");
-    if (!params.emplace(p.substr(0, eq), p.substr(eq + 1)).second)
-      throw InputError("--param " + p + ": " + p.substr(0, eq) + " is given twice");
-  }
-  ExportRequest request{.design = d, .design_file = o.design, .calibration = {}, .calibration_temperature = {}, .allan_file = o.allan,
-                        .inflate = 1.0, .params = std::move(params), .date = o.date.empty() ? today_utc() : o.date};
-  if (!o.calibration.empty()) {
-    request.calibration = load_calibration_summary(o.calibration);
-    request.calibration_temperature = load_calibration_temperature(o.calibration);
-  }
-  if (!o.allan.empty() && !std::filesystem::is_regular_file(o.allan))
-    throw InputError("--allan " + o.allan + ": no such file");
-  if (!o.inflate.empty()) request.inflate = option_value("--inflate", o.inflate, Unit::none);
-  const std::string text = with_flag_names({{"format", "--format"}, {"inflate", "--inflate"}, {"date", "--date"}},
-                                           [&] {
-                                             try {
-                                               return export_text(o.format, request);
-                                             } catch (const InputError& e) {
-                                               if (e.parameter() == "param") throw InputError("--param " + e.detail());
-                                               throw;
-                                             }
-                                           });
+  const std::string text = present::export_run(d, {.design_file = o.design, .format = o.format, .calibration = o.calibration,
+                                                   .allan = o.allan, .inflate = o.inflate, .params = o.params, .date = o.date});
   write_output(o.out, text);
 }
 

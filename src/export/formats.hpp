@@ -17,6 +17,24 @@ ExportFormat c_header_format();
 ExportFormat spice_subckt_format();
 /// schematic-svg (src/export/schematic_svg.cpp).
 ExportFormat schematic_svg_format();
+/// The navigation noise formats (docs/noise-formats.md), one file each in src/export/.
+ExportFormat kalibr_format();
+ExportFormat openvins_format();
+ExportFormat vins_format();
+ExportFormat px4_format();
+ExportFormat ardupilot_format();
+ExportFormat gazebo_format();
+ExportFormat gnss_ins_sim_format();
+ExportFormat matlab_format();
+ExportFormat gtsam_format();
+ExportFormat ros_imu_format();
+struct NoiseFigures;
+/// Kalibr's imu.yaml keys (src/export/kalibr.cpp), each line after `indent`; shared by openvins.
+std::string kalibr_imu_yaml_body(const ExportRequest& r, const NoiseFigures& f, const std::string& format,
+                                 const std::string& indent);
+/// Kalibr's convention lines and params, shared by openvins.
+std::vector<std::string> kalibr_convention();
+std::vector<ExportParameter> kalibr_parameters();
 /// The subcircuit's name, "gyrochain_" and the design's name in lower case.
 std::string spice_subckt_name(const Design& design);
 /// Its ports in order: rate, the output node, rateout (when not the output), the ground.

@@ -14,6 +14,16 @@ const std::vector<ExportFormat>& export_formats() {
       detail::c_header_format(),
       detail::spice_subckt_format(),
       detail::schematic_svg_format(),
+      detail::kalibr_format(),
+      detail::openvins_format(),
+      detail::vins_format(),
+      detail::px4_format(),
+      detail::ardupilot_format(),
+      detail::gazebo_format(),
+      detail::gnss_ins_sim_format(),
+      detail::matlab_format(),
+      detail::gtsam_format(),
+      detail::ros_imu_format(),
   };
   return formats;
 }

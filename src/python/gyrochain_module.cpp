@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "present/export_args.hpp"
 #include "present/json_out.hpp"
 #include "present/requests.hpp"
 #include "gyrochain/allan.hpp"
@@ -347,4 +348,19 @@ PYBIND11_MODULE(gyrochain, m) {
           return to_python(present::synthesis_json(req, s, present::design_bom(req, s.design), ""));
         },
         py::arg("requirements"), "`gyrochain design REQ.json --json` as a dict.");
+
+  m.def("export",
+        [](const py::object& design, const std::string& format, const py::object& calibration, const py::object& allan,
+           const py::object& inflate, const py::object& params, const py::object& date, const py::object& sets) {
+          present::check_export_format(format);
+          const Design d = design_of(design, sets);
+          return present::export_run(d, {.design_file = py::isinstance<Design>(design) ? d.file : design.cast<std::string>(),
+                                         .format = format, .calibration = arg_text(calibration), .allan = arg_text(allan),
+                                         .inflate = arg_text(inflate), .params = list_arg(params), .date = arg_text(date)});
+        },
+        py::arg("design"), py::kw_only(), py::arg("format"), py::arg("calibration") = py::none(), py::arg("allan") = py::none(),
+        py::arg("inflate") = py::none(), py::arg("param") = py::none(), py::arg("date") = py::none(),
+        py::arg("set") = py::none(),
+        "`gyrochain export DESIGN --format F --out -` as a str: the same text (param: 'NAME=VALUE' or a list of "
+        "them; allan: an `allan --json` file; date: 'YYYY-MM-DD', default today in UTC).");
 }

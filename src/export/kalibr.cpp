@@ -1,0 +1,61 @@
+// The `kalibr` export: Kalibr's IMU noise file imu.yaml (ethz-asl/kalibr wiki, "IMU Noise Model";
+// docs/noise-formats.md, "kalibr"), continuous-time densities in rad.
+#include <fmt/format.h>
+
+#include "formats.hpp"
+#include "noise_figures.hpp"
+
+namespace gyrochain::detail {
+
+std::string kalibr_imu_yaml_body(const ExportRequest& r, const NoiseFigures& f, const std::string& format,
+                                 const std::string& indent) {
+  const double k = required_figure(r, f.rrw_rad, format, "gyroscope_random_walk", "the rate random walk K", f.why_no_rrw,
+                                   "gyroscope_random_walk", Unit::none);
+  const double acc_n = user_figure(r, format, "accelerometer_noise_density", "accelerometer_noise_density (m/s^2/sqrt(Hz))");
+  const double acc_w = user_figure(r, format, "accelerometer_random_walk", "accelerometer_random_walk (m/s^3/sqrt(Hz))");
+  const double rate = figures_rate_hz(r, f, format, "update_rate_hz");
+  std::string y;
+  y += fmt::format("{}#Accelerometers (the user's, --param: a gyro chain has none)\n", indent);
+  y += fmt::format("{}accelerometer_noise_density: {}  # m/s^2/sqrt(Hz)\n", indent, num(acc_n));
+  y += fmt::format("{}accelerometer_random_walk: {}  # m/s^3/sqrt(Hz)\n", indent, num(acc_w));
+  y += fmt::format("{}#Gyroscopes\n", indent);
+  y += fmt::format("{}gyroscope_noise_density: {}  # rad/s/sqrt(Hz): N, Allan sigma at tau = 1 s\n", indent, num(f.arw_rad));
+  y += fmt::format("{}gyroscope_random_walk: {}  # rad/s^2/sqrt(Hz): K{}\n", indent, num(k),
+                   f.rrw_rad ? "" : ", the user's (--param)");
+  y += fmt::format("{}rostopic: /imu0  # the IMU's ROS topic: set yours\n", indent);
+  y += fmt::format("{}update_rate: {}  # Hz ({}), for the discretization of the densities\n", indent, num(rate),
+                   r.params.count("update_rate_hz") ? "given by --param" : f.rate_source);
+  return y;
+}
+
+std::vector<std::string> kalibr_convention() {
+  return {"Convention: continuous-time white-noise densities, the two-sided level: gyroscope_noise_density = N,",
+          "  the Allan deviation at tau = 1 s (a one-sided datasheet density n is sqrt(2) N); the tool's",
+          "  per-sample sigma is N sqrt(update_rate). Units rad, s, Hz."};
+}
+
+std::vector<ExportParameter> kalibr_parameters() {
+  return {{"accelerometer_noise_density", "the accelerometer's white noise (m/s^2/sqrt(Hz)); required"},
+          {"accelerometer_random_walk", "the accelerometer's bias random walk (m/s^3/sqrt(Hz)); required"},
+          {"gyroscope_random_walk", "K (rad/s^2/sqrt(Hz)) when the figures have none (the datasheet route)"},
+          {"update_rate_hz", "the IMU's rate (Hz) when the figures have none (a design without an ADC); overrides"}};
+}
+
+namespace {
+
+std::string kalibr(const ExportRequest& r) {
+  const NoiseFigures f = noise_figures(r);
+  const std::string body = kalibr_imu_yaml_body(r, f, "kalibr", "");
+  std::vector<std::string> h = noise_header(r, f, "kalibr", "Kalibr (imu.yaml)");
+  for (const std::string& l : kalibr_convention()) h.push_back(l);
+  return commented(h, "#") + body;
+}
+
+}  // namespace
+
+ExportFormat kalibr_format() {
+  return {"kalibr", "Kalibr imu.yaml: gyroscope_noise_density, gyroscope_random_walk (rad), update_rate", ".yaml",
+          kalibr_parameters(), kalibr};
+}
+
+}  // namespace gyrochain::detail

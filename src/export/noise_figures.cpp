@@ -1,0 +1,234 @@
+// The noise figures of the navigation formats, from an Allan file or the design
+// (src/export/noise_figures.hpp; docs/noise-formats.md). nlohmann_json is read here only.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
+#pragma GCC diagnostic ignored "-Warray-bounds"
+#endif
+#include "noise_figures.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "../json_reader.hpp"
+#include "gyrochain/error.hpp"
+#include "gyrochain/noise.hpp"
+#include "gyrochain/transfer.hpp"
+#include "gyrochain/version.hpp"
+
+namespace gyrochain::detail {
+
+namespace {
+
+constexpr double rad_per_deg = std::numbers::pi / 180.0;
+
+// A nullable number of an Allan file's object: empty when null or absent.
+std::optional<double> maybe(const JsonReader& r, const std::string& key) {
+  if (!r.has(key)) return std::nullopt;
+  return r.number(key, Unit::none, Range::any());
+}
+
+std::optional<double> scaled(const std::optional<double>& v, double k) {
+  return v ? std::optional<double>(*v * k) : std::nullopt;
+}
+
+// The Gauss-Markov bias of an `allan --json` axis (its "bias_correlation" object), into f.
+void read_gauss_markov(const JsonReader& axis, NoiseFigures& f, double k) {
+  if (!axis.has("bias_correlation")) {
+    f.why_no_tc = "the Allan file has no bias_correlation";
+    return;
+  }
+  const JsonReader b = axis.object("bias_correlation");
+  const std::optional<double> tc = maybe(b, "correlation_time_s"), sigma = maybe(b, "sigma_dps");
+  if (!tc || !sigma) {
+    f.why_no_tc = "the Allan analysis did not identify it: " + b.string_or("reason", "no reason given");
+    return;
+  }
+  if (!(*tc > 0.0)) b.fail("correlation_time_s", "must be > 0 s");
+  f.tc_s = tc;
+  f.gm_sigma_rad = *sigma * k;
+  f.gm_driving_rad = *f.gm_sigma_rad * std::sqrt(2.0 / *tc);
+}
+
+NoiseFigures from_allan(const ExportRequest& q) {
+  const std::string& path = q.allan_file;
+  const nlohmann::json root = parse_json_text(read_text_file(path), path);
+  const JsonReader top(root, path, "");
+  NoiseFigures f;
+  f.measured = true;
+  f.inflate = q.inflate;
+  const double k = q.inflate * rad_per_deg;
+  // A multi-axis file (an EuRoC or Kalibr log): the worst axis's N, B and K, the Gauss-Markov
+  // bias of the axis with the largest sigma_b; a single-column one: its own.
+  const bool axes = top.has("axes");
+  const JsonReader terms = axes ? top.object("worst") : top;
+  const nlohmann::json& list = axes ? top.array("axes") : root;
+  if (axes && (!list.is_array() || list.empty())) top.fail("axes", "must be a non-empty array of axes");
+  const JsonReader first = axes ? JsonReader(list[0], path, "/axes/0") : top;
+  const std::optional<double> n = maybe(terms, "arw_dps_per_rt_s");
+  if (!n || !(*n > 0.0))
+    terms.fail("arw_dps_per_rt_s", "the Allan analysis identified no angle random walk N, which every noise format needs");
+  f.arw_rad = *n * k;
+  f.rrw_rad = scaled(maybe(terms, "rrw_dps_per_rt_s"), k);
+  if (!f.rrw_rad) f.why_no_rrw = "the Allan analysis did not identify it";
+  f.bias_rad = scaled(maybe(terms, "bias_instability_dps"), k);
+  if (!f.bias_rad) f.why_no_bias = "the Allan analysis did not identify it";
+  const double fs = first.number("fs_hz", Unit::hertz, Range::positive());
+  f.rate_hz = fs;
+  f.rate_source = "the record's sample rate";
+  if (axes) {
+    double best = -1.0;
+    std::size_t chosen = 0;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const JsonReader a(list[i], path, "/axes/" + std::to_string(i));
+      NoiseFigures g;
+      read_gauss_markov(a, g, k);
+      if (g.gm_sigma_rad && *g.gm_sigma_rad > best) {
+        best = *g.gm_sigma_rad;
+        chosen = i;
+        f.tc_s = g.tc_s;
+        f.gm_sigma_rad = g.gm_sigma_rad;
+        f.gm_driving_rad = g.gm_driving_rad;
+      }
+      if (i == 0) f.why_no_tc = g.why_no_tc;
+    }
+    if (f.tc_s) f.why_no_tc.clear();
+    f.origin.push_back(fmt::format("Figures: measured, Allan analysis {} of the {} log {} ({} gyro axes at {} Hz):", path,
+                                   top.string_or("format", "IMU"), top.string_or("file", "?"), list.size(), num(fs)));
+    f.origin.push_back("  N, B and K are the worst (largest) over the axes");
+    if (f.tc_s)
+      f.origin.push_back(fmt::format("  T_c and sigma_b are axis {}'s, the largest sigma_b",
+                                     JsonReader(list[chosen], path, "/axes/" + std::to_string(chosen)).string_or("axis", "?")));
+  } else {
+    read_gauss_markov(top, f, k);
+    f.origin.push_back(fmt::format("Figures: measured, Allan analysis {} of column {} of {} ({} samples at {} Hz)", path,
+                                   top.string_or("column", "?"), top.string_or("file", "?"),
+                                   num(top.number("samples", Unit::none, Range::positive())), num(fs)));
+  }
+  f.origin.push_back("  N from the -1/2 slope (Allan sigma at tau = 1 s), K from the +1/2 slope, B = flat level / 0.664,");
+  f.origin.push_back("  T_c and sigma_b from the first-order Gauss-Markov fit (gyrochain's Eq. 6.20)");
+  return f;
+}
+
+NoiseFigures from_design(const ExportRequest& q) {
+  const Design& d = q.design;
+  const Part& p = d.part;
+  NoiseFigures f;
+  f.inflate = q.inflate;
+  const double k = q.inflate * rad_per_deg;
+  const double n = p.noise_density_dps_per_rthz;
+  f.arw_rad = angle_random_walk_from_density(n) * k;
+  f.origin.push_back(fmt::format("Figures: predicted from the design (no measured Allan file): the part {}'s datasheet", p.model));
+  f.origin.push_back(fmt::format("  rate noise density n = {} deg/s/sqrt(Hz), one-sided; N = n/sqrt(2) (gyrochain's Eq. 6.9)", num(n)));
+  if (p.rate_random_walk_dps_per_rt_s > 0.0) {
+    f.rrw_rad = p.rate_random_walk_dps_per_rt_s * k;
+    f.origin.push_back("  K from the part file's rate_random_walk_dps_per_rt_s");
+  } else {
+    f.why_no_rrw = "the part " + p.model + "'s datasheet does not give: no rate_random_walk_dps_per_rt_s in its part file";
+  }
+  if (p.bias_instability_dps > 0.0) {
+    f.bias_rad = p.bias_instability_dps * k;
+    f.origin.push_back("  B from the part file's bias_instability_dps");
+  } else {
+    f.why_no_bias = "the part " + p.model + "'s datasheet does not give: no bias_instability_dps in its part file";
+  }
+  f.why_no_tc = "the design does not give: a correlation time comes only from a measured Allan curve";
+  if (d.simulation.adc) {
+    f.rate_hz = d.simulation.adc->sample_rate_hz;
+    f.rate_source = "the design's ADC sample rate";
+  }
+  return f;
+}
+
+// The design's own figures, on both routes: the chain's noise bandwidth and the ADC's code step.
+void add_design_facts(const Design& d, NoiseFigures& f) {
+  const ChainSummary s = summarize(d);
+  f.enbw_hz = s.noise_bandwidth_hz;
+  if (d.simulation.adc) {
+    const AdcSpec& a = *d.simulation.adc;
+    const double lsb_v = (a.max_v - a.min_v) / std::ldexp(1.0, a.bits);
+    f.lsb_rad = lsb_v / std::abs(s.sensitivity_v_per_dps) * rad_per_deg;
+  }
+}
+
+}  // namespace
+
+std::string num(double v) { return format_shortest(v); }
+
+NoiseFigures noise_figures(const ExportRequest& request) {
+  NoiseFigures f = request.allan_file.empty() ? from_design(request) : from_allan(request);
+  add_design_facts(request.design, f);
+  return f;
+}
+
+double figures_rate_hz(const ExportRequest& request, const NoiseFigures& f, const std::string& format,
+                       const std::string& rate_param) {
+  if (const std::optional<double> given = export_param_number(request, rate_param, Unit::hertz)) {
+    if (!(*given > 0.0) || !std::isfinite(*given))
+      throw InputError("param", rate_param + "=" + request.params.at(rate_param) + ": must be a rate > 0 Hz");
+    return *given;
+  }
+  if (f.rate_hz) return *f.rate_hz;
+  throw InputError("format", format + ": needs the IMU's sample rate, which the design (no ADC) does not give; give "
+                                      "--allan FILE (its record's rate) or --param " + rate_param + "=RATE (Hz)");
+}
+
+double required_figure(const ExportRequest& request, const std::optional<double>& value, const std::string& format,
+                       const std::string& key, const std::string& what, const std::string& why,
+                       const std::string& param, Unit unit) {
+  if (const std::optional<double> given = export_param_number(request, param, unit)) {
+    if (!(*given > 0.0) || !std::isfinite(*given))
+      throw InputError("param", param + "=" + request.params.at(param) + ": must be > 0");
+    if (value)
+      throw InputError("param", param + "=" + request.params.at(param) + ": the figures already give " + key +
+                                    "; --param is for a figure they lack");
+    return *given;
+  }
+  if (value) return *value;
+  throw InputError("format", format + ": " + key + " needs " + what + ", which " + why + "; give --allan FILE with it "
+                                                                                         "identified, or --param " + param + "=VALUE");
+}
+
+double user_figure(const ExportRequest& request, const std::string& format, const std::string& param,
+                   const std::string& what) {
+  const std::optional<double> v = export_param_number(request, param, Unit::none);
+  if (!v)
+    throw InputError("format", format + ": the file needs " + what + ", which a gyro chain cannot give and gyrochain does "
+                                        "not invent; give --param " + param + "=VALUE");
+  if (!(*v > 0.0) || !std::isfinite(*v))
+    throw InputError("param", param + "=" + request.params.at(param) + ": must be > 0 (" + format + " refuses 0)");
+  return *v;
+}
+
+std::vector<std::string> noise_header(const ExportRequest& request, const NoiseFigures& f, const std::string& format,
+                                      const std::string& tool) {
+  std::vector<std::string> h;
+  h.push_back(fmt::format("Gyro noise of \"{}\" for {}: written by gyrochain {} (export --format {}) on {}.",
+                          request.design.name, tool, version, format, request.date));
+  h.push_back("Design file: " + request.design_file);
+  for (const std::string& line : f.origin) h.push_back(line);
+  h.push_back(f.inflate == 1.0 ? "Inflation: none (factor 1): the figures as measured or predicted"
+                               : fmt::format("Inflation: every noise figure multiplied by {} (--inflate); variances by its square; T_c unchanged",
+                                             num(f.inflate)));
+  return h;
+}
+
+std::string commented(const std::vector<std::string>& lines, const std::string& marker) {
+  std::string s;
+  for (const std::string& l : lines) s += l.empty() ? marker + "\n" : marker + " " + l + "\n";
+  return s;
+}
+
+}  // namespace gyrochain::detail
+
+namespace gyrochain::detail {
+
+double ekf_step_s(const ExportRequest& request, const std::string& param, double fallback) {
+  const std::optional<double> v = export_param_number(request, param, Unit::second);
+  if (!v) return fallback;
+  if (!(*v > 0.0) || !(*v <= 1.0))
+    throw InputError("param", param + "=" + request.params.at(param) + ": must be a step > 0 and <= 1 s");
+  return *v;
+}
+
+}  // namespace gyrochain::detail

@@ -1,0 +1,83 @@
+// The noise figures the navigation formats take (docs/noise-formats.md): the gyro's white rate
+// noise N, rate random walk K, bias instability B and Gauss-Markov bias (sigma_b, T_c), in rad,
+// from a measured Allan analysis (`allan --json`) or predicted from the design, with where each
+// came from. Internal to the export formats.
+#pragma once
+
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gyrochain/export.hpp"
+
+namespace gyrochain::detail {
+
+/// The figures of one gyro axis in SI angle units (rad), each multiplied by request.inflate.
+struct NoiseFigures {
+  bool measured = false;            ///< from an Allan file (true) or the design (false)
+  std::vector<std::string> origin;  ///< lines saying where the figures came from
+  /// N: the white rate noise as Allan sigma(1 s), the two-sided density (rad/s/sqrt(Hz) =
+  /// rad/sqrt(s)); the one-sided datasheet density is sqrt(2) N (theory Eq. 6.9).
+  double arw_rad = 0.0;
+  std::optional<double> rrw_rad;     ///< K, rate random walk (rad/s^2/sqrt(Hz) = rad/s/sqrt(s))
+  std::optional<double> bias_rad;    ///< B, bias instability (rad/s), flat level / 0.664 (Eq. 6.7)
+  std::optional<double> tc_s;        ///< T_c, the Gauss-Markov bias's correlation time (s), not inflated
+  std::optional<double> gm_sigma_rad;    ///< sigma_b, its rms (rad/s)
+  std::optional<double> gm_driving_rad;  ///< q_c = sigma_b sqrt(2/T_c) (rad/s^2/sqrt(Hz))
+  std::optional<double> rate_hz;     ///< the sample rate: the record's, or the design's ADC's
+  std::string rate_source;           ///< where rate_hz came from
+  std::optional<double> enbw_hz;     ///< the chain's noise bandwidth (Eq. 2.8), from the design
+  std::optional<double> lsb_rad;     ///< the ADC's code step at the input (rad/s), from the design
+  std::string why_no_rrw, why_no_bias, why_no_tc;  ///< why a figure is missing
+  double inflate = 1.0;
+};
+
+/// The figures of `request`: from request.allan_file when given (a single-column `allan --json`
+/// file, or a multi-axis one whose worst axis is taken), else from the design (N = n/sqrt(2) of
+/// the part's one-sided density n; B and K from the part when it gives them).
+/// @throws InputError naming the Allan file and JSON pointer of a missing or bad value.
+NoiseFigures noise_figures(const ExportRequest& request);
+
+/// The sample rate a format needs: the figures', or the request's `rate_param` (Hz).
+/// @throws InputError("format", ...) naming the format and the param when there is none.
+double figures_rate_hz(const ExportRequest& request, const NoiseFigures& f, const std::string& format,
+                       const std::string& rate_param);
+
+/// A figure a format needs: `value` when known, else the request's `param` (its unit), else
+/// InputError("format", "<format>: <key> needs <what>, which <why>; give ...").
+double required_figure(const ExportRequest& request, const std::optional<double>& value, const std::string& format,
+                       const std::string& key, const std::string& what, const std::string& why,
+                       const std::string& param, Unit unit);
+
+/// A figure of the user's that the gyro cannot give (an accelerometer's): the request's `param`,
+/// > 0, or InputError("format", ...) saying the format needs it and that gyrochain does not invent it.
+double user_figure(const ExportRequest& request, const std::string& format, const std::string& param,
+                   const std::string& what);
+
+/// The lines every noise file starts with (`format` as given to --format, `tool` the file it is), before its comment marker is put in front: the tool,
+/// the date, the design, where the figures came from, the inflation factor.
+std::vector<std::string> noise_header(const ExportRequest& request, const NoiseFigures& f, const std::string& format,
+                                      const std::string& tool);
+
+/// `lines` each prefixed by `marker` and a space (the marker alone for an empty line), joined
+/// with newlines, ending with one.
+std::string commented(const std::vector<std::string>& lines, const std::string& marker);
+
+/// A number as the shortest text that reads back to the same double.
+std::string num(double v);
+
+}  // namespace gyrochain::detail
+
+namespace gyrochain::detail {
+
+/// The per-step sigma an EKF of step dt_s takes for a density (docs/noise-formats.md, "Per-step
+/// figures"): white rate N gives the step's rate sigma N/sqrt(dt) (its angle variance N^2 dt), a
+/// rate random walk K the bias's growth rate K/sqrt(dt) (its variance K^2 dt per step).
+inline double per_step_sigma(double density, double dt_s) { return density / std::sqrt(dt_s); }
+
+/// The step (s) of `param` (default `fallback`), > 0 and at most 1 s.
+/// @throws InputError("param", ...) for a bad value.
+double ekf_step_s(const ExportRequest& request, const std::string& param, double fallback);
+
+}  // namespace gyrochain::detail

@@ -1,0 +1,276 @@
+#!/usr/bin/env python3
+"""The ten navigation noise formats of `gyrochain export` (docs/noise-formats.md), each parsed in
+its own syntax, its key set the tool's, and each value converted back to the Allan (or datasheet)
+figure it came from, to 1e-9. Usage: check_noise_formats.py GYROCHAIN WORKDIR [FORMAT ...]"""
+import ast
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import types
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import yaml
+
+GC, WORK = sys.argv[1], sys.argv[2]
+ONLY = sys.argv[3:]
+os.makedirs(WORK, exist_ok=True)
+D2R = math.pi / 180.0
+DESIGN = "designs/adxrs150_adc.json"
+ACC = ["--param", "accelerometer_noise_density=0.002", "--param", "accelerometer_random_walk=0.0003"]
+failures = []
+
+
+def run(*args):
+    p = subprocess.run([GC, *args], capture_output=True, text=True)
+    if p.returncode != 0:
+        raise SystemExit("gyrochain %s: exit %d: %s" % (" ".join(args), p.returncode, p.stderr))
+    return p.stdout
+
+
+def close(what, got, want):
+    if not (abs(got - want) <= 1e-9 * abs(want)):
+        failures.append("%s: %r, expected %r" % (what, got, want))
+
+
+def keys(what, got, want):
+    if set(got) != set(want):
+        failures.append("%s: keys %s, expected %s" % (what, sorted(got), sorted(want)))
+
+
+# A record with known terms: white rate noise N, a first-order Gauss-Markov bias (sigma_b, T_c) and
+# a rate random walk K, 100 Hz for 4000 s, seeded.
+def make_record():
+    path = os.path.join(WORK, "gm_record.csv")
+    rng = np.random.default_rng(28)
+    fs, n = 100.0, 400000
+    arw, sigma_b, tc = 0.02, 0.01, 20.0
+    a = math.exp(-1.0 / (fs * tc))
+    w = rng.standard_normal(n) * sigma_b * math.sqrt(1 - a * a)
+    b = np.empty(n)
+    b[0] = 0.0
+    for i in range(1, n):
+        b[i] = a * b[i - 1] + w[i]
+    walk = np.cumsum(rng.standard_normal(n)) * 1e-3 / math.sqrt(fs)
+    rate = arw * math.sqrt(fs) * rng.standard_normal(n) + b + walk
+    t = np.arange(n) / fs
+    np.savetxt(path, np.column_stack([t, rate]), delimiter=",", header="time_s,rate_dps", comments="", fmt="%.10g")
+    return path
+
+
+record = make_record()
+allan_path = os.path.join(WORK, "gm_allan.json")
+with open(allan_path, "w") as f:
+    f.write(run("allan", record, "--column", "rate_dps", "--json"))
+A = json.load(open(allan_path))
+N = A["arw_dps_per_rt_s"]
+K = A["rrw_dps_per_rt_s"]
+B = A["bias_instability_dps"]
+GM = A["bias_correlation"]
+TC, SB = GM["correlation_time_s"], GM["sigma_dps"]
+FS = A["fs_hz"]
+if N is None or TC is None or K is None:
+    raise SystemExit("the seeded record's Allan analysis identified N=%r, K=%r, T_c=%r; the test needs them" % (N, K, TC))
+INFO = json.loads(run("info", DESIGN, "--json"))
+ENBW = INFO["noise_bandwidth_hz"]
+
+
+def export(fmt, *extra, allan=True, inflate=None, design=DESIGN):
+    args = ["export", design, "--format", fmt, "--out", "-", "--date", "2026-12-24"]
+    if allan:
+        args += ["--allan", allan_path]
+    if inflate:
+        args += ["--inflate", str(inflate)]
+    return run(*args, *extra)
+
+
+def kalibr_keys(d, what, n, k, rate):
+    keys(what, d, ["accelerometer_noise_density", "accelerometer_random_walk", "gyroscope_noise_density",
+                   "gyroscope_random_walk", "rostopic", "update_rate"])
+    close(what + " gyroscope_noise_density", d["gyroscope_noise_density"], n * D2R)
+    close(what + " gyroscope_random_walk", d["gyroscope_random_walk"], k * D2R)
+    close(what + " accelerometer_noise_density", d["accelerometer_noise_density"], 0.002)
+    close(what + " update_rate", d["update_rate"], rate)
+
+
+def opencv_yaml(text, what):
+    first, rest = text.split("\n", 1)
+    if not first.startswith("%YAML:1.0"):
+        failures.append(what + ": first line is not OpenCV's %YAML:1.0")
+    return yaml.safe_load(rest)
+
+
+def check_kalibr(kf=1.0):
+    text = export("kalibr", *ACC, inflate=kf if kf != 1.0 else None)
+    if kf != 1.0 and ("multiplied by %g" % kf) not in text:
+        failures.append("kalibr: the inflation factor is not stated")
+    kalibr_keys(yaml.safe_load(text), "kalibr (inflate %g)" % kf, N * kf, K * kf, FS)
+
+
+def check_openvins():
+    d = opencv_yaml(export("openvins", *ACC), "openvins")
+    keys("openvins", d, ["imu0"])
+    imu = dict(d["imu0"])
+    for extra in ("T_i_b", "time_offset", "model"):
+        if extra not in imu:
+            failures.append("openvins: no " + extra)
+        imu.pop(extra, None)
+    kalibr_keys(imu, "openvins imu0", N, K, FS)
+
+
+def check_vins():
+    d = opencv_yaml(export("vins", "--param", "acc_n=0.08", "--param", "acc_w=0.004"), "vins")
+    keys("vins", d, ["imu", "imu_topic", "acc_n", "gyr_n", "acc_w", "gyr_w"])
+    close("vins gyr_n", d["gyr_n"], N * D2R)
+    close("vins gyr_w", d["gyr_w"], K * D2R)
+    close("vins acc_n", d["acc_n"], 0.08)
+
+
+def check_px4():
+    text = export("px4")
+    rows = {}
+    for line in text.splitlines():
+        if line.startswith("#"):
+            continue
+        f = line.split("\t")
+        if len(f) != 5 or f[0] != "1" or f[1] != "1" or f[4] != "9":
+            failures.append("px4: not a QGC parameter row: %r" % line)
+            continue
+        rows[f[2]] = float(f[3])
+    keys("px4", rows, ["EKF2_GYR_NOISE", "EKF2_GYR_B_NOISE"])
+    close("px4 EKF2_GYR_NOISE", rows["EKF2_GYR_NOISE"], N * D2R / math.sqrt(0.01))
+    close("px4 EKF2_GYR_B_NOISE", rows["EKF2_GYR_B_NOISE"], K * D2R / math.sqrt(0.01))
+
+
+def check_ardupilot():
+    text = export("ardupilot", "--param", "ekf_step_s=0.0025")
+    rows = {}
+    for line in text.splitlines():
+        if line.startswith("#"):
+            continue
+        m = re.fullmatch(r"([A-Z0-9_]{1,16}),(\S+)", line)
+        if not m:
+            failures.append("ardupilot: not a NAME,VALUE row: %r" % line)
+            continue
+        rows[m.group(1)] = float(m.group(2))
+    keys("ardupilot", rows, ["EK3_GYRO_P_NSE", "EK3_GBIAS_P_NSE"])
+    close("ardupilot EK3_GYRO_P_NSE", rows["EK3_GYRO_P_NSE"], N * D2R / math.sqrt(0.0025))
+    close("ardupilot EK3_GBIAS_P_NSE", rows["EK3_GBIAS_P_NSE"], K * D2R / math.sqrt(0.0025))
+
+
+def check_gazebo():
+    root = ET.fromstring(export("gazebo"))
+    if root.tag != "sensor" or root.get("type") != "imu":
+        failures.append("gazebo: the root is not <sensor type=\"imu\">")
+    close("gazebo update_rate", float(root.find("update_rate").text), FS)
+    for axis in "xyz":
+        noise = root.find("imu/angular_velocity/%s/noise" % axis)
+        keys("gazebo " + axis, [c.tag for c in noise], ["mean", "stddev", "dynamic_bias_stddev", "dynamic_bias_correlation_time"])
+        close("gazebo stddev", float(noise.find("stddev").text), N * D2R * math.sqrt(FS))
+        close("gazebo dynamic_bias_stddev", float(noise.find("dynamic_bias_stddev").text), SB * D2R)
+        close("gazebo dynamic_bias_correlation_time", float(noise.find("dynamic_bias_correlation_time").text), TC)
+
+
+def check_gnss_ins_sim():
+    text = export("gnss-ins-sim", "--param", "accel_vrw=0.03", "--param", "accel_b_stability=4e-5", "--param", "accel_b_corr=200")
+    ast.parse(text)
+    scope = {}
+    exec(text, scope)
+    e = scope["imu_err"]
+    keys("gnss-ins-sim", e, ["gyro_b", "gyro_arw", "gyro_b_stability", "gyro_b_corr", "accel_b", "accel_vrw",
+                             "accel_b_stability", "accel_b_corr"])
+    for i in range(3):
+        close("gnss-ins-sim gyro_arw", e["gyro_arw"][i], N * 60.0)
+        close("gnss-ins-sim gyro_b_stability", e["gyro_b_stability"][i], SB * 3600.0)
+        close("gnss-ins-sim gyro_b_corr", e["gyro_b_corr"][i], TC)
+        close("gnss-ins-sim accel_vrw", e["accel_vrw"][i], 0.03)
+
+
+def check_matlab():
+    text = export("matlab")
+    body = [l for l in text.splitlines() if not l.startswith("%")]
+    if body[0] != "params = gyroparams( ..." or not body[-1].endswith(");"):
+        failures.append("matlab: not a gyroparams( ... ); call: %r" % body)
+    args = {}
+    for line in body[1:]:
+        m = re.fullmatch(r"    '([A-Za-z]+)', ([-+0-9.eE]+)(, \.\.\.|\);)", line)
+        if not m:
+            failures.append("matlab: not a name-value line: %r" % line)
+            continue
+        args[m.group(1)] = float(m.group(2))
+    keys("matlab", args, ["MeasurementRange", "Resolution", "NoiseDensity", "RandomWalk"] + (["BiasInstability"] if B else []))
+    close("matlab NoiseDensity", args["NoiseDensity"], N * D2R)
+    if B:
+        close("matlab BiasInstability", args["BiasInstability"], B * D2R)
+    close("matlab RandomWalk", args["RandomWalk"], K * D2R)
+    rng = min(abs(INFO["range_min_dps"]), abs(INFO["range_max_dps"])) * D2R
+    close("matlab MeasurementRange", args["MeasurementRange"], rng)
+
+
+class _Params:
+    def __init__(self):
+        self.calls = {}
+
+    def __getattr__(self, name):
+        if not name.startswith("set"):
+            raise AttributeError(name)
+        return lambda m: self.calls.__setitem__(name, np.asarray(m))
+
+
+def check_gtsam():
+    text = export("gtsam", *ACC)
+    made = []
+    fake = types.ModuleType("gtsam")
+    fake.PreintegrationCombinedParams = types.SimpleNamespace(MakeSharedU=lambda *a: made.append(_Params()) or made[-1])
+    sys.modules["gtsam"] = fake
+    exec(text, {})
+    calls = made[0].calls
+    keys("gtsam", calls, ["setGyroscopeCovariance", "setBiasOmegaCovariance", "setAccelerometerCovariance",
+                          "setBiasAccCovariance"])
+    close("gtsam gyroscopeCovariance", calls["setGyroscopeCovariance"][1, 1], (N * D2R) ** 2)
+    close("gtsam biasOmegaCovariance", calls["setBiasOmegaCovariance"][2, 2], (K * D2R) ** 2)
+    if calls["setGyroscopeCovariance"][0, 1] != 0.0:
+        failures.append("gtsam: the covariance is not diagonal")
+
+
+def check_ros_imu():
+    d = yaml.safe_load(export("ros-imu"))
+    keys("ros-imu", d, ["angular_velocity_covariance"])
+    c = d["angular_velocity_covariance"]
+    if len(c) != 9 or any(c[i] != 0.0 for i in (1, 2, 3, 5, 6, 7)):
+        failures.append("ros-imu: not a diagonal row-major 3x3: %r" % c)
+    close("ros-imu variance", c[4], 2.0 * (N * D2R) ** 2 * ENBW)
+
+
+def check_datasheet_route():
+    # No Allan file: N = n/sqrt(2) of the part's one-sided density; K from the user; the ADC's rate.
+    n = 0.05 / math.sqrt(2.0)
+    d = yaml.safe_load(export("kalibr", *ACC, "--param", "gyroscope_random_walk=1e-5", allan=False))
+    close("kalibr datasheet gyroscope_noise_density", d["gyroscope_noise_density"], n * D2R)
+    close("kalibr datasheet update_rate", d["update_rate"], 1000.0)
+    close("kalibr datasheet gyroscope_random_walk", d["gyroscope_random_walk"], 1e-5)
+    text = export("ros-imu", allan=False)
+    if "predicted from the design" not in text:
+        failures.append("ros-imu datasheet: the source is not stated")
+    c = yaml.safe_load(text)["angular_velocity_covariance"]
+    adc = json.load(open(DESIGN))["simulation"]["adc"]
+    lsb_dps = (adc["max_v"] - adc["min_v"]) / 2 ** adc["bits"] / (INFO["sensitivity_mv_per_dps"] / 1000.0)
+    close("ros-imu datasheet variance", c[0], 2.0 * (n * D2R) ** 2 * ENBW + (lsb_dps * D2R) ** 2 / 12.0)
+    rows = [l.split("\t") for l in export("px4", allan=False).splitlines() if not l.startswith("#")]
+    keys("px4 datasheet", [r[2] for r in rows], ["EKF2_GYR_NOISE"])
+    close("px4 datasheet EKF2_GYR_NOISE", float(rows[0][3]), n * D2R / math.sqrt(0.01))
+
+
+checks = {"kalibr": lambda: (check_kalibr(), check_kalibr(3.0)), "openvins": check_openvins, "vins": check_vins,
+          "px4": check_px4, "ardupilot": check_ardupilot, "gazebo": check_gazebo, "gnss-ins-sim": check_gnss_ins_sim,
+          "matlab": check_matlab, "gtsam": check_gtsam, "ros-imu": check_ros_imu, "datasheet": check_datasheet_route}
+for name in ONLY or checks:
+    checks[name]()
+if failures:
+    print("\n".join(failures))
+    sys.exit(1)
+print("ok: %s (N %.6g deg/s/sqrt(s), K %.6g, B %s deg/s, T_c %.6g s, sigma_b %.6g deg/s)" % (
+    ", ".join(ONLY or checks), N, K, B and '%.6g' % B, TC, SB))
