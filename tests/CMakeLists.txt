@@ -20,7 +20,9 @@ add_dependencies(gyrochain_tests gyrochain)
 catch_discover_tests(gyrochain_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # gyrochain_cli_test(NAME EXIT REGEX [FIXED] [NO_FILE path] [STDIN file] ARGS args...)
-#   Runs `gyrochain args...` from the source directory; see run_cli.sh for the checks.
+#   Runs `gyrochain args...` from the source directory; see run_cli.sh for the checks. REGEX is
+#   passed quoted, so a `;` in an expected message stays in it (a CMake list would split it);
+#   a table of "stem|message" rows is split with string(REGEX MATCH), never into a list.
 function(gyrochain_cli_test name exit_code regex)
   cmake_parse_arguments(T "FIXED" "NO_FILE;STDIN" "ARGS" ${ARGN})
   set(extra "")
@@ -34,7 +36,7 @@ function(gyrochain_cli_test name exit_code regex)
     list(APPEND extra --stdin ${T_STDIN})
   endif()
   add_test(NAME cli.${name}
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.sh ${exit_code} ${regex} ${extra} --
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.sh ${exit_code} "${regex}" ${extra} --
             $<TARGET_FILE:gyrochain> ${T_ARGS}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endfunction()

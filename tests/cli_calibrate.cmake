@@ -50,9 +50,9 @@ foreach(row
     "duplicate|line 1: duplicate column \"output_v\" in the header"
     "decimal_comma|line 3, column 2 (output_v): \"3,125\" is not a number: a decimal comma (or a thousands separator) is not read"
     "unterminated|line 3, column 2 (output_v): unterminated quoted field")
-  string(REPLACE "|" ";" parts "${row}")
-  list(GET parts 0 stem)
-  list(GET parts 1 text)
+  string(REGEX MATCH "^([^|]*)[|](.*)$" _ "${row}")
+  set(stem "${CMAKE_MATCH_1}")
+  set(text "${CMAKE_MATCH_2}")
   gyrochain_cli_test(bad.calibrate_${stem} 2 "${b}/calibrate_${stem}.csv: ${text}" FIXED NO_FILE ${no_out}
     ARGS calibrate ${b}/calibrate_${stem}.csv --out ${no_out})
 endforeach()
@@ -84,9 +84,9 @@ foreach(row
     "gap|line 5, column 1 (time_s): a gap of 0.03 s after line 4 (0.02 s to 0.05 s), more than 1.5 times the median step 0.01 s"
     "repeat|line 4, column 1 (time_s): time stamp 0.01 s repeats line 3's"
     "backwards|line 5, column 1 (time_s): time 0.015 s is before line 4's 0.02 s; the times must increase")
-  string(REPLACE "|" ";" parts "${row}")
-  list(GET parts 0 stem)
-  list(GET parts 1 text)
+  string(REGEX MATCH "^([^|]*)[|](.*)$" _ "${row}")
+  set(stem "${CMAKE_MATCH_1}")
+  set(text "${CMAKE_MATCH_2}")
   gyrochain_cli_test(bad.allan_${stem} 2 "${b}/allan_${stem}.csv: ${text}" FIXED
     ARGS allan ${b}/allan_${stem}.csv --column rate_dps --fs 100)
 endforeach()

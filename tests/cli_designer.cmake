@@ -75,9 +75,9 @@ set(bad_designer_cal
   "null_text|/null_v: not a number"
   "fit_array|/fit: must be an object")
 foreach(entry ${bad_designer_cal})
-  string(REPLACE "|" ";" parts "${entry}")
-  list(GET parts 0 name)
-  list(GET parts 1 msg)
+  string(REGEX MATCH "^([^|]*)[|](.*)$" _ "${entry}")
+  set(name "${CMAKE_MATCH_1}")
+  set(msg "${CMAKE_MATCH_2}")
   gyrochain_cli_test(range.bad_cal_${name} 2 "designer_cal_${name}\\.json: ${msg}"
     ARGS range ${d150} --rext 330k --calibration tests/data/bad/designer_cal_${name}.json)
 endforeach()
@@ -90,6 +90,9 @@ endforeach()
 gyrochain_cli_test(tolerance.corners 0 "\"corner_method\": \"all_corners\"" ARGS tolerance ${d150} --trials 1000 --json)
 gyrochain_cli_test(tolerance.worst_null 0 "^null_v .* 2\\.2 +2\\.8$" ARGS tolerance ${d150} --trials 1000)
 gyrochain_cli_test(tolerance.netlist 0 "\"method\": \"netlist\"" ARGS tolerance designs/adxrs150_adc.json --trials 500 --json)
+# The text output is the same on every run: no elapsed time (it is --json's elapsed_s only).
+gyrochain_cli_test(tolerance.text_has_no_time 0 "^trials +1000 \\(seed 1, [0-9]+ threads, closed_form path\\)$"
+  ARGS tolerance ${d150} --trials 1000)
 gyrochain_cli_test(tolerance.yield 0 "^yield +100 % \\(all specs\\)" ARGS tolerance ${d150} --trials 1000 --spec null_v=2.1:2.9 --spec f_mid_hz=200:)
 gyrochain_cli_test(tolerance.trials_big 2 "--trials: at most 10000000, got 1e12" ARGS tolerance ${d150} --trials 1e12)
 gyrochain_cli_test(tolerance.trials_zero 2 "--trials: must be an integer" ARGS tolerance ${d150} --trials 0)

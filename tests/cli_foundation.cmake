@@ -35,11 +35,12 @@ foreach(row ${bad_rows})
   if(row MATCHES "^#")
     continue()
   endif()
-  string(REPLACE "\t" ";" fields "${row}")
-  list(GET fields 0 file)
-  list(GET fields 1 code)
-  list(GET fields 2 sub)
-  list(GET fields 3 text)
+  # The message may hold a `;`: split with a regex, not into a list.
+  string(REGEX MATCH "^([^\t]*)\t([^\t]*)\t([^\t]*)\t(.*)$" _ "${row}")
+  set(file "${CMAKE_MATCH_1}")
+  set(code "${CMAKE_MATCH_2}")
+  set(sub "${CMAKE_MATCH_3}")
+  set(text "${CMAKE_MATCH_4}")
   get_filename_component(stem ${file} NAME_WE)
   gyrochain_cli_test(bad.${stem} ${code} "tests/data/bad/${file}: ${text}" FIXED
     ARGS ${sub} tests/data/bad/${file})
@@ -85,3 +86,11 @@ gyrochain_cli_test(bad.spice_out_dir 2 "no/such/dir/deck.cir: directory no/such/
 gyrochain_cli_test(bad.spice_bad_design_no_file 2 "design_negative_cout.json" FIXED
   NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/bad_deck.cir
   ARGS spice tests/data/bad/design_negative_cout.json --out ${CMAKE_CURRENT_BINARY_DIR}/bad_deck.cir)
+
+# info's f_out is Eq. 1.6's COUT pole: with stages it is labelled the closed form from COUT alone,
+# not the chain's output pole (the stages shape it; their poles and bandwidth follow).
+gyrochain_cli_test(info.f_out_closed_form_with_stages 0
+  "^f_out +[0-9.]+ Hz \\(closed form 1/\\(2 pi ROUT' COUT\\) from COUT alone; the stages shape the output"
+  ARGS info designs/adxrs150_adc.json)
+gyrochain_cli_test(info.f_out_output_pole_without_stages 0 "^f_out +40\\.19 Hz \\(output pole\\)$"
+  ARGS info designs/adxrs150.json)

@@ -1,10 +1,18 @@
 # The page's module in Node (tests/web/module_test.mjs): every shipped design through the module
-# against this build's CLI. Registered when scripts/web has built build-web/gyrochain.js before
-# CMake configured this tree (re-run cmake after the first scripts/web); scripts/web --test runs it
-# too.
+# against this build's CLI. Always registered: tests/run_web_module.sh skips it (exit 77) with the
+# reason when Node or build-web/gyrochain.js is missing, and runs it once scripts/web has built
+# the module, with no re-run of CMake; scripts/web --test runs it too.
 find_program(GYROCHAIN_NODE node)
-if(GYROCHAIN_NODE AND EXISTS ${PROJECT_SOURCE_DIR}/build-web/gyrochain.js)
-  add_test(NAME web.module COMMAND ${GYROCHAIN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web/module_test.mjs
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(web.module PROPERTIES ENVIRONMENT "GYROCHAIN_CLI=$<TARGET_FILE:gyrochain>" TIMEOUT 300)
+set(node_arg "")
+if(GYROCHAIN_NODE)
+  set(node_arg ${GYROCHAIN_NODE})
 endif()
+add_test(NAME web.module COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_web_module.sh "${node_arg}"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(web.module PROPERTIES ENVIRONMENT "GYROCHAIN_CLI=$<TARGET_FILE:gyrochain>" TIMEOUT 300
+  SKIP_RETURN_CODE 77)
+# The registration itself: web.module is listed whatever existed at configure time.
+add_test(NAME web.module_registered
+  COMMAND ${CMAKE_CTEST_COMMAND} -N -R "^web\\.module$"
+  WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+set_tests_properties(web.module_registered PROPERTIES PASS_REGULAR_EXPRESSION "Total Tests: 1")

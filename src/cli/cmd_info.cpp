@@ -98,7 +98,11 @@ void run_info(const InfoOptions& o) {
   out += fmt::format("null        {:.6g} V\n", s.null_v);
   out += fmt::format("ROUT'       {}\n", format_engineering(s.rout_eff_ohm, Unit::ohm, 6));
   out += fmt::format("f_mid       {:.4g} Hz ({})\n", s.f_mid_hz, d.part.cmid_pin ? "CMID pole" : "internal pole");
-  out += fmt::format("f_out       {:.4g} Hz (output pole)\n", s.f_out_hz);
+  // Eq. 1.6 is COUT's pole alone: with stages it is not the chain's output pole, and says so.
+  out += d.stages.empty() ? fmt::format("f_out       {:.4g} Hz (output pole)\n", s.f_out_hz)
+                          : fmt::format("f_out       {:.4g} Hz (closed form 1/(2 pi ROUT' COUT) from COUT alone; the "
+                                        "stages shape the output: see poles and bandwidth)\n",
+                                        s.f_out_hz);
   // Eq. 2.7a: a chain without DC gain is measured from its passband peak, and says so.
   const std::string ref =
       s.gain_reference.peak()

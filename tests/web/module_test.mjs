@@ -19,7 +19,7 @@
 // noise integral (Eq. 8.7). The test prints how many numbers differ and the largest difference;
 // a real difference (a formula, a default, a rounding step) is far above 1e-11.
 //
-// Run by scripts/web --test and by CTest (web_module) when build-web/gyrochain.js exists.
+// Run by scripts/web --test and by CTest (web.module, through tests/run_web_module.sh).
 import { execFileSync, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
