@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 
+#include "gyrochain/circuit_error.hpp"
 #include "gyrochain/error.hpp"
 
 namespace gyrochain {
@@ -151,13 +152,18 @@ const ChainElement* Chain::find(const std::string& name) const {
 
 bool Chain::has_pin(const std::string& pin) const { return part_has_pin(design_.part, pin.c_str()); }
 
+void Chain::throw_dc_error() const {
+  if (dc_error_circuit_) throw CircuitError(dc_error_);
+  throw NumericalError(dc_error_);
+}
+
 const Eigen::VectorXd& Chain::dc_output_at_rest() const {
-  if (!dc_error_.empty()) throw NumericalError(dc_error_);
+  if (!dc_error_.empty()) throw_dc_error();
   return dc0_;
 }
 
 const Eigen::VectorXd& Chain::dc_output_at_unit_rate() const {
-  if (!dc_error_.empty()) throw NumericalError(dc_error_);
+  if (!dc_error_.empty()) throw_dc_error();
   return dc1_;
 }
 
@@ -174,18 +180,21 @@ Chain make_chain(const Design& design) {
     std::vector<std::string> outputs = {design.output, "rateout"};
     for (std::string& n : limited_nodes(design)) outputs.push_back(std::move(n));
     ss = state_space(net, outputs);
+  } catch (const CircuitError& e) {
+    throw CircuitError(where + ": " + e.what());
   } catch (const NumericalError& e) {
     throw NumericalError(where + ": " + e.what());
   }
   // Every analysis of a design starts from its DC steady state (the null, the simulation's
   // initial state), so a node with no DC path is refused here, with the file's name (Eq. 3.7).
-  if (!ss.no_dc_path.empty()) throw NumericalError(where + ": " + ss.no_dc_path);
+  if (!ss.no_dc_path.empty()) throw CircuitError(where + ": " + ss.no_dc_path);
   Chain c(design, std::move(rows), std::move(net), Transfer(std::move(ss), 0));
   try {
     c.dc0_ = dc_output(c.state_space(), 0.0);
     c.dc1_ = dc_output(c.state_space(), 1.0);
   } catch (const NumericalError& e) {
     c.dc_error_ = e.what();  // an analysis that needs no DC solve (a sweep) still runs
+    c.dc_error_circuit_ = dynamic_cast<const CircuitError*>(&e) != nullptr;
   }
   if (design.stages.empty() && design.part.elements.empty() && lower(design.output) == "rateout")
     c.closed_form_ = gyrochain::closed_form(design);

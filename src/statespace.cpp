@@ -12,6 +12,7 @@
 
 #include <fmt/core.h>
 
+#include "gyrochain/circuit_error.hpp"
 #include "gyrochain/error.hpp"
 
 namespace gyrochain {
@@ -86,7 +87,7 @@ void check_floating(const Netlist& net) {
     if (parts.count(e.name) && !e.origin.empty() &&
         (pointer.empty() || (e.origin.rfind("/stages/", 0) == 0 && pointer.rfind("/stages/", 0) != 0)))
       pointer = e.origin;
-  throw NumericalError((pointer.empty() ? "" : pointer + ": ") + "floating node" +
+  throw CircuitError((pointer.empty() ? "" : pointer + ": ") + "floating node" +
                        std::string(floating.size() > 1 ? "s " : " ") +
                        join(floating) + ": no path to gnd (connected only to " +
                        join({parts.begin(), parts.end()}) + ")");
@@ -359,7 +360,7 @@ std::string with_pointer(const Blame& b, const std::string& text) {
                                   const Eigen::MatrixXd& ker, const std::string& dc_fault) {
   // A node with no DC path makes M singular through the capacitors around it (two in series
   // from an op-amp's output to gnd put the op-amp's current in the kernel): name the node.
-  if (!dc_fault.empty()) throw NumericalError(dc_fault);
+  if (!dc_fault.empty()) throw CircuitError(dc_fault);
   const Eigen::Index nv = m.g.rows();
   const double largest = ker.cwiseAbs().maxCoeff();
   std::vector<std::string> vars, opamps, sources, caps;
@@ -381,12 +382,12 @@ std::string with_pointer(const Blame& b, const std::string& text) {
     std::vector<std::string> loop = caps;
     loop.insert(loop.end(), sources.begin(), sources.end());
     loop.insert(loop.end(), opamps.begin(), opamps.end());
-    throw NumericalError(with_pointer(blame(net, loop), "loop of capacitors and voltage sources: " + join(loop) +
+    throw CircuitError(with_pointer(blame(net, loop), "loop of capacitors and voltage sources: " + join(loop) +
                                           " (their voltages are not independent states; combine parallel capacitors)"));
   }
   const Blame amps = blame(net, opamps);
   if (!amps.user.empty())
-    throw NumericalError(with_pointer(amps, "op-amp " + join(amps.user) +
+    throw CircuitError(with_pointer(amps, "op-amp " + join(amps.user) +
                                                 " has no feedback path: its output is undetermined (" + join(vars) + ")"));
   const Blame srcs = blame(net, sources);
   if (!srcs.user.empty()) {
@@ -397,16 +398,16 @@ std::string with_pointer(const Blame& b, const std::string& text) {
       if (e.name == srcs.user.front())
         for (std::size_t i = 0; i < 2; ++i)
           if (e.nodes[i] != "gnd") nodes.push_back(e.nodes[i]);
-    throw NumericalError(with_pointer(srcs, "voltage source " + join(srcs.user) + " fixes the voltage of node " +
+    throw CircuitError(with_pointer(srcs, "voltage source " + join(srcs.user) + " fixes the voltage of node " +
                                                 join(nodes) + ", which " +
                                                 (opamps.empty() ? "another source" : "an op-amp's output") +
                                                 " already fixes, so the current between them is undetermined: "
                                                 "remove it or put a resistor in series"));
   }
   if (!amps.part.empty())
-    throw NumericalError("the part's amplifier (" + join(amps.part) +
+    throw CircuitError("the part's amplifier (" + join(amps.part) +
                          ") has no feedback path: its output is undetermined (" + join(vars) + ")");
-  throw NumericalError("singular circuit: undetermined " + join(vars) +
+  throw CircuitError("singular circuit: undetermined " + join(vars) +
                        " (a floating node or an op-amp without a feedback path)");
 }
 
@@ -442,7 +443,7 @@ void check_dc_feedback(const Netlist& net, const Mna& m) {
         "gain of {}): its DC point is unstable, a right-half-plane pole; swap in_p and in_n for negative feedback",
         e.name, e.nodes[0], e.nodes[1], beta, e.nodes[2],
         e.gain > 0.0 ? fmt::format("{:.4g}", e.gain * beta) : std::string("+infinity"));
-    throw NumericalError(e.origin.empty() ? "the part's amplifier: " + what : e.origin + ": " + what);
+    throw CircuitError(e.origin.empty() ? "the part's amplifier: " + what : e.origin + ": " + what);
   }
 }
 
@@ -528,8 +529,8 @@ Eigen::VectorXd dc_output(const StateSpace& ss, double rate_dps) {
     for (Eigen::Index i = 0; i < ker.rows(); ++i)
       if (ker.row(i).cwiseAbs().maxCoeff() > 1e-9 * ker.cwiseAbs().maxCoeff())
         names.push_back(ss.states[static_cast<std::size_t>(i)]);
-    if (!ss.no_dc_path.empty()) throw NumericalError("no DC steady state: " + ss.no_dc_path);
-    throw NumericalError("no DC steady state: " + join(names) +
+    if (!ss.no_dc_path.empty()) throw CircuitError("no DC steady state: " + ss.no_dc_path);
+    throw CircuitError("no DC steady state: " + join(names) +
                          " integrate (a capacitor with no DC path through resistors)");
   }
   const Eigen::VectorXd x = lu.solve(-(ss.b * u));

@@ -24,6 +24,7 @@
 #include "gyrochain/chain.hpp"
 #include "gyrochain/chain_range.hpp"
 #include "gyrochain/closed_form.hpp"
+#include "gyrochain/circuit_error.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/netlist.hpp"
 #include "gyrochain/noise.hpp"
@@ -384,10 +385,12 @@ class Evaluator {
     StateSpace ss;
     try {
       ss = state_space(n, outputs_);
+    } catch (const CircuitError& e) {
+      throw CircuitError(where + ": " + e.what());
     } catch (const NumericalError& e) {
       throw NumericalError(where + ": " + e.what());
     }
-    if (!ss.no_dc_path.empty()) throw NumericalError(where + ": " + ss.no_dc_path);
+    if (!ss.no_dc_path.empty()) throw CircuitError(where + ": " + ss.no_dc_path);
     return ss;
   }
 

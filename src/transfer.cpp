@@ -13,6 +13,7 @@
 
 #include <fmt/core.h>
 
+#include "gyrochain/circuit_error.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/netlist.hpp"
 #include "gyrochain/noise.hpp"
@@ -241,6 +242,8 @@ StateSpace chain_state_space(const Design& design, const std::vector<std::string
   StateSpace ss;
   try {
     ss = state_space(build_netlist(design), outputs);
+  } catch (const CircuitError& e) {
+    throw CircuitError(where + ": " + e.what());
   } catch (const NumericalError& e) {
     throw NumericalError(where + ": " + e.what());
   } catch (const InputError& e) {  // the netlist's size (Eq. 3.9)
@@ -248,7 +251,7 @@ StateSpace chain_state_space(const Design& design, const std::vector<std::string
   }
   // Every analysis of a design starts from its DC steady state (the null, the simulation's
   // initial state), so a node with no DC path is refused here, with the file's name (Eq. 3.7).
-  if (!ss.no_dc_path.empty()) throw NumericalError(where + ": " + ss.no_dc_path);
+  if (!ss.no_dc_path.empty()) throw CircuitError(where + ": " + ss.no_dc_path);
   return ss;
 }
 

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "gyrochain/design.hpp"
+#include "gyrochain/circuit_error.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/transfer.hpp"
 #include "test_util.hpp"
@@ -111,7 +112,10 @@ TEST_CASE("every bad design fails with its expected message", "[design]") {
       (void)summarize(d);
       FAIL("no error for " << c.file);
     } catch (const NumericalError& e) {
-      CHECK(c.exit_code == 3);
+      // A circuit that cannot work as written is the user's input (CircuitError, exit 2); 3 is
+      // left for a numerical failure on a valid input.
+      CHECK(dynamic_cast<const CircuitError*>(&e) != nullptr);
+      CHECK(e.exit_code() == c.exit_code);
       CHECK_THAT(e.what(), Catch::StartsWith(expected));
     } catch (const InputError& e) {
       CHECK(c.exit_code == 2);

@@ -78,6 +78,7 @@ class Chain {
  private:
   friend Chain make_chain(const Design& design);
   Chain(Design design, std::vector<ChainElement> elements, Netlist netlist, Transfer transfer);
+  [[noreturn]] void throw_dc_error() const;
   Design design_;
   std::vector<ChainElement> elements_;
   Netlist netlist_;
@@ -85,11 +86,12 @@ class Chain {
   std::optional<ClosedForm> closed_form_;
   Eigen::VectorXd dc0_, dc1_;
   std::string dc_error_;  ///< dc_output's message when there is no DC steady state
+  bool dc_error_circuit_ = false;  ///< it was a CircuitError (the user's circuit), not a numerical one
 };
 
 /// Validate a design's chain and derive it once: the table, netlist, state space and DC solves.
-/// @throws NumericalError naming the design's file when the circuit is singular or a node has
-///         no DC path (Eq. 3.7); InputError on a bad table.
+/// @throws CircuitError (a NumericalError, exit 2) naming the design's file when the circuit is
+///         singular or a node has no DC path (Eq. 3.7); InputError on a bad table.
 Chain make_chain(const Design& design);
 
 }  // namespace gyrochain

@@ -34,7 +34,8 @@ class InputError : public Error {
   std::string parameter_, detail_;
 };
 
-/// Numerical failure: a singular circuit, a floating node, no convergence (exit 3).
+/// Numerical failure on a valid input: no convergence, a result that is not finite (exit 3). A
+/// circuit the user wrote that cannot be solved is a CircuitError (circuit_error.hpp, exit 2).
 class NumericalError : public Error {
  public:
   explicit NumericalError(const std::string& what) : Error(what) {}
