@@ -393,12 +393,25 @@ CsvData parse_csv(std::string_view text, const std::string& origin, const std::v
   return parser.finish();
 }
 
+namespace {
+CsvReadProgress& read_progress() {
+  static CsvReadProgress p;
+  return p;
+}
+}  // namespace
+
+void set_csv_read_progress(CsvReadProgress progress) { read_progress() = std::move(progress); }
+
 CsvData read_csv(const std::string& path, const std::vector<CsvColumnSpec>& columns) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file");
   if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a file");
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!f) throw InputError(path + ": cannot be read");
+  const CsvReadProgress& progress = read_progress();
+  const auto size = std::filesystem::file_size(path, ec);
+  const long long total = ec ? 0 : static_cast<long long>(size);
+  long long done = 0;
   // One reused buffer: the whole lines read so far are parsed, the partial last line moves to
   // the front for the next read (the buffer grows only for a line longer than itself).
   std::string buf(std::size_t{1} << 20, '\0');
@@ -408,6 +421,8 @@ CsvData read_csv(const std::string& path, const std::vector<CsvColumnSpec>& colu
     const std::size_t n = std::fread(buf.data() + held, 1, buf.size() - held, f.get());
     if (std::ferror(f.get())) throw InputError(path + ": read error");
     held += n;
+    done += static_cast<long long>(n);
+    if (progress && total > 0) progress(path, std::min(done, total), total);
     return n > 0;
   };
   CsvParser parser(path, columns);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -72,7 +73,16 @@ struct CsvData {
 CsvData parse_csv(std::string_view text, const std::string& origin,
                   const std::vector<CsvColumnSpec>& columns);
 
-/// Read a file as parse_csv reads its text, in pieces of 1 MiB (the file is never held whole).
+/// Progress of read_csv: the file, the bytes read so far and its size, after each piece.
+using CsvReadProgress = std::function<void(const std::string& path, long long done, long long total)>;
+
+/// Install the progress callback of every later read_csv (empty: none, the default). A front end
+/// sets it once, before it reads, to show a big log's progress on a terminal; the callback may
+/// throw to stop the read.
+void set_csv_read_progress(CsvReadProgress progress);
+
+/// Read a file as parse_csv reads its text, in pieces of 1 MiB (the file is never held whole),
+/// reporting each piece to the set_csv_read_progress callback.
 /// @throws InputError "path: no such file" / "is a directory, not a file" / "cannot be read" /
 ///         "read error", or as parse_csv.
 CsvData read_csv(const std::string& path, const std::vector<CsvColumnSpec>& columns);

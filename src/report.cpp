@@ -252,12 +252,14 @@ Report build_report(const Design& d, const ReportOptions& o) {
   r.tolerance_options.trials = o.trials;
   r.tolerance_options.seed = o.seed;
   r.tolerance_options.keep_values = true;
+  r.tolerance_options.progress = o.trial_progress;
   r.tolerance = run_tolerance(d, r.tolerance_options);
+  r.tolerance_options.progress = nullptr;  // the options are kept in the report: no dangling callback
   for (std::size_t f = 0; f < tolerance_figure_count; ++f)
     r.tolerance_histograms[f] = histogram(r.tolerance.values[f], tolerance_histogram_bins);
   if (req) {
     progress(o, fmt::format("requirements check of {}, {}-trial yield", req->file, req->yield_trials));
-    r.requirements_check = check_requirements(d, *req);
+    r.requirements_check = check_requirements(d, *req, o.trial_progress);
     r.requirements = std::move(req);
   }
   return r;

@@ -180,8 +180,10 @@ void adc_rows(const Design& d, const Requirements& q, const ChainSummary& s, Req
 
 // Eq. 9.7: the share of boards whose range (at the output node, ADC span included) and
 // bandwidth meet the requirements, by the seeded Monte Carlo of Eq. 7.12.
-void yield_row(const Design& d, const Requirements& q, RequirementsCheck& c) {
+void yield_row(const Design& d, const Requirements& q, RequirementsCheck& c,
+               const std::function<void(long long, long long)>& progress) {
   ToleranceOptions o;
+  o.progress = progress;
   o.trials = q.yield_trials;
   o.seed = q.yield_seed;
   o.specs = yield_specs(q);
@@ -232,7 +234,8 @@ Design with_requirements_adc(const Design& design, const Requirements& req) {
   return d;
 }
 
-RequirementsCheck check_requirements(const Design& design, const Requirements& req) {
+RequirementsCheck check_requirements(const Design& design, const Requirements& req,
+                                     const std::function<void(long long, long long)>& progress) {
   const Design d = with_requirements_adc(design, req);
   RequirementsCheck c;
   const ChainSummary s = summarize(d);
@@ -241,7 +244,7 @@ RequirementsCheck check_requirements(const Design& design, const Requirements& r
   c.rated = s.rated;
   chain_rows(d, req, s, c);
   adc_rows(d, req, s, c);
-  yield_row(d, req, c);
+  yield_row(d, req, c, progress);
   c.pass = std::all_of(c.rows.begin(), c.rows.end(), [](const RequirementRow& r) { return r.pass; });
   return c;
 }

@@ -458,7 +458,8 @@ std::string filter_text(const FilterPick& f) {
 }
 
 // One pass of Eq. 9.10-9.16 with the given margins.
-Synthesis synthesize_once(const Requirements& req, const Margins& mg) {
+Synthesis synthesize_once(const Requirements& req, const Margins& mg,
+                          const std::function<void(long long, long long)>& progress) {
   Synthesis s;
   Design d = base_design(req);
   const Span span = design_span(req, mg);
@@ -485,21 +486,21 @@ Synthesis synthesize_once(const Requirements& req, const Margins& mg) {
                                    f.cout.bandwidth_hz >= bw_target ? fmt::format(">= {:.4g} Hz", bw_target)
                                                                     : fmt::format(">= {:g} Hz", req.bandwidth_min_hz))});
   s.design = std::move(f.design);
-  s.check = check_requirements(s.design, req);
+  s.check = check_requirements(s.design, req, progress);
   return s;
 }
 
 }  // namespace
 
-Synthesis synthesize_design(const Requirements& req) {
+Synthesis synthesize_design(const Requirements& req, const std::function<void(long long, long long)>& progress) {
   Margins mg{req.range_margin_percent / 100.0, 0.10};
-  Synthesis s = synthesize_once(req, mg);
+  Synthesis s = synthesize_once(req, mg, progress);
   for (int attempt = 1; attempt < max_attempts && s.check.yield_percent < req.yield_target_percent; ++attempt) {
     // Eq. 9.17: widen the design span and the bandwidth target and try again.
     Margins next{mg.range + 0.05, mg.bandwidth + 0.05};
     Synthesis t;
     try {
-      t = synthesize_once(req, next);
+      t = synthesize_once(req, next, progress);
       t.warnings.insert(t.warnings.begin(), s.warnings.begin(), s.warnings.end());
     } catch (const InputError&) {
       break;  // the wider design is not feasible: keep the last one and report its yield

@@ -60,6 +60,21 @@ same_file)
   expect_error 2 "d\.json: is the input given as design" -- "$gc" simulate d.json --out t.csv --readings d.json
   [ ! -e t.csv ] || fail "simulate wrote --out before refusing --readings"
   cmp -s d.json "$design" || fail "an output replaced the design"
+  # export's inputs are refused by the same generic check (it had a check of its own).
+  expect_ok "$gc" calibrate lab.csv --design d.json --out cal.json
+  cp cal.json cal.orig
+  ln -s cal.json cal_link.json
+  expect_error 2 "cal_link\.json: is the input given as --calibration \(cal\.json\)" -- \
+    "$gc" export d.json --format bom-csv --calibration cal.json --out cal_link.json
+  ln cal.json cal_hard.json
+  expect_error 2 "cal_hard\.json: is the input given as --calibration" -- \
+    "$gc" export d.json --format bom-csv --calibration cal.json --out cal_hard.json
+  expect_error 2 "lab\.csv: is the input given as --allan \(lab\.csv\)" -- \
+    "$gc" export d.json --format bom-csv --allan lab.csv --out lab.csv
+  expect_error 2 "\./d\.json: is the input given as design \(d\.json\)" -- "$gc" export d.json --format bom-csv --out ./d.json
+  cmp -s cal.json cal.orig || fail "export replaced the calibration file"
+  cmp -s lab.csv lab.orig || fail "export replaced the Allan file"
+  cmp -s d.json "$design" || fail "export replaced the design"
   no_leftovers
   ;;
 report_input)
@@ -241,6 +256,29 @@ progress_tty)
   grep -aq 'tolerance: [0-9]* % ([0-9]* of 2000000 trials)' typescript || fail "no progress on a terminal: $(head -c 300 typescript)"
   "$gc" tolerance "$design" --trials 2000000 --seed 1 >out 2>err </dev/null || fail "tolerance failed"
   [ ! -s err ] || fail "progress drawn on a stderr that is not a terminal: $(head -c 200 err)"
+  ;;
+progress_long_tty)
+  # report's and design's Monte Carlo, and the reading of a big log by allan and calibrate --log,
+  # draw their progress on a terminal, and nothing when stderr is not one (issue 24).
+  command -v script >/dev/null || exit 77
+  on_tty() { script -qec "$1 >/dev/null" typescript >/dev/null </dev/null || fail "on a terminal: $1"; }
+  off_tty() { eval "$1" >out 2>err </dev/null || fail "exit $?: $1"; [ ! -s err ] || fail "drawn off a terminal: $1: $(head -c 200 err)"; }
+  on_tty "'$gc' report '$design' --trials 20000 --out rep"
+  grep -aq 'report: [0-9]* % ([0-9]* of 20000 trials)' typescript || fail "report: no Monte Carlo progress: $(head -c 300 typescript)"
+  off_tty "'$gc' report '$design' --trials 20000 --out rep2"
+  on_tty "'$gc' design '$req'"
+  grep -aq 'design: yield: [0-9]* % ([0-9]* of [0-9]* trials)' typescript || fail "design: no yield progress: $(head -c 300 typescript)"
+  off_tty "'$gc' design '$req'"
+  awk 'BEGIN { print "rate_dps"; srand(1); for (i = 0; i < 900000; i++) printf "%.9f\n", rand() - 0.5 }' >big.csv
+  [ "$(stat -c %s big.csv)" -gt 8000000 ] || fail "big.csv is not over 8 MB"
+  on_tty "'$gc' allan big.csv --column rate_dps --fs 100"
+  grep -aq 'allan: reading big.csv: [0-9]* % ([0-9]* of [0-9]* MB)' typescript || fail "allan: no reading progress: $(head -c 300 typescript)"
+  off_tty "'$gc' allan big.csv --column rate_dps --fs 100"
+  expect_ok "$gc" simulate "$design" --profile "$src/designs/profiles/paper_table1.json" --fs 200 --out log.csv
+  [ "$(stat -c %s log.csv)" -gt 8000000 ] || fail "log.csv is not over 8 MB"
+  on_tty "'$gc' calibrate log.csv --log --design '$design'"
+  grep -aq 'calibrate: reading log.csv: [0-9]* % ([0-9]* of [0-9]* MB)' typescript || fail "calibrate --log: no reading progress: $(head -c 300 typescript)"
+  off_tty "'$gc' calibrate log.csv --log --design '$design'"
   ;;
 *) echo "unknown case $case_name"; exit 99 ;;
 esac

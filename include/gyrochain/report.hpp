@@ -56,6 +56,9 @@ struct ReportOptions {
   std::string readings_origin = "readings.csv";
   /// Called with a short description before each stage (for a progress display); may be empty.
   std::function<void(const std::string&)> progress;
+  /// Called with (trials done, trials) during the Monte Carlo and the requirements' yield
+  /// (ToleranceOptions::progress); may be empty.
+  std::function<void(long long, long long)> trial_progress;
 };
 
 /// Check the options that need no file: trials and the sample rate.

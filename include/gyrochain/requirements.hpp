@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -83,8 +84,10 @@ struct RequirementsCheck {
 /// Rows, in order: range_min_dps, range_max_dps, bandwidth_min_hz, [bandwidth_max_hz],
 /// [phase_deg], [alias_rejection_db when > 0], [noise_dps or noise_lsb], yield_percent
 /// (Eqs. 9.1-9.9).
+/// `progress`, when given, is the yield's Monte Carlo progress (ToleranceOptions::progress).
 /// @throws NumericalError when the circuit cannot be solved.
-RequirementsCheck check_requirements(const Design& design, const Requirements& req);
+RequirementsCheck check_requirements(const Design& design, const Requirements& req,
+                                     const std::function<void(long long, long long)>& progress = {});
 
 /// The design with its ADC section replaced by req.adc: the design check_requirements checks.
 Design with_requirements_adc(const Design& design, const Requirements& req);

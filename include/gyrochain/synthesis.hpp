@@ -3,6 +3,7 @@
 // (docs/theory.md section 9).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,7 @@ struct Synthesis {
 ///         "alias_rejection_db", ...) when no design can meet it, with the reason and the nearest
 ///         feasible alternative, e.g. "+/-2000 deg/s needs ROUT' below 45 kOhm, past the part's
 ///         4x range limit (widest possible +/-600 deg/s)".
-Synthesis synthesize_design(const Requirements& req);
+/// `progress`, when given, is called with (trials done, trials) during each yield Monte Carlo.
+Synthesis synthesize_design(const Requirements& req, const std::function<void(long long, long long)>& progress = {});
 
 }  // namespace gyrochain

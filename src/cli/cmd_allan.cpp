@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "json_out.hpp"
+#include "progress.hpp"
 #include "gyrochain/allan.hpp"
 #include "gyrochain/allan_record.hpp"
 #include "gyrochain/bias_correlation.hpp"
@@ -159,30 +160,6 @@ std::string terms_text(const AllanResult& r, const std::string& response_file) {
   return out;
 }
 
-// --taus: "all", "octave", "decade" (1, 2, 4 per decade, as Stable32) or a comma-separated list
-// of taus (s; suffixes allowed, e.g. 10m); checked against the record by allan_grid.
-AllanTaus taus_of(const AllanOptions& o) {
-  AllanTaus t;
-  if (o.taus.empty()) return t;
-  if (o.per_decade != 0) throw InputError("--taus: give either it or --per-decade, not both");
-  if (o.taus == "octave") return t;
-  if (o.taus == "decade") t.kind = AllanTaus::Kind::decade;
-  else if (o.taus == "all") t.kind = AllanTaus::Kind::all;
-  else {
-    t.kind = AllanTaus::Kind::list;
-    std::size_t start = 0;
-    while (start <= o.taus.size()) {
-      const std::size_t comma = std::min(o.taus.find(',', start), o.taus.size());
-      const std::string item = o.taus.substr(start, comma - start);
-      if (item.find_first_not_of(" \t") == std::string::npos)
-        throw InputError("--taus: \"" + o.taus + "\" has an empty item; give all, octave, decade or taus in s, e.g. 0.1,1,10");
-      t.taus_s.push_back(option_value("--taus", item, Unit::second));
-      start = comma + 1;
-    }
-  }
-  return t;
-}
-
 // An EuRoC or Kalibr log: every gyro axis (or the one --column names), then N, B and K over them.
 void run_imu_allan(const AllanOptions& o, AllanRecordRequest& q, const std::string& response_file) {
   if (q.conversion.method != "none")
@@ -220,13 +197,14 @@ void run_imu_allan(const AllanOptions& o, AllanRecordRequest& q, const std::stri
 }
 
 void run_allan(const AllanOptions& o) {
+  const CsvReadProgressLine reading("allan");  // a big log's read, on a terminal only
   AllanRecordRequest q;
   q.path = o.data;
   q.column = o.column;
   q.time_column = o.time_column;
   q.conversion = conversion_of(o);
   q.per_decade = present::per_decade_arg(o.per_decade);
-  q.taus = taus_of(o);
+  q.taus = present::taus_arg(o.taus, q.per_decade);
   if (!o.fs_text.empty()) {
     q.sample_rate_hz = option_value("--fs", o.fs_text, Unit::hertz);
     if (!(q.sample_rate_hz > 0.0)) throw InputError("--fs: the sample rate must be positive, got " + o.fs_text);

@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "json_out.hpp"
+#include "progress.hpp"
 #include "present/requests.hpp"
 #include "gyrochain/calibrate.hpp"
 #include "gyrochain/calibration_file.hpp"
@@ -217,6 +218,7 @@ double code_volts(const CalibrateOptions& o, const Design& d, double code, const
 }
 
 void run_calibrate(const CalibrateOptions& o) {
+  const CsvReadProgressLine reading("calibrate");  // a big log's read, on a terminal only
   CalibrationOptions opts;
   if (!o.null_text.empty()) opts.null_v = option_value("--null", o.null_text, Unit::volt);
   if (o.rate_column == o.voltage_column)

@@ -15,6 +15,7 @@
 #include "gyrochain/synthesis.hpp"
 #include "gyrochain/units.hpp"
 #include "json_out.hpp"
+#include "progress.hpp"
 #include "present/requests.hpp"
 
 namespace gyrochain::cli {
@@ -84,7 +85,11 @@ void run_design(const DesignOptions& o) {
   const Requirements req = load_requirements(o.requirements);
   // The best design found may still miss a requirement: run_design says which, by how much, and
   // nothing is written.
-  const Synthesis s = present::run_design(req);
+  Synthesis s;
+  {
+    TerminalProgress progress("design: yield", "trials");  // on a terminal only
+    s = present::run_design(req, [&progress](long long done, long long total) { progress.update(done, total); });
+  }
   // The series the requirements asked for is the one the BOM names (issue 27).
   const std::vector<BomLine> bom = present::design_bom(req, s.design);
   if (!o.out.empty()) write_output(o.out, design_json(with_requirements_relative(s.design, req.file, o.out)));

@@ -39,18 +39,6 @@ std::string today_utc() {
   return text;
 }
 
-// An output that is one of the command's inputs would be destroyed by the write.
-void refuse_input_as_output(const std::string& out, const std::vector<std::pair<const char*, std::string>>& inputs) {
-  if (out == "-") return;
-  namespace fs = std::filesystem;
-  for (const auto& [what, path] : inputs) {
-    std::error_code ec;
-    if (path.empty() || !fs::exists(out, ec)) continue;
-    if (fs::equivalent(out, path, ec))
-      throw InputError("--out " + out + ": is the " + what + " " + path + "; write the export to another file");
-  }
-}
-
 std::string list_text() {
   std::size_t width = 0;
   for (const ExportFormat& f : export_formats()) width = std::max(width, f.name.size());
@@ -74,7 +62,8 @@ void run_export(const ExportCliOptions& o) {
   if (o.format.empty()) throw InputError("--format: required, one of the formats of --list");
   if (o.out.empty()) throw InputError("--out: required, the file to write (- for stdout)");
   with_flag_names({{"format", "--format"}}, [&] { return export_format(o.format); });
-  refuse_input_as_output(o.out, {{"design file", o.design}, {"calibration file", o.calibration}, {"Allan file", o.allan}});
+  // An output naming an input (design, --calibration, --allan; by device and inode) was refused
+  // by collect_inputs before this ran.
   check_output_path(o.out);
 
   const Design d = load_design_arg(o.design, o.sets);

@@ -17,6 +17,7 @@
 #include "gyrochain/units.hpp"
 #include "present/requests.hpp"
 #include "interrupt.hpp"
+#include "progress.hpp"
 #include "report_dir.hpp"
 #include "report_document.hpp"
 #include "report_figures.hpp"
@@ -50,16 +51,20 @@ struct CliReportOptions {
   std::string out;
 };
 
-// Progress on stderr, only for a person watching a terminal.
+// Progress on stderr, only for a person watching a terminal: a line per step, and the Monte
+// Carlo's trials (the tolerance analysis, the requirements' yield) drawn in place.
 class Progress {
  public:
-  explicit Progress(bool quiet) : on_(!quiet && ::isatty(STDERR_FILENO) == 1) {}
-  void step(const std::string& what) const {
+  explicit Progress(bool quiet) : on_(!quiet && ::isatty(STDERR_FILENO) == 1), trials_("report", "trials", quiet) {}
+  void step(const std::string& what) {
+    trials_.clear();
     if (on_) std::fprintf(stderr, "report: %s\n", what.c_str());
   }
+  void trials(long long done, long long total) { trials_.update(done, total); }
 
  private:
   bool on_;
+  TerminalProgress trials_;
 };
 
 void run_report(const CliReportOptions& o) {
@@ -89,8 +94,10 @@ void run_report(const CliReportOptions& o) {
   ro.allan_time_column = o.allan_time_column;
   ro.allan_codes = o.allan_codes;
   with_flag_names(flags, [&] { check_report_options(ro); });
-  const Progress progress(o.quiet);
+  Progress progress(o.quiet);
   ro.progress = [&progress](const std::string& what) { progress.step(what); };
+  ro.trial_progress = [&progress](long long done, long long total) { progress.trials(done, total); };
+  const CsvReadProgressLine reading("report", o.quiet);  // --log, --allan-data
   const Design d = load_design_arg(o.design, o.sets);
   ReportDir dir(o.out, o.force);
   const fs::path& target = dir.target();

@@ -145,8 +145,8 @@ ToleranceSpec tolerance_spec_arg(const std::string& text) {
   return s;
 }
 
-Synthesis run_design(const Requirements& req) {
-  Synthesis s = synthesize_design(req);
+Synthesis run_design(const Requirements& req, const std::function<void(long long, long long)>& progress) {
+  Synthesis s = synthesize_design(req, progress);
   if (!s.check.pass) {
     // The best design found still misses a requirement: say which and by how much.
     std::string failed;
@@ -322,6 +322,28 @@ void require_rate_column(const std::string& c) {
     throw InputError("--column: \"" + c + "\" holds " + (volts_named ? "volts" : "ADC codes") +
                      ", not deg/s: convert it with --design D" + (codes_named ? " --codes" : "") +
                      " (or --calibration FILE, or --scale/--offset)");
+}
+
+AllanTaus taus_arg(const std::string& taus, int per_decade) {
+  AllanTaus t;
+  if (taus.empty()) return t;
+  if (per_decade != 0) throw InputError("--taus: give either it or --per-decade, not both");
+  if (taus == "octave") return t;
+  if (taus == "decade") t.kind = AllanTaus::Kind::decade;
+  else if (taus == "all") t.kind = AllanTaus::Kind::all;
+  else {
+    t.kind = AllanTaus::Kind::list;
+    std::size_t start = 0;
+    while (start <= taus.size()) {
+      const std::size_t comma = std::min(taus.find(',', start), taus.size());
+      const std::string item = taus.substr(start, comma - start);
+      if (item.find_first_not_of(" \t") == std::string::npos)
+        throw InputError("--taus: \"" + taus + "\" has an empty item; give all, octave, decade or taus in s, e.g. 0.1,1,10");
+      t.taus_s.push_back(flag_value("--taus", item, Unit::second));
+      start = comma + 1;
+    }
+  }
+  return t;
 }
 
 int per_decade_arg(long long per_decade) {

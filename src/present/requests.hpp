@@ -6,10 +6,12 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <initializer_list>
 #include <string>
 #include <vector>
 
+#include "gyrochain/allan.hpp"
 #include "gyrochain/bom.hpp"
 #include "gyrochain/calibrate.hpp"
 #include "gyrochain/design.hpp"
@@ -91,7 +93,8 @@ ToleranceSpec tolerance_spec_arg(const std::string& text);
 /// `gyrochain design`'s synthesis: synthesize_design, refusing a best design that still misses
 /// a requirement. @throws InputError "FILE: no design meets every requirement; the best found
 /// misses KEY ACHIEVED (limit TARGET), ..." (and synthesize_design's own refusals).
-Synthesis run_design(const Requirements& req);
+/// `progress`: synthesize_design's.
+Synthesis run_design(const Requirements& req, const std::function<void(long long, long long)>& progress = {});
 
 /// The bill of materials of a design `gyrochain design` made for `req`: each resistor and
 /// capacitor names the series the requirements asked for (series.resistor, series.capacitor)
@@ -152,5 +155,11 @@ void require_rate_column(const std::string& column);
 
 /// `allan --per-decade N`: 0 (octaves) or 1 to 1000. @throws InputError "--per-decade: ...".
 int per_decade_arg(long long per_decade);
+
+/// `allan --taus`: empty (the default grid), "all", "octave", "decade" (1, 2, 4 per decade, as
+/// Stable32) or a comma-separated list of taus in s (suffixes allowed, e.g. 10m), checked against
+/// the record later by allan_grid. @throws InputError "--taus: ..." for an empty item, a bad
+/// value, or taus given with per_decade != 0.
+AllanTaus taus_arg(const std::string& taus, int per_decade);
 
 }  // namespace gyrochain::present

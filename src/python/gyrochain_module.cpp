@@ -18,6 +18,7 @@
 #include "gyrochain/allan_record.hpp"
 #include "gyrochain/bom.hpp"
 #include "gyrochain/calibrate.hpp"
+#include "gyrochain/circuit_error.hpp"
 #include "gyrochain/design.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/imu_log.hpp"
@@ -147,10 +148,29 @@ ImuAllanRun imu_allan(AllanRecordRequest q, const std::string& response_file) {
   return run;
 }
 
+// taus=: None, "octave", "decade", "all", or a list of taus (numbers in s, or texts with a
+// suffix such as "10m"), read as `allan --taus` reads its comma-separated list.
+std::string taus_text(const py::object& taus) {
+  if (taus.is_none()) return "";
+  if (py::isinstance<py::str>(taus)) return taus.cast<std::string>();
+  if (!py::isinstance<py::sequence>(taus))
+    throw InputError("--taus: give \"octave\", \"decade\", \"all\" or a list of taus in s");
+  std::string text;
+  for (const py::handle item : taus.cast<py::sequence>()) {
+    const std::string t = py::isinstance<py::str>(item) ? item.cast<std::string>() : py::str(item).cast<std::string>();
+    if (t.find(',') != std::string::npos) throw InputError("--taus: the item \"" + t + "\" holds a comma");
+    text += (text.empty() ? "" : ",") + t;
+  }
+  if (text.empty()) throw InputError("--taus: the list is empty; give at least one tau in s");
+  return text;
+}
+
 py::object allan(const py::object& data, const py::object& rate, const std::string& column,
-               const py::object& time_column, long long per_decade, const py::object& response) {
+               const py::object& time_column, long long per_decade, const py::object& response,
+               const py::object& taus) {
   AllanRecordRequest q;
   q.per_decade = present::per_decade_arg(per_decade);
+  q.taus = present::taus_arg(taus_text(taus), q.per_decade);
   const std::string fs_text = arg_text(rate);
   if (!fs_text.empty()) {
     q.sample_rate_hz = present::flag_value("--fs", fs_text, Unit::hertz);
@@ -158,7 +178,8 @@ py::object allan(const py::object& data, const py::object& rate, const std::stri
   }
   std::string response_file;
   q.response = response_of(response, response_file);
-  const auto flags = {present::FlagName{"sample_rate_hz", "--fs"}, present::FlagName{"per_decade", "--per-decade"}};
+  const auto flags = {present::FlagName{"sample_rate_hz", "--fs"}, present::FlagName{"per_decade", "--per-decade"},
+                      present::FlagName{"taus", "--taus"}};
   AllanRecord rec;
   std::string file;
   if (py::isinstance<py::str>(data) && imu_log_format(data.cast<std::string>())) {
@@ -186,7 +207,11 @@ py::object allan(const py::object& data, const py::object& rate, const std::stri
     std::vector<double> samples = samples_of(data, "data");
     py::gil_scoped_release unlocked;
     rec.result = present::with_flag_names(
-        flags, [&] { return allan_deviation_in_place(samples, q.sample_rate_hz, q.per_decade, q.response); });
+        flags, [&] {
+          return q.taus.kind == AllanTaus::Kind::octave
+                     ? allan_deviation_in_place(samples, q.sample_rate_hz, q.per_decade, q.response)
+                     : allan_deviation_in_place(samples, q.sample_rate_hz, q.taus, q.response);
+        });
     rec.sample_rate_hz = q.sample_rate_hz;
     rec.fs_source = "given";
   }
@@ -261,6 +286,8 @@ PYBIND11_MODULE(gyrochain, m) {
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {
       PyErr_SetString(PyExc_ValueError, one_line(e.what()).c_str());
+    } catch (const CircuitError& e) {  // the user's circuit: bad input, as on the command line
+      PyErr_SetString(PyExc_ValueError, one_line(e.what()).c_str());
     } catch (const NumericalError& e) {
       PyErr_SetString(PyExc_ArithmeticError, one_line(e.what()).c_str());
     }
@@ -333,9 +360,11 @@ PYBIND11_MODULE(gyrochain, m) {
       .def_readonly("json", &ImuAllanRun::json, "the dict of `gyrochain allan LOG --json` (axes, worst, mean)");
   m.def("allan", &gyrochain::python::allan, py::arg("data"), py::arg("rate") = py::none(), py::kw_only(), py::arg("column") = "",
         py::arg("time_column") = py::none(), py::arg("per_decade") = 0, py::arg("response") = py::none(),
+        py::arg("taus") = py::none(),
         "Overlapping Allan deviation: of a 1-D array of rates (deg/s) sampled at `rate` Hz (an Allan), of a CSV "
         "file's `column` (as `gyrochain allan FILE --column C [--fs RATE]`, an Allan), or of every gyro axis of an "
-        "EuRoC or Kalibr log (an ImuAllan).");
+        "EuRoC or Kalibr log (an ImuAllan). taus= is `--taus`: \"octave\", \"decade\", \"all\" or a list of "
+        "taus in s.");
 
   m.def("design",
         [](const std::string& requirements) {

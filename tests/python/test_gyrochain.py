@@ -91,6 +91,33 @@ def test_allan_of_a_file_is_the_cli_json(cli):
     assert got.n == want["noise_density_dps_per_rthz"]
 
 
+@pytest.mark.parametrize("taus,flag", [
+    ("decade", "decade"), ("all", "all"), ("octave", "octave"),
+    ([0.01, 0.1, 1], "0.01,0.1,1"), (["10m", "100m"], "10m,100m"),
+])
+def test_allan_taus_is_the_cli_taus(cli, taus, flag):
+    f = "tests/data/allan_filtered_1khz.csv"
+    got = gyrochain.allan(f, 1000, column="rate_dps", taus=taus)
+    want = cli.json("allan", f, "--column", "rate_dps", "--fs", "1000", "--taus", flag)
+    assert got.json == want
+    assert list(got.taus) == [p["tau_s"] for p in want["points"]]
+
+
+def test_allan_taus_of_an_array_and_its_errors(cli):
+    rng = np.random.default_rng(7)
+    y = rng.normal(size=4000)
+    got = gyrochain.allan(y, 100, taus=[0.02, 0.5])
+    assert list(got.taus) == [0.02, 0.5]
+    with pytest.raises(ValueError) as e:
+        gyrochain.allan("tests/data/allan_filtered_1khz.csv", 1000, column="rate_dps", taus=[0.0005])
+    assert str(e.value) == cli.error("allan", "tests/data/allan_filtered_1khz.csv", "--column", "rate_dps",
+                                     "--fs", "1000", "--taus", "0.0005")
+    with pytest.raises(ValueError, match=r"^--taus: give either it or --per-decade, not both$"):
+        gyrochain.allan(y, 100, taus="decade", per_decade=10)
+    with pytest.raises(ValueError, match=r"^--taus: the list is empty"):
+        gyrochain.allan(y, 100, taus=[])
+
+
 def test_allan_of_an_array_is_the_cli_json_of_its_file(cli, tmp_path):
     rng = np.random.default_rng(5)
     x = 0.02 * rng.standard_normal(20000) + 1e-4 * np.cumsum(rng.standard_normal(20000)) / 30.0
@@ -142,6 +169,9 @@ def test_design_is_the_cli_json(cli):
      ["allan", "tests/data/allan_static_adxrs150.csv", "--column", "rate"]),
     (lambda: gyrochain.design("designs/requirements/adxrs150_infeasible.json"),
      ["design", "designs/requirements/adxrs150_infeasible.json"]),
+    # A circuit that cannot work as written is bad input, as on the command line (exit 2).
+    (lambda: gyrochain.info("tests/data/bad/design_stage_positive_feedback.json"),
+     ["info", "tests/data/bad/design_stage_positive_feedback.json"]),
 ])
 def test_errors_are_value_errors_with_the_cli_message(cli, call, args):
     with pytest.raises(ValueError) as e:
