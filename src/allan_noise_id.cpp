@@ -32,6 +32,86 @@ double lag1(const std::vector<double>& z) {
   return den > 0.0 ? num / den : std::nan("");
 }
 
+constexpr double pi = 3.14159265358979323846;
+
+// The digamma function for x > 0 (recurrence up to 8, then the asymptotic series).
+double digamma(double x) {
+  double r = 0.0;
+  while (x < 8.0) r -= 1.0 / x++;
+  const double i2 = 1.0 / (x * x);
+  return r + std::log(x) - 0.5 / x - i2 * (1.0 / 12 - i2 * (1.0 / 120 - i2 * (1.0 / 252 - i2 / 240)));
+}
+
+// Eq. 6.14a: the structure function E(x_{t+L} - x_t)^2 of discrete flicker angle, the Kasdin
+// process of spectrum 1/(2 sin pi f): sum_{k=1..L} 1/(2k - 1) (up to a scale) = (psi(L + 1/2) -
+// psi(1/2))/2.
+double flicker_angle_structure(double lag) { return 0.5 * (digamma(lag + 0.5) - digamma(0.5)); }
+
+// Eq. 6.14b: the lag-1 autocorrelation of a stationary d-times differenced angle, decimated by m, of
+// the discrete power law S_x(f) = (2 sin pi f)^(alpha - 2):
+// int S_x (2 sin pi f m)^(2d) cos(2 pi f m) df / int S_x (2 sin pi f m)^(2d) df over (0, 1/2).
+// From m = 32 the continuous-time limit (flicker rate's (9 ln 3 - 8 ln 2)/(8 ln 2) - 1, random-walk
+// rate's 1/4) is within 0.003 of it and is used.
+double spectral_lag1(int alpha, std::size_t m, int d) {
+  const double md = static_cast<double>(m);
+  if (m >= 32 && d == 2 && alpha == -1) return (9.0 * std::log(3.0) - 8.0 * std::log(2.0)) / (8.0 * std::log(2.0)) - 1.0;
+  if (m >= 32 && d == 2 && alpha == -2) return 0.25;
+  constexpr int grid = 16384;
+  double num = 0.0, den = 0.0;
+  for (int i = 0; i < grid; ++i) {
+    const double f = (i + 0.5) / (2.0 * grid);
+    const double w = std::pow(2.0 * std::sin(pi * f), alpha - 2) * std::pow(2.0 * std::sin(pi * f * md), 2 * d);
+    num += w * std::cos(2.0 * pi * f * md);
+    den += w;
+  }
+  return num / den;
+}
+
+}  // namespace
+
+double lag1_expected_delta(int alpha, std::size_t m, int d, std::size_t n) {
+  if (m == 0) throw InputError("m", "the averaging factor must be >= 1");
+  double r1 = std::nan("");
+  if (d == 0 && alpha == 2) r1 = -1.0 / static_cast<double>(n);  // white angle about its mean
+  else if (d == 1 && alpha == 2) r1 = -0.5;
+  else if (d == 1 && alpha == 1) {
+    const double md = static_cast<double>(m);
+    r1 = flicker_angle_structure(2.0 * md) / (2.0 * flicker_angle_structure(md)) - 1.0;
+  } else if (d == 1 && alpha == 0) r1 = 0.0;
+  else if (d == 2 && alpha == 0) r1 = -0.5;
+  else if (d == 2 && (alpha == -1 || alpha == -2)) r1 = spectral_lag1(alpha, m, d);
+  else
+    throw InputError("alpha", "no lag-1 expectation for alpha " + std::to_string(alpha) + " at d = " + std::to_string(d));
+  return r1 / (1.0 + r1);
+}
+
+namespace {
+
+// Eq. 6.14: the type whose expected delta at this d, m and n is nearest (boundaries at the
+// midpoints). Riley and Greenhall's round(2 - 2 (delta + d)) takes the expectations of m = 1,
+// delta = -alpha/2 - d + 1; averaging moves flicker angle's toward white angle's and flicker
+// rate's toward random-walk rate's (at m = 64, d = 2: -0.277 and +0.200 where rounding puts the
+// boundary at -0.25), so the rounding misnames both flicker types past m = 8. Beyond the last
+// type (alpha < -2, a drift) the old rounding applies about random-walk rate's expectation.
+int nearest_type(double delta, int d, std::size_t m, std::size_t n) {
+  // d = 0 stops only for white angle: every other type's angle has delta near 1/2 or above
+  // (flicker angle's is not stationary; it stays above 1/4 on average, 0.28 at m = 64 on 257
+  // points, and goes on to d = 1, where it is told from white angle).
+  static constexpr int at_d0[] = {2}, at_d1[] = {2, 1, 0}, at_d2[] = {0, -1, -2};
+  const std::span<const int> types = d == 0 ? std::span<const int>(at_d0) : d == 1 ? std::span<const int>(at_d1)
+                                                                                   : std::span<const int>(at_d2);
+  // The types in order of increasing expected delta (decreasing alpha).
+  int best = types.front();
+  double prev = lag1_expected_delta(types.front(), m, d, n);
+  for (std::size_t i = 1; i < types.size(); ++i) {
+    const double next = lag1_expected_delta(types[i], m, d, n);
+    if (delta > 0.5 * (prev + next)) best = types[i];
+    prev = next;
+  }
+  if (d == 2 && best == -2 && delta > prev) best = -2 - static_cast<int>(std::lround(2.0 * (delta - prev)));
+  return best;
+}
+
 }  // namespace
 
 std::optional<NoiseIdentification> identify_noise(std::span<const double> cum, std::size_t m) {
@@ -60,7 +140,7 @@ std::optional<NoiseIdentification> identify_noise(std::span<const double> cum, s
       const double delta = r1 / (1.0 + r1);
       if (delta < 0.25 || d >= d_max) {
         id.estimate = 2.0 - 2.0 * (delta + d);
-        id.alpha = static_cast<int>(std::lround(id.estimate));
+        id.alpha = nearest_type(delta, d, m, count + 1);
         id.method = "lag-1 autocorrelation";
         return id;
       }

@@ -87,11 +87,13 @@ TEST_CASE("identify_noise: each power-law type, at every tau with enough average
       std::mt19937_64 gen(seed * 100 + static_cast<std::uint64_t>(alpha + 2));
       const std::vector<double> y = record(alpha, n, gen);
       const std::vector<double> cum = allan_cumsum(y);
-      // The flicker types are named right to m = 8 here; past it the lag-1 statistic drifts
-      // toward the neighbouring type (flicker angle's averaged rate tends to white angle's
-      // r1 = -1/2 as ln m grows; flicker rate's averages toward random walk's): measured on these
-      // seeds, flicker angle 1.56 to 1.77 at m = 16 to 64, flicker rate -1.59 and -1.62 at 32, 64.
-      const std::size_t m_last = alpha == 1 || alpha == -1 ? 8 : n / reliable_averages;
+      // Every type to 256 averages, the flicker types included: their lag-1 statistic drifts
+      // with m toward the neighbouring type (flicker angle's averaged rate toward white angle's
+      // r1 = -1/2 as ln m grows; flicker rate's averages toward random walk's), and
+      // identify_noise compares it with the expectation at that m (Eq. 6.14), not m = 1's.
+      // With m = 1's (rounding) the flicker types were misnamed from m = 16 on these seeds:
+      // flicker angle 1.56 to 1.77 at m = 16 to 64, flicker rate -1.59 and -1.62 at 32, 64.
+      const std::size_t m_last = n / reliable_averages;
       int checked = 0;
       for (std::size_t m = 1; m <= m_last; m *= 2) {
         const auto id = identify_noise(cum, m);
@@ -101,8 +103,47 @@ TEST_CASE("identify_noise: each power-law type, at every tau with enough average
         CHECK(id->alpha == alpha);
         ++checked;
       }
-      CHECK(checked == (m_last == 8 ? 4 : 7));  // m = 1 to 8, or to 64
+      CHECK(checked == 7);  // m = 1 to 64
     }
+}
+
+TEST_CASE("identify_noise: the flicker types on long records, past m = 8", "[allan_noise_id]") {
+  // 2^16 samples (the test's Kasdin filter is a full convolution, O(n^2), so a few seconds).
+  // Flicker rate to m = 256 (256 averages). Flicker angle to m = 64 (1024 averages): past it its
+  // angle's delta at d = 0 (not stationary, widely spread) falls below 1/4 at some points and
+  // names white angle, measured on these seeds: estimate 1.83 at m = 128 (seed 12), 2.36 at
+  // m = 256 (seed 11), on 512 and 256 averages.
+  const std::size_t n = 1u << 16;
+  for (int alpha : {1, -1})
+    for (std::uint64_t seed = 11; seed <= 12; ++seed) {
+      std::mt19937_64 gen(seed * 100 + static_cast<std::uint64_t>(alpha + 2));
+      const std::vector<double> cum = allan_cumsum(record(alpha, n, gen));
+      const std::size_t m_last = alpha == 1 ? n / (4 * reliable_averages) : n / reliable_averages;
+      for (std::size_t m = 1; m <= m_last; m *= 2) {
+        const auto id = identify_noise(cum, m);
+        REQUIRE(id.has_value());
+        INFO("alpha " << alpha << " seed " << seed << " m " << m << ": estimate " << id->estimate);
+        CHECK(id->alpha == alpha);
+      }
+    }
+}
+
+TEST_CASE("lag1_expected_delta: the expectations against an independent integral", "[allan_noise_id]") {
+  // Values of int S_x (2 sin pi f m)^(2d) cos(2 pi f m) df / int S_x (2 sin pi f m)^(2d) df,
+  // S_x = (2 sin pi f)^(alpha - 2), by numpy on 2^20 midpoints (delta = r1/(1 + r1)).
+  CHECK(lag1_expected_delta(1, 1, 1, 1000) == Approx(-0.500).margin(1e-3));
+  CHECK(lag1_expected_delta(1, 8, 1, 1000) == Approx(-0.708).margin(1e-3));
+  CHECK(lag1_expected_delta(1, 64, 1, 1000) == Approx(-0.797).margin(1e-3));
+  CHECK(lag1_expected_delta(1, 1024, 1, 1000) == Approx(-0.855).margin(1e-3));
+  CHECK(lag1_expected_delta(-1, 1, 2, 1000) == Approx(-0.500).margin(1e-3));
+  CHECK(lag1_expected_delta(-1, 4, 2, 1000) == Approx(-0.309).margin(1e-3));
+  CHECK(lag1_expected_delta(-1, 64, 2, 1000) == Approx(-0.277).margin(1e-3));
+  CHECK(lag1_expected_delta(-2, 1, 2, 1000) == Approx(0.0).margin(1e-3));
+  CHECK(lag1_expected_delta(-2, 4, 2, 1000) == Approx(0.185).margin(1e-3));
+  CHECK(lag1_expected_delta(-2, 256, 2, 1000) == Approx(0.200).margin(1e-3));
+  CHECK(lag1_expected_delta(0, 16, 1, 1000) == 0.0);
+  CHECK(lag1_expected_delta(2, 16, 1, 1000) == Approx(-1.0));
+  CHECK_THROWS_AS(lag1_expected_delta(-1, 4, 1, 1000), InputError);
 }
 
 TEST_CASE("identify_noise: B1 on few averages, none on fewer than 4", "[allan_noise_id]") {

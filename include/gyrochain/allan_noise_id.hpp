@@ -26,13 +26,23 @@ inline constexpr std::size_t b1_min_averages = 4;
 /// Eq. 6.14: the noise type at averaging factor m from the cumulative sums `cum` of
 /// allan_cumsum (N + 1 entries). With floor(N/m) >= lag1_min_averages: the lag-1
 /// autocorrelation r1 of the m-sample averages, differenced d = 0, 1, 2 times until
-/// delta = r1/(1 + r1) < 0.25 (or d = 2), alpha = round(-2 (delta + d)). With fewer averages,
+/// delta = r1/(1 + r1) < 0.25 (or d = 2); alpha is the type whose expected delta at that d, m
+/// and number of averages (lag1_expected_delta) is nearest, and estimate = 2 - 2 (delta + d). With fewer averages,
 /// from b1_min_averages up: the B1 ratio (sample variance of the averages over their
 /// non-overlapping Allan variance) against its value for each mu = -alpha - 1 (Eq. 6.15); B1
 /// does not tell white from flicker angle, and names white angle (+2). Empty below
 /// b1_min_averages, or when the averages are all equal (a constant record).
 /// @throws InputError ("m: ...") unless 1 <= m <= N/2.
 std::optional<NoiseIdentification> identify_noise(std::span<const double> cum, std::size_t m);
+
+/// Eq. 6.14a-c: the expected delta = r1/(1 + r1) of the lag-1 method at averaging factor m after d
+/// differences, on n decimated angle points, for the discrete power law of exponent alpha
+/// (Kasdin's, S_y(f) ~ (2 sin pi f)^alpha): d = 0 for alpha 2; d = 1 for 2, 1, 0; d = 2 for
+/// 0, -1, -2. At m = 1 it is Riley and Greenhall's -alpha/2 - d + 1; averaging moves the flicker
+/// types' (flicker angle's at d = 1: -0.5 at m = 1, -0.797 at m = 64; flicker rate's at d = 2:
+/// -0.5, -0.277). identify_noise names the type of the nearest expectation.
+/// @throws InputError ("alpha: ...") for another pair, ("m: ...") for m = 0.
+double lag1_expected_delta(int alpha, std::size_t m, int d, std::size_t n);
 
 /// Eq. 6.15: the expected B1 ratio of n averages for a noise of sigma^2(tau) ~ tau^mu
 /// (mu = -alpha - 1, mu = -2 for white and flicker angle): n (1 - n^mu) / (2 (n - 1) (1 - 2^mu)),
