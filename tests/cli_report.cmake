@@ -145,3 +145,8 @@ gyrochain_cli_test(report.allan_codes_no_adc 2 "--allan-codes: the design design
 gyrochain_cli_test(report.seed_negative 2 "--seed: must be an integer in \\[0, 18446744073709551615\\], got \"-1\""
   NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/report_seed_bad
   ARGS report designs/adxrs150.json --seed -1 --out ${CMAKE_CURRENT_BINARY_DIR}/report_seed_bad)
+
+# The per-tau noise type (issue 30) in report.html, row by row as report.json has it.
+add_test(NAME report.allan_points_table
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report_allan_points.py ${CMAKE_CURRENT_BINARY_DIR}/report_allan_data)
+set_tests_properties(report.allan_points_table PROPERTIES FIXTURES_REQUIRED report_allan)

@@ -157,6 +157,7 @@ std::string report_html(const Design& d, const Report& r, const std::string& fig
   h += "</table>\n";
   if (!cal.rejected.empty()) h += fmt::format("<p>{} readings rejected as clipped.</p>\n", cal.rejected.size());
   if (!r.tolerance.contributions.empty()) h += tolerance_html(r.tolerance);
+  if (r.allan) h += allan_points_html(r.allan->result, "°/s");
   h += "<h2>Figures</h2>\n" + figures;
   h += "<h2>Notes</h2>\n<ul>\n<li>Noise convention: the noise density n (°/s/√Hz) is the one-sided amplitude spectral "
        "density; rms noise in a band is n·√ENBW, white-noise Allan deviation σ(τ) = n/√(2τ), so the IEEE angle random "

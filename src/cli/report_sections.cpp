@@ -149,6 +149,30 @@ std::string tolerance_html(const ToleranceResult& r) {
   return h + "</tr>\n</table>\n";
 }
 
+std::string allan_points_html(const AllanResult& r, const std::string& unit) {
+  std::string h = fmt::format(
+      "<h2 id=\"allan-points\">Allan deviation per τ</h2>\n<p>The noise type identified at each τ (lag-1 "
+      "autocorrelation, or the B1 ratio on few clusters: docs/theory.md Eq. 6.14, 6.15) sets that point's "
+      "degrees of freedom and its {:g} % interval (Eq. 6.3a, 6.4). α is the exponent of S_y(f) ∝ f^α of the "
+      "rate; the term is its IEEE 952 name (Q, N, B, K, R).</p>\n<table class=\"allan-points\">\n",
+      r.ci_level * 100.0);
+  h += "<tr><th>τ (s)</th><th>σ (" + html_escape(unit) +
+       ")</th><th>interval</th><th>edf</th><th>clusters</th><th>α</th><th class=\"l\">noise type</th>"
+       "<th class=\"l\">term</th><th class=\"l\">method</th><th class=\"l\">model's largest term</th>"
+       "<th class=\"l\">note</th></tr>\n";
+  for (const AllanPoint& p : r.points) {
+    const bool id = !p.noise_method.empty();
+    h += fmt::format("<tr><td>{:.4g}</td><td>{:.4g}</td><td>{:.4g} to {:.4g}</td><td>{:.4g}</td><td>{}</td><td>{}</td>"
+                     "<td class=\"l\">{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td>"
+                     "<td class=\"l\">{}</td></tr>\n",
+                     p.tau_s, p.adev, p.ci_low, p.ci_high, p.edf, p.clusters, id ? fmt::format("{:+d}", p.alpha) : "–",
+                     id ? html_escape(p.noise) : "not identified", p.noise_term.empty() ? "–" : html_escape(p.noise_term),
+                     id ? html_escape(p.noise_method) : "–", p.model_noise.empty() ? "–" : html_escape(p.model_noise),
+                     html_escape(p.note));
+  }
+  return h + "</table>\n";
+}
+
 std::string contributions_csv(const ToleranceResult& r) {
   const auto& names = tolerance_figure_names();
   std::string t = "parameter";

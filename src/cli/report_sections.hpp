@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "gyrochain/adc_budget.hpp"
+#include "gyrochain/allan.hpp"
 #include "gyrochain/bom.hpp"
 #include "gyrochain/requirements.hpp"
 #include "gyrochain/self_test.hpp"
@@ -34,6 +35,11 @@ std::string self_test_html(const SelfTestShift& shift);
 /// contribution to each figure's spread with its share of the linear variance, then the linear
 /// std and the trials' std.
 std::string tolerance_html(const ToleranceResult& result);
+
+/// The Allan deviation per tau as an HTML section: tau, ADEV, its interval and edf, the noise type
+/// identified there (alpha, its name and IEEE 952 term, the method: Eq. 6.14, 6.15), the fitted
+/// model's largest term and the note where they disagree. `unit` is the deviation's.
+std::string allan_points_html(const AllanResult& result, const std::string& unit);
 
 /// The contributions as CSV: parameter, each figure's sigma (figure units, tolerance_figure_names
 /// order), then each figure's share (%).
