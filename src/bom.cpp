@@ -3,11 +3,14 @@
 #include "gyrochain/bom.hpp"
 
 #include <array>
+#include <cmath>
 
 #include <fmt/core.h>
 
 #include "gyrochain/chain.hpp"
+#include "gyrochain/error.hpp"
 #include "gyrochain/eseries.hpp"
+#include "gyrochain/opamp.hpp"
 #include "gyrochain/units.hpp"
 
 namespace gyrochain {
@@ -58,8 +61,20 @@ BomLine stage_line(const StageElement& e) {
     case StageKind::opamp: {
       std::string text = e.gain > 0.0 ? "A0 " + format_shortest(e.gain) : std::string("ideal");
       if (e.gbw_hz > 0.0) text += ", GBW " + format_engineering(e.gbw_hz, Unit::hertz);
-      return {e.name, "op-amp", 0.0, 0.0, text, "",
-              "op-amp stage: in+ " + e.nodes[0] + ", in- " + e.nodes[1] + ", out " + e.nodes[2]};
+      BomLine b{e.name, "op-amp", 0.0, 0.0, text, "",
+                "op-amp stage: in+ " + e.nodes[0] + ", in- " + e.nodes[1] + ", out " + e.nodes[2]};
+      if (!e.model.empty()) {  // a catalogue part (Eq. 10.1): the BOM names it
+        b.mpn = e.model;
+        b.value_text = e.gain > 0.0 ? fmt::format("{} (A0 {:.4g} dB", e.model, 20.0 * std::log10(e.gain)) : e.model + " (ideal";
+        if (e.gbw_hz > 0.0) b.value_text += ", GBW " + format_engineering(e.gbw_hz, Unit::hertz);
+        b.value_text += ")";
+        try {
+          b.manufacturer = find_opamp(e.model, default_opamp_dirs()).manufacturer;
+        } catch (const InputError&) {
+          b.manufacturer = "";  // the catalogue moved since the design was read: the MPN still stands
+        }
+      }
+      return b;
     }
   }
   return {};
@@ -72,6 +87,21 @@ std::vector<BomLine> bill_of_materials(const Design& d) {
   out.push_back({"U1", "gyro", 0.0, 0.0, d.part.model, "",
                  fmt::format("rate gyro, S0 {:.4g} mV/(deg/s), rated +/-{:.4g} deg/s",
                              d.part.sensitivity_v_per_dps * 1e3, d.part.range_dps)});
+  // The part's own support parts from its datasheet application circuit (designs/README.md,
+  // "Support parts"): charge pump, decoupling, and what to do with the self-test pins.
+  for (const SupportPart& s : d.part.support) {
+    std::string pins;
+    for (const std::string& pin : s.pins) pins += (pins.empty() ? "" : ", ") + pin;
+    const std::string role = s.role + " [" + pins + "; " + s.source + "]";
+    if (s.kind == "capacitor") {
+      out.push_back(passive(s.ref, "capacitor", Unit::farad, s.value, 0.0, role));
+      if (s.max_v) out.back().voltage_text = fmt::format("≥{:g} V ({})", *s.max_v, s.max_v_source);
+    } else
+      out.push_back({s.ref, "connection", 0.0, 0.0, "no part", "", role});
+  }
+  if (!d.part.support_unconfirmed.empty())
+    out.push_back({"U1-support", "note", 0.0, 0.0, "unconfirmed", "",
+                   d.part.model + "'s support parts: " + d.part.support_unconfirmed});
   // The support components on the part's pins, from the chain's table: a part without the CMID
   // pin has its internal pole there, a row of the part, not a component to buy (Eq. 1.12).
   for (const ChainElement& r : chain_elements(d)) {

@@ -26,6 +26,10 @@ std::vector<NodeLimit> node_limits(const Design& design) {
     const std::string what = e.name + " swing", node = e.nodes[2];
     if (e.swing_min_v) out.push_back({node, what, "stages." + e.name + ".swing_min_v", *e.swing_min_v, false});
     if (e.swing_max_v) out.push_back({node, what, "stages." + e.name + ".swing_max_v", *e.swing_max_v, true});
+    // The input common-mode range limits the node at in+ (docs/theory.md Eq. 10.1).
+    const std::string cm = e.name + " input common mode";
+    if (e.cm_min_v) out.push_back({e.nodes[0], cm, "stages." + e.name + ".cm_min_v", *e.cm_min_v, false});
+    if (e.cm_max_v) out.push_back({e.nodes[0], cm, "stages." + e.name + ".cm_max_v", *e.cm_max_v, true});
   }
   if (const auto& adc = design.simulation.adc) {
     out.push_back({design.output, "ADC input span", "simulation.adc.min_v", adc->min_v, false});

@@ -8,6 +8,8 @@
 #include <set>
 #include <sstream>
 
+#include "gyrochain/opamp.hpp"
+#include "gyrochain/opamp_choice.hpp"
 #include "json_reader.hpp"
 #include "part_reader.hpp"
 
@@ -173,10 +175,57 @@ void read_6xx_keys(const JsonReader& r, Part& p) {
 
 StageElement read_stage(const JsonReader& r);
 std::string upper(std::string s);
+bool valid_name(const std::string& s);
 
 // The part's topology as data (designs/README.md, "Topology"): the pins its support components
 // attach to (RATEOUT, SUMJ and, unless "cmid_pin" is false, CMID) and the elements its file
 // declares inside it ("elements", in the stages' schema), which the chain appends to its own.
+// The part file's "support" (designs/README.md, "Support parts"): the datasheet application
+// circuit's parts with their sources, or "unconfirmed" with why there are none.
+void read_support(const JsonReader& r, Part& p) {
+  if (r.has("unconfirmed")) {
+    r.allow_only({"unconfirmed"});
+    p.support_unconfirmed = r.string("unconfirmed");
+    if (p.support_unconfirmed.empty()) r.fail("unconfirmed", "must say why no support parts are listed");
+    return;
+  }
+  r.allow_only({"source", "parts"});
+  p.support_source = r.string("source");
+  const json& arr = r.array("parts");
+  std::set<std::string> refs;
+  for (std::size_t i = 0; i < arr.size(); ++i) {
+    const JsonReader sr(arr[i], r.origin(), r.pointer("parts") + "/" + std::to_string(i));
+    sr.allow_only({"ref", "kind", "value", "pins", "role", "source", "max_v", "max_v_source"});
+    SupportPart s;
+    s.ref = sr.string("ref");
+    if (!valid_name(s.ref)) sr.fail("ref", "invalid reference \"" + s.ref + "\" (letters, digits and _, starting with a letter)");
+    if (!refs.insert(upper(s.ref)).second) sr.fail("ref", "reference \"" + s.ref + "\" is already used");
+    s.kind = sr.string("kind");
+    if (s.kind == "capacitor")
+      s.value = sr.number("value", Unit::farad, value_range(Unit::farad, max_farad));
+    else if (s.kind == "connection") {
+      if (sr.has("value")) sr.fail("value", "a connection has no value");
+    } else
+      sr.fail("kind", "must be \"capacitor\" or \"connection\", got \"" + s.kind + "\"");
+    const json& pins = sr.array("pins");
+    if (pins.empty()) sr.fail("pins", "must name at least one pin");
+    for (std::size_t k = 0; k < pins.size(); ++k) {
+      if (!pins[k].is_string() || pins[k].get<std::string>().empty())
+        throw InputError(sr.origin() + ": " + sr.pointer("pins") + "/" + std::to_string(k) +
+                         ": must be a pin name, got " + detail::json_type_name(pins[k]));
+      s.pins.push_back(pins[k].get<std::string>());
+    }
+    s.role = sr.string("role");
+    s.source = sr.string("source");
+    if (s.source.empty()) sr.fail("source", "must cite the datasheet page, table or figure");
+    if (sr.has("max_v")) {
+      s.max_v = sr.number("max_v", Unit::volt, Range::positive(1000.0));
+      s.max_v_source = sr.string("max_v_source");
+    }
+    p.support.push_back(std::move(s));
+  }
+}
+
 void read_topology(const JsonReader& r, Part& p) {
   p.pins = {{"RATEOUT", "rateout"}, {"SUMJ", "sumj"}};
   if (p.cmid_pin) p.pins.push_back({"CMID", "mid"});
@@ -206,7 +255,7 @@ Part read_part(const JsonReader& r) {
                 "sensitivity_tempco_percent_per_k", "null_tempco2_v_per_k2",
                 "sensitivity_tempco2_percent_per_k2", "nonlinearity_percent_fs", "cmid_pin",
                 "bandwidth_limit_hz", "ratiometric", "vratio_ref_v", "vratio_min_v", "vratio_max_v",
-                "range_typ_dps", "self_test", "temp_output", "elements"});
+                "range_typ_dps", "self_test", "temp_output", "elements", "support"});
   Part p;
   p.model = r.string("model");
   p.source = r.string_or("source", "");
@@ -243,6 +292,7 @@ Part read_part(const JsonReader& r) {
       r.number_or("nonlinearity_percent_fs", Unit::none, 0.0, Range::closed(-10.0, 10.0));
   read_6xx_keys(r, p);
   read_topology(r, p);
+  if (r.has("support")) read_support(r.object("support"), p);
   const JsonReader in = r.object("internal");
   if (p.cmid_pin) {
     in.allow_only({"rsen1", "rsen2", "rout"});
@@ -386,16 +436,27 @@ StageElement read_stage(const JsonReader& r) {
     e.gain = r.number("gain", Unit::none, Range::closed(-1e12, 1e12));
     if (e.nodes[0] == e.nodes[1]) r.fail("nodes", "both ends on node \"" + e.nodes[0] + "\"");
   } else if (type == "opamp") {
-    r.allow_only({"type", "name", "in_p", "in_n", "out", "gain", "gbw_hz", "swing_min_v", "swing_max_v", "source"});
+    r.allow_only({"type", "name", "in_p", "in_n", "out", "model", "gain", "gbw_hz", "swing_min_v", "swing_max_v",
+                  "cm_min_v", "cm_max_v", "offset_v", "offset_drift_v_per_k", "source"});
     e.kind = StageKind::opamp;
     e.nodes = {node_of(r, "in_p"), node_of(r, "in_n"), node_of(r, "out")};
+    // A catalogue "model" fills the figures not given here (parse_design, Eq. 10.1).
+    if (r.has("model")) e.model = r.string("model");
     e.gain = r.number_or("gain", Unit::none, 0.0, Range{1.0, 1e12, false, false});
     e.gbw_hz = r.number_or("gbw_hz", Unit::hertz, 0.0, Range::positive(1e12));
-    if (e.gbw_hz > 0.0 && e.gain == 0.0)
+    if (e.gbw_hz > 0.0 && e.gain == 0.0 && e.model.empty())
       r.fail("gbw_hz", "needs \"gain\" (the open-loop DC gain) as well");
     if (e.nodes[2] == "gnd") r.fail("out", "an op-amp output cannot be gnd");
     if (r.has("swing_min_v")) e.swing_min_v = r.number("swing_min_v", Unit::volt, Range::closed(-1000.0, 1000.0));
     if (r.has("swing_max_v")) e.swing_max_v = r.number("swing_max_v", Unit::volt, Range::closed(-1000.0, 1000.0));
+    if (r.has("cm_min_v")) e.cm_min_v = r.number("cm_min_v", Unit::volt, Range::closed(-1000.0, 1000.0));
+    if (r.has("cm_max_v")) e.cm_max_v = r.number("cm_max_v", Unit::volt, Range::closed(-1000.0, 1000.0));
+    if (r.has("offset_v")) e.offset_v = r.number("offset_v", Unit::volt, Range::closed(0.0, 1.0));
+    if (r.has("offset_drift_v_per_k"))
+      e.offset_drift_v_per_k = r.number("offset_drift_v_per_k", Unit::none, Range::closed(0.0, 1e-3));
+    if (e.cm_min_v && e.cm_max_v && !(*e.cm_min_v < *e.cm_max_v))
+      r.fail("cm_max_v", "must be above cm_min_v (" + format_shortest(*e.cm_min_v) + " V), got " +
+                             format_shortest(*e.cm_max_v) + " V");
     if (e.swing_min_v && e.swing_max_v && !(*e.swing_min_v < *e.swing_max_v))
       r.fail("swing_max_v", "must be above swing_min_v (" + format_shortest(*e.swing_min_v) + " V), got " +
                                 format_shortest(*e.swing_max_v) + " V");
@@ -404,6 +465,25 @@ StageElement read_stage(const JsonReader& r) {
                        "\" (allowed: resistor, capacitor, vsource, isource, vcvs, opamp)");
   }
   return e;
+}
+
+// An op-amp stage's "model": the catalogue part's figures at the design's supply for every
+// figure the stage does not give (docs/theory.md Eq. 10.1); errors name the stage's "model".
+void fill_from_catalogue(StageElement& e, const JsonReader& r, double supply_v) {
+  std::vector<std::string> given;
+  for (const char* k : {"gain", "gbw_hz", "swing_min_v", "swing_max_v", "cm_min_v", "cm_max_v", "offset_v",
+                        "offset_drift_v_per_k"})
+    if (r.has(k)) given.push_back(k);
+  try {
+    fill_opamp_stage(e, find_opamp(e.model, default_opamp_dirs()), supply_v, given);
+  } catch (const InputError& x) {
+    std::string what = x.what();
+    if (what.rfind("model: ", 0) == 0) what = what.substr(7);
+    r.fail("model", what);
+  }
+  if (e.swing_min_v && e.swing_max_v && !(*e.swing_min_v < *e.swing_max_v))
+    r.fail("swing_max_v", "must be above swing_min_v (" + format_shortest(*e.swing_min_v) + " V), got " +
+                              format_shortest(*e.swing_max_v) + " V");
 }
 
 // The folders searched for a shipped data file under `sub` (parts, profiles): beside the design,
@@ -641,6 +721,7 @@ Design parse_design(const std::string& text, const std::string& origin,
       StageElement e = read_stage(er);
       if (!names.insert(upper(e.name)).second)
         er.fail("name", "element name \"" + e.name + "\" is already used (names are case-insensitive)");
+      if (!e.model.empty()) fill_from_catalogue(e, er, d.part.supply_v);
       d.stages.push_back(std::move(e));
     }
   }

@@ -115,6 +115,26 @@ ordered_json part_json(const Part& p, const std::optional<double>& vratio_v) {
     for (const auto& e : p.elements) el.push_back(stage_json(e));
     j["elements"] = el;
   }
+  if (!p.support_unconfirmed.empty()) {  // the application circuit's parts (designs/README.md, "Support parts")
+    j["support"] = {{"unconfirmed", p.support_unconfirmed}};
+  } else if (!p.support.empty()) {
+    ordered_json parts = ordered_json::array();
+    for (const SupportPart& s : p.support) {
+      ordered_json q;
+      q["ref"] = s.ref;
+      q["kind"] = s.kind;
+      if (s.kind == "capacitor") q["value"] = s.value;
+      q["pins"] = s.pins;
+      q["role"] = s.role;
+      q["source"] = s.source;
+      if (s.max_v) {
+        q["max_v"] = *s.max_v;
+        q["max_v_source"] = s.max_v_source;
+      }
+      parts.push_back(q);
+    }
+    j["support"] = {{"source", p.support_source}, {"parts", parts}};
+  }
   return j;
 }
 
@@ -144,10 +164,15 @@ ordered_json stage_json(const StageElement& e) {
       j["in_p"] = e.nodes.at(0);
       j["in_n"] = e.nodes.at(1);
       j["out"] = e.nodes.at(2);
+      if (!e.model.empty()) j["model"] = e.model;  // its figures are written out too: they override (Eq. 10.1)
       if (e.gain != 0.0) j["gain"] = e.gain;
       if (e.gbw_hz != 0.0) j["gbw_hz"] = e.gbw_hz;
       if (e.swing_min_v) j["swing_min_v"] = *e.swing_min_v;
       if (e.swing_max_v) j["swing_max_v"] = *e.swing_max_v;
+      if (e.cm_min_v) j["cm_min_v"] = *e.cm_min_v;
+      if (e.cm_max_v) j["cm_max_v"] = *e.cm_max_v;
+      if (e.offset_v) j["offset_v"] = *e.offset_v;
+      if (e.offset_drift_v_per_k) j["offset_drift_v_per_k"] = *e.offset_drift_v_per_k;
       break;
     default:
       j["nodes"] = e.nodes;

@@ -13,6 +13,7 @@
 #include "gyrochain/adc_budget.hpp"
 #include "gyrochain/chain_range.hpp"
 #include "gyrochain/error.hpp"
+#include "gyrochain/opamp.hpp"
 #include "gyrochain/tolerance.hpp"
 #include "gyrochain/transfer.hpp"
 #include "json_reader.hpp"
@@ -79,7 +80,7 @@ Requirements parse_requirements(const std::string& text, const std::string& orig
   const nlohmann::json root = detail::parse_json_text(text, origin);
   const JsonReader r(root, origin, "");
   r.allow_only({"name", "description", "part", "vratio_v", "range_dps", "bandwidth_hz", "phase", "adc",
-                "alias_rejection_db", "noise", "series", "tolerance_percent", "yield"});
+                "alias_rejection_db", "noise", "series", "tolerance_percent", "yield", "opamp"});
   Requirements q;
   q.file = origin;
   q.name = r.string_or("name", std::filesystem::path(origin).stem().string());
@@ -111,6 +112,14 @@ Requirements parse_requirements(const std::string& text, const std::string& orig
     q.capacitor_tolerance = t.number_or("capacitor", Unit::percent, 5.0, Range{0.0, 100.0, false, true}) / 100.0;
   }
   if (r.has("yield")) read_yield(r.object("yield"), q);
+  if (r.has("opamp")) {  // a catalogue part named: synthesize_design checks it meets Eq. 10.2
+    try {
+      q.opamp = find_opamp(r.string("opamp"), default_opamp_dirs());
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      r.fail("opamp", what.rfind("model: ", 0) == 0 ? what.substr(7) : what);
+    }
+  }
   return q;
 }
 

@@ -15,6 +15,8 @@
 #include "gyrochain/closed_form.hpp"
 #include "gyrochain/designer.hpp"
 #include "gyrochain/error.hpp"
+#include "gyrochain/opamp.hpp"
+#include "gyrochain/opamp_choice.hpp"
 #include "gyrochain/transfer.hpp"
 #include "gyrochain/units.hpp"
 
@@ -23,8 +25,7 @@ namespace gyrochain {
 namespace {
 
 constexpr double two_pi = 2.0 * std::numbers::pi;
-constexpr double opamp_gain = 1e5;    // the op-amp of every added stage: A0 = 1e5 ...
-constexpr double opamp_gbw_hz = 1e6;  // ... and GBW = 1 MHz (a general-purpose part, not ideal)
+constexpr double opamp_gbw_per_corner = 100.0;  // Eq. 10.2: GBW >= this x the highest filter corner tried (2 fs)
 constexpr double adc_fill = 0.98;     // Eq. 9.13: the design span fills this share of the ADC span
 constexpr double base_resistor_ohm = 10e3;  // the divider's and the filter's starting resistor
 constexpr int max_attempts = 5;       // Eq. 9.17: bounded retries on a low yield
@@ -82,11 +83,24 @@ StageElement element(StageKind kind, const std::string& name, std::vector<std::s
   return e;
 }
 
-StageElement opamp(const std::string& name, const std::string& in_p, const std::string& in_n, const std::string& out) {
+// An op-amp stage of the requirements' catalogue op-amp (chosen by Eq. 10.2), its figures at the
+// part's supply (Eq. 10.1).
+StageElement opamp(const Requirements& req, const std::string& name, const std::string& in_p, const std::string& in_n,
+                   const std::string& out) {
   StageElement e = element(StageKind::opamp, name, {in_p, in_n, out}, 0.0, 0.0);
-  e.gain = opamp_gain;
-  e.gbw_hz = opamp_gbw_hz;
+  fill_opamp_stage(e, *req.opamp, req.part.supply_v, {});
   return e;
+}
+
+// Eq. 10.2: every added op-amp follows RATEOUT (a buffer or a unity-gain filter), so it must take
+// and drive RATEOUT's whole swing from the part's supply, with GBW well above the filter corners.
+OpAmpNeeds opamp_needs(const Requirements& req) {
+  OpAmpNeeds n;
+  n.supply_v = req.part.supply_v;
+  n.out_min_v = n.in_min_v = req.part.output_min_v;
+  n.out_max_v = n.in_max_v = req.part.output_max_v;
+  n.min_gbw_hz = opamp_gbw_per_corner * 2.0 * req.adc.sample_rate_hz;
+  return n;
 }
 
 // The part, CMID and the ADC: what every candidate starts from.
@@ -251,7 +265,7 @@ void add_filter(Design& d, const Requirements& req, int order, double fc_hz, con
     const double r = eseries_nearest(1.0 / (w0 * c), rs);
     d.stages.push_back(element(StageKind::resistor, "RAA", {"rateout", "aa"}, r, rt));
     d.stages.push_back(element(StageKind::capacitor, "CAA", {"aa", "gnd"}, c, ct));
-    d.stages.push_back(opamp("UBUF", "aa", drive, drive));
+    d.stages.push_back(opamp(req, "UBUF", "aa", drive, drive));
     return;
   }
   const double q = 1.0 / std::sqrt(2.0);
@@ -268,7 +282,7 @@ void add_filter(Design& d, const Requirements& req, int order, double fc_hz, con
   d.stages.push_back(element(StageKind::resistor, "RAA2", {"aa1", "aa"}, r2s, rt));
   d.stages.push_back(element(StageKind::capacitor, "CAA1", {"aa1", drive}, c1, ct));
   d.stages.push_back(element(StageKind::capacitor, "CAA2", {"aa", "gnd"}, c2, ct));
-  d.stages.push_back(opamp("UAA", "aa", drive, drive));
+  d.stages.push_back(opamp(req, "UAA", "aa", drive, drive));
 }
 
 double attenuation_db(const Design& d, double f_hz) {
@@ -473,9 +487,8 @@ Synthesis synthesize_once(const Requirements& req, const Margins& mg) {
   FilterPick f = choose_filter(d, req, bw_target, drive);
   s.choices.push_back({"anti-alias filter", filter_text(f),
                        fmt::format("cutoff {:.4g} Hz gives the most attenuation at fs/2 ({:.2f} dB on the netlist, "
-                                   ">= {:g} dB asked) with the chain still >= {:.4g} Hz (Eq. 9.14); op-amp A0 1e5, "
-                                   "GBW 1 MHz",
-                                   f.fc_hz, f.attenuation_db, req.alias_rejection_db, bw_target)});
+                                   ">= {:g} dB asked) with the chain still >= {:.4g} Hz (Eq. 9.14); op-amp {}",
+                                   f.fc_hz, f.attenuation_db, req.alias_rejection_db, bw_target, req.opamp->mpn)});
   f.design.cout = component(f.cout.cout_f, req.capacitor_tolerance, "gyrochain design, Eq. 9.16");
   s.choices.push_back({"COUT", fmt::format("{} {} {:g} %", farads(f.cout.cout_f), to_string(req.capacitor_series),
                                            req.capacitor_tolerance * 100.0),
@@ -491,7 +504,24 @@ Synthesis synthesize_once(const Requirements& req, const Margins& mg) {
 
 }  // namespace
 
-Synthesis synthesize_design(const Requirements& req) {
+Synthesis synthesize_design(const Requirements& asked) {
+  // Eq. 10.2: the op-amp of every added stage, named by the requirements or chosen.
+  Requirements req = asked;
+  DesignChoice opamp_choice;
+  {
+    const OpAmpNeeds needs = opamp_needs(req);
+    if (req.opamp) {
+      const OpAmpChoice c = choose_opamp({*req.opamp}, needs);
+      opamp_choice = {"op-amp", c.part.mpn + " (" + c.part.manufacturer + ")", "named by the requirements; " + c.reason};
+    } else {
+      const OpAmpChoice c = choose_opamp(opamp_catalogue(default_opamp_dirs()), needs);
+      req.opamp = c.part;
+      std::string rejected;
+      for (const auto& r : c.rejected) rejected += (rejected.empty() ? "" : "; ") + r;
+      opamp_choice = {"op-amp", c.part.mpn + " (" + c.part.manufacturer + ")",
+                      c.reason + (rejected.empty() ? "" : "; not taken: " + rejected)};
+    }
+  }
   Margins mg{req.range_margin_percent / 100.0, 0.10};
   Synthesis s = synthesize_once(req, mg);
   for (int attempt = 1; attempt < max_attempts && s.check.yield_percent < req.yield_target_percent; ++attempt) {
@@ -526,6 +556,7 @@ Synthesis synthesize_design(const Requirements& req) {
                                    rated.swing_max_dps)});
   const std::string w = rated_range_warning(rated, req.range_min_dps, req.range_max_dps);
   if (!w.empty()) s.warnings.push_back(w);
+  s.choices.push_back(opamp_choice);
   return s;
 }
 

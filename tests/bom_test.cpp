@@ -7,39 +7,43 @@
 using namespace gyrochain;
 using gyrochain::test::source_path;
 
-TEST_CASE("bom: adxrs150_adc, part first, then CMID, COUT and the stages in order", "[bom]") {
+TEST_CASE("bom: adxrs150_adc, part first, its support parts, then CMID, COUT and the stages in order", "[bom]") {
   const Design d = load_design(source_path("designs/adxrs150_adc.json"));
   const auto bom = bill_of_materials(d);
-  REQUIRE(bom.size() == 8);
+  REQUIRE(bom.size() == 9);
   CHECK(bom[0].ref == "U1");
   CHECK(bom[0].kind == "gyro");
   CHECK(bom[0].value_text == "ADXRS150");
-  CHECK(bom[1].ref == "CMID");
-  CHECK(bom[1].value_text == "100 nF");
-  CHECK(bom[1].tolerance == 0.10);
-  CHECK(bom[1].series == "E12");  // 10 %: E12, though 100 nF is in E6 too
-  CHECK(bom[2].ref == "COUT");
-  CHECK(bom[2].value_text == "22 nF");
-  CHECK(bom[3].ref == "RAA");
-  CHECK(bom[3].kind == "resistor");
-  CHECK(bom[3].value == 10e3);
-  CHECK(bom[3].value_text == "10 kohm");
-  CHECK(bom[4].ref == "CAA");
-  CHECK(bom[4].value_text == "47 nF");
-  CHECK(bom[5].ref == "UBUF");
-  CHECK(bom[5].kind == "op-amp");
-  CHECK(bom[5].value_text == "A0 100000, GBW 1 MHz");
-  CHECK(bom[5].series.empty());
-  CHECK(bom[6].ref == "RDIV1");
-  CHECK(bom[6].tolerance == Approx(0.001));
-  CHECK(bom[7].ref == "RDIV2");
-  CHECK(bom[7].value_text == "20 kohm");
-  CHECK(bom[3].series == "E96");   // 1 %: not "E6", which reads as a 20 % part (issue 27)
-  CHECK(bom[7].series == "E192");  // 0.1 %
+  // The part's support parts next: the ADXRS150's are unconfirmed, and the BOM says so.
+  CHECK(bom[1].kind == "note");
+  CHECK(bom[1].role.find("support parts") != std::string::npos);
+  CHECK(bom[2].ref == "CMID");
+  CHECK(bom[2].value_text == "100 nF");
+  CHECK(bom[2].tolerance == 0.10);
+  CHECK(bom[2].series == "E12");  // 10 %: E12, though 100 nF is in E6 too
+  CHECK(bom[3].ref == "COUT");
+  CHECK(bom[3].value_text == "22 nF");
+  CHECK(bom[4].ref == "RAA");
+  CHECK(bom[4].kind == "resistor");
+  CHECK(bom[4].value == 10e3);
+  CHECK(bom[4].value_text == "10 kohm");
+  CHECK(bom[5].ref == "CAA");
+  CHECK(bom[5].value_text == "47 nF");
+  CHECK(bom[6].ref == "UBUF");
+  CHECK(bom[6].kind == "op-amp");
+  CHECK(bom[6].value_text == "A0 100000, GBW 1 MHz");
+  CHECK(bom[6].series.empty());
+  CHECK(bom[7].ref == "RDIV1");
+  CHECK(bom[7].tolerance == Approx(0.001));
+  CHECK(bom[8].ref == "RDIV2");
+  CHECK(bom[8].value_text == "20 kohm");
+  CHECK(bom[4].series == "E96");   // 1 %: not "E6", which reads as a 20 % part (issue 27)
+  CHECK(bom[8].series == "E192");  // 0.1 %
 }
 
 TEST_CASE("bom: REXT and RNULL, and the series of each tolerance that holds the value", "[bom]") {
   Design d = load_design(source_path("designs/adxrs150.json"));
+  d.part.support_unconfirmed.clear();  // no support line: the external parts follow U1 (tested above)
   d.rext = Component{267e3, 0.01, ""};
   d.rnull = Component{4.99e6, 0.01, ""};
   d.rnull_to = NullRail::supply;
@@ -79,9 +83,11 @@ TEST_CASE("bom: a part without a CMID pin lists no CMID (its pole is internal, E
     const Design d = load_design(source_path(f));
     REQUIRE_FALSE(d.part.cmid_pin);
     const auto bom = bill_of_materials(d);
-    REQUIRE(bom.size() >= 2);
+    // After the gyro its support parts (or the note that they are unconfirmed), then COUT.
+    const std::size_t support = d.part.support.size() + (d.part.support_unconfirmed.empty() ? 0 : 1);
+    REQUIRE(bom.size() >= 2 + support);
     CHECK(bom[0].ref == "U1");
-    CHECK(bom[1].ref == "COUT");
+    CHECK(bom[1 + support].ref == "COUT");
     for (const auto& line : bom) CHECK(line.ref != "CMID");
   }
 }

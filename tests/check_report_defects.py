@@ -17,6 +17,16 @@ import os
 import re
 import sys
 
+def support_refs(model):
+    """The gyro's support parts (its part file's "support", designs/README.md): in the BOM, not
+    drawn, since the schematic draws the chain's netlist and they sit on pins it does not model."""
+    import json, os
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "designs", "parts", model.lower() + ".json")
+    if not os.path.exists(path):
+        return {"U1-support"}
+    sup = json.load(open(path, encoding="utf-8")).get("support", {})
+    return {p["ref"] for p in sup.get("parts", [])} | {"U1-support"}
+
 fail = []
 for d in sys.argv[1:]:
     def read(name):
@@ -66,7 +76,8 @@ for d in sys.argv[1:]:
     else:
         svg = html[html.find("<svg", a):html.find("</svg>", a) + len("</svg>")]
         ids = {g.get("id") for g in ET.fromstring(svg).iter("{http://www.w3.org/2000/svg}g")}
-        missing = [b["ref"] for b in rep["bill_of_materials"] if b["ref"] not in ids]
+        skip = support_refs(rep["info"]["model"])
+        missing = [b["ref"] for b in rep["bill_of_materials"] if b["ref"] not in ids and b["ref"] not in skip]
         if missing:
             fail.append(f"{d}: the schematic lacks {missing}")
 for f in fail:

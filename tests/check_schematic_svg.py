@@ -13,6 +13,17 @@ import subprocess
 import sys
 import xml.etree.ElementTree as ET
 
+def support_refs(model):
+    """The gyro's support parts (its part file's "support", designs/README.md): in the BOM, not
+    drawn, since the schematic draws the chain's netlist and they sit on pins it does not model."""
+    import json, os
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "designs", "parts", model.lower() + ".json")
+    if not os.path.exists(path):
+        return {"U1-support"}
+    sup = json.load(open(path, encoding="utf-8")).get("support", {})
+    return {p["ref"] for p in sup.get("parts", [])} | {"U1-support"}
+
+
 exe = sys.argv[1]
 ns = {"s": "http://www.w3.org/2000/svg"}
 fail = []
@@ -23,8 +34,11 @@ for design in sorted(glob.glob("designs/*.json")):
     root = ET.fromstring(run("schematic-svg").encode())
     groups = {g.get("id"): g for g in root.iter("{http://www.w3.org/2000/svg}g") if g.get("class") == "part"}
     texts = lambda g: [t.text for t in g.iter("{http://www.w3.org/2000/svg}text")]
+    gyro = next(r["Value"] for r in bom if r["Designator"] == "U1")
     for row in bom:
         for ref in row["Designator"].split(","):
+            if ref in support_refs(gyro):
+                continue
             ids = [g for g in root.iter("{http://www.w3.org/2000/svg}g") if g.get("id") == ref]
             if len(ids) != 1:
                 fail.append(f"{design}: {ref} drawn {len(ids)} times")

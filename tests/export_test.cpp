@@ -176,7 +176,9 @@ TEST_CASE("export bom-csv: RFC 4180 on every shipped design, each designator onc
       quantity += std::stoul(records[i][1]);
       seen.insert(refs.begin(), refs.end());
       CHECK_FALSE(records[i][5].empty());  // a row without a part number says so
-      if (records[i][2] != d.part.model) CHECK(records[i][5].rfind("none chosen", 0) == 0);
+      // The gyro and a catalogue op-amp (Value = MPN, Eq. 10.1) name themselves; every other row says none.
+      if (records[i][2] != d.part.model && records[i][2] != records[i][5])
+        CHECK(records[i][5].rfind("none chosen", 0) == 0);
     }
     const auto bom = bill_of_materials(d);
     CHECK(quantity == bom.size());

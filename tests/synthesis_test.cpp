@@ -73,7 +73,7 @@ TEST_CASE("the example meets every requirement on the netlist, output at the ADC
     INFO(e.name);
     if (e.kind == StageKind::resistor) CHECK(in_series(e.value, ESeries::e96));
     if (e.kind == StageKind::capacitor) CHECK(in_series(e.value, ESeries::e12));
-    if (e.kind == StageKind::opamp) CHECK((e.gain == 1e5 && e.gbw_hz == 1e6));
+    if (e.kind == StageKind::opamp) CHECK((e.model == "OPA320" && e.gbw_hz == 20e6));  // Eq. 10.2
   }
   // The range with margin fits the ADC and uses most of it (Eq. 9.13).
   const ChainSummary sum = summarize(d);
@@ -97,7 +97,7 @@ TEST_CASE("the anti-alias cutoff is the scan's best: moving it either way loses 
   for (const auto& c : s.choices)
     if (c.part == "anti-alias filter") {
       found = true;
-      CHECK(c.reason.find("op-amp A0 1e5, GBW 1 MHz") != std::string::npos);
+      CHECK(c.reason.find("op-amp OPA320") != std::string::npos);  // the catalogue part chosen (Eq. 10.2)
     }
   CHECK(found);
   CHECK(best >= 40.0);

@@ -18,6 +18,9 @@ struct BomLine {
   std::string value_text;  ///< engineering notation with its unit, "267 kOhm", "22 nF", "ADXRS150"
   std::string series;      ///< "E96", "E12", ... when the value is in one, else ""
   std::string role;        ///< what it does, e.g. "sets the bandwidth with ROUT' (Eq. 1.6)"
+  std::string mpn = {};      ///< a catalogue op-amp's part number ("OPA320"), "" when the design names none
+  std::string manufacturer = {};  ///< its manufacturer, "" when none
+  std::string voltage_text = {};  ///< a voltage rating the data says it needs ("at least 20 V: ..."), "" = the supply's
 };
 
 /// The bill of materials: the part first, then CMID, COUT, REXT, RNULL, then the stages in order.

@@ -59,6 +59,11 @@ struct StageElement {
   double gbw_hz = 0.0;             ///< opamp gain-bandwidth (Hz), 0 = no pole
   std::optional<double> swing_min_v;  ///< opamp: lowest output it can drive (V), if given
   std::optional<double> swing_max_v;  ///< opamp: highest output it can drive (V), if given
+  std::string model;                  ///< opamp: the catalogue part (designs/opamps) that filled its figures, "" = none
+  std::optional<double> cm_min_v;     ///< opamp: lowest input common mode (V), if given
+  std::optional<double> cm_max_v;     ///< opamp: highest input common mode (V), if given
+  std::optional<double> offset_v;     ///< opamp: input offset voltage bound (V), if given
+  std::optional<double> offset_drift_v_per_k;  ///< opamp: offset drift bound (V/K), if given
 };
 
 /// A pin of the part and the chain node it is on (designs/README.md, "Topology"). The support
@@ -67,6 +72,20 @@ struct StageElement {
 struct PartPin {
   std::string name;  ///< upper case: "RATEOUT", "SUMJ", "CMID"
   std::string node;  ///< the node it is on: "rateout", "sumj", "mid"
+};
+
+/// A support component of the part's datasheet application circuit (a charge-pump or decoupling
+/// capacitor), or what to do with a pin that needs no part (the self-test inputs): the part
+/// file's "support" (designs/README.md, "Support parts").
+struct SupportPart {
+  std::string ref;                ///< e.g. "CCP12", "ST1"
+  std::string kind;               ///< "capacitor" or "connection"
+  double value = 0.0;             ///< F for a capacitor; 0 for a connection
+  std::vector<std::string> pins;  ///< the part's pins it goes on, e.g. {"CP1", "CP2"}
+  std::string role;               ///< what it does, or what to do with the pin
+  std::string source;             ///< datasheet, page, table or figure
+  std::optional<double> max_v;    ///< the voltage it must be rated for (V), where the file gives one
+  std::string max_v_source;       ///< why
 };
 
 /// Data of the gyro part itself (designs/parts/*.json).
@@ -110,6 +129,9 @@ struct Part {
   // cmid_pin when the file lists none.
   std::vector<PartPin> pins;              ///< the pins support components attach to
   std::vector<StageElement> elements;     ///< elements the part file adds inside the part ("elements")
+  std::vector<SupportPart> support;       ///< the application circuit's support parts ("support"/"parts")
+  std::string support_source;             ///< "support"/"source": the pages they come from
+  std::string support_unconfirmed;        ///< "support"/"unconfirmed": why none are listed ("" = listed or no key)
 };
 
 /// An ADC sampling the design's output (the "simulation"/"adc" section of a design).

@@ -11,6 +11,7 @@
 #include "gyrochain/chain_range.hpp"
 #include "gyrochain/design.hpp"
 #include "gyrochain/eseries.hpp"
+#include "gyrochain/opamp.hpp"
 #include "gyrochain/tolerance.hpp"
 
 namespace gyrochain {
@@ -37,6 +38,7 @@ struct Requirements {
   ESeries capacitor_series = ESeries::e12;      ///< preferred values for capacitors
   double resistor_tolerance = 0.01;             ///< relative tolerance of the chosen resistors
   double capacitor_tolerance = 0.05;            ///< relative tolerance of the chosen capacitors
+  std::optional<OpAmp> opamp;  ///< "opamp": the catalogue op-amp of every added stage; absent = chosen (Eq. 10.2)
   double yield_target_percent = 99.0;           ///< share of boards that must meet range and bandwidth
   long long yield_trials = 10000;               ///< Monte Carlo trials for the yield
   std::uint64_t yield_seed = 1;                 ///< seed of the yield run

@@ -60,8 +60,12 @@ std::string synthesis_text(const Requirements& req, const Synthesis& s, const st
   for (const auto& b : bom)
     t += fmt::format("{:<{}} {:<{}} {:>{}} {:>9} {:<{}} {}\n", b.ref, ref_w, b.kind, kind_w, b.value_text, value_w,
                      percent_text(b.tolerance), b.series.empty() ? "-" : b.series, series_w, b.role);
+  std::string why_no_budget;
+  if (const auto eb = present::design_error_budget(req, s.design, why_no_budget))  // Eqs. 10.3-10.8
+    t += "\n" + present::error_budget_text(*eb);
   for (const auto& w : s.warnings) t += "warning: " + w + "\n";
   for (const auto& w : s.check.warnings) t += "warning: " + w + "\n";
+  if (!why_no_budget.empty()) t += "warning: " + why_no_budget + "\n";
   return t;
 }
 

@@ -119,8 +119,12 @@ void run_info(const InfoOptions& o) {
   std::string why_not;
   const std::optional<AdcBudget> b = adc_budget_of(d, s, why_not);
   if (b) out += adc_lines(*b);
+  std::string why_no_budget;
+  const std::optional<ErrorBudget> eb = b ? present::error_budget_of(d, s, why_no_budget) : std::nullopt;
+  if (eb) out += present::error_budget_text(*eb);  // Eqs. 10.3-10.8
   for (const auto& w : s.warnings) out += "warning: " + w + "\n";
   if (!why_not.empty()) out += "warning: " + why_not + "\n";
+  if (!why_no_budget.empty()) out += "warning: " + why_no_budget + "\n";
   print(out);
 }
 

@@ -130,6 +130,10 @@ std::string report_html(const Design& d, const Report& r, const std::string& fig
   }
   h += bom_html(r.bom);
   if (r.adc) h += adc_html(*r.adc);
+  if (r.adc) {
+    std::string why_not;  // the same budget as info's (its warning is info's, in the report's info JSON)
+    if (const auto eb = present::error_budget_of(d, r.summary, why_not)) h += error_budget_html(*eb);
+  }
   if (r.requirements_check) h += requirements_html(*r.requirements, *r.requirements_check);
   h += std::string("<h2>Calibration (") + (r.data_simulated ? "simulated" : "measured") +
        " data)</h2>\n<p>Voltages are taken from the null, " + fmt::format("{:.6g} V", cal.null_v) +

@@ -68,6 +68,23 @@ std::string adc_html(const AdcBudget& b) {
   return h + "</table>\n";
 }
 
+std::string error_budget_html(const ErrorBudget& b) {
+  std::string h = fmt::format("<h2 id=\"error-budget\">Error budget</h2>\n<p>Every contributor at node <code>{}</code>, in "
+                              "°/s and in LSB: tolerances at their half-width, drifts at the worse end of {:g} to {:g} °C, "
+                              "noise at 3 sigma, quantization at ½ LSB; the scale factor at {:g} °/s (docs/theory.md "
+                              "Eqs. 10.3–10.8).</p>\n<table class=\"error-budget\">\n"
+                              "<tr><th class=\"l\">contributor</th><th class=\"l\">effect</th><th>°/s</th><th>LSB</th>"
+                              "<th class=\"l\">how</th></tr>\n",
+                              html_escape(b.output_node), b.temp_min_c, b.temp_max_c, b.full_scale_dps);
+  for (const ErrorContributor& c : b.contributors)
+    h += fmt::format("<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{:.4g}</td><td>{:.3g}</td><td class=\"l\">{}</td></tr>\n",
+                     html_escape(c.name), html_escape(c.effect), c.dps, c.lsb, html_escape(c.note));
+  h += fmt::format("<tr><th class=\"l\">RSS</th><td></td><td>{:.4g}</td><td>{:.3g}</td><td></td></tr>\n", b.rss_dps, b.rss_lsb);
+  h += fmt::format("<tr><th class=\"l\">worst case</th><td></td><td>{:.4g}</td><td>{:.3g}</td><td></td></tr>\n", b.worst_dps,
+                   b.worst_lsb);
+  return h + "</table>\n";
+}
+
 std::string requirements_html(const Requirements& req, const RequirementsCheck& c) {
   std::string h = fmt::format("<h2 id=\"requirements\">Requirements</h2>\n<p>Checked against <code>{}</code> ({}) on the "
                               "whole netlist, with the requirements' ADC ({} bits, {:g} to {:g} V at {:g} Hz). "

@@ -8,6 +8,7 @@
 
 #include "gyrochain/adc_budget.hpp"
 #include "gyrochain/bom.hpp"
+#include "gyrochain/error_budget.hpp"
 #include "gyrochain/requirements.hpp"
 #include "gyrochain/self_test.hpp"
 #include "gyrochain/tolerance.hpp"
@@ -22,6 +23,9 @@ std::string bom_html(const std::vector<BomLine>& bom);
 
 /// The ADC budget as an HTML section, naming the node the ADC samples.
 std::string adc_html(const AdcBudget& budget);
+
+/// The error budget at the ADC node (Eqs. 10.3-10.8) as a section with its table.
+std::string error_budget_html(const ErrorBudget& budget);
 
 /// The requirements table (the rows `gyrochain design` prints) with pass/fail and the yield.
 std::string requirements_html(const Requirements& req, const RequirementsCheck& check);

@@ -72,13 +72,26 @@ Row row_of(const BomLine& b, const ExportRequest& r, const std::optional<ESeries
     row.series = series_text(b, res);
   } else if (b.kind == "capacitor") {
     row.description = "capacitor";
-    row.voltage = rating;
+    row.voltage = b.voltage_text.empty() ? rating : b.voltage_text;
     row.dielectric = "not specified";
     row.series = series_text(b, cap);
+  } else if (b.kind == "op-amp" && !b.mpn.empty()) {
+    row.description = "op-amp, " + b.value_text;
+    row.value = b.mpn;
+    row.mpn = b.mpn;
+    row.manufacturer = b.manufacturer.empty() ? "not in the catalogue" : b.manufacturer;
   } else if (b.kind == "op-amp") {
     row.description = "op-amp, " + b.value_text + " or better (the model's figures, not a part)";
     row.value = "op-amp";
     row.mpn = "none chosen: any op-amp meeting the Description on the design's supply";
+  } else if (b.kind == "connection") {  // a pin to tie or drive: the row says how, nothing to buy
+    row.value = "no part";
+    row.description = "connection: " + b.role;
+    row.mpn = "none chosen: nothing to buy";
+  } else if (b.kind == "note") {
+    row.value = b.value_text;
+    row.description = b.role;
+    row.mpn = "none chosen: see Description";
   } else {
     // Sources and gain blocks are ideal elements of the model: the row says what to build.
     row.description = b.kind + ", " + b.value_text + ": an ideal element of the model, build it from real parts";

@@ -96,8 +96,12 @@ nlohmann::json info_json(const Design& d, const ChainSummary& s) {
   std::string why_not;
   const std::optional<AdcBudget> b = adc_budget_of(d, s, why_not);
   j["adc"] = b ? adc_json(*b) : nlohmann::json(nullptr);
+  std::string why_no_budget;
+  const std::optional<ErrorBudget> eb = b ? error_budget_of(d, s, why_no_budget) : std::nullopt;
+  j["error_budget"] = eb ? error_budget_json(*eb) : nlohmann::json(nullptr);  // Eqs. 10.3-10.8
   j["warnings"] = s.warnings;
   if (!why_not.empty()) j["warnings"].push_back(why_not);
+  if (!why_no_budget.empty()) j["warnings"].push_back(why_no_budget);
   return j;
 }
 

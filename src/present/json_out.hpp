@@ -18,6 +18,7 @@
 #include "gyrochain/chain_range.hpp"
 #include "gyrochain/design.hpp"
 #include "gyrochain/designer.hpp"
+#include "gyrochain/error_budget.hpp"
 #include "gyrochain/eseries.hpp"
 #include "gyrochain/rate_conversion.hpp"
 #include "gyrochain/requirements.hpp"
@@ -44,6 +45,22 @@ std::optional<AdcBudget> adc_budget_of(const Design& design, const ChainSummary&
 
 /// info's "adc" object.
 nlohmann::json adc_json(const AdcBudget& budget);
+
+/// The error budget at the ADC node (Eqs. 10.3-10.8) for a design with an ADC, its scale factor
+/// taken at the larger side of the chain's range, drifts over -40 to 85 C; nullopt without an ADC
+/// (why_not "") or when it cannot be computed (why_not "no error budget: ...").
+std::optional<ErrorBudget> error_budget_of(const Design& design, const ChainSummary& summary, std::string& why_not,
+                                           double full_scale_dps = 0.0);
+
+/// The error budget of a synthesized design, its scale factor at the larger side of the
+/// requested range (the same nullopt and why_not as error_budget_of).
+std::optional<ErrorBudget> design_error_budget(const Requirements& req, const Design& design, std::string& why_not);
+
+/// info's and design's "error_budget" object.
+nlohmann::json error_budget_json(const ErrorBudget& budget);
+
+/// The budget as text lines (info, design), each line starting with `indent`.
+std::string error_budget_text(const ErrorBudget& budget, const std::string& indent = "");
 
 /// `gyrochain info --json`.
 nlohmann::json info_json(const Design& design, const ChainSummary& summary);

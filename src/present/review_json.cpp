@@ -30,9 +30,31 @@ nlohmann::json bom_json(const std::vector<BomLine>& bom) {
   nlohmann::json lines = nlohmann::json::array();
   for (const auto& b : bom)
     lines.push_back({{"ref", b.ref}, {"kind", b.kind}, {"value", b.value}, {"value_text", b.value_text},
-                     {"tolerance_percent", b.tolerance * 100.0}, {"series", b.series}, {"role", b.role}});
+                     {"tolerance_percent", b.tolerance * 100.0}, {"series", b.series}, {"role", b.role},
+                     {"mpn", b.mpn.empty() ? nlohmann::json(nullptr) : nlohmann::json(b.mpn)}});
   return lines;
 }
+
+namespace {
+
+// The op-amp of the synthesized stages (one part for all, Eq. 10.2) with the figures they take
+// (Eq. 10.1); null when the design has none.
+nlohmann::json opamp_json(const Design& d) {
+  for (const StageElement& e : d.stages)
+    if (e.kind == StageKind::opamp)
+      return {{"mpn", e.model.empty() ? nlohmann::json(nullptr) : nlohmann::json(e.model)},
+              {"open_loop_gain", e.gain}, {"gbw_hz", e.gbw_hz}};
+  return nullptr;
+}
+
+nlohmann::json budget_json(const Requirements& req, const Design& d) {
+  std::string why_not;
+  const auto b = design_error_budget(req, d, why_not);
+  if (b) return error_budget_json(*b);
+  return why_not.empty() ? nlohmann::json(nullptr) : nlohmann::json({{"error", why_not}});
+}
+
+}  // namespace
 
 nlohmann::json synthesis_json(const Requirements& req, const Synthesis& s, const std::vector<BomLine>& bom,
                               const std::string& design_file) {
@@ -43,7 +65,8 @@ nlohmann::json synthesis_json(const Requirements& req, const Synthesis& s, const
   return {{"requirements_file", req.file},
           {"design", s.design.name},
           {"output_node", s.design.output},
-          {"opamp", {{"open_loop_gain", 1e5}, {"gbw_hz", 1e6}}},
+          {"opamp", opamp_json(s.design)},
+          {"error_budget", budget_json(req, s.design)},  // Eqs. 10.3-10.8
           {"design_file", design_file.empty() ? nlohmann::json(nullptr) : nlohmann::json(design_file)},
           {"choices", choices},
           {"requirements", requirements_rows_json(s.check)},

@@ -31,12 +31,19 @@ foreach(f ${GYROCHAIN_WEB_PARTS})
   get_filename_component(n ${f} NAME)
   list(APPEND embed "SHELL:--embed-file ${f}@/designs/parts/${n}" "SHELL:--embed-file ${f}@/parts/${n}")
 endforeach()
+# The op-amp catalogue where default_opamp_dirs() finds it (GYROCHAIN_BUILD_DATA_DIR/opamps): a
+# design stage's "model" and the synthesis's choice (docs/theory.md Eqs. 10.1-10.2) read it.
+file(GLOB GYROCHAIN_WEB_OPAMPS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/designs/opamps/*.json)
+foreach(f ${GYROCHAIN_WEB_OPAMPS})
+  get_filename_component(n ${f} NAME)
+  list(APPEND embed "SHELL:--embed-file ${f}@${PROJECT_SOURCE_DIR}/designs/opamps/${n}")
+endforeach()
 target_link_options(gyrochain_web PRIVATE --bind -fexceptions ${embed}
   -sMODULARIZE=1 -sEXPORT_NAME=GyrochainModule -sSINGLE_FILE=1 -sALLOW_MEMORY_GROWTH=1
   -sENVIRONMENT=web,node -sFILESYSTEM=1)
 set_target_properties(gyrochain_web PROPERTIES OUTPUT_NAME gyrochain SUFFIX ".js"
   RUNTIME_OUTPUT_DIRECTORY "${GYROCHAIN_WEB_OUT}"
-  LINK_DEPENDS "${GYROCHAIN_WEB_DESIGNS};${GYROCHAIN_WEB_PARTS};${GYROCHAIN_WEB_REQUIREMENTS}")
+  LINK_DEPENDS "${GYROCHAIN_WEB_DESIGNS};${GYROCHAIN_WEB_PARTS};${GYROCHAIN_WEB_REQUIREMENTS};${GYROCHAIN_WEB_OPAMPS}")
 set(page_files "")
 foreach(f index.html page.js page.css)
   add_custom_command(OUTPUT "${GYROCHAIN_WEB_OUT}/${f}"

@@ -408,6 +408,15 @@ function renderSummary(j) {
     row(tb, 'noise', 'adc.noise_rms_lsb', a.noise_rms_lsb, num(a.noise_rms_lsb, 'LSB rms', 4));
     row(tb, 'effective resolution', 'adc.effective_bits', a.effective_bits, num(a.effective_bits, 'bits', 3));
   }
+  // The error budget at the ADC node (docs/theory.md Eqs. 10.3-10.8), as info --json gives it.
+  if (j.error_budget) {
+    const b = j.error_budget;
+    for (const c of b.contributors)
+      row(tb, `${c.name} (${c.effect})`, 'error_budget', c.dps, `${num(c.dps, DPS, 4)}, ${num(c.lsb, 'LSB', 3)}`);
+    row(tb, 'error budget RSS', 'error_budget.rss_dps', b.rss_dps, `${num(b.rss_dps, DPS, 4)}, ${num(b.rss_lsb, 'LSB', 3)}`);
+    row(tb, 'error budget worst case', 'error_budget.worst_dps', b.worst_dps,
+        `${num(b.worst_dps, DPS, 4)}, ${num(b.worst_lsb, 'LSB', 3)}`);
+  }
   placeWarnings(tb, j.warnings);
 }
 // A number as C's %.4g prints it (the CLI's figures in info's range lines).

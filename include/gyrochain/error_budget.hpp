@@ -1,0 +1,47 @@
+// The error budget at the ADC node: every contributor in deg/s and in LSB, their root sum of
+// squares and their worst-case sum (docs/theory.md Eqs. 10.3-10.8).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "gyrochain/chain.hpp"
+#include "gyrochain/transfer.hpp"
+
+namespace gyrochain {
+
+/// Settings of an error budget.
+struct ErrorBudgetOptions {
+  double full_scale_dps = 0.0;   ///< the rate a scale-factor error is taken at (deg/s, > 0)
+  double temp_min_c = -40.0;     ///< the temperature range the drifts are taken over (C) ...
+  double temp_max_c = 85.0;      ///< ... from 25 C (Eq. 10.6)
+};
+
+/// One contributor at the ADC node.
+struct ErrorContributor {
+  std::string name;    ///< e.g. "RNULL tolerance", "UBUF offset", "in-band noise (3 sigma)"
+  std::string group;   ///< "noise", "op-amp", "resistor", "capacitor", "source", "gyro"
+  std::string effect;  ///< "null", "scale factor" or "noise"
+  double dps = 0.0;    ///< its bound in deg/s (>= 0): a tolerance at its half-width, a drift at
+                       ///< the worse temperature extreme, noise at 3 sigma, quantization at 1/2 LSB
+  double lsb = 0.0;    ///< the same in LSB of the ADC
+  std::string note;    ///< how it was found, or why it is 0 ("not given in the part file")
+};
+
+/// The budget (Eqs. 10.3-10.8).
+struct ErrorBudget {
+  std::string output_node;
+  double lsb_dps = 0.0;          ///< the ADC's LSB in deg/s at the node
+  double full_scale_dps = 0.0;   ///< options.full_scale_dps
+  double temp_min_c = 0.0, temp_max_c = 0.0;
+  std::vector<ErrorContributor> contributors;
+  double rss_dps = 0.0, rss_lsb = 0.0;      ///< sqrt(sum of squares), Eq. 10.8
+  double worst_dps = 0.0, worst_lsb = 0.0;  ///< sum, Eq. 10.8
+};
+
+/// The error budget of a chain with an ADC at its output node, `summary` its summarize().
+/// @throws InputError naming "simulation.adc" when the design has no ADC, "full_scale_dps" when
+///         it is not > 0, "temperature" when temp_min_c > temp_max_c; NumericalError from the solver.
+ErrorBudget error_budget(const Chain& chain, const ChainSummary& summary, const ErrorBudgetOptions& options);
+
+}  // namespace gyrochain

@@ -1,0 +1,65 @@
+// The error budget at the ADC node as info's and design's JSON object and text table
+// (docs/theory.md Eqs. 10.3-10.8).
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/core.h>
+
+#include "json_out.hpp"
+
+#include "gyrochain/chain.hpp"
+#include "gyrochain/error.hpp"
+
+namespace gyrochain::present {
+
+std::optional<ErrorBudget> error_budget_of(const Design& d, const ChainSummary& s, std::string& why_not,
+                                           double full_scale_dps) {
+  why_not.clear();
+  if (!d.simulation.adc) return std::nullopt;
+  ErrorBudgetOptions o;
+  o.full_scale_dps = full_scale_dps > 0.0 ? full_scale_dps : std::max(std::fabs(s.range_min_dps), std::fabs(s.range_max_dps));
+  try {
+    return error_budget(make_chain(d), s, o);
+  } catch (const Error& e) {
+    why_not = std::string("no error budget: ") + e.what();
+    return std::nullopt;
+  }
+}
+
+std::optional<ErrorBudget> design_error_budget(const Requirements& req, const Design& d, std::string& why_not) {
+  try {
+    return error_budget_of(d, summarize(make_chain(d)), why_not,
+                           std::max(std::fabs(req.range_min_dps), std::fabs(req.range_max_dps)));
+  } catch (const Error& e) {
+    why_not = std::string("no error budget: ") + e.what();
+    return std::nullopt;
+  }
+}
+
+nlohmann::json error_budget_json(const ErrorBudget& b) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const ErrorContributor& c : b.contributors)
+    rows.push_back({{"name", c.name}, {"group", c.group}, {"effect", c.effect}, {"dps", c.dps}, {"lsb", c.lsb},
+                    {"note", c.note}});
+  return {{"output_node", b.output_node},       {"lsb_dps", b.lsb_dps},
+          {"full_scale_dps", b.full_scale_dps}, {"temp_min_c", b.temp_min_c},
+          {"temp_max_c", b.temp_max_c},         {"contributors", rows},
+          {"rss_dps", b.rss_dps},               {"rss_lsb", b.rss_lsb},
+          {"worst_dps", b.worst_dps},           {"worst_lsb", b.worst_lsb}};
+}
+
+std::string error_budget_text(const ErrorBudget& b, const std::string& indent) {
+  std::size_t w = 11;
+  for (const ErrorContributor& c : b.contributors) w = std::max(w, c.name.size() + c.effect.size() + 3);
+  std::string out = fmt::format("{}error budget at node {} (scale factor at {:g} deg/s, drifts over {:g} to {:g} C; "
+                                "Eqs. 10.3-10.8):\n",
+                                indent, b.output_node, b.full_scale_dps, b.temp_min_c, b.temp_max_c);
+  for (const ErrorContributor& c : b.contributors)
+    out += fmt::format("{}  {:<{}} {:>10.4g} deg/s {:>9.3g} LSB  {}\n", indent, c.name + " (" + c.effect + ")", w,
+                       c.dps, c.lsb, c.note);
+  out += fmt::format("{}  {:<{}} {:>10.4g} deg/s {:>9.3g} LSB\n", indent, "RSS", w, b.rss_dps, b.rss_lsb);
+  out += fmt::format("{}  {:<{}} {:>10.4g} deg/s {:>9.3g} LSB\n", indent, "worst case", w, b.worst_dps, b.worst_lsb);
+  return out;
+}
+
+}  // namespace gyrochain::present

@@ -1,0 +1,235 @@
+// Tests of a catalogue op-amp on a stage (Eq. 10.1), the synthesis's choice (Eq. 10.2), and a
+// design's stage naming a catalogue "model" (src/opamp_choice.cpp, src/design.cpp).
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+#include <fmt/core.h>
+
+#include "gyrochain/bom.hpp"
+#include "gyrochain/chain.hpp"
+#include "gyrochain/design.hpp"
+#include "gyrochain/error.hpp"
+#include "gyrochain/opamp.hpp"
+#include "gyrochain/opamp_choice.hpp"
+#include "gyrochain/requirements.hpp"
+#include "gyrochain/synthesis.hpp"
+#include "gyrochain/transfer.hpp"
+#include "test_util.hpp"
+
+using namespace gyrochain;
+using gyrochain::test::source_path;
+
+namespace {
+
+const std::vector<std::string> shipped{source_path("designs/opamps")};
+
+OpAmpNeeds adxrs_buffer_needs() {
+  OpAmpNeeds n;
+  n.supply_v = 5.0;
+  n.out_min_v = n.in_min_v = 0.25;  // RATEOUT's swing of an ADXRS150 on 5 V
+  n.out_max_v = n.in_max_v = 4.75;
+  n.min_gbw_hz = 200e3;
+  return n;
+}
+
+OpAmpFigure fig(double typ) {
+  OpAmpFigure f;
+  f.typ = typ;
+  f.condition = "test";
+  f.page = "test";
+  return f;
+}
+
+// A synthetic rail-to-rail part with every figure, its offset given.
+OpAmp synthetic(const std::string& mpn, double offset_v) {
+  OpAmp a;
+  a.mpn = mpn;
+  a.manufacturer = "test";
+  a.gbw_hz = fig(10e6);
+  a.a0_db = fig(120);
+  a.swing_high_v = fig(0.01);
+  a.swing_low_v = fig(0.01);
+  a.cm_low_v = fig(-0.1);
+  a.cm_high_v = fig(0.1);
+  a.offset_v = fig(offset_v);
+  OpAmpFigure s;
+  s.min = 1.8;
+  s.max = 5.5;
+  a.supply_v = s;
+  return a;
+}
+
+std::string design_text(const std::string& opamp_fields) {
+  return R"({"name": "t", "part": "adxrs150",
+    "external": {"cmid": {"value": "100n"}, "cout": {"value": "22n"}},
+    "stages": [
+      {"type": "resistor", "name": "RAA", "nodes": ["rateout", "aa"], "value": "10k"},
+      {"type": "capacitor", "name": "CAA", "nodes": ["aa", "gnd"], "value": "47n"},
+      {"type": "opamp", "name": "UBUF", "in_p": "aa", "in_n": "buf", "out": "buf", )" +
+         opamp_fields + R"(}],
+    "output": "buf",
+    "simulation": {"adc": {"bits": 12, "min_v": 0, "max_v": 5, "sample_rate_hz": 1000}}})";
+}
+
+}  // namespace
+
+TEST_CASE("a catalogue part's stage figures at the supply: limits where printed, else typical (Eq. 10.1)",
+          "[opamp_choice]") {
+  const OpAmp a = find_opamp("OPA381", shipped);
+  const OpAmpStageFigures f = opamp_stage_figures(a, 5.0);
+  // OPA381 SBOS313B p.3: A0 135 dB typ, GBW 18 MHz, swing 0.05 V (max) from V-, 0.6 V (max) from
+  // V+, common mode V- to (V+) - 1.8 V, offset 25 uV max, drift 0.1 uV/K max.
+  CHECK(*f.gain == Approx(std::pow(10.0, 135.0 / 20.0)));
+  CHECK(*f.gbw_hz == Approx(18e6));
+  CHECK(*f.swing_min_v == Approx(0.05));
+  CHECK(*f.swing_max_v == Approx(4.4));
+  CHECK(*f.cm_min_v == Approx(0.0));
+  CHECK(*f.cm_max_v == Approx(3.2));
+  CHECK(*f.offset_v == Approx(25e-6));
+  CHECK(*f.offset_drift_v_per_k == Approx(1e-7));
+  // At 3.3 V the rail-relative figures move with the supply.
+  CHECK(*opamp_stage_figures(a, 3.3).swing_max_v == Approx(2.7));
+}
+
+TEST_CASE("a catalogue part outside its supply range is refused naming model", "[opamp_choice]") {
+  const OpAmp a = find_opamp("OPA381", shipped);
+  CHECK_THROWS_WITH(opamp_stage_figures(a, 12.0), Catch::Contains("model: OPA381 runs from 2.7 to 5.5 V"));
+  CHECK_NOTHROW(opamp_stage_figures(a, 5.5));
+}
+
+TEST_CASE("the choice takes a part that covers RATEOUT's swing at its input and output (Eq. 10.2)",
+          "[opamp_choice]") {
+  const OpAmpChoice c = choose_opamp(opamp_catalogue(shipped), adxrs_buffer_needs());
+  CHECK(c.part.mpn == "OPA320");
+  CHECK_THAT(c.reason, Catch::Contains("swings 10 mV-4.99 V (needs 250 mV-4.75 V)"));
+  bool opa381_rejected = false;
+  for (const auto& r : c.rejected)
+    if (r.rfind("OPA381: ", 0) == 0) opa381_rejected = r.find("does not cover") != std::string::npos;
+  CHECK(opa381_rejected);  // 0.6 V of headroom at V+: it cannot follow RATEOUT to 4.75 V
+}
+
+TEST_CASE("the choice refuses with every part's reason when none qualifies", "[opamp_choice]") {
+  OpAmpNeeds n = adxrs_buffer_needs();
+  n.min_gbw_hz = 1e9;
+  CHECK_THROWS_WITH(choose_opamp(opamp_catalogue(shipped), n),
+                    Catch::Contains("opamp: no catalogue op-amp") && Catch::Contains("OPA320: GBW 20 MHz < 1 GHz"));
+}
+
+TEST_CASE("the choice ranks the qualifying parts by the lowest offset, then the MPN", "[opamp_choice]") {
+  const std::vector<OpAmp> cat{synthetic("AAA1", 100e-6), synthetic("BBB2", 10e-6), synthetic("CCC3", 10e-6)};
+  const OpAmpChoice c = choose_opamp(cat, adxrs_buffer_needs());
+  CHECK(c.part.mpn == "BBB2");
+  CHECK_THAT(c.reason, Catch::Contains("3 of 3 catalogue parts qualify"));
+  // An unconfirmed swing fails the criterion: a part is never assumed to swing rail to rail.
+  std::vector<OpAmp> one{synthetic("DDD4", 1e-6)};
+  one[0].swing_high_v.reset();
+  CHECK_THROWS_WITH(choose_opamp(one, adxrs_buffer_needs()), Catch::Contains("DDD4: output swing unconfirmed"));
+}
+
+TEST_CASE("a stage naming a catalogue model gives the same chain as its figures written out", "[opamp_choice]") {
+  const Design by_model = parse_design(design_text(R"("model": "OPA320")"), source_path("designs/inline.json"));
+  const OpAmpStageFigures f = opamp_stage_figures(find_opamp("OPA320", shipped), 5.0);
+  const std::string by_hand_fields =
+      fmt::format(R"("gain": {:.17g}, "gbw_hz": {:.17g}, "swing_min_v": {:.17g}, "swing_max_v": {:.17g},
+                     "cm_min_v": {:.17g}, "cm_max_v": {:.17g}, "offset_v": {:.17g}, "offset_drift_v_per_k": {:.17g})",
+                  *f.gain, *f.gbw_hz, *f.swing_min_v, *f.swing_max_v, *f.cm_min_v, *f.cm_max_v, *f.offset_v,
+                  *f.offset_drift_v_per_k);
+  const Design by_hand = parse_design(design_text(by_hand_fields), source_path("designs/inline.json"));
+  const StageElement& a = by_model.stages.back();
+  const StageElement& b = by_hand.stages.back();
+  CHECK(a.model == "OPA320");
+  CHECK(b.model.empty());
+  CHECK(a.gain == b.gain);
+  CHECK(a.gbw_hz == b.gbw_hz);
+  CHECK(*a.swing_max_v == *b.swing_max_v);
+  CHECK(*a.cm_max_v == *b.cm_max_v);
+  CHECK(*a.offset_v == *b.offset_v);
+  CHECK(make_chain(by_model).dc_output_at_unit_rate()[0] == make_chain(by_hand).dc_output_at_unit_rate()[0]);
+  // The written design keeps the model and its figures: it reads back the same.
+  const Design again = parse_design(design_json(by_model), source_path("designs/inline.json"));
+  CHECK(again.stages.back().model == "OPA320");
+  CHECK(again.stages.back().gain == a.gain);
+}
+
+TEST_CASE("an explicit figure on a model's stage overrides the catalogue", "[opamp_choice]") {
+  const Design d = parse_design(design_text(R"("model": "OPA320", "gbw_hz": "1Meg")"), source_path("designs/inline.json"));
+  CHECK(d.stages.back().gbw_hz == 1e6);
+  CHECK(d.stages.back().gain == Approx(std::pow(10.0, 132.0 / 20.0)));
+}
+
+TEST_CASE("a model whose needed figure is unconfirmed is refused naming the stage's model and the key to give",
+          "[opamp_choice]") {
+  CHECK_THROWS_WITH(parse_design(design_text(R"("model": "MCP6002")"), source_path("designs/inline.json")),
+                    Catch::Contains("/stages/2/model: MCP6002's a0_db is unconfirmed") &&
+                        Catch::Contains("give \"gain\" on the stage"));
+  CHECK_THROWS_WITH(parse_design(design_text(R"("model": "NOSUCH1")"), source_path("designs/inline.json")),
+                    Catch::Contains("/stages/2/model: no op-amp \"NOSUCH1\" in the catalogue"));
+}
+
+TEST_CASE("the input common-mode range limits the chain's range at in+ (Eq. 10.1)", "[opamp_choice]") {
+  // The OPA381 accepts up to (V+) - 1.8 V = 3.2 V at 5 V: RATEOUT above that is out of its range.
+  const Design d = parse_design(design_text(R"("model": "OPA381")"), source_path("designs/inline.json"));
+  const ChainSummary s = summarize(make_chain(d));
+  CHECK(s.range.limit_max.key == "stages.UBUF.cm_max_v");
+  CHECK(s.range_max_dps == Approx((3.2 - 2.5) / 0.0125).epsilon(1e-3));
+}
+
+TEST_CASE("the BOM names a catalogue op-amp's part number", "[opamp_choice]") {
+  const Design d = parse_design(design_text(R"("model": "OPA320")"), source_path("designs/inline.json"));
+  bool named = false;
+  for (const BomLine& b : bill_of_materials(d))
+    if (b.ref == "UBUF") named = b.mpn == "OPA320" && b.manufacturer == "Texas Instruments" &&
+                                 b.value_text == "OPA320 (A0 132 dB, GBW 20 MHz)";
+  CHECK(named);
+}
+
+TEST_CASE("info --json of a design using a catalogue op-amp equals the same design with its figures by hand",
+          "[opamp_choice]") {
+  const OpAmpStageFigures f = opamp_stage_figures(find_opamp("OPA320", shipped), 5.0);
+  const std::string by_hand_fields =
+      fmt::format(R"("gain": {:.17g}, "gbw_hz": {:.17g}, "swing_min_v": {:.17g}, "swing_max_v": {:.17g},
+                     "cm_min_v": {:.17g}, "cm_max_v": {:.17g}, "offset_v": {:.17g}, "offset_drift_v_per_k": {:.17g})",
+                  *f.gain, *f.gbw_hz, *f.swing_min_v, *f.swing_max_v, *f.cm_min_v, *f.cm_max_v, *f.offset_v,
+                  *f.offset_drift_v_per_k);
+  // Both files in one folder under the same name, one after the other: "design" and "file" agree.
+  const gyrochain::test::TempDir dir;
+  std::filesystem::create_directories(dir.path / "parts");
+  std::filesystem::copy_file(source_path("designs/parts/adxrs150.json"), dir.file("parts/adxrs150.json"));
+  auto info = [&](const std::string& fields) {
+    std::ofstream(dir.file("d.json")) << design_text(fields);
+    std::string out;
+    REQUIRE(gyrochain::test::run_command(std::string(GYROCHAIN_CLI) + " info --json " + dir.file("d.json"), out) == 0);
+    return out;
+  };
+  const std::string by_model = info(R"("model": "OPA320")");
+  const std::string by_hand = info(by_hand_fields);
+  CHECK(by_model.find("\"error_budget\"") != std::string::npos);
+  CHECK(by_model == by_hand);
+}
+
+TEST_CASE("design: the op-amp is a catalogue part, chosen or named by the requirements (Eq. 10.2)", "[opamp_choice]") {
+  Requirements req = load_requirements(source_path("designs/requirements/adxrs150_300dps_12bit.json"));
+  const Synthesis s = synthesize_design(req);
+  bool said = false;
+  for (const DesignChoice& c : s.choices)
+    if (c.part == "op-amp") said = c.choice == "OPA320 (Texas Instruments)" && c.reason.find("not taken: ") != std::string::npos;
+  CHECK(said);
+  for (const StageElement& e : s.design.stages)
+    if (e.kind == StageKind::opamp) CHECK(e.model == "OPA320");
+  // Named: the OPA381 cannot follow RATEOUT to 4.75 V, and the refusal says why.
+  req.opamp = find_opamp("OPA381", shipped);
+  CHECK_THROWS_WITH(synthesize_design(req), Catch::StartsWith("opamp: ") && Catch::Contains("OPA381: output"));
+  const Requirements named = parse_requirements(
+      R"({"part": "adxrs150", "range_dps": {"min": -150, "max": 150}, "bandwidth_hz": {"min": 40},
+          "adc": {"bits": 12, "max_v": 5, "sample_rate_hz": 1000}, "opamp": "opa320"})",
+      source_path("designs/requirements/inline.json"));
+  CHECK(named.opamp->mpn == "OPA320");
+  CHECK_THROWS_WITH(parse_requirements(R"({"part": "adxrs150", "range_dps": {"min": -150, "max": 150},
+      "bandwidth_hz": {"min": 40}, "adc": {"bits": 12, "max_v": 5, "sample_rate_hz": 1000}, "opamp": "LM358"})",
+                                       source_path("designs/requirements/inline.json")),
+                    Catch::Contains("/opamp: no op-amp \"LM358\" in the catalogue"));
+}
