@@ -552,6 +552,37 @@ std::size_t first_unshaped(AllanResult& r, const AllanResponse& response) {
   return run;
 }
 
+// Eq. 6.13a: the fit's standard errors take the overlapping tau points as independent, which
+// they are not, so its intervals are too narrow (N's held the true value in 54 of 100 seeded
+// white + random-walk records, not 68). A term's interval is therefore at least the one its best
+// single point gives: the fitted point where edf * share^2 is largest (share: the term's part of
+// the model there), whose chi-squared interval on sigma^2 (Eq. 6.4) moves the coefficient by
+// that deviation / share.
+void widen_to_best_point(AllanTerm& term, const Fit& f, const std::vector<const AllanPoint*>& pts, int t, double k) {
+  if (!term.value) return;
+  const auto i = static_cast<std::size_t>(t);
+  const AllanPoint* best = nullptr;
+  double best_info = 0.0, best_share = 0.0;
+  for (const AllanPoint* p : pts) {
+    double model = 0.0;
+    for (int a = 0; a < term_count; ++a) model += f.coef[static_cast<std::size_t>(a)] * basis(a, *p);
+    if (!(model > 0.0) || !(p->edf > 0.0)) continue;
+    const double share = f.coef[i] * basis(t, *p) / model;
+    if (share > 0.0 && p->edf * share * share > best_info) {
+      best = p;
+      best_info = p->edf * share * share;
+      best_share = share;
+    }
+  }
+  if (!best) return;
+  const double p_tail = (1.0 - ci_level_one_sigma) / 2.0;
+  const double d_low = 1.0 - best->edf / chi2_quantile(1.0 - p_tail, best->edf);
+  const double d_high = best->edf / chi2_quantile(p_tail, best->edf) - 1.0;
+  const double c = f.coef[i];
+  term.low = std::min(*term.low, std::sqrt(k * c * std::max(0.0, 1.0 - d_low / best_share)));
+  term.high = std::max(*term.high, std::sqrt(k * c * (1.0 + d_high / best_share)));
+}
+
 // A term's value and interval from its coefficient c and standard error s: value(c), interval
 // value(c - s) to value(c + s) (Eq. 6.13).
 void set_term(AllanTerm& term, const Fit& f, const std::array<std::string, term_count>& reason, int t, double k) {
@@ -658,6 +689,11 @@ AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>&
   set_term(r.bias_term, f, reason, t_flicker, 1.0 / (0.664 * 0.664));  // Eq. 6.7
   set_term(r.rrw_term, f, reason, t_rrw, 3.0);              // Eq. 6.8
   set_term(r.rate_ramp, f, reason, t_ramp, 2.0);            // sigma^2 = R^2 tau^2 / 2
+  widen_to_best_point(r.quantization, f, pts, t_quant, 1.0 / 3.0);
+  widen_to_best_point(r.arw_term, f, pts, t_white, 1.0);
+  widen_to_best_point(r.bias_term, f, pts, t_flicker, 1.0 / (0.664 * 0.664));
+  widen_to_best_point(r.rrw_term, f, pts, t_rrw, 3.0);
+  widen_to_best_point(r.rate_ramp, f, pts, t_ramp, 2.0);
   r.arw = r.arw_term.value;
   if (r.arw) r.noise_density = density_from_angle_random_walk(*r.arw);  // Eq. 6.9
   r.rrw = r.rrw_term.value;

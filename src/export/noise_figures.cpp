@@ -41,7 +41,7 @@ void read_gauss_markov(const JsonReader& axis, NoiseFigures& f, double k) {
   const JsonReader b = axis.object("bias_correlation");
   const std::optional<double> tc = maybe(b, "correlation_time_s"), sigma = maybe(b, "sigma_dps");
   if (!tc || !sigma) {
-    f.why_no_tc = "the Allan analysis did not identify it: " + b.string_or("reason", "no reason given");
+    f.why_no_tc = "the Allan analysis did not identify: " + b.string_or("reason", "no reason given");
     return;
   }
   if (!(*tc > 0.0)) b.fail("correlation_time_s", "must be > 0 s");
@@ -70,9 +70,9 @@ NoiseFigures from_allan(const ExportRequest& q) {
     terms.fail("arw_dps_per_rt_s", "the Allan analysis identified no angle random walk N, which every noise format needs");
   f.arw_rad = *n * k;
   f.rrw_rad = scaled(maybe(terms, "rrw_dps_per_rt_s"), k);
-  if (!f.rrw_rad) f.why_no_rrw = "the Allan analysis did not identify it";
+  if (!f.rrw_rad) f.why_no_rrw = "the Allan analysis did not identify";
   f.bias_rad = scaled(maybe(terms, "bias_instability_dps"), k);
-  if (!f.bias_rad) f.why_no_bias = "the Allan analysis did not identify it";
+  if (!f.bias_rad) f.why_no_bias = "the Allan analysis did not identify";
   const double fs = first.number("fs_hz", Unit::hertz, Range::positive());
   f.rate_hz = fs;
   f.rate_source = "the record's sample rate";
