@@ -180,6 +180,7 @@ std::string upper(std::string s);
 void read_topology(const JsonReader& r, Part& p) {
   p.pins = {{"RATEOUT", "rateout"}, {"SUMJ", "sumj"}};
   if (p.cmid_pin) p.pins.push_back({"CMID", "mid"});
+  if (r.has("pins")) p.pin_table = detail::read_pin_table(r.object("pins"), p.cmid_pin);
   if (!r.has("elements")) return;
   const json& arr = r.array("elements");
   std::set<std::string> names = {"RSEN1", "RSEN2", "CMID", "ROUT", "COUT", "REXT",
@@ -206,7 +207,7 @@ Part read_part(const JsonReader& r) {
                 "sensitivity_tempco_percent_per_k", "null_tempco2_v_per_k2",
                 "sensitivity_tempco2_percent_per_k2", "nonlinearity_percent_fs", "cmid_pin",
                 "bandwidth_limit_hz", "ratiometric", "vratio_ref_v", "vratio_min_v", "vratio_max_v",
-                "range_typ_dps", "self_test", "temp_output", "elements"});
+                "range_typ_dps", "self_test", "temp_output", "elements", "pins"});
   Part p;
   p.model = r.string("model");
   p.source = r.string_or("source", "");

@@ -115,6 +115,15 @@ ordered_json part_json(const Part& p, const std::optional<double>& vratio_v) {
     for (const auto& e : p.elements) el.push_back(stage_json(e));
     j["elements"] = el;
   }
+  if (p.pin_table) {  // the package's pins (designs/README.md, "Pins")
+    ordered_json rows = ordered_json::array();
+    for (const PackagePin& pin : p.pin_table->pins) {
+      ordered_json row = {{"number", pin.number}, {"name", pin.name}, {"function", pin.function}};
+      if (!pin.node.empty()) row["node"] = pin.node;
+      rows.push_back(row);
+    }
+    j["pins"] = {{"package", p.pin_table->package}, {"source", p.pin_table->source}, {"table", rows}};
+  }
   return j;
 }
 

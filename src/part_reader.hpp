@@ -23,6 +23,12 @@ Part read_part_member(const JsonReader& r, const std::string& key, const std::ve
 /// @throws InputError naming the file and "/vratio_v".
 std::optional<double> read_vratio(const JsonReader& r, Part& p);
 
+/// A part file's pin table ("pins", designs/README.md "Pins"): package, source and one row per pin
+/// {number, name, function, node}; pin numbers unique; rateout, sumj, gnd (and mid on a part with
+/// CMID) each on some pin; node "mid" refused on a part without CMID.
+/// @throws InputError naming the file and the JSON pointer of the bad value.
+PinTable read_pin_table(const JsonReader& r, bool cmid_pin);
+
 /// An ADC object {bits, min_v, max_v, sample_rate_hz} (designs/README.md, "simulation").
 /// @throws InputError naming the file and the JSON pointer of the bad value.
 AdcSpec read_adc(const JsonReader& a);

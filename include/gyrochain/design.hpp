@@ -69,6 +69,22 @@ struct PartPin {
   std::string node;  ///< the node it is on: "rateout", "sumj", "mid"
 };
 
+/// One pin (or BGA ball) of the part's package, from its data sheet's pin table (designs/README.md,
+/// "Pins"): the KiCad export's symbol has one pin per row.
+struct PackagePin {
+  std::string number;    ///< "1B", "7"
+  std::string name;      ///< the sheet's mnemonic, "RATEOUT", "AVCC"
+  std::string function;  ///< the sheet's description, one line
+  std::string node;      ///< the chain node it is on ("rateout", "sumj", "mid", "gnd"), "" if none
+};
+
+/// The part's package and its pin table ("pins" in a part file).
+struct PinTable {
+  std::string package;           ///< "32-lead BGA_CAV, 7 mm x 7 mm"
+  std::string source;            ///< where the table comes from
+  std::vector<PackagePin> pins;  ///< in the sheet's order
+};
+
 /// Data of the gyro part itself (designs/parts/*.json).
 struct Part {
   std::string model;                      ///< e.g. "ADXRS150"
@@ -110,6 +126,7 @@ struct Part {
   // cmid_pin when the file lists none.
   std::vector<PartPin> pins;              ///< the pins support components attach to
   std::vector<StageElement> elements;     ///< elements the part file adds inside the part ("elements")
+  std::optional<PinTable> pin_table;      ///< the package's pins ("pins"), where the part file gives them
 };
 
 /// An ADC sampling the design's output (the "simulation"/"adc" section of a design).
