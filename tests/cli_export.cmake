@@ -47,7 +47,7 @@ gyrochain_cli_test(bad.export_allan_missing 2 "--allan no_such_allan.json: no su
   ARGS export ${d} --format bom-csv --out - --allan no_such_allan.json)
 
 # The examples in docs/examples/ are the tool's output, made again and compared byte for byte.
-foreach(pair "bom-csv:bom.csv" "c-header:h" "spice-subckt:lib" "schematic-svg:svg")
+foreach(pair "bom-csv:bom.csv" "c-header:h" "spice-subckt:lib" "schematic-svg:svg" "kicad-sch:kicad_sch")
   string(REPLACE ":" ";" parts ${pair})
   list(GET parts 0 format)
   list(GET parts 1 ext)
@@ -77,4 +77,22 @@ add_test(NAME cli.design_requirements_relative
 # The schematic SVG on every shipped design (tests/check_schematic_svg.py).
 add_test(NAME cli.export.schematic_svg
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_schematic_svg.py $<TARGET_FILE:gyrochain>
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# The KiCad schematic on every shipped design: a strict S-expression parse, the KiCad 6 file's
+# shape, and its nets worked out from the file equal to the chain's netlist (tests/check_kicad_sch.py).
+add_test(NAME cli.export.kicad_sch
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_kicad_sch.py $<TARGET_FILE:gyrochain>
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# KiCad's own reader (Debian's KiCad 6.0 under Xvfb, tests/kicad_load.sh) on two designs: the
+# ADC chain (op-amp, stages) and a part without CMID. Skipped when KiCad is not installed
+# (scripts/bootstrap --kicad).
+foreach(design adxrs150_adc adxrs620)
+  add_test(NAME cli.export.kicad_load.${design}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kicad_load.sh $<TARGET_FILE:gyrochain> designs/${design}.json
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.export.kicad_load.${design} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 200 RUN_SERIAL TRUE)
+endforeach()
+# The screenshots of the report, the page and the KiCad export (scripts/screenshots).
+add_test(NAME docs.screenshots COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_screenshots.py
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -17,6 +17,8 @@ ExportFormat c_header_format();
 ExportFormat spice_subckt_format();
 /// schematic-svg (src/export/schematic_svg.cpp).
 ExportFormat schematic_svg_format();
+/// kicad-sch (src/export/kicad_sch.cpp).
+ExportFormat kicad_sch_format();
 /// The subcircuit's name, "gyrochain_" and the design's name in lower case.
 std::string spice_subckt_name(const Design& design);
 /// Its ports in order: rate, the output node, rateout (when not the output), the ground.

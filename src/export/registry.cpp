@@ -14,6 +14,7 @@ const std::vector<ExportFormat>& export_formats() {
       detail::c_header_format(),
       detail::spice_subckt_format(),
       detail::schematic_svg_format(),
+      detail::kicad_sch_format(),
   };
   return formats;
 }

@@ -1,0 +1,326 @@
+// The `kicad-sch` export: the design's schematic as a KiCad 6 schematic (the S-expression format
+// KiCad 6.0 writes, version 20211123), drawn from the same ladder layout as the SVG (schematic.hpp):
+// nets are rows of wire, components are columns whose pins reach their rows by vertical wires.
+// Self-contained: every symbol is in its lib_symbols, the gyro's with the part file's pin table.
+// Every connection is at a wire's end (rows are split at each attachment), so the nets do not
+// depend on how a reader treats a wire that ends on another's middle (docs/file-formats.md).
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "formats.hpp"
+#include "gyrochain/bom.hpp"
+#include "gyrochain/schematic.hpp"
+
+namespace gyrochain::detail {
+
+namespace {
+
+constexpr double grid = 2.54;            // mm; every connection point is on the 1.27 mm grid
+constexpr double row_pitch = 4 * grid;   // between nets
+constexpr double column_pitch = 8 * grid;  // between components
+constexpr double x0 = 40 * grid, y0 = 12 * grid;  // the first row and the rows' left end (the gyro's pins)
+
+std::string q(const std::string& s) {  // a quoted S-expression string
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (c == '\n') {
+      o += "\\n";
+      continue;
+    }
+    o += c;
+  }
+  return o + "\"";
+}
+
+std::string mm(double v) {  // KiCad writes up to 4 decimals; -0 as 0
+  const double r = std::round(v * 1e4) / 1e4;
+  return format_shortest(r == 0.0 ? 0.0 : r);
+}
+
+// Deterministic UUIDs: the same design gives the same file (docs/examples is checked byte for byte).
+class Uuids {
+ public:
+  explicit Uuids(const std::string& seed) {
+    for (char c : seed) h_ = (h_ ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  }
+  std::string next() {
+    auto mix = [](std::uint64_t x) {
+      x ^= x >> 33;
+      x *= 0xff51afd7ed558ccdull;
+      x ^= x >> 33;
+      x *= 0xc4ceb9fe1a85ec53ull;
+      return x ^ (x >> 33);
+    };
+    const std::uint64_t a = mix(h_ + 2 * n_), b = mix(h_ + 2 * n_ + 1);
+    ++n_;
+    return fmt::format("{:08x}-{:04x}-4{:03x}-{:04x}-{:012x}", a >> 32, (a >> 16) & 0xffff, a & 0xfff,
+                       0x8000 | ((b >> 48) & 0x3fff), b & 0xffffffffffffull);
+  }
+
+ private:
+  std::uint64_t h_ = 14695981039346656037ull, n_ = 0;
+};
+
+std::string font(bool hide = false, const char* justify = nullptr) {
+  std::string s = "(effects (font (size 1.27 1.27))";
+  if (justify) s += fmt::format(" (justify {})", justify);
+  return s + (hide ? " hide)" : ")");
+}
+
+std::string lib_property(const char* name, const std::string& value, int id, double x, double y, bool hide,
+                         int angle = 0) {
+  return fmt::format("      (property {} {} (id {}) (at {} {} {})\n        {}\n      )\n", q(name), q(value), id, mm(x),
+                     mm(y), angle, font(hide));
+}
+
+std::string pin(const char* type, double x, double y, int angle, double length, const std::string& name,
+                const std::string& number, bool hide_name = false) {
+  return fmt::format("        (pin {} line (at {} {} {}) (length {}){}\n          (name {} {})\n          (number {} {})\n        )\n",
+                     type, mm(x), mm(y), angle, mm(length), hide_name ? " hide" : "", q(name), font(), q(number), font());
+}
+
+std::string stroke() { return "(stroke (width 0) (type default) (color 0 0 0 0))"; }
+
+// One library symbol: its fields, its graphics (unit 0) and its pins (unit 1).
+std::string lib_symbol(const std::string& id, const std::string& ref_prefix, const std::string& graphics,
+                       const std::string& pins, bool pin_numbers = false) {
+  const std::string name = id.substr(id.find(':') + 1);
+  return fmt::format("    (symbol {}{} (in_bom yes) (on_board yes)\n", q(id), pin_numbers ? "" : " (pin_numbers hide)") +
+         lib_property("Reference", ref_prefix, 0, 2.54, 0, false) + lib_property("Value", name, 1, 2.54, -2.54, false) +
+         lib_property("Footprint", "", 2, 0, 0, true) + lib_property("Datasheet", "", 3, 0, 0, true) +
+         fmt::format("      (symbol {}\n{}      )\n      (symbol {}\n{}      )\n    )\n", q(name + "_0_1"), graphics,
+                     q(name + "_1_1"), pins);
+}
+
+std::string rect(double x0_, double y0_, double x1, double y1, const char* fill = "none") {
+  return fmt::format("        (rectangle (start {} {}) (end {} {})\n          {}\n          (fill (type {}))\n        )\n",
+                     mm(x0_), mm(y0_), mm(x1), mm(y1), stroke(), fill);
+}
+
+std::string polyline(const std::vector<std::pair<double, double>>& pts, const char* fill = "none") {
+  std::string s = "        (polyline\n          (pts";
+  for (const auto& [x, y] : pts) s += fmt::format(" (xy {} {})", mm(x), mm(y));
+  return s + fmt::format(")\n          {}\n          (fill (type {}))\n        )\n", stroke(), fill);
+}
+
+std::string circle(double x, double y, double r) {
+  return fmt::format("        (circle (center {} {}) (radius {})\n          {}\n          (fill (type background))\n        )\n",
+                     mm(x), mm(y), mm(r), stroke());
+}
+
+// A two-pin part drawn vertically: pin 1 on top at (0, 3.81), pin 2 below at (0, -3.81).
+std::string two_pin_symbol(const std::string& id, const std::string& prefix, const std::string& kind) {
+  std::string g;
+  double len = 1.27;
+  if (kind == "resistor") {
+    g = rect(-1.016, -2.54, 1.016, 2.54);
+  } else if (kind == "capacitor") {
+    g = polyline({{-2.032, -0.762}, {2.032, -0.762}}) + polyline({{-2.032, 0.762}, {2.032, 0.762}});
+    len = 3.048;
+  } else {  // a source: a circle, + at pin 1
+    g = circle(0, 0, 2.54) + polyline({{0, 0.508}, {0, 1.524}}) + polyline({{-0.508, 1.016}, {0.508, 1.016}});
+  }
+  const char* type = "passive";
+  return lib_symbol(id, prefix, g, pin(type, 0, 3.81, 270, len, "~", "1") + pin(type, 0, -3.81, 90, len, "~", "2"));
+}
+
+// A multi-pin block (op-amp, controlled source): its pins along the bottom, 2 grid apart, pointing
+// up into the body; the pins' ends are where their wires start.
+double block_pin_x(std::size_t i, std::size_t n) {
+  return (static_cast<double>(i) - static_cast<double>(n - 1) / 2.0) * 2 * grid;
+}
+
+std::string block_symbol(const std::string& id, const std::string& prefix, const std::vector<std::string>& names,
+                         bool triangle) {
+  const std::size_t n = names.size();
+  const double half = block_pin_x(n - 1, n) + grid;
+  std::string g = triangle ? polyline({{-half, 0}, {half, 0}, {0, 3 * grid}, {-half, 0}}, "background")
+                           : rect(-half, 0, half, 3 * grid, "background");
+  std::string pins;
+  for (std::size_t i = 0; i < n; ++i)
+    pins += pin("passive", block_pin_x(i, n), -2 * grid, 90, 2 * grid, names[i], std::to_string(i + 1));
+  return lib_symbol(id, prefix, g, pins, true);
+}
+
+}  // namespace
+
+std::string kicad_schematic(const ExportRequest& r) {
+  const Design& d = r.design;
+  const SchematicLayout l = schematic_layout(d);
+  Uuids uuid(d.name + "/" + d.part.model);
+  std::map<std::string, double> row;  // net -> y (mm)
+  for (std::size_t i = 0; i < l.nets.size(); ++i) row[l.nets[i].node] = y0 + row_pitch * static_cast<double>(i);
+  std::map<std::string, std::set<double>> attach;  // net -> the x of every wire end on its row
+  std::string wires, symbols, instances, libs, gyro_note;
+  auto wire = [&](double xa, double ya, double xb, double yb) {
+    if (xa == xb && ya == yb) return;
+    wires += fmt::format("  (wire (pts (xy {} {}) (xy {} {}))\n    {}\n    (uuid {})\n  )\n", mm(xa), mm(ya), mm(xb),
+                         mm(yb), stroke(), uuid.next());
+  };
+  auto property = [&](const char* name, const std::string& value, int id, double x, double y, bool hide) {
+    return fmt::format("    (property {} {} (id {}) (at {} {} 0)\n      {}\n    )\n", q(name), q(value), id, mm(x), mm(y),
+                       font(hide, "left"));
+  };
+  auto place = [&](const std::string& lib_id, const SchematicPart& p, const std::string& value, double x, double y,
+                   int angle, const std::vector<std::string>& numbers,
+                   const std::vector<std::pair<std::string, std::string>>& spice) {
+    const std::string id = uuid.next();
+    symbols += fmt::format("  (symbol (lib_id {}) (at {} {} {}) (unit 1)\n    (in_bom yes) (on_board yes)\n    (uuid {})\n",
+                           q(lib_id), mm(x), mm(y), angle, id);
+    symbols += property("Reference", p.ref, 0, x + 3.81, y - 1.27, false);
+    symbols += property("Value", value, 1, x + 3.81, y + 1.27, false);
+    symbols += property("Footprint", "", 2, x, y, true);
+    symbols += property("Datasheet", "", 3, x, y, true);
+    int n = 4;
+    for (const auto& [k, v] : spice) symbols += property(k.c_str(), v, n++, x, y, true);
+    for (const std::string& num : numbers) symbols += fmt::format("    (pin {} (uuid {}))\n", q(num), uuid.next());
+    symbols += "  )\n";
+    instances += fmt::format("    (path \"/{}\"\n      (reference {}) (unit 1) (value {}) (footprint \"\")\n    )\n", id,
+                             q(p.ref), q(value));
+  };
+  std::map<std::string, double> values;  // designator -> SI value, for the Spice_Model fields
+  for (const BomLine& b : bill_of_materials(d)) values[b.ref] = b.value;
+
+  // The gyro: its pins from the part's pin table, those on a chain node on the right at their
+  // net's row (several balls of one net stacked on one point), the rest on the left.
+  {
+    std::vector<PackagePin> table;
+    if (d.part.pin_table) {
+      table = d.part.pin_table->pins;
+    } else {  // a part file without "pins": the layout's pins, numbered by name
+      for (std::size_t i = 0; i < l.gyro.pins.size(); ++i)
+        table.push_back({l.gyro.pins[i], l.gyro.pins[i], "", l.gyro.nodes[i]});
+    }
+    const double body_right = -2 * grid;  // lib coordinates: the pins' ends at x = 0
+    double left_y = 0.0, bottom = -row_pitch * static_cast<double>(l.nets.size() - 1);
+    std::string pins;
+    std::vector<std::string> numbers;
+    for (const PackagePin& p : table) {
+      numbers.push_back(p.number);
+      if (!p.node.empty() && row.count(p.node)) {
+        pins += pin(p.node == "gnd" ? "power_in" : "passive", 0, y0 - row[p.node], 180, 2 * grid, p.name, p.number);
+        attach[p.node].insert(x0);
+      } else {
+        pins += pin("passive", body_right - 26 * grid, left_y, 0, 2 * grid, p.name, p.number);
+        left_y -= grid;
+      }
+    }
+    bottom = std::min(bottom, left_y) - grid;
+    const std::string id = "gyrochain:" + d.part.model;
+    libs += lib_symbol(id, "U", rect(body_right - 24 * grid, 2 * grid, body_right, bottom, "background"), pins, true);
+    SchematicPart u = l.gyro;
+    place(id, u, d.part.model, x0, y0, 0, numbers, {{"Spice_Netlist_Enabled", "N"}});
+    // Where the pin table comes from, wrapped under the symbol.
+    std::string note = d.part.pin_table ? "U1 pins: " + d.part.pin_table->source
+                                        : "U1 pins: the part file has no pin table (designs/README.md, \"Pins\")";
+    std::string wrapped, line;
+    for (std::size_t a = 0; a < note.size();) {
+      std::size_t b = note.find(' ', a);
+      if (b == std::string::npos) b = note.size();
+      const std::string word = note.substr(a, b - a);
+      if (!line.empty() && line.size() + 1 + word.size() > 70) {
+        wrapped += line + "\n";
+        line.clear();
+      }
+      line += (line.empty() ? "" : " ") + word;
+      a = b + 1;
+    }
+    wrapped += line;
+    gyro_note = fmt::format("  (text {} (at {} {} 0)\n    {}\n    (uuid {})\n  )\n", q(wrapped), mm(x0 - 28 * grid),
+                            mm(y0 - bottom + 3 * grid), font(false, "left top"), uuid.next());
+  }
+
+  // The components, one column each.
+  std::set<std::string> drawn;
+  for (std::size_t i = 0; i < l.parts.size(); ++i) {
+    const SchematicPart& p = l.parts[i];
+    const double x = x0 + column_pitch * static_cast<double>(i + 1);
+    if (p.nodes.size() == 2) {
+      const std::string kind = p.kind == "resistor" ? "R" : p.kind == "capacitor" ? "C" : p.kind == "voltage source" ? "V" : "I";
+      const std::string lib_id = "gyrochain:" + kind;
+      if (drawn.insert(lib_id).second) libs += two_pin_symbol(lib_id, kind, p.kind);
+      const double ya = row.at(p.nodes[0]), yb = row.at(p.nodes[1]);
+      const double ym = ya == yb ? ya + row_pitch / 2 : (ya + yb) / 2;
+      const bool flip = ya > yb;  // pin 1 is drawn on top; turn the part when its first node is below
+      const double y1 = flip ? ym + 3.81 : ym - 3.81, y2 = flip ? ym - 3.81 : ym + 3.81;
+      wire(x, y1, x, ya);
+      wire(x, y2, x, yb);
+      attach[p.nodes[0]].insert(x);
+      attach[p.nodes[1]].insert(x);
+      std::vector<std::pair<std::string, std::string>> spice = {{"Spice_Primitive", kind},
+                                                                {"Spice_Model", format_shortest(values[p.ref])},
+                                                                {"Spice_Netlist_Enabled", "Y"}};
+      place(lib_id, p, p.value, x, ym, flip ? 180 : 0, {"1", "2"}, spice);
+    } else {
+      const bool opamp = p.kind == "op-amp";
+      const std::string lib_id = opamp ? "gyrochain:OPAMP" : "gyrochain:VCVS";
+      if (drawn.insert(lib_id).second) libs += block_symbol(lib_id, opamp ? "U" : "E", p.pins, opamp);
+      double lo = 1e300, hi = -1e300;
+      for (const std::string& n : p.nodes) {
+        lo = std::min(lo, row.at(n));
+        hi = std::max(hi, row.at(n));
+      }
+      // The pins' ends half-way between two rows, so no row runs through them.
+      const double k = std::floor(((lo + hi) / 2 - y0) / row_pitch);
+      const double pin_y = y0 + row_pitch * k + row_pitch / 2, sy = pin_y - 2 * grid;
+      std::vector<std::string> numbers;
+      for (std::size_t j = 0; j < p.nodes.size(); ++j) {
+        const double px = x + block_pin_x(j, p.nodes.size());
+        wire(px, pin_y, px, row.at(p.nodes[j]));
+        attach[p.nodes[j]].insert(px);
+        numbers.push_back(std::to_string(j + 1));
+      }
+      place(lib_id, p, p.value.empty() ? p.kind : p.value, x, sy, 0, numbers, {{"Spice_Netlist_Enabled", "N"}});
+    }
+  }
+
+  // The rows: one wire between each pair of neighbouring attachments, the net's name at its right
+  // end, and the output's destination written after it.
+  const double right = x0 + column_pitch * static_cast<double>(l.parts.size() + 1);
+  std::string labels;
+  for (const SchematicNet& n : l.nets) {
+    std::set<double>& xs = attach[n.node];
+    const double y = row.at(n.node);
+    if (n.node == l.output_node) xs.insert(right);
+    if (xs.size() == 1) xs.insert(*xs.begin() + 2 * grid);
+    for (auto it = xs.begin(); std::next(it) != xs.end(); ++it) wire(*it, y, *std::next(it), y);
+    labels += fmt::format("  (label {} (at {} {} 0)\n    {}\n    (uuid {})\n  )\n", q(n.node), mm(*xs.rbegin()), mm(y),
+                          font(false, "left bottom"), uuid.next());
+    if (n.node == l.output_node)
+      labels += fmt::format("  (text {} (at {} {} 0)\n    {}\n    (uuid {})\n  )\n",
+                            q(l.adc ? "to the ADC input" : "OUT: the chain's output"), mm(*xs.rbegin() + 10 * grid),
+                            mm(y), font(false, "left bottom"), uuid.next());
+  }
+  // Junctions where three or more wire ends meet (the rows' inner attachments).
+  std::string junctions;
+  for (const SchematicNet& n : l.nets) {
+    const std::set<double>& xs = attach[n.node];
+    for (auto it = std::next(xs.begin()); it != xs.end() && std::next(it) != xs.end(); ++it)
+      junctions += fmt::format("  (junction (at {} {}) (diameter 0) (color 0 0 0 0))\n", mm(*it), mm(row.at(n.node)));
+  }
+  const double width = right + 20 * grid, height = y0 + row_pitch * static_cast<double>(l.nets.size()) + 40 * grid;
+  const char* paper = width <= 297 && height <= 210 ? "A4" : width <= 420 && height <= 297 ? "A3" : "A2";
+  std::string s = fmt::format("(kicad_sch (version 20211123) (generator eeschema)\n\n  (uuid {})\n\n  (paper {})\n\n", uuid.next(),
+                              q(paper));
+  s += fmt::format("  (title_block\n    (title {})\n    (date {})\n    (comment 1 {})\n    (comment 2 {})\n  )\n\n", q(d.name),
+                   q(r.date), q("gyrochain export --format kicad-sch " + r.design_file),
+                   q("U1 " + d.part.model + (d.part.pin_table ? ", " + d.part.pin_table->package : std::string(": no pin table in its part file"))));
+  s += "  (lib_symbols\n" + libs + "  )\n\n" + junctions + wires + labels + gyro_note + symbols;
+  s += "  (sheet_instances\n    (path \"/\" (page \"1\"))\n  )\n\n  (symbol_instances\n" + instances + "  )\n)\n";
+  return s;
+}
+
+ExportFormat kicad_sch_format() {
+  return {"kicad-sch",
+          "the schematic for KiCad 6 (.kicad_sch): the gyro with its data-sheet pins, every component with reference, "
+          "value and footprint field, nets by name",
+          ".kicad_sch", {}, [](const ExportRequest& r) { return kicad_schematic(r); }};
+}
+
+}  // namespace gyrochain::detail

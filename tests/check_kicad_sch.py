@@ -1,0 +1,270 @@
+#!/usr/bin/env python3
+"""The kicad-sch export (issue 27) on every shipped design, without KiCad:
+
+1. a strict S-expression parse (balanced, every string closed, one top-level list, no stray atom);
+2. the KiCad 6 file's shape: (kicad_sch (version 20211123) ...), every placed symbol's lib_id in
+   lib_symbols, each with Reference, Value and Footprint fields and one (pin ...) per library pin;
+   the gyro's symbol carries the part file's pin table (every number and name);
+3. the nets: connectivity worked out from the file alone (wires join at their ends, pins at their
+   ends, labels name what they touch), with no wire end or pin end in the middle of a wire (so any
+   reader joins them as this one does), equal to the chain's netlist (the `spice` deck's element
+   lines): each component's pins are on the nodes the netlist gives that element, and the gyro's
+   RATEOUT, SUMJ, CMID and ground pins on rateout, sumj, mid and gnd.
+
+usage: check_kicad_sch.py GYROCHAIN [FILE.kicad_sch DESIGN.json]   (run from the project directory)
+"""
+import glob
+import json
+import math
+import re
+import subprocess
+import sys
+
+
+class ParseError(Exception):
+    pass
+
+
+def parse(text):
+    """The file as nested lists of atoms (str) and quoted strings (marked by a Q wrapper)."""
+    pos, n = 0, len(text)
+    stack, top = [], []
+
+    def atom_end(i):
+        while i < n and text[i] not in ' \t\r\n()"':
+            i += 1
+        return i
+
+    cur = top
+    while pos < n:
+        c = text[pos]
+        if c in ' \t\r\n':
+            pos += 1
+        elif c == '(':
+            new = []
+            cur.append(new)
+            stack.append(cur)
+            cur = new
+            pos += 1
+        elif c == ')':
+            if not stack:
+                raise ParseError(f"offset {pos}: ')' closes nothing")
+            cur = stack.pop()
+            pos += 1
+        elif c == '"':
+            i, s = pos + 1, []
+            while True:
+                if i >= n:
+                    raise ParseError(f"offset {pos}: string never closed")
+                if text[i] == '\\':
+                    if i + 1 >= n:
+                        raise ParseError(f"offset {i}: escape at the end")
+                    s.append({'n': '\n', '"': '"', '\\': '\\'}.get(text[i + 1], text[i + 1]))
+                    i += 2
+                elif text[i] == '"':
+                    break
+                elif text[i] == '\n':
+                    raise ParseError(f"offset {pos}: newline inside a string")
+                else:
+                    s.append(text[i])
+                    i += 1
+            cur.append(Q(''.join(s)))
+            pos = i + 1
+        else:
+            e = atom_end(pos)
+            cur.append(text[pos:e])
+            pos = e
+    if stack:
+        raise ParseError("unbalanced: a '(' is never closed")
+    if len(top) != 1 or not isinstance(top[0], list):
+        raise ParseError(f"{len(top)} top-level items (one list expected)")
+    return top[0]
+
+
+class Q(str):
+    """A quoted string."""
+
+
+def heads(node, name):
+    return [x for x in node if isinstance(x, list) and x and x[0] == name]
+
+
+def one(node, name):
+    h = heads(node, name)
+    if len(h) != 1:
+        raise ParseError(f"({node[0]} ...) has {len(h)} ({name} ...)")
+    return h[0]
+
+
+def fnum(s):
+    return round(float(s) * 1e4)  # integer 1e-4 mm units, as KiCad stores positions
+
+
+def check(exe, path, design, fail):
+    text = open(path, encoding="utf-8").read()
+    try:
+        root = parse(text)
+    except ParseError as e:
+        fail.append(f"{path}: not an S-expression: {e}")
+        return
+    where = f"{path} ({design})"
+    if root[0] != "kicad_sch" or one(root, "version")[1] != "20211123":
+        fail.append(f"{where}: not a KiCad 6.0 schematic (kicad_sch, version 20211123)")
+        return
+    libs = {s[1]: s for s in one(root, "lib_symbols")[1:] if isinstance(s, list) and s[0] == "symbol"}
+
+    def lib_pins(sym):
+        out = []
+        for unit in heads(sym, "symbol"):
+            for p in heads(unit, "pin"):
+                at = one(p, "at")
+                out.append((one(p, "number")[1], one(p, "name")[1], fnum(at[1]), fnum(at[2])))
+        return out
+
+    points = {}  # (x, y) -> list of what ends there: ("pin", ref, number) | ("label", name) | ("wire", i)
+    placed = {}
+    for s in heads(root, "symbol"):
+        lib_id = one(s, "lib_id")[1]
+        if lib_id not in libs:
+            fail.append(f"{where}: symbol {lib_id} is not in lib_symbols")
+            continue
+        props = {p[1]: p[2] for p in heads(s, "property")}
+        for f in ("Reference", "Value", "Footprint"):
+            if f not in props:
+                fail.append(f"{where}: a {lib_id} has no {f} field")
+        ref = props.get("Reference", "?")
+        at = one(s, "at")
+        sx, sy, ang = fnum(at[1]), fnum(at[2]), int(at[3]) if len(at) > 3 else 0
+        lp = lib_pins(libs[lib_id])
+        listed = sorted(p[1] for p in heads(s, "pin"))
+        if listed != sorted(p[0] for p in lp):
+            fail.append(f"{where}: {ref} lists pins {listed}, its symbol has {sorted(p[0] for p in lp)}")
+        placed[ref] = (lib_id, props, lp)
+        c, si = round(math.cos(math.radians(ang))), round(math.sin(math.radians(ang)))
+        for number, name, px, py in lp:
+            # Library y points up, the sheet's down; a symbol turned by ang (counter-clockwise).
+            rx, ry = px * c - py * si, px * si + py * c
+            points.setdefault((sx + rx, sy - ry), []).append(("pin", ref, number, name))
+    wires = []
+    for i, w in enumerate(heads(root, "wire")):
+        pts = [(fnum(p[1]), fnum(p[2])) for p in heads(one(w, "pts"), "xy")]
+        if len(pts) != 2 or (pts[0][0] != pts[1][0] and pts[0][1] != pts[1][1]):
+            fail.append(f"{where}: wire {i} is not one horizontal or vertical segment: {pts}")
+            continue
+        wires.append(pts)
+        for p in pts:
+            points.setdefault(p, []).append(("wire", i))
+    for lb in heads(root, "label"):
+        at = one(lb, "at")
+        points.setdefault((fnum(at[1]), fnum(at[2])), []).append(("label", lb[1]))
+    # Nothing may end inside a wire: every joint is at wire ends.
+    for (x, y), items in points.items():
+        for a, b in wires:
+            inside = (a[0] == b[0] == x and min(a[1], b[1]) < y < max(a[1], b[1])) or \
+                     (a[1] == b[1] == y and min(a[0], b[0]) < x < max(a[0], b[0]))
+            if inside:
+                fail.append(f"{where}: {items[0]} at ({x / 1e4}, {y / 1e4}) ends inside a wire {a}-{b}")
+    # Union-find over points: a wire joins its ends; a label names its point.
+    parent = {p: p for p in points}
+
+    def find(p):
+        while parent[p] != p:
+            parent[p] = parent[parent[p]]
+            p = parent[p]
+        return p
+
+    for a, b in wires:
+        parent[find(a)] = find(b)
+    names = {}
+    for p, items in points.items():
+        for it in items:
+            if it[0] == "label":
+                names.setdefault(it[1], set()).add(find(p))
+    for n, roots in names.items():
+        roots = list(roots)
+        for r in roots[1:]:
+            parent[find(r)] = find(roots[0])
+    net_name = {}
+    for n, roots in names.items():
+        for r in roots:
+            if find(r) in net_name and net_name[find(r)] != n:
+                fail.append(f"{where}: nets {net_name[find(r)]} and {n} are joined")
+            net_name[find(r)] = n
+    pin_net = {}
+    for p, items in points.items():
+        for it in items:
+            if it[0] == "pin":
+                pin_net[(it[1], it[2])] = net_name.get(find(p))
+    # The chain's netlist: the spice deck's element lines (gnd is gnd_0v there, node 0 is vref).
+    deck = subprocess.run([exe, "spice", design], check=True, capture_output=True, text=True).stdout
+    lines = {}
+    for ln in deck.splitlines():
+        t = ln.split()
+        if t and not ln.startswith(("*", ".")):
+            lines[t[0].upper()] = [{"gnd_0v": "gnd", "0": "vref"}.get(x, x) for x in t[1:]]
+
+    def spice(letter, ref):
+        return lines.get(ref.upper() if ref[0].upper() == letter else letter + ref.upper())
+
+    expected = {}
+    for ref, (lib_id, props, lp) in placed.items():
+        kind = lib_id.split(":")[1]
+        if ref == "U1":
+            continue
+        if kind in ("R", "C"):
+            t = spice(kind, ref)
+            want = t[:2] if t else None
+        elif kind in ("V", "I"):
+            t, e = spice(kind, ref), lines.get(("E" if kind == "V" else "G") + ref.upper())
+            want = ([e[0], t[1]] if kind == "V" else t[:2]) if e else (t[:2] if t else None)
+        elif kind == "OPAMP":
+            t, o = spice("E", ref), lines.get("E" + ref.upper() + "_O")
+            want = [t[2], t[3], o[0] if o else t[0]] if t else None
+        else:
+            t = spice("E", ref)
+            want = t[:4] if t else None
+        if want is None:
+            fail.append(f"{where}: {ref} is in the schematic, not in the chain's netlist")
+            continue
+        got = [pin_net.get((ref, p[0])) for p in lp]
+        if got != want:
+            fail.append(f"{where}: {ref} pins on {got}, the netlist has {want}")
+        expected.update({n: True for n in want})
+    # The gyro: its chain pins on their nodes, the others on no net; the pin table complete.
+    gyro = placed.get("U1")
+    if not gyro:
+        fail.append(f"{where}: no gyro symbol U1")
+        return
+    part = json.load(open(design, encoding="utf-8"))["part"]
+    part = json.load(open(f"designs/parts/{part}.json", encoding="utf-8")) if isinstance(part, str) else part
+    table = part.get("pins", {}).get("table", [])
+    if sorted((p[0], p[1]) for p in gyro[2]) != sorted((p["number"], p["name"]) for p in table):
+        fail.append(f"{where}: the gyro's pins are not the part file's pin table")
+    for p in table:
+        got = pin_net.get(("U1", p["number"]))
+        if got != p.get("node"):
+            fail.append(f"{where}: gyro pin {p['number']} {p['name']} on net {got}, the part file says {p.get('node')}")
+        if p.get("node"):
+            expected[p["node"]] = True
+    if set(n for n in net_name.values()) != set(expected):
+        fail.append(f"{where}: nets {sorted(set(net_name.values()))}, the netlist's {sorted(expected)}")
+
+
+def main():
+    exe = sys.argv[1]
+    fail = []
+    if len(sys.argv) == 4:
+        check(exe, sys.argv[2], sys.argv[3], fail)
+    else:
+        import tempfile, os
+        with tempfile.TemporaryDirectory() as tmp:
+            for design in sorted(glob.glob("designs/*.json")):
+                out = os.path.join(tmp, os.path.basename(design) + ".kicad_sch")
+                subprocess.run([exe, "export", design, "--format", "kicad-sch", "--out", out], check=True)
+                check(exe, out, design, fail)
+    for f in fail:
+        print(f)
+    sys.exit(1 if fail else 0)
+
+
+main()
