@@ -528,7 +528,8 @@ std::size_t data_shaped_run(const std::vector<AllanPoint>& pts) {
 // point whose white_shape departs from 1 by more than max_departure in sigma; and where sampling
 // folds noise in (white_shape_limit departs from 1 by as much), the short-tau shape depends on
 // whether the logger filtered before sampling, which the response does not say, so past the
-// data's filter-shaped run too when that is longer. Without a response, past the data's run.
+// data's filter-shaped run too when that is longer, unless the record is known to be sampled as
+// the response models it (a simulation). Without a response, past the data's run.
 std::size_t first_unshaped(AllanResult& r, const AllanResponse& response) {
   const auto& pts = r.points;
   const bool have_response = !response.poles_rad_s.empty();
@@ -538,7 +539,8 @@ std::size_t first_unshaped(AllanResult& r, const AllanResponse& response) {
     for (std::size_t i = 0; i < pts.size(); ++i)
       if (std::abs(std::sqrt(pts[i].white_shape) - 1.0) > response.max_departure) first = i + 1;
     r.min_fit_tau_source = "response";
-    if (std::abs(std::sqrt(r.white_shape_limit) - 1.0) <= response.max_departure) return first;
+    if (response.sampled_as_modelled || std::abs(std::sqrt(r.white_shape_limit) - 1.0) <= response.max_departure)
+      return first;
   }
   const std::size_t run = data_shaped_run(pts);
   if (run <= first) return first;

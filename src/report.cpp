@@ -92,8 +92,10 @@ ReportCalibrationSeries calibration_series(const Calibration& cal) {
 }
 
 // A zero-rate record, 2000 s at 100 Hz (or the ADC's multiple, or --fs), long enough for the bias
-// floor to show on the curve.
-ReportAllan allan(const Design& d, const ChainSummary& s, std::uint64_t seed, double fs_hz) {
+// floor to show on the curve, fitted with the design's poles as the response that shapes its
+// short taus (Eq. 6.12): the simulation samples the chain's output as that response models it.
+ReportAllan allan(const Chain& c, const ChainSummary& s, std::uint64_t seed, double fs_hz) {
+  const Design& d = c.design();
   ReportAllan a;
   Profile still = constant_profile(0.0, 2000.0);
   still.name = "zero_rate_record";
@@ -104,7 +106,10 @@ ReportAllan allan(const Design& d, const ChainSummary& s, std::uint64_t seed, do
   // Output to rate with the design's null and sensitivity (the inverse of Eq. 1.9's form).
   std::vector<double> rate(rec.trace.output_v.size());
   for (std::size_t k = 0; k < rate.size(); ++k) rate[k] = (rec.trace.output_v[k] - s.null_v) / s.sensitivity_v_per_dps;
-  a.result = allan_deviation_in_place(rate, so.sample_rate_hz);
+  AllanResponse response;
+  response.poles_rad_s = c.transfer().poles();
+  response.sampled_as_modelled = true;
+  a.result = allan_deviation_in_place(rate, so.sample_rate_hz, 0, response);
   a.duration_s = still.duration_s;
   a.sample_rate_hz = so.sample_rate_hz;
   a.seed = so.seed;
@@ -242,7 +247,7 @@ Report build_report(const Design& d, const ReportOptions& o) {
     // The measured log's: analysed with the inputs above.
   } else if (r.data_simulated) {
     progress(o, "simulating a zero-rate record for the Allan deviation");
-    r.allan = allan(d, r.summary, o.seed + 1, o.sample_rate_hz);
+    r.allan = allan(chain, r.summary, o.seed + 1, o.sample_rate_hz);
   } else {
     r.warnings.push_back("Allan deviation: not computed: the measured readings are not a continuous record "
                          "(give a zero-rate log with --allan-data).");

@@ -6,7 +6,9 @@
 - the Bode axis ends with the data (not a decade past it);
 - an ADC design's Bode plot marks fs/2 and, where the chain has a stage pole, the filter corner;
 - the contributions table shows round-off as 0, not +5.55e-13 (0.0 %);
-- the report shows the schematic (item 2), every designator of its BOM in it.
+- the report shows the schematic (item 2), every designator of its BOM in it;
+- the simulated zero-rate record's Allan fit starts where the design's poles say (its
+  min_fit_tau_source is "response"), not where the data's slope test does ("data").
 
 usage: check_report_defects.py REPORT_DIR...
 """
@@ -69,6 +71,10 @@ for d in sys.argv[1:]:
         missing = [b["ref"] for b in rep["bill_of_materials"] if b["ref"] not in ids]
         if missing:
             fail.append(f"{d}: the schematic lacks {missing}")
+    al = rep.get("allan")
+    if al and not al.get("measured") and al.get("min_fit_tau_source") != "response":
+        fail.append(f"{d}: the simulated Allan record is fitted from {al.get('min_fit_tau_source')!r}, "
+                    "not the design's poles (\"response\")")
 for f in fail:
     print(f)
 sys.exit(1 if fail else 0)

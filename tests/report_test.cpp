@@ -13,6 +13,7 @@
 #include "gyrochain/bom.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/profile.hpp"
+#include "gyrochain/chain.hpp"
 #include "gyrochain/report.hpp"
 #include "test_util.hpp"
 
@@ -194,7 +195,13 @@ TEST_CASE("report: the Allan curve is allan_deviation of the zero-rate record in
   const SimulationResult rec = simulate(adxrs150(), constant_profile(0.0, 2000.0), so);
   std::vector<double> rate;
   for (double v : rec.trace.output_v) rate.push_back((v - r.summary.null_v) / r.summary.sensitivity_v_per_dps);
-  const AllanResult al = allan_deviation(rate, 100.0);
+  // Fitted with the design's poles, the simulation being sampled as they model it (Eq. 6.12).
+  AllanResponse response;
+  response.poles_rad_s = make_chain(adxrs150()).transfer().poles();
+  response.sampled_as_modelled = true;
+  const AllanResult al = allan_deviation(rate, 100.0, 0, response);
+  CHECK(r.allan->result.min_fit_tau_source == "response");
+  CHECK(r.allan->result.min_fit_tau_s == al.min_fit_tau_s);
   CHECK(r.allan->result.samples == al.samples);
   REQUIRE(r.allan->result.points.size() == al.points.size());
   CHECK(r.allan->result.points.front().adev == al.points.front().adev);

@@ -83,6 +83,10 @@ struct AllanResponse {
   /// A tau is left out of the fit where white noise through the response departs from its
   /// long-tau level sqrt(s_inf) N/sqrt(tau) by more than this fraction of sigma (Eq. 6.12).
   double max_departure = 0.02;
+  /// The record is the response's output sampled as filtered_white_shape models it (a simulation
+  /// of the chain, no filter before sampling), so its short-tau shape is the response's even
+  /// where sampling folds noise in: the data's slope test is not consulted (Eq. 6.12).
+  bool sampled_as_modelled = false;
 };
 
 /// sigma^2(m) of white noise through the all-pole response `poles_rad_s` (unit DC gain), sampled at
