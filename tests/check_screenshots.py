@@ -9,6 +9,7 @@ import struct
 import sys
 
 shots = {"docs/images/report-adxrs150_adc.png": "docs/user-guide.md",
+         "docs/images/page-schematic-1280.png": "docs/web.md",
          "docs/images/kicad_adxrs150_adc.png": "docs/file-formats.md"}
 fail = []
 for png, doc in shots.items():

@@ -27,6 +27,7 @@
 #include "gyrochain/histogram.hpp"
 #include "gyrochain/requirements.hpp"
 #include "gyrochain/bom.hpp"
+#include "gyrochain/schematic.hpp"
 #include "gyrochain/spice.hpp"
 #include "gyrochain/units.hpp"
 #include "gyrochain/version.hpp"
@@ -318,6 +319,11 @@ std::string spice(const std::string& text, const std::string& origin) {
   });
 }
 
+// The schematic the report shows and `export --format schematic-svg` writes (issue 27 item 2).
+std::string schematic(const std::string& text, const std::string& origin) {
+  return answer(origin, [&] { return nlohmann::json({{"svg", schematic_svg(design_of(text, origin))}}); });
+}
+
 // The deck with the CLI's analyses, `gyrochain spice --ac FROM:TO:PPD` or `--tran STEP:STOP
 // --rate RATE`, and `--wrdata FILE` so that `ngspice -b` runs it and writes the output's curve:
 // the page's SPICE export. A zero or negative FROM (STEP) leaves out the .ac (.tran); the page
@@ -393,6 +399,7 @@ EMSCRIPTEN_BINDINGS(gyrochain) {
   emscripten::function("requirements", &requirements);
   emscripten::function("spice", &spice);
   emscripten::function("spiceRun", &spice_run);
+  emscripten::function("schematic", &schematic);
   emscripten::function("designFile", &design_file);
   emscripten::function("parts", &parts);
   emscripten::function("designs", &designs);

@@ -526,6 +526,13 @@ function renderStepCurve(c, rate) {
   lastPlots = { ...lastPlots, step: [c, rate] };
 }
 // The step figures: step()'s object, the CLI's step --json (simulated and analytic).
+// The schematic, the SVG the report shows (the library draws it; the page only inserts it).
+function renderSchematic(r) {
+  const box = $('#schematic');
+  box.classList.toggle('stale', !!r.error);
+  if (r.error) return;
+  box.innerHTML = r.svg.slice(r.svg.indexOf('<svg'));
+}
 function renderStepMetrics(st) {
   const m = $('#step-metrics');
   m.dataset.command = 'step';
@@ -706,6 +713,7 @@ function tryDesign(design, origin) {
     G.timings.step_metrics_ms.push(performance.now() - td);
     $('#step-metrics').classList.toggle('stale', !!st.error);
     if (!st.error) renderStepMetrics(st);
+    renderSchematic(call('schematic', t, origin));
     renderPanels();
     $('#step-metrics').classList.remove('pending');
     G.timings.deferred_ms.push(performance.now() - td);

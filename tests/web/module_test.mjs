@@ -135,6 +135,12 @@ for (const f of designs) {
       check(eq(c.time_s, st.time_s) && eq(c.output_v, st.output_v), `${f} stepCurve: its Float64Arrays are step's curve`);
     }
   }
+  // The schematic (issue 27 item 2): the page's drawing is export --format schematic-svg's, byte for byte.
+  {
+    const svg = JSON.parse(M.schematic(text, file)).svg;
+    const want = execFileSync(cli, ['export', file, '--format', 'schematic-svg', '--out', '-'], { cwd: root, encoding: 'utf8' });
+    check(svg === want, `${f} schematic: the module's SVG is export --format schematic-svg's (${svg ? svg.length : 0} and ${want.length} bytes)`);
+  }
   // COUT for half and twice the design's bandwidth (the second may be past what CMID allows:
   // then both refuse with the same message).
   for (const k of [0.5, 2]) {

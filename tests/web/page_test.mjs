@@ -662,6 +662,61 @@ for (const name of designs) {
   }
 }
 
+// 15b. The schematic (issue 27 item 2): the SVG the report shows, on every shipped design the
+// drawing export --format schematic-svg writes; it redraws when the design changes.
+{
+  const partsOf = svg => [...svg.matchAll(/<g class="part" id="([^"]+)">/g)].map(m => m[1]);
+  for (const name of designs) {
+    await pickDesign(page, name);
+    await waitIdle();
+    const want = execFileSync(cli, ['export', 'designs/' + name + '.json', '--format', 'schematic-svg', '--out', '-'], { cwd: root, encoding: 'utf8' });
+    const got = await page.$eval('#schematic', e => e.innerHTML);
+    check(partsOf(got).length > 1 && partsOf(got).join() === partsOf(want).join(),
+      `${name}: the page's schematic draws ${partsOf(got).join(' ')}, the CLI's ${partsOf(want).join(' ')}`);
+  }
+  await pickDesign(page, 'adxrs150');
+  await setField(page, '#cout', '47n');
+  await waitIdle();
+  const cout = await page.$eval('#schematic g[id="COUT"]', g => g.textContent);
+  check(cout.includes('47 nF'), `COUT 47n: the schematic redraws with COUT ${JSON.stringify(cout)}`);
+}
+
+// 15c. A capacitor from RATEOUT to ground (issue 29 item 3, tests/data/adxrs150_rateout_cap.json):
+// the page takes it, and its Bode equals ngspice's on the page's own SPICE export.
+{
+  const content = fs.readFileSync(path.join(root, 'tests/data/adxrs150_rateout_cap.json'), 'utf8');
+  const ok = await page.evaluate(c => window.gyrochain.importText(c, 'adxrs150_rateout_cap.json'), content);
+  await waitIdle();
+  const err = await page.$eval('#design-error', e => e.textContent);
+  check(ok && err === '', `RATEOUT capacitor: the page takes the design (${JSON.stringify(err)})`);
+  const want = info('tests/data/adxrs150_rateout_cap.json');
+  check(same(JSON.parse(await page.$eval('[data-command="info"] [data-key="bandwidth_hz"]', e => e.dataset.value)), want.bandwidth_hz),
+    'RATEOUT capacitor: the page\'s bandwidth is info --json\'s');
+  await page.select('#spice-analysis', 'ac');
+  await page.click('#export-spice');
+  const exp = await page.evaluate(() => window.gyrochain.lastExport);
+  const dir = fs.mkdtempSync(path.join(tmp, 'spice-cap-'));
+  fs.writeFileSync(path.join(dir, exp.name), exp.content);
+  const r = spawnSync('ngspice', ['-b', exp.name], { cwd: dir, encoding: 'utf8' });
+  const out = path.join(dir, exp.name.replace(/\.cir$/, '.txt'));
+  check(r.status === 0 && fs.existsSync(out), `RATEOUT capacitor: ngspice -b exits ${r.status} and writes its curve`);
+  if (fs.existsSync(out)) {
+    const lines = fs.readFileSync(out, 'utf8').trim().split('\n').slice(1).map(l => l.trim().split(/\s+/).map(Number));
+    const b = await page.evaluate(() => { const s = window.gyrochain.state(); const c = window.gyrochain.module.bode(JSON.stringify(s.design), s.origin, 0.1, 1e5, 2001);
+      return { f: Array.from(c.frequency_hz), db: Array.from(c.magnitude_db) }; });
+    let worst = 0, n = 0;
+    for (const [f, re, im] of lines) {
+      if (!(f >= 0.1 && f <= 1e5)) continue;
+      const db = 20 * Math.log10(Math.hypot(re, im));
+      const i = Math.min(b.f.length - 2, Math.max(0, Math.floor(Math.log10(f / 0.1) / 6 * 2000)));
+      const t = (Math.log10(f) - Math.log10(b.f[i])) / (Math.log10(b.f[i + 1]) - Math.log10(b.f[i]));
+      worst = Math.max(worst, Math.abs(db - (b.db[i] + t * (b.db[i + 1] - b.db[i])))); n++;
+    }
+    check(n > 100 && worst < 0.01, `RATEOUT capacitor: ngspice's magnitude at ${n} frequencies within ${worst.toExponential(2)} dB of the page's`);
+    console.log(`RATEOUT capacitor: the page takes it; ngspice -b on its SPICE export within ${worst.toExponential(2)} dB of the page's Bode at ${n} frequencies`);
+  }
+}
+
 // 16. Guidance: an opening sentence, a help text for every term citing an equation that
 // docs/theory.md has, the design's description and sources, "Load" shows the loaded design.
 {
