@@ -135,6 +135,15 @@ ordered_json part_json(const Part& p, const std::optional<double>& vratio_v) {
     }
     j["support"] = {{"source", p.support_source}, {"parts", parts}};
   }
+  if (p.pin_table) {  // the package's pins (designs/README.md, "Pins")
+    ordered_json rows = ordered_json::array();
+    for (const PackagePin& pin : p.pin_table->pins) {
+      ordered_json row = {{"number", pin.number}, {"name", pin.name}, {"function", pin.function}};
+      if (!pin.node.empty()) row["node"] = pin.node;
+      rows.push_back(row);
+    }
+    j["pins"] = {{"package", p.pin_table->package}, {"source", p.pin_table->source}, {"table", rows}};
+  }
   return j;
 }
 

@@ -35,6 +35,8 @@ std::string kalibr_imu_yaml_body(const ExportRequest& r, const NoiseFigures& f, 
 /// Kalibr's convention lines and params, shared by openvins.
 std::vector<std::string> kalibr_convention();
 std::vector<ExportParameter> kalibr_parameters();
+/// kicad-sch (src/export/kicad_sch.cpp).
+ExportFormat kicad_sch_format();
 /// The subcircuit's name, "gyrochain_" and the design's name in lower case.
 std::string spice_subckt_name(const Design& design);
 /// Its ports in order: rate, the output node, rateout (when not the output), the ground.

@@ -24,6 +24,7 @@ const std::vector<ExportFormat>& export_formats() {
       detail::matlab_format(),
       detail::gtsam_format(),
       detail::ros_imu_format(),
+      detail::kicad_sch_format(),
   };
   return formats;
 }
