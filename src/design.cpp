@@ -1,5 +1,6 @@
 // Design-file loader: part data, internal and external components, stages, validation.
 #include "gyrochain/design.hpp"
+#include "gyrochain/design_limits.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -52,13 +53,13 @@ std::string read_text_file(const std::string& path) {
 
 namespace {
 
-constexpr double max_ohm = 1e12;
-constexpr double max_farad = 1.0;
+constexpr double max_ohm = max_component_ohm;
+constexpr double max_farad = max_component_farad;
 // The smallest part values read: 1 mΩ and 1 fF are below any real part (a PCB trace, a pad's
 // stray capacitance), and smaller ones (1e-30 F) failed deep in the solver with no file or
 // pointer. Refused here, where the message can name both.
-constexpr double min_ohm = 1e-3;
-constexpr double min_farad = 1e-15;
+constexpr double min_ohm = min_component_ohm;
+constexpr double min_farad = min_component_farad;
 
 // The range of a component's value: [min, max] for ohms and farads, (0, max] otherwise.
 Range value_range(Unit unit, double max_value) {

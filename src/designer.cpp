@@ -127,8 +127,11 @@ void refuse_rnull_range(const Part& p, double min_dps, double max_dps, double lo
   const double rout_needed = (hi_v - lo_v) * p.rout.value / (s0 * span);  // Eq. 7.7
   const bool headroom = rout_needed < min_rout_eff_ohm(p.rout.value) * (1.0 - 1e-9);
   const bool rate = std::max(-min_dps, max_dps) > p.rate_limit_dps;
-  if (!headroom && !rate) return;
   const RextFloor floor = rext_floor(p, ESeries::e96);
+  // The rated range at the floor's ROUT' (Eq. 1.16): a range past it cannot be rated by any REXT.
+  const double rated_floor = rated_range_dps(p, floor.rout_eff_ohm);
+  const bool rating = std::max(-min_dps, max_dps) > rated_floor * (1.0 + 1e-9);
+  if (!headroom && !rate && !rating) return;
   const double span_max = (hi_v - lo_v) * p.rout.value / (s0 * floor.rout_eff_ohm);
   double lo = std::max(min_dps, -p.rate_limit_dps), hi = std::min(max_dps, p.rate_limit_dps);
   std::string by = "rate_limit_dps";
@@ -139,12 +142,20 @@ void refuse_rnull_range(const Part& p, double min_dps, double max_dps, double lo
     by = fmt::format("ROUT' = {} with the E96 REXT {}", eng(floor.rout_eff_ohm, Unit::ohm),
                      eng(floor.rext_ohm, Unit::ohm, 3));
   }
+  if (std::max(-lo, hi) > rated_floor) {
+    lo = std::max(lo, -rated_floor);
+    hi = std::min(hi, rated_floor);
+    by = fmt::format("the rated range at ROUT' = {} with the E96 REXT {}, Eq. 1.16", eng(floor.rout_eff_ohm, Unit::ohm),
+                     eng(floor.rext_ohm, Unit::ohm, 3));
+  }
   std::string what = fmt::format("{:g} to {:+g} deg/s", min_dps, max_dps);
   if (headroom) {
     what += fmt::format(" needs ROUT' = {}, below {}", eng(rout_needed, Unit::ohm), headroom_limit(p));
     if (rate) what += fmt::format(", and reaches beyond the part's rate_limit_dps of {:g} deg/s", p.rate_limit_dps);
-  } else {
+  } else if (rate) {
     what += fmt::format(" reaches beyond the part's rate_limit_dps of {:g} deg/s", p.rate_limit_dps);
+  } else {
+    what += fmt::format(" reaches beyond the part's rated range at ROUT/4, +/-{:.4g} deg/s (Eq. 1.16)", rated_floor);
   }
   throw InputError("range_dps", what + fmt::format("; the widest range is {:g} to {:+g} deg/s ({})",
                                                    round_in(lo), round_in(hi), by));
@@ -164,10 +175,11 @@ void refuse_range(const Part& p, const RangeRequest& q, double rout_old, double 
                                              eng(floor.rext_ohm, Unit::ohm, 3)));
   }
   const double fs = *q.full_scale_dps;
-  const double rout_new = rout_old * reach / fs;  // Eq. 7.8
+  const double rout_new = std::min(rout_old * reach / fs, p.rout.value * p.range_dps / fs);  // Eq. 7.8, 1.16
   const bool headroom = rout_new < rout_min, rate = fs > p.rate_limit_dps;
   if (!headroom && !rate) return;
-  const double fs_headroom = reach * rout_old / floor.rout_eff_ohm;
+  // The widest full scale at the floor's ROUT': both the swing and the rated range must reach it.
+  const double fs_headroom = std::min(reach * rout_old, p.range_dps * p.rout.value) / floor.rout_eff_ohm;
   const bool by_rate = p.rate_limit_dps <= fs_headroom;
   std::string what = fmt::format("{:g} deg/s", fs);
   if (headroom) {
@@ -322,17 +334,31 @@ RnullDesign design_rnull(const Design& design, const RnullRequest& q) {
   const double s = scaled_sensitivity_v_per_dps(s0, rout_eff_ohm(d), p.rout.value);  // Eq. 1.3
   if (by_range) {
     const double span = *q.range_max_dps - *q.range_min_dps;
-    if (s * span > hi_v - lo_v) {
-      // Eq. 7.7: the ROUT' that fits the span, then an E96 REXT at or below the exact one.
-      const double rout_needed = (hi_v - lo_v) * p.rout.value / (s0 * span);
+    const double reach = std::max(-*q.range_min_dps, *q.range_max_dps);
+    // Past the rated range a REXT extends the rating (Eq. 1.16), unless forced: then RNULL alone
+    // centres the range and it does not fit.
+    const double rated_before = rated_range_dps(p, rout_eff_ohm(d));
+    const bool past_rating = !q.force && reach > rated_before * (1.0 + 1e-9);
+    if (s * span > hi_v - lo_v || past_rating) {
+      // Eq. 7.7: the ROUT' that fits the span, and (Eq. 1.16) at most the ROUT' at which the rated
+      // range x ROUT/ROUT' reaches the range; then an E96 REXT at or below the exact one.
+      const double rout_needed =
+          std::min({(hi_v - lo_v) * p.rout.value / (s0 * span), rout_eff_ohm(d),
+                    past_rating ? p.rout.value * p.range_dps / reach : std::numeric_limits<double>::infinity()});
       const double rext_exact = rext_for_rout_eff_ohm(p.rout.value, rout_needed);
       const double rext = std::max(eseries_bracket(rext_exact, ESeries::e96).below, rext_min);
       out.rext_needed_ohm = rext;
       d.rext = Component{rext, 0.01, "E96 REXT from gyrochain rnull"};
-      out.warnings.push_back(fmt::format(
-          "the span {:g} deg/s does not fit the output limits at {:.6g} mV/(deg/s): an E96 REXT "
-          "widens the range; RNULL is sized with it",
-          span, scaled_sensitivity_v_per_dps(s0, rout_eff_ohm(design), p.rout.value) * 1e3));
+      if (s * span > hi_v - lo_v)
+        out.warnings.push_back(fmt::format(
+            "the span {:g} deg/s does not fit the output limits at {:.6g} mV/(deg/s): an E96 REXT "
+            "widens the range; RNULL is sized with it",
+            span, scaled_sensitivity_v_per_dps(s0, rout_eff_ohm(design), p.rout.value) * 1e3));
+      else
+        out.warnings.push_back(fmt::format(
+            "{:g} deg/s is past the part's rated +/-{:g} deg/s (Eq. 1.16): an E96 REXT extends the rating; "
+            "RNULL is sized with it",
+            reach, rated_before));
     }
   } else {
     out.null_target_v = *q.null_target_v;
@@ -386,8 +412,15 @@ RnullDesign design_rnull(const Design& design, const RnullRequest& q) {
   const RateRange range = rate_range(dc.null_v, dc.sensitivity_v_per_dps, p.output_min_v, p.output_max_v);  // Eq. 1.9
   out.range_min_dps = range.min_dps;
   out.range_max_dps = range.max_dps;
-  out.fits = fits_with(dc);
   out.rated = rated_range(p, out.rout_eff_ohm, out.range_min_dps, out.range_max_dps);  // Eq. 1.16, at RATEOUT
+  // "fits" only on the usable range: the output limits less the margin and the rated range.
+  const bool swing_fits = fits_with(dc);
+  const bool rated_fits = !by_range || (*q.range_min_dps >= -out.rated.rated_dps * (1.0 + 1e-9) &&
+                                        *q.range_max_dps <= out.rated.rated_dps * (1.0 + 1e-9));
+  out.fits = swing_fits && rated_fits;
+  out.binding = !rated_fits ? fmt::format("the part's rated range +/-{:.4g} deg/s (Eq. 1.16)", out.rated.rated_dps)
+                : !swing_fits ? std::string("RATEOUT's swing less the margin")
+                              : std::string();
   // The null is shown to 6 significant digits: an E96 error below half its last digit is
   // rounding, not a figure worth a warning.
   const double null_error_v = out.null_result_v - out.null_target_v;
@@ -396,7 +429,7 @@ RnullDesign design_rnull(const Design& design, const RnullRequest& q) {
     out.warnings.push_back(fmt::format("the E96 part {} gives a null {:+.3g} mV from the target",
                                        eng(*out.rnull_e96_ohm, Unit::ohm),
                                        (out.null_result_v - out.null_target_v) * 1e3));
-  if (!out.fits)
+  if (!swing_fits)
     out.warnings.push_back(by_range ? "the range does not fit within the output limits less the margin"
                                     : "the null lies outside the output limits less the margin");
   for (auto& w : summarize(d).warnings) out.warnings.push_back(std::move(w));
@@ -451,8 +484,10 @@ RangeDesign design_range(const Design& as_designed, const RangeRequest& q) {
           "full scale {:g} deg/s is within the design's present reach of {:.6g} deg/s each side: a "
           "REXT only widens the range",
           fs, reach));
-    // Eq. 7.8: ROUT' for the full scale, then REXT from ROUT' = ROUT || REXT.
-    const double rout_new = rout_old * reach / fs;
+    // Eq. 7.8: ROUT' for the full scale, then REXT from ROUT' = ROUT || REXT; and at most the ROUT'
+    // at which the part's rated range x ROUT/ROUT' reaches it (Eq. 1.16): the rating is a
+    // requirement, not a warning (issue 26).
+    const double rout_new = std::min(rout_old * reach / fs, p.rout.value * p.range_dps / fs);
     if (!q.force) refuse_range(p, q, rout_old, reach);
     out.rext_exact_ohm = rext_for_rout_eff_ohm(p.rout.value, rout_new);
     out.rext_ohm = eseries_bracket(*out.rext_exact_ohm, q.series).below;

@@ -134,12 +134,24 @@ void chain_rows(const Design& d, const Requirements& q, const ChainSummary& s, R
   const double grow = 1.0 + q.range_margin_percent / 100.0;
   const double lo = q.range_min_dps * grow, hi = q.range_max_dps * grow;  // Eq. 9.1
   const std::string why = fmt::format(", {} % margin", format_shortest(q.range_margin_percent));
+  // Eq. 9.2: the usable range, the chain's swing range (Eq. 8.2) within the part's rated range
+  // x ROUT/ROUT' (Eq. 1.16); the row names the limit that binds each side.
+  const RatedRange& u = s.rated;
+  auto binding = [&](bool upper) {
+    const double swing = upper ? s.range_max_dps : s.range_min_dps;
+    const double usable = upper ? u.usable_max_dps : u.usable_min_dps;
+    if (usable != swing) return fmt::format("the {}'s rated range +/-{:.4g} deg/s", d.part.model, u.rated_dps);
+    const NodeLimit& l = upper ? s.range.limit_max : s.range.limit_min;
+    return l.what.empty() ? std::string("the chain's swing") : l.what;
+  };
   c.rows.push_back(row("range_min_dps",
-                       fmt::format("range min <= {}{} ({}{})", dps_text(lo), at, dps_text(q.range_min_dps), why),
-                       lo, s.range_min_dps, lo - s.range_min_dps));  // Eq. 9.2
+                       fmt::format("range min <= {}{} ({}{}; limit: {})", dps_text(lo), at, dps_text(q.range_min_dps),
+                                   why, binding(false)),
+                       lo, u.usable_min_dps, lo - u.usable_min_dps));
   c.rows.push_back(row("range_max_dps",
-                       fmt::format("range max >= {}{} ({}{})", dps_text(hi), at, dps_text(q.range_max_dps), why),
-                       hi, s.range_max_dps, s.range_max_dps - hi));
+                       fmt::format("range max >= {}{} ({}{}; limit: {})", dps_text(hi), at, dps_text(q.range_max_dps),
+                                   why, binding(true)),
+                       hi, u.usable_max_dps, u.usable_max_dps - hi));
   c.rows.push_back(row("bandwidth_min_hz",
                        fmt::format("-3 dB bandwidth >= {:.4g} Hz{}", q.bandwidth_min_hz, at),
                        q.bandwidth_min_hz, s.bandwidth_hz, s.bandwidth_hz - q.bandwidth_min_hz));  // Eq. 9.3
@@ -193,6 +205,8 @@ void yield_row(const Design& d, const Requirements& q, RequirementsCheck& c) {
   c.yield_high_percent = 100.0 * w.high;
   c.yield_trials = t.trials;
   c.yield_seed = t.seed;
+  c.worst_range_min_dps = t.figures[tolerance_figure_index("range_min_dps")].worst_high;  // Eq. 7.14
+  c.worst_range_max_dps = t.figures[tolerance_figure_index("range_max_dps")].worst_low;
   c.rows.push_back(row("yield_percent",
                        fmt::format("yield >= {:.4g} % of boards meet range and bandwidth at node {} "
                                    "({} trials, seed {})",

@@ -11,9 +11,11 @@
 
 #include <fmt/core.h>
 
+#include "gyrochain/adc_interface.hpp"
 #include "gyrochain/chain_range.hpp"
 #include "gyrochain/closed_form.hpp"
 #include "gyrochain/designer.hpp"
+#include "gyrochain/design_limits.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/transfer.hpp"
 #include "gyrochain/units.hpp"
@@ -36,6 +38,8 @@ std::string farads(double v) { return format_engineering(v, Unit::farad, 3); }
 struct Margins {
   double range = 0.0;      // relative, per side
   double bandwidth = 0.0;  // relative, above bandwidth_min_hz
+  double null_dps = 0.0;   // extra null spread per side (deg/s), grown until the worst corner holds (Eq. 9.18)
+  double max_adc_gain = std::numeric_limits<double>::infinity();  // the interface's gain cap (Eq. 9.13)
 };
 
 // The design span D (Eq. 9.10).
@@ -52,7 +56,8 @@ Span design_span(const Requirements& req, const Margins& mg) {
   const Part& p = req.part;
   const double t_s = p.sensitivity_tolerance + 2.0 * req.resistor_tolerance;
   const double null_dps = p.null_tolerance_v / p.sensitivity_v_per_dps;
-  auto widen = [&](double w) { return w * (1.0 + mg.range) * (1.0 + t_s) + (w < 0 ? -null_dps : null_dps); };
+  const double null_all = null_dps + mg.null_dps;
+  auto widen = [&](double w) { return w * (1.0 + mg.range) * (1.0 + t_s) + (w < 0 ? -null_all : null_all); };
   return Span{std::min(0.0, widen(req.range_min_dps)), std::max(0.0, widen(req.range_max_dps))};
 }
 
@@ -60,7 +65,8 @@ Span design_span(const Requirements& req, const Margins& mg) {
 double requested_for(const Requirements& req, const Margins& mg, double reach_dps) {
   const Part& p = req.part;
   const double t_s = p.sensitivity_tolerance + 2.0 * req.resistor_tolerance;
-  return std::max(0.0, (reach_dps - p.null_tolerance_v / p.sensitivity_v_per_dps) / ((1.0 + mg.range) * (1.0 + t_s)));
+  return std::max(0.0, (reach_dps - p.null_tolerance_v / p.sensitivity_v_per_dps - mg.null_dps) /
+                           ((1.0 + mg.range) * (1.0 + t_s)));
 }
 
 Component component(double value, double tolerance, const std::string& source) {
@@ -106,72 +112,81 @@ Design base_design(const Requirements& req) {
   return d;
 }
 
-// Eq. 9.11: no REXT when S0 |D| fits RATEOUT's swing, else ROUT' by Eq. 7.7 and REXT rounded down
-// in the series; refused past the part's rate limit or its 4x limit (Eq. 1.11).
+// x rounded toward zero to 4 significant digits: a widest value named as possible stays possible
+// when it is asked for as given (issue 26: 514.2857 shown as 514.3 was itself refused).
+double round_in(double x) {
+  if (x == 0.0 || !std::isfinite(x)) return x;
+  const double e = std::pow(10.0, std::floor(std::log10(std::fabs(x))) - 3);
+  return std::trunc(x / e * (1.0 + 1e-12)) * e;
+}
+
+// The widest symmetric request the part allows (Eq. 9.10 inverted; Eq. 9.11): the smallest of the
+// rate limit, the span RATEOUT's swing holds at ROUT' = ROUT/4, and the rated range x 4 less the
+// margin, rounded inward.
+double widest_request(const Requirements& req, const Margins& mg) {
+  const Part& p = req.part;
+  const double window_v = p.output_max_v - p.output_min_v;
+  const double by_rate = requested_for(req, mg, p.rate_limit_dps);
+  const double by_swing = requested_for(req, mg, 0.5 * window_v * 4.0 / p.sensitivity_v_per_dps);
+  const double by_rating = rated_range_dps(p, min_rout_eff_ohm(p.rout.value)) / (1.0 + mg.range);  // Eq. 1.16
+  return round_in(std::min({by_rate, by_swing, by_rating}));
+}
+
+// Eq. 9.11: REXT chosen so that both the design span fits RATEOUT's swing (Eq. 7.7) and the part's
+// rated range x ROUT/ROUT' (Eq. 1.16) covers the requested range with its margin; none when both
+// hold at ROUT' = ROUT. REXT is rounded down in the series (a smaller REXT widens both) and at most
+// the largest value a design file takes; refused past the part's rate limit or its 4x limit (Eq. 1.11).
 void choose_rext(Design& d, const Requirements& req, const Span& span, const Margins& mg,
                  std::vector<DesignChoice>& out) {
   const Part& p = d.part;
   const double window_v = p.output_max_v - p.output_min_v;
   const double reach = std::max(-span.min_dps, span.max_dps);
-  const std::string key = -span.min_dps > span.max_dps ? "range_min_dps" : "range_max_dps";
+  const double asked_reach = std::max(-req.range_min_dps, req.range_max_dps) * (1.0 + mg.range);
+  const std::string key = -req.range_min_dps > req.range_max_dps ? "range_min_dps" : "range_max_dps";
   const std::string asked = fmt::format("{:g} to {:+g} deg/s", req.range_min_dps, req.range_max_dps);
-  if (reach > p.rate_limit_dps) {
-    const double w = requested_for(req, mg, p.rate_limit_dps);
+  if (reach > p.rate_limit_dps)
     throw InputError(key, fmt::format("{} needs {:.4g} deg/s with the margin and the sensitivity and null spreads "
                                       "(Eq. 9.10), beyond the {}'s {:g} deg/s rate limit (widest possible "
-                                      "+/-{:.4g} deg/s)",
-                                      asked, reach, p.model, p.rate_limit_dps, w));
-  }
+                                      "+/-{:g} deg/s)",
+                                      asked, reach, p.model, p.rate_limit_dps, widest_request(req, mg)));
+  const double rout = p.rout.value;
   const double need_v = p.sensitivity_v_per_dps * span.width();
-  if (need_v <= window_v) {
-    out.push_back({"REXT", "none", fmt::format("S0 x {:g} deg/s = {:.4g} V fits RATEOUT's {:.4g} V swing (Eq. 9.11)",
-                                               span.width(), need_v, window_v)});
+  const double rout_swing = need_v <= window_v ? rout : window_v * rout / need_v;  // Eq. 7.7
+  const double rout_rated = asked_reach <= p.range_dps ? rout : rout * p.range_dps / asked_reach;  // Eq. 1.16
+  const bool by_rating = rout_rated < rout_swing;
+  if (!(rout_swing < rout) && !(rout_rated < rout)) {
+    out.push_back({"REXT", "none",
+                   fmt::format("S0 x {:g} deg/s = {:.4g} V fits RATEOUT's {:.4g} V swing, and {:.4g} deg/s is within "
+                               "the {}'s rated +/-{:g} deg/s (Eq. 9.11)",
+                               span.width(), need_v, window_v, asked_reach, p.model, p.range_dps)});
     return;
   }
-  const double rout = p.rout.value;
-  const double rout_eff = window_v * rout / need_v;  // Eq. 7.7
+  const double rout_eff = std::min(rout_swing, rout_rated);
   const double limit = min_rout_eff_ohm(rout);
-  if (rout_eff < limit)
-    throw InputError(key, fmt::format("{} needs ROUT' below {}, past the part's 4x range limit ROUT/4 = {} "
-                                      "(Eq. 1.11; widest possible +/-{:.4g} deg/s)",
-                                      asked, ohms(rout_eff), ohms(limit),
-                                      requested_for(req, mg, 0.5 * window_v * 4.0 / p.sensitivity_v_per_dps)));
+  if (rout_eff < limit * (1.0 - 1e-9))
+    throw InputError(key, fmt::format("{} needs ROUT' below {} ({}), past the part's 4x range limit ROUT/4 = {} "
+                                      "(Eq. 1.11; widest possible +/-{:g} deg/s)",
+                                      asked, ohms(rout_eff),
+                                      by_rating ? "for the rated range x ROUT/ROUT' to cover it, Eq. 1.16"
+                                                : "for RATEOUT's swing to hold it, Eq. 7.7",
+                                      ohms(limit), widest_request(req, mg)));
   const double exact = rext_for_rout_eff_ohm(rout, rout_eff);
-  double rext = eseries_bracket(exact, req.resistor_series).below;
-  if (rout_parallel_ohm(rout, rext) < limit) rext = eseries_bracket(exact, req.resistor_series).above;
+  const ESeries s = req.resistor_series;
+  // At most 100 MOhm, the top of REXT's usual range (designs/README.md, "Usual values"; well inside
+  // the 1 TOhm a design file takes): a needed ROUT' a hair below ROUT gave an exact REXT of
+  // 4.99 TOhm, written and then refused by the loader. A smaller REXT only widens the range.
+  const double largest = std::min(eseries_bracket(100e6, s).below, max_component_ohm);
+  double rext = std::min(eseries_bracket(exact, s).below, largest);
+  if (rout_parallel_ohm(rout, rext) < limit) rext = eseries_bracket(exact, s).above;
   d.rext = component(rext, req.resistor_tolerance, "gyrochain design, Eq. 9.11");
-  out.push_back({"REXT", fmt::format("{} {} {:g} %", ohms(rext), to_string(req.resistor_series),
-                                     req.resistor_tolerance * 100.0),
-                 fmt::format("{:g} deg/s at RATEOUT needs ROUT' <= {} (Eq. 7.7); exact REXT {}, rounded down",
-                             span.width(), ohms(rout_eff), ohms(exact))});
-}
-
-// The ADC interface plan (Eq. 9.13): gain k and level shift from the buffer into the ADC, and the
-// RATEOUT voltage at the span's centre.
-struct AdcPlan {
-  double k = 1.0;
-  double shift_v = 0.0;
-  double rateout_centre_v = 0.0;
-};
-
-AdcPlan plan_adc(const Part& p, const AdcSpec& adc, double s_v_per_dps, const Span& span) {
-  const double a_c = 0.5 * (adc.min_v + adc.max_v);
-  const double half = 0.5 * s_v_per_dps * span.width();
-  const double lo = p.output_min_v + half, hi = p.output_max_v - half;  // feasible RATEOUT centres
-  const double k_fill = adc_fill * (adc.max_v - adc.min_v) / (s_v_per_dps * span.width());
-  auto plan_at = [&](double v_rc) {
-    AdcPlan a;
-    a.rateout_centre_v = v_rc;
-    a.k = std::min({1.0, k_fill, a_c / v_rc});
-    a.shift_v = a_c - a.k * v_rc;
-    if (a.k >= 1.0 && a.shift_v > 1e-3) a.k = std::min(k_fill, 1.0 - 1e-3);  // a shift needs a divider
-    a.shift_v = std::max(0.0, a_c - a.k * v_rc);
-    return a;
-  };
-  // A: RATEOUT centred in its swing (Eq. 7.5); B: RATEOUT moved so that no shift is needed.
-  const AdcPlan a = plan_at(0.5 * (p.output_min_v + p.output_max_v));
-  const AdcPlan b = plan_at(std::clamp(a_c / std::min(k_fill, 1.0), lo, hi));
-  return a.k >= 0.98 * b.k ? a : b;
+  const std::string why =
+      by_rating ? fmt::format("{:.4g} deg/s (the request with its margin) needs the {}'s rated +/-{:g} deg/s x "
+                              "ROUT/ROUT' >= {:.4g}, so ROUT' <= {} (Eq. 1.16)",
+                              asked_reach, p.model, p.range_dps, asked_reach / p.range_dps, ohms(rout_eff))
+                : fmt::format("{:g} deg/s at RATEOUT needs ROUT' <= {} (Eq. 7.7)", span.width(), ohms(rout_eff));
+  out.push_back({"REXT", fmt::format("{} {} {:g} %", ohms(rext), to_string(s), req.resistor_tolerance * 100.0),
+                 fmt::format("{}; exact REXT {}, rounded down{}", why, ohms(exact),
+                             rext < eseries_bracket(exact, s).below ? ", at most 100 Mohm (REXT's usual range)" : "")});
 }
 
 // Eq. 9.12: RNULL (Eq. 7.6) that puts RATEOUT at v_target at zero rate, nearest in the series.
@@ -196,47 +211,120 @@ void choose_rnull(Design& d, const Requirements& req, double v_target, std::vect
                              v_target, ohms(*t.rnull_ohm))});
 }
 
-// Eq. 9.13: R1 from the buffer, R2 to ground, R3 to the supply for V_adc = k V_buf + shift.
-// Returns the node the buffer drives ("adc" when there is no network).
-std::string add_adc_network(Design& d, const Requirements& req, const AdcPlan& plan, double v_buf_centre,
-                            double span_v, std::vector<DesignChoice>& out) {
-  if (plan.k >= 1.0) {
-    out.push_back({"ADC interface", "buffer straight into the ADC",
-                   fmt::format("the design span uses {:.1f} % of the ADC span at gain 1; a divider cannot give more "
-                               "(Eq. 9.13)", 100.0 * span_v / (req.adc.max_v - req.adc.min_v))});
-    return "adc";
-  }
-  const double g1 = 1.0 / base_resistor_ohm;
-  const double gt = g1 / plan.k;
-  const double g3 = plan.shift_v > 1e-3 ? plan.shift_v * gt / d.part.supply_v : 0.0;
-  const double g2 = gt - g1 - g3;
+// The ADC interface as built (Eq. 9.13): V_adc = k·V_buf + shift from the snapped parts, the node
+// the filter's follower drives, and the choice's text less its centre (known once RNULL is in).
+struct AdcNetwork {
+  std::string drive = "adc";
+  double k = 1.0, shift_v = 0.0;
+  std::string choice, reason;
+};
+
+// Eq. 9.13: the plan chosen by choose_adc_interface, built from the series: straight (no parts), a
+// divider (RDIV1 10 kOhm from the buffer, RDIV2 to ground, RSHIFT to the supply) or a level shift
+// (op-amp ULS: RLA from the buffer, RLB to the supply, RLC to ground at its + input; RLF from its
+// output, RLG1 to the supply and RLG2 to ground at its - input: V = n·V+ - (n - 1)·V_ref).
+AdcNetwork add_adc_network(Design& d, const Requirements& req, const AdcInterfaceChoice& ai) {
+  const AdcInterfacePlan& plan = ai.chosen;
   const ESeries s = req.resistor_series;
-  const double tol = req.resistor_tolerance;
-  d.stages.push_back(element(StageKind::resistor, "RDIV1", {"buf", "adc"}, base_resistor_ohm, tol));
-  // Rounding R2 up raises the gain: round it down (and R3 up) so that the span stays inside the ADC.
-  if (g2 > 1e-12) d.stages.push_back(element(StageKind::resistor, "RDIV2", {"adc", "gnd"}, eseries_bracket(1.0 / g2, s).below, tol));
-  if (g3 > 0.0) d.stages.push_back(element(StageKind::resistor, "RSHIFT", {"adc", "vs"}, eseries_nearest(1.0 / g3, s), tol));
-  double gt_real = g1;
-  double shift = 0.0;
-  for (const auto& e : d.stages) {
-    if (e.name == "RDIV2") gt_real += 1.0 / e.value;
-    if (e.name == "RSHIFT") {
-      gt_real += 1.0 / e.value;
-      shift = d.part.supply_v / e.value;
-    }
+  const double tol = req.resistor_tolerance, vs = d.part.supply_v;
+  const double a_span = req.adc.max_v - req.adc.min_v;
+  AdcNetwork n;
+  std::string others;
+  for (const auto& p : ai.plans)
+    if (p.wiring != plan.wiring)
+      others += fmt::format("; {} {}", to_string(p.wiring),
+                            p.feasible ? fmt::format("{:.4g} deg/s", p.lsb_dps) : "not possible: " + p.why_not);
+  n.reason = fmt::format("the finest LSB of the three wirings, a simpler one within 1 % first (Eq. 9.13): {} "
+                         "{:.4g} deg/s{}",
+                         to_string(plan.wiring), plan.lsb_dps, others);
+  auto add_r = [&](const std::string& name, const std::string& a, const std::string& b, double r) {
+    const double v = eseries_nearest(r, s);
+    d.stages.push_back(element(StageKind::resistor, name, {a, b}, v, tol));
+    return 1.0 / v;
+  };
+  if (plan.wiring == AdcWiring::straight) {
+    n.choice = "buffer straight into the ADC";
+    return n;
   }
-  const double k = g1 / gt_real;
-  shift /= gt_real;
-  out.push_back({"ADC interface",
-                 fmt::format("divider RDIV1 {}{}{}: gain {:.4g}{}", ohms(base_resistor_ohm),
-                             g2 > 1e-12 ? ", RDIV2 " + ohms(d.stages[d.stages.size() - (g3 > 0 ? 2 : 1)].value) : "",
-                             g3 > 0 ? ", RSHIFT " + ohms(d.stages.back().value) + " to the supply" : "", k,
-                             shift > 0 ? fmt::format(", shift {:+.4g} V", shift) : ""),
-                 fmt::format("maps the design span onto {:.1f} % of the ADC's {:g}-{:g} V, centred (Eq. 9.13); "
-                             "buffer centre {:.4g} V -> ADC {:.4g} V",
-                             100.0 * k * span_v / (req.adc.max_v - req.adc.min_v),
-                             req.adc.min_v, req.adc.max_v, v_buf_centre, k * v_buf_centre + shift)});
-  return "buf";
+  n.drive = "buf";
+  if (plan.wiring == AdcWiring::divider) {
+    const double g1 = 1.0 / base_resistor_ohm, gt = g1 / plan.k;
+    const double g3 = plan.shift_v > 1e-3 ? plan.shift_v * gt / vs : 0.0;
+    const double g2 = gt - g1 - g3;
+    d.stages.push_back(element(StageKind::resistor, "RDIV1", {"buf", "adc"}, base_resistor_ohm, tol));
+    double gt_real = g1, shift = 0.0;
+    std::string parts = "RDIV1 " + ohms(base_resistor_ohm);
+    // Rounding R2 up raises the gain: round it down so that the span stays inside the ADC.
+    if (g2 > 1e-12 * g1) {
+      const double r2 = eseries_bracket(1.0 / g2, s).below;
+      d.stages.push_back(element(StageKind::resistor, "RDIV2", {"adc", "gnd"}, r2, tol));
+      gt_real += 1.0 / r2;
+      parts += ", RDIV2 " + ohms(r2) + " to ground";
+    } else {
+      parts += ", no RDIV2 (gain + shift/VS = 1)";
+    }
+    if (g3 > 0.0) {
+      const double g = add_r("RSHIFT", "adc", "vs", 1.0 / g3);
+      gt_real += g;
+      shift = vs * g;
+      parts += ", RSHIFT " + ohms(1.0 / g) + " to the supply";
+    }
+    n.k = g1 / gt_real;
+    n.shift_v = shift / gt_real;
+    n.choice = fmt::format("divider {}: gain {:.4g}{}", parts, n.k,
+                           n.shift_v > 0 ? fmt::format(", shift {:+.4g} V", n.shift_v) : "");
+    return n;
+  }
+  // The level shift. A positive shift comes from the + input (V_ref = ground), a negative one from
+  // V_ref on the - input (b = 0); n >= 1 is the stage's noise gain.
+  const double g = plan.k, off = plan.shift_v, r0 = base_resistor_ohm;
+  double a = 0.0, b = 0.0, gain_n = 1.0, vref = 0.0;
+  if (off >= 0.0) {
+    gain_n = std::max(1.0, g + off / vs);
+    a = g / gain_n;
+    b = off / (gain_n * vs);
+  } else {
+    gain_n = std::max(g, 1.0 - off / vs);
+    a = g / gain_n;
+    vref = -off / (gain_n - 1.0);
+  }
+  const double c = 1.0 - a - b;
+  // With a = 1 the + input is the buffer itself (no RLA, nothing else at the node).
+  const bool direct = b <= 1e-6 && c <= 1e-6;
+  const std::string in_p = direct ? "buf" : "lsp";
+  double ga = direct ? 1.0 : add_r("RLA", "buf", "lsp", r0 / a), gb = 0.0, gc = 0.0;
+  std::string parts = direct ? "+ input on the buffer" : "RLA " + ohms(1.0 / ga);
+  if (b > 1e-6) {
+    gb = add_r("RLB", "lsp", "vs", r0 / b);
+    parts += ", RLB " + ohms(1.0 / gb) + " to the supply";
+  }
+  if (c > 1e-6) {
+    gc = add_r("RLC", "lsp", "gnd", r0 / c);
+    parts += ", RLC " + ohms(1.0 / gc) + " to ground";
+  }
+  const double gsum = ga + gb + gc;
+  double n_real = 1.0, vref_real = 0.0;
+  if (gain_n > 1.0 + 1e-6) {
+    const double gf = add_r("RLF", "adc", "lsn", r0 * (gain_n - 1.0));
+    double g1 = 0.0, g2 = 0.0;
+    const double r_ratio = vref / vs;
+    if (r_ratio > 1e-6) g1 = add_r("RLG1", "lsn", "vs", r0 / r_ratio);
+    if (r_ratio < 1.0 - 1e-6) g2 = add_r("RLG2", "lsn", "gnd", r0 / (1.0 - r_ratio));
+    n_real = 1.0 + (g1 + g2) / gf;
+    vref_real = vs * g1 / (g1 + g2);
+    parts += ", RLF " + ohms(1.0 / gf) + (g1 > 0 ? ", RLG1 " + ohms(1.0 / g1) + " to the supply" : "") +
+             (g2 > 0 ? ", RLG2 " + ohms(1.0 / g2) + " to ground" : "");
+    d.stages.push_back(opamp("ULS", in_p, "lsn", "adc"));
+  } else {
+    d.stages.push_back(opamp("ULS", in_p, "adc", "adc"));
+  }
+  n.k = n_real * ga / gsum;
+  n.shift_v = n_real * gb / gsum * vs - (n_real - 1.0) * vref_real;
+  n.choice = fmt::format("level shift, op-amp ULS with {}: gain {:.4g}, shift {:+.4g} V", parts, n.k, n.shift_v);
+  n.reason += fmt::format("; ULS must swing over the ADC's {:g} to {:g} V{}", req.adc.min_v, req.adc.max_v,
+                          req.adc.min_v < 0.0 ? " (a negative rail)" : "");
+  (void)a_span;
+  return n;
 }
 
 // Eq. 9.14-9.15: the anti-alias stage from RATEOUT to the buffer's output `drive`.
@@ -457,6 +545,30 @@ std::string filter_text(const FilterPick& f) {
                      parts);
 }
 
+// A part value outside what a design file takes (design_limits.hpp): the design would be written
+// and then refused by its own loader (issue 26: a 3e-6 Hz bandwidth gave CAA = 3.3 F).
+struct Unloadable {
+  std::string name;
+  double value = 0.0;
+  bool farad = false;
+};
+std::optional<Unloadable> unloadable_part(const Design& d) {
+  auto bad = [](double v, bool farad) {
+    return farad ? (v < min_component_farad || v > max_component_farad)
+                 : (v < min_component_ohm || v > max_component_ohm);
+  };
+  std::vector<Unloadable> all = {{"CMID", d.cmid.value, true}, {"COUT", d.cout.value, true}};
+  if (d.rext) all.push_back({"REXT", d.rext->value, false});
+  if (d.rnull) all.push_back({"RNULL", d.rnull->value, false});
+  for (const auto& e : d.stages) {
+    if (e.kind == StageKind::resistor) all.push_back({e.name, e.value, false});
+    if (e.kind == StageKind::capacitor) all.push_back({e.name, e.value, true});
+  }
+  for (const auto& u : all)
+    if (bad(u.value, u.farad)) return u;
+  return std::nullopt;
+}
+
 // One pass of Eq. 9.10-9.16 with the given margins.
 Synthesis synthesize_once(const Requirements& req, const Margins& mg) {
   Synthesis s;
@@ -466,11 +578,73 @@ Synthesis synthesize_once(const Requirements& req, const Margins& mg) {
   const Part& p = d.part;
   const double rout_eff = d.rext ? rout_parallel_ohm(p.rout.value, d.rext->value) : p.rout.value;
   const double s_rate = scaled_sensitivity_v_per_dps(p.sensitivity_v_per_dps, rout_eff / p.rout.value);
-  const AdcPlan plan = plan_adc(p, req.adc, s_rate, span);
-  choose_rnull(d, req, plan.rateout_centre_v - s_rate * span.centre(), s.choices);
-  const std::string drive = add_adc_network(d, req, plan, plan.rateout_centre_v, s_rate * span.width(), s.choices);
+  AdcInterfaceInput in;
+  in.adc_min_v = req.adc.min_v;
+  in.adc_max_v = req.adc.max_v;
+  in.adc_bits = req.adc.bits;
+  in.out_min_v = p.output_min_v;
+  in.out_max_v = p.output_max_v;
+  in.supply_v = p.supply_v;
+  in.gain_v_per_dps = s_rate;
+  in.span_min_dps = span.min_dps;
+  in.span_max_dps = span.max_dps;
+  in.fill = adc_fill;
+  in.max_k = mg.max_adc_gain;
+  const AdcInterfaceChoice ai = choose_adc_interface(in);
+  if (!ai.chosen.feasible)
+    throw InputError("adc", fmt::format("no interface puts the design span into the ADC's {:g} to {:g} V: {}",
+                                        req.adc.min_v, req.adc.max_v, ai.chosen.why_not));
+  AdcNetwork net = add_adc_network(d, req, ai);
+  // The null then goes where the built network (snapped parts) puts the span's centre where the plan
+  // did (Eq. 9.12), within RATEOUT's feasible centres.
+  const double h = 0.5 * s_rate * span.width();
+  const double v_rc = std::clamp((ai.chosen.adc_centre_v - net.shift_v) / net.k, p.output_min_v + h, p.output_max_v - h);
+  choose_rnull(d, req, v_rc - s_rate * span.centre(), s.choices);
+  {
+    const double rout_now = d.rext ? rout_parallel_ohm(p.rout.value, d.rext->value) : p.rout.value;
+    double null_v = chain_null_v(p.vref_v, p.null_v, rout_now / p.rout.value, 0.0);
+    if (d.rnull) null_v += rnull_shift_v(p, rout_now, d.rnull->value, d.rnull_to);
+    const double centre_adc = net.k * (null_v + s_rate * span.centre()) + net.shift_v;
+    const double a_c = 0.5 * (req.adc.min_v + req.adc.max_v), a_span = req.adc.max_v - req.adc.min_v;
+    const bool centred = std::fabs(centre_adc - a_c) <= 0.005 * a_span;
+    s.choices.push_back({"ADC interface", net.choice,
+                         fmt::format("the design span covers {:.1f} % of the ADC's {:g} to {:g} V, its centre at "
+                                     "{:.4g} V{}; {}",
+                                     100.0 * net.k * s_rate * span.width() / a_span, req.adc.min_v, req.adc.max_v,
+                                     centre_adc,
+                                     centred ? " (centred)"
+                                             : fmt::format(" ({:+.4g} V from the ADC's centre)", centre_adc - a_c),
+                                     net.reason)});
+  }
+  const std::string drive = net.drive;
   const double bw_target = req.bandwidth_min_hz * (1.0 + mg.bandwidth);
   FilterPick f = choose_filter(d, req, bw_target, drive);
+  // Eq. 9.20: a part with a CMID pin gets the CMID that keeps f_mid at least 10x above f_out (the
+  // warning summarize gives otherwise): the series value at or below 1/(2 pi (RSEN1||RSEN2) 10 f_out),
+  // then the filter and COUT chosen again; at most three rounds.
+  for (int round = 0; round < 3 && d.part.cmid_pin; ++round) {
+    const ClosedForm cf = closed_form(f.design);
+    if (!(cf.f_mid_hz < 10.0 * cf.f_out_hz)) break;
+    const double r_mid = 1.0 / (two_pi * cf.f_mid_hz * d.cmid.value);
+    const double cmid = eseries_bracket(1.0 / (two_pi * r_mid * 10.0 * cf.f_out_hz), req.capacitor_series).below;
+    if (!(cmid < d.cmid.value)) break;
+    Design smaller = d;
+    smaller.cmid = component(cmid, req.capacitor_tolerance, "gyrochain design, Eq. 9.20");
+    try {
+      f = choose_filter(smaller, req, bw_target, drive);
+    } catch (const InputError&) {
+      break;  // the CMID pole's own attenuation was needed at fs/2: keep CMID (and the warning)
+    }
+    d = std::move(smaller);
+  }
+  if (d.part.cmid_pin && d.cmid.value != 100e-9) {
+    const ClosedForm cf = closed_form(f.design);
+    s.choices.push_back({"CMID", fmt::format("{} {} {:g} %", farads(d.cmid.value), to_string(req.capacitor_series),
+                                             req.capacitor_tolerance * 100.0),
+                         fmt::format("f_mid {:.4g} Hz >= 10 x f_out {:.4g} Hz, so the CMID pole costs no phase in the "
+                                     "rate band (the datasheet's 100 nF gave f_mid within 10x; Eq. 9.20)",
+                                     cf.f_mid_hz, cf.f_out_hz)});
+  }
   s.choices.push_back({"anti-alias filter", filter_text(f),
                        fmt::format("cutoff {:.4g} Hz gives the most attenuation at fs/2 ({:.2f} dB on the netlist, "
                                    ">= {:g} dB asked) with the chain still >= {:.4g} Hz (Eq. 9.14); op-amp A0 1e5, "
@@ -485,18 +659,79 @@ Synthesis synthesize_once(const Requirements& req, const Margins& mg) {
                                    f.cout.bandwidth_hz >= bw_target ? fmt::format(">= {:.4g} Hz", bw_target)
                                                                     : fmt::format(">= {:g} Hz", req.bandwidth_min_hz))});
   s.design = std::move(f.design);
+  if (const auto u = unloadable_part(s.design))
+    throw InputError("bandwidth_min_hz",
+                     fmt::format("{:g} Hz needs {} = {}, outside the {} a design file takes", req.bandwidth_min_hz,
+                                 u->name, u->farad ? farads(u->value) : ohms(u->value),
+                                 u->farad ? "1 fF to 1 F" : "1 mOhm to 1 TOhm"));
   s.check = check_requirements(s.design, req);
   return s;
 }
 
 }  // namespace
 
+// The refusal of a bandwidth whose parts a design file cannot hold, with the lowest bandwidth that
+// designs: the capacitors scale as 1/B, so B is raised by the excess and then by factors of 1.25
+// until a synthesis succeeds (at most eight tries; the figure named is one that was designed).
+[[noreturn]] void refuse_unloadable(const Requirements& req, const Margins& mg, const InputError& e,
+                                    double excess) {
+  Requirements r = req;
+  double b = req.bandwidth_min_hz * std::max(1.0, excess);
+  for (int i = 0; i < 8; ++i, b *= 1.25) {
+    const double shown = std::ceil(b / std::pow(10.0, std::floor(std::log10(b)) - 1)) *
+                         std::pow(10.0, std::floor(std::log10(b)) - 1);
+    r.bandwidth_min_hz = shown;
+    if (r.bandwidth_max_hz && *r.bandwidth_max_hz < shown) break;
+    bool designs = false;
+    try {
+      (void)synthesize_once(r, mg);
+      designs = true;
+    } catch (const InputError&) {
+    }
+    if (designs)
+      throw InputError("bandwidth_min_hz",
+                       fmt::format("{}; the lowest tried that designs is {:g} Hz", e.detail(), shown));
+  }
+  throw InputError("bandwidth_min_hz", e.detail());
+}
+
+// The gain from the buffer into the ADC of a synthesized design: the DC gain at the output node
+// over S' at RATEOUT (the filter passes DC at unity).
+double adc_gain_of(const Synthesis& s) {
+  const Part& p = s.design.part;
+  const double rout_eff = s.design.rext ? rout_parallel_ohm(p.rout.value, s.design.rext->value) : p.rout.value;
+  return std::fabs(summarize(s.design).sensitivity_v_per_dps) /
+         scaled_sensitivity_v_per_dps(p.sensitivity_v_per_dps, rout_eff / p.rout.value);
+}
+
 Synthesis synthesize_design(const Requirements& req) {
   Margins mg{req.range_margin_percent / 100.0, 0.10};
-  Synthesis s = synthesize_once(req, mg);
+  Synthesis s;
+  try {
+    s = synthesize_once(req, mg);
+  } catch (const InputError& e) {
+    if (e.parameter() != "bandwidth_min_hz" || e.detail().find("a design file takes") == std::string::npos) throw;
+    refuse_unloadable(req, mg, e, 2.0);
+  }
+  // Eq. 9.13: a noise limit in LSB caps the interface's gain (the finest LSB is the most LSB of
+  // noise): while the noise row misses, the gain is scaled by limit/achieved (x 0.99), at most twice.
+  for (int i = 0; i < 2; ++i) {
+    const auto row = std::find_if(s.check.rows.begin(), s.check.rows.end(),
+                                  [](const RequirementRow& r) { return r.key == "noise_lsb"; });
+    if (row == s.check.rows.end() || row->pass || !(row->achieved > 0.0)) break;
+    Margins capped = mg;
+    capped.max_adc_gain = adc_gain_of(s) * row->target / row->achieved * 0.99;
+    try {
+      Synthesis t = synthesize_once(req, capped);
+      mg = capped;
+      s = std::move(t);
+    } catch (const InputError&) {
+      break;
+    }
+  }
   for (int attempt = 1; attempt < max_attempts && s.check.yield_percent < req.yield_target_percent; ++attempt) {
     // Eq. 9.17: widen the design span and the bandwidth target and try again.
-    Margins next{mg.range + 0.05, mg.bandwidth + 0.05};
+    Margins next{mg.range + 0.05, mg.bandwidth + 0.05, mg.null_dps, mg.max_adc_gain};
     Synthesis t;
     try {
       t = synthesize_once(req, next);
@@ -511,6 +746,39 @@ Synthesis synthesize_design(const Requirements& req) {
     mg = next;
     s = std::move(t);
   }
+  // Eq. 9.18: the worst case holds. Eq. 9.10 widens for the part's spreads, but RNULL's shift and
+  // the interface's gain and offset spread too (issue 26: -50 to +250 deg/s with RNULL reached
+  // -49.8 deg/s at the worst corner): while a tolerance corner of the yield run misses a requested
+  // side, the design span is widened by the shortfall (x 1.25) and the design redone, at most 4 times.
+  const double grow = 1.0 + req.range_margin_percent / 100.0;
+  auto shortfall = [&](const Synthesis& x) {
+    return std::max(x.check.worst_range_min_dps - req.range_min_dps * grow,
+                    req.range_max_dps * grow - x.check.worst_range_max_dps);
+  };
+  for (int i = 0; i < 4 && shortfall(s) > 0.0; ++i) {
+    Margins next = mg;
+    next.null_dps += 1.25 * shortfall(s);
+    Synthesis t;
+    try {
+      t = synthesize_once(req, next);
+    } catch (const InputError&) {
+      break;  // the wider design is not feasible: keep the last one and say so below
+    }
+    t.warnings.insert(t.warnings.begin(), s.warnings.begin(), s.warnings.end());
+    mg = next;
+    s = std::move(t);
+  }
+  if (mg.null_dps > 0.0)
+    s.choices.push_back({"worst case", fmt::format("design span widened by {:.4g} deg/s a side", mg.null_dps),
+                         fmt::format("so that every tolerance corner of the yield run reaches {:.4g} to {:+.4g} deg/s "
+                                     "(worst corner {:.4g} to {:+.4g} deg/s; Eq. 9.18)",
+                                     req.range_min_dps * grow, req.range_max_dps * grow, s.check.worst_range_min_dps,
+                                     s.check.worst_range_max_dps)});
+  if (shortfall(s) > 0.0)
+    s.warnings.push_back(fmt::format("the worst tolerance corner reaches {:.4g} to {:+.4g} deg/s, short of the "
+                                     "requested {:.4g} to {:+.4g} deg/s (Eq. 9.18)",
+                                     s.check.worst_range_min_dps, s.check.worst_range_max_dps,
+                                     req.range_min_dps * grow, req.range_max_dps * grow));
   if (s.check.yield_percent < req.yield_target_percent)
     s.warnings.push_back(fmt::format("the yield {:.2f} % stays below the {:g} % target", s.check.yield_percent,
                                      req.yield_target_percent));

@@ -48,3 +48,31 @@ gyrochain_cli_test(design.vratio_info 0 "^VRATIO +3\\.3 V \\(ratiometric" ARGS i
 set_tests_properties(cli.design.vratio_info PROPERTIES FIXTURES_REQUIRED design_3v3)
 gyrochain_cli_test(design.vratio_fixed_part 2 "requirements_vratio_fixed_part\\.json: /vratio_v: the part ADXRS150 is not ratiometric"
   NO_FILE ${design_out} ARGS design tests/data/bad/requirements_vratio_fixed_part.json --out ${design_out})
+
+# Issue 26 items 1 and 9: the rating is a requirement, and the design keeps its promises.
+# -100 to +400 deg/s on the ADXRS300 (rated +/-300) gets the REXT that extends the rating (before:
+# REXT none, every row "pass"); each range row names the limit that binds it.
+gyrochain_cli_test(design.rating_rext 0 "^  REXT +442 kohm E96 1 %" ARGS design designs/requirements/adxrs300_asymmetric.json)
+gyrochain_cli_test(design.rating_limit_named 0 "range max >= \\+420 deg/s .*limit: the ADXRS300's rated range \\+/-422\\.2 deg/s"
+  ARGS design designs/requirements/adxrs300_asymmetric.json)
+# The widest range named is rounded inward (before: 514.3, itself refused) and designs as given.
+gyrochain_cli_test(design.widest_inward 2 "widest possible \\+/-514\\.2 deg/s"
+  ARGS design designs/requirements/adxrs150_infeasible.json)
+gyrochain_cli_test(design.widest_designs 0 "\"pass\": true" ARGS design tests/data/requirements_widest_514.json --json)
+# A span a hair past the swing: the REXT written is one info loads without a warning (before: 4.99 TOhm).
+set(design_rext_limit ${CMAKE_CURRENT_BINARY_DIR}/design_rext_limit.json)
+add_test(NAME design.rext_limit_write
+  COMMAND $<TARGET_FILE:gyrochain> design tests/data/requirements_rext_loader_limit.json --out ${design_rext_limit}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(design.rext_limit_write PROPERTIES FIXTURES_SETUP design_rext_limit)
+gyrochain_cli_test(design.rext_limit_info 0 "^  REXT +[0-9.]+ Mohm" ARGS info ${design_rext_limit})
+set_tests_properties(cli.design.rext_limit_info PROPERTIES FIXTURES_REQUIRED design_rext_limit)
+# A bipolar ADC: a level shift (before: "E-series look-up needs a positive finite value, got 0").
+gyrochain_cli_test(design.adc_bipolar 0 "^  ADC interface +level shift, op-amp ULS" ARGS design tests/data/requirements_adc_bipolar.json)
+# A bandwidth whose capacitors no design file holds: refused with one that designs (before: CAA = 3.3 F written).
+gyrochain_cli_test(design.microhertz 2 "bandwidth_min_hz: 3e-06 Hz needs CAA = 3\\.3 F, outside the 1 fF to 1 F a design file takes. the lowest tried that designs is [0-9.e-]+ Hz"
+  NO_FILE ${design_out} ARGS design tests/data/bad/requirements_bandwidth_microhertz.json --out ${design_out})
+# --out - writes the design alone to stdout: it parses as JSON with the summary on stderr.
+add_test(NAME design.out_stdout_only
+  COMMAND sh -c "$<TARGET_FILE:gyrochain> design ${req_example} --out - 2>/dev/null | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); assert d[\"output\"] == \"adc\"'"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -23,16 +23,22 @@ gyrochain_cli_test(cout.missing 2 "bandwidth" ARGS cout ${d150})
 # rnull: the issue's two cases.
 gyrochain_cli_test(rnull.eq2_target 0 "\"rnull_exact_ohm\": (4499999\\.99|4500000)" ARGS rnull ${d150} --null-target 2.4 --json)
 gyrochain_cli_test(rnull.eq2_supply 0 "\"rnull_to\": \"supply\"" ARGS rnull ${d150} --null-target 2.4 --json)
-gyrochain_cli_test(rnull.range_null 0 "\"null_target_v\": 1\\.25" ARGS rnull ${d150} --range -50:250 --json)
-gyrochain_cli_test(rnull.range_exact 0 "\"rnull_exact_ohm\": (359999\\.99|360000)" ARGS rnull ${d150} --range=-50:250 --json)
-gyrochain_cli_test(rnull.range_e96 0 "\"rnull_e96_ohm\": 357000" ARGS rnull ${d150} --range=-50:250 --json)
+# The paper's Eq. 2 case, -50 to +250 deg/s by RNULL alone, reaches past the ADXRS150's rated
+# +/-150 deg/s: --force sizes RNULL alone, and then it does not fit (issue 26: it said "fits yes").
+gyrochain_cli_test(rnull.range_null 0 "\"null_target_v\": 1\\.25" ARGS rnull ${d150} --range -50:250 --force --json)
+gyrochain_cli_test(rnull.range_exact 0 "\"rnull_exact_ohm\": (359999\\.99|360000)" ARGS rnull ${d150} --range=-50:250 --force --json)
+gyrochain_cli_test(rnull.range_e96 0 "\"rnull_e96_ohm\": 357000" ARGS rnull ${d150} --range=-50:250 --force --json)
+gyrochain_cli_test(rnull.range_forced_no_fit 0 "^fits +no, past the part's rated range \\+/-150 deg/s" ARGS rnull ${d150} --range=-50:250 --force)
+gyrochain_cli_test(rnull.no_rext 0 "\"rext_needed_ohm\": null" ARGS rnull ${d150} --range=-50:250 --force --json)
+# Without --force the REXT that extends the rating to 250 deg/s is fitted (ROUT' <= ROUT x 150/250,
+# REXT <= 270 kOhm, E96 267 kOhm), and then it fits.
+gyrochain_cli_test(rnull.range_rating_rext 0 "\"rext_needed_ohm\": 267000" ARGS rnull ${d150} --range=-50:250 --json)
 gyrochain_cli_test(rnull.range_fits 0 "\"fits\": true" ARGS rnull ${d150} --range=-50:250 --json)
-gyrochain_cli_test(rnull.no_rext 0 "\"rext_needed_ohm\": null" ARGS rnull ${d150} --range=-50:250 --json)
-gyrochain_cli_test(rnull.rext_needed 0 "\"rext_needed_ohm\": 18[0-9]000" ARGS rnull ${d150} --range=-300:400 --json)
+gyrochain_cli_test(rnull.rext_needed 0 "\"rext_needed_ohm\": 107000" ARGS rnull ${d150} --range=-300:400 --json)
 foreach(key null_unadjusted_v null_result_v range_min_dps range_max_dps)
   gyrochain_cli_test(rnull.key_${key} 0 "\"${key}\":" ARGS rnull ${d150} --range=-50:250 --json)
 endforeach()
-gyrochain_cli_test(rnull.table 0 "^RNULL exact +360 kohm to supply" ARGS rnull ${d150} --range=-50:250)
+gyrochain_cli_test(rnull.table 0 "^RNULL exact +360 kohm to supply" ARGS rnull ${d150} --range=-50:250 --force)
 gyrochain_cli_test(rnull.reversed 2 "--range: MIN must be below MAX" ARGS rnull ${d150} --range 250:-50)
 gyrochain_cli_test(rnull.no_zero 2 "--range: must contain 0" ARGS rnull ${d150} --range 10:100)
 gyrochain_cli_test(rnull.form 2 "--range: expected A:B" ARGS rnull ${d150} --range 100)
@@ -47,13 +53,15 @@ gyrochain_cli_test(rnull.measured_bad 2 "--null-measured: " ARGS rnull ${d150} -
 gyrochain_cli_test(range.sensitivity 0 "\"sensitivity_mv_per_dps\": 8\\.088" ARGS range ${d150} --rext 330k --json)
 gyrochain_cli_test(range.cout_restore 0 "\"cout_restore_e12_f\": 3\\.3e-08" ARGS range ${d150} --rext 330k --json)
 gyrochain_cli_test(range.retrim 0 "\"rnull_retrim_to\": \"supply\"" ARGS range designs/adxrs150_asymmetric.json --rext 330k --json)
-gyrochain_cli_test(range.full_scale 0 "\"rext_ohm\": 267000" ARGS range ${d150} --full-scale 300 --json)
+# +/-300 deg/s: the swing needs REXT <= 267 kOhm, the rating (150 x ROUT/ROUT' >= 300) 180 kOhm
+# (issue 26: the rated range is a requirement; before, 267 kOhm and a rated-range warning).
+gyrochain_cli_test(range.full_scale 0 "\"rext_ohm\": 178000" ARGS range ${d150} --full-scale 300 --json)
 gyrochain_cli_test(range.warn_4x 0 "beyond 4x" ARGS range ${d150} --rext 40k --force --json)
 # Issue 14: ranges past the part's limits are refused, with the widest possible; --force designs them.
-gyrochain_cli_test(rnull.refuse_limits 2 "--range: -100000 to \\+100000 deg/s needs ROUT' = 324 ohm, below the part's limit of 45 kohm .*the widest range is -600 to \\+600 deg/s \\(rate_limit_dps\\). --force designs it anyway" ARGS rnull ${d150} --range=-1e5:1e5)
+gyrochain_cli_test(rnull.refuse_limits 2 "--range: -100000 to \\+100000 deg/s needs ROUT' = 324 ohm, below the part's limit of 45 kohm .*the widest range is -597 to \\+597 deg/s \\(the rated range at ROUT' = 45\\.22 kohm.*. --force designs it anyway" ARGS rnull ${d150} --range=-1e5:1e5)
 gyrochain_cli_test(rnull.force 0 "REXT needed +324 ohm" ARGS rnull ${d150} --range=-1e5:1e5 --force)
-gyrochain_cli_test(range.refuse_full_scale 2 "--full-scale: 100000 deg/s needs ROUT' = 324 ohm, below .*the widest full scale is 600 deg/s" ARGS range ${d150} --full-scale 1e5)
-gyrochain_cli_test(range.force 0 "REXT +324 ohm" ARGS range ${d150} --full-scale 1e5 --force)
+gyrochain_cli_test(range.refuse_full_scale 2 "--full-scale: 100000 deg/s needs ROUT' = 270 ohm, below .*the widest full scale is 597 deg/s" ARGS range ${d150} --full-scale 1e5)
+gyrochain_cli_test(range.force 0 "REXT +267 ohm" ARGS range ${d150} --full-scale 1e5 --force)
 gyrochain_cli_test(range.refuse_rext 2 "--rext: 40 kohm gives ROUT' = 32.73 kohm, below .*the smallest REXT is 60 kohm" ARGS range ${d150} --rext 40k)
 foreach(key rext_ohm rout_eff_ohm range_min_dps range_max_dps f_out_hz bandwidth_hz noise_rms_dps cout_restore_f
             null_untrimmed_v null_retrimmed_v rnull_retrim_ohm predicted_calibration sensitivity_mv_per_dps slope_dps_per_v intercept_dps)

@@ -20,11 +20,13 @@ gyrochain_cli_test(info.rated_613 0 "^rated +\\+/-150 deg/s$" ARGS info designs/
 # VRATIO 3.3 V: 6 x 0.66 = 3.96 mV/(deg/s), null 1.65 V [DS620 p.10].
 gyrochain_cli_test(info.vratio_620 0 "^sensitivity 3\\.96 mV/\\(deg/s\\)" ARGS info designs/adxrs620_3v3.json)
 gyrochain_cli_test(info.vratio_null_620 0 "^null +1\\.65 V" ARGS info designs/adxrs620_3v3.json)
-# A requested range past the rated range warns, naming both.
-gyrochain_cli_test(range.past_rated_401 0 "warning: the range -200 to \\+200 deg/s reaches past the part's rated range of \\+/-10[0-9.]* deg/s"
+# The rated range is a requirement (issue 26): a full scale or a range past it gets the REXT that
+# extends the rating; forced, rnull sizes RNULL alone, warns naming both, and does not fit.
+gyrochain_cli_test(range.past_rated_401 0 "^usable +\\+/-2[0-9][0-9.]* deg/s"
   ARGS range designs/adxrs401.json --full-scale 200)
 gyrochain_cli_test(rnull.past_rated_401 0 "warning: the range -100 to \\+100 deg/s reaches past the part's rated range of \\+/-75 deg/s"
-  ARGS rnull designs/adxrs401.json --range -100:100)
+  ARGS rnull designs/adxrs401.json --range -100:100 --force)
+gyrochain_cli_test(rnull.past_rated_401_rext 0 "^fits +yes" ARGS rnull designs/adxrs401.json --range -100:100)
 gyrochain_cli_test(rnull.rated_401 0 "^rated +\\+/-75 deg/s" ARGS rnull designs/adxrs401.json --range -60:60)
 # Self-test after REXT: ADXRS620 with REXT 180 kOhm halves the table's shifts [DS620 p.3] (Eq. 1.14).
 gyrochain_cli_test(range.selftest_620 0 "^  ST1 +-325 / -225 / -125 mV$" ARGS range designs/adxrs620.json --rext 180k)

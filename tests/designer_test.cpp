@@ -118,7 +118,10 @@ TEST_CASE("rnull: paper Eq. 2 cases", "[designer]") {
 }
 
 TEST_CASE("rnull: --range -50:250 centres the range with 360 kOhm to the supply", "[designer]") {
-  const Design d = load("adxrs150.json");
+  // The paper's Eq. 2 case by RNULL alone, on a part rated past the range: on the ADXRS150's own
+  // +/-150 deg/s a REXT extends the rating first (issue 26; the next test cases).
+  Design d = load("adxrs150.json");
+  d.part.range_dps = 300.0;
   RnullRequest q;
   q.range_min_dps = -50.0;
   q.range_max_dps = 250.0;
@@ -151,8 +154,30 @@ TEST_CASE("rnull: --range -50:250 centres the range with 360 kOhm to the supply"
   CHECK(ext.fits);
 }
 
-TEST_CASE("rnull: a span that does not fit gets an E96 REXT and RNULL sized with it", "[designer]") {
+TEST_CASE("rnull: a range past the rated range gets the REXT that extends the rating, or with force does not fit",
+          "[designer]") {
+  // Issue 26: -100 to +400 on a +/-300 deg/s part said "fits yes". On the ADXRS150 (+/-150 deg/s),
+  // -50 to +250 deg/s needs ROUT' <= ROUT x 150/250 = 108 kOhm: REXT <= 270 kOhm, E96 267 kOhm.
   const Design d = load("adxrs150.json");
+  RnullRequest q;
+  q.range_min_dps = -50.0;
+  q.range_max_dps = 250.0;
+  const RnullDesign r = design_rnull(d, q);
+  REQUIRE(r.rext_needed_ohm);
+  CHECK(*r.rext_needed_ohm == 267e3);
+  CHECK(r.rated.rated_dps >= 250.0);
+  CHECK(r.fits);
+  CHECK(r.binding.empty());
+  q.force = true;
+  const RnullDesign forced = design_rnull(d, q);
+  CHECK_FALSE(forced.rext_needed_ohm);
+  CHECK_FALSE(forced.fits);
+  CHECK(forced.binding == "the part's rated range +/-150 deg/s (Eq. 1.16)");
+}
+
+TEST_CASE("rnull: a span that does not fit gets an E96 REXT and RNULL sized with it", "[designer]") {
+  Design d = load("adxrs150.json");
+  d.part.range_dps = 400.0;  // rated past the range: the swing alone needs the REXT here
   RnullRequest q;
   q.range_min_dps = -300.0;
   q.range_max_dps = 400.0;
@@ -328,16 +353,17 @@ TEST_CASE("rnull and range refuse what the part cannot do (Eq. 1.11, rate_limit_
     CHECK_THAT(e.detail(), Catch::Contains("needs ROUT' = " + format_engineering(needed, Unit::ohm, 4)) &&
                                Catch::Contains("below the part's limit of 45 kohm") &&
                                Catch::Contains("rate_limit_dps of 600 deg/s") &&
-                               Catch::Contains("the widest range is -600 to +600 deg/s (rate_limit_dps)"));
+                               Catch::Contains("the widest range is -597 to +597 deg/s (the rated range at ROUT' = "));
     q.force = true;  // the old behaviour, with the warnings
     const RnullDesign r = design_rnull(d, q);
     REQUIRE(r.rext_needed_ohm);
     CHECK(*r.rext_needed_ohm < rext_for_rout_eff_ohm(p.rout.value, rout_min));
-    CHECK(r.fits);
+    CHECK_FALSE(r.fits);  // past the rated range (capped at 600 deg/s): forced, it does not fit (issue 26)
   }
   SECTION("rnull: the widest range follows the headroom when the rate limit is higher") {
     Design wide = d;
     wide.part.rate_limit_dps = 1e4;
+    wide.part.range_dps = 1e4;  // rated past it too: the swing's headroom alone binds
     RnullRequest q;
     q.range_min_dps = -1e5;
     q.range_max_dps = 1e5;
@@ -362,8 +388,11 @@ TEST_CASE("rnull and range refuse what the part cannot do (Eq. 1.11, rate_limit_
     q.range_max_dps = 100;
     const InputError e = input_error_of([&] { design_rnull(d, q); });
     CHECK_THAT(e.detail(), !Catch::Contains("needs ROUT'") &&
-                               Catch::Contains("the widest range is -600 to +100 deg/s (rate_limit_dps)"));
-    q.range_min_dps = -600;  // at the limit is allowed
+                               Catch::Contains("the widest range is -597 to +100 deg/s (the rated range at ROUT' = "));
+    // Past the rated range at ROUT/4 (150 x 180k/45.22k = 597 deg/s) no REXT can rate it (issue 26).
+    q.range_min_dps = -600;
+    CHECK_THROWS_WITH(design_rnull(d, q), Catch::Contains("rated range at ROUT/4, +/-597 deg/s"));
+    q.range_min_dps = -597;  // at the limit is allowed
     CHECK_NOTHROW(design_rnull(d, q));
   }
   SECTION("range: a full scale or a REXT past the limits") {
@@ -371,10 +400,12 @@ TEST_CASE("rnull and range refuse what the part cannot do (Eq. 1.11, rate_limit_
     q.full_scale_dps = 1e5;
     InputError e = input_error_of([&] { design_range(d, q); });
     CHECK(e.parameter() == "full_scale_dps");
-    CHECK_THAT(e.detail(), Catch::Contains("needs ROUT' = 324 ohm") &&
-                               Catch::Contains("the widest full scale is 600 deg/s (rate_limit_dps)"));
+    // ROUT' for the rated range to reach it, 180k x 150/1e5 = 270 ohm (before: 324 ohm for the swing
+    // alone); the widest full scale at the headroom floor is the rated 150 x 180k/45.22k = 597 deg/s.
+    CHECK_THAT(e.detail(), Catch::Contains("needs ROUT' = 270 ohm") &&
+                               Catch::Contains("the widest full scale is 597 deg/s (ROUT' = 45.22 kohm"));
     q.force = true;
-    CHECK(design_range(d, q).rext_ohm == 324.0);
+    CHECK(design_range(d, q).rext_ohm == 267.0);
     RangeRequest x;
     x.rext_ohm = 40e3;
     e = input_error_of([&] { design_range(d, x); });

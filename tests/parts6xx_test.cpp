@@ -214,7 +214,18 @@ TEST_CASE("the library gives the rated range and its warning: summarize, design_
   RnullRequest q;
   q.range_min_dps = -100.0;
   q.range_max_dps = 100.0;
+  // Past the rated +/-75 deg/s design_rnull fits the REXT that extends the rating (issue 26);
+  // forced, RNULL alone sizes it, and it warns and does not fit.
+  const RnullDesign extended = design_rnull(d, q);
+  REQUIRE(extended.rext_needed_ohm);
+  CHECK(extended.rated.rated_dps >= 100.0);
+  CHECK(extended.fits);
+  CHECK_FALSE(warned(extended.warnings));
+  q.force = true;
   const RnullDesign rn = design_rnull(d, q);
+  CHECK_FALSE(rn.fits);
+  CHECK(rn.binding.find("rated range") != std::string::npos);
+  q.force = false;
   const RatedRange at = rated_range(d.part, rn.rout_eff_ohm, rn.range_min_dps, rn.range_max_dps);
   CHECK(rn.rated.rated_dps == at.rated_dps);
   CHECK(rn.rated.swing_max_dps == rn.range_max_dps);  // RNULL's range is RATEOUT's
@@ -227,9 +238,10 @@ TEST_CASE("the library gives the rated range and its warning: summarize, design_
   const RangeDesign rg = design_range(d, fs);
   CHECK(rg.rated.rated_dps == Approx(75.0 * rg.range_multiplier).epsilon(1e-12));
   CHECK(rg.rated.swing_min_dps == rg.range_min_dps);
-  CHECK(rg.rated.rated_dps < 200.0);
-  REQUIRE(warned(rg.warnings));
-  CHECK(rg.warnings.back().find("rated range of +/-100.2 deg/s") != std::string::npos);  // the last, as before
+  // The rating is a requirement (issue 26): the REXT is the one at which the rated range reaches
+  // the full scale too (before: +/-100.2 deg/s rated and a warning).
+  CHECK(rg.rated.rated_dps >= 200.0 * (1.0 - 1e-9));
+  CHECK_FALSE(warned(rg.warnings));
   // A REXT alone asks for no range: no rated-range warning.
   RangeRequest rx;
   rx.rext_ohm = 180e3;

@@ -153,17 +153,21 @@ TEST_CASE("requirements: each row on adxrs150_adc, against figures computed by h
   const RequirementsCheck c = check_requirements(d, q);
   // Range at node adc: null 2.5 V x 2/3 and gain 12.5 mV/(deg/s) x 2/3 through the divider
   // (UBUF's finite gain aside): the top is (2.5 - 5/3 V)/(8.33 mV/(deg/s)) = 100 deg/s, set by
-  // the ADC; the bottom is RATEOUT's (0.25 - 2.5 V)/(12.5 mV/(deg/s)) = -180 deg/s.
+  // the ADC; the bottom is RATEOUT's (0.25 - 2.5 V)/(12.5 mV/(deg/s)) = -180 deg/s, but the
+  // usable range stops at the part's rated -150 deg/s (Eq. 9.2; issue 26: the row said -180).
   const RequirementRow& lo = row_of(c, "range_min_dps");
   const RequirementRow& hi = row_of(c, "range_max_dps");
-  CHECK(lo.achieved == Approx(-180.0).epsilon(1e-4));
+  CHECK(summarize(with_requirements_adc(d, q)).range_min_dps == Approx(-180.0).epsilon(1e-4));
+  CHECK(lo.achieved == -150.0);
   CHECK(lo.target == -150.0);
-  CHECK(lo.margin == Approx(30.0).epsilon(1e-3));
+  CHECK(lo.margin == 0.0);
   CHECK(lo.pass);
+  CHECK(lo.requirement == "range min <= -150 deg/s at node adc (-150 deg/s, 0 % margin; limit: the ADXRS150's rated "
+                          "range +/-150 deg/s)");
   CHECK(hi.achieved == Approx(100.0).epsilon(1e-4));
   CHECK(hi.margin == Approx(-20.0).epsilon(1e-3));
   CHECK_FALSE(hi.pass);
-  CHECK(hi.requirement == "range max >= +120 deg/s at node adc (+120 deg/s, 0 % margin)");
+  CHECK(hi.requirement == "range max >= +120 deg/s at node adc (+120 deg/s, 0 % margin; limit: ADC input span)");
   // Bandwidth: the whole netlist's -3 dB, about 42 Hz for COUT 22 nF, RAA/CAA and the buffer.
   const ChainSummary s = summarize(with_requirements_adc(d, q));
   const RequirementRow& bmin = row_of(c, "bandwidth_min_hz");

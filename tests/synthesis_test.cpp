@@ -14,6 +14,7 @@
 #include "gyrochain/error.hpp"
 #include "gyrochain/requirements.hpp"
 #include "gyrochain/synthesis.hpp"
+#include "gyrochain/tolerance.hpp"
 #include "gyrochain/transfer.hpp"
 #include <nlohmann/json.hpp>
 
@@ -113,7 +114,8 @@ TEST_CASE("the yield is reproducible by seed", "[synthesis]") {
   CHECK(design_json(a.design) == design_json(b.design));
 }
 
-TEST_CASE("the asymmetric range on the ADXRS300 is centred with RNULL", "[synthesis]") {
+TEST_CASE("the asymmetric range on the ADXRS300 gets the REXT that extends the rating, centred with RNULL",
+          "[synthesis]") {
   Requirements req = shipped("adxrs300_asymmetric");  // -100 to +400 deg/s, 5 % margin, 0-5 V
   req.yield_trials = 2000;
   const Synthesis s = synthesize_design(req);
@@ -121,17 +123,47 @@ TEST_CASE("the asymmetric range on the ADXRS300 is centred with RNULL", "[synthe
     INFO(r.key << " achieved " << r.achieved << " margin " << r.margin);
     CHECK(r.pass);
   }
-  // Eq. 9.10: -100 -> -(105 x 1.10 + 60) = -175.5, +400 -> 420 x 1.10 + 60 = 522 deg/s; 5 mV/(deg/s)
-  // x 697.5 deg/s = 3.49 V fits the 4.5 V swing: no REXT.
-  CHECK_FALSE(s.design.rext);
+  // Before (issue 26): S0 x 697.5 deg/s fitted the swing, so no REXT, every row "pass" and only a
+  // warning that the rated +/-300 deg/s ends below +400. Now +420 deg/s (5 % margin) needs
+  // ROUT/ROUT' >= 1.4 (Eq. 1.16): REXT <= ROUT/0.4 = 450 kOhm, E96 442 kOhm rounded down.
+  REQUIRE(s.design.rext);
+  CHECK(s.design.rext->value == Approx(442e3));
+  CHECK(s.rated.rated_dps >= 420.0);
+  CHECK(s.check.rated.usable_max_dps >= 420.0);
+  CHECK(s.check.rated.usable_min_dps <= -105.0);
   REQUIRE(s.design.rnull);
-  CHECK(s.design.rnull_to == NullRail::supply);  // the null moves down: RNULL to the supply (Eq. 7.6)
   const ChainSummary sum = summarize(s.design);
-  CHECK(sum.range_min_dps <= -175.5 * 0.99);
-  CHECK(sum.range_max_dps >= 522.0 * 0.99);
   CHECK(sum.bandwidth_hz <= 100.0);
-  // Centred: the reach beyond the design span is about the same on both sides.
-  CHECK(std::abs((-175.5 - sum.range_min_dps) - (sum.range_max_dps - 522.0)) < 0.05 * 697.5);
+  for (const auto& w : s.warnings) CHECK(w.find("rated range") == std::string::npos);
+}
+
+TEST_CASE("the range rows pass only on the usable range and name the limit that binds (issue 26 item 1)",
+          "[synthesis]") {
+  // A design of +/-280 deg/s on the ADXRS300 without REXT, checked against +/-340: the chain's swing
+  // reaches past it, the rating stops at +/-300. Before, both rows passed on the swing.
+  Requirements req = shipped("adxrs300_asymmetric");
+  req.yield_trials = 200;
+  Requirements narrow = req;
+  narrow.range_min_dps = -280.0;
+  narrow.range_max_dps = 280.0;
+  narrow.range_margin_percent = 0.0;
+  const Synthesis s = synthesize_design(narrow);
+  REQUIRE_FALSE(s.design.rext);
+  Requirements wide = req;
+  wide.range_min_dps = -340.0;
+  wide.range_max_dps = 340.0;
+  wide.range_margin_percent = 0.0;
+  const RequirementsCheck c = check_requirements(s.design, wide);
+  REQUIRE(summarize(s.design).range_max_dps > 340.0);  // the swing alone would pass
+  REQUIRE(summarize(s.design).range_min_dps < -340.0);
+  for (const auto& r : c.rows) {
+    if (r.key != "range_min_dps" && r.key != "range_max_dps") continue;
+    INFO(r.requirement);
+    CHECK_FALSE(r.pass);
+    CHECK(std::abs(r.achieved) == Approx(300.0));
+    CHECK(r.requirement.find("limit: the ADXRS300's rated range +/-300 deg/s") != std::string::npos);
+  }
+  CHECK_FALSE(c.pass);
 }
 
 TEST_CASE("a span that fits S0 needs no REXT, and the phase limit holds", "[synthesis]") {
@@ -209,7 +241,7 @@ TEST_CASE("a range past the part's rate limit is refused naming the requirement"
     FAIL("no error");
   } catch (const InputError& e) {
     CHECK(e.parameter() == "range_max_dps");
-    CHECK_THAT(e.what(), Catch::Contains("600 deg/s rate limit") && Catch::Contains("widest possible +/-514.3 deg/s"));
+    CHECK_THAT(e.what(), Catch::Contains("600 deg/s rate limit") && Catch::Contains("widest possible +/-514.2 deg/s"));
   }
 }
 
@@ -321,10 +353,12 @@ TEST_CASE("design --out writes a file info loads, and ngspice agrees with its at
   REQUIRE(adc);
   CHECK((0.0 - null_v) / gain == Approx(adc->min_dps).epsilon(1e-5));  // measured 4e-7
   CHECK((3.3 - null_v) / gain == Approx(adc->max_dps).epsilon(1e-5));
-  // And the range printed for the requirements is that node's (the ADC sets both sides).
+  // And the range printed for the requirements is the usable one: that node's (the ADC sets both
+  // sides) within the rated range (Eq. 9.2, issue 26).
+  const RatedRange u = rated_range(d, cr);
   for (const auto& r : j.at("requirements")) {
-    if (r.at("key") == "range_max_dps") CHECK(r.at("achieved").get<double>() == Approx(cr.max_dps).epsilon(1e-12));
-    if (r.at("key") == "range_min_dps") CHECK(r.at("achieved").get<double>() == Approx(cr.min_dps).epsilon(1e-12));
+    if (r.at("key") == "range_max_dps") CHECK(r.at("achieved").get<double>() == Approx(u.usable_max_dps).epsilon(1e-12));
+    if (r.at("key") == "range_min_dps") CHECK(r.at("achieved").get<double>() == Approx(u.usable_min_dps).epsilon(1e-12));
   }
 }
 
@@ -357,16 +391,109 @@ TEST_CASE("design gives the part's rated range after REXT and warns past it (Eq.
   CHECK(s.check.rated.usable_max_dps == fresh.usable_max_dps);
   CHECK(c->reason.find("node adc") != std::string::npos);
   CHECK_FALSE(has_rated_warning(s));
-  // The ADXRS401 is rated +/-75 deg/s while its swing reaches about +/-150 deg/s: +/-90 needs no
-  // REXT, so the rated range stays +/-75 and the design warns, naming both.
+  // The ADXRS401 is rated +/-75 deg/s while its swing reaches about +/-150 deg/s: +/-90 fits the
+  // swing without REXT, but the rating is a requirement (issue 26): a REXT extends it to >= 90.
   const Requirements wide = parse_requirements(
       R"({"part": "adxrs401", "range_dps": {"min": -90, "max": 90}, "bandwidth_hz": {"min": 40},
           "adc": {"bits": 12, "min_v": 0, "max_v": 5, "sample_rate_hz": 1000}, "alias_rejection_db": 20,
           "yield": {"target_percent": 90, "trials": 500, "seed": 1}})",
       source_path("designs/requirements/inline.json"));
   const Synthesis w = synthesize_design(wide);
-  CHECK_FALSE(w.design.rext);
+  REQUIRE(w.design.rext);
   REQUIRE(rated_choice(w) != nullptr);
-  CHECK(rated_choice(w)->choice == "+/-75 deg/s");
-  CHECK(has_rated_warning(w));
+  CHECK(w.rated.rated_dps >= 90.0);
+  CHECK(w.check.rated.usable_max_dps >= 90.0);
+  CHECK_FALSE(has_rated_warning(w));
+}
+
+// Issue 26 item 9: the design keeps its promises.
+
+TEST_CASE("a span a hair past the swing gets a REXT the loader takes, and every written design loads",
+          "[synthesis]") {
+  // Before: +/-139.28572 deg/s gave the exact REXT 4.99 TOhm, written and then refused on load.
+  const Requirements req = load_requirements(source_path("tests/data/requirements_rext_loader_limit.json"));
+  const Synthesis s = synthesize_design(req);
+  REQUIRE(s.design.rext);
+  CHECK(s.design.rext->value <= 100e6);  // the top of REXT's usual range: no "unit slip?" warning
+  for (const auto& w : s.check.warnings) CHECK(w.find("usual range") == std::string::npos);
+  CHECK_NOTHROW(parse_design(design_json(s.design), source_path("designs/synthesized.json")));
+  for (const char* name : {"adxrs150_300dps_12bit", "adxrs150_no_rext", "adxrs300_asymmetric", "adxrs620_200dps_16bit"}) {
+    INFO(name);
+    Requirements r = shipped(name);
+    r.yield_trials = 300;
+    const Synthesis t = synthesize_design(r);
+    CHECK_NOTHROW(parse_design(design_json(t.design), source_path("designs/synthesized.json")));
+  }
+}
+
+TEST_CASE("the widest range a refusal names is rounded inward and designs as given", "[synthesis]") {
+  // Before: "widest possible +/-514.3 deg/s" for +/-2000, and +/-514.3 was itself refused (the
+  // exact figure is 514.2857).
+  std::string named;
+  try {
+    synthesize_design(shipped("adxrs150_infeasible"));
+    FAIL("no error");
+  } catch (const InputError& e) {
+    named = e.what();
+  }
+  CHECK_THAT(named, Catch::Contains("widest possible +/-514.2 deg/s"));
+  Requirements at = load_requirements(source_path("tests/data/requirements_widest_514.json"));
+  CHECK(at.range_max_dps == 514.2);
+  CHECK_NOTHROW(synthesize_design(at));
+  at.range_min_dps = -514.3;
+  at.range_max_dps = 514.3;
+  CHECK_THROWS_AS(synthesize_design(at), InputError);
+}
+
+TEST_CASE("a bipolar ADC span is designed with a level shift, not an internal E-series error", "[synthesis]") {
+  // Before: "E-series look-up needs a positive finite value, got 0" (the plan divided by the ADC's
+  // centre, 0 V).
+  const Requirements req = load_requirements(source_path("tests/data/requirements_adc_bipolar.json"));
+  const Synthesis s = synthesize_design(req);
+  CHECK(stage(s.design, "ULS") != nullptr);
+  const ChainSummary sum = summarize(s.design);
+  CHECK(sum.range_min_dps <= -300.0);
+  CHECK(sum.range_max_dps >= 300.0);
+  // The span's centre (0 deg/s here) lands at the ADC's centre, 0 V, within 0.5 % of the span.
+  CHECK(std::abs(sum.null_v) <= 0.005 * 5.0);
+}
+
+TEST_CASE("a bandwidth whose capacitors a design file cannot hold is refused with one that designs",
+          "[synthesis]") {
+  // Before: 3e-6 Hz gave CAA = 3.3 F, written and then refused by the loader.
+  const Requirements req = load_requirements(source_path("tests/data/bad/requirements_bandwidth_microhertz.json"));
+  try {
+    synthesize_design(req);
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(e.parameter() == "bandwidth_min_hz");
+    CHECK_THAT(e.what(), Catch::Contains("a design file takes") && Catch::Contains("the lowest tried that designs is"));
+    // The figure named designs.
+    const std::string d = e.detail();
+    const std::string lead = "the lowest tried that designs is ";
+    const auto at = d.find(lead);
+    REQUIRE(at != std::string::npos);
+    Requirements r = req;
+    r.bandwidth_min_hz = std::stod(d.substr(at + lead.size()));
+    CHECK_NOTHROW(synthesize_design(r));
+  }
+}
+
+TEST_CASE("the worst tolerance corner of an RNULL design reaches the range, with 1 % and 10 % resistors",
+          "[synthesis]") {
+  // Before: -50 to +250 deg/s with RNULL reached -49.8 deg/s at the worst corner with 1 % resistors
+  // (-38.8 with 10 %). Checked here with the tolerance run's own corners (Eq. 7.14).
+  for (const char* name : {"requirements_rnull_worst_1pct", "requirements_rnull_worst_10pct"}) {
+    INFO(name);
+    const Requirements req = load_requirements(source_path(std::string("tests/data/") + name + ".json"));
+    const Synthesis s = synthesize_design(req);
+    REQUIRE(s.design.rnull);
+    ToleranceOptions o;
+    o.trials = 200;
+    const ToleranceResult t = run_tolerance(s.design, o);
+    const auto& lo = t.figures[tolerance_figure_index("range_min_dps")];
+    const auto& hi = t.figures[tolerance_figure_index("range_max_dps")];
+    CHECK(lo.worst_high <= -50.0);
+    CHECK(hi.worst_low >= 250.0);
+  }
 }

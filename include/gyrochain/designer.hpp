@@ -64,7 +64,8 @@ struct RnullRequest {
   std::optional<double> null_target_v;    ///< or: the wanted null (V)
   std::optional<double> null_measured_v;  ///< measured null of the board as built (V)
   double margin_v = 0.0;                  ///< output limits pulled in by this much (V)
-  bool force = false;  ///< design a range past the part's limits (Eq. 1.11, rate_limit_dps) anyway
+  bool force = false;  ///< design a range past the part's limits (Eq. 1.11, rate_limit_dps) anyway, and
+                       ///< past its rated range with no REXT for the rating (then it does not fit)
 };
 
 /// Result of design_rnull. Null and range figures are at RATEOUT with the E96 part fitted.
@@ -77,7 +78,9 @@ struct RnullDesign {
   double null_result_v = 0.0;
   double range_min_dps = 0.0;
   double range_max_dps = 0.0;
-  bool fits = false;  ///< the range (or the null) lies within the limits pulled in by the margin
+  bool fits = false;  ///< the range (or the null) lies within the limits pulled in by the margin and,
+                      ///< for a range, within the part's rated range x ROUT/ROUT' (Eq. 1.16)
+  std::string binding;  ///< when it does not fit: the limit that fails ("the part's rated range ...")
   std::optional<double> rext_needed_ohm;  ///< E96 REXT when the span needs a range extension
   double rout_eff_ohm = 0.0;              ///< ROUT' in the result (ohm)
   double sensitivity_v_per_dps = 0.0;     ///< at RATEOUT in the result

@@ -75,6 +75,9 @@ struct RequirementsCheck {
   long long yield_trials = 0;
   std::uint64_t yield_seed = 0;
   bool pass = false;  ///< every row passes
+  /// The chain range's worst sides over the yield run's tolerance corners (Eq. 7.14): the highest
+  /// range minimum and the lowest range maximum at the output node (deg/s).
+  double worst_range_min_dps = 0.0, worst_range_max_dps = 0.0;
   RatedRange rated;   ///< the part's rated range at the design's ROUT' beside its chain range (Eq. 1.16)
   std::vector<std::string> warnings;
 };

@@ -74,7 +74,7 @@ void run_rnull(const RnullOptions& o) {
     out += fmt::format("REXT needed      {} (E96)\n", format_engineering(*r.rext_needed_ohm, Unit::ohm, 3));
   out += fmt::format("null result      {:.6g} V\n", r.null_result_v);
   out += fmt::format("range            {:.5g} to {:+.5g} deg/s\n", r.range_min_dps, r.range_max_dps);
-  out += fmt::format("fits             {}\n", r.fits ? "yes" : "no");
+  out += fmt::format("fits             {}\n", r.fits ? "yes" : "no, past " + r.binding);
   out += rated_lines(r.rated, 17);  // Eq. 1.16
   if (!o.write_design.empty()) out += "design written   " + o.write_design + "\n";
   for (const auto& w : warnings) out += "warning: " + w + "\n";
@@ -95,7 +95,8 @@ void setup_rnull(CLI::App& app) {
                   "Null measured on the board as built, with its RNULL if it has one (V)");
   sub->add_option("--margin", opt->margin, "Pull the output limits in by this much (V)")->capture_default_str();
   sub->add_flag("--force", opt->force,
-                "Design a range past the part's limits (ROUT' below ROUT/4, rates past rate_limit_dps) anyway");
+                "Design a range past the part's limits (ROUT' below ROUT/4, rates past rate_limit_dps) anyway, and "
+                "past its rated range with RNULL alone (no REXT for the rating; it then does not fit)");
   sub->add_option("--write-design", opt->write_design,
                   "Save the design with the E96 RNULL on its rail (removed when none is needed) and any E96 REXT needed to FILE");
   sub->add_flag("--json", opt->json, "Print one JSON object");

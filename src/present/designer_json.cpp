@@ -39,6 +39,7 @@ nlohmann::json rnull_json(const Design& d, const RnullDesign& r) {
                          {"range_min_dps", r.range_min_dps},
                          {"range_max_dps", r.range_max_dps},
                          {"fits", r.fits},
+                         {"binding", r.binding},
                          {"rext_needed_ohm", nullable(r.rext_needed_ohm)},
                          {"rout_eff_ohm", r.rout_eff_ohm},
                          {"sensitivity_mv_per_dps", to_mv_per_dps(r.sensitivity_v_per_dps)},

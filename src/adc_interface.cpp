@@ -1,0 +1,120 @@
+// The ADC interface plans (docs/theory.md Eq. 9.13).
+#include "gyrochain/adc_interface.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/core.h>
+
+#include "gyrochain/error.hpp"
+
+namespace gyrochain {
+
+std::string to_string(AdcWiring w) {
+  switch (w) {
+    case AdcWiring::straight: return "straight";
+    case AdcWiring::divider: return "divider";
+    case AdcWiring::level_shift: return "level shift";
+  }
+  return "?";
+}
+
+namespace {
+
+// The interval [lo, hi]; empty when lo > hi.
+struct Interval {
+  double lo, hi;
+  bool empty() const { return lo > hi; }
+  double nearest(double x) const { return std::clamp(x, lo, hi); }
+};
+
+Interval meet(Interval a, Interval b) { return {std::max(a.lo, b.lo), std::min(a.hi, b.hi)}; }
+
+}  // namespace
+
+AdcInterfacePlan plan_adc_interface(const AdcInterfaceInput& in, AdcWiring wiring) {
+  if (!(in.gain_v_per_dps > 0.0) || !(in.span_max_dps > in.span_min_dps) || !(in.adc_max_v > in.adc_min_v))
+    throw InputError("adc", "the interface needs a positive gain, a span and an ADC span");
+  AdcInterfacePlan p;
+  p.wiring = wiring;
+  const double a_span = in.adc_max_v - in.adc_min_v, a_c = 0.5 * (in.adc_min_v + in.adc_max_v);
+  const double mu = 0.5 * (1.0 - in.fill) * a_span;  // kept free at each end of the ADC span
+  const double h = 0.5 * in.gain_v_per_dps * (in.span_max_dps - in.span_min_dps);  // half the span at RATEOUT
+  const Interval rc{in.out_min_v + h, in.out_max_v - h};  // RATEOUT centres the swing allows
+  auto finish = [&](double k, double shift, double v_rc) {
+    p.feasible = true;
+    p.k = k;
+    p.shift_v = shift;
+    p.rateout_centre_v = v_rc;
+    p.adc_centre_v = k * v_rc + shift;
+    p.lsb_dps = a_span / std::ldexp(1.0, in.adc_bits) / (k * in.gain_v_per_dps);
+    p.used = 2.0 * k * h / a_span;
+    p.centred = std::fabs(p.adc_centre_v - a_c) <= 0.005 * a_span;
+    return p;
+  };
+  if (rc.empty()) {
+    p.why_not = "the design span does not fit RATEOUT's swing";
+    return p;
+  }
+  switch (wiring) {
+    case AdcWiring::straight: {
+      if (in.max_k < 1.0) {
+        p.why_not = fmt::format("the noise limit caps the gain at {:.4g}", in.max_k);
+        return p;
+      }
+      const Interval c = meet(rc, {in.adc_min_v + mu + h, in.adc_max_v - mu - h});
+      if (c.empty()) {
+        p.why_not = fmt::format("at gain 1 the span's {:.4g} V at RATEOUT ({:.4g} to {:.4g} V for its centre) does not "
+                                "fit the ADC's {:g} to {:g} V",
+                                2.0 * h, rc.lo, rc.hi, in.adc_min_v, in.adc_max_v);
+        return p;
+      }
+      const double v = c.nearest(a_c);
+      return finish(1.0, 0.0, v);
+    }
+    case AdcWiring::divider: {
+      // The largest k < 1 for which a centre c = k·V_rc + shift exists with the mapped span inside
+      // the ADC, V_rc in rc and 0 <= shift <= (1 - k)·VS (a passive network only pulls towards the rail).
+      const double k_top = std::min({1.0 - 1e-3, (a_span - 2.0 * mu) / (2.0 * h), in.max_k});
+      constexpr int steps = 2000;
+      for (int i = 0; i < steps; ++i) {
+        const double k = k_top * (1.0 - static_cast<double>(i) / steps);
+        if (!(k > 0.0)) break;
+        const Interval c = meet({in.adc_min_v + mu + k * h, in.adc_max_v - mu - k * h},
+                                {k * rc.lo, k * rc.hi + (1.0 - k) * in.supply_v});
+        if (c.empty()) continue;
+        const double centre = c.nearest(a_c);
+        // No shift when the centre can be reached by moving the null alone (one resistor fewer).
+        const double v = std::clamp(centre / k, rc.lo, rc.hi);
+        return finish(k, std::max(0.0, centre - k * v), v);
+      }
+      p.why_not = "a divider only scales down and shifts up: no gain below 1 puts the span inside the ADC's span";
+      return p;
+    }
+    case AdcWiring::level_shift: {
+      const double k = std::min((a_span - 2.0 * mu) / (2.0 * h), in.max_k);
+      const double v = 0.5 * (rc.lo + rc.hi);
+      return finish(k, a_c - k * v, v);
+    }
+  }
+  return p;
+}
+
+AdcInterfaceChoice choose_adc_interface(const AdcInterfaceInput& in) {
+  AdcInterfaceChoice c;
+  for (AdcWiring w : {AdcWiring::straight, AdcWiring::divider, AdcWiring::level_shift})
+    c.plans.push_back(plan_adc_interface(in, w));
+  const AdcInterfacePlan* best = nullptr;
+  for (const auto& p : c.plans)
+    if (p.feasible && (!best || p.lsb_dps < best->lsb_dps)) best = &p;
+  // The simplest plan within 1 % of the finest LSB.
+  for (const auto& p : c.plans)
+    if (p.feasible && p.lsb_dps <= best->lsb_dps * 1.01) {
+      best = &p;
+      break;
+    }
+  c.chosen = *best;  // the level shift is always feasible
+  return c;
+}
+
+}  // namespace gyrochain
