@@ -2,6 +2,7 @@
 // each with its value, tolerance and the preferred-value series of that tolerance.
 #include "gyrochain/bom.hpp"
 
+#include <algorithm>
 #include <array>
 
 #include <fmt/core.h>
@@ -67,6 +68,14 @@ BomLine stage_line(const StageElement& e) {
 
 }  // namespace
 
+std::string capacitor_dielectric(double farads) { return farads <= 100e-9 * (1.0 + 1e-9) ? "C0G/NP0" : "film (PPS)"; }
+
+double capacitor_voltage_rating(double highest_v) {
+  for (double r : {6.3, 10.0, 16.0, 25.0, 50.0, 100.0})
+    if (r >= 2.0 * highest_v) return r;
+  return 2.0 * highest_v;
+}
+
 std::vector<BomLine> bill_of_materials(const Design& d) {
   std::vector<BomLine> out;
   out.push_back({"U1", "gyro", 0.0, 0.0, d.part.model, "",
@@ -92,6 +101,13 @@ std::vector<BomLine> bill_of_materials(const Design& d) {
                                 " the null (Eq. 1.4)"));
   }
   for (const StageElement& e : d.stages) out.push_back(stage_line(e));
+  // Item 7: every node of the single-supply chain lies between 0 V and the supply (or VRATIO).
+  const double highest_v = d.vratio_v ? std::max(*d.vratio_v, d.part.supply_v) : d.part.supply_v;
+  for (BomLine& b : out)
+    if (b.kind == "capacitor") {
+      b.dielectric = capacitor_dielectric(b.value);
+      b.voltage_rating_v = capacitor_voltage_rating(highest_v);
+    }
   return out;
 }
 

@@ -11,6 +11,7 @@
 #include <fmt/core.h>
 
 #include "gyrochain/adc_budget.hpp"
+#include "gyrochain/filter_design.hpp"
 #include "gyrochain/chain_range.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/tolerance.hpp"
@@ -65,6 +66,23 @@ void read_noise(const JsonReader& r, Requirements& q) {
   if (r.has("max_lsb")) q.noise_max_lsb = r.number("max_lsb", Unit::none, Range::positive(1e9));
 }
 
+// The ADC's input (adc_pin.hpp): the sample-and-hold and its acquisition time, or the datasheet's
+// maximum source resistance instead of the time; what is not given keeps the STM32F103 default.
+void read_adc_input(const JsonReader& r, Requirements& q) {
+  r.allow_only({"sample_capacitance_f", "switch_resistance_ohm", "acquisition_s", "max_source_ohm"});
+  if (r.has("acquisition_s") && r.has("max_source_ohm"))
+    r.fail_here("give acquisition_s or max_source_ohm (the datasheet's R_AIN max), not both");
+  AdcInput& a = q.adc_input;
+  a.defaults = false;
+  a.sample_capacitance_f = r.number_or("sample_capacitance_f", Unit::farad, a.sample_capacitance_f, Range::positive(1e-6));
+  a.switch_resistance_ohm = r.number_or("switch_resistance_ohm", Unit::ohm, a.switch_resistance_ohm, Range::non_negative(1e6));
+  a.acquisition_s = r.number_or("acquisition_s", Unit::second, a.acquisition_s, Range::positive(1.0));
+  if (r.has("max_source_ohm")) a.max_source_ohm = r.number("max_source_ohm", Unit::ohm, Range::positive(1e9));
+  if (a.acquisition_s >= 1.0 / q.adc.sample_rate_hz)
+    r.fail("acquisition_s", fmt::format("{} s is not shorter than the sample period 1/fs = {} s",
+                                        format_shortest(a.acquisition_s), format_shortest(1.0 / q.adc.sample_rate_hz)));
+}
+
 void read_yield(const JsonReader& r, Requirements& q) {
   r.allow_only({"target_percent", "trials", "seed"});
   q.yield_target_percent = r.number_or("target_percent", Unit::percent, 99.0, Range{0.0, 100.0, true, false});
@@ -79,7 +97,7 @@ Requirements parse_requirements(const std::string& text, const std::string& orig
   const nlohmann::json root = detail::parse_json_text(text, origin);
   const JsonReader r(root, origin, "");
   r.allow_only({"name", "description", "part", "vratio_v", "range_dps", "bandwidth_hz", "phase", "adc",
-                "alias_rejection_db", "noise", "series", "tolerance_percent", "yield"});
+                "adc_input", "alias_rejection_db", "noise", "series", "tolerance_percent", "yield"});
   Requirements q;
   q.file = origin;
   q.name = r.string_or("name", std::filesystem::path(origin).stem().string());
@@ -96,7 +114,23 @@ Requirements parse_requirements(const std::string& text, const std::string& orig
   if (q.bandwidth_min_hz >= 0.5 * q.adc.sample_rate_hz)
     r.fail("bandwidth_hz", fmt::format("min {} Hz is not below fs/2 = {} Hz of the ADC",
                                        format_shortest(q.bandwidth_min_hz), format_shortest(0.5 * q.adc.sample_rate_hz)));
-  q.alias_rejection_db = r.number_or("alias_rejection_db", Unit::none, 0.0, Range::closed(0.0, 300.0));
+  // "lsb": the rejection that puts a full-scale tone at fs/2 below one LSB (Eq. 9.21).
+  if (r.has("alias_rejection_db") && r.json().at("alias_rejection_db").is_string() &&
+      r.json().at("alias_rejection_db").get<std::string>() == "lsb") {
+    q.alias_rejection_to_lsb = true;
+    q.alias_rejection_db = lsb_rejection_db(q.adc.bits);
+  } else if (r.has("alias_rejection_db") && r.json().at("alias_rejection_db").is_string()) {
+    try {
+      q.alias_rejection_db = r.number_or("alias_rejection_db", Unit::none, 0.0, Range::closed(0.0, 300.0));
+    } catch (const InputError&) {
+      r.fail("alias_rejection_db", fmt::format("\"{}\" is neither a number of dB nor \"lsb\" (6.02 N + 1.76 dB "
+                                               "for the ADC's N bits)",
+                                               r.json().at("alias_rejection_db").get<std::string>()));
+    }
+  } else {
+    q.alias_rejection_db = r.number_or("alias_rejection_db", Unit::none, 0.0, Range::closed(0.0, 300.0));
+  }
+  if (r.has("adc_input")) read_adc_input(r.object("adc_input"), q);
   if (r.has("noise")) read_noise(r.object("noise"), q);
   if (r.has("series")) {
     const JsonReader s = r.object("series");
@@ -164,7 +198,8 @@ void adc_rows(const Design& d, const Requirements& q, const ChainSummary& s, Req
   const std::string at = " at node " + d.output;
   if (q.alias_rejection_db > 0.0)
     c.rows.push_back(row("alias_rejection_db",
-                         fmt::format("attenuation >= {:.4g} dB at fs/2 = {:.4g} Hz{}", q.alias_rejection_db,
+                         fmt::format("attenuation >= {:.4g} dB{} at fs/2 = {:.4g} Hz{}", q.alias_rejection_db,
+                                     q.alias_rejection_to_lsb ? fmt::format(" (the LSB of {} bits)", q.adc.bits) : "",
                                      b.nyquist_hz, at),
                          q.alias_rejection_db, b.attenuation_nyquist_db,
                          b.attenuation_nyquist_db - q.alias_rejection_db));

@@ -12,9 +12,11 @@
 #include <fmt/core.h>
 
 #include "gyrochain/chain_range.hpp"
+#include "gyrochain/adc_pin.hpp"
 #include "gyrochain/closed_form.hpp"
 #include "gyrochain/designer.hpp"
 #include "gyrochain/error.hpp"
+#include "gyrochain/filter_design.hpp"
 #include "gyrochain/transfer.hpp"
 #include "gyrochain/units.hpp"
 
@@ -239,36 +241,142 @@ std::string add_adc_network(Design& d, const Requirements& req, const AdcPlan& p
   return "buf";
 }
 
-// Eq. 9.14-9.15: the anti-alias stage from RATEOUT to the buffer's output `drive`.
-// order 1: RC then a follower; order 2: unity-gain Sallen-Key, Butterworth (Q = 1/sqrt 2) with the
-// capacitors from the series and the resistors solved for Q and the cutoff.
-void add_filter(Design& d, const Requirements& req, int order, double fc_hz, const std::string& drive) {
+// Eq. 9.23-9.26: the charge reservoir CRES at the ADC pin, and RISO from the follower when it
+// drives the pin straight (behind a divider, the divider is the series resistance). Returns the
+// node the buffer now drives.
+std::string add_adc_pin(Design& d, const Requirements& req, const std::string& drive, std::vector<DesignChoice>& out) {
+  auto thevenin = [&] {  // the divider's resistance at the pin (0: none)
+    double g = 0.0;
+    if (drive != "adc")
+      for (const auto& e : d.stages)
+        if (e.kind == StageKind::resistor && std::find(e.nodes.begin(), e.nodes.end(), "adc") != e.nodes.end())
+          g += 1.0 / e.value;
+    return g > 0.0 ? 1.0 / g : 0.0;
+  };
+  double network = thevenin();
+  const AdcInput& in = req.adc_input;
+  auto p = design_adc_pin(in, req.adc.bits, req.adc.sample_rate_hz, network, opamp_gbw_hz, req.capacitor_series,
+                          req.resistor_series);
+  // Eq. 9.26: behind a divider, the pin's pole 1/(2 pi R_th CRES) stays at or above 10 x the
+  // bandwidth asked; else the divider is scaled down one decade (its ratio exact: the series
+  // repeat by decades; RDIV1 1 kOhm still a light load for the follower).
+  std::string scaled;
+  if (p && network > 0.0 && 1.0 / (two_pi * network * p->reservoir_f) < 10.0 * req.bandwidth_min_hz) {
+    for (auto& e : d.stages)
+      if (e.kind == StageKind::resistor && std::find(e.nodes.begin(), e.nodes.end(), "adc") != e.nodes.end()) {
+        const std::string was = e.name + " " + ohms(e.value);
+        e.value /= 10.0;
+        for (auto& c : out)  // the interface's choice names the values built
+          if (c.part == "ADC interface")
+            if (const auto at = c.choice.find(was); at != std::string::npos)
+              c.choice.replace(at, was.size(), e.name + " " + ohms(e.value));
+      }
+    network = thevenin();
+    p = design_adc_pin(in, req.adc.bits, req.adc.sample_rate_hz, network, opamp_gbw_hz, req.capacitor_series,
+                       req.resistor_series);
+    scaled = fmt::format("; the divider scaled down tenfold (to {}) so that the pin's pole stays >= 10 x {:g} Hz",
+                         ohms(network), req.bandwidth_min_hz);
+  }
+  if (!p)
+    throw InputError("adc_input", fmt::format("no reservoir from 100 pF to 10 uF lets the {} pF sample capacitor settle "
+                                              "to 1/2 LSB of {} bits in {:.4g} us behind {} (Eq. 9.24); a longer "
+                                              "acquisition_s would",
+                                              in.sample_capacitance_f * 1e12, req.adc.bits,
+                                              (in.max_source_ohm ? acquisition_for_max_source(*in.max_source_ohm,
+                                                                                              in.switch_resistance_ohm,
+                                                                                              in.sample_capacitance_f,
+                                                                                              req.adc.bits)
+                                                                 : in.acquisition_s) * 1e6,
+                                              network > 0.0 ? ohms(network) : std::string("the follower")));
+  std::string node = drive;
+  if (!(network > 0.0)) {
+    node = "aout";
+    d.stages.push_back(element(StageKind::resistor, "RISO", {node, "adc"}, p->series_ohm, req.resistor_tolerance));
+  }
+  d.stages.push_back(element(StageKind::capacitor, "CRES", {"adc", "gnd"}, p->reservoir_f, req.capacitor_tolerance));
+  const std::string given = in.defaults ? "the default STM32F103 input" : "adc_input";
+  out.push_back({"ADC pin",
+                 network > 0.0 ? fmt::format("CRES {} at the pin, behind the divider's {}", farads(p->reservoir_f),
+                                             ohms(network))
+                               : fmt::format("RISO {} + CRES {} at the pin", ohms(p->series_ohm), farads(p->reservoir_f)),
+                 fmt::format("{}: C_ADC {:g} pF, R_ADC {}, t_S {:.4g} us{}; a full-span step settles to {:.3g} LSB "
+                             "(kick {:.3g} LSB, recovery {:.2g} LSB by the next sample; <= 1/2, Eq. 9.24-9.25); the "
+                             "load's zero {} <= GBW/10, at most {:.2g} deg of phase margin lost (Eq. 9.26)",
+                             given, in.sample_capacitance_f * 1e12, ohms(in.switch_resistance_ohm),
+                             p->acquisition_s * 1e6,
+                             in.max_source_ohm ? fmt::format(" (from R_AIN max {}, Eq. 9.23)", ohms(*in.max_source_ohm))
+                                               : std::string(),
+                             p->settle_lsb + p->recovery_lsb, p->kick_lsb, p->recovery_lsb,
+                             format_engineering(p->zero_hz, Unit::hertz, 3), p->phase_lost_deg) + scaled});
+  return node;
+}
+
+// Item 7's impedance rule for the filter (Eq. 9.22): capacitors C0G/NP0 of at most 47 nF (sizes
+// 0603 to 1206 hold them), resistors 10 kOhm to 220 kOhm (below, the op-amp's output load and the
+// capacitors grow; above, thermal noise and bias current start to matter beside RATEOUT's own
+// 180 kOhm): the impedance level is raised from 10 kOhm until the largest capacitor of the
+// section fits, at most to 220 kOhm, and the capacitors are then held at or below 47 nF.
+constexpr double filter_c_max_f = 47e-9;
+constexpr double filter_r_min_ohm = 10e3, filter_r_max_ohm = 220e3;
+
+// Eq. 9.14-9.15, 9.20: the anti-alias cascade from RATEOUT to the buffer's output `drive`, the
+// prototype's sections (filter_design.hpp) at the cutoff fc_hz. A real pole is an RC and a
+// follower; each pair a unity-gain Sallen-Key with the capacitors from the series (C1/C2 >= 4 Q^2)
+// and the resistors solved for the section's Q and natural frequency. Order 1 alone keeps the
+// names RAA, CAA, UBUF; one pair RAA1, RAA2, CAA1, CAA2, UAA; a cascade tags its sections AR (the
+// real pole), then AA, AB, AC, AD.
+void add_filter(Design& d, const Requirements& req, FilterResponse response, int order, double fc_hz,
+                const std::string& drive) {
   const ESeries rs = req.resistor_series, cs = req.capacitor_series;
   const double rt = req.resistor_tolerance, ct = req.capacitor_tolerance;
-  const double w0 = two_pi * fc_hz;
-  if (order == 1) {
-    const double c = eseries_nearest(1.0 / (w0 * base_resistor_ohm), cs);
-    const double r = eseries_nearest(1.0 / (w0 * c), rs);
-    d.stages.push_back(element(StageKind::resistor, "RAA", {"rateout", "aa"}, r, rt));
-    d.stages.push_back(element(StageKind::capacitor, "CAA", {"aa", "gnd"}, c, ct));
-    d.stages.push_back(opamp("UBUF", "aa", drive, drive));
-    return;
+  const std::vector<FilterSection> sections = filter_sections(response, order);
+  std::string in = "rateout";
+  int pair = 0;
+  for (std::size_t i = 0; i < sections.size(); ++i) {
+    const FilterSection& sec = sections[i];
+    const bool last = i + 1 == sections.size();
+    const double w0 = two_pi * fc_hz * sec.w0;
+    if (sec.order == 1) {
+      const std::string tag = order == 1 ? "AA" : "AR";
+      const std::string node = order == 1 ? "aa" : "ar";
+      const std::string out = last ? drive : "aro";
+      const double r0 = std::clamp(1.0 / (w0 * filter_c_max_f), filter_r_min_ohm, filter_r_max_ohm);
+      double c = eseries_nearest(1.0 / (w0 * r0), cs);
+      if (c > filter_c_max_f * (1.0 + 1e-9)) c = eseries_bracket(filter_c_max_f, cs).below;
+      const double r = eseries_nearest(1.0 / (w0 * c), rs);
+      d.stages.push_back(element(StageKind::resistor, "R" + tag, {in, node}, r, rt));
+      d.stages.push_back(element(StageKind::capacitor, "C" + tag, {node, "gnd"}, c, ct));
+      d.stages.push_back(opamp(order == 1 ? "UBUF" : "UAR", node, out, out));
+      in = out;
+      continue;
+    }
+    const std::string tag = std::string("A") + static_cast<char>('A' + pair);
+    std::string low = tag;
+    for (char& ch : low) ch = static_cast<char>(ch - 'A' + 'a');
+    const std::string out = last ? drive : low + "o";
+    const double q = sec.q;
+    const double n_min = 4.0 * q * q;  // C1/C2 >= 4 Q^2 for a real solution
+    // Eq. 9.22: with R1 ~ R2 ~ R0, C2 = 1 / (w0 R0 sqrt n), C1 = n C2 <= 47 nF.
+    const double r0 = std::clamp(std::sqrt(n_min) / (w0 * filter_c_max_f), filter_r_min_ohm, filter_r_max_ohm);
+    double c2 = eseries_nearest(1.0 / (w0 * r0 * std::sqrt(n_min)), cs);
+    if (eseries_bracket(n_min * c2 * (1.0 + 1e-12), cs).above > eseries_bracket(filter_c_max_f, cs).above * (1.0 + 1e-9))
+      c2 = eseries_bracket(filter_c_max_f / n_min, cs).below;
+    const double c1 = eseries_bracket(n_min * c2 * (1.0 + 1e-12), cs).above;
+    const double n = c1 / c2;
+    // Q (1 + m) = sqrt(n m), m = R2/R1: Q^2 m^2 + (2 Q^2 - n) m + Q^2 = 0 (Eq. 9.15), the root near 1.
+    const double bq = 2.0 * q * q - n;
+    const double disc = std::max(0.0, bq * bq - 4.0 * q * q * q * q);
+    const double m = (-bq - std::sqrt(disc)) / (2.0 * q * q);
+    const double r1 = std::sqrt(1.0 / (w0 * w0 * c1 * c2 * m));
+    const double r1s = eseries_nearest(r1, rs), r2s = eseries_nearest(r1 * m, rs);
+    d.stages.push_back(element(StageKind::resistor, "R" + tag + "1", {in, low + "1"}, r1s, rt));
+    d.stages.push_back(element(StageKind::resistor, "R" + tag + "2", {low + "1", low}, r2s, rt));
+    d.stages.push_back(element(StageKind::capacitor, "C" + tag + "1", {low + "1", out}, c1, ct));
+    d.stages.push_back(element(StageKind::capacitor, "C" + tag + "2", {low, "gnd"}, c2, ct));
+    d.stages.push_back(opamp("U" + tag, low, out, out));
+    in = out;
+    ++pair;
   }
-  const double q = 1.0 / std::sqrt(2.0);
-  const double c2 = eseries_nearest(1.0 / (w0 * base_resistor_ohm * std::sqrt(2.0)), cs);
-  double c1 = eseries_bracket(2.0 * c2, cs).above;  // C1/C2 >= 4 Q^2 = 2 is needed for a real solution
-  const double n = c1 / c2;
-  // Q (1 + m) = sqrt(n m), m = R2/R1: Q^2 m^2 + (2 Q^2 - n) m + Q^2 = 0 (Eq. 9.15), the root near 1.
-  const double bq = 2.0 * q * q - n;
-  const double disc = std::max(0.0, bq * bq - 4.0 * q * q * q * q);
-  const double m = (-bq - std::sqrt(disc)) / (2.0 * q * q);
-  const double r1 = std::sqrt(1.0 / (w0 * w0 * c1 * c2 * m));
-  const double r1s = eseries_nearest(r1, rs), r2s = eseries_nearest(r1 * m, rs);
-  d.stages.push_back(element(StageKind::resistor, "RAA1", {"rateout", "aa1"}, r1s, rt));
-  d.stages.push_back(element(StageKind::resistor, "RAA2", {"aa1", "aa"}, r2s, rt));
-  d.stages.push_back(element(StageKind::capacitor, "CAA1", {"aa1", drive}, c1, ct));
-  d.stages.push_back(element(StageKind::capacitor, "CAA2", {"aa", "gnd"}, c2, ct));
-  d.stages.push_back(opamp("UAA", "aa", drive, drive));
 }
 
 double attenuation_db(const Design& d, double f_hz) {
@@ -313,9 +421,13 @@ std::optional<CoutPick> pick_cout(const Design& d, const Requirements& req, doub
 // One filter candidate: the design with filter and COUT in place and its attenuation at fs/2.
 struct FilterPick {
   Design design;
+  FilterResponse response = FilterResponse::butterworth;
   int order = 0;
   double fc_hz = 0.0, attenuation_db = 0.0;
   CoutPick cout;
+  std::size_t first_stage = 0;  // the filter's elements are design.stages[first_stage, first_stage + count)
+  std::size_t stage_count = 0;
+  std::string why;              // why this order and response (Eq. 9.14)
 };
 
 // COUT (exact, F) that gives the chain the target bandwidth: secant steps on (ln C, ln f3) from the
@@ -345,10 +457,10 @@ std::optional<double> cout_for(const Design& d, double target_hz) {
 
 // Attenuation at fs/2 (dB) of the chain with the filter at fc_hz and COUT for the target, or
 // -infinity when the target cannot be reached with that filter.
-double attenuation_at(const Design& start, const Requirements& req, int order, double fc_hz, double bw_target_hz,
-                      const std::string& drive, double fs_hz) {
+double attenuation_at(const Design& start, const Requirements& req, FilterResponse response, int order, double fc_hz,
+                      double bw_target_hz, const std::string& drive, double fs_hz) {
   Design d = start;
-  add_filter(d, req, order, fc_hz, drive);
+  add_filter(d, req, response, order, fc_hz, drive);
   const auto c = cout_for(d, bw_target_hz);
   if (!c) return -std::numeric_limits<double>::infinity();
   d.cout.value = *c;
@@ -359,12 +471,12 @@ double attenuation_at(const Design& start, const Requirements& req, int order, d
 // Eq. 9.14: the cutoff with the most attenuation at fs/2 (among those that keep the phase limit, if
 // any): 13 log-spaced values from 1.2 B_min to
 // 2 fs, then a golden-section search between the best one's neighbours; COUT snapped by Eq. 9.16.
-std::optional<FilterPick> best_filter(const Design& start, const Requirements& req, int order, double bw_target_hz,
-                                      const std::string& drive, double fs_hz) {
+std::optional<FilterPick> best_filter(const Design& start, const Requirements& req, FilterResponse response, int order,
+                                      double bw_target_hz, const std::string& drive, double fs_hz) {
   const double f_lo = 1.2 * req.bandwidth_min_hz, f_hi = 2.0 * fs_hz;
   constexpr int points = 12;
   auto freq = [&](double u) { return f_lo * std::pow(f_hi / f_lo, u / points); };
-  auto att = [&](double u) { return attenuation_at(start, req, order, freq(u), bw_target_hz, drive, fs_hz); };
+  auto att = [&](double u) { return attenuation_at(start, req, response, order, freq(u), bw_target_hz, drive, fs_hz); };
   int best_i = -1;
   double best_a = -std::numeric_limits<double>::infinity();
   for (int i = 0; i <= points; ++i) {
@@ -389,9 +501,12 @@ std::optional<FilterPick> best_filter(const Design& start, const Requirements& r
   if (std::max(fc, fe) > best_a) u = fc > fe ? c : e;
   FilterPick pick;
   pick.design = start;
+  pick.response = response;
   pick.order = order;
   pick.fc_hz = freq(u);
-  add_filter(pick.design, req, order, pick.fc_hz, drive);
+  pick.first_stage = start.stages.size();
+  add_filter(pick.design, req, response, order, pick.fc_hz, drive);
+  pick.stage_count = pick.design.stages.size() - pick.first_stage;
   const auto k = pick_cout(pick.design, req, bw_target_hz);
   if (!k) return std::nullopt;
   pick.cout = *k;
@@ -400,27 +515,97 @@ std::optional<FilterPick> best_filter(const Design& start, const Requirements& r
   return pick;
 }
 
-// Eq. 9.14: first order when it gives the rejection, else second; else refuse naming both
-// requirements and the sample rate that would work.
+double phase_deg_at(const Design& d, double f_hz) {
+  const Transfer tf(chain_state_space(d), 0);
+  return std::fabs(phase_from_dc_deg(tf, f_hz));
+}
+
+std::string order_name(int order) {
+  static const char* names[] = {"", "first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth"};
+  return order >= 1 && order <= max_filter_order ? names[order] : fmt::format("{}th", order);
+}
+
+// Eq. 9.14: the lowest order (1 to 8) whose best cutoff gives the rejection. Without a phase
+// requirement only Butterworth is tried: at the same order it attenuates more at fs/2 than Bessel
+// (filter_design_test), and nothing asks for Bessel's flat group delay. With one, both are tried
+// at each order, and of those that meet the rejection the one with the smaller phase lag at the
+// phase frequency is chosen. Else refuse naming both requirements and the sample rate at which
+// the eighth order would do.
 FilterPick choose_filter(const Design& start, const Requirements& req, double bw_target_hz, const std::string& drive) {
   const double fs = req.adc.sample_rate_hz;
+  const bool phase_asked = req.phase_limit_deg && req.phase_frequency_hz;
   std::optional<FilterPick> best;
-  for (int order = 1; order <= 2; ++order) {
-    auto f = best_filter(start, req, order, bw_target_hz, drive, fs);
-    if (f && f->attenuation_db >= req.alias_rejection_db) return *f;
-    if (f && (!best || f->attenuation_db > best->attenuation_db)) best = f;
+  std::optional<FilterPick> last_order_best;  // the most attenuation of the order below
+  for (int order = 1; order <= max_filter_order; ++order) {
+    std::vector<FilterPick> tried;
+    for (const FilterResponse r : {FilterResponse::butterworth, FilterResponse::bessel}) {
+      if (r == FilterResponse::bessel && (order == 1 || !phase_asked)) continue;  // one real pole: the same filter
+      auto f = best_filter(start, req, r, order, bw_target_hz, drive, fs);
+      if (!f) continue;
+      if (!best || f->attenuation_db > best->attenuation_db) best = f;
+      tried.push_back(std::move(*f));
+    }
+    std::vector<const FilterPick*> meet;
+    for (const auto& f : tried)
+      if (f.attenuation_db >= req.alias_rejection_db) meet.push_back(&f);
+    if (!meet.empty()) {
+      const FilterPick* pick = meet.front();
+      std::string why;
+      if (order == 1) {
+        why = "a single pole meets the rejection";
+      } else {
+        why = last_order_best ? fmt::format("the {} order gives at most {:.1f} dB", order_name(order - 1),
+                                            last_order_best->attenuation_db)
+                              : fmt::format("no lower order reaches the bandwidth");
+        if (!phase_asked) {
+          why += "; Butterworth: at the same order it attenuates more at fs/2 than Bessel, and no phase requirement "
+                 "asks for Bessel's flat group delay";
+        } else {
+          std::vector<double> lag;
+          for (const auto* f : meet) lag.push_back(phase_deg_at(f->design, *req.phase_frequency_hz));
+          if (meet.size() == 2 && lag[1] < lag[0]) pick = meet[1];
+          const double my_lag = lag[pick == meet.front() ? 0 : 1];
+          const FilterResponse other =
+              pick->response == FilterResponse::butterworth ? FilterResponse::bessel : FilterResponse::butterworth;
+          std::string other_text = fmt::format("the {} keeps neither", to_string(other));
+          for (std::size_t i = 0; i < meet.size(); ++i)
+            if (meet[i] != pick)
+              other_text = fmt::format("the {} lags {:.2f} deg there", to_string(other), lag[i]);
+          if (meet.size() == 1) {
+            bool other_tried = false;
+            for (const auto& f : tried)
+              if (f.response == other) {
+                other_tried = true;
+                other_text = fmt::format("the {} gives {:.1f} dB", to_string(other), f.attenuation_db);
+              }
+            if (!other_tried) other_text = fmt::format("the {} cannot keep the phase limit", to_string(other));
+          }
+          why += fmt::format("; {}: {:.2f} deg of lag at {:g} Hz (limit {:g} deg), {}", to_string(pick->response),
+                             my_lag, *req.phase_frequency_hz, *req.phase_limit_deg, other_text);
+        }
+      }
+      FilterPick out = *pick;
+      out.why = why;
+      return out;
+    }
+    const FilterPick* top = nullptr;
+    for (const auto& f : tried)
+      if (!top || f.attenuation_db > top->attenuation_db) top = &f;
+    if (top) last_order_best = *top;
   }
   if (!best)
     throw InputError("bandwidth_min_hz", fmt::format("{:g} Hz cannot be reached by the chain with an anti-alias "
                                                      "filter above it", req.bandwidth_min_hz));
-  // What would work: raise fs until the second-order design meets the rejection (Eq. 9.14), then
-  // halve the step in log fs four times for the lowest such rate.
+  // What would work: raise fs until the eighth-order design of the best response meets the
+  // rejection (Eq. 9.14), then halve the step in log fs four times for the lowest such rate.
+  const FilterResponse resp = best->response;
+  const int order = max_filter_order;
   std::string alternative = "no sample rate up to 1000 x fs helps";
   double f_fail = fs, deficit = req.alias_rejection_db - best->attenuation_db;
   for (int i = 0; i < 8; ++i) {
-    const double f2 = f_fail * std::pow(10.0, std::max(0.05, deficit / 80.0));
+    const double f2 = f_fail * std::pow(10.0, std::max(0.05, deficit / (20.0 * order + 40.0)));
     if (f2 > 1000.0 * fs) break;
-    auto g = best_filter(start, req, 2, bw_target_hz, drive, f2);
+    auto g = best_filter(start, req, resp, order, bw_target_hz, drive, f2);
     if (!g || g->attenuation_db < req.alias_rejection_db) {
       if (g) deficit = req.alias_rejection_db - g->attenuation_db;
       f_fail = f2;
@@ -429,7 +614,7 @@ FilterPick choose_filter(const Design& start, const Requirements& req, double bw
     double f_pass = f2;
     for (int j = 0; j < 4; ++j) {
       const double mid = std::sqrt(f_fail * f_pass);
-      auto h = best_filter(start, req, 2, bw_target_hz, drive, mid);
+      auto h = best_filter(start, req, resp, order, bw_target_hz, drive, mid);
       if (h && h->attenuation_db >= req.alias_rejection_db) {
         f_pass = mid;
         g = h;
@@ -437,24 +622,31 @@ FilterPick choose_filter(const Design& start, const Requirements& req, double bw
         f_fail = mid;
       }
     }
-    alternative = fmt::format("a sample rate of {:.0f} Hz would give {:.1f} dB", std::ceil(f_pass), g->attenuation_db);
+    alternative = fmt::format("a sample rate of {:.0f} Hz would give {:.1f} dB with an {}-order {}", std::ceil(f_pass),
+                              g->attenuation_db, order_name(order), to_string(resp));
     break;
   }
   throw InputError("alias_rejection_db",
-                   fmt::format("{:g} dB at fs/2 = {:g} Hz with bandwidth_min_hz {:g} Hz: even a second-order filter "
-                               "gives at most {:.1f} dB; {}",
-                               req.alias_rejection_db, 0.5 * fs, req.bandwidth_min_hz, best->attenuation_db,
-                               alternative));
+                   fmt::format("{:.4g} dB at fs/2 = {:g} Hz with bandwidth_min_hz {:g} Hz{}: no filter up to the {} "
+                               "order gives more than {:.1f} dB; {}",
+                               req.alias_rejection_db, 0.5 * fs, req.bandwidth_min_hz,
+                               phase_asked ? fmt::format(" and the phase limit {:g} deg at {:g} Hz", *req.phase_limit_deg,
+                                                         *req.phase_frequency_hz)
+                                           : std::string(),
+                               order_name(order), best->attenuation_db, alternative));
 }
 
 std::string filter_text(const FilterPick& f) {
   std::string parts;
-  for (const auto& e : f.design.stages)
-    if (e.name.rfind("RAA", 0) == 0 || e.name.rfind("CAA", 0) == 0)
-      parts += (parts.empty() ? "" : ", ") + e.name + " " +
-               (e.kind == StageKind::capacitor ? farads(e.value) : ohms(e.value));
-  return fmt::format("{} ({})", f.order == 1 ? "first-order RC + follower" : "second-order unity-gain Sallen-Key",
-                     parts);
+  for (std::size_t i = f.first_stage; i < f.first_stage + f.stage_count; ++i) {
+    const StageElement& e = f.design.stages[i];
+    if (e.kind == StageKind::opamp) continue;
+    parts += (parts.empty() ? "" : ", ") + e.name + " " + (e.kind == StageKind::capacitor ? farads(e.value) : ohms(e.value));
+  }
+  if (f.order == 1) return fmt::format("first-order RC + follower ({})", parts);
+  const int pairs = f.order / 2;
+  return fmt::format("{}-order {} ({}{} unity-gain Sallen-Key{}; {})", order_name(f.order), to_string(f.response),
+                     f.order % 2 ? "RC + follower, " : "", pairs, pairs > 1 ? " sections" : "", parts);
 }
 
 // One pass of Eq. 9.10-9.16 with the given margins.
@@ -468,14 +660,17 @@ Synthesis synthesize_once(const Requirements& req, const Margins& mg) {
   const double s_rate = scaled_sensitivity_v_per_dps(p.sensitivity_v_per_dps, rout_eff / p.rout.value);
   const AdcPlan plan = plan_adc(p, req.adc, s_rate, span);
   choose_rnull(d, req, plan.rateout_centre_v - s_rate * span.centre(), s.choices);
-  const std::string drive = add_adc_network(d, req, plan, plan.rateout_centre_v, s_rate * span.width(), s.choices);
+  std::string drive = add_adc_network(d, req, plan, plan.rateout_centre_v, s_rate * span.width(), s.choices);
+  drive = add_adc_pin(d, req, drive, s.choices);
   const double bw_target = req.bandwidth_min_hz * (1.0 + mg.bandwidth);
   FilterPick f = choose_filter(d, req, bw_target, drive);
   s.choices.push_back({"anti-alias filter", filter_text(f),
                        fmt::format("cutoff {:.4g} Hz gives the most attenuation at fs/2 ({:.2f} dB on the netlist, "
-                                   ">= {:g} dB asked) with the chain still >= {:.4g} Hz (Eq. 9.14); op-amp A0 1e5, "
-                                   "GBW 1 MHz",
-                                   f.fc_hz, f.attenuation_db, req.alias_rejection_db, bw_target)});
+                                   ">= {:.4g} dB asked{}) with the chain still >= {:.4g} Hz (Eq. 9.14); {}; C0G "
+                                   "capacitors <= 47 nF, resistors 10-220 kOhm (Eq. 9.22); op-amp A0 1e5, GBW 1 MHz",
+                                   f.fc_hz, f.attenuation_db, req.alias_rejection_db,
+                                   req.alias_rejection_to_lsb ? fmt::format(", the LSB of {} bits", req.adc.bits) : "",
+                                   bw_target, f.why)});
   f.design.cout = component(f.cout.cout_f, req.capacitor_tolerance, "gyrochain design, Eq. 9.16");
   s.choices.push_back({"COUT", fmt::format("{} {} {:g} %", farads(f.cout.cout_f), to_string(req.capacitor_series),
                                            req.capacitor_tolerance * 100.0),

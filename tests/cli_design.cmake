@@ -32,7 +32,7 @@ gyrochain_cli_test(design.malformed 2 "requirements_truncated\\.json" NO_FILE ${
   ARGS design tests/data/bad/requirements_truncated.json --out ${design_out})
 gyrochain_cli_test(design.bad_value 2 "requirements_range_reversed\\.json" NO_FILE ${design_out}
   ARGS design tests/data/bad/requirements_range_reversed.json --out ${design_out})
-foreach(req adxrs150_no_rext adxrs300_asymmetric adxrs620_200dps_16bit)
+foreach(req adxrs150_no_rext adxrs300_asymmetric adxrs620_200dps_16bit adxrs150_50hz_12bit_lsb)
   gyrochain_cli_test(design.${req} 0 "\"pass\": true" ARGS design designs/requirements/${req}.json --json)
 endforeach()
 gyrochain_cli_test(design.out_dir_missing 2 "no_such_dir" ARGS design ${req_example} --out /no_such_dir/d.json)

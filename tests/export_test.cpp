@@ -200,8 +200,8 @@ TEST_CASE("export bom-csv: identical parts share a row; the series is the tolera
   REQUIRE(by_refs.count("RAA") == 1);  // 10 kohm too, but 1 %: another part
   CHECK(by_refs["RAA"][10] == "E96");
   CHECK(by_refs["CMID"][10] == "E12");
-  CHECK(by_refs["CMID"][9] == "not specified");
-  CHECK(by_refs["CMID"][8] == "≥5 V");
+  CHECK(by_refs["CMID"][9] == "C0G/NP0");  // 100 nF: C0G up to 100 nF
+  CHECK(by_refs["CMID"][8] == "10 V");     // the least rating >= 2 x 5 V
   CHECK(by_refs["U1"][4] == "Analog Devices");
   CHECK(by_refs["UBUF"][2] == "op-amp");
   r.params = {{"series.resistor", "E24"}, {"series.capacitor", "E6"}};

@@ -281,3 +281,27 @@ TEST_CASE("requirements: the yield agrees with an independent Monte Carlo", "[re
   CHECK(c.yield_percent >= 100.0 * w.low);
   CHECK(c.yield_percent <= 100.0 * w.high);
 }
+
+TEST_CASE("requirements: alias rejection \"lsb\" is 6.02 N + 1.76 dB of the ADC's bits", "[requirements]") {
+  const Requirements q = parse_with(R"(, "alias_rejection_db": "lsb")");
+  CHECK(q.alias_rejection_to_lsb);
+  CHECK(q.alias_rejection_db == Approx(6.02 * 12 + 1.76));
+  const Requirements n = parse_with(R"(, "alias_rejection_db": 40)");
+  CHECK_FALSE(n.alias_rejection_to_lsb);
+  CHECK(n.alias_rejection_db == 40.0);
+  const Requirements e = example("adxrs150_50hz_12bit_lsb");
+  CHECK(e.alias_rejection_db == Approx(74.0));
+}
+
+TEST_CASE("requirements: the ADC input, its defaults and R_AIN max", "[requirements]") {
+  const Requirements d = parse_with("");
+  CHECK(d.adc_input.defaults);
+  CHECK(d.adc_input.sample_capacitance_f == 8e-12);
+  CHECK(d.adc_input.switch_resistance_ohm == 1e3);
+  CHECK(d.adc_input.acquisition_s == Approx(1.5 / 14e6));
+  const Requirements g = parse_with(R"(, "adc_input": {"sample_capacitance_f": "14p", "max_source_ohm": "11.4k"})");
+  CHECK_FALSE(g.adc_input.defaults);
+  CHECK(g.adc_input.sample_capacitance_f == Approx(14e-12));
+  REQUIRE(g.adc_input.max_source_ohm);
+  CHECK(*g.adc_input.max_source_ohm == Approx(11.4e3));
+}

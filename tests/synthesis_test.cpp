@@ -12,6 +12,7 @@
 #include "gyrochain/closed_form.hpp"
 #include "gyrochain/design.hpp"
 #include "gyrochain/error.hpp"
+#include "gyrochain/filter_design.hpp"
 #include "gyrochain/requirements.hpp"
 #include "gyrochain/synthesis.hpp"
 #include "gyrochain/transfer.hpp"
@@ -213,7 +214,7 @@ TEST_CASE("a range past the part's rate limit is refused naming the requirement"
   }
 }
 
-TEST_CASE("an alias rejection no second-order filter can give is refused with a sample rate that works",
+TEST_CASE("an alias rejection no eighth-order filter can give is refused with a sample rate that works",
           "[synthesis]") {
   const Requirements req = load_requirements(source_path("tests/data/requirements_alias_infeasible.json"));
   try {
@@ -221,7 +222,8 @@ TEST_CASE("an alias rejection no second-order filter can give is refused with a 
     FAIL("no error");
   } catch (const InputError& e) {
     CHECK(e.parameter() == "alias_rejection_db");
-    CHECK_THAT(e.what(), Catch::Contains("bandwidth_min_hz") && Catch::Contains("a sample rate of"));
+    CHECK_THAT(e.what(), Catch::Contains("bandwidth_min_hz") && Catch::Contains("a sample rate of") &&
+                             Catch::Contains("no filter up to the eighth order"));
   }
 }
 
@@ -250,7 +252,8 @@ TEST_CASE("a rejection one pole gives takes the first-order RC", "[synthesis]") 
 
 TEST_CASE("the sample rate offered for an infeasible rejection works", "[synthesis]") {
   Requirements req = example();
-  req.alias_rejection_db = 55.0;
+  req.bandwidth_min_hz = 200.0;
+  req.alias_rejection_db = 90.0;  // past the eighth order at fs/2 = 500 Hz
   std::string msg;
   try {
     synthesize_design(req);
@@ -369,4 +372,202 @@ TEST_CASE("design gives the part's rated range after REXT and warns past it (Eq.
   REQUIRE(rated_choice(w) != nullptr);
   CHECK(rated_choice(w)->choice == "+/-75 deg/s");
   CHECK(has_rated_warning(w));
+}
+
+// Issue 26 items 4, 5, 7: anti-aliasing to the LSB, the ADC pin, the filter's impedance level.
+namespace {
+
+int filter_opamps(const Design& d) {
+  int n = 0;
+  for (const auto& e : d.stages)
+    if (e.kind == StageKind::opamp) ++n;
+  return n;
+}
+
+const DesignChoice* choice(const Synthesis& s, const std::string& part) {
+  for (const auto& c : s.choices)
+    if (c.part == part) return &c;
+  return nullptr;
+}
+
+}  // namespace
+
+TEST_CASE("alias rejection to the LSB: 12 bits at 1 kHz with >= 50 Hz takes the lowest order that gives 74 dB",
+          "[synthesis]") {
+  Requirements req = shipped("adxrs150_50hz_12bit_lsb");
+  req.yield_trials = 2000;
+  REQUIRE(req.alias_rejection_to_lsb);
+  REQUIRE(req.alias_rejection_db == Approx(6.02 * 12 + 1.76));
+  const Synthesis s = synthesize_design(req);
+  CHECK(s.check.pass);
+  CHECK(attenuation_db(s.design, 500.0) >= 74.0);
+  const DesignChoice* f = choice(s, "anti-alias filter");
+  REQUIRE(f);
+  INFO(f->choice << " / " << f->reason);
+  CHECK_THAT(f->choice, Catch::Contains("Butterworth"));
+  CHECK_THAT(f->reason, Catch::Contains("the LSB of 12 bits"));
+  // The reason names the order below and what it gave, short of 74 dB.
+  const auto at = f->reason.find(" order gives at most ");
+  REQUIRE(at != std::string::npos);
+  const double below_db = std::stod(f->reason.substr(at + 21));
+  CHECK(below_db < 74.0);
+  // The order named is built: one op-amp per section (a real pole and the pairs), no other.
+  const char* names[] = {"second", "third", "fourth", "fifth", "sixth", "seventh", "eighth"};
+  int order = 0;
+  for (int k = 0; k < 7; ++k)
+    if (f->choice.rfind(std::string(names[k]) + "-order", 0) == 0) order = k + 2;
+  REQUIRE(order >= 2);
+  CHECK(filter_opamps(s.design) == (order + 1) / 2);
+  CHECK((stage(s.design, "UAR") != nullptr) == (order % 2 == 1));
+  CHECK(stage(s.design, "UAA"));
+}
+
+TEST_CASE("each filter section has the prototype's Q within the snapping", "[synthesis]") {
+  Requirements req = shipped("adxrs150_50hz_12bit_lsb");
+  req.yield_trials = 200;
+  const Synthesis s = synthesize_design(req);
+  // The cascade's pairs have the prototype's Q (filter_design_test), by rising Q.
+  int order = 0;
+  for (const auto& e : s.design.stages)
+    if (e.name == "UAR") order += 1;
+    else if (e.name.rfind("UA", 0) == 0) order += 2;
+  REQUIRE(order >= 2);
+  const auto sections = filter_sections(FilterResponse::butterworth, order);
+  std::vector<double> want;
+  for (const auto& sec : sections)
+    if (sec.order == 2) want.push_back(sec.q);
+  for (int k = 0; k < static_cast<int>(want.size()); ++k) {
+    const std::string t = std::string("A") + static_cast<char>('A' + k);
+    const StageElement *c1 = stage(s.design, "C" + t + "1"), *c2 = stage(s.design, "C" + t + "2"),
+                       *r1 = stage(s.design, "R" + t + "1"), *r2 = stage(s.design, "R" + t + "2");
+    REQUIRE((c1 && c2 && r1 && r2));
+    const double q = std::sqrt(r1->value * r2->value * c1->value * c2->value) / (c2->value * (r1->value + r2->value));
+    CHECK(q == Approx(want[k]).epsilon(0.03));
+  }
+}
+
+TEST_CASE("filter capacitors stay C0G-sized: at most 47 nF, resistors 10 to 220 kOhm (Eq. 9.22)", "[synthesis]") {
+  for (const char* name : {"adxrs150_300dps_12bit", "adxrs150_50hz_12bit_lsb", "adxrs620_200dps_16bit"}) {
+    INFO(name);
+    Requirements req = shipped(name);
+    req.yield_trials = 200;
+    const Synthesis s = synthesize_design(req);
+    int caps = 0;
+    for (const auto& e : s.design.stages) {
+      const bool filter = e.name.rfind("CA", 0) == 0 || e.name.rfind("RA", 0) == 0;
+      if (!filter) continue;
+      INFO(e.name << " " << e.value);
+      if (e.kind == StageKind::capacitor) {
+        ++caps;
+        CHECK(e.value <= 47e-9 * (1.0 + 1e-9));
+      }
+    }
+    CHECK(caps >= 1);
+    // The impedance level: a real pole's R, and sqrt(R1 R2) of each pair, in 10 to 220 kOhm
+    // (past it by the snapping, and by the capacitors held at 47 nF).
+    for (const auto& e : s.design.stages) {
+      if (e.kind != StageKind::resistor || e.name.rfind("RA", 0) != 0) continue;
+      double level = e.value;
+      if (e.name.size() == 4 && e.name.back() == '1') {
+        const StageElement* r2 = stage(s.design, e.name.substr(0, 3) + "2");
+        REQUIRE(r2);
+        level = std::sqrt(e.value * r2->value);
+      } else if (e.name.size() == 4) {
+        continue;
+      }
+      INFO(e.name << " level " << level);
+      CHECK(level >= 10e3 * 0.95);
+      CHECK(level <= 220e3 * 1.1);
+    }
+  }
+}
+
+TEST_CASE("with a phase requirement the response that lags less is chosen, and the reason says so", "[synthesis]") {
+  Requirements req = example();
+  req.yield_trials = 200;
+  req.alias_rejection_db = 45.0;  // both responses meet it at the second order; Bessel lags less
+  req.phase_limit_deg = 40.0;
+  req.phase_frequency_hz = 20.0;
+  const Synthesis s = synthesize_design(req);
+  const DesignChoice* f = choice(s, "anti-alias filter");
+  REQUIRE(f);
+  INFO(f->choice << " / " << f->reason);
+  CHECK_THAT(f->choice, Catch::Contains("Bessel"));
+  CHECK_THAT(f->reason, Catch::Contains("deg of lag at 20 Hz") && Catch::Contains("the Butterworth lags"));
+  CHECK(s.check.pass);
+  // Without the phase requirement the same rejection takes Butterworth.
+  req.phase_limit_deg.reset();
+  req.phase_frequency_hz.reset();
+  const Synthesis b = synthesize_design(req);
+  REQUIRE(choice(b, "anti-alias filter"));
+  CHECK_THAT(choice(b, "anti-alias filter")->choice, Catch::Contains("Butterworth"));
+}
+
+TEST_CASE("the ADC pin gets a reservoir that settles to 1/2 LSB and an isolation resistor", "[synthesis]") {
+  const Synthesis s = synthesize_design(example());
+  const StageElement* cres = stage(s.design, "CRES");
+  REQUIRE(cres);
+  CHECK(cres->nodes == std::vector<std::string>{"adc", "gnd"});
+  const DesignChoice* p = choice(s, "ADC pin");
+  REQUIRE(p);
+  INFO(p->choice << " / " << p->reason);
+  CHECK_THAT(p->reason, Catch::Contains("STM32F103") && Catch::Contains("Eq. 9.26"));
+  // Straight from the follower there is RISO; behind a divider the divider is the series resistance.
+  const bool divider = stage(s.design, "RDIV1") != nullptr;
+  CHECK((stage(s.design, "RISO") != nullptr) == !divider);
+  // A longer acquisition time needs a smaller reservoir.
+  Requirements slow = example();
+  slow.adc_input.acquisition_s = 17.1e-6;
+  slow.adc_input.defaults = false;
+  const Synthesis t = synthesize_design(slow);
+  REQUIRE(stage(t.design, "CRES"));
+  CHECK(stage(t.design, "CRES")->value < cres->value);
+}
+
+TEST_CASE("an ADC pin that cannot settle is refused naming adc_input and the fix", "[synthesis]") {
+  Requirements req = example();
+  req.adc_input.acquisition_s = 1e-9;
+  try {
+    synthesize_design(req);
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK(e.parameter() == "adc_input");
+    CHECK_THAT(e.what(), Catch::Contains("a longer acquisition_s would"));
+  }
+}
+
+TEST_CASE("design --out of the LSB example: ngspice confirms the attenuation at fs/2", "[synthesis][ngspice]") {
+  if (!gyrochain::test::have_program("ngspice")) {
+    WARN("ngspice is not installed: the LSB example's ngspice check is skipped");
+    return;
+  }
+  gyrochain::test::TempDir tmp;
+  const std::string req = source_path("designs/requirements/adxrs150_50hz_12bit_lsb.json");
+  const std::string file = tmp.file("design.json");
+  std::string out;
+  REQUIRE(gyrochain::test::run_command(std::string(GYROCHAIN_CLI) + " design " + req + " --out " + file + " --json",
+                                       out) == 0);
+  const auto j = nlohmann::json::parse(out);
+  CHECK(j.at("pass").get<bool>());
+  double claimed_db = 0.0;
+  for (const auto& r : j.at("requirements"))
+    if (r.at("key") == "alias_rejection_db") claimed_db = r.at("achieved").get<double>();
+  REQUIRE(claimed_db >= 74.0);
+  const std::string deck = tmp.file("ac.cir"), data = tmp.file("ac.txt");
+  REQUIRE(gyrochain::test::run_command(std::string(GYROCHAIN_CLI) + " spice " + file + " --ac 0.001:500:1 --wrdata " +
+                                           data + " --out " + deck,
+                                       out) == 0);
+  REQUIRE(gyrochain::test::run_command("ngspice -b " + deck + " >/dev/null 2>&1", out) == 0);
+  std::ifstream in(data);
+  std::string header;
+  std::getline(in, header);
+  double f = 0.0, re = 0.0, im = 0.0, h_dc = 0.0, h_ny = 0.0;
+  while (in >> f >> re >> im) {
+    if (f < 0.01) h_dc = std::abs(std::complex<double>(re, im));
+    if (std::abs(f - 500.0) < 1e-6) h_ny = std::abs(std::complex<double>(re, im));
+  }
+  REQUIRE((h_dc > 0.0 && h_ny > 0.0));
+  const double ngspice_db = -20.0 * std::log10(h_ny / h_dc);
+  CHECK(ngspice_db >= 74.0);
+  CHECK(std::abs(ngspice_db - claimed_db) < 0.1);
 }

@@ -18,7 +18,16 @@ struct BomLine {
   std::string value_text;  ///< engineering notation with its unit, "267 kOhm", "22 nF", "ADXRS150"
   std::string series;      ///< "E96", "E12", ... when the value is in one, else ""
   std::string role;        ///< what it does, e.g. "sets the bandwidth with ROUT' (Eq. 1.6)"
+  std::string dielectric;  ///< capacitors: "C0G/NP0" up to 100 nF, "film (PPS)" above; else ""
+  double voltage_rating_v = 0.0;  ///< capacitors: the least standard rating >= 2 x the highest voltage; else 0
 };
+
+/// A capacitor's dielectric by value: C0G/NP0 up to 100 nF (no DC-bias, ageing or piezo change
+/// of the value that sets a pole), film (PPS) above.
+std::string capacitor_dielectric(double farads);
+
+/// The least of the standard ratings 6.3, 10, 16, 25, 50, 100 V at or above twice `highest_v`.
+double capacitor_voltage_rating(double highest_v);
 
 /// The bill of materials: the part first, then CMID, COUT, REXT, RNULL, then the stages in order.
 std::vector<BomLine> bill_of_materials(const Design& design);

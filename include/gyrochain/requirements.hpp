@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "gyrochain/adc_pin.hpp"
 #include "gyrochain/chain_range.hpp"
 #include "gyrochain/design.hpp"
 #include "gyrochain/eseries.hpp"
@@ -30,7 +31,9 @@ struct Requirements {
   std::optional<double> phase_limit_deg;        ///< |phase| at phase_frequency_hz at most this (deg)
   std::optional<double> phase_frequency_hz;     ///< where the phase limit applies (Hz)
   AdcSpec adc;                                  ///< the ADC the chain drives
+  AdcInput adc_input;                           ///< its input pin (defaults: an STM32F103's SAR)
   double alias_rejection_db = 0.0;              ///< attenuation at fs/2, at least (dB)
+  bool alias_rejection_to_lsb = false;          ///< given as "lsb": 6.02 N + 1.76 dB (Eq. 9.21)
   std::optional<double> noise_max_dps;          ///< total noise at the ADC (in band + folded), at most (deg/s rms)
   std::optional<double> noise_max_lsb;          ///< or the same in LSB rms
   ESeries resistor_series = ESeries::e96;       ///< preferred values for resistors

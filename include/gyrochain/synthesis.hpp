@@ -1,4 +1,5 @@
-// Design from requirements: REXT, RNULL, COUT, the anti-alias filter and the ADC interface chosen
+// Design from requirements: REXT, RNULL, COUT, the anti-alias filter (to 8th order), the ADC
+// interface and the ADC pin chosen
 // for a requirements file, snapped to preferred values and verified on the whole netlist
 // (docs/theory.md section 9).
 #pragma once
@@ -13,7 +14,7 @@ namespace gyrochain {
 
 /// One choice the synthesis made, and why.
 struct DesignChoice {
-  std::string part;    ///< "REXT", "RNULL", "COUT", "anti-alias filter", "ADC interface"
+  std::string part;    ///< "REXT", "RNULL", "COUT", "anti-alias filter", "ADC interface", "ADC pin"
   std::string choice;  ///< e.g. "267 kOhm E96 1 %", "none"
   std::string reason;  ///< e.g. "+/-330 deg/s at RATEOUT needs ROUT' <= 134 kOhm (Eq. 7.8)"
 };

@@ -59,7 +59,8 @@ std::string synthesis_text(const Requirements& req, const Synthesis& s, const st
                    value_w, "tol", "series", series_w, "role");
   for (const auto& b : bom)
     t += fmt::format("{:<{}} {:<{}} {:>{}} {:>9} {:<{}} {}\n", b.ref, ref_w, b.kind, kind_w, b.value_text, value_w,
-                     percent_text(b.tolerance), b.series.empty() ? "-" : b.series, series_w, b.role);
+                     percent_text(b.tolerance), b.series.empty() ? "-" : b.series, series_w,
+                     b.dielectric.empty() ? b.role : fmt::format("{}; {}, {:g} V", b.role, b.dielectric, b.voltage_rating_v));
   for (const auto& w : s.warnings) t += "warning: " + w + "\n";
   for (const auto& w : s.check.warnings) t += "warning: " + w + "\n";
   return t;

@@ -72,8 +72,8 @@ Row row_of(const BomLine& b, const ExportRequest& r, const std::optional<ESeries
     row.series = series_text(b, res);
   } else if (b.kind == "capacitor") {
     row.description = "capacitor";
-    row.voltage = rating;
-    row.dielectric = "not specified";
+    row.voltage = fmt::format("{:g} V", b.voltage_rating_v);
+    row.dielectric = b.dielectric;
     row.series = series_text(b, cap);
   } else if (b.kind == "op-amp") {
     row.description = "op-amp, " + b.value_text + " or better (the model's figures, not a part)";

@@ -28,9 +28,14 @@ nlohmann::json requirements_json(const Requirements& req, const RequirementsChec
 
 nlohmann::json bom_json(const std::vector<BomLine>& bom) {
   nlohmann::json lines = nlohmann::json::array();
-  for (const auto& b : bom)
+  for (const auto& b : bom) {
     lines.push_back({{"ref", b.ref}, {"kind", b.kind}, {"value", b.value}, {"value_text", b.value_text},
                      {"tolerance_percent", b.tolerance * 100.0}, {"series", b.series}, {"role", b.role}});
+    if (!b.dielectric.empty()) {
+      lines.back()["dielectric"] = b.dielectric;
+      lines.back()["voltage_rating_v"] = b.voltage_rating_v;
+    }
+  }
   return lines;
 }
 

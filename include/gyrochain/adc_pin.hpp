@@ -1,0 +1,64 @@
+// The ADC pin: a SAR input's sample-and-hold as the chain's load, the charge reservoir (and
+// series resistor) that feeds it, settling to half an LSB in the acquisition time, and the
+// driving op-amp's stability into the reservoir (docs/theory.md Eq. 9.23-9.26).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "gyrochain/eseries.hpp"
+
+namespace gyrochain {
+
+/// A SAR ADC input as its datasheet gives it. The defaults are the STM32F103's (DocID 15060,
+/// R_AIN max table and Equation 1; docs/sources/adc-inputs.md): C_ADC 8 pF and R_ADC 1 kOhm (both the
+/// maximum), sampled for 1.5 cycles at f_ADC = 14 MHz (the reset value of SMPx), 0.107 us.
+struct AdcInput {
+  double sample_capacitance_f = 8e-12;     ///< C_ADC, the sample-and-hold capacitor (F)
+  double switch_resistance_ohm = 1e3;      ///< R_ADC, the sampling switch (ohm)
+  double acquisition_s = 1.5 / 14e6;       ///< t_S, the sampling (acquisition) time (s)
+  std::optional<double> max_source_ohm;    ///< R_AIN max, when the file gives it instead of t_S
+  bool defaults = true;                    ///< nothing was given: the STM32F103 figures
+};
+
+/// Eq. 9.23: the acquisition time a datasheet's R_AIN max stands for, from its formula
+/// R_AIN < t_S / (f_ADC C_ADC ln 2^(N+2)) - R_ADC: t_S = (R_AIN + R_ADC) C_ADC ln 2^(N+2).
+double acquisition_for_max_source(double max_source_ohm, double switch_ohm, double sample_f, int bits);
+
+/// Eq. 9.24: the sample capacitor's error at time t (a fraction of the step it started with), in
+/// the two-node charge-sharing model: the source (an ideal voltage behind source_ohm) charges the
+/// reservoir c_res_f, which charges c_s_f through the switch; the reservoir starts settled, the
+/// sample capacitor one step away. source_ohm = 0 holds the reservoir ideal.
+double sample_error_fraction(double source_ohm, double c_res_f, double switch_ohm, double c_s_f, double t_s);
+
+/// The reservoir's own error (a fraction of the step) at the end of the acquisition.
+double reservoir_error_fraction(double source_ohm, double c_res_f, double switch_ohm, double c_s_f, double t_s);
+
+/// The designed pin network and its checks.
+struct AdcPinDesign {
+  double reservoir_f = 0.0;        ///< CRES, pin to ground (F), from the capacitor series
+  double series_ohm = 0.0;         ///< RISO, op-amp to pin (ohm); 0 when a divider is the series resistance
+  double source_ohm = 0.0;         ///< what the pin sees: RISO, or the divider's Thevenin resistance
+  double acquisition_s = 0.0;      ///< t_S used (given, default or from R_AIN max by Eq. 9.23)
+  double kick_lsb = 0.0;           ///< Eq. 9.25: the charge-sharing step, full-span step, in LSB
+  double settle_lsb = 0.0;         ///< Eq. 9.24: the sample's error at t_S, in LSB
+  double recovery_lsb = 0.0;       ///< the reservoir's error left at the next sample, in LSB
+  double zero_hz = 0.0;            ///< Eq. 9.26: 1 / (2 pi R C_RES), the load's zero
+  double phase_lost_deg = 0.0;     ///< Eq. 9.26: the bound on the phase margin lost at GBW
+  bool settles = false;            ///< settle_lsb + recovery_lsb <= 1/2
+  bool stable = false;             ///< zero_hz <= GBW / 10
+};
+
+/// Design the pin (Eq. 9.23-9.26): the smallest capacitor of the series (100 pF to 10 uF) whose
+/// two-node settling and recovery stay within 1/2 LSB for a full-span step; behind a divider
+/// (network_ohm > 0, its Thevenin resistance) no RISO, else RISO the series value at or above
+/// 10 / (2 pi GBW C_RES) and at least 10 ohm, so the load's zero is a decade below the follower's
+/// crossover. nullopt when no capacitor in that range settles.
+std::optional<AdcPinDesign> design_adc_pin(const AdcInput& in, int bits, double sample_rate_hz, double network_ohm,
+                                           double gbw_hz, ESeries capacitor_series, ESeries resistor_series);
+
+/// Check a given pin network (the same figures) without choosing anything.
+AdcPinDesign check_adc_pin(const AdcInput& in, int bits, double sample_rate_hz, double source_ohm, double reservoir_f,
+                           double series_ohm, double gbw_hz);
+
+}  // namespace gyrochain

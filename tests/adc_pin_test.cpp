@@ -1,0 +1,73 @@
+// The ADC pin: the datasheet's R_AIN formula, the two-node charge-sharing model, the reservoir and
+// the isolation rule (docs/theory.md Eq. 9.23-9.26).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "gyrochain/adc_pin.hpp"
+
+using namespace gyrochain;
+
+TEST_CASE("R_AIN max stands for the acquisition time of the STM32F103 table", "[adc_pin]") {
+  // Table "R_AIN max for f_ADC = 14 MHz": 13.5 cycles (0.96 us) -> 11.4 kOhm; 55.5 (3.96 us) -> 50 kOhm.
+  CHECK(acquisition_for_max_source(11.4e3, 1e3, 8e-12, 12) == Approx(13.5 / 14e6).epsilon(0.01));
+  CHECK(acquisition_for_max_source(50e3, 1e3, 8e-12, 12) == Approx(55.5 / 14e6).epsilon(0.01));
+  // With no reservoir the model is one RC, and that R_AIN leaves the datasheet's 1/4 LSB.
+  const double t = acquisition_for_max_source(11.4e3, 1e3, 8e-12, 12);
+  CHECK(sample_error_fraction(11.4e3, 0.0, 1e3, 8e-12, t) * 4096.0 == Approx(0.25).epsilon(1e-9));
+}
+
+TEST_CASE("the two-node model agrees with a direct integration and with charge conservation", "[adc_pin]") {
+  const double rs = 2e3, cr = 1e-9, rsw = 1e3, cs = 8e-12;
+  // Explicit Euler on the two nodes, small steps.
+  double er = 0.0, es = 1.0;
+  const double t_end = 200e-9;
+  const int steps = 200000;
+  const double h = t_end / steps;
+  for (int i = 0; i < steps; ++i) {
+    const double i_src = er / rs, i_sw = (es - er) / rsw;  // into C_res from the source; from C_res into C_s
+    const double der = -(i_src - i_sw) / cr, des = -i_sw / cs;
+    er += h * der;
+    es += h * des;
+  }
+  CHECK(sample_error_fraction(rs, cr, rsw, cs, t_end) == Approx(std::abs(es)).epsilon(1e-3));
+  CHECK(reservoir_error_fraction(rs, cr, rsw, cs, t_end) == Approx(std::abs(er)).epsilon(1e-3));
+  // No source current: the charge shares, leaving C_s / (C_s + C_res) of the step (Eq. 9.25).
+  CHECK(sample_error_fraction(1e15, cr, rsw, cs, 1e-6) == Approx(cs / (cs + cr)).epsilon(1e-6));
+  // The reservoir held by an ideal source: one RC through the switch.
+  CHECK(sample_error_fraction(0.0, cr, rsw, cs, 20e-9) == Approx(std::exp(-20e-9 / (rsw * cs))));
+}
+
+TEST_CASE("the pin design settles to half an LSB with the isolation rule kept", "[adc_pin]") {
+  const AdcInput stm32;  // the defaults
+  const auto p = design_adc_pin(stm32, 12, 1000.0, 0.0, 1e6, ESeries::e12, ESeries::e96);
+  REQUIRE(p);
+  CHECK(p->settles);
+  CHECK(p->settle_lsb + p->recovery_lsb <= 0.5);
+  CHECK(p->stable);
+  CHECK(p->zero_hz <= 1e5 * (1.0 + 1e-9));   // GBW / 10
+  CHECK(p->phase_lost_deg <= 5.72);
+  CHECK(p->series_ohm >= 10.0);
+  // The smallest capacitor that settles: the next smaller E12 value does not.
+  const double smaller = eseries_bracket(p->reservoir_f * (1.0 - 1e-6), ESeries::e12).below;
+  const double r_smaller = eseries_bracket(std::max(10.0, 10.0 / (2.0 * 3.141592653589793 * 1e6 * smaller)),
+                                           ESeries::e96).above;
+  CHECK_FALSE(check_adc_pin(stm32, 12, 1000.0, r_smaller, smaller, r_smaller, 1e6).settles);
+  // A longer acquisition needs less reservoir.
+  AdcInput slow = stm32;
+  slow.acquisition_s = 17.1e-6;  // 239.5 cycles
+  const auto q = design_adc_pin(slow, 12, 1000.0, 0.0, 1e6, ESeries::e12, ESeries::e96);
+  REQUIRE(q);
+  CHECK(q->reservoir_f < p->reservoir_f);
+  // Behind a divider there is no RISO: its Thevenin resistance is the source.
+  const auto d = design_adc_pin(stm32, 12, 1000.0, 6.6e3, 1e6, ESeries::e12, ESeries::e96);
+  REQUIRE(d);
+  CHECK(d->series_ohm == 0.0);
+  CHECK(d->source_ohm == 6.6e3);
+}
+
+TEST_CASE("a pin no reservoir can settle is reported as such", "[adc_pin]") {
+  AdcInput fast;
+  fast.acquisition_s = 1e-9;  // the switch's own R_ADC C_ADC = 8 ns is not crossed in 1 ns
+  CHECK_FALSE(design_adc_pin(fast, 16, 1000.0, 0.0, 1e6, ESeries::e12, ESeries::e96));
+}
