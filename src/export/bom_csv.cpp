@@ -72,8 +72,10 @@ Row row_of(const BomLine& b, const ExportRequest& r, const std::optional<ESeries
     row.series = series_text(b, res);
   } else if (b.kind == "capacitor") {
     row.description = "capacitor";
-    row.voltage = b.voltage_text.empty() ? rating : b.voltage_text;
-    row.dielectric = "not specified";
+    row.voltage = !b.voltage_text.empty() ? b.voltage_text
+                  : b.voltage_rating_v > 0.0 ? fmt::format("{:g} V", b.voltage_rating_v)
+                                             : rating;
+    row.dielectric = b.dielectric.empty() ? "not specified" : b.dielectric;
     row.series = series_text(b, cap);
   } else if (b.kind == "op-amp" && !b.mpn.empty()) {
     row.description = "op-amp, " + b.value_text;
