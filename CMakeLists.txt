@@ -102,7 +102,8 @@ target_include_directories(gyrochain_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(gyrochain_core PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json Boost::headers ${GYROCHAIN_FMT} dragonbox::dragonbox gyrochain_warnings)
+  PRIVATE nlohmann_json::nlohmann_json Boost::headers ${GYROCHAIN_FMT} dragonbox::dragonbox
+  $<BUILD_INTERFACE:gyrochain_warnings>)  # the project's own warnings: not part of the installed package
 include(GNUInstallDirs)
 target_compile_definitions(gyrochain_core PRIVATE JSON_DIAGNOSTICS=1
   GYROCHAIN_BUILD_DATA_DIR="${PROJECT_SOURCE_DIR}/designs"
@@ -167,7 +168,7 @@ endif()
 # the CLI and the designs.
 include(CMakePackageConfigHelpers)
 set_target_properties(gyrochain_core PROPERTIES EXPORT_NAME core)
-install(TARGETS gyrochain_core gyrochain_warnings EXPORT gyrochainTargets
+install(TARGETS gyrochain_core EXPORT gyrochainTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -19,6 +19,8 @@ double adc_lsb_v(int bits, double span_v) {
   return span_v / std::ldexp(1.0, bits);  // Eq. 8.3
 }
 
+double adc_lsb_v(const AdcSpec& adc) { return adc_lsb_v(adc.bits, adc.max_v - adc.min_v); }
+
 double effective_bits(double span_v, double lsb_v, double noise_v) {
   if (!(span_v > 0.0) || !std::isfinite(span_v))
     throw InputError("span_v", "must be a finite voltage > 0 V, got " + format_shortest(span_v) + " V");
@@ -123,8 +125,8 @@ AdcBudget adc_budget(const Chain& chain, const ChainSummary& s) {
   b.noise_bandwidth_in_band_hz = noise_bandwidth_below_hz(tf, b.nyquist_hz);  // Eq. 8.7
   b.noise_bandwidth_folded_hz = noise_bandwidth_above_hz(tf, b.nyquist_hz);
   const double n = design.part.noise_density_dps_per_rthz;
-  b.noise_in_band_dps = n * std::sqrt(b.noise_bandwidth_in_band_hz);
-  b.noise_folded_dps = n * std::sqrt(b.noise_bandwidth_folded_hz);
+  b.noise_in_band_dps = white_noise_rms_dps(n, b.noise_bandwidth_in_band_hz);  // Eq. 1.10 over each band
+  b.noise_folded_dps = white_noise_rms_dps(n, b.noise_bandwidth_folded_hz);
   b.noise_total_dps = std::hypot(b.noise_in_band_dps, b.noise_folded_dps);
   b.noise_total_v = std::fabs(sens) * b.noise_total_dps;
   b.noise_rms_lsb = b.noise_total_v / b.lsb_v;     // Eq. 8.8

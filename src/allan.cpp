@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 
+#include <boost/math/distributions/chi_squared.hpp>
 #include <fmt/core.h>
 
 #include "gyrochain/allan_edf.hpp"
@@ -28,37 +29,6 @@ constexpr double term_significance = 3.0;
 // filter's (Eq. 6.12).
 constexpr double slope_tolerance = 0.01;
 
-
-// Regularized lower incomplete gamma P(a, x): series below a + 1, continued fraction above.
-double gamma_p(double a, double x) {
-  if (x <= 0.0) return 0.0;
-  const double log_front = a * std::log(x) - x - std::lgamma(a);
-  if (x < a + 1.0) {
-    double term = 1.0 / a, sum = term;
-    for (int k = 1; k < 10000; ++k) {
-      term *= x / (a + k);
-      sum += term;
-      if (std::abs(term) < std::abs(sum) * 1e-16) break;
-    }
-    return sum * std::exp(log_front);
-  }
-  // Lentz's method for the continued fraction of Q(a, x).
-  const double tiny = 1e-300;
-  double b = x + 1.0 - a, c = 1.0 / tiny, d = 1.0 / b, h = d;
-  for (int i = 1; i < 10000; ++i) {
-    const double an = -i * (i - a);
-    b += 2.0;
-    d = an * d + b;
-    if (std::abs(d) < tiny) d = tiny;
-    c = b + an / c;
-    if (std::abs(c) < tiny) c = tiny;
-    d = 1.0 / d;
-    const double delta = d * c;
-    h *= delta;
-    if (std::abs(delta - 1.0) < 1e-16) break;
-  }
-  return 1.0 - std::exp(log_front) * h;
-}
 
 // Solve a small dense system in place by Gaussian elimination with partial pivoting.
 bool solve_small(std::vector<std::vector<double>> a, std::vector<double> b, std::vector<double>& x) {
@@ -89,16 +59,7 @@ bool solve_small(std::vector<std::vector<double>> a, std::vector<double> b, std:
 
 double chi2_quantile(double p, double dof) {
   if (!(dof > 0.0) || !(p > 0.0 && p < 1.0)) throw InputError("chi-squared quantile: needs dof > 0 and 0 < p < 1");
-  // Bisection on log x of P(dof/2, x/2) = p; the CDF is monotone, 200 halvings reach 1e-15.
-  double lo = 1e-300, hi = std::max(10.0, dof * 10.0 + 100.0);
-  while (gamma_p(dof / 2.0, hi / 2.0) < p) hi *= 2.0;
-  for (int i = 0; i < 200; ++i) {
-    const double mid = std::sqrt(lo * hi);
-    if (gamma_p(dof / 2.0, mid / 2.0) < p) lo = mid;
-    else hi = mid;
-    if (hi - lo <= 1e-15 * hi) break;
-  }
-  return 0.5 * (lo + hi);
+  return boost::math::quantile(boost::math::chi_squared_distribution<double>(dof), p);
 }
 
 std::vector<std::size_t> allan_grid(std::size_t n, int per_decade) {

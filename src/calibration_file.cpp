@@ -11,6 +11,7 @@
 #include "gyrochain/design.hpp"
 #include "gyrochain/export.hpp"
 #include "json_reader.hpp"
+#include "text_file.hpp"
 #include "gyrochain/units.hpp"
 
 namespace gyrochain {

@@ -39,10 +39,6 @@ std::string pin_node(const Part& p, const char* pin, const char* fallback) {
   return fallback;
 }
 
-bool part_has_pin(const Part& p, const char* pin) {
-  return std::any_of(p.pins.begin(), p.pins.end(), [pin](const PartPin& x) { return x.name == pin; });
-}
-
 struct TableBuilder {
   std::vector<ChainElement> rows;
   ChainElement& add(ElementKind k, std::string name, std::vector<std::string> nodes, double value, ElementRole role,
@@ -99,7 +95,7 @@ std::vector<ChainElement> chain_elements(const Design& design) {
   const std::string rateout = pin_node(p, "RATEOUT", "rateout"), sumj = pin_node(p, "SUMJ", "sumj"),
                     mid = pin_node(p, "CMID", "mid");
   // A part without the CMID pin has the model's internal capacitor there (Eq. 1.12).
-  const bool cmid_external = part_has_pin(p, "CMID");
+  const bool cmid_external = p.has_pin("CMID");
   TableBuilder t;
   t.add(ElementKind::vsource, "VS", {"vs", "gnd"}, p.supply_v, ElementRole::supply, nullptr, "part.supply_v");
   t.add(ElementKind::vsource, "VREF", {"vref", "gnd"}, p.vref_v, ElementRole::supply, nullptr, "part.vref_v");
@@ -149,7 +145,7 @@ const ChainElement* Chain::find(const std::string& name) const {
   return nullptr;
 }
 
-bool Chain::has_pin(const std::string& pin) const { return part_has_pin(design_.part, pin.c_str()); }
+bool Chain::has_pin(const std::string& pin) const { return design_.part.has_pin(pin); }
 
 const Eigen::VectorXd& Chain::dc_output_at_rest() const {
   if (!dc_error_.empty()) throw NumericalError(dc_error_);

@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "gyrochain/error.hpp"
+#include "edit_distance.hpp"
 #include "parse_double.hpp"
 
 namespace gyrochain {
@@ -154,30 +155,13 @@ void refuse_utf16(std::string_view start, const std::string& origin) {
                      ", not UTF-8: save it as UTF-8 (or convert it: iconv -f UTF-16 -t UTF-8 FILE > FILE8)");
 }
 
-// Levenshtein distance of two names, ignoring case.
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  const std::string x = lower(a), y = lower(b);
-  std::vector<std::size_t> row(y.size() + 1);
-  for (std::size_t j = 0; j <= y.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= x.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= y.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (x[i - 1] == y[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[y.size()];
-}
-
 // The header name nearest to a wanted one: one equal but for case, else the closest within an
 // edit distance of a third of the wanted name's length (rounded down); nullptr when none is that near.
 const std::string* nearest_name(const std::string& wanted, const std::vector<std::string>& header) {
   const std::string* best = nullptr;
   std::size_t best_d = wanted.size() / 3 + 1;
   for (const auto& h : header) {
-    const std::size_t d = edit_distance(wanted, h);
+    const std::size_t d = detail::edit_distance(wanted, h);
     if (d < best_d) {  // a name equal but for case has distance 0
       best = &h;
       best_d = d;

@@ -8,19 +8,13 @@
 #include <set>
 #include <sstream>
 
+#include "gyrochain/closed_form.hpp"
+#include "data_dirs.hpp"
 #include "json_reader.hpp"
 #include "part_reader.hpp"
+#include "text_file.hpp"
 
 #include <cstdlib>
-
-// Where part files are looked up after the design's own directory: the source tree's designs/
-// (for a build-tree binary) and the installed data directory.
-#ifndef GYROCHAIN_BUILD_DATA_DIR
-#define GYROCHAIN_BUILD_DATA_DIR ""
-#endif
-#ifndef GYROCHAIN_INSTALL_DATA_DIR
-#define GYROCHAIN_INSTALL_DATA_DIR ""
-#endif
 
 namespace gyrochain {
 
@@ -28,27 +22,13 @@ using detail::JsonReader;
 using detail::Range;
 using nlohmann::json;
 
+bool Part::has_pin(const std::string& pin) const {
+  return std::any_of(pins.begin(), pins.end(), [&pin](const PartPin& x) { return x.name == pin; });
+}
+
 const char* to_string(NullRail rail) { return rail == NullRail::gnd ? "gnd" : "supply"; }
 
 const char* to_string(DistributionKind kind) { return kind == DistributionKind::uniform ? "uniform" : "normal"; }
-
-std::string read_text_file(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file");
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot be read");
-  // Read one byte past the cap, no more: a wrong file (a log, /dev/zero) must not fill memory.
-  std::string text;
-  char chunk[1 << 16];
-  while (text.size() <= detail::max_json_bytes && in.read(chunk, sizeof chunk).gcount() > 0)
-    text.append(chunk, static_cast<std::size_t>(in.gcount()));
-  if (in.bad()) throw InputError(path + ": read error");
-  if (text.size() > detail::max_json_bytes)
-    throw InputError(path + ": more than the " + std::to_string(detail::max_json_bytes >> 20) +
-                     " MiB a JSON input may have (is it the right file?)");
-  return text;
-}
 
 namespace {
 
@@ -412,8 +392,7 @@ std::vector<std::filesystem::path> data_dirs(const std::string& sub, const std::
                                              const std::vector<std::filesystem::path>& extra) {
   std::vector<std::filesystem::path> dirs{design_dir / sub, design_dir.parent_path() / sub};
   dirs.insert(dirs.end(), extra.begin(), extra.end());
-  for (const char* data : {GYROCHAIN_BUILD_DATA_DIR, GYROCHAIN_INSTALL_DATA_DIR})
-    if (*data != '\0') dirs.push_back(std::filesystem::path(data) / sub);
+  for (const auto& data : detail::shipped_data_dirs()) dirs.push_back(data / sub);
   return dirs;
 }
 
@@ -482,8 +461,7 @@ std::string known_parts(const std::filesystem::path& design_dir, const std::vect
 
 Component internal_cmid(const Part& p) {
   // Eq. 1.12: the internal capacitor that puts (RSEN1 || RSEN2) C at bandwidth_limit_hz.
-  const double r_par = p.rsen1.value * p.rsen2.value / (p.rsen1.value + p.rsen2.value);
-  return Component{1.0 / (two_pi * r_par * p.bandwidth_limit_hz), 0.0,
+  return Component{cmid_for_f_mid_f(p.rsen1.value, p.rsen2.value, p.bandwidth_limit_hz), 0.0,
                    "model of the internal demodulator low-pass (no pin), docs/theory.md Eq. 1.12"};
 }
 

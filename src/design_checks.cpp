@@ -32,7 +32,7 @@ void check(std::vector<std::string>& out, const std::string& name, double v, Uni
 
 std::vector<std::string> unusual_values(const Design& d) {
   std::vector<std::string> out;
-  if (d.part.cmid_pin) check(out, "CMID", d.cmid.value, Unit::farad, usual_cmid);  // else the model's own
+  if (d.part.has_pin("CMID")) check(out, "CMID", d.cmid.value, Unit::farad, usual_cmid);  // else the model's own
   check(out, "COUT", d.cout.value, Unit::farad, usual_cout);
   if (d.rext) check(out, "REXT", d.rext->value, Unit::ohm, usual_rext);
   if (d.rnull) check(out, "RNULL", d.rnull->value, Unit::ohm, usual_rnull);

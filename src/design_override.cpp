@@ -9,6 +9,7 @@
 #include "gyrochain/error.hpp"
 #include "json_reader.hpp"
 #include "parse_double.hpp"
+#include "text_file.hpp"
 
 namespace gyrochain {
 

@@ -48,7 +48,7 @@ ordered_json spread_json(const Spread& s, double scale_back) {
 // The ADXRS6xx keys (designs/README.md). A ratiometric part's figures are held at the design's
 // VRATIO (Eq. 1.13), so they are written with vratio_ref_v = vratio_v: they read back unscaled.
 void write_6xx_keys(ordered_json& j, const Part& p, const std::optional<double>& vratio_v) {
-  if (!p.cmid_pin) {
+  if (!p.has_pin("CMID")) {
     j["cmid_pin"] = false;
     j["bandwidth_limit_hz"] = p.bandwidth_limit_hz;
   }
@@ -106,7 +106,7 @@ ordered_json part_json(const Part& p, const std::optional<double>& vratio_v) {
     if (c.source.empty()) cj["source"] = "unstated";
     return cj;
   };
-  if (p.cmid_pin)
+  if (p.has_pin("CMID"))
     j["internal"] = {{"rsen1", internal(p.rsen1)}, {"rsen2", internal(p.rsen2)}, {"rout", internal(p.rout)}};
   else  // RSEN1/RSEN2 are the model's (Eq. 1.12), rebuilt from bandwidth_limit_hz on reading
     j["internal"] = {{"rout", internal(p.rout)}};
@@ -186,7 +186,7 @@ std::string design_json(const Design& design) {
   j["part"] = part_json(design.part, design.vratio_v);
   if (design.vratio_v) j["vratio_v"] = *design.vratio_v;
   ordered_json ex;
-  if (design.part.cmid_pin) ex["cmid"] = component_json(design.cmid);
+  if (design.part.has_pin("CMID")) ex["cmid"] = component_json(design.cmid);
   ex["cout"] = component_json(design.cout);
   if (design.rext) ex["rext"] = component_json(*design.rext);
   if (design.rnull) {

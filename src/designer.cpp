@@ -248,7 +248,7 @@ CoutDesign design_cout(const Design& design, double target, ESeries series) {
       k.bandwidth_hz = tf.bandwidth_hz();
       k.error_percent = (k.bandwidth_hz - target) / target * 100.0;
       if (const auto enbw = tf.noise_bandwidth_hz())
-        k.noise_rms_dps = design.part.noise_density_dps_per_rthz * std::sqrt(*enbw);  // Eq. 1.10
+        k.noise_rms_dps = white_noise_rms_dps(design.part.noise_density_dps_per_rthz, *enbw);  // Eq. 1.10
       out.candidates.push_back(k);
     }
   }

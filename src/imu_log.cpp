@@ -11,6 +11,7 @@
 #include "gyrochain/error.hpp"
 #include "gyrochain/units.hpp"
 #include "csv.hpp"
+#include "text_file.hpp"
 #include "gyrochain/design.hpp"
 
 namespace gyrochain {

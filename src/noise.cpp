@@ -96,7 +96,6 @@ WhiteRateNoise::WhiteRateNoise(double n, double fs, NormalStream normal) : norma
   sigma_ = white_noise_sigma_dps(n, fs);
 }
 
-double white_noise_rms_dps(double n, double enbw_hz) { return n * std::sqrt(enbw_hz); }
 
 double white_noise_adev(double n, double tau_s) { return n / std::sqrt(2.0 * tau_s); }
 

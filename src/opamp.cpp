@@ -18,14 +18,9 @@
 #include "gyrochain/design.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/units.hpp"
+#include "data_dirs.hpp"
 #include "json_reader.hpp"
-
-#ifndef GYROCHAIN_BUILD_DATA_DIR
-#define GYROCHAIN_BUILD_DATA_DIR ""
-#endif
-#ifndef GYROCHAIN_INSTALL_DATA_DIR
-#define GYROCHAIN_INSTALL_DATA_DIR ""
-#endif
+#include "text_file.hpp"
 
 namespace gyrochain {
 
@@ -213,9 +208,8 @@ OpAmp find_opamp(const std::string& mpn, const std::vector<std::string>& dirs) {
 std::vector<std::string> default_opamp_dirs() {
   std::vector<std::string> dirs;
   std::error_code ec;
-  for (const char* data : {GYROCHAIN_BUILD_DATA_DIR, GYROCHAIN_INSTALL_DATA_DIR}) {
-    if (*data == '\0') continue;
-    const auto d = std::filesystem::path(data) / "opamps";
+  for (const auto& data : detail::shipped_data_dirs()) {
+    const auto d = data / "opamps";
     if (std::filesystem::is_directory(d, ec)) {
       dirs.push_back(d.string());
       break;  // the source tree's catalogue, else the installed one: not both (same MPNs)

@@ -9,6 +9,7 @@
 #include "gyrochain/error.hpp"
 #include "gyrochain/units.hpp"
 #include "json_reader.hpp"
+#include "text_file.hpp"
 
 namespace gyrochain {
 

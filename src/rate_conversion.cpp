@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "gyrochain/adc_budget.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/units.hpp"
 
@@ -57,7 +58,7 @@ RateConversion codes_through_adc(const AdcSpec& adc, const RateConversion& volts
   if (volts.input_unit != "V")
     throw InputError("conversion", "ADC codes go through a conversion of volts (design or calibration), not \"" +
                                        volts.method + "\"");
-  const double lsb_v = (adc.max_v - adc.min_v) / std::ldexp(1.0, adc.bits);
+  const double lsb_v = adc_lsb_v(adc);
   RateConversion c = affine(volts.method.c_str(), "code", volts.scale * lsb_v, volts.scale * adc.min_v + volts.offset_dps);
   c.sensitivity_v_per_dps = volts.sensitivity_v_per_dps;
   c.null_v = volts.null_v;
@@ -71,7 +72,7 @@ double volts_of_code(const AdcSpec& adc, double code) {
   const double top = std::ldexp(1.0, adc.bits) - 1.0;
   if (!(code >= 0.0 && code <= top) || std::floor(code) != code)
     throw InputError("code", got(("must be an integer code in [0, " + format_shortest(top) + "]").c_str(), code, ""));
-  return adc.min_v + code * (adc.max_v - adc.min_v) / std::ldexp(1.0, adc.bits);  // Eq. 4.12
+  return adc.min_v + code * adc_lsb_v(adc);  // Eq. 4.12 (the LSB, a power of 2 of the span, is exact)
 }
 
 void apply_conversion(const RateConversion& c, std::vector<double>& samples) {

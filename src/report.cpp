@@ -57,12 +57,13 @@ ReportStep step(const Chain& c, const ChainSummary& s) {
 
 // The rate-table schedule simulated at 1000 Hz (or the ADC's multiple, or --fs): the readings,
 // their source and the warnings.
-void simulate_schedule(const Design& d, const Profile& profile, const ReportOptions& o, Report& r) {
+void simulate_schedule(const Chain& chain, const Profile& profile, const ReportOptions& o, Report& r) {
+  const Design& d = chain.design();
   progress(o, "simulating the rate-table experiment " + profile.name);
   SimulationOptions so;
   so.seed = o.seed;
   so.sample_rate_hz = o.sample_rate_hz > 0.0 ? o.sample_rate_hz : report_sample_rate_hz(d, 1000.0);
-  SimulationResult sim = simulate(d, profile, so);
+  SimulationResult sim = simulate(chain, profile, so);
   r.schedule_sample_rate_hz = so.sample_rate_hz;
   if (sim.readings.empty())
     throw InputError("profile", profile.name + " is not a rate-table schedule (no readings)");
@@ -93,14 +94,15 @@ ReportCalibrationSeries calibration_series(const Calibration& cal) {
 
 // A zero-rate record, 2000 s at 100 Hz (or the ADC's multiple, or --fs), long enough for the bias
 // floor to show on the curve.
-ReportAllan allan(const Design& d, const ChainSummary& s, std::uint64_t seed, double fs_hz) {
+ReportAllan allan(const Chain& chain, const ChainSummary& s, std::uint64_t seed, double fs_hz) {
+  const Design& d = chain.design();
   ReportAllan a;
   Profile still = constant_profile(0.0, 2000.0);
   still.name = "zero_rate_record";
   SimulationOptions so;
   so.seed = seed;
   so.sample_rate_hz = fs_hz > 0.0 ? fs_hz : report_sample_rate_hz(d, 100.0);
-  const SimulationResult rec = simulate(d, still, so);
+  const SimulationResult rec = simulate(chain, still, so);
   // Output to rate with the design's null and sensitivity (the inverse of Eq. 1.9's form).
   std::vector<double> rate(rec.trace.output_v.size());
   for (std::size_t k = 0; k < rate.size(); ++k) rate[k] = (rec.trace.output_v[k] - s.null_v) / s.sensitivity_v_per_dps;
@@ -231,7 +233,7 @@ Report build_report(const Design& d, const ReportOptions& o) {
     if (cut)
       for (const auto& w : cut->warnings) r.warnings.push_back("log: " + w);
   } else {
-    simulate_schedule(d, *profile, o, r);
+    simulate_schedule(chain, *profile, o, r);
   }
   progress(o, "calibration fit");
   copt.design_null_v = r.summary.null_v;
@@ -242,7 +244,7 @@ Report build_report(const Design& d, const ReportOptions& o) {
     // The measured log's: analysed with the inputs above.
   } else if (r.data_simulated) {
     progress(o, "simulating a zero-rate record for the Allan deviation");
-    r.allan = allan(d, r.summary, o.seed + 1, o.sample_rate_hz);
+    r.allan = allan(chain, r.summary, o.seed + 1, o.sample_rate_hz);
   } else {
     r.warnings.push_back("Allan deviation: not computed: the measured readings are not a continuous record "
                          "(give a zero-rate log with --allan-data).");
@@ -252,7 +254,7 @@ Report build_report(const Design& d, const ReportOptions& o) {
   r.tolerance_options.trials = o.trials;
   r.tolerance_options.seed = o.seed;
   r.tolerance_options.keep_values = true;
-  r.tolerance = run_tolerance(d, r.tolerance_options);
+  r.tolerance = run_tolerance(chain, r.tolerance_options);
   for (std::size_t f = 0; f < tolerance_figure_count; ++f)
     r.tolerance_histograms[f] = histogram(r.tolerance.values[f], tolerance_histogram_bins);
   if (req) {

@@ -17,6 +17,7 @@
 #include "gyrochain/transfer.hpp"
 #include "json_reader.hpp"
 #include "part_reader.hpp"
+#include "text_file.hpp"
 
 namespace gyrochain {
 

@@ -45,7 +45,7 @@ SchematicLayout schematic_layout(const Design& d) {
   std::map<std::string, std::string> value;  // designator -> value text, from the BOM
   for (const BomLine& b : bill_of_materials(d)) value[b.ref] = b.value_text;
   l.gyro = {"U1", "gyro", d.part.model, 0.0, {}, {}};
-  if (d.part.cmid_pin) {
+  if (d.part.has_pin("CMID")) {
     l.gyro.pins.push_back("CMID");
     l.gyro.nodes.push_back("mid");
   }
@@ -56,7 +56,7 @@ SchematicLayout schematic_layout(const Design& d) {
   auto two = [&](const std::string& ref, const char* kind, const std::string& a, const std::string& b) {
     l.parts.push_back({ref, kind, value[ref], 0.0, {"1", "2"}, {lower(a), lower(b)}});
   };
-  if (d.part.cmid_pin) two("CMID", "capacitor", "mid", "gnd");
+  if (d.part.has_pin("CMID")) two("CMID", "capacitor", "mid", "gnd");
   two("COUT", "capacitor", "sumj", "rateout");
   if (d.rext) two("REXT", "resistor", "rateout", "sumj");
   if (d.rnull) two("RNULL", "resistor", "sumj", d.rnull_to == NullRail::gnd ? "gnd" : "vs");

@@ -10,6 +10,8 @@
 #include <Eigen/Dense>
 #include <fmt/core.h>
 
+#include "gyrochain/adc_budget.hpp"
+#include "gyrochain/chain.hpp"
 #include "gyrochain/closed_form.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/noise.hpp"
@@ -223,7 +225,7 @@ RunPlan plan_run(const Design& design, const Profile& profile, const SimulationO
 // counts the conversions and the saturated ones in res.
 double convert_adc(const AdcSpec& a, std::size_t adc_every, Trace& tr, SimulationResult& res) {
   const double levels = std::ldexp(1.0, a.bits);
-  const double lsb = (a.max_v - a.min_v) / levels;
+  const double lsb = adc_lsb_v(a);
   tr.adc_code.resize(tr.size());
   std::int64_t code = 0;
   bool sat = false;
@@ -301,6 +303,11 @@ std::vector<ReadingGroup> group_readings(const Profile& profile, const std::vect
 }  // namespace
 
 SimulationResult simulate(const Design& design, const Profile& profile, const SimulationOptions& opt) {
+  return simulate(make_chain(design), profile, opt);
+}
+
+SimulationResult simulate(const Chain& chain, const Profile& profile, const SimulationOptions& opt) {
+  const Design& design = chain.design();
   const RunPlan plan = plan_run(design, profile, opt);
   SimulationResult res;
   res.method = opt.method;
@@ -320,7 +327,7 @@ SimulationResult simulate(const Design& design, const Profile& profile, const Si
     tr.self_test.resize(plan.count);
   }
   InputSource src(part, design, profile, opt.effects, plan.fs, opt.seed, res.self_test ? &*res.self_test : nullptr);
-  const StateSpace ss = chain_state_space(design);
+  const StateSpace& ss = chain.state_space();
   Clipper clip{opt.effects.clipping, design.output == "rateout", part.output_min_v, part.output_max_v};
   if (ss.c.rows() < 2) throw NumericalError("the chain state space lacks the RATEOUT output");
   if (opt.method == Integrator::exact) {

@@ -11,7 +11,7 @@
 #include "gyrochain/units.hpp"
 #include "gyrochain/simulate.hpp"
 
-namespace gyrochain {
+namespace gyrochain::detail {
 
 FohDiscretization discretize_foh(const StateSpace& ss, double h) {
   const Eigen::Index n = ss.order();
@@ -33,8 +33,6 @@ FohDiscretization discretize_foh(const StateSpace& ss, double h) {
   d.gamma1 = g_hold - d.gamma2;
   return d;
 }
-
-namespace detail {
 
 Eigen::VectorXd steady_state(const StateSpace& ss, double rate_dps) {
   const Eigen::Index n = ss.order();
@@ -112,6 +110,4 @@ Eigen::MatrixXd simulate_exact(const StateSpace& ss, const std::vector<double>& 
   return out;
 }
 
-}  // namespace detail
-
-}  // namespace gyrochain
+}  // namespace gyrochain::detail

@@ -10,6 +10,17 @@
 
 namespace gyrochain::detail {
 
+/// Exact discretization of x' = A x + B [1, r(t)] over one sample h for an input r that is
+/// linear between samples (Eq. 4.3): x[k+1] = phi x[k] + gamma0 + gamma1 r[k] + gamma2 r[k+1].
+struct FohDiscretization {
+  Eigen::MatrixXd phi;
+  Eigen::VectorXd gamma0, gamma1, gamma2;
+};
+
+/// The FOH discretization for sample interval h_s (s), from the matrix exponential of the
+/// augmented system (Eq. 4.3). @throws NumericalError if the exponential is not finite.
+FohDiscretization discretize_foh(const StateSpace& ss, double h_s);
+
 /// DC steady state x = -A^-1 (b0 + b1 r) for the rate r (deg/s), the start of a run (Eq. 4.3).
 /// @throws NumericalError when A is singular.
 Eigen::VectorXd steady_state(const StateSpace& ss, double rate_dps);

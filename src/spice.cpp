@@ -7,6 +7,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "gyrochain/chain.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/netlist.hpp"
 #include "gyrochain/transfer.hpp"
@@ -125,8 +126,11 @@ std::string spice_element_lines(const Netlist& net, const SpiceNodeMap& node, do
   return s.str();
 }
 
-std::string spice_deck(const Design& design, const SpiceOptions& o) {
-  const Netlist net = build_netlist(design);
+std::string spice_deck(const Design& design, const SpiceOptions& o) { return spice_deck(make_chain(design), o); }
+
+std::string spice_deck(const Chain& chain, const SpiceOptions& o) {
+  const Design& design = chain.design();
+  const Netlist& net = chain.netlist();
   const SpiceNodeMap node = node_map(net);
   const std::string gnd = node("gnd");
   std::ostringstream s;
@@ -137,7 +141,7 @@ std::string spice_deck(const Design& design, const SpiceOptions& o) {
   if (node.vref_is_0)
     s << "* node 0 is VREF; the chain's ground is node " << gnd << ": read a node's voltage as v(node, " << gnd
       << ")\n";
-  if (!design.part.cmid_pin)  // theory Eq. 1.12
+  if (!chain.has_pin("CMID"))  // theory Eq. 1.12
     s << "* no CMID pin: RSEN1, CMID, RSEN2 model the internal demodulator low-pass at "
       << num(design.part.bandwidth_limit_hz) << " Hz (docs/theory.md Eq. 1.12)\n";
   s << "VRATE rate 0 DC 0 AC 1";
@@ -156,7 +160,7 @@ std::string spice_deck(const Design& design, const SpiceOptions& o) {
   if (o.tran_step_s && o.tran_stop_s) {
     // Robust defaults (docs/user-guide.md, `spice`); a user's --max-step and --options win.
     const double tmax = o.tran_max_step_s ? *o.tran_max_step_s
-                                          : spice_default_max_step_s(design, *o.tran_step_s, *o.tran_stop_s);
+                                          : spice_default_max_step_s(chain, *o.tran_step_s, *o.tran_stop_s);
     if (!o.tran_max_step_s)
       s << "* TMAX: min(STEP/10, 2e-3/|p|) for the fastest pole p below pi/STEP, at least STOP/2e6"
            " (docs/user-guide.md)\n";
@@ -173,10 +177,14 @@ std::string spice_deck(const Design& design, const SpiceOptions& o) {
 }
 
 double spice_default_max_step_s(const Design& design, double step_s, double stop_s) {
+  return spice_default_max_step_s(make_chain(design), step_s, stop_s);
+}
+
+double spice_default_max_step_s(const Chain& chain, double step_s, double stop_s) {
   if (!(step_s > 0.0) || !(stop_s >= step_s) || !std::isfinite(stop_s))
     throw InputError("step_s", "need 0 < step_s <= stop_s, got " + num(step_s) + " s and " + num(stop_s) + " s");
   double fastest_rad_s = 0.0;  // the fastest pole the STEP grid resolves
-  for (const double f_hz : Transfer(chain_state_space(design)).pole_magnitudes_hz()) {
+  for (const double f_hz : chain.transfer().pole_magnitudes_hz()) {
     const double w = 2.0 * std::numbers::pi * f_hz;
     if (w < std::numbers::pi / step_s) fastest_rad_s = std::max(fastest_rad_s, w);
   }

@@ -13,6 +13,7 @@
 #include <fmt/core.h>
 
 #include "gyrochain/error.hpp"
+#include "statespace_plan.hpp"
 
 namespace gyrochain {
 
@@ -150,28 +151,56 @@ int Mna::node_index(const std::string& node) const {
   throw InputError("no node named \"" + node + "\"");
 }
 
-// The stamps of Eq. 3.1 (op-amps: Eq. 2.2).
-Mna assemble_mna(const Netlist& net) {
-  Mna m;
-  m.nodes = net.nodes();
-  for (const auto& n : m.nodes) m.variables.push_back("v(" + n + ")");
+namespace detail {
+
+MnaLayout::MnaLayout(const Netlist& net) {
+  nodes = net.nodes();
+  for (const auto& n : nodes) variables.push_back("v(" + n + ")");
+  auto index = [this](const std::string& node) {
+    if (node == "gnd") return -1;
+    for (std::size_t i = 0; i < nodes.size(); ++i)
+      if (nodes[i] == node) return static_cast<int>(i);
+    throw InputError("no node named \"" + node + "\"");
+  };
   // Branch unknowns: one current per source/opamp output, and a pole state per finite-GBW opamp.
-  std::vector<int> branch(net.elements().size(), -1), pole(net.elements().size(), -1);
-  for (std::size_t k = 0; k < net.elements().size(); ++k) {
-    const auto& e = net.elements()[k];
+  for (const auto& e : net.elements()) {
+    MnaStamp st;
+    st.kind = e.kind;
     if (e.kind == ElementKind::vsource || e.kind == ElementKind::vcvs || e.kind == ElementKind::opamp) {
-      branch[k] = static_cast<int>(m.variables.size());
-      m.variables.push_back("i(" + e.name + ")");
+      st.branch = static_cast<int>(variables.size());
+      variables.push_back("i(" + e.name + ")");
     }
     if (e.kind == ElementKind::opamp && e.gain > 0.0 && e.gbw_hz > 0.0) {
-      pole[k] = static_cast<int>(m.variables.size());
-      m.variables.push_back("w(" + e.name + ")");
+      st.pole = static_cast<int>(variables.size());
+      variables.push_back("w(" + e.name + ")");
     }
+    st.p = index(e.nodes[0]);
+    st.n = index(e.nodes[1]);
+    if (e.kind == ElementKind::opamp) st.out = index(e.nodes[2]);
+    if (e.kind == ElementKind::vcvs) {
+      st.cp = index(e.nodes[2]);
+      st.cn = index(e.nodes[3]);
+    }
+    stamps.push_back(st);
   }
-  const Eigen::Index nv = static_cast<Eigen::Index>(m.variables.size());
-  m.g = Eigen::MatrixXd::Zero(nv, nv);
-  m.c = Eigen::MatrixXd::Zero(nv, nv);
-  m.b = Eigen::MatrixXd::Zero(nv, 2);
+}
+
+bool MnaLayout::fits(const Netlist& net) const {
+  if (net.elements().size() != stamps.size()) return false;
+  for (std::size_t k = 0; k < stamps.size(); ++k) {
+    const Element& e = net.elements()[k];
+    if (e.kind != stamps[k].kind) return false;
+    if ((stamps[k].pole >= 0) != (e.kind == ElementKind::opamp && e.gain > 0.0 && e.gbw_hz > 0.0)) return false;
+  }
+  return true;
+}
+
+// The stamps of Eq. 3.1 (op-amps: Eq. 2.2).
+void MnaLayout::stamp(const Netlist& net, Eigen::MatrixXd& g, Eigen::MatrixXd& c, Eigen::MatrixXd& b) const {
+  const Eigen::Index nv = static_cast<Eigen::Index>(variables.size());
+  g = Eigen::MatrixXd::Zero(nv, nv);
+  c = Eigen::MatrixXd::Zero(nv, nv);
+  b = Eigen::MatrixXd::Zero(nv, 2);
   auto stamp2 = [](Eigen::MatrixXd& mat, int p, int n, double y) {
     if (p >= 0) mat(p, p) += y;
     if (n >= 0) mat(n, n) += y;
@@ -180,71 +209,78 @@ Mna assemble_mna(const Netlist& net) {
       mat(n, p) -= y;
     }
   };
-  for (std::size_t k = 0; k < net.elements().size(); ++k) {
+  for (std::size_t k = 0; k < stamps.size(); ++k) {
     const auto& e = net.elements()[k];
-    const int p = m.node_index(e.nodes[0]);
-    const int n = m.node_index(e.nodes[1]);
-    const int br = branch[k];
+    const MnaStamp& st = stamps[k];
+    const int p = st.p, n = st.n, br = st.branch;
     switch (e.kind) {
       case ElementKind::resistor:
-        stamp2(m.g, p, n, 1.0 / e.value);
+        stamp2(g, p, n, 1.0 / e.value);
         break;
       case ElementKind::capacitor:
-        stamp2(m.c, p, n, e.value);
+        stamp2(c, p, n, e.value);
         break;
       case ElementKind::isource:
         if (p >= 0) {
-          m.b(p, 0) -= e.value;
-          m.b(p, 1) -= e.rate_gain;
+          b(p, 0) -= e.value;
+          b(p, 1) -= e.rate_gain;
         }
         if (n >= 0) {
-          m.b(n, 0) += e.value;
-          m.b(n, 1) += e.rate_gain;
+          b(n, 0) += e.value;
+          b(n, 1) += e.rate_gain;
         }
         break;
       case ElementKind::vsource:
       case ElementKind::vcvs:
         if (p >= 0) {
-          m.g(p, br) += 1.0;
-          m.g(br, p) += 1.0;
+          g(p, br) += 1.0;
+          g(br, p) += 1.0;
         }
         if (n >= 0) {
-          m.g(n, br) -= 1.0;
-          m.g(br, n) -= 1.0;
+          g(n, br) -= 1.0;
+          g(br, n) -= 1.0;
         }
         if (e.kind == ElementKind::vsource) {
-          m.b(br, 0) = e.value;
-          m.b(br, 1) = e.rate_gain;
+          b(br, 0) = e.value;
+          b(br, 1) = e.rate_gain;
         } else {
-          const int cp = m.node_index(e.nodes[2]);
-          const int cn = m.node_index(e.nodes[3]);
-          if (cp >= 0) m.g(br, cp) -= e.gain;
-          if (cn >= 0) m.g(br, cn) += e.gain;
+          if (st.cp >= 0) g(br, st.cp) -= e.gain;
+          if (st.cn >= 0) g(br, st.cn) += e.gain;
         }
         break;
       case ElementKind::opamp: {
-        const int ip = p, in = n, out = m.node_index(e.nodes[2]);
-        m.g(out, br) += 1.0;  // the output current enters the KCL of the output node
+        const int ip = p, in = n, out = st.out;
+        g(out, br) += 1.0;  // the output current enters the KCL of the output node
         if (e.gain <= 0.0) {  // nullor: v(in_p) = v(in_n)
-          if (ip >= 0) m.g(br, ip) += 1.0;
-          if (in >= 0) m.g(br, in) -= 1.0;
-        } else if (pole[k] < 0) {  // v(out) = A0 (v(in_p) - v(in_n)), scaled by 1/A0
-          m.g(br, out) += 1.0 / e.gain;
-          if (ip >= 0) m.g(br, ip) -= 1.0;
-          if (in >= 0) m.g(br, in) += 1.0;
+          if (ip >= 0) g(br, ip) += 1.0;
+          if (in >= 0) g(br, in) -= 1.0;
+        } else if (st.pole < 0) {  // v(out) = A0 (v(in_p) - v(in_n)), scaled by 1/A0
+          g(br, out) += 1.0 / e.gain;
+          if (ip >= 0) g(br, ip) -= 1.0;
+          if (in >= 0) g(br, in) += 1.0;
         } else {  // v(out) = w; w/A0 + w'/(2 pi GBW) = v(in_p) - v(in_n)
-          const int w = pole[k];
-          m.g(br, out) += 1.0;
-          m.g(br, w) -= 1.0;
-          m.g(w, w) += 1.0 / e.gain;
-          m.c(w, w) += 1.0 / (2.0 * std::numbers::pi * e.gbw_hz);
-          if (ip >= 0) m.g(w, ip) -= 1.0;
-          if (in >= 0) m.g(w, in) += 1.0;
+          const int w = st.pole;
+          g(br, out) += 1.0;
+          g(br, w) -= 1.0;
+          g(w, w) += 1.0 / e.gain;
+          c(w, w) += 1.0 / (2.0 * std::numbers::pi * e.gbw_hz);
+          if (ip >= 0) g(w, ip) -= 1.0;
+          if (in >= 0) g(w, in) += 1.0;
         }
         break;
       }
     }
   }
+}
+
+}  // namespace detail
+
+Mna assemble_mna(const Netlist& net) {
+  const detail::MnaLayout layout(net);
+  Mna m;
+  m.nodes = layout.nodes;
+  m.variables = layout.variables;
+  layout.stamp(net, m.g, m.c, m.b);
   return m;
 }
 
@@ -259,10 +295,10 @@ struct Dyn {
 };
 
 // M = [G P^T; P 0] of Eq. 3.4 for the dynamic elements DYN, each a voltage source of value z.
-Eigen::MatrixXd state_matrix(const Mna& m, const std::vector<Dyn>& dyn) {
-  const Eigen::Index nv = m.g.rows(), ns = static_cast<Eigen::Index>(dyn.size());
+Eigen::MatrixXd state_matrix(const Eigen::MatrixXd& g, const std::vector<Dyn>& dyn) {
+  const Eigen::Index nv = g.rows(), ns = static_cast<Eigen::Index>(dyn.size());
   Eigen::MatrixXd big = Eigen::MatrixXd::Zero(nv + ns, nv + ns);
-  big.topLeftCorner(nv, nv) = m.g;
+  big.topLeftCorner(nv, nv) = g;
   for (Eigen::Index k = 0; k < ns; ++k) {
     const Dyn& d = dyn[static_cast<std::size_t>(k)];
     if (d.p >= 0) big(nv + k, d.p) = big(d.p, nv + k) = 1.0;
@@ -294,9 +330,8 @@ bool negligible(double x, double largest) { return std::fabs(x) <= 1e-9 * larges
 // current that circulates through the capacitor and sources only (no node voltage, no other
 // state's current). Such a capacitor is no state. Returns the index in DYN of the first one, -1
 // if none.
-int capacitor_across_source(const Mna& m, const std::vector<Dyn>& dyn, const Eigen::MatrixXd& ker,
+int capacitor_across_source(Eigen::Index nv, const std::vector<Dyn>& dyn, const Eigen::MatrixXd& ker,
                             const std::vector<bool>& source_current) {
-  const Eigen::Index nv = m.g.rows();
   const double largest = ker.cwiseAbs().maxCoeff();
   for (std::size_t k = 0; k < dyn.size(); ++k) {
     if (!dyn[k].capacitor) continue;
@@ -355,18 +390,18 @@ std::string with_pointer(const Blame& b, const std::string& text) {
 // Eq. 3.6: a singular M that no capacitor across a source explains. The kernel names the
 // undetermined unknowns; the message blames the elements the user wrote, never the part's own
 // amplifier alone.
-[[noreturn]] void refuse_singular(const Netlist& net, const Mna& m, const std::vector<Dyn>& dyn,
+[[noreturn]] void refuse_singular(const Netlist& net, const std::vector<std::string>& variables, const std::vector<Dyn>& dyn,
                                   const Eigen::MatrixXd& ker, const std::string& dc_fault) {
   // A node with no DC path makes M singular through the capacitors around it (two in series
   // from an op-amp's output to gnd put the op-amp's current in the kernel): name the node.
   if (!dc_fault.empty()) throw NumericalError(dc_fault);
-  const Eigen::Index nv = m.g.rows();
+  const Eigen::Index nv = static_cast<Eigen::Index>(variables.size());
   const double largest = ker.cwiseAbs().maxCoeff();
   std::vector<std::string> vars, opamps, sources, caps;
   for (Eigen::Index i = 0; i < ker.rows(); ++i) {
     if (negligible(ker.row(i).cwiseAbs().maxCoeff(), largest)) continue;
     if (i < nv) {
-      const std::string& v = m.variables[static_cast<std::size_t>(i)];
+      const std::string& v = variables[static_cast<std::size_t>(i)];
       vars.push_back(v);
       if (v.rfind("i(", 0) == 0) {
         const std::string name = v.substr(2, v.size() - 3);
@@ -416,15 +451,16 @@ std::string with_pointer(const Blame& b, const std::string& text) {
 // (A0 infinite for an ideal op-amp). A loop gain above 1 is positive feedback: a real pole in
 // the right half-plane (for the ideal op-amp, at about +beta 2 pi GBW for any real GBW), and a
 // DC point the circuit runs away from, though it solves.
-void check_dc_feedback(const Netlist& net, const Mna& m) {
-  const Eigen::Index nv = m.g.rows();
-  for (const auto& e : net.elements()) {
+void check_dc_feedback(const Netlist& net, const detail::MnaLayout& layout, const Eigen::MatrixXd& g0) {
+  const Eigen::Index nv = g0.rows();
+  for (std::size_t k = 0; k < layout.stamps.size(); ++k) {
+    const Element& e = net.elements()[k];
+    const detail::MnaStamp& st = layout.stamps[k];
     if (e.kind != ElementKind::opamp) continue;
-    const bool pole = e.gain > 0.0 && e.gbw_hz > 0.0;
-    const auto it = std::find(m.variables.begin(), m.variables.end(), (pole ? "w(" : "i(") + e.name + ")");
-    const Eigen::Index row = it - m.variables.begin();
-    const int out = m.node_index(e.nodes[2]);
-    Eigen::MatrixXd g = m.g;
+    const bool pole = st.pole >= 0;
+    const Eigen::Index row = pole ? st.pole : st.branch;
+    const int out = st.out;
+    Eigen::MatrixXd g = g0;
     g.row(row).setZero();
     g(row, pole ? row : out) = 1.0;
     Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nv);
@@ -433,7 +469,7 @@ void check_dc_feedback(const Netlist& net, const Mna& m) {
     Eigen::FullPivLU<Eigen::MatrixXd> lu = factor(g, scale);
     if (!lu.isInvertible()) continue;  // no DC loop (an integrator): nothing to check at DC
     const Eigen::VectorXd x = lu.solve(scale.asDiagonal() * rhs);
-    const int ip = m.node_index(e.nodes[0]), in = m.node_index(e.nodes[1]);
+    const int ip = st.p, in = st.n;
     const double beta = (ip >= 0 ? x(ip) : 0.0) - (in >= 0 ? x(in) : 0.0);
     const bool unstable = e.gain > 0.0 ? e.gain * beta > 1.0 + 1e-9 : beta > 1e-9;
     if (!unstable) continue;
@@ -452,7 +488,22 @@ void check_dc_feedback(const Netlist& net, const Mna& m) {
 // the element count and its factorisations as the cube.
 constexpr std::size_t max_netlist_elements = 1000;
 
-StateSpace state_space(const Netlist& net, const std::vector<std::string>& output_nodes) {
+namespace detail {
+
+StateSpacePlan::StateSpacePlan(const Netlist& net, std::vector<std::string> output_nodes)
+    : layout_(checked(net, output_nodes)),
+      outputs_(std::move(output_nodes)), dc_fault_(no_dc_path(net)) {
+  for (const auto& o : outputs_) {
+    int idx = -1;
+    for (std::size_t i = 0; i < layout_.nodes.size(); ++i)
+      if (o != "gnd" && layout_.nodes[i] == o) idx = static_cast<int>(i);
+    output_index_.push_back(idx);
+  }
+  for (std::size_t v = 0; v < layout_.variables.size(); ++v)
+    source_current_.push_back(layout_.variables[v].rfind("i(", 0) == 0);
+}
+
+const Netlist& StateSpacePlan::checked(const Netlist& net, const std::vector<std::string>& output_nodes) {
   if (net.elements().size() > max_netlist_elements)
     throw InputError("netlist: " + std::to_string(net.elements().size()) + " elements, more than the solver's " +
                      std::to_string(max_netlist_elements) +
@@ -460,35 +511,40 @@ StateSpace state_space(const Netlist& net, const std::vector<std::string>& outpu
   for (const auto& o : output_nodes)
     if (!net.has_node(o)) throw InputError("no node named \"" + o + "\" for the output");
   check_floating(net);
-  const std::string dc_fault = no_dc_path(net);
-  const Mna m = assemble_mna(net);
-  const Eigen::Index nv = m.g.rows();
-  check_dc_feedback(net, m);
+  return net;
+}
+
+StateSpace StateSpacePlan::solve(const Netlist& net) const {
+  if (!layout_.fits(net)) return StateSpacePlan(net, outputs_).solve(net);
+  Eigen::MatrixXd g, c, b;
+  layout_.stamp(net, g, c, b);
+  const Eigen::Index nv = g.rows();
+  check_dc_feedback(net, layout_, g);
 
   std::vector<Dyn> dyn;
-  for (const auto& e : net.elements()) {
+  for (std::size_t k = 0; k < layout_.stamps.size(); ++k) {
+    const Element& e = net.elements()[k];
     if (e.kind == ElementKind::capacitor)
-      dyn.push_back({e.name, m.node_index(e.nodes[0]), m.node_index(e.nodes[1]), e.value, true});
+      dyn.push_back({e.name, layout_.stamps[k].p, layout_.stamps[k].n, e.value, true});
   }
-  for (std::size_t v = 0; v < m.variables.size(); ++v) {
-    if (m.variables[v].rfind("w(", 0) == 0)
-      dyn.push_back({m.variables[v].substr(2, m.variables[v].size() - 3), static_cast<int>(v), -1,
-                     m.c(static_cast<Eigen::Index>(v), static_cast<Eigen::Index>(v)), false});
+  for (std::size_t v = 0; v < layout_.variables.size(); ++v) {
+    const std::string& name = layout_.variables[v];
+    if (name.rfind("w(", 0) == 0)
+      dyn.push_back({name.substr(2, name.size() - 3), static_cast<int>(v), -1,
+                     c(static_cast<Eigen::Index>(v), static_cast<Eigen::Index>(v)), false});
   }
-  std::vector<bool> source_current(static_cast<std::size_t>(nv), false);
-  for (std::size_t v = 0; v < m.variables.size(); ++v) source_current[v] = m.variables[v].rfind("i(", 0) == 0;
 
   // M [x; q] = [B u; z] (Eq. 3.4): each dynamic element acts as a voltage source of value z, q its
   // current. A capacitor across a source is dropped from the states (Eq. 3.4a), one at a time.
-  Eigen::MatrixXd big = state_matrix(m, dyn);
+  Eigen::MatrixXd big = state_matrix(g, dyn);
   Eigen::VectorXd scale = row_scale(big);
   Eigen::FullPivLU<Eigen::MatrixXd> lu = factor(big, scale);
   while (!lu.isInvertible()) {
     const Eigen::MatrixXd ker = lu.kernel();
-    const int k = capacitor_across_source(m, dyn, ker, source_current);
-    if (k < 0) refuse_singular(net, m, dyn, ker, dc_fault);
+    const int k = capacitor_across_source(nv, dyn, ker, source_current_);
+    if (k < 0) refuse_singular(net, layout_.variables, dyn, ker, dc_fault_);
     dyn.erase(dyn.begin() + k);
-    big = state_matrix(m, dyn);
+    big = state_matrix(g, dyn);
     scale = row_scale(big);
     lu = factor(big, scale);
   }
@@ -503,18 +559,24 @@ StateSpace state_space(const Netlist& net, const std::vector<std::string>& outpu
   Eigen::VectorXd cinv(ns);
   for (Eigen::Index k = 0; k < ns; ++k) cinv(k) = 1.0 / dyn[static_cast<std::size_t>(k)].c;
   ss.a = cinv.asDiagonal() * inv_qz;
-  ss.b = cinv.asDiagonal() * (inv_qx * m.b);
-  Eigen::MatrixXd l = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(output_nodes.size()), nv);
-  for (std::size_t o = 0; o < output_nodes.size(); ++o) {
-    const int idx = m.node_index(output_nodes[o]);
+  ss.b = cinv.asDiagonal() * (inv_qx * b);
+  Eigen::MatrixXd l = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(outputs_.size()), nv);
+  for (std::size_t o = 0; o < outputs_.size(); ++o) {
+    const int idx = output_index_[o];
     if (idx >= 0) l(static_cast<Eigen::Index>(o), idx) = 1.0;
   }
   ss.c = l * inv_xz;
-  ss.d = l * inv_xx * m.b;
+  ss.d = l * inv_xx * b;
   for (const auto& d : dyn) ss.states.push_back(d.name);
-  ss.outputs = output_nodes;
-  ss.no_dc_path = dc_fault;
+  ss.outputs = outputs_;
+  ss.no_dc_path = dc_fault_;
   return ss;
+}
+
+}  // namespace detail
+
+StateSpace state_space(const Netlist& net, const std::vector<std::string>& output_nodes) {
+  return detail::StateSpacePlan(net, output_nodes).solve(net);
 }
 
 // Eq. 2.6; a singular A is Eq. 3.7.

@@ -98,7 +98,7 @@ Design base_design(const Requirements& req) {
   d.part = req.part;  // at the requirement's VRATIO already (Eq. 1.13)
   d.vratio_v = req.vratio_v;
   // A part without a CMID pin (the ADXRS6xx) has its internal pole instead (Eq. 1.12).
-  d.cmid = req.part.cmid_pin ? component(100e-9, req.capacitor_tolerance, "100 nF, the datasheet's CMID")
+  d.cmid = req.part.has_pin("CMID") ? component(100e-9, req.capacitor_tolerance, "100 nF, the datasheet's CMID")
                              : internal_cmid(req.part);
   d.cout = component(22e-9, req.capacitor_tolerance, "placeholder");
   d.output = "adc";

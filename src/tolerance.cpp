@@ -31,6 +31,7 @@
 #include "gyrochain/transfer.hpp"
 #include "gyrochain/units.hpp"
 #include "bandwidth_search.hpp"
+#include "statespace_plan.hpp"
 
 namespace gyrochain {
 
@@ -249,7 +250,7 @@ class Evaluator {
  public:
   Evaluator(const Chain& c, bool netlist, const EvalSettings& s = {})
       : design_(c.design()), rows_(c.elements()), net_(c.netlist()), outputs_(c.state_space().outputs),
-        part_(c.design().part), nominal_(chain_values(c.design())), params_(collect(design_, rows_, s.all, s.trim)),
+        plan_(net_, outputs_), part_(c.design().part), nominal_(chain_values(c.design())), params_(collect(design_, rows_, s.all, s.trim)),
         netlist_(netlist), limited_(node_bounds(design_)), trim_(s.trim), trim_series_(s.trim_series),
         target_null_v_(closed_form(design_.part, nominal_).null_v) {
     for (std::size_t i = 0; i < params_.size(); ++i)
@@ -329,9 +330,10 @@ class Evaluator {
     if (trim_) {
       const double rext = rext_ < 0 ? 0.0 : net_.elements()[static_cast<std::size_t>(rext_)].value;
       const NullTrim t = trim(part_.null_v, part_.rout.value, rext, x);
-      ss = solve(trimmed_netlist(t));
+      const Netlist n = trimmed_netlist(t);
+      ss = solve([&n, this] { return state_space(n, outputs_); });
     } else {
-      ss = solve(net_);
+      ss = solve([this] { return plan_.solve(net_); });
     }
     Eigen::VectorXd y0, y1;
     dc_outputs(ss, y0, y1);
@@ -379,23 +381,26 @@ class Evaluator {
     return -1;
   }
 
-  StateSpace solve(const Netlist& n) const {
-    const std::string where = design_.file.empty() ? design_.name : design_.file;
+  // The trial's state space, its refusals naming the design's file.
+  template <class Solve>
+  StateSpace solve(Solve&& reduce) const {
     StateSpace ss;
     try {
-      ss = state_space(n, outputs_);
+      ss = reduce();
     } catch (const NumericalError& e) {
-      throw NumericalError(where + ": " + e.what());
+      throw NumericalError(where() + ": " + e.what());
     }
-    if (!ss.no_dc_path.empty()) throw NumericalError(where + ": " + ss.no_dc_path);
+    if (!ss.no_dc_path.empty()) throw NumericalError(where() + ": " + ss.no_dc_path);
     return ss;
   }
+
+  const std::string& where() const { return design_.file.empty() ? design_.name : design_.file; }
 
   // Eq. 7.18: the board's null at RATEOUT without RNULL (Eq. 1.4 with its own V_NULL0, ROUT and
   // REXT: the closed form the netlist reproduces), the RNULL that trim_rnull picks for it, and
   // that part's own tolerance.
   NullTrim trim(double null0_v, double rout_ohm, double rext_ohm, const double* x) const {
-    const double rout_eff = rext_ohm > 0.0 ? rout_parallel_ohm(rout_ohm, rext_ohm) : rout_ohm;
+    const double rout_eff = rout_eff_ohm(rout_ohm, rext_ohm);
     const double measured = chain_null_v(design_.part.vref_v, null0_v, rout_eff / rout_ohm, 0.0);
     NullTrim t = trim_rnull(design_, measured, target_null_v_, trim_series_);
     const int i = rnull_param_;
@@ -407,6 +412,7 @@ class Evaluator {
   const std::vector<ChainElement>& rows_;
   Netlist net_;
   std::vector<std::string> outputs_;
+  detail::StateSpacePlan plan_;  ///< net_'s structure, checked once: a trial only changes values
   Part part_;
   ChainValues nominal_;
   std::vector<Param> params_;
@@ -732,7 +738,11 @@ std::vector<double> tolerance_deviations(const std::vector<ToleranceParameter>& 
 
 std::array<double, tolerance_figure_count> tolerance_figures(const Design& design, const std::vector<double>& x,
                                                              bool force_netlist) {
-  const Chain chain = make_chain(design);
+  return tolerance_figures(make_chain(design), x, force_netlist);
+}
+
+std::array<double, tolerance_figure_count> tolerance_figures(const Chain& chain, const std::vector<double>& x,
+                                                             bool force_netlist) {
   Evaluator ev(chain, use_netlist(chain, force_netlist));
   if (x.size() != ev.size())
     throw InputError(fmt::format("tolerance_figures: expected {} deviations, got {}", ev.size(), x.size()));
@@ -740,6 +750,10 @@ std::array<double, tolerance_figure_count> tolerance_figures(const Design& desig
 }
 
 ToleranceResult run_tolerance(const Design& design, const ToleranceOptions& o) {
+  return run_tolerance(make_chain(design), o);
+}
+
+ToleranceResult run_tolerance(const Chain& chain, const ToleranceOptions& o) {
   // Every trial's figures are kept for the percentiles: the cap bounds that memory
   // (6 doubles a trial, 480 MB at the cap).
   if (o.trials < 1) throw InputError("trials", fmt::format("must be at least 1, got {}", o.trials));
@@ -749,7 +763,6 @@ ToleranceResult run_tolerance(const Design& design, const ToleranceOptions& o) {
     if (s.figure >= nf) throw InputError("spec: figure index out of range");
     if (!(s.lo <= s.hi)) throw InputError(fmt::format("spec on {}: LO must not exceed HI", tolerance_figure_names()[s.figure]));
   }
-  const Chain chain = make_chain(design);
   const bool netlist = use_netlist(chain, o.force_netlist);
   const long long n = o.trials;
   const long long nblocks = (n + block_trials - 1) / block_trials;

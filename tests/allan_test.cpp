@@ -118,6 +118,19 @@ TEST_CASE("chi-squared quantiles match the printed table", "[allan]") {
   CHECK(chi2_quantile(0.01, 4) == Approx(0.297109).epsilon(1e-5));
 }
 
+// The intervals of a long record's short taus take edf of 10^6 to 10^7 (a 2.7·10^7-row log). The
+// hand-written bisection on its own incomplete gamma lost digits there: its median at dof 10^7
+// was 9999999.3770 (relative error 4e-9). Wilson-Hilferty, k (1 - 2/(9k) + z sqrt(2/(9k)))^3, is
+// exact to O(1/k) absolute at the median (z = 0), 7e-9 at k = 10^7: the reference.
+TEST_CASE("chi-squared quantiles hold their digits at large dof", "[allan]") {
+  for (const double k : {1e6, 1e7}) {
+    const double wilson_hilferty = k * std::pow(1.0 - 2.0 / (9.0 * k), 3.0);
+    CHECK(chi2_quantile(0.5, k) == Approx(wilson_hilferty).epsilon(1e-12));
+  }
+  // dof 2 is the exponential law: the quantile is -2 ln(1 - p) to the last digits.
+  CHECK(chi2_quantile(0.5, 2.0) == Approx(2.0 * std::log(2.0)).epsilon(1e-15));
+}
+
 TEST_CASE("tau grids", "[allan]") {
   CHECK(allan_grid(9, 0) == std::vector<std::size_t>{1, 2, 4});
   CHECK(allan_grid(1000, 0).back() == 256);

@@ -6,6 +6,9 @@
 
 #include "gyrochain/chain.hpp"
 #include "gyrochain/design.hpp"
+#include "gyrochain/profile.hpp"
+#include "gyrochain/simulate.hpp"
+#include "gyrochain/spice.hpp"
 #include "gyrochain/tolerance.hpp"
 #include "gyrochain/transfer.hpp"
 #include "test_util.hpp"
@@ -135,5 +138,36 @@ TEST_CASE("a netlist trial written into the chain's netlist equals the chain der
     CHECK(fg[2] == Approx(s.bandwidth_hz).epsilon(1e-9));
     CHECK(fg[4] == Approx(s.range_min_dps).epsilon(1e-9));
     CHECK(fg[5] == Approx(s.range_max_dps).epsilon(1e-9));
+  }
+}
+
+// The analyses take the chain (issue 25): spice, simulate and tolerance from one Chain give what
+// their Design overloads, which derive it, give; the chain's own pins decide the deck's CMID note.
+TEST_CASE("spice, simulate and tolerance take the chain", "[chain]") {
+  for (const char* file : {"designs/adxrs150_adc.json", "designs/adxrs613.json"}) {
+    const Design d = load_design(test::source_path(file));
+    const Chain c = make_chain(d);
+    SpiceOptions so;
+    so.ac_from_hz = 1.0;
+    so.ac_to_hz = 1e3;
+    so.tran_step_s = 1e-3;
+    so.tran_stop_s = 0.1;
+    CHECK(spice_deck(c, so) == spice_deck(d, so));
+    CHECK(spice_default_max_step_s(c, 1e-3, 0.1) == spice_default_max_step_s(d, 1e-3, 0.1));
+    const bool note = spice_deck(c, so).find("no CMID pin") != std::string::npos;
+    CHECK(note == !c.has_pin("CMID"));
+    SimulationOptions sim;
+    sim.seed = 4;
+    const Profile p = constant_profile(20.0, 0.5);
+    const SimulationResult a = simulate(c, p, sim), b = simulate(d, p, sim);
+    CHECK(a.trace.output_v == b.trace.output_v);
+    ToleranceOptions t;
+    t.trials = 300;
+    t.seed = 3;
+    const ToleranceResult x = run_tolerance(c, t), y = run_tolerance(d, t);
+    for (std::size_t f = 0; f < tolerance_figure_count; ++f) {
+      CHECK(x.figures[f].mean == y.figures[f].mean);
+      CHECK(x.figures[f].worst_high == y.figures[f].worst_high);
+    }
   }
 }

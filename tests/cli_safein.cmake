@@ -73,6 +73,10 @@ gyrochain_cli_test(bad.flag_typo 2 "^gyrochain: error: unknown option --bandwith
   ARGS cout ${d150} --bandwith 40)
 gyrochain_cli_test(bad.flag_typo_equals 2 "unknown option --pionts of response (did you mean --points?)" FIXED
   ARGS response ${d150} --pionts=4)
+# A flag in the wrong case is the flag (one edit distance, ignoring case, as the CSV headers');
+# compared with case, --SEED was 4 edits from --seed and got no suggestion.
+gyrochain_cli_test(bad.flag_case 2 "unknown option --SEED of simulate (did you mean --seed?)" FIXED
+  ARGS simulate ${d150} --constant 10 --duration 1 --SEED 3)
 gyrochain_cli_test(bad.flag_unknown 2 "unknown option --frobnicate of info (gyrochain info --help lists them)" FIXED
   ARGS info ${d150} --frobnicate)
 gyrochain_cli_test(bad.unknown_part_lists 2 "the parts are: adxrs150, adxrs300, adxrs401," FIXED

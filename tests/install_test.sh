@@ -7,6 +7,11 @@ src=$(cd "$(dirname "$0")/.." && pwd)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
+# The project's warning flags are its own build's, not a target the installed package exports.
+if grep -rq gyrochain_warnings "$tmp/prefix"/lib*/cmake/gyrochain/; then
+  echo "the installed package exports gyrochain_warnings" >&2
+  exit 1
+fi
 cmake -S "$src/tests/install_consumer" -B "$tmp/consumer" -DCMAKE_PREFIX_PATH="$tmp/prefix" \
   -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$tmp/consumer" >/dev/null

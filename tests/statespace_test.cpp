@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "gyrochain/netlist.hpp"
 #include "gyrochain/statespace.hpp"
 #include "gyrochain/transfer.hpp"
+#include "statespace_plan.hpp"
 #include "test_util.hpp"
 
 using namespace gyrochain;
@@ -240,4 +242,75 @@ TEST_CASE("statespace: positive feedback around an op-amp is refused naming it (
       }
     }
   }
+}
+
+namespace {
+
+bool same_bits(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::equal(a.data(), a.data() + a.size(), b.data(), [](double x, double y) {
+           return std::memcmp(&x, &y, sizeof x) == 0;
+         });
+}
+
+bool same_bits(const StateSpace& x, const StateSpace& y) {
+  return same_bits(x.a, y.a) && same_bits(x.b, y.b) && same_bits(x.c, y.c) && same_bits(x.d, y.d) &&
+         x.states == y.states && x.outputs == y.outputs && x.no_dc_path == y.no_dc_path;
+}
+
+}  // namespace
+
+// A Monte Carlo trial changes values only: the plan checks the structure once and each solve
+// stamps and reduces with the arithmetic of state_space(), so its figures are the same bits
+// (docs/performance.md, "Monte Carlo").
+TEST_CASE("statespace: a plan re-solves new values to the bits of a fresh state_space", "[statespace]") {
+  const Design d = load_design(test::source_path("designs/adxrs150_adc.json"));
+  Netlist net = build_netlist(d);
+  const std::vector<std::string> outs = {"adc", "rateout", "aa"};
+  const detail::StateSpacePlan plan(net, outs);
+  CHECK(same_bits(plan.solve(net), state_space(net, outs)));
+  for (std::size_t i = 0; i < net.elements().size(); ++i) {
+    const Element& e = net.elements()[i];
+    if (e.kind == ElementKind::resistor || e.kind == ElementKind::capacitor)
+      net.set_value_at(i, e.value * (1.0 + 0.01 * static_cast<double>(i % 7) - 0.03));
+  }
+  const StateSpace trial = plan.solve(net);
+  CHECK(same_bits(trial, state_space(net, outs)));
+  CHECK_FALSE(same_bits(trial, state_space(build_netlist(d), outs)));  // the values did change
+  // A netlist of another structure (a stage more) is solved as its own, not with the plan's stamps.
+  Netlist more = net;
+  more.add(el(ElementKind::resistor, "RLOAD", {"adc", "gnd"}, 1e6));
+  CHECK(same_bits(plan.solve(more), state_space(more, outs)));
+}
+
+TEST_CASE("statespace: a plan still refuses a trial's own fault: positive feedback at DC (Eq. 3.8)",
+          "[statespace]") {
+  // A follower whose feedback goes through a VCVS: the trial keeps the structure and flips the
+  // VCVS's gain, which makes the feedback positive.
+  Netlist n;
+  n.add(el(ElementKind::vsource, "V1", {"in", "gnd"}, 1.0, 1.0));
+  n.add(el(ElementKind::resistor, "RIN", {"in", "p"}, 1e3));
+  n.add(el(ElementKind::capacitor, "C1", {"p", "gnd"}, 1e-6));
+  Element amp;
+  amp.kind = ElementKind::opamp;
+  amp.name = "U1";
+  amp.nodes = {"p", "fb", "out"};
+  amp.gain = 1e5;
+  amp.gbw_hz = 1e6;
+  n.add(amp);
+  Element e;
+  e.kind = ElementKind::vcvs;
+  e.name = "EFB";
+  e.nodes = {"fb", "gnd", "out", "gnd"};
+  e.gain = 1.0;
+  n.add(e);
+  n.add(el(ElementKind::resistor, "RL", {"out", "gnd"}, 1e4));
+  const detail::StateSpacePlan plan(n, {"out"});
+  CHECK_NOTHROW(plan.solve(n));
+  std::vector<Element> els = n.elements();
+  els[4].gain = -1.0;  // v(fb) = -v(out): the loop gain is +A0
+  Netlist flipped;
+  for (const Element& x : els) flipped.add(x);
+  CHECK_THROWS_WITH(plan.solve(flipped), Catch::Contains("positive feedback at DC"));
+  CHECK_THROWS_WITH(state_space(flipped, {"out"}), Catch::Contains("positive feedback at DC"));
 }

@@ -19,9 +19,14 @@ constexpr double rout_parallel_ohm(double rout_ohm, double rext_ohm) noexcept {
   return rout_ohm * rext_ohm / (rout_ohm + rext_ohm);
 }
 
+/// ROUT' of a ROUT and an optional REXT (ohm): ROUT ∥ REXT, or ROUT where rext_ohm is 0 (none), Eq. 1.2.
+constexpr double rout_eff_ohm(double rout_ohm, double rext_ohm) noexcept {
+  return rext_ohm > 0.0 ? rout_parallel_ohm(rout_ohm, rext_ohm) : rout_ohm;
+}
+
 /// The design's ROUT' (ohm): ROUT ∥ REXT, or ROUT without REXT (Eq. 1.2).
 inline double rout_eff_ohm(const Design& design) noexcept {
-  return design.rext ? rout_parallel_ohm(design.part.rout.value, design.rext->value) : design.part.rout.value;
+  return rout_eff_ohm(design.part.rout.value, design.rext ? design.rext->value : 0.0);
 }
 
 /// The REXT that makes ROUT ∥ REXT = rout_eff_ohm (ohm): Eq. 1.2 solved for REXT (Eq. 7.7).
@@ -66,6 +71,18 @@ constexpr double unadjusted_null_v(double vref_v, double measured_v, double shif
 /// f_mid = 1/(2π·(RSEN1∥RSEN2)·CMID) (Hz), Eq. 1.5.
 constexpr double f_mid_hz(double rsen1_ohm, double rsen2_ohm, double cmid_f) noexcept {
   return 1.0 / (two_pi * (rsen1_ohm * rsen2_ohm / (rsen1_ohm + rsen2_ohm)) * cmid_f);
+}
+
+/// The capacitor at the CMID node that puts its pole at f_hz (F): Eq. 1.5 solved for CMID. On a
+/// part without the CMID pin, the model's internal capacitor at the bandwidth limit (Eq. 1.12).
+constexpr double cmid_for_f_mid_f(double rsen1_ohm, double rsen2_ohm, double f_hz) noexcept {
+  return 1.0 / (two_pi * (rsen1_ohm * rsen2_ohm / (rsen1_ohm + rsen2_ohm)) * f_hz);
+}
+
+/// rms (deg/s) of white rate noise of one-sided density n (deg/s/sqrt(Hz)) through a response of
+/// equivalent noise bandwidth enbw_hz (Hz): n sqrt(ENBW) (Eq. 1.10).
+inline double white_noise_rms_dps(double density_dps_per_rthz, double enbw_hz) noexcept {
+  return density_dps_per_rthz * std::sqrt(enbw_hz);
 }
 
 /// f_out = 1/(2π·ROUT'·COUT) (Hz), Eq. 1.6 (paper Eq. 1). Solved for COUT it is the same
@@ -178,7 +195,7 @@ ChainValues chain_values(const Design& design);
 /// (Eqs. 1.2-1.9).
 inline ClosedForm closed_form(const Part& part, const ChainValues& v) noexcept {
   ClosedForm f;
-  f.rout_eff_ohm = v.rext_ohm > 0.0 ? rout_parallel_ohm(v.rout_ohm, v.rext_ohm) : v.rout_ohm;
+  f.rout_eff_ohm = gyrochain::rout_eff_ohm(v.rout_ohm, v.rext_ohm);
   const double k = f.rout_eff_ohm / v.rout_ohm;
   f.sensitivity_v_per_dps = scaled_sensitivity_v_per_dps(v.s0_v_per_dps, k);
   const double shift = v.rnull_ohm > 0.0 ? rnull_shift_v(part, f.rout_eff_ohm, v.rnull_ohm, v.rnull_to) : 0.0;

@@ -110,6 +110,9 @@ struct Part {
   // cmid_pin when the file lists none.
   std::vector<PartPin> pins;              ///< the pins support components attach to
   std::vector<StageElement> elements;     ///< elements the part file adds inside the part ("elements")
+  /// Whether the part has the pin named `pin` ("CMID", "RATEOUT", ...; its "pins"): what every
+  /// reader of the topology asks, instead of cmid_pin, which only the part reader sets.
+  bool has_pin(const std::string& pin) const;
 };
 
 /// An ADC sampling the design's output (the "simulation"/"adc" section of a design).
@@ -219,8 +222,5 @@ std::string apply_overrides(const std::string& text, const std::string& origin,
 /// Warnings for component values orders of magnitude from their usual range (designs/README.md,
 /// "Usual values"), such as "22u" typed for "22n": CMID, COUT, REXT, RNULL and stage R and C.
 std::vector<std::string> unusual_values(const Design& design);
-
-/// Read a whole file as text. @throws InputError when it cannot be read.
-std::string read_text_file(const std::string& path);
 
 }  // namespace gyrochain

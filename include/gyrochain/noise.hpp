@@ -52,9 +52,7 @@ class WhiteRateNoise {
 /// rms of one sample of white noise of density n (deg/s/sqrt(Hz)) at fs (Hz): n sqrt(fs/2) (Eq. 4.5).
 double white_noise_sigma_dps(double density_dps_per_rthz, double sample_rate_hz);
 
-/// rms (deg/s) of white rate noise of one-sided density n (deg/s/sqrt(Hz)) through a response of
-/// equivalent noise bandwidth enbw_hz (Hz): n sqrt(ENBW) (Eq. 1.10).
-double white_noise_rms_dps(double density_dps_per_rthz, double enbw_hz);
+/// (The rms of white rate noise through a band, Eq. 1.10, is white_noise_rms_dps in closed_form.hpp.)
 
 /// Allan deviation (deg/s) at tau_s (s) of white rate noise of one-sided density n
 /// (deg/s/sqrt(Hz)): n / sqrt(2 tau) (Eqs. 4.5 and 6.9).

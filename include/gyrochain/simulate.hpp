@@ -18,6 +18,8 @@
 
 namespace gyrochain {
 
+class Chain;
+
 /// Integration method of the state equations.
 enum class Integrator {
   exact,   ///< matrix exponential of the augmented system, exact for the FOH input (Eq. 4.3)
@@ -103,18 +105,9 @@ struct SimulationResult {
 ///         self-test pin the part has no figure for in options.self_test_column ("PROFILE:
 ///         /segments/N/self_test: ...").
 /// @throws NumericalError when the circuit has no DC steady state to start from.
+SimulationResult simulate(const Chain& chain, const Profile& profile, const SimulationOptions& options);
+/// The same for make_chain(design). @throws as make_chain and the overload above.
 SimulationResult simulate(const Design& design, const Profile& profile, const SimulationOptions& options);
-
-/// Exact discretization of x' = A x + B [1, r(t)] over one sample h for an input r that is
-/// linear between samples (Eq. 4.3): x[k+1] = phi x[k] + gamma0 + gamma1 r[k] + gamma2 r[k+1].
-struct FohDiscretization {
-  Eigen::MatrixXd phi;
-  Eigen::VectorXd gamma0, gamma1, gamma2;
-};
-
-/// The FOH discretization for sample interval h_s (s), from the matrix exponential of the
-/// augmented system (Eq. 4.3). @throws NumericalError if the exponential is not finite.
-FohDiscretization discretize_foh(const StateSpace& ss, double h_s);
 
 /// Outputs of `ss` (rows) at each sample (columns) for the rate input r[k] (deg/s) sampled at
 /// sample_rate_hz and joined linearly, starting from the DC steady state at r[0].

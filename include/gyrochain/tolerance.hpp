@@ -16,6 +16,8 @@
 
 namespace gyrochain {
 
+class Chain;
+
 /// The figures the tolerance analysis reports, in this order.
 enum class ToleranceFigure { sensitivity, null, bandwidth, f_mid, range_min, range_max };
 constexpr std::size_t tolerance_figure_count = 6;
@@ -148,6 +150,9 @@ std::vector<double> tolerance_deviations(const std::vector<ToleranceParameter>& 
 /// [-1, 1], one per tolerance_parameters entry), through the closed form (designs without
 /// stages, output at rateout) or the netlist solver.
 /// @throws InputError if x has the wrong size; NumericalError from the solver.
+std::array<double, tolerance_figure_count> tolerance_figures(const Chain& chain, const std::vector<double>& x,
+                                                             bool force_netlist = false);
+/// The same for make_chain(design). @throws as make_chain and the overload above.
 std::array<double, tolerance_figure_count> tolerance_figures(const Design& design, const std::vector<double>& x,
                                                              bool force_netlist = false);
 
@@ -160,6 +165,8 @@ const ToleranceContribution& largest_contribution(const ToleranceResult& result,
 /// @throws InputError naming "trials" for trials outside [1, max_tolerance_trials], or for a
 ///         spec with lo > hi;
 ///         NumericalError when a trial's circuit cannot be solved.
+ToleranceResult run_tolerance(const Chain& chain, const ToleranceOptions& options);
+/// The same for make_chain(design). @throws as make_chain and the overload above.
 ToleranceResult run_tolerance(const Design& design, const ToleranceOptions& options);
 
 }  // namespace gyrochain

@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "json_out.hpp"
+#include "gyrochain/adc_budget.hpp"
 #include "gyrochain/allan.hpp"
 #include "gyrochain/allan_record.hpp"
 #include "gyrochain/bias_correlation.hpp"
@@ -21,6 +22,8 @@
 #include "gyrochain/units.hpp"
 
 namespace gyrochain::cli {
+
+using namespace gyrochain::present;  // the presentation layer's builders (json_out.hpp)
 
 namespace {
 
@@ -79,7 +82,7 @@ std::string conversion_text(const RateConversion& c, const AllanOptions& o) {
   if (c.adc)
     t += fmt::format("codes through the ADC of {} ({} bits, {:g} to {:g} V): v = {:g} V + code * {:.6g} V; ", o.design,
                      c.adc->bits, c.adc->min_v, c.adc->max_v, c.adc->min_v,
-                     (c.adc->max_v - c.adc->min_v) / std::ldexp(1.0, c.adc->bits));
+                     adc_lsb_v(*c.adc));
   if (c.method == "design")
     t += fmt::format("volts by the design {}: rate = (v - {:.6g} V) / {:.6g} V/(deg/s)", o.design, *c.null_v,
                      *c.sensitivity_v_per_dps);

@@ -14,6 +14,8 @@
 
 namespace gyrochain::cli {
 
+using namespace gyrochain::present;  // the presentation layer's builders (json_out.hpp)
+
 namespace {
 
 struct InfoOptions {
@@ -73,12 +75,12 @@ void run_info(const InfoOptions& o) {
                      d.file.empty() ? "" : ", " + d.file);
   if (!d.description.empty()) out += fmt::format("            {}\n", d.description);
   out += "components\n";
-  if (d.part.cmid_pin) {
+  if (d.part.has_pin("CMID")) {
     out += component_line("RSEN1", d.part.rsen1, Unit::ohm);
     out += component_line("RSEN2", d.part.rsen2, Unit::ohm);
   }
   out += component_line("ROUT", d.part.rout, Unit::ohm);
-  if (d.part.cmid_pin)
+  if (d.part.has_pin("CMID"))
     out += component_line("CMID", d.cmid, Unit::farad);
   else
     out += fmt::format("  no CMID pin: internal pole at the bandwidth limit, {:g} Hz (modelled, Eq. 1.12)\n",
@@ -97,7 +99,7 @@ void run_info(const InfoOptions& o) {
   out += fmt::format("sensitivity {:.6g} mV/(deg/s)\n", s.sensitivity_v_per_dps * 1e3);
   out += fmt::format("null        {:.6g} V\n", s.null_v);
   out += fmt::format("ROUT'       {}\n", format_engineering(s.rout_eff_ohm, Unit::ohm, 6));
-  out += fmt::format("f_mid       {:.4g} Hz ({})\n", s.f_mid_hz, d.part.cmid_pin ? "CMID pole" : "internal pole");
+  out += fmt::format("f_mid       {:.4g} Hz ({})\n", s.f_mid_hz, d.part.has_pin("CMID") ? "CMID pole" : "internal pole");
   out += fmt::format("f_out       {:.4g} Hz (output pole)\n", s.f_out_hz);
   // Eq. 2.7a: a chain without DC gain is measured from its passband peak, and says so.
   const std::string ref =

@@ -20,6 +20,8 @@
 
 namespace gyrochain::cli {
 
+using namespace gyrochain::present;  // the presentation layer's builders (json_out.hpp)
+
 namespace {
 
 struct ResponseOptions {

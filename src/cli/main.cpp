@@ -11,6 +11,7 @@
 #include "common.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/version.hpp"
+#include "edit_distance.hpp"
 
 namespace {
 
@@ -25,22 +26,6 @@ std::string one_line(std::string s) {
 int fail(const std::string& what, int code) {
   std::fprintf(stderr, "gyrochain: error: %s\n", one_line(what).c_str());
   return code;
-}
-
-// Levenshtein distance of two flag names.
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
 }
 
 // The first "--flag" on the command line that the subcommand does not have, as "unknown option
@@ -67,7 +52,7 @@ std::string unknown_flag(CLI::App& app, int argc, char** argv) {
     std::string best;
     std::size_t best_d = std::max<std::size_t>(2, (flag.size() - 2) / 3) + 1;
     for (const std::string& n : names)
-      if (const std::size_t d = edit_distance(flag, n); d < best_d) best = n, best_d = d;
+      if (const std::size_t d = gyrochain::detail::edit_distance(flag, n); d < best_d) best = n, best_d = d;
     return "unknown option " + flag + " of " + sub->get_name() +
            (best.empty() ? " (gyrochain " + sub->get_name() + " --help lists them)" : " (did you mean " + best + "?)");
   }

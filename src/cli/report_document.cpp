@@ -20,6 +20,8 @@
 
 namespace gyrochain::cli {
 
+using namespace gyrochain::present;  // the presentation layer's builders (json_out.hpp)
+
 using nlohmann::json;
 
 namespace {

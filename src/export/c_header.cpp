@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "formats.hpp"
+#include "gyrochain/adc_budget.hpp"
 #include "gyrochain/rate_conversion.hpp"
 #include "gyrochain/transfer.hpp"
 #include "gyrochain/version.hpp"
@@ -85,7 +86,7 @@ std::string c_header(const ExportRequest& r) {
     h += define("GYROCHAIN_ADC_MIN_V", adc->min_v, "input voltage of code 0 (V)");
     h += define("GYROCHAIN_ADC_MAX_V", adc->max_v, "input voltage of full scale, code 2^bits (V)");
     h += define("GYROCHAIN_ADC_SAMPLE_RATE_HZ", adc->sample_rate_hz, "conversion rate (Hz)");
-    h += define("GYROCHAIN_ADC_LSB_V", (adc->max_v - adc->min_v) / std::ldexp(1.0, adc->bits), "one code (V)");
+    h += define("GYROCHAIN_ADC_LSB_V", adc_lsb_v(*adc), "one code (V)");
   }
   h += define("GYROCHAIN_SCALE", map.scale, adc ? "deg/s per code" : "deg/s per V");
   h += define("GYROCHAIN_OFFSET_DPS", map.offset_dps, std::string("deg/s at ") + x + " = 0");

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "json_out.hpp"
+#include "gyrochain/adc_budget.hpp"
 #include "gyrochain/noise.hpp"
 #include "gyrochain/units.hpp"
 
@@ -117,7 +118,7 @@ nlohmann::json conversion_json(const RateConversion& c, const std::string& desig
     a["bits"] = c.adc->bits;
     a["min_v"] = c.adc->min_v;
     a["max_v"] = c.adc->max_v;
-    a["lsb_v"] = (c.adc->max_v - c.adc->min_v) / std::ldexp(1.0, c.adc->bits);
+    a["lsb_v"] = adc_lsb_v(*c.adc);
     j["adc"] = std::move(a);
   } else {
     j["adc"] = nullptr;

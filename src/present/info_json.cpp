@@ -71,8 +71,8 @@ nlohmann::json info_json(const Design& d, const ChainSummary& s) {
       {"output_max_v", d.part.output_max_v},
       {"noise_density_dps_per_rthz", d.part.noise_density_dps_per_rthz},
       {"range_dps", d.part.range_dps},
-      {"cmid_pin", d.part.cmid_pin},
-      {"bandwidth_limit_hz", d.part.cmid_pin ? nlohmann::json(nullptr) : nlohmann::json(d.part.bandwidth_limit_hz)},
+      {"cmid_pin", d.part.has_pin("CMID")},
+      {"bandwidth_limit_hz", d.part.has_pin("CMID") ? nlohmann::json(nullptr) : nlohmann::json(d.part.bandwidth_limit_hz)},
       {"ratiometric", d.part.ratiometric},
   };
   j["vratio_v"] = rated_opt_json(d.vratio_v);

@@ -19,8 +19,10 @@
 
 #include "present/json_out.hpp"
 #include "present/requests.hpp"
+#include "text_file.hpp"
 #include "gyrochain/calibrate.hpp"
 #include "gyrochain/calibration_file.hpp"
+#include "gyrochain/chain.hpp"
 #include "gyrochain/design.hpp"
 #include "gyrochain/readings.hpp"
 #include "gyrochain/error.hpp"
@@ -107,19 +109,33 @@ const Design& design_of(const std::string& text, const std::string& origin) {
   return *last;
 }
 
+// The chain of design_of(text, origin), derived once for it: the analyses take the chain.
+const Chain& chain_of(const std::string& text, const std::string& origin) {
+  static std::optional<Chain> last;
+  static const Design* of = nullptr;
+  static std::string last_text, last_origin;
+  const Design& d = design_of(text, origin);
+  if (!last || of != &d || text != last_text || origin != last_origin) {
+    last.reset();
+    last = make_chain(d);
+    of = &d;
+    last_text = text;
+    last_origin = origin;
+  }
+  return *last;
+}
+
 std::string info(const std::string& text, const std::string& origin) {
   return answer(origin, [&] {
-    const Design& d = design_of(text, origin);
-    return present::info_json(d, summarize(d));
+    return present::info_json(design_of(text, origin), summarize(chain_of(text, origin)));
   });
 }
 
 std::string response(const std::string& text, const std::string& origin, double from_hz, double to_hz,
                      int points) {
   return answer(origin, [&] {
-    const Design& d = design_of(text, origin);
-    const Transfer tf(chain_state_space(d), 0);
-    return present::response_json(d, sweep(tf, from_hz, to_hz, points));
+    const Chain& chain = chain_of(text, origin);
+    return present::response_json(chain.design(), sweep(chain.transfer(), from_hz, to_hz, points));
   });
 }
 
@@ -127,9 +143,7 @@ std::string response(const std::string& text, const std::string& origin, double 
 // phase_deg, the same doubles as response's points (tests/web/module_test.mjs compares them).
 emscripten::val bode(const std::string& text, const std::string& origin, double from_hz, double to_hz, int points) {
   return answer_val(origin, [&] {
-    const Design& d = design_of(text, origin);
-    const Transfer tf(chain_state_space(d), 0);
-    const std::vector<ResponsePoint> pts = sweep(tf, from_hz, to_hz, points);
+    const std::vector<ResponsePoint> pts = sweep(chain_of(text, origin).transfer(), from_hz, to_hz, points);
     std::vector<double> f(pts.size()), db(pts.size()), deg(pts.size());
     for (std::size_t i = 0; i < pts.size(); ++i) {
       f[i] = pts[i].frequency_hz;
@@ -283,7 +297,7 @@ std::string tolerance(const std::string& text, const std::string& origin, const 
     t.threads = 1;  // the page has no workers
     t.keep_values = true;
     const Design& d = design_of(text, origin);
-    ToleranceResult r = run_tolerance(d, t);
+    ToleranceResult r = run_tolerance(chain_of(text, origin), t);
     nlohmann::json j = present::tolerance_json(d, t, r);
     nlohmann::json h = nlohmann::json::object();
     const auto& names = tolerance_figure_names();
@@ -313,8 +327,7 @@ std::string design_for(const std::string& text, const std::string& origin) {
 
 std::string spice(const std::string& text, const std::string& origin) {
   return answer(origin, [&] {
-    const Design& d = design_of(text, origin);
-    return nlohmann::json({{"deck", spice_deck(d, SpiceOptions{})}});
+    return nlohmann::json({{"deck", spice_deck(chain_of(text, origin), SpiceOptions{})}});
   });
 }
 
@@ -326,7 +339,7 @@ std::string spice_run(const std::string& text, const std::string& origin, double
                       int ac_points_per_decade, double tran_step_s, double tran_stop_s, double rate_dps,
                       const std::string& wrdata_file) {
   return answer(origin, [&] {
-    const Design& d = design_of(text, origin);
+    const Chain& chain = chain_of(text, origin);
     SpiceOptions so;
     if (ac_from_hz > 0.0) {
       so.ac_from_hz = ac_from_hz;
@@ -339,7 +352,7 @@ std::string spice_run(const std::string& text, const std::string& origin, double
     }
     so.tran_rate_dps = rate_dps;
     so.wrdata_file = wrdata_file;
-    return nlohmann::json({{"deck", spice_deck(d, so)}});
+    return nlohmann::json({{"deck", spice_deck(chain, so)}});
   });
 }
 

@@ -1,0 +1,60 @@
+// What the state space derives from a netlist's structure alone (its elements' kinds and nodes),
+// derived once and reused for netlists that differ only in values: a Monte Carlo trial
+// (docs/theory.md section 3, docs/performance.md). Internal: the speed code of the solver.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "gyrochain/netlist.hpp"
+#include "gyrochain/statespace.hpp"
+
+namespace gyrochain::detail {
+
+/// Where one element stamps into the MNA unknowns (Eq. 3.1): variable indices, -1 for gnd or none.
+struct MnaStamp {
+  ElementKind kind = ElementKind::resistor;
+  int p = -1, n = -1;     ///< nodes[0], nodes[1]
+  int out = -1;           ///< an op-amp's output node
+  int cp = -1, cn = -1;   ///< a VCVS's controlling nodes
+  int branch = -1;        ///< the branch current of a source, VCVS or op-amp
+  int pole = -1;          ///< the pole state of a finite-GBW op-amp
+};
+
+/// The MNA unknowns of a netlist (node voltages, then branch currents and pole states in element
+/// order) and each element's stamp.
+struct MnaLayout {
+  explicit MnaLayout(const Netlist& netlist);
+  /// Whether `netlist` has this layout's elements (same count, kinds and pole states).
+  bool fits(const Netlist& netlist) const;
+  /// G, C and B of Eq. 3.1 for the values of `netlist`, which fits().
+  void stamp(const Netlist& netlist, Eigen::MatrixXd& g, Eigen::MatrixXd& c, Eigen::MatrixXd& b) const;
+  std::vector<std::string> nodes, variables;
+  std::vector<MnaStamp> stamps;
+};
+
+/// The checks of state_space() that depend on the structure only (the size, the output nodes,
+/// floating nodes, nodes with no DC path) and the MNA layout, made once; solve() then stamps and
+/// reduces a netlist of the same structure with its own values, with the same arithmetic as
+/// state_space() (the same bits).
+class StateSpacePlan {
+ public:
+  /// @throws as state_space().
+  StateSpacePlan(const Netlist& netlist, std::vector<std::string> output_nodes);
+  /// The state space of `netlist` (a netlist of another structure gets a plan of its own).
+  /// @throws NumericalError as state_space() for the values' own faults (a singular circuit,
+  ///         positive feedback at DC).
+  StateSpace solve(const Netlist& netlist) const;
+
+ private:
+  static const Netlist& checked(const Netlist& netlist, const std::vector<std::string>& output_nodes);
+  MnaLayout layout_;
+  std::vector<std::string> outputs_;
+  std::vector<int> output_index_;
+  std::vector<bool> source_current_;
+  std::string dc_fault_;
+};
+
+}  // namespace gyrochain::detail
