@@ -57,12 +57,13 @@ ReportStep step(const Chain& c, const ChainSummary& s) {
 
 // The rate-table schedule simulated at 1000 Hz (or the ADC's multiple, or --fs): the readings,
 // their source and the warnings.
-void simulate_schedule(const Design& d, const Profile& profile, const ReportOptions& o, Report& r) {
+void simulate_schedule(const Chain& chain, const Profile& profile, const ReportOptions& o, Report& r) {
+  const Design& d = chain.design();
   progress(o, "simulating the rate-table experiment " + profile.name);
   SimulationOptions so;
   so.seed = o.seed;
   so.sample_rate_hz = o.sample_rate_hz > 0.0 ? o.sample_rate_hz : report_sample_rate_hz(d, 1000.0);
-  SimulationResult sim = simulate(d, profile, so);
+  SimulationResult sim = simulate(chain, profile, so);
   r.schedule_sample_rate_hz = so.sample_rate_hz;
   if (sim.readings.empty())
     throw InputError("profile", profile.name + " is not a rate-table schedule (no readings)");
@@ -94,20 +95,20 @@ ReportCalibrationSeries calibration_series(const Calibration& cal) {
 // A zero-rate record, 2000 s at 100 Hz (or the ADC's multiple, or --fs), long enough for the bias
 // floor to show on the curve, fitted with the design's poles as the response that shapes its
 // short taus (Eq. 6.12): the simulation samples the chain's output as that response models it.
-ReportAllan allan(const Chain& c, const ChainSummary& s, std::uint64_t seed, double fs_hz) {
-  const Design& d = c.design();
+ReportAllan allan(const Chain& chain, const ChainSummary& s, std::uint64_t seed, double fs_hz) {
+  const Design& d = chain.design();
   ReportAllan a;
   Profile still = constant_profile(0.0, 2000.0);
   still.name = "zero_rate_record";
   SimulationOptions so;
   so.seed = seed;
   so.sample_rate_hz = fs_hz > 0.0 ? fs_hz : report_sample_rate_hz(d, 100.0);
-  const SimulationResult rec = simulate(d, still, so);
+  const SimulationResult rec = simulate(chain, still, so);
   // Output to rate with the design's null and sensitivity (the inverse of Eq. 1.9's form).
   std::vector<double> rate(rec.trace.output_v.size());
   for (std::size_t k = 0; k < rate.size(); ++k) rate[k] = (rec.trace.output_v[k] - s.null_v) / s.sensitivity_v_per_dps;
   AllanResponse response;
-  response.poles_rad_s = c.transfer().poles();
+  response.poles_rad_s = chain.transfer().poles();
   response.sampled_as_modelled = true;
   a.result = allan_deviation_in_place(rate, so.sample_rate_hz, 0, response);
   a.duration_s = still.duration_s;
@@ -131,7 +132,7 @@ ReportAllan measured_allan(const Chain& c, const ChainSummary& s, const ReportOp
   q.sample_rate_hz = o.allan_sample_rate_hz;
   const RateConversion volts = volts_by_design(s.sensitivity_v_per_dps, s.null_v);
   q.conversion = o.allan_codes ? codes_through_adc(*d.simulation.adc, volts) : volts;
-  q.response.poles_rad_s = c.transfer().poles();
+  q.response.poles_rad_s = chain.transfer().poles();
   AllanRecord rec;
   try {
     rec = allan_of_record(q);
@@ -236,7 +237,7 @@ Report build_report(const Design& d, const ReportOptions& o) {
     if (cut)
       for (const auto& w : cut->warnings) r.warnings.push_back("log: " + w);
   } else {
-    simulate_schedule(d, *profile, o, r);
+    simulate_schedule(chain, *profile, o, r);
   }
   progress(o, "calibration fit");
   copt.design_null_v = r.summary.null_v;
@@ -258,7 +259,7 @@ Report build_report(const Design& d, const ReportOptions& o) {
   r.tolerance_options.seed = o.seed;
   r.tolerance_options.keep_values = true;
   r.tolerance_options.progress = o.trial_progress;
-  r.tolerance = run_tolerance(d, r.tolerance_options);
+  r.tolerance = run_tolerance(chain, r.tolerance_options);
   r.tolerance_options.progress = nullptr;  // the options are kept in the report: no dangling callback
   for (std::size_t f = 0; f < tolerance_figure_count; ++f)
     r.tolerance_histograms[f] = histogram(r.tolerance.values[f], tolerance_histogram_bins);

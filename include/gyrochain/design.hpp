@@ -149,6 +149,9 @@ struct Part {
   std::string support_source;             ///< "support"/"source": the pages they come from
   std::string support_unconfirmed;        ///< "support"/"unconfirmed": why none are listed ("" = listed or no key)
   std::optional<PinTable> pin_table;      ///< the package's pins ("pins"), where the part file gives them
+  /// Whether the part has the pin named `pin` ("CMID", "RATEOUT", ...; its "pins"): what every
+  /// reader of the topology asks, instead of cmid_pin, which only the part reader sets.
+  bool has_pin(const std::string& pin) const;
 };
 
 /// An ADC sampling the design's output (the "simulation"/"adc" section of a design).
@@ -258,8 +261,5 @@ std::string apply_overrides(const std::string& text, const std::string& origin,
 /// Warnings for component values orders of magnitude from their usual range (designs/README.md,
 /// "Usual values"), such as "22u" typed for "22n": CMID, COUT, REXT, RNULL and stage R and C.
 std::vector<std::string> unusual_values(const Design& design);
-
-/// Read a whole file as text. @throws InputError when it cannot be read.
-std::string read_text_file(const std::string& path);
 
 }  // namespace gyrochain
