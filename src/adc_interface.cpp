@@ -92,9 +92,17 @@ AdcInterfacePlan plan_adc_interface(const AdcInterfaceInput& in, AdcWiring wirin
       return p;
     }
     case AdcWiring::level_shift: {
-      const double k = std::min((a_span - 2.0 * mu) / (2.0 * h), in.max_k);
+      // The window the shifted span may fill: the ADC span less mu at each end, within what the
+      // op-amp can drive (Eq. 9.13).
+      const Interval w = meet({in.adc_min_v + mu, in.adc_max_v - mu}, {in.drive_min_v, in.drive_max_v});
+      if (!(w.hi > w.lo)) {
+        p.why_not = fmt::format("the op-amp drives {:.4g} to {:.4g} V, none of the ADC's {:g} to {:g} V",
+                                in.drive_min_v, in.drive_max_v, in.adc_min_v, in.adc_max_v);
+        return p;
+      }
+      const double k = std::min((w.hi - w.lo) / (2.0 * h), in.max_k);
       const double v = 0.5 * (rc.lo + rc.hi);
-      return finish(k, a_c - k * v, v);
+      return finish(k, 0.5 * (w.lo + w.hi) - k * v, v);
     }
   }
   return p;
@@ -113,7 +121,11 @@ AdcInterfaceChoice choose_adc_interface(const AdcInterfaceInput& in) {
       best = &p;
       break;
     }
-  c.chosen = *best;  // the level shift is always feasible
+  if (!best) {  // the level shift fails only when the op-amp reaches none of the ADC span
+    c.chosen = c.plans.back();
+    return c;
+  }
+  c.chosen = *best;
   return c;
 }
 

@@ -3,6 +3,7 @@
 #include "gyrochain/opamp_choice.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 #include <limits>
 
@@ -35,7 +36,7 @@ bool given(const std::vector<std::string>& keys, const char* key) {
 
 OpAmpStageFigures opamp_stage_figures(const OpAmp& a, double supply_v) {
   if (!a.supply_v)
-    throw InputError("model", a.mpn + "'s supply range is unconfirmed in " + a.origin +
+    throw InputError("model", a.mpn + "'s supply range is unconfirmed in " + std::filesystem::path(a.origin).filename().string() +
                                   ": it cannot be checked against the design's " + volts(supply_v) + " supply");
   if (supply_v < *a.supply_v->min || supply_v > *a.supply_v->max)
     throw InputError("model", fmt::format("{} runs from {:g} to {:g} V ({}), not from the design's {:g} V supply",

@@ -132,7 +132,7 @@ ReportAllan measured_allan(const Chain& c, const ChainSummary& s, const ReportOp
   q.sample_rate_hz = o.allan_sample_rate_hz;
   const RateConversion volts = volts_by_design(s.sensitivity_v_per_dps, s.null_v);
   q.conversion = o.allan_codes ? codes_through_adc(*d.simulation.adc, volts) : volts;
-  q.response.poles_rad_s = chain.transfer().poles();
+  q.response.poles_rad_s = c.transfer().poles();
   AllanRecord rec;
   try {
     rec = allan_of_record(q);

@@ -337,8 +337,10 @@ AdcNetwork add_adc_network(Design& d, const Requirements& req, const AdcInterfac
   n.k = n_real * ga / gsum;
   n.shift_v = n_real * gb / gsum * vs - (n_real - 1.0) * vref_real;
   n.choice = fmt::format("level shift, op-amp ULS with {}: gain {:.4g}, shift {:+.4g} V", parts, n.k, n.shift_v);
-  n.reason += fmt::format("; ULS must swing over the ADC's {:g} to {:g} V{}", req.adc.min_v, req.adc.max_v,
-                          req.adc.min_v < 0.0 ? " (a negative rail)" : "");
+  n.reason += fmt::format("; ULS drives {:.4g} to {:.4g} V of the ADC's {:g} to {:g} V{}", ai.chosen.adc_centre_v -
+                          ai.chosen.used * 0.5 * (req.adc.max_v - req.adc.min_v), ai.chosen.adc_centre_v +
+                          ai.chosen.used * 0.5 * (req.adc.max_v - req.adc.min_v), req.adc.min_v, req.adc.max_v,
+                          req.adc.min_v < 0.0 ? " (on one supply it reaches no negative volts)" : "");
   (void)a_span;
   return n;
 }
@@ -763,8 +765,9 @@ std::string filter_text(const FilterPick& f) {
                      f.order % 2 ? "RC + follower, " : "", pairs, pairs > 1 ? " sections" : "", parts);
 }
 
-// A part value outside what a design file takes (design_limits.hpp): the design would be written
-// and then refused by its own loader (issue 26: a 3e-6 Hz bandwidth gave CAA = 3.3 F).
+// A part value outside what the synthesis builds (design_limits.hpp, Eq. 9.28): the design would be
+// written and then refused by its own loader, or hold a part no board does (issue 26: a 3e-6 Hz
+// bandwidth gave CAA = 3.3 F; with the C0G filter rule, RAA = 649 GOhm and COUT = 330 mF).
 struct Unloadable {
   std::string name;
   double value = 0.0;
@@ -772,8 +775,8 @@ struct Unloadable {
 };
 std::optional<Unloadable> unloadable_part(const Design& d) {
   auto bad = [](double v, bool farad) {
-    return farad ? (v < min_component_farad || v > max_component_farad)
-                 : (v < min_component_ohm || v > max_component_ohm);
+    return farad ? (v < min_component_farad || v > max_buildable_farad)
+                 : (v < min_component_ohm || v > max_buildable_ohm);
   };
   std::vector<Unloadable> all = {{"CMID", d.cmid.value, true}, {"COUT", d.cout.value, true}};
   if (d.rext) all.push_back({"REXT", d.rext->value, false});
@@ -809,6 +812,11 @@ Synthesis synthesize_once(const Requirements& req, const Margins& mg,
   in.span_max_dps = span.max_dps;
   in.fill = adc_fill;
   in.max_k = mg.max_adc_gain;
+  {  // the level shift's op-amp swing on the single supply (Eq. 10.1)
+    StageElement uls = opamp(req, "ULS", "in", "out", "out");
+    in.drive_min_v = uls.swing_min_v.value_or(0.0);
+    in.drive_max_v = uls.swing_max_v.value_or(p.supply_v);
+  }
   const AdcInterfaceChoice ai = choose_adc_interface(in);
   if (!ai.chosen.feasible)
     throw InputError("adc", fmt::format("no interface puts the design span into the ADC's {:g} to {:g} V: {}",
@@ -883,9 +891,9 @@ Synthesis synthesize_once(const Requirements& req, const Margins& mg,
   s.design = std::move(f.design);
   if (const auto u = unloadable_part(s.design))
     throw InputError("bandwidth_min_hz",
-                     fmt::format("{:g} Hz needs {} = {}, outside the {} a design file takes", req.bandwidth_min_hz,
-                                 u->name, u->farad ? farads(u->value) : ohms(u->value),
-                                 u->farad ? "1 fF to 1 F" : "1 mOhm to 1 TOhm"));
+                     fmt::format("{:g} Hz needs {} = {}, outside the {} a board holds (Eq. 9.28)",
+                                 req.bandwidth_min_hz, u->name, u->farad ? farads(u->value) : ohms(u->value),
+                                 u->farad ? "1 fF to 100 uF" : "1 mOhm to 100 MOhm"));
   s.check = check_requirements(s.design, req, progress);
   return s;
 }
@@ -893,13 +901,14 @@ Synthesis synthesize_once(const Requirements& req, const Margins& mg,
 }  // namespace
 
 // The refusal of a bandwidth whose parts a design file cannot hold, with the lowest bandwidth that
-// designs: the capacitors scale as 1/B, so B is raised by the excess and then by factors of 1.25
-// until a synthesis succeeds (at most eight tries; the figure named is one that was designed).
+// designs: the parts scale as 1/B, so B is raised by the excess and then doubled until a synthesis
+// succeeds (at most 40 tries, a part outside fails before the yield run; the figure named is one
+// that was designed).
 [[noreturn]] void refuse_unloadable(const Requirements& req, const Margins& mg, const InputError& e,
                                     double excess) {
   Requirements r = req;
   double b = req.bandwidth_min_hz * std::max(1.0, excess);
-  for (int i = 0; i < 8; ++i, b *= 1.25) {
+  for (int i = 0; i < 40; ++i, b *= 2.0) {
     const double shown = std::ceil(b / std::pow(10.0, std::floor(std::log10(b)) - 1)) *
                          std::pow(10.0, std::floor(std::log10(b)) - 1);
     r.bandwidth_min_hz = shown;
@@ -949,7 +958,7 @@ Synthesis synthesize_design(const Requirements& asked, const std::function<void(
   try {
     s = synthesize_once(req, mg, progress);
   } catch (const InputError& e) {
-    if (e.parameter() != "bandwidth_min_hz" || e.detail().find("a design file takes") == std::string::npos) throw;
+    if (e.parameter() != "bandwidth_min_hz" || e.detail().find("a board holds") == std::string::npos) throw;
     refuse_unloadable(req, mg, e, 2.0);
   }
   // Eq. 9.13: a noise limit in LSB caps the interface's gain (the finest LSB is the most LSB of
@@ -999,7 +1008,7 @@ Synthesis synthesize_design(const Requirements& asked, const std::function<void(
     next.null_dps += 1.25 * shortfall(s);
     Synthesis t;
     try {
-      t = synthesize_once(req, next);
+      t = synthesize_once(req, next, progress);
     } catch (const InputError&) {
       break;  // the wider design is not feasible: keep the last one and say so below
     }

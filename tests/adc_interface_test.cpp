@@ -62,8 +62,16 @@ Three three_lsbs(const Requirements& req, const Design& d) {
       }
     }
   }
-  // The level shift: any gain and offset, so the span fills the ADC span less the margins.
-  t.level_shift = lsb_at_1 / ((hi - lo) / (2 * h));
+  // The level shift: any gain and offset, so the span fills the ADC span less the margins, within
+  // what the design's op-amp drives on its single supply (a bipolar ADC's negative half is out of reach).
+  double drive_lo = -inf, drive_hi = inf;
+  for (const auto& e : d.stages)
+    if (e.kind == StageKind::opamp) {
+      drive_lo = e.swing_min_v.value_or(-inf);
+      drive_hi = e.swing_max_v.value_or(inf);
+      break;
+    }
+  t.level_shift = lsb_at_1 / ((std::min(hi, drive_hi) - std::max(lo, drive_lo)) / (2 * h));
   return t;
 }
 

@@ -70,7 +70,7 @@ set_tests_properties(cli.design.rext_limit_info PROPERTIES FIXTURES_REQUIRED des
 # A bipolar ADC: a level shift (before: "E-series look-up needs a positive finite value, got 0").
 gyrochain_cli_test(design.adc_bipolar 0 "^  ADC interface +level shift, op-amp ULS" ARGS design tests/data/requirements_adc_bipolar.json)
 # A bandwidth whose capacitors no design file holds: refused with one that designs (before: CAA = 3.3 F written).
-gyrochain_cli_test(design.microhertz 2 "bandwidth_min_hz: 3e-06 Hz needs CAA = 3\\.3 F, outside the 1 fF to 1 F a design file takes. the lowest tried that designs is [0-9.e-]+ Hz"
+gyrochain_cli_test(design.microhertz 2 "bandwidth_min_hz: 3e-06 Hz needs [A-Z0-9]+ = [0-9.]+ [GM]?(ohm|[mu]?F), outside the 1 (fF to 100 uF|mOhm to 100 MOhm) a board holds .Eq. 9.28.. the lowest tried that designs is [0-9.e-]+ Hz"
   NO_FILE ${design_out} ARGS design tests/data/bad/requirements_bandwidth_microhertz.json --out ${design_out})
 # --out - writes the design alone to stdout: it parses as JSON with the summary on stderr.
 add_test(NAME design.out_stdout_only

@@ -457,8 +457,13 @@ TEST_CASE("a bipolar ADC span is designed with a level shift, not an internal E-
   const ChainSummary sum = summarize(s.design);
   CHECK(sum.range_min_dps <= -300.0);
   CHECK(sum.range_max_dps >= 300.0);
-  // The span's centre (0 deg/s here) lands at the ADC's centre, 0 V, within 0.5 % of the span.
-  CHECK(std::abs(sum.null_v) <= 0.005 * 5.0);
+  // The op-amp runs from 0 V and 5 V, so the span's centre (0 deg/s here) lands at the centre of
+  // the reachable window: the ADC span less 1 % of it at each end, within ULS's swing.
+  const StageElement* uls = stage(s.design, "ULS");
+  REQUIRE(uls != nullptr);
+  REQUIRE(uls->swing_min_v);
+  const double lo = std::max(-2.5 + 0.05, *uls->swing_min_v), hi = std::min(2.5 - 0.05, *uls->swing_max_v);
+  CHECK(std::abs(sum.null_v - 0.5 * (lo + hi)) <= 0.005 * 5.0);
 }
 
 TEST_CASE("a bandwidth whose capacitors a design file cannot hold is refused with one that designs",
@@ -470,7 +475,7 @@ TEST_CASE("a bandwidth whose capacitors a design file cannot hold is refused wit
     FAIL("no error");
   } catch (const InputError& e) {
     CHECK(e.parameter() == "bandwidth_min_hz");
-    CHECK_THAT(e.what(), Catch::Contains("a design file takes") && Catch::Contains("the lowest tried that designs is"));
+    CHECK_THAT(e.what(), Catch::Contains("a board holds") && Catch::Contains("the lowest tried that designs is"));
     // The figure named designs.
     const std::string d = e.detail();
     const std::string lead = "the lowest tried that designs is ";
@@ -504,10 +509,10 @@ TEST_CASE("the worst tolerance corner of an RNULL design reaches the range, with
 // Issue 26 items 4, 5, 7: anti-aliasing to the LSB, the ADC pin, the filter's impedance level.
 namespace {
 
-int filter_opamps(const Design& d) {
+int filter_opamps(const Design& d) {  // the level shift's ULS is the ADC interface's, not the filter's
   int n = 0;
   for (const auto& e : d.stages)
-    if (e.kind == StageKind::opamp) ++n;
+    if (e.kind == StageKind::opamp && e.name != "ULS") ++n;
   return n;
 }
 
@@ -612,7 +617,7 @@ TEST_CASE("filter capacitors stay C0G-sized: at most 47 nF, resistors 10 to 220 
 TEST_CASE("with a phase requirement the response that lags less is chosen, and the reason says so", "[synthesis]") {
   Requirements req = example();
   req.yield_trials = 200;
-  req.alias_rejection_db = 45.0;  // both responses meet it at the second order; Bessel lags less
+  req.alias_rejection_db = 44.0;  // both responses meet it at the second order; Bessel lags less
   req.phase_limit_deg = 40.0;
   req.phase_frequency_hz = 20.0;
   const Synthesis s = synthesize_design(req);

@@ -28,6 +28,11 @@ struct AdcInterfaceInput {
   double fill = 0.98;  ///< the share of the ADC span the design span may fill (Eq. 9.13)
   /// At most this gain k (a noise limit in LSB can cap it: a finer LSB is more LSB of noise).
   double max_k = std::numeric_limits<double>::infinity();
+  /// The voltages the level shift's op-amp can drive (V): its swing on the single supply. The
+  /// shifted span must lie inside both these and the ADC span (a bipolar ADC's negative half is
+  /// out of reach without a negative rail).
+  double drive_min_v = -std::numeric_limits<double>::infinity();
+  double drive_max_v = std::numeric_limits<double>::infinity();
 };
 
 /// One topology's plan: V_adc = k·V_buf + shift, RATEOUT at `rateout_centre_v` at the span's

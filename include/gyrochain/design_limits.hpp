@@ -9,4 +9,9 @@ inline constexpr double max_component_ohm = 1e12;    ///< 1 TOhm
 inline constexpr double min_component_farad = 1e-15; ///< a pad's stray capacitance
 inline constexpr double max_component_farad = 1.0;   ///< 1 F
 
+// The part values the synthesis builds (docs/theory.md Eq. 9.28): a board holds them. Tighter than
+// what a design file takes, which also holds a user's own idealized parts.
+inline constexpr double max_buildable_ohm = 100e6;    ///< 100 MOhm, REXT's top (Eq. 9.11)
+inline constexpr double max_buildable_farad = 100e-6; ///< 100 uF
+
 }  // namespace gyrochain

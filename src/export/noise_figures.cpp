@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "../json_reader.hpp"
+#include "../text_file.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/noise.hpp"
 #include "gyrochain/transfer.hpp"
