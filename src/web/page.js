@@ -411,8 +411,9 @@ function renderSummary(j) {
   // The error budget at the ADC node (docs/theory.md Eqs. 10.3-10.8), as info --json gives it.
   if (j.error_budget) {
     const b = j.error_budget;
-    for (const c of b.contributors)
-      row(tb, `${c.name} (${c.effect})`, 'error_budget', c.dps, `${num(c.dps, DPS, 4)}, ${num(c.lsb, 'LSB', 3)}`);
+    b.contributors.forEach((c, i) =>
+      row(tb, `${c.name} (${c.effect})`, `error_budget.contributors.${i}.dps`, c.dps,
+          `${num(c.dps, DPS, 4)}, ${num(c.lsb, 'LSB', 3)}`));
     row(tb, 'error budget RSS', 'error_budget.rss_dps', b.rss_dps, `${num(b.rss_dps, DPS, 4)}, ${num(b.rss_lsb, 'LSB', 3)}`);
     row(tb, 'error budget worst case', 'error_budget.worst_dps', b.worst_dps,
         `${num(b.worst_dps, DPS, 4)}, ${num(b.worst_lsb, 'LSB', 3)}`);
