@@ -268,5 +268,6 @@ compare('calibrate', M.calibrate(readings, readingsFile, '', '', ''), ['calibrat
 compare('calibrate --null', M.calibrate(readings, readingsFile, '', '', '2.51'), ['calibrate', '--json', readingsFile, '--null', '2.51']);
 
 console.log(`module_test: ${checks - failures}/${checks} comparisons with the CLI passed on ${designs.length} designs and ${requirementsFiles.length} requirements files` +
-  `; ${inexact} numbers differ within 1e-11 relative` + (inexact ? `, the largest ${worst.rel.toExponential(2)} at ${worst.at}` : ''));
+  `; ${inexact} numbers differ within 1e-11 relative or their absolute floor (above)` +
+  (inexact ? `, the largest relative ${worst.rel.toExponential(2)} at ${worst.at}` : ''));
 process.exit(failures ? 1 : 0);
