@@ -3,14 +3,16 @@
 the same samples in memory (no file): a cold run of each, then alternating warm runs; prints the
 CPU and wall times and their ratios (the warm ones as medians).
 
-usage: PYTHONPATH=$(scripts/python) scripts/bench_allan_python.py [N] [FS_HZ] [SEED] [RUNS]
+usage: PYTHONPATH=$(scripts/python) scripts/bench_allan_python.py [--json] [N] [FS_HZ] [SEED] [RUNS]
        (default 2000000 samples at 100 Hz, seed 7: the record of bench_allan_numpy.py --make;
-       7 warm runs after the cold one)
+       7 warm runs after the cold one). --json: one last line of JSON with the warm medians
+       (numpy_cpu_s, gyrochain_cpu_s, numpy_wall_s, gyrochain_wall_s), as scripts/bench reads it.
 
 numpy computes the deviations only (the same tau grid, octaves, and estimator, theory Eq. 6.1,
 6.2); gyrochain.allan computes them and also the intervals, the fit of the noise terms and the
 --json dict.
 """
+import json
 import os
 import statistics
 import sys
@@ -24,6 +26,8 @@ import gyrochain  # noqa: E402
 
 
 def main(argv):
+    as_json = "--json" in argv
+    argv = [a for a in argv if a != "--json"]
     n = int(argv[1]) if len(argv) > 1 else 2_000_000
     fs = float(argv[2]) if len(argv) > 2 else 100.0
     seed = int(argv[3]) if len(argv) > 3 else 7
@@ -61,6 +65,10 @@ def main(argv):
     print("  gyrochain.allan     %.4f s CPU, %.4f s wall" % (med(warm_gc, 0), med(warm_gc, 1)))
     print("  ratio               %.1f x CPU, %.1f x wall" % (med(warm_np, 0) / med(warm_gc, 0),
                                                             med(warm_np, 1) / med(warm_gc, 1)))
+    if as_json:
+        print(json.dumps({"samples": n, "taus": len(ms), "runs": runs,
+                          "numpy_cpu_s": med(warm_np, 0), "gyrochain_cpu_s": med(warm_gc, 0),
+                          "numpy_wall_s": med(warm_np, 1), "gyrochain_wall_s": med(warm_gc, 1)}))
     return 0
 
 
