@@ -244,7 +244,7 @@ ordered_json simulation_json(const SimulationSpec& s) {
 }  // namespace
 
 nlohmann::json detail::stage_element_json(const StageElement& element) {
-  return nlohmann::json::parse(stage_json(element).dump());
+  return nlohmann::json(stage_json(element));  // the same values, keys in the reader's (sorted) order
 }
 
 std::string design_json(const Design& design) {
