@@ -133,14 +133,22 @@ std::vector<std::size_t> allan_grid(std::size_t n, const AllanTaus& taus, double
 namespace {
 
 // Eq. 6.1: the sums of y about its mean into cum[0 .. N] (N + 1 entries), `total` the sum of y
-// (computed as allan_cumsum does); with `heads`, lag1_r1's first sums in the same loop
-// (allan_passes.hpp). Plain double sums suffice once the mean is removed: the sums are then a
-// random walk of size sqrt(k)·sigma, and Eq. 6.2 sees only the rounding accumulated over 2m steps,
-// about 1e-13 of sigma (checked against the definition in tests/allan_test.cpp). Compensated or
-// long double sums are several times slower on long records. The mean adds a linear term to the
-// sums, which the second difference of Eq. 6.2 cancels. cum may be y itself (one entry longer).
-void sums_about_mean(const double* y, std::size_t n, double total, double* cum, detail::Lag1Heads* heads) {
-  detail::cumulative_sums(y, n, total / static_cast<double>(n), cum, heads);
+// (computed as allan_cumsum does).
+void sums_about_mean(std::span<const double> y, double total, double* cum) {
+  // Plain double sums suffice once the mean is removed: the sums are then a random walk of size
+  // sqrt(k)·sigma, and Eq. 6.2 sees only the rounding accumulated over 2m steps, about 1e-13 of
+  // sigma (checked against the definition in tests/allan_test.cpp). Compensated or long double
+  // sums are several times slower on long records.
+  const double mean = total / static_cast<double>(y.size());
+  // The mean adds a linear term to the sums, which the second difference of Eq. 6.2 cancels.
+  // Written through a pointer, not push_back: with a call that may reallocate in the loop the
+  // running sum lived in memory, and the 2e6-sample loop took 5.8 ms of CPU instead of 1.3 (perf).
+  double acc = 0.0;
+  cum[0] = 0.0;
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    acc += y[k] - mean;
+    cum[k + 1] = acc;
+  }
 }
 
 }  // namespace
@@ -149,7 +157,7 @@ std::vector<double> allan_cumsum(std::span<const double> y) {
   double total = 0.0;
   for (double v : y) total += v;
   std::vector<double> cum(y.size() + 1);
-  sums_about_mean(y.data(), y.size(), total, cum.data(), nullptr);
+  sums_about_mean(y, total, cum.data());
   return cum;
 }
 
@@ -258,7 +266,7 @@ double check_samples(std::span<const double> samples, double sample_rate_hz, con
 }
 
 AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>& grid, double sample_rate_hz,
-                    const AllanResponse& response, const detail::Lag1Heads* heads);
+                    const AllanResponse& response);
 
 }  // namespace
 
@@ -291,9 +299,8 @@ AllanResult allan_deviation(std::span<const double> samples, double sample_rate_
   const std::size_t nx = samples.size() + 1;
   const std::unique_ptr<double[]> cum(new double[nx]);
   detail::advise_huge_pages(cum.get(), nx * sizeof(double));
-  detail::Lag1Heads heads;
-  sums_about_mean(samples.data(), samples.size(), total, cum.get(), &heads);
-  return analyse(std::span<const double>(cum.get(), nx), grid, sample_rate_hz, response, &heads);
+  sums_about_mean(samples, total, cum.get());
+  return analyse(std::span<const double>(cum.get(), nx), grid, sample_rate_hz, response);
 }
 
 AllanResult allan_deviation_in_place(std::vector<double>& y, double sample_rate_hz, const AllanTaus& taus,
@@ -303,10 +310,17 @@ AllanResult allan_deviation_in_place(std::vector<double>& y, double sample_rate_
   // The sums of allan_cumsum, computed the same way (so bit for bit equal), written over the
   // samples one place to the right: cum[k + 1] replaces y[k + 1] after y[k + 1] has been read.
   const std::size_t n = y.size();
+  const double mean = total / static_cast<double>(n);
   y.push_back(0.0);
-  detail::Lag1Heads heads;
-  sums_about_mean(y.data(), n, total, y.data(), &heads);
-  return analyse(y, grid, sample_rate_hz, response, &heads);
+  double acc = 0.0, prev = y[0];
+  y[0] = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double next = y[k + 1];
+    acc += prev - mean;
+    y[k + 1] = acc;
+    prev = next;
+  }
+  return analyse(y, grid, sample_rate_hz, response);
 }
 
 namespace {
@@ -614,7 +628,7 @@ void set_term(AllanTerm& term, const Fit& f, const std::array<std::string, term_
 }
 
 AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>& grid, double sample_rate_hz,
-                    const AllanResponse& response, const detail::Lag1Heads* heads) {
+                    const AllanResponse& response) {
   const std::size_t n = cum.size() - 1;
   AllanResult r;
   r.samples = n;
@@ -631,18 +645,13 @@ AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>&
           "a rate well above the chain's poles to avoid the question",
           sample_rate_hz, r.white_shape_limit, 1.0 / std::sqrt(r.white_shape_limit)));
   }
-  // Eq. 6.2's passes of every tau at once (allan_passes.hpp: up to four side by side), and in the
-  // same sweep R(n) at every tau where the identification below can ask for it.
+  // Eq. 6.2's passes of every tau at once (allan_passes.hpp: up to four side by side).
   std::vector<GroupedPass> grouped;
   for (const std::size_t m : grid) grouped.push_back(grouped_pass(n, m));
-  std::vector<std::size_t> rn_m;  // ascending, as the grid
-  for (const std::size_t m : grid)
-    if (detail::may_need_rn(n, m)) rn_m.push_back(m);
-  std::vector<double> rn;
   {
     std::vector<detail::SecondDifferencePass> passes;
     for (GroupedPass& gp : grouped) passes.push_back(std::move(gp.pass));
-    rn = detail::second_difference_passes_and_rn(cum, passes, rn_m);
+    detail::second_difference_passes(cum.data(), passes);
     for (std::size_t i = 0; i < grouped.size(); ++i) grouped[i].pass = std::move(passes[i]);
   }
   for (std::size_t i = 0; i < grid.size(); ++i) {
@@ -667,18 +676,16 @@ AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>&
   std::vector<std::size_t> lag1_m;  // the leading points (the grid ascends) with the averages for lag-1
   for (const AllanPoint& p : r.points)
     if (n / p.m >= lag1_min_averages) lag1_m.push_back(p.m);
-  const std::vector<std::array<double, 3>> lag1 = detail::lag1_r1(cum, lag1_m, heads);
+  const std::vector<std::array<double, 3>> lag1 = detail::lag1_r1(cum, lag1_m);
   std::vector<std::optional<NoiseIdentification>> ids;
+  std::vector<std::size_t> rn_m, rn_at;
   for (std::size_t i = 0; i < r.points.size(); ++i) {
     bool needs_rn = false;
-    const std::size_t m = r.points[i].m;
-    ids.push_back(detail::identify_noise_before_rn(cum, m, i < lag1.size() ? &lag1[i] : nullptr, needs_rn));
-    if (!ids.back() || !needs_rn) continue;
-    const auto at = std::lower_bound(rn_m.begin(), rn_m.end(), m);
-    const double rn_at_m = at != rn_m.end() && *at == m ? rn[static_cast<std::size_t>(at - rn_m.begin())]
-                                                        : detail::measured_rn(cum, std::span(&m, 1)).front();
-    detail::refine_angle(*ids.back(), rn_at_m, m);
+    ids.push_back(detail::identify_noise_before_rn(cum, r.points[i].m, i < lag1.size() ? &lag1[i] : nullptr, needs_rn));
+    if (ids.back() && needs_rn) rn_m.push_back(r.points[i].m), rn_at.push_back(i);
   }
+  const std::vector<double> rn = detail::measured_rn(cum, rn_m);
+  for (std::size_t k = 0; k < rn_at.size(); ++k) detail::refine_angle(*ids[rn_at[k]], rn[k], rn_m[k]);
   for (std::size_t i = 0; i < r.points.size(); ++i)
     if (const auto& id = ids[i]) {
       AllanPoint& p = r.points[i];

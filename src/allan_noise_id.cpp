@@ -176,15 +176,6 @@ bool wants_rn(const NoiseIdentification& id, std::size_t m) {
 
 namespace detail {
 
-bool may_need_rn(std::size_t n, std::size_t m) {
-  if (m == 0 || 2 * m > n) return false;
-  NoiseIdentification id;  // as identify_noise_before_rn would name its method at m
-  id.averages = n / m;
-  if (id.averages < b1_min_averages) return false;
-  id.method = id.averages >= lag1_min_averages ? NoiseMethod::lag1_autocorrelation : NoiseMethod::b1_ratio;
-  return wants_rn(id, m);
-}
-
 void refine_angle(NoiseIdentification& id, double r, std::size_t m) {
   if (!std::isfinite(r) || !(r > 0.0)) return;
   const double white_angle = rn_expected(2, m), flicker_angle = rn_expected(1, m), white_rate = rn_expected(0, m);

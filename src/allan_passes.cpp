@@ -60,64 +60,56 @@ GYROCHAIN_AVX_CLONES std::size_t fours(const double* x, const std::size_t* m, in
 double total_of(const double* s) { return s[0] + s[1] + s[2] + s[3]; }
 
 // Up to four passes in one loop, from k = 0: each stops at its edges for a reading, and leaves
-// the loop at its last whole four for its tail. run() goes as far as a limit and resumes there.
-struct Group {
-  static constexpr int max_g = 4;
+// the loop at its last whole four for its tail.
+void run_group(const double* x, std::span<SecondDifferencePass> group) {
+  constexpr int max_g = 4;
   std::array<SecondDifferencePass*, max_g> active{};
   std::array<std::size_t, max_g> next{};  // the index of each active pass's next edge
   std::array<double, 4 * max_g> s{};
   int g = 0;
+  for (SecondDifferencePass& p : group) {
+    p.readings.clear();
+    active[static_cast<std::size_t>(g++)] = &p;
+  }
   std::size_t k = 0;
-
-  explicit Group(std::span<SecondDifferencePass> group) {
-    for (SecondDifferencePass& p : group) {
-      p.readings.clear();
-      active[static_cast<std::size_t>(g++)] = &p;
+  while (g > 0) {
+    std::size_t stop = static_cast<std::size_t>(-1);
+    std::array<std::size_t, max_g> m{};
+    for (int i = 0; i < g; ++i) {
+      const SecondDifferencePass& p = *active[static_cast<std::size_t>(i)];
+      const std::size_t at = next[static_cast<std::size_t>(i)];
+      stop = std::min(stop, at < p.edges.size() ? p.edges[at] : p.terms / 4 * 4);
+      m[static_cast<std::size_t>(i)] = p.m;
+    }
+    k = fours(x, m.data(), g, k, stop, s.data());
+    for (int i = 0; i < g;) {
+      const auto u = static_cast<std::size_t>(i);
+      SecondDifferencePass& p = *active[u];
+      double* const si = s.data() + 4 * u;
+      while (next[u] < p.edges.size() && p.edges[next[u]] == k) {
+        p.readings.push_back(total_of(si));
+        ++next[u];
+      }
+      if (next[u] < p.edges.size() || k < p.terms / 4 * 4) {
+        ++i;
+        continue;
+      }
+      // Past its last whole four: the tail into s0, then the total; the pass leaves the group.
+      for (std::size_t t = k; t < p.terms; ++t) {
+        const double d = x[t + 2 * p.m] - 2.0 * x[t + p.m] + x[t];
+        si[0] += d * d;
+      }
+      p.total = total_of(si);
+      for (int j = i; j + 1 < g; ++j) {
+        const auto v = static_cast<std::size_t>(j);
+        active[v] = active[v + 1];
+        next[v] = next[v + 1];
+        std::copy(s.begin() + 4 * (j + 1), s.begin() + 4 * (j + 2), s.begin() + 4 * j);
+      }
+      --g;
     }
   }
-  // Terms up to `limit` (a multiple of 4); false when every pass of the group is done.
-  bool run(const double* x, std::size_t limit) {
-    while (g > 0) {
-      std::size_t stop = limit;
-      std::array<std::size_t, max_g> m{};
-      for (int i = 0; i < g; ++i) {
-        const SecondDifferencePass& p = *active[static_cast<std::size_t>(i)];
-        const std::size_t at = next[static_cast<std::size_t>(i)];
-        stop = std::min(stop, at < p.edges.size() ? p.edges[at] : p.terms / 4 * 4);
-        m[static_cast<std::size_t>(i)] = p.m;
-      }
-      k = fours(x, m.data(), g, k, stop, s.data());
-      for (int i = 0; i < g;) {
-        const auto u = static_cast<std::size_t>(i);
-        SecondDifferencePass& p = *active[u];
-        double* const si = s.data() + 4 * u;
-        while (next[u] < p.edges.size() && p.edges[next[u]] == k) {
-          p.readings.push_back(total_of(si));
-          ++next[u];
-        }
-        if (next[u] < p.edges.size() || k < p.terms / 4 * 4) {
-          ++i;
-          continue;
-        }
-        // Past its last whole four: the tail into s0, then the total; the pass leaves the group.
-        for (std::size_t t = k; t < p.terms; ++t) {
-          const double d = x[t + 2 * p.m] - 2.0 * x[t + p.m] + x[t];
-          si[0] += d * d;
-        }
-        p.total = total_of(si);
-        for (int j = i; j + 1 < g; ++j) {
-          const auto v = static_cast<std::size_t>(j);
-          active[v] = active[v + 1];
-          next[v] = next[v + 1];
-          std::copy(s.begin() + 4 * (j + 1), s.begin() + 4 * (j + 2), s.begin() + 4 * j);
-        }
-        --g;
-      }
-      if (k >= limit) break;
-    }
-    return g > 0;
-  }
-};
+}
 
 // R(n)'s running sums at one m (Eq. 6.16): the d_i = x[i + 2m] - 2 x[i + m] + x[i], their squares
 // (avar), the prefix sums of the d_i m terms ahead (ahead) and at j (behind), and the squares of
@@ -157,94 +149,76 @@ struct RnSums {
   }
 };
 
-typedef double v8d __attribute__((vector_size(64)));
-typedef double v8d_u __attribute__((vector_size(64), aligned(8), may_alias));
-
-// out[t] = (r[0][t], ..., r[7][t]): eight rows of eight values as eight columns.
-[[gnu::always_inline]] inline void transpose8(const v8d* r, v8d* out) {
-  v8d t[8], u[8];
-  for (int i = 0; i < 8; i += 2) {
-    t[i] = __builtin_shufflevector(r[i], r[i + 1], 0, 8, 2, 10, 4, 12, 6, 14);
-    t[i + 1] = __builtin_shufflevector(r[i], r[i + 1], 1, 9, 3, 11, 5, 13, 7, 15);
-  }
-  for (int i = 0; i < 8; i += 4) {
-    u[i] = __builtin_shufflevector(t[i], t[i + 2], 0, 1, 8, 9, 4, 5, 12, 13);
-    u[i + 1] = __builtin_shufflevector(t[i], t[i + 2], 2, 3, 10, 11, 6, 7, 14, 15);
-    u[i + 2] = __builtin_shufflevector(t[i + 1], t[i + 3], 0, 1, 8, 9, 4, 5, 12, 13);
-    u[i + 3] = __builtin_shufflevector(t[i + 1], t[i + 3], 2, 3, 10, 11, 6, 7, 14, 15);
-  }
-  // u[0]: column 0 of rows 0-3 and column 4; u[1]: columns 2 and 6; u[2]: 1 and 5; u[3]: 3 and 7.
-  out[0] = __builtin_shufflevector(u[0], u[4], 0, 1, 2, 3, 8, 9, 10, 11);
-  out[4] = __builtin_shufflevector(u[0], u[4], 4, 5, 6, 7, 12, 13, 14, 15);
-  out[2] = __builtin_shufflevector(u[1], u[5], 0, 1, 2, 3, 8, 9, 10, 11);
-  out[6] = __builtin_shufflevector(u[1], u[5], 4, 5, 6, 7, 12, 13, 14, 15);
-  out[1] = __builtin_shufflevector(u[2], u[6], 0, 1, 2, 3, 8, 9, 10, 11);
-  out[5] = __builtin_shufflevector(u[2], u[6], 4, 5, 6, 7, 12, 13, 14, 15);
-  out[3] = __builtin_shufflevector(u[3], u[7], 0, 1, 2, 3, 8, 9, 10, 11);
-  out[7] = __builtin_shufflevector(u[3], u[7], 4, 5, 6, 7, 12, 13, 14, 15);
+// out[t] = (r0[t], r1[t], r2[t], r3[t]) for t < 4: four rows of four values as four columns.
+[[gnu::always_inline]] inline void transpose(const double* r0, const double* r1, const double* r2, const double* r3,
+                                             v4d* out) {
+  const v4d a = *reinterpret_cast<const v4d_u*>(r0), b = *reinterpret_cast<const v4d_u*>(r1);
+  const v4d c = *reinterpret_cast<const v4d_u*>(r2), d = *reinterpret_cast<const v4d_u*>(r3);
+  const v4d ab0 = __builtin_shufflevector(a, b, 0, 4, 2, 6), ab1 = __builtin_shufflevector(a, b, 1, 5, 3, 7);
+  const v4d cd0 = __builtin_shufflevector(c, d, 0, 4, 2, 6), cd1 = __builtin_shufflevector(c, d, 1, 5, 3, 7);
+  out[0] = __builtin_shufflevector(ab0, cd0, 0, 1, 4, 5);
+  out[1] = __builtin_shufflevector(ab1, cd1, 0, 1, 4, 5);
+  out[2] = __builtin_shufflevector(ab0, cd0, 2, 3, 6, 7);
+  out[3] = __builtin_shufflevector(ab1, cd1, 2, 3, 6, 7);
 }
 
-// R(n)'s steps of eight m side by side, one m in each lane of a vector (Eq. 6.16): lane g at step
+// R(n)'s steps of four m side by side, one m in each lane of a vector (Eq. 6.16): lane g at step
 // j of its own m[g], p[g] = x + j, for `steps` steps; state holds the lanes' ahead, behind, avar
-// and mod (8 each). Every lane does RnSums::step's operations in its order. Eight steps at a time:
-// each lane's d for its eight steps from four vector reads, then turned into one vector per step
-// (an 8 x 8 transpose), where reading the values one by one into the lanes took twice the
-// instructions.
-[[gnu::always_inline]] inline void rn_lanes8_of(const double* const* p, const std::size_t* m, std::size_t steps,
-                                                double* state) {
-  v8d ahead, behind, avar, mod;
-  std::memcpy(&ahead, state, sizeof(v8d));
-  std::memcpy(&behind, state + 8, sizeof(v8d));
-  std::memcpy(&avar, state + 16, sizeof(v8d));
-  std::memcpy(&mod, state + 24, sizeof(v8d));
-  const auto one = [&](const v8d& v, const v8d& dj) {
-    const v8d s = ahead - behind;
+// and mod (4 each). Every lane does RnSums::step's operations in its order.
+[[gnu::always_inline]] inline void rn_lanes_of(const double* const* p, const std::size_t* m, std::size_t steps,
+                                               double* state) {
+  v4d ahead, behind, avar, mod;
+  std::memcpy(&ahead, state, sizeof(v4d));
+  std::memcpy(&behind, state + 4, sizeof(v4d));
+  std::memcpy(&avar, state + 8, sizeof(v4d));
+  std::memcpy(&mod, state + 12, sizeof(v4d));
+  const double *p0 = p[0], *p1 = p[1], *p2 = p[2], *p3 = p[3];
+  const std::size_t m0 = m[0], m1 = m[1], m2 = m[2], m3 = m[3];
+  // Step j on d(j + m) = (x[j + 3m] - 2 x[j + 2m]) + x[j + m] and d(j) = (x[j + 2m] - 2 x[j + m]) + x[j]
+  // in each lane.
+  const auto one = [&](const v4d& v, const v4d& dj) {
+    const v4d s = ahead - behind;
     mod += s * s;
     avar += v * v;
     ahead += v;
     behind += dj;
   };
+  // Four steps at a time: each lane's d for its four steps from four vector reads, then turned
+  // into one vector per step (a 4 x 4 transpose), where reading the values one by one into the
+  // lanes took twice the instructions. The same operations on each value as one at a time.
   std::size_t j = 0;
-  for (; j + 8 <= steps; j += 8) {
-    v8d v[8], dj[8];  // lane g's d(j + t + m) and d(j + t), t < 8
-    for (std::size_t g = 0; g < 8; ++g) {
-      const double* const r = p[g] + j;
-      const std::size_t mg = m[g];
-      const v8d x0 = *reinterpret_cast<const v8d_u*>(r), x1 = *reinterpret_cast<const v8d_u*>(r + mg);
-      const v8d x2 = *reinterpret_cast<const v8d_u*>(r + 2 * mg), x3 = *reinterpret_cast<const v8d_u*>(r + 3 * mg);
-      v[g] = (x3 - 2.0 * x2) + x1;
-      dj[g] = (x2 - 2.0 * x1) + x0;
+  const double* const q[4] = {p0, p1, p2, p3};
+  const std::size_t mq[4] = {m0, m1, m2, m3};
+  for (; j + 4 <= steps; j += 4) {
+    double v[4][4], dj[4][4];  // lane g's d(j + t + m) and d(j + t), t < 4
+    for (std::size_t g = 0; g < 4; ++g) {
+      const double* const r = q[g] + j;
+      const std::size_t mg = mq[g];
+      const v4d x0 = *reinterpret_cast<const v4d_u*>(r), x1 = *reinterpret_cast<const v4d_u*>(r + mg);
+      const v4d x2 = *reinterpret_cast<const v4d_u*>(r + 2 * mg), x3 = *reinterpret_cast<const v4d_u*>(r + 3 * mg);
+      const v4d vg = (x3 - 2.0 * x2) + x1, dg = (x2 - 2.0 * x1) + x0;
+      std::memcpy(v[g], &vg, sizeof vg);
+      std::memcpy(dj[g], &dg, sizeof dg);
     }
-    v8d vt[8], dt[8];
-    transpose8(v, vt);
-    transpose8(dj, dt);
-    for (int t = 0; t < 8; ++t) one(vt[t], dt[t]);
+    v4d vt[4], dt[4];
+    transpose(v[0], v[1], v[2], v[3], vt);
+    transpose(dj[0], dj[1], dj[2], dj[3], dt);
+    for (int t = 0; t < 4; ++t) one(vt[t], dt[t]);
   }
   for (; j < steps; ++j) {
-    v8d x0, x1, x2, x3;
-    for (std::size_t g = 0; g < 8; ++g) {
-      const double* const r = p[g] + j;
-      x0[g] = r[0], x1[g] = r[m[g]], x2[g] = r[2 * m[g]], x3[g] = r[3 * m[g]];
-    }
+    const v4d x0{p0[j], p1[j], p2[j], p3[j]}, x1{p0[j + m0], p1[j + m1], p2[j + m2], p3[j + m3]};
+    const v4d x2{p0[j + 2 * m0], p1[j + 2 * m1], p2[j + 2 * m2], p3[j + 2 * m3]};
+    const v4d x3{p0[j + 3 * m0], p1[j + 3 * m1], p2[j + 3 * m2], p3[j + 3 * m3]};
     one((x3 - 2.0 * x2) + x1, (x2 - 2.0 * x1) + x0);
   }
-  std::memcpy(state, &ahead, sizeof(v8d));
-  std::memcpy(state + 8, &behind, sizeof(v8d));
-  std::memcpy(state + 16, &avar, sizeof(v8d));
-  std::memcpy(state + 24, &mod, sizeof(v8d));
+  std::memcpy(state, &ahead, sizeof(v4d));
+  std::memcpy(state + 4, &behind, sizeof(v4d));
+  std::memcpy(state + 8, &avar, sizeof(v4d));
+  std::memcpy(state + 12, &mod, sizeof(v4d));
 }
 
-#if defined(__x86_64__) && defined(__linux__) && !defined(__clang__)
-#define GYROCHAIN_AVX512_CLONES __attribute__((target_clones("avx512f", "avx", "default")))
-#else
-#define GYROCHAIN_AVX512_CLONES
-#endif
-
-// Measured (gyrochain.allan on 2e6 samples, perf): R(n) of an octave grid's 7 m took 17 % of the
-// call in two rounds of four lanes; eight lanes take them in one, with fewer operations a step.
-GYROCHAIN_AVX512_CLONES void rn_lanes8(const double* const* p, const std::size_t* m, std::size_t steps,
-                                       double* state) {
-  rn_lanes8_of(p, m, steps, state);
+GYROCHAIN_AVX_CLONES void rn_lanes(const double* const* p, const std::size_t* m, std::size_t steps, double* state) {
+  rn_lanes_of(p, m, steps, state);
 }
 
 // identify_noise's three lag-1 series at one m, one in each of three lanes (Eq. 6.14): the angle
@@ -275,20 +249,15 @@ struct Lag1Lanes {
     const std::size_t n2 = count - 1, n1 = count;
     if (phase == 1) {
       mean[0] += x0(n2), mean[1] += x1(n2), mean[0] += x0(n1);
-      start_sums();
+      mean[0] /= static_cast<double>(count + 1), mean[1] /= static_cast<double>(count), mean[2] /= static_cast<double>(n2);
+      a[0] = x0(0) - mean[0], a[1] = x1(0) - mean[1], a[2] = x2(0) - mean[2];
+      phase = 2;
+      i = 1;
       return false;
     }
     next_lane(0, x0(n2)), next_lane(1, x1(n2)), next_lane(0, x0(n1));
     for (int l = 0; l < 3; ++l) den[l] += a[l] * a[l];
     return true;
-  }
-  // Phase 1 done (mean holds the three series' sums): the means, then phase 2 from its start.
-  void start_sums() {
-    const std::size_t n2 = count - 1;
-    mean[0] /= static_cast<double>(count + 1), mean[1] /= static_cast<double>(count), mean[2] /= static_cast<double>(n2);
-    a[0] = x0(0) - mean[0], a[1] = x1(0) - mean[1], a[2] = x2(0) - mean[2];
-    phase = 2;
-    i = 1;
   }
   std::array<double, 3> r1() const {
     std::array<double, 3> r{};
@@ -356,215 +325,78 @@ GYROCHAIN_AVX_CLONES void lag1_steps(Lag1Lanes& A, Lag1Lanes* B, std::size_t ste
 
 }  // namespace
 
-namespace {
+void second_difference_passes(const double* x, std::span<SecondDifferencePass> passes) {
+  for (std::size_t i = 0; i < passes.size(); i += 4) run_group(x, passes.subspan(i, std::min<std::size_t>(4, passes.size() - i)));
+}
 
-// R(n) of up to eight m in the lanes of a vector (rn_lanes8), all at the same step j: each sweep
-// block takes the steps of the block, the reads at j, j + m and j + 2m being those of Eq. 6.2's
-// pass at m there. A lane within 8 steps of its end finishes alone; a lane with no m (or done)
-// repeats another lane's reads, its sums unused.
-struct RnGroup {
-  static constexpr std::size_t lanes = 8;
-  std::array<RnSums*, lanes> lane{};
-  std::array<std::size_t, lanes> at{};  // the index in the output of each lane's m
-  std::size_t j = 0;                    // the lanes' next step
-  std::array<double, 4 * lanes> state{};  // ahead, behind, avar and mod, one lane each
-
-  RnGroup(std::span<RnSums> sums, std::span<const std::size_t> where) {
-    for (std::size_t g = 0; g < sums.size(); ++g) {
-      RnSums& r = sums[g];
-      r.head();
-      lane[g] = &r;
-      at[g] = where[g];
-      state[g] = r.ahead, state[2 * lanes + g] = r.avar;
-    }
-  }
-  // Steps up to `limit`; false when every lane is done.
-  bool run(const double* x, std::size_t limit, std::vector<double>& out) {
-    for (;;) {
-      for (std::size_t g = 0; g < lanes; ++g)
-        if (lane[g] && lane[g]->nm - 1 - j < lanes) {
-          RnSums& r = *lane[g];
-          r.ahead = state[g], r.behind = state[lanes + g], r.avar = state[2 * lanes + g], r.mod = state[3 * lanes + g];
-          out[at[g]] = r.finish(j);
-          lane[g] = nullptr;
-        }
-      std::size_t real = lanes, steps = static_cast<std::size_t>(-1);
-      for (std::size_t g = 0; g < lanes; ++g)
-        if (lane[g]) real = g, steps = std::min(steps, lane[g]->nm - 1 - j);
-      if (real == lanes) return false;
-      if (j >= limit) return true;
-      steps = std::min(steps, limit - j);
-      std::array<const double*, lanes> p{};
-      std::array<std::size_t, lanes> m{};
-      for (std::size_t g = 0; g < lanes; ++g) {
-        p[g] = x + j;
-        m[g] = lane[lane[g] ? g : real]->m;
-      }
-      rn_lanes8(p.data(), m.data(), steps, state.data());
-      j += steps;
-    }
-  }
-};
-
-// Eq. 6.2's passes (in groups of four) and R(n) (in groups of eight m) over the sums in blocks, each
-// group taking the block in turn.
-std::vector<double> sweep(const double* x, std::size_t nx, std::span<SecondDifferencePass> passes,
-                          std::span<const std::size_t> rn_ms) {
-  std::vector<Group> groups;
-  for (std::size_t i = 0; i < passes.size(); i += 4)
-    groups.emplace_back(passes.subspan(i, std::min<std::size_t>(4, passes.size() - i)));
-  std::vector<double> rn(rn_ms.size(), std::nan(""));
+std::vector<double> measured_rn(std::span<const double> cum, std::span<const std::size_t> ms) {
+  const std::size_t nx = cum.size();
+  std::vector<double> out(ms.size(), std::nan(""));
   std::vector<RnSums> sums;
-  std::vector<std::size_t> at;  // the index in rn_ms of each of sums
-  for (std::size_t i = 0; i < rn_ms.size(); ++i) {
-    const std::size_t m = rn_ms[i];
+  std::vector<std::size_t> at;  // the index in ms of each of sums
+  for (std::size_t i = 0; i < ms.size(); ++i) {
+    const std::size_t m = ms[i];
     if (m == 0 || 3 * m > nx - 1) continue;
     RnSums r;
-    r.x = x;
+    r.x = cum.data();
     r.m = m;
     r.nd = nx - 2 * m;    // second differences
     r.nm = r.nd - m + 1;  // sums of m of them
     sums.push_back(r);
     at.push_back(i);
   }
-  std::vector<RnGroup> rn_groups;
-  for (std::size_t i = 0; i < sums.size(); i += RnGroup::lanes) {
-    const std::size_t k = std::min<std::size_t>(RnGroup::lanes, sums.size() - i);
-    rn_groups.emplace_back(std::span(sums).subspan(i, k), std::span(at).subspan(i, k));
-  }
-  constexpr std::size_t block = 2048;  // terms: 16 KB of each stream
-  for (std::size_t limit = block;; limit += block) {
-    bool more = false;
-    for (Group& group : groups)
-      if (group.g > 0 && group.run(x, limit)) more = true;
-    for (RnGroup& group : rn_groups)
-      if (group.run(x, limit, rn)) more = true;
-    if (!more) break;
-  }
-  return rn;
-}
-
-}  // namespace
-
-// Measured (gyrochain.allan on 2e6 samples, perf): Eq. 6.2's passes and R(n) were a third of the
-// call, most of it waiting on memory (the sums are 16 MB): each group of four passes read the
-// whole record again, and R(n) read four streams per m (about 330 MB for the 7 m of an octave
-// grid). They now take the record together in blocks, one group after the other on each block,
-// so the reads at k (and at k + m, k + 2m where groups share an m) come from the cache for all
-// but the first; R(n) at m reads x[j + 3m] alone.
-void second_difference_passes(const double* x, std::span<SecondDifferencePass> passes) {
-  sweep(x, 0, passes, {});
-}
-
-std::vector<double> second_difference_passes_and_rn(std::span<const double> cum, std::span<SecondDifferencePass> passes,
-                                                    std::span<const std::size_t> rn_ms) {
-  return sweep(cum.data(), cum.size(), passes, rn_ms);
-}
-
-std::vector<double> measured_rn(std::span<const double> cum, std::span<const std::size_t> ms) {
-  return sweep(cum.data(), cum.size(), {}, ms);
-}
-
-namespace {
-
-// One of Lag1Heads' m: the three series' sums, the last sum cum[j m] reached and the difference
-// before it (x1 at j - 1), each value the one Lag1Run would form.
-struct HeadSums {
-  double s0 = 0.0, s1 = 0.0, s2 = 0.0, c = 0.0, e = 0.0;
-  bool started = false;
-  // cum[(j + 1) m] is c1: x0(j) = c, x1(j) = c1 - c, and from j = 1, x2(j - 1) = x1(j) - x1(j - 1).
-  [[gnu::always_inline]] void next(double c1) {
-    s0 += c;
-    const double e1 = c1 - c;
-    s1 += e1;
-    if (started) s2 += e1 - e;
-    started = true;
-    e = e1;
-    c = c1;
-  }
-  [[gnu::always_inline]] void next_started(double c1) {
-    s0 += c;
-    const double e1 = c1 - c;
-    s1 += e1;
-    s2 += e1 - e;
-    e = e1;
-    c = c1;
-  }
-};
-
-}  // namespace
-
-// Measured (gyrochain.allan on 2e6 samples, perf): lag1_r1 took 23 % of the call, of which m = 1's
-// means (one chain of additions over the whole record) were the longest job; the sums' own loop is
-// one chain of additions too, and the means of m = 1, 2 and 4 run beside it at little cost.
-void cumulative_sums(const double* y, std::size_t n, double mean, double* cum, Lag1Heads* heads) {
-  double acc = 0.0;
-  if (n == 0) {
-    cum[0] = 0.0;
-    return;
-  }
-  double yk = y[0];
-  cum[0] = 0.0;
-  if (!heads) {
-    for (std::size_t k = 0; k < n; ++k) {
-      const double next = k + 1 < n ? y[k + 1] : 0.0;
-      acc += yk - mean;
-      cum[k + 1] = acc;
-      yk = next;
-    }
-    return;
-  }
-  HeadSums h1, h2, h4;
-  // Step k writes cum[k + 1]; m = 2 and 4 take it when k + 1 is their multiple.
-  const auto one = [&](std::size_t k) {
-    const double next = k + 1 < n ? y[k + 1] : 0.0;
-    acc += yk - mean;
-    cum[k + 1] = acc;
-    yk = next;
-    h1.next(acc);
-    if ((k + 1) % 2 == 0) h2.next(acc);
-    if ((k + 1) % 4 == 0) h4.next(acc);
+  // Four lanes, each running one m from its head to its last steps: a lane whose m is near its
+  // end takes the next m; a lane with none left repeats another lane's reads (its sums unused).
+  constexpr std::size_t lanes = 4;
+  std::array<RnSums*, lanes> lane{};
+  std::array<std::size_t, lanes> j{};  // each lane's next step
+  std::array<double, 4 * lanes> state{};
+  std::size_t next = 0;
+  const auto take = [&](std::size_t g) {
+    lane[g] = nullptr;
+    if (next == sums.size()) return;
+    RnSums& r = sums[next++];
+    r.head();
+    lane[g] = &r;
+    j[g] = 0;
+    for (int q = 0; q < 4; ++q) state[4 * static_cast<std::size_t>(q) + g] = 0.0;
+    state[g] = r.ahead, state[8 + g] = r.avar;
   };
-  std::size_t k = 0;
-  for (; k < 4 && k < n; ++k) one(k);
-  // Whole fours, every head started (k + 1 = 4 took m = 4's first value): y[k + 1 .. k + 4] read
-  // before cum[k + 1 .. k + 4] is written.
-  for (; k + 4 < n; k += 4) {
-    const double y1 = y[k + 1], y2 = y[k + 2], y3 = y[k + 3], y4 = y[k + 4];
-    const double c1 = acc + (yk - mean);
-    const double c2 = c1 + (y1 - mean);
-    const double c3 = c2 + (y2 - mean);
-    const double c4 = c3 + (y3 - mean);
-    cum[k + 1] = c1, cum[k + 2] = c2, cum[k + 3] = c3, cum[k + 4] = c4;
-    acc = c4;
-    yk = y4;
-    h1.next_started(c1), h1.next_started(c2), h1.next_started(c3), h1.next_started(c4);
-    h2.next_started(c2), h2.next_started(c4);
-    h4.next_started(c4);
+  for (std::size_t g = 0; g < lanes; ++g) take(g);
+  for (;;) {
+    // A lane with fewer than 4 steps to go finishes alone; the next m takes its place.
+    for (std::size_t g = 0; g < lanes; ++g)
+      while (lane[g] && lane[g]->nm - 1 - j[g] < 4) {
+        RnSums& r = *lane[g];
+        r.ahead = state[g], r.behind = state[4 + g], r.avar = state[8 + g], r.mod = state[12 + g];
+        out[at[static_cast<std::size_t>(&r - sums.data())]] = r.finish(j[g]);
+        take(g);
+      }
+    std::size_t real = lanes, steps = static_cast<std::size_t>(-1);
+    for (std::size_t g = 0; g < lanes; ++g)
+      if (lane[g]) real = g, steps = std::min(steps, lane[g]->nm - 1 - j[g]);
+    if (real == lanes) break;
+    std::array<const double*, lanes> p{};
+    std::array<std::size_t, lanes> m{};
+    for (std::size_t g = 0; g < lanes; ++g) {
+      const std::size_t h = lane[g] ? g : real;
+      p[g] = cum.data() + j[h];
+      m[g] = lane[h]->m;
+    }
+    rn_lanes(p.data(), m.data(), steps, state.data());
+    for (std::size_t g = 0; g < lanes; ++g) j[g] += steps;
   }
-  for (; k < n; ++k) one(k);
-  // x0 at the last multiple of m (count m <= N), as Lag1Lanes::end_phase adds it.
-  h1.s0 += h1.c, h2.s0 += h2.c, h4.s0 += h4.c;
-  heads->sums = {{{h1.s0, h1.s1, h1.s2}, {h2.s0, h2.s1, h2.s2}, {h4.s0, h4.s1, h4.s2}}};
-  heads->n = n;
+  return out;
 }
 
-std::vector<std::array<double, 3>> lag1_r1(std::span<const double> cum, std::span<const std::size_t> ms,
-                                           const Lag1Heads* heads) {
+std::vector<std::array<double, 3>> lag1_r1(std::span<const double> cum, std::span<const std::size_t> ms) {
   std::vector<std::array<double, 3>> out(ms.size());
   std::vector<Lag1Lanes> jobs(ms.size());
   for (std::size_t k = 0; k < ms.size(); ++k) {
-    Lag1Lanes& job = jobs[k];
-    job.c = cum.data();
-    job.m = ms[k];
-    job.count = (cum.size() - 1) / ms[k];
-    job.out = k;
-    const std::size_t m = ms[k];
-    if (heads && heads->n + 1 == cum.size() && (m == 1 || m == 2 || m == 4)) {
-      const std::array<double, 3>& s = heads->sums[m == 1 ? 0 : m == 2 ? 1 : 2];
-      job.mean[0] = s[0], job.mean[1] = s[1], job.mean[2] = s[2];
-      job.start_sums();
-    }
+    jobs[k].c = cum.data();
+    jobs[k].m = ms[k];
+    jobs[k].count = (cum.size() - 1) / ms[k];
+    jobs[k].out = k;
   }
   // Two slots, each taking the next job when its own is done.
   std::array<Lag1Lanes*, 2> slot{};

@@ -33,41 +33,15 @@ struct SecondDifferencePass {
 /// pass at a time, up to four of them side by side (consecutive ones, sharing the reads of x[k]).
 void second_difference_passes(const double* x, std::span<SecondDifferencePass> passes);
 
-/// second_difference_passes on the sums and measured_rn at each m of rn_ms, in one sweep of the
-/// sums (the passes at m and R(n) at m read the same values): the same bits as each alone.
-std::vector<double> second_difference_passes_and_rn(std::span<const double> cum, std::span<SecondDifferencePass> passes,
-                                                    std::span<const std::size_t> rn_ms);
-
-/// Whether identify_noise_before_rn at m on N samples can ask for R(n) (needs_rn): it does only
-/// there, when it identifies a type at all.
-bool may_need_rn(std::size_t n, std::size_t m);
-
 /// Eq. 6.16's measured R(n) = Mod sigma^2 / sigma^2 at each m of ms (3m <= N, N + 1 = cum.size())
 /// on the sums: (mean of (sum of m consecutive d_i)^2) / (m^2 mean of d_i^2), NaN when the
-/// record is constant. Up to four m side by side, in step; each the same bits as alone.
+/// record is constant. Up to four m side by side; each the same bits as alone.
 std::vector<double> measured_rn(std::span<const double> cum, std::span<const std::size_t> ms);
-
-/// lag1_r1's first pass at m = 1, 2 and 4, taken by cumulative_sums in the loop that writes the
-/// sums: the sums of the three series (the angle decimated by m, differenced 0, 1 and 2 times)
-/// that their means divide, each added in the order lag1_r1 adds it.
-struct Lag1Heads {
-  static constexpr std::size_t count = 3;  // m = 1, 2, 4
-  std::array<std::array<double, 3>, count> sums{};
-  std::size_t n = 0;  // the record's N; 0: not taken
-};
-
-/// Eq. 6.1's sums of y[0 .. n) about `mean` into cum[0 .. n] (allan_cumsum's operations, so its
-/// bits): cum[0] = 0, cum[k + 1] = cum[k] + (y[k] - mean). cum may be y itself (then with n + 1
-/// entries): each y[k] is read before cum[k] is written. With `heads`, their sums in the same loop,
-/// whose chain of additions leaves the core idle between steps.
-void cumulative_sums(const double* y, std::size_t n, double mean, double* cum, Lag1Heads* heads);
 
 /// identify_noise's lag-1 autocorrelations (Eq. 6.14) at each m of ms (floor(N/m) >= 3): r1 of
 /// the angle decimated by m (the sums cum[i m]) differenced 0, 1 and 2 times, NaN for a constant
 /// series. Two m side by side, each series in a lane of its own; each the same bits as alone.
-/// With `heads` (cumulative_sums' of these sums), m = 1, 2 and 4 start from their means.
-std::vector<std::array<double, 3>> lag1_r1(std::span<const double> cum, std::span<const std::size_t> ms,
-                                           const Lag1Heads* heads = nullptr);
+std::vector<std::array<double, 3>> lag1_r1(std::span<const double> cum, std::span<const std::size_t> ms);
 
 /// identify_noise (allan_noise_id.hpp) in two halves, so that the lag-1 sums and the R(n) of every
 /// tau can be taken in one lag1_r1 and one measured_rn call: the identification before its R(n)

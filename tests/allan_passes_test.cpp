@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "allan_passes.hpp"
-#include "gyrochain/allan.hpp"
 
 using gyrochain::detail::lag1_r1;
 using gyrochain::detail::measured_rn;
@@ -163,28 +162,6 @@ TEST_CASE("R(n) measured side by side is each m's plain R(n)", "[allan_passes]")
     if (!std::isnan(plain)) CHECK(same_bits(alone, plain));
   }
   CHECK(std::isnan(together.back()));  // 3m > N: no R(n)
-  // In one sweep with Eq. 6.2's passes: the same R(n) and the same passes.
-  std::vector<SecondDifferencePass> passes, alone;
-  for (const std::size_t m : {1u, 2u, 4u, 8u, 16u, 100u, 1000u, 2000u}) {
-    SecondDifferencePass p;
-    p.m = m;
-    p.terms = x.size() - 2 * m;
-    p.edges = {0, p.terms / 8 * 4, p.terms / 4 * 4};
-    passes.push_back(p);
-  }
-  alone = passes;
-  second_difference_passes(x.data(), alone);
-  const std::vector<double> swept = gyrochain::detail::second_difference_passes_and_rn(x, passes, ms);
-  for (std::size_t i = 0; i < ms.size(); ++i) {
-    INFO("m = " << ms[i]);
-    CHECK(std::isnan(swept[i]) == std::isnan(together[i]));
-    if (!std::isnan(together[i])) CHECK(same_bits(swept[i], together[i]));
-  }
-  for (std::size_t i = 0; i < passes.size(); ++i) {
-    CHECK(same_bits(passes[i].total, alone[i].total));
-    REQUIRE(passes[i].readings.size() == alone[i].readings.size());
-    for (std::size_t e = 0; e < alone[i].readings.size(); ++e) CHECK(same_bits(passes[i].readings[e], alone[i].readings[e]));
-  }
   CHECK(std::isnan(measured_rn(std::vector<double>(101, 0.0), std::vector<std::size_t>{4}).front()));  // constant
 }
 
@@ -205,65 +182,6 @@ TEST_CASE("the lag-1 sums of several m side by side are each m's plain sums", "[
   }
   const auto flat = lag1_r1(std::vector<double>(301, 0.0), std::vector<std::size_t>{2});  // a constant record
   CHECK((std::isnan(flat[0][0]) && std::isnan(flat[0][1]) && std::isnan(flat[0][2])));
-}
-
-TEST_CASE("the sums with lag-1's first sums in their loop are allan_cumsum's, and lag-1 from them the plain sums",
-          "[allan_passes]") {
-  // Lengths around the loop's whole fours and its first four steps, and a record with a large mean
-  // (the sums about it are not the sums of the samples).
-  for (const std::size_t n : {12u, 13u, 14u, 15u, 16u, 17u, 4099u, 6007u}) {
-    INFO("N = " << n);
-    std::mt19937_64 g(n);
-    std::normal_distribution<double> z;
-    std::vector<double> y(n);
-    for (double& v : y) v = 100.0 + z(g);
-    const std::vector<double> plain = gyrochain::allan_cumsum(y);
-    double total = 0.0;
-    for (double v : y) total += v;
-    std::vector<double> cum(n + 1);
-    gyrochain::detail::Lag1Heads heads;
-    gyrochain::detail::cumulative_sums(y.data(), n, total / static_cast<double>(n), cum.data(), &heads);
-    std::vector<double> in_place = y;
-    in_place.push_back(0.0);
-    gyrochain::detail::Lag1Heads heads_in_place;
-    gyrochain::detail::cumulative_sums(in_place.data(), n, total / static_cast<double>(n), in_place.data(),
-                                       &heads_in_place);
-    for (std::size_t k = 0; k <= n; ++k) {
-      CHECK(same_bits(cum[k], plain[k]));
-      CHECK(same_bits(in_place[k], plain[k]));
-    }
-    CHECK(heads.n == n);
-    const std::vector<std::size_t> ms{1, 2, 3, 4};
-    const auto with_heads = lag1_r1(cum, ms, &heads);
-    const auto with_heads_in_place = lag1_r1(in_place, ms, &heads_in_place);
-    for (std::size_t i = 0; i < ms.size(); ++i) {
-      INFO("m = " << ms[i]);
-      const auto expected = plain_lag1(plain, ms[i]);
-      for (std::size_t d = 0; d < 3; ++d) {
-        CHECK(same_bits(with_heads[i][d], expected[d]));
-        CHECK(same_bits(with_heads_in_place[i][d], expected[d]));
-      }
-    }
-  }
-}
-
-TEST_CASE("R(n) is taken ahead at every m where the identification can ask for it", "[allan_passes]") {
-  // The analysis measures R(n) in its sweep where may_need_rn says, before the identification.
-  for (const std::size_t n : {40u, 1000u, 6007u}) {
-    const std::vector<double> x = walk(n, 5);
-    std::size_t asked = 0;
-    for (std::size_t m = 1; 2 * m <= n; ++m) {
-      bool needs_rn = false;
-      const auto lag1 = n / m >= gyrochain::lag1_min_averages ? lag1_r1(x, std::span(&m, 1)) : std::vector<std::array<double, 3>>{};
-      const auto id = gyrochain::detail::identify_noise_before_rn(x, m, lag1.empty() ? nullptr : &lag1.front(), needs_rn);
-      INFO("N = " << n << ", m = " << m);
-      if (id && needs_rn) {
-        CHECK(gyrochain::detail::may_need_rn(n, m));
-        ++asked;
-      }
-    }
-    CHECK(asked > 0);
-  }
 }
 
 TEST_CASE("the mixture's edf with its s_z values kept is the edf without them", "[allan_passes]") {
