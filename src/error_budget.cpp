@@ -69,8 +69,11 @@ ErrorBudget error_budget(const Chain& chain, const ChainSummary& summary, const 
   const double s_out = summary.sensitivity_v_per_dps;  // V/(deg/s) at the node
   auto add = [&](std::string name, ErrorGroup group, ErrorEffect effect, double dps, std::string note) {
     dps = std::fabs(dps);
-    b.contributors.push_back({std::move(name), group, effect, dps, dps / b.lsb_dps,
-                              std::move(note)});
+    b.contributors.push_back({std::move(name), group, effect, dps, dps / b.lsb_dps, {}, std::move(note)});
+  };
+  // A contributor whose figure is missing: no value (not 0), the figure to add named.
+  auto not_given = [&](std::string name, ErrorGroup group, ErrorEffect effect, const std::string& figure) {
+    b.contributors.push_back({std::move(name), group, effect, std::nullopt, std::nullopt, figure, "not given: add " + figure});
   };
 
   // Eq. 10.3: noise at 3 sigma, quantization at 1/2 LSB.
@@ -133,12 +136,13 @@ ErrorBudget error_budget(const Chain& chain, const ChainSummary& summary, const 
       add(who + " offset", ErrorGroup::opamp, ErrorEffect::null, *e.offset_v * gain / s_out,
           fmt::format("{:.4g} uV at in+, x{:.4g} to the node", 1e6 * *e.offset_v, gain));
     else
-      add(who + " offset", ErrorGroup::opamp, ErrorEffect::null, 0.0, "not given (no catalogue figure or offset_v)");
+      not_given(who + " offset", ErrorGroup::opamp, ErrorEffect::null, "offset_v on the stage (or an op-amp model whose catalogue file gives it)");
     if (e.offset_drift_v_per_k)
       add(who + " offset drift", ErrorGroup::opamp, ErrorEffect::null, *e.offset_drift_v_per_k * dt * gain / s_out,
           fmt::format("{:.4g} uV/K over {:g} K", 1e6 * *e.offset_drift_v_per_k, dt));
     else
-      add(who + " offset drift", ErrorGroup::opamp, ErrorEffect::null, 0.0, "not given (no catalogue figure or offset_drift_v_per_k)");
+      not_given(who + " offset drift", ErrorGroup::opamp, ErrorEffect::null,
+                "offset_drift_v_per_k on the stage (or an op-amp model whose catalogue file gives it)");
     // Eq. 10.9: its voltage noise density through the same gain (the noise gain), over the chain's
     // noise bandwidth (Eq. 8.7, in band and folded: both reach the samples), at 3 sigma.
     if (e.noise_v_per_rthz)
@@ -146,7 +150,8 @@ ErrorBudget error_budget(const Chain& chain, const ChainSummary& summary, const 
           fmt::format("{:.4g} nV/rtHz at in+, x{:.4g} to the node, over the chain's {:.4g} Hz noise bandwidth: {:.4g} uV rms",
                       1e9 * *e.noise_v_per_rthz, gain, enbw, 1e6 * *e.noise_v_per_rthz * std::fabs(gain) * std::sqrt(enbw)));
     else
-      add(who + " voltage noise (3 sigma)", ErrorGroup::opamp, ErrorEffect::noise, 0.0, "not given (no catalogue figure or noise_v_per_rthz)");
+      not_given(who + " voltage noise (3 sigma)", ErrorGroup::opamp, ErrorEffect::noise,
+                "noise_v_per_rthz on the stage (or an op-amp model whose catalogue file gives it)");
   }
 
   // Eq. 10.6: the gyro's null and sensitivity drift at the worse end of the temperature range.
@@ -161,20 +166,25 @@ ErrorBudget error_budget(const Chain& chain, const ChainSummary& summary, const 
     add(p.model + " null drift", ErrorGroup::gyro, ErrorEffect::null, worst_end(p.null_tempco_v_per_k, p.null_tempco2_v_per_k2) * vnull0_gain / s_out,
         fmt::format("{:.4g} mV/K at RATEOUT over {}", 1e3 * p.null_tempco_v_per_k, range));
   else
-    add(p.model + " null drift", ErrorGroup::gyro, ErrorEffect::null, 0.0, "not given in the part file (null_tempco_v_per_k)");
+    not_given(p.model + " null drift", ErrorGroup::gyro, ErrorEffect::null, "null_tempco_v_per_k in the part file");
   if (p.sensitivity_tempco_percent_per_k != 0.0 || p.sensitivity_tempco2_percent_per_k2 != 0.0)
     add(p.model + " sensitivity drift", ErrorGroup::gyro, ErrorEffect::scale_factor,
         worst_end(p.sensitivity_tempco_percent_per_k, p.sensitivity_tempco2_percent_per_k2) / 100.0 * o.full_scale_dps,
         fmt::format("{:.4g} %/K over {}, at {:g} deg/s", p.sensitivity_tempco_percent_per_k, range, o.full_scale_dps));
   else
-    add(p.model + " sensitivity drift", ErrorGroup::gyro, ErrorEffect::scale_factor, 0.0,
-        "not given in the part file (sensitivity_tempco_percent_per_k)");
+    not_given(p.model + " sensitivity drift", ErrorGroup::gyro, ErrorEffect::scale_factor,
+              "sensitivity_tempco_percent_per_k in the part file");
 
-  // Eq. 10.8: root sum of squares and worst-case sum.
+  // Eq. 10.8: root sum of squares and worst-case sum of the contributors given; those not given
+  // are named as left out.
   double ss = 0.0;
   for (const ErrorContributor& c : b.contributors) {
-    ss += c.dps * c.dps;
-    b.worst_dps += c.dps;
+    if (!c.dps) {
+      b.excluded.push_back(c.name);
+      continue;
+    }
+    ss += *c.dps * *c.dps;
+    b.worst_dps += *c.dps;
   }
   b.rss_dps = std::sqrt(ss);
   b.rss_lsb = b.rss_dps / b.lsb_dps;

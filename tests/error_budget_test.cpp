@@ -3,6 +3,8 @@
 // worst-case corners.
 #include <cmath>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -63,30 +65,39 @@ TEST_CASE("error budget: each contributor against its hand calculation (Eqs. 10.
   const double lsb_dps = 3.3 / 4096.0 / s_out;
   CHECK(b.lsb_dps == Approx(lsb_dps).epsilon(1e-5));
   // Eq. 10.3: quantization at 1/2 LSB; noise at 3 sigma of the ADC budget's rms.
-  CHECK(row(b, "quantization (1/2 LSB)", "noise").dps == Approx(0.5 * lsb_dps).epsilon(1e-5));
-  CHECK(row(b, "quantization (1/2 LSB)", "noise").lsb == Approx(0.5));
+  CHECK(row(b, "quantization (1/2 LSB)", "noise").dps.value() == Approx(0.5 * lsb_dps).epsilon(1e-5));
+  CHECK(row(b, "quantization (1/2 LSB)", "noise").lsb.value() == Approx(0.5));
   const AdcBudget adc = adc_budget(chain, s);
-  CHECK(row(b, "in-band noise (3 sigma)", "noise").dps == Approx(3.0 * adc.noise_in_band_dps));
-  CHECK(row(b, "folded noise (3 sigma)", "noise").dps == Approx(3.0 * adc.noise_folded_dps));
+  CHECK(row(b, "in-band noise (3 sigma)", "noise").dps.value() == Approx(3.0 * adc.noise_in_band_dps));
+  CHECK(row(b, "folded noise (3 sigma)", "noise").dps.value() == Approx(3.0 * adc.noise_folded_dps));
   // Eq. 10.4: the gyro's own spreads. The null's +/-0.3 V at RATEOUT reaches the ADC through k,
   // as the rate does: 0.3 / S0 = 24 deg/s. S0's +/-10 % at 150 deg/s is 15 deg/s.
-  CHECK(row(b, "VNULL0 tolerance", "null").dps == Approx(0.3 / 0.0125).epsilon(1e-4));
-  CHECK(row(b, "S0 tolerance", "scale factor").dps == Approx(15.0).epsilon(1e-4));
+  CHECK(row(b, "VNULL0 tolerance", "null").dps.value() == Approx(0.3 / 0.0125).epsilon(1e-4));
+  CHECK(row(b, "S0 tolerance", "scale factor").dps.value() == Approx(15.0).epsilon(1e-4));
   // RDIV1 +/-0.1 %: dk/k = -R1/(R1 + R2) x 0.1 % = 1/3 x 0.1 %; on the scale factor at 150 deg/s
   // 0.05 deg/s, on the 2.5 V null 2.5 x 0.1 %/3 / S0 = 0.0667 deg/s.
-  CHECK(row(b, "RDIV1 tolerance", "scale factor").dps == Approx(150.0 * 0.001 / 3.0).epsilon(1e-3));
-  CHECK(row(b, "RDIV1 tolerance", "null").dps == Approx(2.5 * 0.001 / 3.0 / 0.0125).epsilon(1e-3));
+  CHECK(row(b, "RDIV1 tolerance", "scale factor").dps.value() == Approx(150.0 * 0.001 / 3.0).epsilon(1e-3));
+  CHECK(row(b, "RDIV1 tolerance", "null").dps.value() == Approx(2.5 * 0.001 / 3.0 / 0.0125).epsilon(1e-3));
   // RAA carries no DC current (the follower's input): no DC effect. CAA: none at DC.
   CHECK(row(b, "RAA tolerance", "null and scale factor").dps == 0.0);
   CHECK(row(b, "CAA tolerance", "null and scale factor").dps == 0.0);
+  CHECK(row(b, "CAA tolerance", "null and scale factor").not_given.empty());
   // Eq. 10.5: the follower's 1 mV offset through k: 1e-3 k / (S0 k) = 0.08 deg/s; its drift
   // 10 uV/K over the larger of 65 K (-40 C) and 60 K (85 C).
-  CHECK(row(b, "UBUF offset", "null").dps == Approx(1e-3 / 0.0125).epsilon(1e-5));
-  CHECK(row(b, "UBUF offset drift", "null").dps == Approx(10e-6 * 65.0 / 0.0125).epsilon(1e-5));
-  CHECK(row(b, "UBUF offset", "null").lsb == Approx(row(b, "UBUF offset", "null").dps / b.lsb_dps));
-  // The ADXRS150 file gives no drift: a zero row that says so.
-  CHECK(row(b, "ADXRS150 null drift", "null").dps == 0.0);
-  CHECK_THAT(row(b, "ADXRS150 null drift", "null").note, Catch::Contains("not given in the part file"));
+  CHECK(row(b, "UBUF offset", "null").dps.value() == Approx(1e-3 / 0.0125).epsilon(1e-5));
+  CHECK(row(b, "UBUF offset drift", "null").dps.value() == Approx(10e-6 * 65.0 / 0.0125).epsilon(1e-5));
+  CHECK(row(b, "UBUF offset", "null").lsb.value() == Approx(row(b, "UBUF offset", "null").dps.value() / b.lsb_dps));
+  // The ADXRS150 file gives no drift: not 0 but no value, the figure to add named, and the totals
+  // leave it out and say so.
+  for (const auto& [name, effect, figure] :
+       {std::tuple{"ADXRS150 null drift", "null", "null_tempco_v_per_k in the part file"},
+        std::tuple{"ADXRS150 sensitivity drift", "scale factor", "sensitivity_tempco_percent_per_k in the part file"}}) {
+    const ErrorContributor& c = row(b, name, effect);
+    CHECK_FALSE(c.dps.has_value());
+    CHECK_FALSE(c.lsb.has_value());
+    CHECK(c.not_given == figure);
+  }
+  CHECK(b.excluded == std::vector<std::string>{"UBUF voltage noise (3 sigma)", "ADXRS150 null drift", "ADXRS150 sensitivity drift"});
 }
 
 TEST_CASE("error budget: an op-amp's voltage noise through its noise gain over the noise bandwidth (Eq. 10.9)",
@@ -100,12 +111,12 @@ TEST_CASE("error budget: an op-amp's voltage noise through its noise gain over t
   const AdcBudget adc = adc_budget(chain, summarize(chain));
   const ErrorBudget b = budget_of(d);
   const double bw = adc.noise_bandwidth_in_band_hz + adc.noise_bandwidth_folded_hz;
-  CHECK(row(b, "UBUF voltage noise (3 sigma)", "noise").dps == Approx(3.0 * 40e-9 * std::sqrt(bw) / 0.0125).epsilon(1e-5));
+  CHECK(row(b, "UBUF voltage noise (3 sigma)", "noise").dps.value() == Approx(3.0 * 40e-9 * std::sqrt(bw) / 0.0125).epsilon(1e-5));
   CHECK(row(b, "UBUF voltage noise (3 sigma)", "noise").group == ErrorGroup::opamp);
   CHECK(to_string(ErrorGroup::opamp) == "op-amp");
-  CHECK(row(budget_of(budget_design()), "UBUF voltage noise (3 sigma)", "noise").dps == 0.0);
-  CHECK_THAT(row(budget_of(budget_design()), "UBUF voltage noise (3 sigma)", "noise").note,
-             Catch::Contains("not given"));
+  CHECK_FALSE(row(budget_of(budget_design()), "UBUF voltage noise (3 sigma)", "noise").dps.has_value());
+  CHECK_THAT(row(budget_of(budget_design()), "UBUF voltage noise (3 sigma)", "noise").not_given,
+             Catch::StartsWith("noise_v_per_rthz on the stage"));
   // The catalogue figure reaches the stage (OPA320: 8.5 nV/rtHz at 1 kHz, designs/opamps/opa320.json).
   const Design m = parse_design(R"({"part": "adxrs150", "external": {"cmid": "100n", "cout": "22n"},
     "stages": [{"type": "opamp", "name": "U1", "in_p": "rateout", "in_n": "o", "out": "o", "model": "OPA320"}],
@@ -115,7 +126,7 @@ TEST_CASE("error budget: an op-amp's voltage noise through its noise gain over t
   CHECK(*m.stages[0].noise_v_per_rthz == 8.5e-9);
   const Chain mc = make_chain(m);
   const AdcBudget ma = adc_budget(mc, summarize(mc));
-  CHECK(row(budget_of(m), "U1 voltage noise (3 sigma)", "noise").dps ==
+  CHECK(row(budget_of(m), "U1 voltage noise (3 sigma)", "noise").dps.value() ==
         Approx(3.0 * 8.5e-9 * std::sqrt(ma.noise_bandwidth_in_band_hz + ma.noise_bandwidth_folded_hz) / 0.0125)
             .epsilon(1e-5));
 }
@@ -124,17 +135,22 @@ TEST_CASE("error budget: the gyro's drifts at the worse end of the temperature r
   const Design d = budget_design(
       R"({"base": "adxrs150", "null_tempco_v_per_k": 0.001, "sensitivity_tempco_percent_per_k": 0.01})");
   const ErrorBudget b = budget_of(d);
-  CHECK(row(b, "ADXRS150 null drift", "null").dps == Approx(0.001 * 65.0 / 0.0125).epsilon(1e-4));
-  CHECK(row(b, "ADXRS150 sensitivity drift", "scale factor").dps == Approx(0.01e-2 * 65.0 * 150.0).epsilon(1e-9));
+  CHECK(row(b, "ADXRS150 null drift", "null").dps.value() == Approx(0.001 * 65.0 / 0.0125).epsilon(1e-4));
+  CHECK(row(b, "ADXRS150 sensitivity drift", "scale factor").dps.value() == Approx(0.01e-2 * 65.0 * 150.0).epsilon(1e-9));
+  CHECK(b.excluded == std::vector<std::string>{"UBUF voltage noise (3 sigma)"});
 }
 
 TEST_CASE("error budget: RSS and worst case of the contributors (Eq. 10.8)", "[error_budget]") {
   const ErrorBudget b = budget_of(budget_design());
   double ss = 0.0, sum = 0.0;
+  std::size_t given = 0;
   for (const ErrorContributor& c : b.contributors) {
-    ss += c.dps * c.dps;
-    sum += c.dps;
+    if (!c.dps) continue;  // not given: left out of the totals (and named in excluded)
+    ++given;
+    ss += *c.dps * *c.dps;
+    sum += *c.dps;
   }
+  CHECK(given + b.excluded.size() == b.contributors.size());
   CHECK(b.rss_dps == Approx(std::sqrt(ss)));
   CHECK(b.worst_dps == Approx(sum));
   CHECK(b.worst_lsb == Approx(sum / b.lsb_dps));
@@ -154,8 +170,8 @@ TEST_CASE("error budget: the tolerance rows add up to tolerance's worst-case cor
   double null_dps = 0.0, scale_dps = 0.0;
   for (const ErrorContributor& c : b.contributors) {
     if (c.name.find(" tolerance") == std::string::npos) continue;
-    if (c.effect == ErrorEffect::null) null_dps += c.dps;
-    if (c.effect == ErrorEffect::scale_factor) scale_dps += c.dps;
+    if (c.effect == ErrorEffect::null) null_dps += c.dps.value();
+    if (c.effect == ErrorEffect::scale_factor) scale_dps += c.dps.value();
   }
   // The corners move every quantity at once; the budget adds them one at a time (first order).
   CHECK(null_dps * s.sensitivity_v_per_dps == Approx(0.5 * (null.worst_high - null.worst_low)).epsilon(2e-3));

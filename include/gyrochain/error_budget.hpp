@@ -2,6 +2,7 @@
 // squares and their worst-case sum (docs/theory.md Eqs. 10.3-10.8).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,10 +51,14 @@ struct ErrorContributor {
   std::string name;    ///< e.g. "RNULL tolerance", "UBUF offset", "in-band noise (3 sigma)"
   ErrorGroup group = ErrorGroup::source;
   ErrorEffect effect = ErrorEffect::null;
-  double dps = 0.0;    ///< its bound in deg/s (>= 0): a tolerance at its half-width, a drift at
-                       ///< the worse temperature extreme, noise at 3 sigma, quantization at 1/2 LSB
-  double lsb = 0.0;    ///< the same in LSB of the ADC
-  std::string note;    ///< how it was found, or why it is 0 ("not given in the part file")
+  /// Its bound in deg/s (>= 0): a tolerance at its half-width, a drift at the worse temperature
+  /// extreme, noise at 3 sigma, quantization at 1/2 LSB. Absent when the figure it comes from is
+  /// not given (not_given names it): "not given" is not 0, and the totals leave it out.
+  std::optional<double> dps;
+  std::optional<double> lsb;  ///< the same in LSB of the ADC (absent with dps)
+  /// With dps absent: the figure to add and where, e.g. "null_tempco_v_per_k in the part file".
+  std::string not_given;
+  std::string note;    ///< how it was found
 };
 
 /// The budget (Eqs. 10.3-10.8).
@@ -63,8 +68,11 @@ struct ErrorBudget {
   double full_scale_dps = 0.0;   ///< options.full_scale_dps
   double temp_min_c = 0.0, temp_max_c = 0.0;
   std::vector<ErrorContributor> contributors;
-  double rss_dps = 0.0, rss_lsb = 0.0;      ///< sqrt(sum of squares), Eq. 10.8
-  double worst_dps = 0.0, worst_lsb = 0.0;  ///< sum, Eq. 10.8
+  /// The totals are of the contributors given (Eq. 10.8): excluded names, in order, each one
+  /// whose figure is not given, which the RSS and the worst case leave out.
+  std::vector<std::string> excluded;
+  double rss_dps = 0.0, rss_lsb = 0.0;      ///< sqrt(sum of squares of those given), Eq. 10.8
+  double worst_dps = 0.0, worst_lsb = 0.0;  ///< their sum, Eq. 10.8
 };
 
 /// The error budget of a chain with an ADC at its output node, `summary` its summarize().

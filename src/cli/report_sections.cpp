@@ -8,6 +8,7 @@
 #include <fmt/core.h>
 
 #include "gyrochain/units.hpp"
+#include "present/json_out.hpp"
 
 namespace gyrochain::cli {
 
@@ -80,12 +81,19 @@ std::string error_budget_html(const ErrorBudget& b) {
                               "<th class=\"l\">how</th></tr>\n",
                               html_escape(b.output_node), b.temp_min_c, b.temp_max_c, b.full_scale_dps);
   for (const ErrorContributor& c : b.contributors)
-    h += fmt::format("<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{:.4g}</td><td>{:.3g}</td><td class=\"l\">{}</td></tr>\n",
-                     html_escape(c.name), html_escape(to_string(c.effect)), c.dps, c.lsb, html_escape(c.note));
+    if (c.dps)
+      h += fmt::format("<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{:.4g}</td><td>{:.3g}</td><td class=\"l\">{}</td></tr>\n",
+                       html_escape(c.name), html_escape(to_string(c.effect)), *c.dps, *c.lsb, html_escape(c.note));
+    else  // not given: no value (not 0), the figure to add
+      h += fmt::format("<tr class=\"not-given\"><td class=\"l\">{}</td><td class=\"l\">{}</td><td colspan=\"2\">not given</td>"
+                       "<td class=\"l\">add {}</td></tr>\n",
+                       html_escape(c.name), html_escape(to_string(c.effect)), html_escape(c.not_given));
   h += fmt::format("<tr><th class=\"l\">RSS</th><td></td><td>{:.4g}</td><td>{:.3g}</td><td></td></tr>\n", b.rss_dps, b.rss_lsb);
   h += fmt::format("<tr><th class=\"l\">worst case</th><td></td><td>{:.4g}</td><td>{:.3g}</td><td></td></tr>\n", b.worst_dps,
                    b.worst_lsb);
-  return h + "</table>\n";
+  h += "</table>\n";
+  if (!b.excluded.empty()) h += "<p class=\"excluded\">" + html_escape(present::error_budget_excluded_text(b)) + ".</p>\n";
+  return h;
 }
 
 std::string requirements_html(const Requirements& req, const RequirementsCheck& c) {

@@ -35,14 +35,27 @@ std::optional<ErrorBudget> design_error_budget(const Requirements& req, const Sy
 
 nlohmann::json error_budget_json(const ErrorBudget& b) {
   nlohmann::json rows = nlohmann::json::array();
-  for (const ErrorContributor& c : b.contributors)
-    rows.push_back({{"name", c.name}, {"group", to_string(c.group)}, {"effect", to_string(c.effect)}, {"dps", c.dps}, {"lsb", c.lsb},
-                    {"note", c.note}});
+  // A figure not given: "dps" and "lsb" null (not 0) and "not_given" naming the figure to add.
+  const auto value = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  for (const ErrorContributor& c : b.contributors) {
+    nlohmann::json row = {{"name", c.name}, {"group", to_string(c.group)}, {"effect", to_string(c.effect)},
+                          {"dps", value(c.dps)}, {"lsb", value(c.lsb)}, {"note", c.note}};
+    if (!c.dps) row["not_given"] = c.not_given;
+    rows.push_back(row);
+  }
   return {{"output_node", b.output_node},       {"lsb_dps", b.lsb_dps},
           {"full_scale_dps", b.full_scale_dps}, {"temp_min_c", b.temp_min_c},
           {"temp_max_c", b.temp_max_c},         {"contributors", rows},
           {"rss_dps", b.rss_dps},               {"rss_lsb", b.rss_lsb},
-          {"worst_dps", b.worst_dps},           {"worst_lsb", b.worst_lsb}};
+          {"worst_dps", b.worst_dps},           {"worst_lsb", b.worst_lsb},
+          {"excluded", b.excluded}};
+}
+
+std::string error_budget_excluded_text(const ErrorBudget& b) {
+  if (b.excluded.empty()) return "";
+  std::string names;
+  for (const std::string& n : b.excluded) names += (names.empty() ? "" : ", ") + n;
+  return "the totals exclude the figures not given: " + names;
 }
 
 std::string error_budget_text(const ErrorBudget& b, const std::string& indent) {
@@ -51,11 +64,16 @@ std::string error_budget_text(const ErrorBudget& b, const std::string& indent) {
   std::string out = fmt::format("{}error budget at node {} (scale factor at {:g} deg/s, drifts over {:g} to {:g} C; "
                                 "Eqs. 10.3-10.8):\n",
                                 indent, b.output_node, b.full_scale_dps, b.temp_min_c, b.temp_max_c);
-  for (const ErrorContributor& c : b.contributors)
-    out += fmt::format("{}  {:<{}} {:>10.4g} deg/s {:>9.3g} LSB  {}\n", indent, c.name + " (" + to_string(c.effect) + ")", w,
-                       c.dps, c.lsb, c.note);
+  for (const ErrorContributor& c : b.contributors) {
+    const std::string label = c.name + " (" + to_string(c.effect) + ")";
+    if (c.dps)
+      out += fmt::format("{}  {:<{}} {:>10.4g} deg/s {:>9.3g} LSB  {}\n", indent, label, w, *c.dps, *c.lsb, c.note);
+    else
+      out += fmt::format("{}  {:<{}} {:>30}  add {}\n", indent, label, w, "not given", c.not_given);
+  }
   out += fmt::format("{}  {:<{}} {:>10.4g} deg/s {:>9.3g} LSB\n", indent, "RSS", w, b.rss_dps, b.rss_lsb);
   out += fmt::format("{}  {:<{}} {:>10.4g} deg/s {:>9.3g} LSB\n", indent, "worst case", w, b.worst_dps, b.worst_lsb);
+  if (!b.excluded.empty()) out += fmt::format("{}  ({})\n", indent, error_budget_excluded_text(b));
   return out;
 }
 

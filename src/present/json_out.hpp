@@ -61,6 +61,9 @@ std::optional<ErrorBudget> design_error_budget(const Requirements& req, const Sy
 /// info's and design's "error_budget" object.
 nlohmann::json error_budget_json(const ErrorBudget& budget);
 
+/// "the totals exclude the figures not given: NAME, ..." (empty when every figure is given).
+std::string error_budget_excluded_text(const ErrorBudget& budget);
+
 /// The budget as text lines (info, design), each line starting with `indent`.
 std::string error_budget_text(const ErrorBudget& budget, const std::string& indent = "");
 

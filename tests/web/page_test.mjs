@@ -129,6 +129,26 @@ for (const name of designs) {
   if (want.adc) check(got.some(([k]) => k === 'adc.effective_bits'), `${name}: the ADC budget is shown`);
 }
 console.log(`summary: ${designs.length} designs compared with info --json`);
+// A figure not given (info --json's null "dps" with "not_given") is shown as "not given" with the
+// figure to add, never as "0 °/s", and the totals name the rows they leave out.
+{
+  const name = designs.find(n => (info('designs/' + n + '.json').error_budget || { excluded: [] }).excluded.length > 0);
+  check(name !== undefined, 'a shipped design has an error budget with a figure not given');
+  if (name) {
+    await pickDesign(page, name);
+    where = 'not given';
+    const want = info('designs/' + name + '.json').error_budget;
+    const shown = await page.$$eval('[data-command="info"] [data-key^="error_budget."]', els => els.map(e => [e.dataset.key, e.textContent]));
+    const text = key => (shown.find(([k]) => k === key) || [key, undefined])[1];
+    want.contributors.forEach((c, i) => {
+      if (c.dps !== null) return;
+      const t = text(`error_budget.contributors.${i}.dps`);
+      check(t === `not given: add ${c.not_given}`, `${name}: ${c.name} shows "${t}"`);
+    });
+    for (const key of ['error_budget.rss_dps', 'error_budget.worst_dps'])
+      check((text(key) || '').endsWith(`(excludes ${want.excluded.join(', ')}: not given)`), `${name}: ${key} shows "${text(key)}"`);
+  }
+}
 
 // 2. COUT moves the bandwidth to the CLI's value for that COUT.
 await pickDesign(page, 'adxrs150');
