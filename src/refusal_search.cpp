@@ -244,6 +244,25 @@ std::optional<std::string> nearest_window_max(const Requirements& req,
   return std::nullopt;
 }
 
+std::optional<std::string> nearest_sample_rate_yield(
+    const Requirements& req, const std::function<std::optional<double>(const Requirements&)>& yield_of) {
+  if (!(req.alias_rejection_db > 0.0)) return std::nullopt;
+  for (int k = 1; k <= 8; ++k) {
+    Requirements r = req;
+    r.adc.sample_rate_hz = round_sig(req.adc.sample_rate_hz * std::pow(1.05, k), 3, false);
+    r.yield_trials = std::min<long long>(req.yield_trials, 1000);
+    const std::optional<double> quick = yield_of(r);
+    if (!quick || *quick < req.yield_target_percent) continue;
+    r.yield_trials = req.yield_trials;
+    const std::optional<double> y = req.yield_trials <= 1000 ? quick : yield_of(r);
+    if (y && *y >= req.yield_target_percent)
+      return fmt::format("the anti-alias filter is at the edge of the {:g} dB alias_rejection_db, which the tolerances "
+                         "spread below it: adc sample_rate_hz {:g} Hz gives a yield of {:.4g} %",
+                         req.alias_rejection_db, r.adc.sample_rate_hz, *y);
+  }
+  return std::nullopt;
+}
+
 std::optional<std::string> nearest_noise_bandwidth(
     const Requirements& req, double achieved, double limit,
     const std::function<std::optional<double>(const Requirements&)>& noise_of) {

@@ -64,6 +64,15 @@ std::optional<std::string> nearest_yield_change(const Requirements& req,
 std::optional<std::string> nearest_window_max(const Requirements& req,
                                               const std::function<std::optional<double>(const Requirements&)>& yield_of);
 
+/// For a yield below its target with an alias rejection asked (alias_rejection_db > 0) that no
+/// tolerance step or window max rescues (a filter at the edge of the rejection, which the
+/// tolerances spread below it): the lowest adc sample_rate_hz of the tries fs x 1.05^k (k = 1 to
+/// 8, 3 significant digits rounded up) whose synthesis reaches the target, as text ("adc
+/// sample_rate_hz 1570 Hz gives a yield of 99.6 %"); nullopt when none does. Each try runs at most
+/// 1000 trials; the value named reaches the target at the requirements' own trials (issue 26).
+std::optional<std::string> nearest_sample_rate_yield(
+    const Requirements& req, const std::function<std::optional<double>(const Requirements&)>& yield_of);
+
 /// For a noise in deg/s rms above its limit (`achieved` > `limit`, both deg/s rms) at
 /// bandwidth_min_hz: the bandwidth_min_hz that meets it, as text ("bandwidth_min_hz 0.031 Hz gives
 /// 0.0098 deg/s rms"); nullopt when none down to 1e-6 of the request designs to it. The in-band

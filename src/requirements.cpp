@@ -22,6 +22,7 @@
 #include "json_reader.hpp"
 #include "part_reader.hpp"
 #include "text_file.hpp"
+#include "widest_value.hpp"
 
 namespace gyrochain {
 
@@ -118,18 +119,28 @@ Requirements parse_requirements(const std::string& text, const std::string& orig
   read_bandwidth(r.object("bandwidth_hz"), q);
   if (r.has("phase")) read_phase(r.object("phase"), q);
   q.adc = detail::read_adc(r.object("adc"));
+  // A bandwidth at or past fs/2 names a figure to write as it is (issue 26 item 9): the widest
+  // 4-digit max below fs/2, or the lowest 3-digit sample rate with room for the 10 % bandwidth
+  // margin (Eq. 9.16) above 2 x the bandwidth; the anti-alias filter's own needs are design's to name.
+  const auto room_fs = [](double bw_hz) {
+    const double need = 2.0 * 1.1 * bw_hz;
+    const double step = std::pow(10.0, std::floor(std::log10(need)) - 2.0);
+    double fs = std::ceil(need / step) * step;
+    if (!(fs > need)) fs += step;
+    return fs;
+  };
   if (q.bandwidth_max_hz && *q.bandwidth_max_hz >= 0.5 * q.adc.sample_rate_hz)
-    r.fail("bandwidth_hz", fmt::format("max {} Hz is not below fs/2 = {} Hz of the ADC; lower it below {} Hz, or "
-                                       "raise adc sample_rate_hz above 2 x {} = {} Hz",
+    r.fail("bandwidth_hz", fmt::format("max {} Hz is not below fs/2 = {} Hz of the ADC; lower bandwidth_hz max to {} Hz, "
+                                       "or raise adc sample_rate_hz to {} Hz",
                                        format_shortest(*q.bandwidth_max_hz), format_shortest(0.5 * q.adc.sample_rate_hz),
-                                       format_shortest(0.5 * q.adc.sample_rate_hz),
-                                       format_shortest(*q.bandwidth_max_hz), format_shortest(2.0 * *q.bandwidth_max_hz)));
+                                       format_shortest(detail::round_in(std::nextafter(0.5 * q.adc.sample_rate_hz, 0.0))),
+                                       format_shortest(room_fs(*q.bandwidth_max_hz))));
   if (q.bandwidth_min_hz >= 0.5 * q.adc.sample_rate_hz)
     r.fail("bandwidth_hz", fmt::format("min {} Hz is not below fs/2 = {} Hz of the ADC; the lowest adc sample_rate_hz "
-                                       "that allows it is above 2 x {} = {} Hz (Nyquist), with room above it for "
-                                       "the anti-alias filter",
+                                       "that allows it is {} Hz (above 2 x {} Hz with the 10 % bandwidth margin, "
+                                       "Eq. 9.16; design names more if the anti-alias filter needs it)",
                                        format_shortest(q.bandwidth_min_hz), format_shortest(0.5 * q.adc.sample_rate_hz),
-                                       format_shortest(q.bandwidth_min_hz), format_shortest(2.0 * q.bandwidth_min_hz)));
+                                       format_shortest(room_fs(q.bandwidth_min_hz)), format_shortest(q.bandwidth_min_hz)));
   // "lsb": the rejection that puts a full-scale tone at fs/2 below one LSB (Eq. 9.21).
   if (r.has("alias_rejection_db") && r.json().at("alias_rejection_db").is_string() &&
       r.json().at("alias_rejection_db").get<std::string>() == "lsb") {

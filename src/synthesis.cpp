@@ -247,6 +247,7 @@ Synthesis synthesize(const Requirements& asked, const std::function<void(long lo
     };
     s.nearest_feasible = detail::nearest_yield_change(req, yield_of);
     if (!s.nearest_feasible) s.nearest_feasible = detail::nearest_window_max(req, yield_of);
+    if (!s.nearest_feasible) s.nearest_feasible = detail::nearest_sample_rate_yield(req, yield_of);
   }
   if (search && !s.nearest_feasible) {
     // Eq. 9.6: a noise in deg/s above its limit names the bandwidth that meets it.

@@ -78,7 +78,12 @@ gyrochain_cli_test(design.window_yield 2
 gyrochain_cli_test(design.noise_bandwidth 2
   "requirements_noise_bandwidth\\.json: /noise/max_dps: no design meets every requirement; the best found misses noise_dps [0-9.]+ \\(limit 0\\.01\\); the in-band noise grows as the square root of the bandwidth \\(Eq\\. 9\\.6\\): bandwidth_min_hz [0-9.e-]+ Hz gives [0-9.e-]+ deg/s rms$"
   NO_FILE ${design_out} ARGS design tests/data/bad/requirements_noise_bandwidth.json --out ${design_out})
-gyrochain_cli_test(design.widest_designs 0 "\"pass\": true" ARGS design tests/data/requirements_widest_514.json --json)
+# Every refusal's suggestion, applied as printed to the file (the +/-514.2 deg/s of
+# adxrs150_infeasible.json under its own yield and rejection, not a relaxed copy), designs or names
+# the next binding requirement, and the chain ends in a design (tests/check_refusal_suggestions.py).
+add_test(NAME design.suggestions_design
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_refusal_suggestions.py $<TARGET_FILE:gyrochain> ${PROJECT_SOURCE_DIR})
+set_tests_properties(design.suggestions_design PROPERTIES TIMEOUT 1500)
 # A span a hair past the swing: the REXT written is one info loads without a warning (before: 4.99 TOhm).
 set(design_rext_limit ${CMAKE_CURRENT_BINARY_DIR}/design_rext_limit.json)
 add_test(NAME design.rext_limit_write

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <complex>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <string>
@@ -467,13 +468,25 @@ TEST_CASE("a span a hair past the swing gets a REXT the loader takes, and every 
   CHECK(s.design.rext->value <= 100e6);  // the top of REXT's usual range: no "unit slip?" warning
   for (const auto& w : s.check.warnings) CHECK(w.find("usual range") == std::string::npos);
   CHECK_NOTHROW(parse_design(design_json(s.design), source_path("designs/synthesized.json")));
-  for (const char* name : {"adxrs150_300dps_12bit", "adxrs150_no_rext", "adxrs300_asymmetric", "adxrs620_200dps_16bit"}) {
+  // Every shipped requirements file that designs (issue 26 item 9: all of them, not a list).
+  int written = 0;
+  for (const auto& f : std::filesystem::directory_iterator(source_path("designs/requirements"))) {
+    if (f.path().extension() != ".json") continue;
+    const std::string name = f.path().stem().string();
     INFO(name);
     Requirements r = shipped(name);
     r.yield_trials = 300;
-    const Synthesis t = synthesize_design(r);
-    CHECK_NOTHROW(parse_design(design_json(t.design), source_path("designs/synthesized.json")));
+    std::optional<Synthesis> t;
+    try {
+      t = synthesize_design(r);
+    } catch (const InputError&) {
+      CHECK(name == "adxrs150_infeasible");  // the one shipped refusal
+      continue;
+    }
+    CHECK_NOTHROW(parse_design(design_json(t->design), source_path("designs/synthesized.json")));
+    ++written;
   }
+  CHECK(written >= 5);
 }
 
 TEST_CASE("the widest range a refusal names is rounded inward and designs as given", "[synthesis]") {
@@ -487,12 +500,25 @@ TEST_CASE("the widest range a refusal names is rounded inward and designs as giv
     named = e.what();
   }
   CHECK_THAT(named, Catch::Contains("the part's range limit is +/-514.2 deg/s"));
-  Requirements at = load_requirements(source_path("tests/data/requirements_widest_514.json"));
-  CHECK(at.range_max_dps == 514.2);
-  CHECK_NOTHROW(synthesize_design(at));
-  at.range_min_dps = -514.3;
-  at.range_max_dps = 514.3;
-  CHECK_THROWS_AS(synthesize_design(at), InputError);
+  // The figure as printed, under the file's own other requirements (not a relaxed copy, issue 26):
+  // it is accepted, and the next binding requirement, the yield, names its own figure; with that
+  // too it designs. tests/check_refusal_suggestions.py follows the same chain through the CLI.
+  Requirements at = shipped("adxrs150_infeasible");
+  const double limit = std::stod(named.substr(named.find("+/-") + 3));
+  CHECK(limit == 514.2);
+  at.range_min_dps = -limit;
+  at.range_max_dps = limit;
+  const Synthesis next = synthesize_design(at);
+  CHECK_FALSE(next.check.pass);
+  REQUIRE(next.nearest_feasible);
+  CHECK_THAT(*next.nearest_feasible, Catch::StartsWith("resistors at 0.1 % give a yield of"));
+  at.resistor_tolerance = 0.1 / 100.0;
+  CHECK(synthesize_design(at).check.pass);
+  // One step past it, under the file's own tolerances, is refused.
+  Requirements past = shipped("adxrs150_infeasible");
+  past.range_min_dps = -514.3;
+  past.range_max_dps = 514.3;
+  CHECK_THROWS_AS(synthesize_design(past), InputError);
 }
 
 TEST_CASE("a bipolar ADC span is designed with a level shift, not an internal E-series error", "[synthesis]") {
