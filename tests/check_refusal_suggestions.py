@@ -63,7 +63,7 @@ SUGGESTIONS = [
     (rf"bandwidth_hz max {NUM} Hz gives a yield", lambda m, p, d: [("/bandwidth_hz/max", float(m[1]))]),
     (rf"bandwidth_min_hz {NUM} Hz gives", lambda m, p, d: [("/bandwidth_hz/min", float(m[1]))]),
     (rf"the lowest tried that designs is {NUM} Hz", lambda m, p, d: [(p, float(m[1]))]),
-    (rf"the highest that designs within the part's limit is {NUM} Hz", lambda m, p, d: [(p, float(m[1]))]),
+    (rf"the highest that designs(?: within the part's limit)? is {NUM} Hz", lambda m, p, d: [(p, float(m[1]))]),
     (rf"adc sample_rate_hz {NUM} Hz gives a yield", lambda m, p, d: [("/adc/sample_rate_hz", float(m[1]))]),
     (rf"a sample rate of {NUM} Hz would give", lambda m, p, d: [("/adc/sample_rate_hz", float(m[1]))]),
     (rf"the lowest adc sample_rate_hz that allows it is {NUM} Hz", lambda m, p, d: [("/adc/sample_rate_hz", float(m[1]))]),
