@@ -85,8 +85,8 @@ double least_chi2_tc(const std::vector<Point>& pts, const std::vector<double>& t
 // estimate is, on the grid within `window` steps of the estimate's; the variance is
 // (G - 1)/G times the sum of squares of the replicates' ln T_c about their mean. The fitted
 // points without replicates (the longest tau) are left out of every replicate. NaN when fewer
-// than 5 points have replicates or a replicate fits none.
-double jackknife_log_variance(const AllanResult& r, const std::vector<double>& tcs, std::size_t best) {
+// than 5 points have replicates or a replicate fits none, `why` then saying which.
+double jackknife_log_variance(const AllanResult& r, const std::vector<double>& tcs, std::size_t best, std::string& why) {
   constexpr std::size_t window = 40;  // +-0.47 decade on the 601-point scan of 7 decades and more
   const std::size_t groups = allan_jackknife_groups;
   const std::size_t from = best > window ? best - window : 0, to = std::min(tcs.size() - 1, best + window);
@@ -96,12 +96,22 @@ double jackknife_log_variance(const AllanResult& r, const std::vector<double>& t
     for (const AllanPoint& p : r.points)
       if (p.fitted && p.adev > 0.0 && p.edf > 0.0 && p.avar_without_group.size() == groups) {
         const double avar = p.avar_without_group[g];
-        if (!(avar > 0.0)) return std::nan("");
+        if (!(avar > 0.0)) {
+          why = fmt::format("the Allan variance at tau = {:.4g} s without stretch {} of the record is 0", p.tau_s, g + 1);
+          return std::nan("");
+        }
         pts.push_back({p.tau_s, avar, p.edf / (2.0 * avar * avar)});
       }
-    if (pts.size() < 5) return std::nan("");
+    if (pts.size() < 5) {
+      why = fmt::format("{} of the fitted points have jackknife replicates (the longest tau have none); it needs 5",
+                        pts.size());
+      return std::nan("");
+    }
     const double tc = least_chi2_tc(pts, tcs, from, to);
-    if (!std::isfinite(tc)) return std::nan("");
+    if (!std::isfinite(tc)) {
+      why = fmt::format("without stretch {} of the record no Gauss-Markov term of positive variance fits", g + 1);
+      return std::nan("");
+    }
     logs.push_back(std::log(tc));
   }
   double mean = 0.0, ss = 0.0;
@@ -176,21 +186,26 @@ BiasCorrelation fit_bias_correlation(const AllanResult& r) {
   out.high_s = std::max(tcs[b], *out.correlation_time_s);
   // Eq. 6.20a: the chi-squared profile takes the overlapping tau points as independent, so it is
   // too narrow (20 % coverage); the interval is at least the jackknife's, ln T_c -+ t sigma_J.
-  const double v = jackknife_log_variance(r, tcs, best);
-  if (std::isfinite(v)) {
+  std::string why_not;
+  const double v = jackknife_log_variance(r, tcs, best, why_not);
+  // One method (tc_interval_method): without a finite jackknife there is no interval, and no T_c.
+  if (!std::isfinite(v)) {
+    out.correlation_time_s.reset(), out.low_s.reset(), out.high_s.reset();
+    out.reason = "the interval of the correlation time has no finite jackknife (Eq. 6.20a): " + why_not +
+                 "; the chi-squared profile alone is too narrow to stand for it. Give tau below N/8 samples "
+                 "(the default grid, 8 per decade, has them)";
+    return out;
+  }
+  {
     const double groups = static_cast<double>(allan_jackknife_groups);
     const double t = boost::math::quantile(
         boost::math::students_t_distribution<double, detail::extended_policy>(groups - 1.0), 0.5 + 0.5 * r.ci_level);
     const double half = t * std::sqrt(v);
     out.low_s = std::min(*out.low_s, *out.correlation_time_s * std::exp(-half));
     out.high_s = std::max(*out.high_s, *out.correlation_time_s * std::exp(half));
-    out.interval = "jackknife";
-  } else {
-    out.interval = "chi-squared profile";
   }
   if (*out.low_s < lo || *out.high_s > hi) {
     out.correlation_time_s.reset(), out.low_s.reset(), out.high_s.reset();
-    out.interval.clear();
     out.reason = fmt::format("the interval of the correlation time reaches the edge of the scan, {:.4g} s to {:.4g} s: the record does not bound it", lo, hi);
     return out;
   }

@@ -9,6 +9,7 @@
 
 #include "gyrochain/chain.hpp"
 #include "gyrochain/design.hpp"
+#include "gyrochain/override_names.hpp"
 #include "gyrochain/error.hpp"
 #include "json_reader.hpp"
 #include "parse_double.hpp"
@@ -197,6 +198,18 @@ std::string set_part_element(json& root, const DesignOverride& o, const SetNames
   return set_element_key(els[static_cast<std::size_t>(i)], o, k, "/part/elements/" + std::to_string(i));
 }
 
+// Whether `n` (lower case) is a name apply_one takes (it may still refuse the key or the value):
+// the support components, output, the top-level figures, adc.KEY, table.KEY, part.KEY and the
+// rows of the design's element table. The one rule of what --set names (is_override_name).
+bool known_name(const std::string& n, const SetNames& table) {
+  const std::string head = n.substr(0, n.find('.'));
+  if (support_name(head) || n == "output" || n == "vratio_v" || n == "opamp_supply_v") return true;
+  if (head == "adc" || head == "table" || head == "part") return true;
+  std::string rest;
+  const ChainElement* row = table.find(n, rest);
+  return row && (row->role == ElementRole::internal || row->role == ElementRole::stage);
+}
+
 // Apply one override to the root object; returns the JSON pointer it changed. The elements'
 // names and where each is written come from the design's element table (`table`).
 std::string apply_one(json& root, const DesignOverride& o, const SetNames& table) {
@@ -204,6 +217,7 @@ std::string apply_one(json& root, const DesignOverride& o, const SetNames& table
   const auto dot = n.find('.');
   const std::string head = n.substr(0, dot);
   const std::string sub = dot == std::string::npos ? "" : n.substr(dot + 1);
+  if (!known_name(n, table)) fail(o, "unknown name \"" + o.name + "\" (allowed: " + allowed_names(table) + ")");
   if (support_name(head)) return set_support(root, o, head, sub);
   if (n == "output") {
     root["output"] = o.value;
@@ -284,6 +298,14 @@ std::string apply_overrides(const std::string& text, const std::string& origin,
   const SetNames table{chain_elements(plain), &plain.part};
   for (const auto& o : overrides) (void)apply_one(root, o, table);
   return root.dump(2) + "\n";
+}
+
+bool is_override_name(const Design& design, const std::string& name) {
+  return known_name(lower(name), SetNames{chain_elements(design), &design.part});
+}
+
+std::string override_names(const Design& design) {
+  return allowed_names(SetNames{chain_elements(design), &design.part});
 }
 
 Design load_design_with(const std::string& path, const std::vector<DesignOverride>& overrides,

@@ -39,9 +39,47 @@ TEST_CASE("a Gauss-Markov bias's correlation time and rms are found", "[bias_cor
     CHECK(*b.correlation_time_s <= *b.high_s);
     CHECK(*b.low_s < *b.high_s * 1.0000001);
     CHECK(*b.driving_density == Approx(*b.sigma * std::sqrt(2.0 / *b.correlation_time_s)).epsilon(1e-12));
-    CHECK(b.interval == "jackknife");
+    // The jackknife's interval (Eq. 6.20a), not the chi-squared profile's: on these records the
+    // profile spans about +-1.5 % in ln T_c, the jackknife about +-7 to 10 %.
+    CHECK(std::log(*b.high_s / *b.low_s) > 0.06);
     CHECK(b.significance >= r.significance);
   }
+}
+
+// Eq. 6.20a, one method: T_c's interval is the jackknife's. On a list of taus whose fitted points
+// are mostly past N/8 samples (4 of 17 with replicates) the jackknife is not finite, and T_c is not
+// identified, saying why; the chi-squared profile alone gave 158 s in [138, 181] s there, the true
+// T_c being 300 s. The same record on the default grid (8 per decade) gives T_c with the
+// jackknife's interval around it.
+TEST_CASE("T_c without a finite jackknife is not identified; with one, its interval holds it", "[bias_correlation]") {
+  const double fs = 10.0, tc = 300.0, sb = 0.1;
+  const std::vector<double> y = record(100'000, fs, 0.5, sb, tc, 1);
+  AllanTaus taus;
+  taus.kind = AllanTaus::Kind::list;
+  taus.taus_s = {1, 3, 10, 30, 1300, 1400, 1500, 1600, 1700, 1800, 1900, 2000, 2100, 2200, 2300, 2400, 2500};
+  const AllanResult sparse = allan_deviation(y, fs, taus);
+  std::size_t fitted = 0, replicated = 0;
+  for (const AllanPoint& p : sparse.points) {
+    fitted += p.fitted;
+    replicated += p.fitted && p.avar_without_group.size() == allan_jackknife_groups;
+  }
+  REQUIRE(fitted >= 5);
+  REQUIRE(replicated < 5);
+  const BiasCorrelation none = fit_bias_correlation(sparse);
+  INFO(none.reason);
+  CHECK_FALSE(none.correlation_time_s.has_value());
+  CHECK_FALSE(none.low_s.has_value());
+  CHECK_FALSE(none.sigma.has_value());
+  CHECK(none.reason.find("no finite jackknife (Eq. 6.20a): 4 of the fitted points have jackknife replicates") !=
+        std::string::npos);
+  CHECK(none.reason.find("the chi-squared profile alone is too narrow") != std::string::npos);
+
+  const BiasCorrelation b = fit_bias_correlation(allan_deviation(y, fs, 8));
+  INFO(b.reason);
+  REQUIRE(b.correlation_time_s.has_value());
+  CHECK(*b.low_s < *b.correlation_time_s);
+  CHECK(*b.correlation_time_s < *b.high_s);
+  CHECK(std::log(*b.high_s / *b.low_s) > 0.06);
 }
 
 TEST_CASE("white noise alone has no bias correlation time", "[bias_correlation]") {

@@ -4,7 +4,7 @@ shipped designs.
 
 1. A design from `design` (every shipped requirements file that designs) records its requirements'
    series in the written file ("series", docs/file-formats.md), and `export --format bom-csv`
-   without --param gives each part the series `design`'s own BOM gives it: the asked series where
+   without --set series.* gives each part the series `design`'s own BOM gives it: the asked series where
    the value is in it, and where it is not, a Series cell that says so.
 2. Every shipped design: without a "series", no cell says "asked" (each part's tolerance's series);
    with one added to the file, each resistor and capacitor chosen for the chain names it (or says

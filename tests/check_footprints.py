@@ -2,7 +2,7 @@
 """Packages and footprints (issue 27; docs/file-formats.md, "Footprints") on every shipped design:
 
 bom   every row of the bom-csv export has a Package; the resistors and capacitors say the chip
-      size asked for (0603 by default, `--param package=0805` changes it); a catalogue op-amp's
+      size asked for (0603 by default, `--set package=0805` changes it); a catalogue op-amp's
       row names a package of its catalogue file.
 kicad every symbol of the kicad-sch export with a Footprint names one that exists in Debian's
       KiCad footprint library (/usr/share/kicad/footprints, package kicad-footprints); every
@@ -45,7 +45,7 @@ checked = 0
 for design in sorted(glob.glob("designs/*.json")):
     if mode == "bom":
         for size, metric in (("0603", "1608"), ("0805", "2012")):
-            extra = () if size == "0603" else ("--param", f"package={size}")
+            extra = () if size == "0603" else ("--set", f"package={size}")
             for row in csv.DictReader(io.StringIO(export(design, "bom-csv", *extra), newline="")):
                 where = f"{design} ({size}) {row['Designator']}"
                 checked += 1

@@ -20,7 +20,7 @@ ONLY = sys.argv[3:]
 os.makedirs(WORK, exist_ok=True)
 D2R = math.pi / 180.0
 DESIGN = "designs/adxrs150_adc.json"
-ACC = ["--param", "accelerometer_noise_density=0.002", "--param", "accelerometer_random_walk=0.0003"]
+ACC = ["--set", "accelerometer_noise_density=0.002", "--set", "accelerometer_random_walk=0.0003"]
 failures = []
 
 
@@ -93,6 +93,7 @@ def kalibr_keys(d, what, n, k, rate):
     close(what + " gyroscope_noise_density", d["gyroscope_noise_density"], n * D2R)
     close(what + " gyroscope_random_walk", d["gyroscope_random_walk"], k * D2R)
     close(what + " accelerometer_noise_density", d["accelerometer_noise_density"], 0.002)
+    close(what + " accelerometer_random_walk", d["accelerometer_random_walk"], 0.0003)
     close(what + " update_rate", d["update_rate"], rate)
 
 
@@ -122,11 +123,12 @@ def check_openvins():
 
 
 def check_vins():
-    d = opencv_yaml(export("vins", "--param", "acc_n=0.08", "--param", "acc_w=0.004"), "vins")
+    d = opencv_yaml(export("vins", "--set", "acc_n=0.08", "--set", "acc_w=0.004"), "vins")
     keys("vins", d, ["imu", "imu_topic", "acc_n", "gyr_n", "acc_w", "gyr_w"])
     close("vins gyr_n", d["gyr_n"], N * D2R)
     close("vins gyr_w", d["gyr_w"], K * D2R)
     close("vins acc_n", d["acc_n"], 0.08)
+    close("vins acc_w", d["acc_w"], 0.004)
 
 
 def check_px4():
@@ -146,7 +148,7 @@ def check_px4():
 
 
 def check_ardupilot():
-    text = export("ardupilot", "--param", "ekf_step_s=0.0025")
+    text = export("ardupilot", "--set", "ekf_step_s=0.0025")
     rows = {}
     for line in text.splitlines():
         if line.startswith("#"):
@@ -161,22 +163,43 @@ def check_ardupilot():
     close("ardupilot EK3_GBIAS_P_NSE", rows["EK3_GBIAS_P_NSE"], K * D2R / math.sqrt(0.0025))
 
 
+def tc_interval(text, what):
+    """The T_c line of a format that carries T_c (Eq. 6.20a): T_c, its interval and the interval's
+    method, as the Allan file gives them."""
+    m = re.search(r"T_c = (\S+) s, its interval (\S+) to (\S+) s at ([0-9.]+) % \((.*)\)\.", text)
+    if not m:
+        failures.append(what + ": no T_c line with its interval and method")
+        return
+    close(what + " T_c", float(m.group(1)), TC)
+    close(what + " T_c low", float(m.group(2)), GM["low_s"])
+    close(what + " T_c high", float(m.group(3)), GM["high_s"])
+    if abs(float(m.group(4)) - A["ci_level"] * 100.0) > 0.05:  # written to 0.1 %
+        failures.append("%s: the T_c interval's level %s %%, the Allan file's %r" % (what, m.group(4), A["ci_level"]))
+    if m.group(5) != GM["interval_method"] or not m.group(5).startswith("jackknife: "):
+        failures.append("%s: the T_c interval's method reads %r, the Allan file's is %r" % (what, m.group(5), GM["interval_method"]))
+
+
 def check_gazebo():
-    root = ET.fromstring(export("gazebo"))
+    text = export("gazebo")
+    tc_interval(text, "gazebo")
+    root = ET.fromstring(text)
     if root.tag != "sensor" or root.get("type") != "imu":
         failures.append("gazebo: the root is not <sensor type=\"imu\">")
     close("gazebo update_rate", float(root.find("update_rate").text), FS)
     for axis in "xyz":
         noise = root.find("imu/angular_velocity/%s/noise" % axis)
         keys("gazebo " + axis, [c.tag for c in noise], ["mean", "stddev", "dynamic_bias_stddev", "dynamic_bias_correlation_time"])
+        if float(noise.find("mean").text) != 0.0:
+            failures.append("gazebo %s mean: not 0" % axis)
         close("gazebo stddev", float(noise.find("stddev").text), N * D2R * math.sqrt(FS))
         close("gazebo dynamic_bias_stddev", float(noise.find("dynamic_bias_stddev").text), SB * D2R)
         close("gazebo dynamic_bias_correlation_time", float(noise.find("dynamic_bias_correlation_time").text), TC)
 
 
 def check_gnss_ins_sim():
-    text = export("gnss-ins-sim", "--param", "accel_vrw=0.03", "--param", "accel_b_stability=4e-5", "--param", "accel_b_corr=200")
+    text = export("gnss-ins-sim", "--set", "accel_vrw=0.03", "--set", "accel_b_stability=4e-5", "--set", "accel_b_corr=200")
     ast.parse(text)
+    tc_interval(text, "gnss-ins-sim")
     scope = {}
     exec(text, scope)
     e = scope["imu_err"]
@@ -187,6 +210,10 @@ def check_gnss_ins_sim():
         close("gnss-ins-sim gyro_b_stability", e["gyro_b_stability"][i], SB * 3600.0)
         close("gnss-ins-sim gyro_b_corr", e["gyro_b_corr"][i], TC)
         close("gnss-ins-sim accel_vrw", e["accel_vrw"][i], 0.03)
+        close("gnss-ins-sim accel_b_stability", e["accel_b_stability"][i], 4e-5)
+        close("gnss-ins-sim accel_b_corr", e["accel_b_corr"][i], 200.0)
+        if e["gyro_b"][i] != 0.0 or e["accel_b"][i] != 0.0:
+            failures.append("gnss-ins-sim: the constant biases gyro_b, accel_b are not 0")
 
 
 def check_matlab():
@@ -208,6 +235,7 @@ def check_matlab():
     close("matlab RandomWalk", args["RandomWalk"], K * D2R)
     rng = min(abs(INFO["range_min_dps"]), abs(INFO["range_max_dps"])) * D2R
     close("matlab MeasurementRange", args["MeasurementRange"], rng)
+    close("matlab Resolution", args["Resolution"], lsb_dps() * D2R)
 
 
 class _Params:
@@ -232,6 +260,8 @@ def check_gtsam():
                           "setBiasAccCovariance"])
     close("gtsam gyroscopeCovariance", calls["setGyroscopeCovariance"][1, 1], (N * D2R) ** 2)
     close("gtsam biasOmegaCovariance", calls["setBiasOmegaCovariance"][2, 2], (K * D2R) ** 2)
+    close("gtsam accelerometerCovariance", calls["setAccelerometerCovariance"][0, 0], 0.002 ** 2)
+    close("gtsam biasAccCovariance", calls["setBiasAccCovariance"][1, 1], 0.0003 ** 2)
     if calls["setGyroscopeCovariance"][0, 1] != 0.0:
         failures.append("gtsam: the covariance is not diagonal")
 
@@ -245,10 +275,16 @@ def check_ros_imu():
     close("ros-imu variance", c[4], 2.0 * (N * D2R) ** 2 * ENBW)
 
 
+def lsb_dps():
+    """One ADC code at the gyro's input (deg/s): the design's span over 2^bits, through the sensitivity."""
+    adc = json.load(open(DESIGN))["simulation"]["adc"]
+    return (adc["max_v"] - adc["min_v"]) / 2 ** adc["bits"] / (INFO["sensitivity_mv_per_dps"] / 1000.0)
+
+
 def check_datasheet_route():
     # No Allan file: N = n/sqrt(2) of the part's one-sided density; K from the user; the ADC's rate.
     n = 0.05 / math.sqrt(2.0)
-    d = yaml.safe_load(export("kalibr", *ACC, "--param", "gyroscope_random_walk=1e-5", allan=False))
+    d = yaml.safe_load(export("kalibr", *ACC, "--set", "gyroscope_random_walk=1e-5", allan=False))
     close("kalibr datasheet gyroscope_noise_density", d["gyroscope_noise_density"], n * D2R)
     close("kalibr datasheet update_rate", d["update_rate"], 1000.0)
     close("kalibr datasheet gyroscope_random_walk", d["gyroscope_random_walk"], 1e-5)
@@ -256,9 +292,7 @@ def check_datasheet_route():
     if "predicted from the design" not in text:
         failures.append("ros-imu datasheet: the source is not stated")
     c = yaml.safe_load(text)["angular_velocity_covariance"]
-    adc = json.load(open(DESIGN))["simulation"]["adc"]
-    lsb_dps = (adc["max_v"] - adc["min_v"]) / 2 ** adc["bits"] / (INFO["sensitivity_mv_per_dps"] / 1000.0)
-    close("ros-imu datasheet variance", c[0], 2.0 * (n * D2R) ** 2 * ENBW + (lsb_dps * D2R) ** 2 / 12.0)
+    close("ros-imu datasheet variance", c[0], 2.0 * (n * D2R) ** 2 * ENBW + (lsb_dps() * D2R) ** 2 / 12.0)
     rows = [l.split("\t") for l in export("px4", allan=False).splitlines() if not l.startswith("#")]
     keys("px4 datasheet", [r[2] for r in rows], ["EKF2_GYR_NOISE"])
     close("px4 datasheet EKF2_GYR_NOISE", float(rows[0][3]), n * D2R / math.sqrt(0.01))

@@ -22,9 +22,9 @@ add_test(NAME cli.design_bom_table
 gyrochain_cli_test(design.support_series_text 0 "^CCP12 +capacitor +22 nF +10 % E12 " ARGS design tests/data/requirements_series_e24.json)
 gyrochain_cli_test(design.chosen_series_text 0 "^COUT +capacitor +[0-9.]+ [pnu]F +5 % E24 " ARGS design tests/data/requirements_series_e24.json)
 gyrochain_cli_test(export.support_series_csv 0 "CCP12,CCP34\",2,22 nF,.*,C0G/NP0,E12\r$"
-  ARGS export designs/adxrs620.json --format bom-csv --param series.capacitor=E24 --out -)
+  ARGS export designs/adxrs620.json --format bom-csv --set series.capacitor=E24 --out -)
 gyrochain_cli_test(export.chosen_series_csv 0 "^COUT,1,.*,C0G/NP0,E24\r$"
-  ARGS export designs/adxrs620.json --format bom-csv --param series.capacitor=E24 --out -)
+  ARGS export designs/adxrs620.json --format bom-csv --set series.capacitor=E24 --out -)
 
 # The series asked for (issue 27): a design from `design` records its requirements' series, and
 # bom-csv names the series design's BOM names; on every shipped design, a "series" in the file
@@ -61,15 +61,39 @@ foreach(design ${export_designs})
     ARGS export ${design} --format bom-csv --out -)
 endforeach()
 gyrochain_cli_test(export.list 0 "^bom-csv +purchasing BOM, RFC 4180 CSV" ARGS export --list)
-gyrochain_cli_test(export.list_params 0 "--param series.resistor=...: the E series asked for" FIXED ARGS export --list)
+gyrochain_cli_test(export.list_params 0 "--set series.resistor=...: the E series asked for" FIXED ARGS export --list)
 gyrochain_cli_test(bad.export_out_is_design 2 "designs/adxrs150.json: is the input given as design (designs/adxrs150.json)" FIXED
   ARGS export designs/adxrs150.json --format bom-csv --out designs/adxrs150.json)
-gyrochain_cli_test(bad.export_param 2 "--param foo=1: the format bom-csv takes only series.resistor, series.capacitor" FIXED
+# --set NAME=VALUE (issue 28): a change to the design or a figure the format declares, by its
+# name; a name in neither is refused with both lists; a design's own element named as one of the
+# format's figures is refused as ambiguous. --param is --set's older spelling.
+gyrochain_cli_test(bad.export_set_unknown 2
+  "--set foo=1: unknown name \"foo\" (the design takes cmid, cout, rext, rnull (each also .tolerance_percent, .source), rnull.to, output, vratio_v, opamp_supply_v, adc.bits, adc.min_v, adc.max_v, adc.sample_rate_hz, table.rate_jitter_dps, table.jitter_correlation_s, table.photogate_resolution_dps, part.KEY (a part-file key, e.g. part.supply_v; the part's elements part.rsen1, part.rsen2, part.rout); the format bom-csv takes series.resistor, series.capacitor, package)" FIXED
+  ARGS export ${d} --format bom-csv --out - --set foo=1)
+gyrochain_cli_test(bad.export_param 2 "--set foo=1: unknown name \"foo\" (the design takes cmid, cout," FIXED
   ARGS export ${d} --format bom-csv --out - --param foo=1)
-gyrochain_cli_test(bad.export_param_form 2 "--param foo: must be NAME=VALUE" FIXED
+gyrochain_cli_test(bad.export_set_other_format 2 "--set acc_n=0.08: unknown name \"acc_n\" (the design takes cmid, cout, rext, rnull (each also .tolerance_percent, .source), rnull.to, output, vratio_v, opamp_supply_v, adc.bits, adc.min_v, adc.max_v, adc.sample_rate_hz, table.rate_jitter_dps, table.jitter_correlation_s, table.photogate_resolution_dps, part.KEY (a part-file key, e.g. part.supply_v; the part's elements part.rsen1, part.rsen2, part.rout); the format px4 takes ekf_step_s)" FIXED
+  ARGS export ${d} --format px4 --out - --set acc_n=0.08)
+gyrochain_cli_test(bad.export_set_no_figures 2 "the format c-header takes no figures)" FIXED
+  ARGS export ${d} --format c-header --out - --set package=0805)
+gyrochain_cli_test(bad.export_set_ambiguous 2
+  "--set package=0805: package names both an element of the design export_stage_named_package and the format bom-csv's figure package; rename the element in the design file" FIXED
+  ARGS export tests/data/export_stage_named_package.json --format bom-csv --out - --set package=0805)
+# The same design takes its element's change by --set where the format has no such figure.
+gyrochain_cli_test(export.set_stage_element 0 "^Rpackage rateout aa 22000$" ARGS export tests/data/export_stage_named_package.json
+  --format spice-subckt --out - --set package=22k)
+gyrochain_cli_test(bad.export_param_form 2 "--set foo: expected NAME=VALUE (e.g. cout=27n)" FIXED
   ARGS export ${d} --format bom-csv --out - --param foo)
-gyrochain_cli_test(bad.export_param_twice 2 "--param series.resistor=E24: series.resistor is given twice" FIXED
-  ARGS export ${d} --format bom-csv --out - --param series.resistor=E12 --param series.resistor=E24)
+gyrochain_cli_test(bad.export_set_form 2 "--set =E24: the NAME before '=' is empty" FIXED
+  ARGS export ${d} --format bom-csv --out - --set =E24)
+gyrochain_cli_test(bad.export_param_twice 2 "--set series.resistor=E24: series.resistor is given twice" FIXED
+  ARGS export ${d} --format bom-csv --out - --set series.resistor=E12 --param series.resistor=E24)
+# A design change and a figure in one command; the figure by --param, its older spelling.
+gyrochain_cli_test(export.set_design_and_figure 0 "^COUT,1,27 nF,.*,0805 \\(2012 metric\\) chip" ARGS export ${d} --format bom-csv --out -
+  --set cout=27n --set package=0805)
+gyrochain_cli_test(export.param_alias 0 "^COUT,1,27 nF,.*,0805 \\(2012 metric\\) chip" ARGS export ${d} --format bom-csv --out -
+  --set cout=27n --param package=0805)
+gyrochain_cli_test(export.help_param_alias 0 "--param.*the same as --set \\(its older spelling" ARGS export --help)
 gyrochain_cli_test(bad.export_inflate 2 "--inflate: must be a finite factor > 0, got 0" FIXED
   ARGS export ${d} --format bom-csv --out - --inflate 0)
 gyrochain_cli_test(bad.export_date 2 "--date: must be YYYY-MM-DD, got \"23.12.2026\"" FIXED

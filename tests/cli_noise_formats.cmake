@@ -10,23 +10,23 @@ endforeach()
 set_tests_properties(export.noise.kalibr PROPERTIES FIXTURES_SETUP noise_allan_file)
 
 set(d ${CMAKE_SOURCE_DIR}/designs/adxrs150_adc.json)
-set(acc --param accelerometer_noise_density=0.002 --param accelerometer_random_walk=0.0003)
+set(acc --set accelerometer_noise_density=0.002 --set accelerometer_random_walk=0.0003)
 gyrochain_cli_test(bad.noise_kalibr_no_accel 2
   "--format: kalibr: the file needs accelerometer_noise_density (m/s^2/sqrt(Hz)), which a gyro chain cannot give and gyrochain does not invent" FIXED
-  ARGS export ${d} --format kalibr --out - --param gyroscope_random_walk=1e-5)
+  ARGS export ${d} --format kalibr --out - --set gyroscope_random_walk=1e-5)
 gyrochain_cli_test(bad.noise_kalibr_no_rrw 2
   "--format: kalibr: gyroscope_random_walk needs the rate random walk K, which the part ADXRS150's datasheet does not give: no rate_random_walk_dps_per_rt_s in its part file" FIXED
   ARGS export ${d} --format kalibr --out - ${acc})
-gyrochain_cli_test(bad.noise_accel_zero 2 "--param accelerometer_random_walk=0: must be > 0 (openvins refuses 0)" FIXED
-  ARGS export ${d} --format openvins --out - --param gyroscope_random_walk=1e-5
-       --param accelerometer_noise_density=0.002 --param accelerometer_random_walk=0)
+gyrochain_cli_test(bad.noise_accel_zero 2 "--set accelerometer_random_walk=0: must be > 0 (openvins refuses 0)" FIXED
+  ARGS export ${d} --format openvins --out - --set gyroscope_random_walk=1e-5
+       --set accelerometer_noise_density=0.002 --set accelerometer_random_walk=0)
 gyrochain_cli_test(bad.noise_gazebo_no_rate 2
   "--format: gazebo: needs the IMU's sample rate, which the design (no ADC) does not give" FIXED
   NO_FILE ${CMAKE_BINARY_DIR}/noise_gazebo.sdf
   ARGS export designs/adxrs150.json --format gazebo --out ${CMAKE_BINARY_DIR}/noise_gazebo.sdf)
 gyrochain_cli_test(bad.noise_gnss_ins_sim_no_tc 2
   "--format: gnss-ins-sim: gyro_b_stability and gyro_b_corr need the Gauss-Markov bias (sigma_b, T_c), which the design does not give" FIXED
-  ARGS export ${d} --format gnss-ins-sim --out - --param accel_vrw=0.03 --param accel_b_stability=4e-5 --param accel_b_corr=200)
+  ARGS export ${d} --format gnss-ins-sim --out - --set accel_vrw=0.03 --set accel_b_stability=4e-5 --set accel_b_corr=200)
 gyrochain_cli_test(bad.noise_allan_no_arw 2
   "tests/data/bad/allan_no_arw.json: /arw_dps_per_rt_s: the Allan analysis identified no angle random walk N, which every noise format needs" FIXED
   ARGS export ${d} --format px4 --out - --allan tests/data/bad/allan_no_arw.json)
@@ -34,10 +34,10 @@ gyrochain_cli_test(bad.noise_allan_fs_text 2 "tests/data/bad/allan_fs_text.json:
   ARGS export ${d} --format px4 --out - --allan tests/data/bad/allan_fs_text.json)
 gyrochain_cli_test(bad.noise_allan_not_json 2 "designs/README.md: line 1" FIXED
   ARGS export ${d} --format px4 --out - --allan designs/README.md)
-gyrochain_cli_test(bad.noise_px4_step 2 "--param ekf_step_s=0: must be a step > 0 and <= 1 s" FIXED
-  ARGS export ${d} --format px4 --out - --param ekf_step_s=0)
-gyrochain_cli_test(bad.noise_rrw_twice 2 "--param gyroscope_random_walk=1e-5: the figures already give gyroscope_random_walk" FIXED
-  ARGS export designs/adxrs150_adc.json --format kalibr --out - ${acc} --param gyroscope_random_walk=1e-5
+gyrochain_cli_test(bad.noise_px4_step 2 "--set ekf_step_s=0: must be a step > 0 and <= 1 s" FIXED
+  ARGS export ${d} --format px4 --out - --set ekf_step_s=0)
+gyrochain_cli_test(bad.noise_rrw_twice 2 "--set gyroscope_random_walk=1e-5: the figures already give gyroscope_random_walk" FIXED
+  ARGS export designs/adxrs150_adc.json --format kalibr --out - ${acc} --set gyroscope_random_walk=1e-5
        --allan ${CMAKE_CURRENT_BINARY_DIR}/noise_formats_kalibr/gm_allan.json)
 set_tests_properties(cli.bad.noise_rrw_twice PROPERTIES FIXTURES_REQUIRED noise_allan_file)
 gyrochain_cli_test(export.noise_datasheet_stated 0 "^# Figures: predicted from the design \\(no measured Allan file\\): the part ADXRS150's datasheet$"
@@ -47,7 +47,7 @@ gyrochain_cli_test(export.noise_px4_no_k 0 "^# EKF2_GYR_B_NOISE is not written: 
 # The steps as the EKFs' code takes them (docs/noise-formats.md, "checked against the tools' code"):
 # EKF3 steps whole main-loop frames (12.5 ms at 400 Hz), EKF2 at EKF2_PREDICT_US; MATLAB's
 # density convention is stated as unconfirmed.
-gyrochain_cli_test(export.noise_ardupilot_frames 0 "^#   frame \\(AP_NavEKF3_Measurements.cpp, readIMUData\\): 12.5 ms at a 400 Hz loop \\(--param ekf_step_s=0.0125\\),$"
+gyrochain_cli_test(export.noise_ardupilot_frames 0 "^#   frame \\(AP_NavEKF3_Measurements.cpp, readIMUData\\): 12.5 ms at a 400 Hz loop \\(--set ekf_step_s=0.0125\\),$"
   ARGS export ${d} --format ardupilot --out -)
 gyrochain_cli_test(export.noise_px4_predict_us 0 "dt = 0.01 s \\(EKF2's filter update period EKF2_PREDICT_US, default 10000 us\\)"
   ARGS export ${d} --format px4 --out -)

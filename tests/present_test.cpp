@@ -2,12 +2,15 @@
 // the fields its own way (the CLI's flags: src/cli/flag_names.hpp) (issue 25's typed seams).
 #include <catch2/catch.hpp>
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "cli/flag_names.hpp"
 #include "gyrochain/design.hpp"
 #include "gyrochain/error.hpp"
+#include "gyrochain/export.hpp"
+#include "gyrochain/override_names.hpp"
 #include "present/export_args.hpp"
 #include "present/requests.hpp"
 #include "test_util.hpp"
@@ -112,7 +115,7 @@ TEST_CASE("present: export's request is refused at its fields, its fixes in the 
   const InputError cli_rate = error_of(run({.format = "gazebo",
                                             .allan_file_words = cli_flags::export_allan_words,
                                             .param_words = cli_flags::export_param_words}));
-  CHECK_THAT(cli_rate.detail(), Catch::Contains("give --allan FILE (its record's rate) or --param update_rate_hz=RATE (Hz)"));
+  CHECK_THAT(cli_rate.detail(), Catch::Contains("give --allan FILE (its record's rate) or --set update_rate_hz=RATE (Hz)"));
   // A figure the design lacks (the gyro's K): the same.
   CHECK_THAT(error_of(run({.format = "kalibr"})).detail(),
              Catch::Contains("give allan_file with it identified, or param gyroscope_random_walk=VALUE"));
@@ -129,4 +132,46 @@ TEST_CASE("present: an ADC code out of range is refused at its file, line and co
   CHECK(e.location().column_name == "adc_code");
   CHECK(std::string(e.what()).rfind("r.csv: line 7 (adc_code): ", 0) == 0);
   CHECK(e.detail().ends_with(" (fix)"));
+}
+
+// export's --set (issue 28): each item goes to the design or to the format by its name. The two
+// name sets meet nowhere on the shipped designs (every format's figures against every design's
+// override names); a design's own element named as a figure is refused as ambiguous, a name in
+// neither is refused listing both.
+TEST_CASE("export --set splits the design's changes from the format's figures", "[present]") {
+  int designs = 0, figures = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(source_path("designs"))) {
+    if (entry.path().extension() != ".json") continue;
+    const Design d = load_design(entry.path().string());
+    ++designs;
+    for (const ExportFormat& f : export_formats())
+      for (const ExportParameter& p : f.parameters) {
+        INFO(entry.path().filename().string() << ": " << f.name << "'s " << p.name);
+        CHECK_FALSE(is_override_name(d, p.name));
+        ++figures;
+      }
+  }
+  CHECK(designs >= 10);
+  CHECK(figures > 10 * designs);
+
+  const Design d = load_design(source_path("designs/adxrs150_adc.json"));
+  const present::ExportSets s =
+      present::export_sets(d, "kalibr", {"cout=27n", "accelerometer_noise_density=0.002", "RAA.tolerance_percent=5",
+                                         "update_rate_hz=200", "adc.bits=16"});
+  CHECK(s.design == std::vector<std::string>{"cout=27n", "RAA.tolerance_percent=5", "adc.bits=16"});
+  CHECK(s.params == std::vector<std::string>{"accelerometer_noise_density=0.002", "update_rate_hz=200"});
+  CHECK(is_override_name(d, "raa"));  // stage elements by name, any case
+  CHECK(is_override_name(d, "part.supply_v"));
+  CHECK_FALSE(is_override_name(d, "update_rate_hz"));
+
+  const InputError unknown = error_of([&] { present::export_sets(d, "px4", {"acc_n=1"}); });
+  CHECK(unknown.location().field == "set");
+  CHECK(std::string(unknown.detail()).find("acc_n=1: unknown name \"acc_n\" (the design takes cmid, cout,") == 0);
+  CHECK(std::string(unknown.detail()).find("; the format px4 takes ekf_step_s)") != std::string::npos);
+
+  const Design named = load_design(source_path("tests/data/export_stage_named_package.json"));
+  CHECK(is_override_name(named, "package"));
+  const InputError both = error_of([&] { present::export_sets(named, "bom-csv", {"package=0805"}); });
+  CHECK(std::string(both.detail()).find("package names both an element of the design") != std::string::npos);
+  CHECK(present::export_sets(named, "px4", {"package=22k"}).design == std::vector<std::string>{"package=22k"});
 }

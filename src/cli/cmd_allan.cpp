@@ -167,9 +167,8 @@ std::string terms_text(const AllanResult& r, const std::string& response_file) {
   out += term_line("ramp R", r.rate_ramp, "deg/s/s (sigma = R tau/sqrt(2))");
   const BiasCorrelation b = fit_bias_correlation(r);
   if (b.correlation_time_s)
-    out += fmt::format("bias corr.  T_c {:.4g} s (chi-squared profile {:.4g} to {:.4g} s, too narrow: the tau points are "
-                       "taken as independent), sigma_b {:.5g} deg/s, driving noise {:.5g} deg/s/sqrt(s) "
-                       "(first-order Gauss-Markov, Eq. 6.20)\n",
+    out += fmt::format("bias corr.  T_c {:.4g} s (interval {:.4g} to {:.4g} s by the jackknife, Eq. 6.20a), sigma_b "
+                       "{:.5g} deg/s, driving noise {:.5g} deg/s/sqrt(s) (first-order Gauss-Markov, Eq. 6.20)\n",
                        *b.correlation_time_s, *b.low_s, *b.high_s, *b.sigma, *b.driving_density);
   else
     out += fmt::format("{:<12}not identified ({})\n", "bias corr.", b.reason);

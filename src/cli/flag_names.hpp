@@ -26,14 +26,17 @@ inline constexpr FlagName simulation_run[] = {{"sample_rate_hz", "--fs"}};
 inline constexpr FlagName response[] = {{"from_hz", "--from"}, {"to_hz", "--to"}, {"points", "--points"}};
 /// A design's changes (present::design_arg): "--set cout=27n: ...", the item after the flag.
 inline constexpr FlagName design_sets[] = {{"set", "--set", true}};
-/// export's options (present::ExportArgs); a --param or --allan item follows its flag.
+/// export's options (present::ExportArgs, present::export_sets); a --set or --allan item follows
+/// its flag. A format's figure is given by --set as the design's changes are (--param is its
+/// older spelling), so a "param" is named --set.
 inline constexpr FlagName export_args[] = {{"format", "--format"},
                                            {"inflate", "--inflate"},
                                            {"date", "--date"},
-                                           {"param", "--param", true},
+                                           {"set", "--set", true},
+                                           {"param", "--set", true},
                                            {"allan_file", "--allan", true}};
 /// How export's fixes name the Allan file and a figure given by hand (present::ExportArgs).
 inline constexpr const char* export_allan_words = "--allan FILE";
-inline constexpr const char* export_param_words = "--param";
+inline constexpr const char* export_param_words = "--set";
 
 }  // namespace gyrochain::cli_flags

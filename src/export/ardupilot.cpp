@@ -16,7 +16,8 @@ const EkfFormat ardupilot_keys = {"ardupilot", "ArduPilot EKF3 (parameter file)"
 std::string ardupilot(const ExportRequest& r) {
   EkfStep e = ekf_step(r, ardupilot_keys);
   e.header.push_back("EKF3 steps a whole number of main-loop frames, the first count reaching EKF_TARGET_DT less half a");
-  e.header.push_back("  frame (AP_NavEKF3_Measurements.cpp, readIMUData): 12.5 ms at a 400 Hz loop (--param ekf_step_s=0.0125),");
+  e.header.push_back("  frame (AP_NavEKF3_Measurements.cpp, readIMUData): 12.5 ms at a 400 Hz loop (" + r.param_words +
+                     " ekf_step_s=0.0125),");
   e.header.push_back("  13.3 ms at 300 Hz, 12 ms at 1 kHz.");
   e.header.push_back("EKF2 takes the same figures as EK2_GYRO_P_NSE and EK2_GBIAS_P_NSE.");
   std::string s = commented(e.header, "#");

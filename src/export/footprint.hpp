@@ -1,6 +1,6 @@
 // The package and the KiCad footprint of each part of a design's bill of materials
 // (docs/file-formats.md, "Footprints"): resistors and capacitors in one chip size (0603 unless
-// --param package says otherwise), an op-amp from its catalogue file's packages, the gyro from
+// --set package says otherwise), an op-amp from its catalogue file's packages, the gyro from
 // its part file's pin table. Shared by bom-csv (the Package column) and kicad-sch (the
 // Footprint field). Internal to the export formats.
 #pragma once
@@ -19,7 +19,7 @@ struct Footprint {
   std::string kicad;
 };
 
-/// The chip size of the resistors and capacitors: --param package (0402, 0603, 0805 or 1206),
+/// The chip size of the resistors and capacitors: --set package (0402, 0603, 0805 or 1206),
 /// default 0603.
 /// @throws InputError("param", ...) naming the sizes taken.
 std::string passive_size(const ExportRequest& request);
@@ -29,7 +29,7 @@ std::string passive_size(const ExportRequest& request);
 /// @throws InputError as find_opamp for an op-amp whose catalogue file cannot be read.
 Footprint footprint_of(const BomLine& b, const Design& design, const std::string& size);
 
-/// The --param entry both formats take.
+/// The --set figure both formats take.
 ExportParameter package_parameter();
 
 }  // namespace gyrochain::detail

@@ -22,12 +22,14 @@ std::string gazebo(const ExportRequest& r) {
   const double rate = figures_rate_hz(r, f, "gazebo", "update_rate_hz");
   std::vector<std::string> h = noise_header(r, f, "gazebo", "Gazebo (SDFormat IMU sensor)");
   h.push_back(fmt::format("Convention: stddev is the per-sample sigma N sqrt(update_rate) (rad/s) at {} Hz ({}),", num(rate),
-                          r.params.count("update_rate_hz") ? "given by --param update_rate_hz" : f.rate_source));
+                          r.params.count("update_rate_hz") ? "given by " + r.param_words + " update_rate_hz" : f.rate_source));
   h.push_back("  N the Allan deviation at tau = 1 s (the two-sided level; a one-sided datasheet density n is sqrt(2) N);");
-  if (f.tc_s)
+  if (f.tc_s) {
     h.push_back("  dynamic_bias_stddev = sigma_b (rad/s) and dynamic_bias_correlation_time = T_c (s): the first-order Gauss-Markov bias.");
-  else
+    h.push_back(tc_line(f));
+  } else {
     h.push_back("  no dynamic bias: the Gauss-Markov bias is not known (" + f.why_no_tc + ").");
+  }
   h.push_back("The same figures on x, y and z (one gyro's; a three-axis log's worst axis). No accelerometer figures:");
   h.push_back("  a gyro chain has none; add linear_acceleration yourself.");
   std::string s = "<?xml version=\"1.0\"?>\n<!--\n";

@@ -27,7 +27,8 @@ std::string gnss_ins_sim(const ExportRequest& r) {
   h.push_back("Convention: gyro_arw = 60 N (deg/sqrt(h)), N the Allan deviation at tau = 1 s (the two-sided level;");
   h.push_back("  a one-sided datasheet density n is sqrt(2) N); gyro_b_stability = sigma_b (deg/h) and gyro_b_corr = T_c (s),");
   h.push_back("  the first-order Gauss-Markov bias the simulator draws; the constant biases gyro_b and accel_b are 0 here");
-  h.push_back("  (a calibration removes them; set yours). The accelerometer figures are the user's (--param).");
+  h.push_back("  (a calibration removes them; set yours). The accelerometer figures are the user's (" + r.param_words + ").");
+  h.push_back(tc_line(f));
   h.push_back("Use: imu = imu_model.IMU(accuracy=imu_err, axis=6, gps=False)");
   std::string s = commented(h, "#");
   s += "import numpy as np\n\nimu_err = {\n";

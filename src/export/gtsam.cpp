@@ -18,7 +18,7 @@ std::string gtsam(const ExportRequest& r) {
   h.push_back("Convention: continuous-time covariances, the squares of the densities: gyroscopeCovariance = N^2 I");
   h.push_back("  ((rad/s)^2/Hz), N the Allan deviation at tau = 1 s (the two-sided level; a one-sided datasheet density n");
   h.push_back("  is sqrt(2) N); biasOmegaCovariance = K^2 I ((rad/s^2)^2/Hz). The accelerometer figures are the user's");
-  h.push_back("  (--param); integrationCovariance and gravity are GTSAM's defaults (MakeSharedU: 9.81 m/s^2, up).");
+  h.push_back("  (" + r.param_words + "); integrationCovariance and gravity are GTSAM's defaults (MakeSharedU: 9.81 m/s^2, up).");
   std::string s = commented(h, "#");
   s += "import numpy as np\nimport gtsam\n\n";
   s += "params = gtsam.PreintegrationCombinedParams.MakeSharedU()\n";

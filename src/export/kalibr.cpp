@@ -13,16 +13,16 @@ std::string kalibr_imu_yaml_body(const ExportRequest& r, const NoiseFigures& f, 
   const AccelFigures acc = accel_figures(r, format, "accelerometer_noise_density", "accelerometer_random_walk");
   const double rate = figures_rate_hz(r, f, format, "update_rate_hz");
   std::string y;
-  y += fmt::format("{}#Accelerometers (the user's, --param: a gyro chain has none)\n", indent);
+  y += fmt::format("{}#Accelerometers (the user's, {}: a gyro chain has none)\n", indent, r.param_words);
   y += fmt::format("{}accelerometer_noise_density: {}  # m/s^2/sqrt(Hz)\n", indent, num(acc.noise_density));
   y += fmt::format("{}accelerometer_random_walk: {}  # m/s^3/sqrt(Hz)\n", indent, num(acc.random_walk));
   y += fmt::format("{}#Gyroscopes\n", indent);
   y += fmt::format("{}gyroscope_noise_density: {}  # rad/s/sqrt(Hz): N, Allan sigma at tau = 1 s\n", indent, num(f.arw_rad));
   y += fmt::format("{}gyroscope_random_walk: {}  # rad/s^2/sqrt(Hz): K{}\n", indent, num(k),
-                   f.rrw_rad ? "" : ", the user's (--param)");
+                   f.rrw_rad ? "" : ", the user's (" + r.param_words + ")");
   y += fmt::format("{}rostopic: /imu0  # the IMU's ROS topic: set yours\n", indent);
   y += fmt::format("{}update_rate: {}  # Hz ({}), for the discretization of the densities\n", indent, num(rate),
-                   r.params.count("update_rate_hz") ? "given by --param" : f.rate_source);
+                   r.params.count("update_rate_hz") ? "given by " + r.param_words : f.rate_source);
   return y;
 }
 

@@ -49,6 +49,18 @@ void read_gauss_markov(const JsonReader& axis, NoiseFigures& f, double k) {
   }
   if (!(*tc > 0.0)) b.fail("correlation_time_s", "must be > 0 s");
   f.tc_s = tc;
+  // Its interval and the interval's method as the file names it (allan --json's interval_method,
+  // tc_interval_method); an Allan file written before the method was recorded says so.
+  const std::optional<double> low = maybe(b, "low_s"), high = maybe(b, "high_s");
+  const std::string method = b.string_or("interval_method", "");
+  const std::optional<double> level = axis.has("ci_level") ? maybe(axis, "ci_level") : std::nullopt;
+  const std::string at = level ? fmt::format(" at {:.1f} %", *level * 100.0) : std::string();
+  if (!low || !high) f.tc_interval = "no interval in the Allan file";
+  else if (method.empty())
+    f.tc_interval = fmt::format("{} to {} s{} (its method not recorded: an Allan file of an older gyrochain)", num(*low),
+                                num(*high), at);
+  else
+    f.tc_interval = fmt::format("{} to {} s{} ({})", num(*low), num(*high), at, method);
   f.gm_sigma_rad = *sigma * k;
   f.gm_driving_rad = *f.gm_sigma_rad * std::sqrt(2.0 / *tc);
 }
@@ -92,6 +104,7 @@ NoiseFigures from_allan(const ExportRequest& q) {
         f.tc_s = g.tc_s;
         f.gm_sigma_rad = g.gm_sigma_rad;
         f.gm_driving_rad = g.gm_driving_rad;
+        f.tc_interval = g.tc_interval;
       }
       if (i == 0) f.why_no_tc = g.why_no_tc;
     }
@@ -156,6 +169,10 @@ void add_design_facts(const Design& d, NoiseFigures& f) {
 }  // namespace
 
 std::string num(double v) { return format_shortest(v); }
+
+std::string tc_line(const NoiseFigures& f) {
+  return f.tc_s ? fmt::format("T_c = {} s, its interval {}.", num(*f.tc_s), f.tc_interval) : std::string();
+}
 
 NoiseFigures noise_figures(const ExportRequest& request) {
   NoiseFigures f = request.allan_file.empty() ? from_design(request) : from_allan(request);
@@ -259,7 +276,7 @@ EkfStep ekf_step(const ExportRequest& r, const EkfFormat& e) {
   s.dt_s = ekf_step_s(r, "ekf_step_s", e.default_step_s);
   s.header = noise_header(r, s.figures, e.format, e.tool);
   s.header.push_back(fmt::format("Convention: per-step sigmas at the EKF's prediction step dt = {} s ({}):", num(s.dt_s),
-                                 r.params.count("ekf_step_s") ? "given by --param ekf_step_s" : e.default_step_source));
+                                 r.params.count("ekf_step_s") ? "given by " + r.param_words + " ekf_step_s" : e.default_step_source));
   s.header.push_back("  " + e.noise_key + " = N / sqrt(dt) (rad/s), N the Allan deviation at tau = 1 s (the two-sided level;");
   s.header.push_back("  a one-sided datasheet density n is sqrt(2) N); " + e.bias_key + " = K / sqrt(dt) (rad/s^2).");
   if (!s.figures.rrw_rad)

@@ -26,6 +26,9 @@ struct NoiseFigures {
   std::optional<double> tc_s;        ///< T_c, the Gauss-Markov bias's correlation time (s), not inflated
   std::optional<double> gm_sigma_rad;    ///< sigma_b, its rms (rad/s)
   std::optional<double> gm_driving_rad;  ///< q_c = sigma_b sqrt(2/T_c) (rad/s^2/sqrt(Hz))
+  /// T_c's interval as the Allan file gives it: "L to H s at 68.3 % (METHOD)", METHOD its
+  /// interval_method; empty without T_c
+  std::string tc_interval;
   std::optional<double> rate_hz;     ///< the sample rate: the record's, or the design's ADC's
   std::string rate_source;           ///< where rate_hz came from
   std::optional<double> enbw_hz;     ///< the chain's noise bandwidth (Eq. 2.8), from the design
@@ -62,17 +65,20 @@ double rrw_figure(const ExportRequest& request, const NoiseFigures& f, const std
                   const std::string& param);
 
 /// The accelerometer's white noise (m/s^2/sqrt(Hz)) and bias random walk (m/s^3/sqrt(Hz)) a
-/// format needs from the user, from --param `noise_param` and `walk_param` (user_figure each).
+/// format needs from the user, from --set `noise_param` and `walk_param` (user_figure each).
 struct AccelFigures {
   double noise_density = 0.0, random_walk = 0.0;
 };
 AccelFigures accel_figures(const ExportRequest& request, const std::string& format, const std::string& noise_param,
                            const std::string& walk_param);
 
-/// The --param entries of a format taking the accelerometer's two figures and K: `noise_param`,
+/// The --set figures of a format taking the accelerometer's two figures and K: `noise_param`,
 /// `walk_param` (required) and `k_param` (for the datasheet route), as `export --list` shows them.
 std::vector<ExportParameter> accel_and_rrw_parameters(const std::string& noise_param, const std::string& walk_param,
                                                       const std::string& k_param);
+
+/// The line of a format that carries T_c: T_c, its interval and the interval's method.
+std::string tc_line(const NoiseFigures& f);
 
 /// The lines every noise file starts with (`format` as given to --format, `tool` the file it is), before its comment marker is put in front: the tool,
 /// the date, the design, where the figures came from, the inflation factor.
@@ -103,11 +109,11 @@ double ekf_step_s(const ExportRequest& request, const std::string& param, double
 struct EkfFormat {
   std::string format, tool;          ///< as given to --format; the file it is, for noise_header
   std::string noise_key, bias_key;   ///< the white-noise and the bias-noise parameter
-  double default_step_s = 0.01;      ///< the EKF's step when --param ekf_step_s is not given
+  double default_step_s = 0.01;      ///< the EKF's step when --set ekf_step_s is not given
   std::string default_step_source;   ///< where that default comes from (docs/noise-formats.md)
 };
 
-/// The figures of a per-step EKF file, its step dt (--param ekf_step_s or the format's default)
+/// The figures of a per-step EKF file, its step dt (--set ekf_step_s or the format's default)
 /// and its header: noise_header, the convention (noise_key = N/sqrt(dt), bias_key = K/sqrt(dt))
 /// and, when K is not known, that bias_key is left out. The caller adds its own lines after it.
 struct EkfStep {

@@ -22,10 +22,10 @@ std::string vins(const ExportRequest& r) {
   std::string y = "%YAML:1.0\n";
   y += commented(h, "#");
   y += "imu: 1\nimu_topic: \"/imu0\"  # set yours\n";
-  y += fmt::format("acc_n: {}  # m/s^2/sqrt(Hz), the user's (--param)\n", num(acc.noise_density));
+  y += fmt::format("acc_n: {}  # m/s^2/sqrt(Hz), the user's ({})\n", num(acc.noise_density), r.param_words);
   y += fmt::format("gyr_n: {}  # rad/s/sqrt(Hz): N\n", num(f.arw_rad));
-  y += fmt::format("acc_w: {}  # m/s^3/sqrt(Hz), the user's (--param)\n", num(acc.random_walk));
-  y += fmt::format("gyr_w: {}  # rad/s^2/sqrt(Hz): K{}\n", num(k), f.rrw_rad ? "" : ", the user's (--param)");
+  y += fmt::format("acc_w: {}  # m/s^3/sqrt(Hz), the user's ({})\n", num(acc.random_walk), r.param_words);
+  y += fmt::format("gyr_w: {}  # rad/s^2/sqrt(Hz): K{}\n", num(k), f.rrw_rad ? "" : ", the user's (" + r.param_words + ")");
   return y;
 }
 

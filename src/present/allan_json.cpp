@@ -133,6 +133,7 @@ nlohmann::json bias_correlation_json(const BiasCorrelation& b) {
   j["correlation_time_s"] = nullable(b.correlation_time_s);
   j["low_s"] = nullable(b.low_s);
   j["high_s"] = nullable(b.high_s);
+  j["interval_method"] = b.correlation_time_s ? nlohmann::json(tc_interval_method) : nlohmann::json();
   j["sigma_dps"] = nullable(b.sigma);
   j["driving_density_dps_per_rt_s"] = nullable(b.driving_density);
   j["significance"] = b.significance;

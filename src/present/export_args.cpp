@@ -1,6 +1,7 @@
 // `gyrochain export`'s options to the format's text (src/present/export_args.hpp).
 #include "export_args.hpp"
 
+#include <algorithm>
 #include <ctime>
 #include <filesystem>
 #include <map>
@@ -8,6 +9,7 @@
 #include "gyrochain/calibration_file.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/export.hpp"
+#include "gyrochain/override_names.hpp"
 #include "requests.hpp"
 
 namespace gyrochain::present {
@@ -23,6 +25,30 @@ std::string today_utc() {
 
 void check_export_format(const std::string& format) {
   export_format(format);
+}
+
+ExportSets export_sets(const Design& plain, const std::string& format, const std::vector<std::string>& sets) {
+  const ExportFormat& f = export_format(format);
+  std::string figures;
+  for (const ExportParameter& p : f.parameters) figures += (figures.empty() ? "" : ", ") + p.name;
+  ExportSets out;
+  for (const std::string& s : sets) {
+    const DesignOverride o = parse_override(s);  // "set": NAME=VALUE, neither side empty
+    const bool figure =
+        std::any_of(f.parameters.begin(), f.parameters.end(), [&](const ExportParameter& p) { return p.name == o.name; });
+    const bool design = is_override_name(plain, o.name);
+    if (figure && design)
+      throw InputError("set", s + ": " + o.name + " names both an element of the design " + plain.name +
+                                  " and the format " + f.name + "'s figure " + o.name +
+                                  "; rename the element in the design file");
+    if (figure) out.params.push_back(s);
+    else if (design) out.design.push_back(s);
+    else
+      throw InputError("set", s + ": unknown name \"" + o.name + "\" (the design takes " + override_names(plain) +
+                                  "; the format " + f.name + " takes " +
+                                  (figures.empty() ? std::string("no figures") : figures) + ")");
+  }
+  return out;
 }
 
 std::string export_run(const Design& d, const ExportArgs& o) {

@@ -23,10 +23,24 @@ struct ExportArgs {
   std::vector<std::string> params;  ///< figures given by hand, NAME=VALUE, as typed (each a "param")
   std::string date;                 ///< YYYY-MM-DD, "" for today (UTC)
   /// How the front end names allan_file and a param in the fix a refusal gives (the CLI's
-  /// "--allan FILE", "--param"): ExportRequest's words.
+  /// "--allan FILE", "--set"): ExportRequest's words.
   std::string allan_file_words = "allan_file";
   std::string param_words = "param";
 };
+
+/// export's --set items split by their NAME: the design's changes (a name is_override_name
+/// takes) and the format's figures (a name the format declares, ExportArgs::params).
+struct ExportSets {
+  std::vector<std::string> design;  ///< NAME=VALUE for design_arg
+  std::vector<std::string> params;  ///< NAME=VALUE for ExportArgs::params
+};
+
+/// Split `sets` (NAME=VALUE, as typed) between the design `plain` (loaded without them) and the
+/// format `format`'s declared figures. The two name sets meet on no shipped design
+/// (tests/present_test.cpp); a design's own stage element named as a figure of the format is refused.
+/// @throws InputError("set", "NAME=VALUE: ...") for an item without NAME=VALUE, a name in
+///         neither set (listing both) or in both (saying which element).
+ExportSets export_sets(const Design& plain, const std::string& format, const std::vector<std::string>& sets);
 
 /// Today's date in UTC, "YYYY-MM-DD".
 std::string today_utc();

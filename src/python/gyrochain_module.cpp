@@ -405,12 +405,18 @@ PYBIND11_MODULE(gyrochain, m) {
         [](const py::object& design, const std::string& format, const py::object& calibration, const py::object& allan,
            const py::object& inflate, const py::object& params, const py::object& date, const py::object& sets) {
           present::with_flag_names(cli_flags::export_args, [&] { present::check_export_format(format); });
-          const Design d = design_of(design, sets);
+          // set=: the design's changes and the format's figures, split as the CLI's --set (param= alike).
+          const Design plain = design_of(design, py::none());
+          std::vector<std::string> items = list_arg(sets), more = list_arg(params);
+          items.insert(items.end(), more.begin(), more.end());
+          const present::ExportSets split =
+              present::with_flag_names(cli_flags::export_args, [&] { return present::export_sets(plain, format, items); });
+          const Design d = split.design.empty() ? plain : design_of(design, py::cast(split.design));
           return present::with_flag_names(cli_flags::export_args, [&] {
             return present::export_run(d, {.design_file = py::isinstance<Design>(design) ? d.file : design.cast<std::string>(),
                                            .format = format, .calibration = arg_text(calibration),
                                            .allan_file = arg_text(allan), .inflate = arg_text(inflate),
-                                           .params = list_arg(params), .date = arg_text(date),
+                                           .params = split.params, .date = arg_text(date),
                                            .allan_file_words = cli_flags::export_allan_words,
                                            .param_words = cli_flags::export_param_words});
           });
@@ -418,6 +424,7 @@ PYBIND11_MODULE(gyrochain, m) {
         py::arg("design"), py::kw_only(), py::arg("format"), py::arg("calibration") = py::none(), py::arg("allan") = py::none(),
         py::arg("inflate") = py::none(), py::arg("param") = py::none(), py::arg("date") = py::none(),
         py::arg("set") = py::none(),
-        "`gyrochain export DESIGN --format F --out -` as a str: the same text (param: 'NAME=VALUE' or a list of "
-        "them; allan: an `allan --json` file; date: 'YYYY-MM-DD', default today in UTC).");
+        "`gyrochain export DESIGN --format F --out -` as a str: the same text (set: 'NAME=VALUE' or a list of "
+        "them, a change to the design or a figure the format takes, as the CLI's --set; param: the same, its older "
+        "spelling; allan: an `allan --json` file; date: 'YYYY-MM-DD', default today in UTC).");
 }

@@ -112,7 +112,9 @@ function renderAllanRecord(box, j, prefix) {
   const bc = j.bias_correlation;
   if (bc) {
     const tr = document.createElement('tr'); tr.dataset.term = 'T_c';
-    tr.append(textCell('T_c, bias correlation time'));
+    // The interval's one method (allan --json's interval_method, Eq. 6.20a) beside the name.
+    tr.append(textCell(bc.correlation_time_s === null ? 'T_c, bias correlation time'
+      : `T_c, bias correlation time (interval: ${bc.interval_method.split(':')[0]})`));
     if (bc.correlation_time_s === null) {
       const td = valueElement('td', prefix + 'bias_correlation.reason', bc.reason, 'not identified: ' + pageUnits(bc.reason));
       td.colSpan = 5; td.className = 'left';

@@ -38,9 +38,24 @@ def test_every_format_is_the_cli_text(cli):
         if name == "gnss-ins-sim":
             continue  # needs a measured T_c: below
         params = PARAMS.get(name, [])
-        args = [ADC, "--format", name] + [a for p in params for a in ("--param", p)]
-        got = gyrochain.export(ADC, format=name, param=params, date="2026-12-24")
+        args = [ADC, "--format", name] + [a for p in params for a in ("--set", p)]
+        got = gyrochain.export(ADC, format=name, set=params, date="2026-12-24")
         assert got == cli_text(cli, *args), name
+
+
+def test_set_takes_the_design_and_the_format(cli):
+    # One set= list holds a change to the design and the format's figures, as the CLI's --set;
+    # param= is its older spelling; a loaded design takes the figures (its changes go to load()).
+    items = ["adc.sample_rate_hz=500"] + PARAMS["kalibr"]  # the design's ADC rate is update_rate
+    got = gyrochain.export(ADC, format="kalibr", set=items, date="2026-12-24")
+    assert got == cli_text(cli, ADC, "--format", "kalibr", *[a for p in items for a in ("--set", p)])
+    assert got != gyrochain.export(ADC, format="kalibr", set=PARAMS["kalibr"], date="2026-12-24")
+    assert gyrochain.export(ADC, format="kalibr", param=items, date="2026-12-24") == got
+    d = gyrochain.load(ADC)
+    assert gyrochain.export(d, format="kalibr", set=PARAMS["kalibr"], date="2026-12-24") == \
+        cli_text(cli, ADC, "--format", "kalibr", *[a for p in PARAMS["kalibr"] for a in ("--set", p)])
+    with pytest.raises(ValueError, match="give the changes to load"):
+        gyrochain.export(d, format="kalibr", set=items, date="2026-12-24")
 
 
 def test_inflate_set_and_a_loaded_design(cli):
@@ -68,10 +83,13 @@ def test_allan_file(cli, tmp_path):
 @pytest.mark.parametrize("kwargs,args", [
     ({"format": "nope"}, ["--format", "nope"]),
     ({"format": "kalibr"}, ["--format", "kalibr"]),
+    ({"format": "px4", "set": "ekf_step_s=0"}, ["--format", "px4", "--set", "ekf_step_s=0"]),
     ({"format": "px4", "param": "ekf_step_s=0"}, ["--format", "px4", "--param", "ekf_step_s=0"]),
+    ({"format": "px4", "set": "acc_n=1"}, ["--format", "px4", "--set", "acc_n=1"]),
     ({"format": "px4", "inflate": 0}, ["--format", "px4", "--inflate", "0"]),
     ({"format": "px4", "allan": "no_such.json"}, ["--format", "px4", "--allan", "no_such.json"]),
     ({"format": "gazebo", "param": "foo=1"}, ["--format", "gazebo", "--param", "foo=1"]),
+    ({"format": "gazebo", "set": "foo"}, ["--format", "gazebo", "--set", "foo"]),
 ])
 def test_errors_are_the_cli_line(cli, kwargs, args):
     with pytest.raises(ValueError) as e:
