@@ -205,6 +205,22 @@ InputError in_requirements_file(const Requirements& req, const InputError& e) {
   return InputError(where, e.detail());
 }
 
+bool yield_within_reach(double yield_percent, long long trials, double target_percent) {
+  const double n = static_cast<double>(trials), z = 3.09, p = yield_percent / 100.0;
+  const double upper =
+      (p + z * z / (2.0 * n) + z * std::sqrt(p * (1.0 - p) / n + z * z / (4.0 * n * n))) / (1.0 + z * z / n);
+  return 100.0 * upper >= target_percent;
+}
+
+bool yield_screen_passes(double target_percent, const Requirements& variant,
+                         const std::function<std::optional<double>(const Requirements&)>& yield_of) {
+  if (variant.yield_trials <= yield_screen_trials) return true;
+  Requirements quick = variant;
+  quick.yield_trials = yield_screen_trials;
+  const std::optional<double> y = yield_of(quick);
+  return y && yield_within_reach(*y, yield_screen_trials, target_percent);
+}
+
 std::optional<std::string> nearest_yield_change(const Requirements& req,
                                                 const std::function<std::optional<double>(const Requirements&)>& yield_of) {
   struct Step {
@@ -216,6 +232,7 @@ std::optional<std::string> nearest_yield_change(const Requirements& req,
     double& t = s.capacitor ? r.capacitor_tolerance : r.resistor_tolerance;
     if (!(s.tolerance < t)) continue;
     t = s.tolerance;
+    if (!yield_screen_passes(req.yield_target_percent, r, yield_of)) continue;
     const std::optional<double> y = yield_of(r);
     if (y && *y >= req.yield_target_percent)
       return fmt::format("{} at {:g} % give a yield of {:.4g} %", s.capacitor ? "capacitors" : "resistors",

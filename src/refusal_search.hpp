@@ -49,9 +49,22 @@ struct BandwidthLimit {
 /// parameter has no field in the file, keeps its location (the file added when it has none).
 InputError in_requirements_file(const Requirements& req, const InputError& e);
 
+/// Eq. 9.32: the trials of a yield search's screen, and whether a screened yield (%, of `trials`)
+/// is within reach of the target: its one-sided Wilson upper bound at z = 3.09 (99.9 %) is at or
+/// above it.
+constexpr long long yield_screen_trials = 1000;
+bool yield_within_reach(double yield_percent, long long trials, double target_percent);
+
+/// Eq. 9.32: whether a yield search's variant earns its full run: true when it asks for no more
+/// trials than the screen (the full run is the screen), else when its yield at
+/// yield_screen_trials is within reach of the target; false when it does not design.
+bool yield_screen_passes(double target_percent, const Requirements& variant,
+                         const std::function<std::optional<double>(const Requirements&)>& yield_of);
+
 /// For a yield below its target: the first of the capacitor tolerances 5, 2, 1 % and then the
 /// resistor tolerances 0.5, 0.1 % (only those tighter than asked) whose synthesis reaches the
-/// target, as text ("capacitors at 2 % give a yield of 99.4 %"); nullopt when none does.
+/// target, as text ("capacitors at 2 % give a yield of 99.4 %"); nullopt when none does. Each
+/// step is screened first (yield_screen_passes, Eq. 9.32).
 /// `yield_of` designs a variant and returns its yield (%), or nullopt when it does not design.
 std::optional<std::string> nearest_yield_change(const Requirements& req,
                                                 const std::function<std::optional<double>(const Requirements&)>& yield_of);

@@ -106,13 +106,6 @@ double phase_deg_at(const Chain& c, double f_hz) {
   return std::fabs(phase_from_dc_deg(c.transfer(), f_hz));
 }
 
-// Does the chain keep its phase lag from DC at the requirement's frequency within the limit
-// (Eq. 9.4, the same figure check_requirements reports)? True without a phase requirement.
-bool phase_ok(const Chain& c, const Requirements& req) {
-  if (!req.phase_limit_deg || !req.phase_frequency_hz) return true;
-  return std::fabs(phase_from_dc_deg(c.transfer(), *req.phase_frequency_hz)) <= *req.phase_limit_deg;
-}
-
 // Eq. 9.16: COUT for the bandwidth target on the whole chain, the series value on the side that
 // keeps the bandwidth at or above the target (and at or below the maximum). nullopt when the
 // target cannot be reached.
@@ -137,45 +130,72 @@ std::optional<CoutPick> pick_cout(const Design& d, const Requirements& req, doub
 }
 
 
-// What the phase limit is held against for one candidate cutoff: the lag at the phase frequency
-// with COUT removed, and (once asked) whether COUT reaches the bandwidth target, the attenuation at
-// fs/2 and the lag with that COUT. None of it depends on the limit itself, only its acceptance does.
+// What a candidate cutoff gives, none of it dependent on the phase limit (only its acceptance
+// is): under a phase requirement the lag at the phase frequency with COUT removed; and (once
+// asked) whether COUT reaches the bandwidth target, the attenuation at fs/2 and, under a phase
+// requirement, the lag with that COUT.
 struct CandidateFigures {
   double bare_lag_deg = 0.0;
-  bool solved = false;     // the rest below is known
-  bool reachable = false;  // solve_cout found a COUT
+  bool bare_known = false;  // bare_lag_deg is known
+  bool solved = false;      // the rest below is known
+  bool reachable = false;   // solve_cout found a COUT
   double attenuation_db = 0.0, lag_deg = 0.0;
 };
 
-// The figures of the candidates tried under a phase requirement, keyed by everything they depend
-// on but the limit (the start design's JSON, the filter's response, order and cutoff, the
-// bandwidth target, fs and the phase frequency): the refusal search's probes (Eq. 9.30) differ
-// only in the limit and try the same cutoffs again (issue 26: a refused 5 deg at 20 Hz took 2.6 s
-// of CPU). Held per thread; the long part of the key (the start design's JSON, some kB) is held
-// once and named by its number; both are emptied past 20000 entries or 256 starts.
+// What best_filter's chosen cutoff gives: COUT snapped by Eq. 9.16 (nullopt: none) and the
+// attenuation at fs/2 with it.
+struct PickFigures {
+  std::optional<CoutPick> cout;
+  double attenuation_db = 0.0;
+};
+
+// The speed path of the filter search (issue 26: `design` within 1 s per whole process). Every
+// figure above is a function of the nominal chain alone, so it is kept per thread, keyed by
+// everything it depends on: the start design's JSON with its tolerances set to 0 (a tolerance
+// changes no nominal figure), the series, the op-amp and its supply, the bandwidth target, the
+// drive node and the phase frequency; then the filter's response, order, cutoff and fs (and for
+// a pick the bandwidth window, which pick_cout reads). The searches that design a requirements
+// variant again (Eq. 9.30: a phase limit, a tolerance step of the yield, a bandwidth window's max)
+// and the retries of Eq. 9.17 try the same candidates again (a refused 5 deg at 20 Hz took 2.6 s
+// of CPU; a yield shortfall's tolerance steps took 6 s). The long part of the key (the start
+// design's JSON, some kB) is held once and named by its number; all is emptied past 20000
+// entries or 256 starts. The figures are the ones a fresh computation gives, bit for bit: the
+// computation is deterministic and its inputs are the key.
 struct CandidateCache {
   std::unordered_map<std::string, CandidateFigures> figures;
+  std::unordered_map<std::string, PickFigures> picks;
   std::unordered_map<std::string, unsigned long long> starts;
   unsigned long long next = 0;  // never reused: a number held across an emptying names no other start
 };
+thread_local bool cache_on = true;  // use_candidate_cache
 CandidateCache& candidate_cache() {
   thread_local CandidateCache cache;
-  if (cache.figures.size() > 20000 || cache.starts.size() > 256) {
+  if (!cache_on || cache.figures.size() + cache.picks.size() > 20000 || cache.starts.size() > 256) {
     cache.figures.clear();
+    cache.picks.clear();
     cache.starts.clear();
   }
   return cache;
 }
 
-// The part of a candidate's key that one choose_filter call shares: the start design and the
-// requirements add_filter reads. Empty without a phase requirement (nothing is cached then).
+// The start design with every tolerance set to 0: what the nominal figures depend on.
+Design nominal(Design d) {
+  for (Component* c : {&d.cmid, &d.cout}) c->tolerance = 0.0;
+  if (d.rext) d.rext->tolerance = 0.0;
+  if (d.rnull) d.rnull->tolerance = 0.0;
+  for (auto& e : d.stages) e.tolerance = 0.0;
+  return d;
+}
+
+// The part of a candidate's key that one choose_filter call shares: the nominal start design and
+// the requirements add_filter and the figures read (the tolerances add_filter gives its parts
+// change no nominal figure).
 std::string start_key(const Design& start, const Requirements& req, double bw_target_hz, const std::string& drive) {
-  if (!req.phase_limit_deg || !req.phase_frequency_hz) return "";
-  const std::string whole =
-      fmt::format("{}|{}|{}|{:a}|{:a}|{}|{:a}|{:a}|{}|{:a}", design_json(start), static_cast<int>(req.resistor_series),
-                  static_cast<int>(req.capacitor_series), req.resistor_tolerance, req.capacitor_tolerance,
-                  req.opamp ? req.opamp->mpn : std::string(), opamp_supply_v_of(req), bw_target_hz, drive,
-                  *req.phase_frequency_hz);
+  const std::string whole = fmt::format(
+      "{}|{}|{}|{}|{:a}|{:a}|{}|{}", design_json(nominal(start)), static_cast<int>(req.resistor_series),
+      static_cast<int>(req.capacitor_series), req.opamp ? req.opamp->mpn : std::string(), opamp_supply_v_of(req),
+      bw_target_hz, drive,
+      req.phase_limit_deg && req.phase_frequency_hz ? fmt::format("{:a}", *req.phase_frequency_hz) : std::string("-"));
   CandidateCache& cache = candidate_cache();
   const auto [it, added] = cache.starts.try_emplace(whole, cache.next);
   if (added) ++cache.next;
@@ -188,45 +208,38 @@ double attenuation_at(const Design& start, const std::string& key, const Require
                       int order, double fc_hz, double bw_target_hz, const std::string& drive, double fs_hz) {
   const bool phase_asked = req.phase_limit_deg && req.phase_frequency_hz;
   constexpr double none = -std::numeric_limits<double>::infinity();
+  CandidateFigures& known = candidate_cache().figures[fmt::format("{}|{}|{}|{:a}|{:a}", key, static_cast<int>(response),
+                                                                  order, fc_hz, fs_hz)];
   Design d = start;
-  CandidateFigures* known = nullptr;
-  if (phase_asked && !key.empty()) {
-    auto [it, added] = candidate_cache().figures.try_emplace(
-        fmt::format("{}|{}|{}|{:a}|{:a}", key, static_cast<int>(response), order, fc_hz, fs_hz));
-    known = &it->second;
-    if (added) {
-      add_filter(d, req, response, order, fc_hz, drive);
-      known->bare_lag_deg = phase_deg_at(make_chain(d, {"COUT"}), *req.phase_frequency_hz);
-    }
-  } else {
-    add_filter(d, req, response, order, fc_hz, drive);
-  }
+  bool built = false;
+  auto filtered = [&]() -> Design& {
+    if (!built) add_filter(d, req, response, order, fc_hz, drive);
+    built = true;
+    return d;
+  };
   // COUT only adds lag (its pole with ROUT, Eq. 7.3, moves down as it grows): when the chain
   // without it already lags past the phase limit, no COUT keeps it, and solving for one (Eq. 7.3)
   // is skipped.
-  if (known) {
-    if (!(known->bare_lag_deg <= *req.phase_limit_deg)) return none;
-    if (!known->solved) {
-      if (d.stages.size() == start.stages.size()) add_filter(d, req, response, order, fc_hz, drive);
-      const auto c = solve_cout(d, bw_target_hz, cutoff_ln_tol);
-      known->solved = true;
-      known->reachable = c.has_value();
-      if (c) {
-        d.cout.value = *c;
-        const Chain chain = make_chain(d);
-        known->lag_deg = phase_deg_at(chain, *req.phase_frequency_hz);
-        known->attenuation_db = attenuation_db(chain, 0.5 * fs_hz);
-      }
+  if (phase_asked) {
+    if (!known.bare_known) {
+      known.bare_lag_deg = phase_deg_at(make_chain(filtered(), {"COUT"}), *req.phase_frequency_hz);
+      known.bare_known = true;
     }
-    if (!known->reachable || !(known->lag_deg <= *req.phase_limit_deg)) return none;
-    return known->attenuation_db;
+    if (!(known.bare_lag_deg <= *req.phase_limit_deg)) return none;
   }
-  const auto c = solve_cout(d, bw_target_hz, cutoff_ln_tol);
-  if (!c) return none;
-  d.cout.value = *c;
-  const Chain chain = make_chain(d);
-  if (!phase_ok(chain, req)) return none;
-  return attenuation_db(chain, 0.5 * fs_hz);
+  if (!known.solved) {
+    const auto c = solve_cout(filtered(), bw_target_hz, cutoff_ln_tol);
+    known.solved = true;
+    known.reachable = c.has_value();
+    if (c) {
+      d.cout.value = *c;
+      const Chain chain = make_chain(d);
+      if (phase_asked) known.lag_deg = phase_deg_at(chain, *req.phase_frequency_hz);
+      known.attenuation_db = attenuation_db(chain, 0.5 * fs_hz);
+    }
+  }
+  if (!known.reachable || (phase_asked && !(known.lag_deg <= *req.phase_limit_deg))) return none;
+  return known.attenuation_db;
 }
 
 // Eq. 9.14: the cutoff with the most attenuation at fs/2 (among those that keep the phase limit, if
@@ -271,11 +284,23 @@ std::optional<FilterPick> best_filter(const Design& start, const std::string& ke
   pick.first_stage = start.stages.size();
   add_filter(pick.design, req, response, order, pick.fc_hz, drive);
   pick.stage_count = pick.design.stages.size() - pick.first_stage;
-  const auto k = pick_cout(pick.design, req, bw_target_hz);
-  if (!k) return std::nullopt;
-  pick.cout = *k;
-  pick.design.cout.value = k->cout_f;
-  pick.attenuation_db = attenuation_db(make_chain(pick.design), 0.5 * fs_hz);
+  const auto [it, added] = candidate_cache().picks.try_emplace(
+      fmt::format("{}|{}|{}|{:a}|{:a}|{:a}|{}", key, static_cast<int>(response), order, pick.fc_hz, fs_hz,
+                  req.bandwidth_min_hz,
+                  req.bandwidth_max_hz ? fmt::format("{:a}", *req.bandwidth_max_hz) : std::string("-")));
+  PickFigures& known = it->second;
+  if (added) {
+    known.cout = pick_cout(pick.design, req, bw_target_hz);
+    if (known.cout) {
+      Design d = pick.design;
+      d.cout.value = known.cout->cout_f;
+      known.attenuation_db = attenuation_db(make_chain(d), 0.5 * fs_hz);
+    }
+  }
+  if (!known.cout) return std::nullopt;
+  pick.cout = *known.cout;
+  pick.design.cout.value = known.cout->cout_f;
+  pick.attenuation_db = known.attenuation_db;
   return pick;
 }
 
@@ -285,6 +310,8 @@ std::string order_name(int order) {
 }
 
 }  // namespace
+
+void use_candidate_cache(bool on) { cache_on = on; }
 
 // Eq. 9.14: the lowest order (1 to 8) whose best cutoff gives the rejection. Without a phase
 // requirement only Butterworth is tried: at the same order it attenuates more at fs/2 than Bessel

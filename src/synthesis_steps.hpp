@@ -95,6 +95,10 @@ struct FilterPick {
 // requirement the response that lags less), the filter driving `drive`; else refused naming the
 // sample rate at which the eighth order would do.
 FilterPick choose_filter(const Design& start, const Requirements& req, double bw_target_hz, const std::string& drive);
+// The filter search's per-thread figures (synthesis_filter.cpp) on (the default) or off: off, each
+// candidate is computed afresh (every entry is dropped when it is next asked for), for the tests
+// that check the cached figures are the fresh ones.
+void use_candidate_cache(bool on);
 // The filter's choice text: its order, response and parts.
 std::string filter_text(const FilterPick& f);
 

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <optional>
 #include <string>
+#include <thread>
+#include <functional>
 
 #include "gyrochain/adc_budget.hpp"
 #include "gyrochain/chain_range.hpp"
@@ -23,6 +25,7 @@
 #include "gyrochain/transfer.hpp"
 #include <nlohmann/json.hpp>
 
+#include "synthesis_steps.hpp"
 #include "test_util.hpp"
 #include "design_shortcuts.hpp"
 
@@ -956,6 +959,36 @@ TEST_CASE("under a phase requirement a design is the same whether its candidates
   *other.phase_limit_deg += 10.0;
   (void)synthesize_design(other);
   CHECK(design_json(synthesize_design(req).design) == first);
+}
+
+TEST_CASE("a design is the same with the filter search's cached figures as with fresh ones", "[synthesis]") {
+  // The filter search keeps each candidate's figures per thread, keyed by the nominal start design
+  // (tolerances set to 0) and what else they read (src/synthesis_filter.cpp). Each file is designed
+  // with every figure computed afresh, then with the cache, cold and after other tolerances, a
+  // phase limit and another CMID round were designed in the same thread: the same file each time.
+  for (const char* name : {"adxrs150_300dps_12bit", "adxrs150_50hz_12bit_lsb", "adxrs150_no_rext"}) {
+    INFO(name);
+    Requirements req = shipped(name);
+    req.yield_trials = 64;
+    Requirements other = req;
+    other.capacitor_tolerance = 0.10;
+    other.resistor_tolerance = 0.05;
+    if (other.phase_limit_deg) *other.phase_limit_deg += 10.0;
+    auto in_thread = [](const std::function<std::string()>& f) {
+      std::string out;
+      std::thread([&] { out = f(); }).join();
+      return out;
+    };
+    const std::string fresh = in_thread([&] {
+      detail::synthesis::use_candidate_cache(false);
+      return design_json(synthesize_design(req).design);
+    });
+    CHECK(in_thread([&] { return design_json(synthesize_design(req).design); }) == fresh);
+    CHECK(in_thread([&] {
+            (void)synthesize_design(other);
+            return design_json(synthesize_design(req).design);
+          }) == fresh);
+  }
 }
 
 // Issue 25: the synthesis hands on the chain it checked, of the design it returns (the series
