@@ -70,13 +70,35 @@ def long_log(gyro, root, tmp):
        f"--fs {LOG_FS_HZ} --out {path}")
 
 
+# Issue 26: every user-felt `design` within 1 s per whole process. scripts/bench has the
+# 300 deg/s and 4th-order LSB examples; these are the other shipped requirements files and the
+# refusals whose nearest-value searches design many variants (the slow ones of the test files).
+DESIGN_ROWS = [("designs/requirements/adxrs150_no_rext.json", "shipped, phase limit"),
+               ("designs/requirements/adxrs300_asymmetric.json", "shipped, REXT and RNULL"),
+               ("designs/requirements/adxrs620_200dps_16bit.json", "shipped, 16 bits"),
+               ("designs/requirements/adxrs150_infeasible.json", "shipped, refused"),
+               ("tests/data/bad/requirements_window_yield.json", "refused, the window max search"),
+               ("tests/data/bad/requirements_widest_514_unrelaxed.json", "refused, the tolerance search"),
+               ("tests/data/bad/requirements_alias_window.json", "refused, the alias window search"),
+               ("tests/data/requirements_alias_infeasible.json", "refused, the sample rate search"),
+               ("tests/data/requirements_nearest_yield.json", "refused, a yield shortfall's tolerance search")]
+REFUSED = {f for f, why in DESIGN_ROWS if why.startswith("refused") or why.endswith("refused")}
+
+
 def limits(gyro, root, tmp):
+    # A refusal exits 2 (bench counts any other exit as a failure): through sh, which succeeds
+    # only on that code; its start (a few ms) is timed with it.
+    def design_cmd(f):
+        cmd = f"{gyro} design {root}/{f} --out {tmp}/d.json"
+        return f"sh -c '{cmd} 2>/dev/null; test $? -eq 2'" if f in REFUSED else cmd
+    out = [(f"`design {os.path.basename(f)}` ({why}), whole process", design_cmd(f), 1.0, None, 3, None)
+           for f, why in DESIGN_ROWS]
     log = f"{tmp}/long_log.csv"
     design = f"{root}/designs/adxrs613.json"
     duration_s = len(LOG_RATES_DPS) * (LOG_HOLD_S + LOG_RAMP_S)
     what = f"{duration_s / 3600:.1f} h log at {LOG_FS_HZ / 1e3:g} kHz ({duration_s * LOG_FS_HZ / 1e6:.2f}·10^6 rows)"
     prepare = lambda: long_log(gyro, root, tmp)
-    return [(f"`calibrate --log` with a quadratic temperature fit, {what}",
+    return out + [(f"`calibrate --log` with a quadratic temperature fit, {what}",
              f"{gyro} calibrate {log} --log --design {design} --temperature-column temperature_c "
              f"--temp-model quadratic --json", 15.0, 2e9, 3, prepare),
             (f"`allan` of output_v through the design, {what}",

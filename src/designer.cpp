@@ -13,6 +13,7 @@
 #include "gyrochain/error.hpp"
 #include "gyrochain/transfer.hpp"
 #include "gyrochain/units.hpp"
+#include "cout_solve.hpp"
 #include "widest_value.hpp"
 
 namespace gyrochain {
@@ -209,6 +210,47 @@ double cout_below_limit(const Design& design, double target, double ln_tol = 1e-
   return solve_falling([&](double c) { return chain_bandwidth_hz(design, c); }, target, guess, ln_tol);
 }
 }  // namespace
+
+// The speed path of solve_cout (issue 26: `design` within 1 s per whole process; the filter
+// search solves COUT for every candidate cutoff): the same evaluations as
+// `target < chain_bandwidth_hz(design, 0) (1 - 1e-9)` (Eq. 7.4) followed by cout_below_limit,
+// with two derivations fewer.
+// - The solver's first point is the output-pole guess (Eq. 1.6). Its bandwidth is taken first:
+//   COUT's pole only lowers |H| at every frequency (its factor 1/(1 + s ROUT' COUT) is at most 1
+//   in magnitude, 1 at DC), so the bandwidth with COUT removed is at least the guess's, and when
+//   the guess's already clears the target by the 1e-9 of Eq. 7.4 the check passes without the
+//   chain with COUT removed.
+// - The solver's last point is its answer: that chain is kept and handed back.
+// Each chain is the one the plain path derives, and the answer its double.
+std::optional<detail::SolvedCout> detail::solve_cout_chain(const Design& design, double target_hz, double ln_tol) {
+  if (!(target_hz > 0.0) || !std::isfinite(target_hz)) return std::nullopt;
+  try {
+    const double guess = f_out_hz(rout_eff_ohm(design), target_hz);
+    Design d = design;
+    std::optional<Chain> last;
+    auto bandwidth_at = [&](double c) {
+      if (last && d.cout.value == c) return bandwidth_of(*last);
+      if (!(c > 0.0) || !std::isfinite(c))
+        throw InputError("COUT must be positive and finite, got " + format_shortest(c));
+      d.cout.value = c;
+      last.reset();
+      last.emplace(make_chain(d));
+      return bandwidth_of(*last);
+    };
+    const double first = bandwidth_at(std::exp(std::log(guess)));  // solve_falling's first point
+    if (!(first * (1.0 - 1e-9) > target_hz) && !(target_hz < chain_bandwidth_hz(design, 0.0) * (1.0 - 1e-9)))
+      return std::nullopt;  // Eq. 7.4
+    const double c = solve_falling(bandwidth_at, target_hz, guess, ln_tol);
+    if (!last || d.cout.value != c) {
+      d.cout.value = c;
+      last.reset();
+      last.emplace(make_chain(d));
+    }
+    return SolvedCout{c, std::move(*last)};
+  } catch (const Error&) {
+    return std::nullopt;
+  }
+}
 
 std::optional<double> solve_cout(const Design& design, double target_hz, double ln_tol) {
   if (!(target_hz > 0.0) || !std::isfinite(target_hz)) return std::nullopt;

@@ -19,6 +19,7 @@
 #include "gyrochain/error.hpp"
 #include "gyrochain/filter_design.hpp"
 #include "gyrochain/transfer.hpp"
+#include "cout_solve.hpp"
 
 namespace gyrochain::detail::synthesis {
 
@@ -228,14 +229,12 @@ double attenuation_at(const Design& start, const std::string& key, const Require
     if (!(known.bare_lag_deg <= *req.phase_limit_deg)) return none;
   }
   if (!known.solved) {
-    const auto c = solve_cout(filtered(), bw_target_hz, cutoff_ln_tol);
+    const auto c = solve_cout_chain(filtered(), bw_target_hz, cutoff_ln_tol);  // the chain at its COUT
     known.solved = true;
     known.reachable = c.has_value();
     if (c) {
-      d.cout.value = *c;
-      const Chain chain = make_chain(d);
-      if (phase_asked) known.lag_deg = phase_deg_at(chain, *req.phase_frequency_hz);
-      known.attenuation_db = attenuation_db(chain, 0.5 * fs_hz);
+      if (phase_asked) known.lag_deg = phase_deg_at(c->chain, *req.phase_frequency_hz);
+      known.attenuation_db = attenuation_db(c->chain, 0.5 * fs_hz);
     }
   }
   if (!known.reachable || (phase_asked && !(known.lag_deg <= *req.phase_limit_deg))) return none;

@@ -17,6 +17,7 @@
 #include "gyrochain/chain.hpp"
 #include "gyrochain/closed_form.hpp"
 #include "gyrochain/design.hpp"
+#include "gyrochain/designer.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/filter_design.hpp"
 #include "gyrochain/requirements.hpp"
@@ -25,6 +26,7 @@
 #include "gyrochain/transfer.hpp"
 #include <nlohmann/json.hpp>
 
+#include "cout_solve.hpp"
 #include "synthesis_steps.hpp"
 #include "test_util.hpp"
 #include "design_shortcuts.hpp"
@@ -988,6 +990,28 @@ TEST_CASE("a design is the same with the filter search's cached figures as with 
             (void)synthesize_design(other);
             return design_json(synthesize_design(req).design);
           }) == fresh);
+  }
+}
+
+TEST_CASE("the filter search's COUT solve gives solve_cout's COUT and the chain at it (Eq. 7.3, 7.4)", "[synthesis]") {
+  // solve_cout_chain (src/cout_solve.hpp) skips the chain with COUT removed when the solver's first
+  // point clears the target, and hands back its last chain: the same double as solve_cout, the
+  // chain make_chain gives at it, and the same refusal of a target past the limit (Eq. 7.4).
+  const Design d = load_design(source_path("tests/data/adxrs150_fourth_order.json"));
+  const double limit = chain_bandwidth_hz(d, 0.0);
+  for (const double target : {5.0, 40.0, 55.0, 0.5 * limit, 0.999 * limit, limit, 2.0 * limit}) {
+    INFO("target " << target << " Hz, limit " << limit << " Hz");
+    for (const double tol : {1e-4, 1e-14}) {
+      const std::optional<double> plain = solve_cout(d, target, tol);
+      const auto fast = detail::solve_cout_chain(d, target, tol);
+      REQUIRE(plain.has_value() == fast.has_value());
+      if (!plain) continue;
+      CHECK(fast->cout_f == *plain);
+      Design at = d;
+      at.cout.value = *plain;
+      CHECK(fast->chain.transfer().bandwidth_hz() == make_chain(at).transfer().bandwidth_hz());
+      CHECK(fast->chain.transfer().response(500.0) == make_chain(at).transfer().response(500.0));
+    }
   }
 }
 
