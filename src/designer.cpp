@@ -193,13 +193,20 @@ const char* to_string(CalibrationSource source) {
   return source == CalibrationSource::calibration ? "calibration" : "design";
 }
 
+namespace {
+// The design's chain with COUT = cout_f.
+Chain chain_with_cout(const Design& design, double cout_f) {
+  Design d = design;
+  d.cout.value = cout_f;
+  return make_chain(d);
+}
+}  // namespace
+
 double chain_bandwidth_hz(const Design& design, double cout_f) {
   if (cout_f == 0.0) return bandwidth_of(make_chain(design, {"COUT"}));
   if (!(cout_f > 0.0) || !std::isfinite(cout_f))
     throw InputError("COUT must be positive and finite, got " + format_shortest(cout_f));
-  Design d = design;
-  d.cout.value = cout_f;
-  return bandwidth_of(make_chain(d));
+  return bandwidth_of(chain_with_cout(design, cout_f));
 }
 
 namespace {
@@ -234,7 +241,7 @@ std::optional<detail::SolvedCout> detail::solve_cout_chain(const Design& design,
         throw InputError("COUT must be positive and finite, got " + format_shortest(c));
       d.cout.value = c;
       last.reset();
-      last.emplace(make_chain(d));
+      last.emplace(chain_with_cout(design, c));
       return bandwidth_of(*last);
     };
     const double first = bandwidth_at(std::exp(std::log(guess)));  // solve_falling's first point
@@ -244,7 +251,7 @@ std::optional<detail::SolvedCout> detail::solve_cout_chain(const Design& design,
     if (!last || d.cout.value != c) {
       d.cout.value = c;
       last.reset();
-      last.emplace(make_chain(d));
+      last.emplace(chain_with_cout(design, c));
     }
     return SolvedCout{c, std::move(*last)};
   } catch (const Error&) {
