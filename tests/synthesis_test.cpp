@@ -10,12 +10,15 @@
 #include <fstream>
 #include <optional>
 #include <string>
+#include <thread>
+#include <functional>
 
 #include "gyrochain/adc_budget.hpp"
 #include "gyrochain/chain_range.hpp"
 #include "gyrochain/chain.hpp"
 #include "gyrochain/closed_form.hpp"
 #include "gyrochain/design.hpp"
+#include "gyrochain/designer.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/filter_design.hpp"
 #include "gyrochain/requirements.hpp"
@@ -24,6 +27,8 @@
 #include "gyrochain/transfer.hpp"
 #include <nlohmann/json.hpp>
 
+#include "cout_solve.hpp"
+#include "synthesis_steps.hpp"
 #include "test_util.hpp"
 #include "design_shortcuts.hpp"
 
@@ -982,6 +987,58 @@ TEST_CASE("under a phase requirement a design is the same whether its candidates
   *other.phase_limit_deg += 10.0;
   (void)synthesize_design(other);
   CHECK(design_json(synthesize_design(req).design) == first);
+}
+
+TEST_CASE("a design is the same with the filter search's cached figures as with fresh ones", "[synthesis]") {
+  // The filter search keeps each candidate's figures per thread, keyed by the nominal start design
+  // (tolerances set to 0) and what else they read (src/synthesis_filter.cpp). Each file is designed
+  // with every figure computed afresh, then with the cache, cold and after other tolerances, a
+  // phase limit and another CMID round were designed in the same thread: the same file each time.
+  for (const char* name : {"adxrs150_300dps_12bit", "adxrs150_50hz_12bit_lsb", "adxrs150_no_rext"}) {
+    INFO(name);
+    Requirements req = shipped(name);
+    req.yield_trials = 64;
+    Requirements other = req;
+    other.capacitor_tolerance = 0.10;
+    other.resistor_tolerance = 0.05;
+    if (other.phase_limit_deg) *other.phase_limit_deg += 10.0;
+    auto in_thread = [](const std::function<std::string()>& f) {
+      std::string out;
+      std::thread([&] { out = f(); }).join();
+      return out;
+    };
+    const std::string fresh = in_thread([&] {
+      detail::synthesis::use_candidate_cache(false);
+      return design_json(synthesize_design(req).design);
+    });
+    CHECK(in_thread([&] { return design_json(synthesize_design(req).design); }) == fresh);
+    CHECK(in_thread([&] {
+            (void)synthesize_design(other);
+            return design_json(synthesize_design(req).design);
+          }) == fresh);
+  }
+}
+
+TEST_CASE("the filter search's COUT solve gives solve_cout's COUT and the chain at it (Eq. 7.3, 7.4)", "[synthesis]") {
+  // solve_cout_chain (src/cout_solve.hpp) skips the chain with COUT removed when the solver's first
+  // point clears the target, and hands back its last chain: the same double as solve_cout, the
+  // chain make_chain gives at it, and the same refusal of a target past the limit (Eq. 7.4).
+  const Design d = load_design(source_path("tests/data/adxrs150_fourth_order.json"));
+  const double limit = chain_bandwidth_hz(d, 0.0);
+  for (const double target : {5.0, 40.0, 55.0, 0.5 * limit, 0.999 * limit, limit, 2.0 * limit}) {
+    INFO("target " << target << " Hz, limit " << limit << " Hz");
+    for (const double tol : {1e-4, 1e-14}) {
+      const std::optional<double> plain = solve_cout(d, target, tol);
+      const auto fast = detail::solve_cout_chain(d, target, tol);
+      REQUIRE(plain.has_value() == fast.has_value());
+      if (!plain) continue;
+      CHECK(fast->cout_f == *plain);
+      Design at = d;
+      at.cout.value = *plain;
+      CHECK(fast->chain.transfer().bandwidth_hz() == make_chain(at).transfer().bandwidth_hz());
+      CHECK(fast->chain.transfer().response(500.0) == make_chain(at).transfer().response(500.0));
+    }
+  }
 }
 
 // Issue 25: the synthesis hands on the chain it checked, of the design it returns (the series
