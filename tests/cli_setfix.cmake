@@ -64,3 +64,11 @@ gyrochain_cli_test(phase.coarse_sweep 0 "^ +1000 +0\\.0357892 +-88\\.9250 +-229\
   ARGS response ${dadc} --from 0.1 --to 1k --points 2)
 gyrochain_cli_test(phase.from_1k 0 "^ +1000 +0\\.0357892 +-88\\.9250 +-229\\.5707 "
   ARGS response ${dadc} --from 1k --to 10k --points 2)
+# allan --design D --set: the one design with its changes gives both the conversion and the poles
+# that limit the fit (Eq. 6.12); the poles used to come from the unchanged file. COUT 2.2 uF
+# (0.4 Hz) against the file with that value, on the 100 Hz log of tests/cli_allan_logs.cmake.
+add_test(NAME cli.set.allan_poles
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_allan_set.py $<TARGET_FILE:gyrochain>
+          ${CMAKE_CURRENT_BINARY_DIR}/allan_log_100hz.csv ${CMAKE_CURRENT_BINARY_DIR}/allan_set
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.set.allan_poles PROPERTIES FIXTURES_REQUIRED allan_log_100hz)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include <fmt/core.h>
 
@@ -47,8 +48,14 @@ struct AllanOptions {
   bool json = false;
 };
 
-// The conversion the options ask for (Eq. 6.10); "none" without any.
-RateConversion conversion_of(const AllanOptions& o) {
+// The chain of a design file, with --set changes: the one derivation of each file the command reads.
+Chain chain_of(const std::string& path, const std::vector<std::string>& sets) {
+  return make_chain(load_design_arg(path, sets));
+}
+
+// The conversion the options ask for (Eq. 6.10); "none" without any. Derives `design`, the chain
+// of --design with its --set changes, once the options are checked (none without --design).
+RateConversion conversion_of(const AllanOptions& o, std::optional<Chain>& design) {
   const bool by_hand_given = !o.scale_text.empty() || !o.offset_text.empty();
   if (by_hand_given && (!o.design.empty() || !o.calibration.empty() || o.codes))
     throw InputError("--scale/--offset: give either them or --design/--calibration/--codes, not both");
@@ -59,22 +66,21 @@ RateConversion conversion_of(const AllanOptions& o) {
   }
   if (o.codes && o.design.empty())
     throw InputError("--codes: needs --design D, whose ADC (simulation.adc) turns codes into volts");
-  std::optional<Design> design;
-  if (!o.design.empty()) design = load_design_arg(o.design, o.sets);
-  if (o.codes && !design->simulation.adc)
+  if (!o.design.empty()) design.emplace(chain_of(o.design, o.sets));
+  if (o.codes && !design->design().simulation.adc)
     throw InputError("--codes: the design " + o.design + " has no ADC (simulation.adc), so its codes have no volts");
   RateConversion volts;
   if (!o.calibration.empty()) {
     volts = volts_by_calibration(load_calibration_summary(o.calibration));
   } else if (design) {
-    const ChainSummary s = summarize(make_chain(*design));
+    const ChainSummary s = summarize(*design);
     volts = volts_by_design(s.sensitivity_v_per_dps, s.null_v);
   } else {
     with_flag_names({{"column", "--column"}},
                     [&] { present::check_rate_column(o.column, cli_words::volts_fix, cli_words::codes_fix); });
     return {};
   }
-  return o.codes ? codes_through_adc(*design->simulation.adc, volts) : volts;
+  return o.codes ? codes_through_adc(*design->design().simulation.adc, volts) : volts;
 }
 
 // "+ 1.5" or "- 200": a term added to a printed formula, rounded.
@@ -112,13 +118,13 @@ std::string conversion_text(const RateConversion& c, const AllanOptions& o) {
 }
 
 // The chain's response the record went through (Eq. 6.12): the poles of --response D, or of
-// --design D; none without either. `source` names the file.
-AllanResponse response_of(const AllanOptions& o, std::string& source) {
+// --design D with its --set changes (`design`, the chain the conversion took); none without
+// either. `source` names the file.
+AllanResponse response_of(const AllanOptions& o, const std::optional<Chain>& design, std::string& source) {
   AllanResponse r;
   source = o.response.empty() ? o.design : o.response;
   if (source.empty()) return r;
-  const Design d = load_design_arg(source);
-  r.poles_rad_s = make_chain(d).transfer().poles();
+  r.poles_rad_s = o.response.empty() ? design->transfer().poles() : chain_of(o.response, {}).transfer().poles();
   return r;
 }
 
@@ -218,7 +224,9 @@ void run_allan(const AllanOptions& o) {
   q.path = o.data;
   q.column = o.column;
   q.time_column = o.time_column;
-  q.conversion = conversion_of(o);
+  // --design is loaded and derived once, with its --set changes: the conversion and the poles.
+  std::optional<Chain> design;
+  q.conversion = conversion_of(o, design);
   q.per_decade = with_flag_names({{"per_decade", "--per-decade"}}, [&] { return present::allan_per_decade(o.per_decade); });
   if (!o.taus.empty() && q.per_decade != 0) throw InputError(Location{.field = "--taus"}, cli_words::taus_with_per_decade);
   q.taus = with_flag_names({{"taus", "--taus"}}, [&] { return present::allan_taus(o.taus); });
@@ -227,7 +235,7 @@ void run_allan(const AllanOptions& o) {
     if (!(q.sample_rate_hz > 0.0)) throw InputError("--fs: the sample rate must be positive, got " + o.fs_text);
   }
   std::string response_file;
-  q.response = response_of(o, response_file);
+  q.response = response_of(o, design, response_file);
   if (imu_log_format(o.data)) {
     run_imu_allan(o, q, response_file);
     return;
