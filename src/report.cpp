@@ -39,14 +39,12 @@ ReportResponse response(const Chain& c, const ChainSummary& s) {
 ReportStep step(const Chain& c, const ChainSummary& s) {
   ReportStep r;
   const double rate = std::min(100.0, 0.5 * std::min(std::fabs(s.range_min_dps), std::fabs(s.range_max_dps)));
-  r.metrics = step_response(c, rate);
-  r.metrics.time_s = {};
-  r.metrics.output_v = {};
+  r.metrics = step_figures(c, rate);
   const double fsim = 20.0 * std::max(1.0, s.poles_hz.empty() ? 1.0 : s.poles_hz.back());
   r.sample_rate_hz = std::min(fsim, 1e5);
   const double settle = r.metrics.analytic.settling_time_s;
   const double duration = settle > 0.0 ? 3.0 * settle : 10.0 / s.bandwidth_hz;
-  StepComparison curve = step_response(c, rate, r.sample_rate_hz, duration);
+  StepTrace curve = step_trace(c, r.metrics, r.sample_rate_hz, duration);
   r.time_s = std::move(curve.time_s);
   r.output_v = std::move(curve.output_v);
   r.rate_dps.assign(r.time_s.size(), rate);

@@ -113,12 +113,47 @@ StepMetrics step_metrics(const std::vector<double>& t, const std::vector<double>
 }
 
 
-StepComparison step_response(const Chain& chain, double rate_dps, double fs, double duration_s) {
-  const Design& design = chain.design();
+namespace {
+
+void check_step_rate(double rate_dps) {
   if (!(rate_dps != 0.0) || !std::isfinite(rate_dps) || std::abs(rate_dps) > 1e5)
     throw InputError("rate_dps", "the step must be non-zero and within +/-1e5 deg/s, got " + format_shortest(rate_dps));
-  if (fs == 0.0) fs = 1e5;
+}
+
+void check_step_fs(double fs) {
   if (!(fs > 0.0) || fs > 1e9) throw InputError("sample_rate_hz", "must be in (0, 1e9] Hz, got " + format_shortest(fs));
+}
+
+// The samples k/fs, k = 0 .. ceil(duration_s·fs), of a run of duration_s (s).
+std::size_t step_sample_count(double fs, double duration_s) {
+  const std::size_t count = static_cast<std::size_t>(std::ceil(duration_s * fs)) + 1;
+  if (count > 20'000'000) throw InputError("sample_rate_hz", format_shortest(fs) + " Hz gives more than 2e7 samples for the step");
+  return count;
+}
+
+// The simulated step, `count` samples at fs: 0 at sample 0, rate from sample 1 (a ramp over the
+// first sample), by the exact discretization of the chain's state space.
+StepTrace simulated_step(const StateSpace& ss, double rate_dps, double fs, std::size_t count) {
+  std::vector<double> in(count, rate_dps);
+  in[0] = 0.0;
+  StepTrace r;
+  r.time_s.resize(count);
+  for (std::size_t k = 0; k < count; ++k) r.time_s[k] = static_cast<double>(k) / fs;
+  const Eigen::MatrixXd y = detail::simulate_exact(ss, in, fs);
+  r.output_v.resize(count);
+  for (std::size_t k = 0; k < count; ++k) r.output_v[k] = y(0, static_cast<Eigen::Index>(k));
+  r.sample_rate_hz = fs;
+  r.duration_s = static_cast<double>(count - 1) / fs;
+  return r;
+}
+
+// The step's figures, simulated at fs for duration_s (0: the default), with the simulation's
+// samples kept when `keep_samples`.
+StepComparison step_of(const Chain& chain, double rate_dps, double fs, double duration_s, bool keep_samples) {
+  const Design& design = chain.design();
+  check_step_rate(rate_dps);
+  if (fs == 0.0) fs = 1e5;
+  check_step_fs(fs);
   const StateSpace& ss = chain.state_space();
   StepComparison r;
   r.rate_dps = rate_dps;
@@ -135,21 +170,16 @@ StepComparison step_response(const Chain& chain, double rate_dps, double fs, dou
   if (!(slowest > 0.0) || !std::isfinite(slowest)) slowest = 1.0;
   if (!(duration_s >= 0.0) || !std::isfinite(duration_s))
     throw InputError("duration_s", "must be >= 0 s and finite, got " + format_shortest(duration_s));
-  r.duration_s = duration_s > 0.0 ? duration_s : std::max(25.0 / slowest, 100.0 / fs);
-  const std::size_t count = static_cast<std::size_t>(std::ceil(r.duration_s * fs)) + 1;
-  if (count > 20'000'000) throw InputError("sample_rate_hz", format_shortest(fs) + " Hz gives more than 2e7 samples for the step");
-  r.duration_s = static_cast<double>(count - 1) / fs;
+  const std::size_t count = step_sample_count(fs, duration_s > 0.0 ? duration_s : std::max(25.0 / slowest, 100.0 / fs));
 
-  // Simulated: the sampled step (0 at sample 0, rate from sample 1: a ramp over the first sample).
-  std::vector<double> in(count, rate_dps), t(count);
-  in[0] = 0.0;
-  for (std::size_t k = 0; k < count; ++k) t[k] = static_cast<double>(k) / fs;
-  const Eigen::MatrixXd y = detail::simulate_exact(ss, in, fs);
-  std::vector<double> y0(count);
-  for (std::size_t k = 0; k < count; ++k) y0[k] = y(0, static_cast<Eigen::Index>(k));
-  r.simulated = step_metrics(t, y0, r.initial_v, r.final_v);
-  r.time_s = std::move(t);
-  r.output_v = std::move(y0);
+  // Simulated: the sampled step.
+  StepTrace sim = simulated_step(ss, rate_dps, fs, count);
+  r.duration_s = sim.duration_s;
+  r.simulated = step_metrics(sim.time_s, sim.output_v, r.initial_v, r.final_v);
+  if (keep_samples) {
+    r.time_s = std::move(sim.time_s);
+    r.output_v = std::move(sim.output_v);
+  }
 
   // Analytic: ideal step at t = 0.
   const double span = r.final_v - r.initial_v;
@@ -195,10 +225,26 @@ StepComparison step_response(const Chain& chain, double rate_dps, double fs, dou
   return r;
 }
 
+}  // namespace
+
+StepComparison step_response(const Chain& chain, double rate_dps, double fs, double duration_s) {
+  return step_of(chain, rate_dps, fs, duration_s, true);
+}
+
+StepComparison step_figures(const Chain& chain, double rate_dps, double fs, double duration_s) {
+  return step_of(chain, rate_dps, fs, duration_s, false);
+}
+
+StepTrace step_trace(const Chain& chain, const StepComparison& figures, double fs, double duration_s) {
+  check_step_fs(fs);
+  if (!(duration_s > 0.0) || !std::isfinite(duration_s))
+    throw InputError("duration_s", "must be > 0 s and finite, got " + format_shortest(duration_s));
+  return simulated_step(chain.state_space(), figures.rate_dps, fs, step_sample_count(fs, duration_s));
+}
+
 
 StepCurve step_curve(const Chain& chain, double rate_dps, double duration_s, std::size_t points) {
-  if (!(rate_dps != 0.0) || !std::isfinite(rate_dps) || std::abs(rate_dps) > 1e5)
-    throw InputError("rate_dps", "the step must be non-zero and within +/-1e5 deg/s, got " + format_shortest(rate_dps));
+  check_step_rate(rate_dps);
   if (!(duration_s > 0.0) || !std::isfinite(duration_s))
     throw InputError("duration_s", "must be > 0 s and finite, got " + format_shortest(duration_s));
   if (points < 2 || points > 1'000'000)

@@ -110,3 +110,38 @@ TEST_CASE("the analytic step's method: an enum, named in the text and --json as 
   CHECK(to_string(StepMethod::closed_form) == "closed_form");
   CHECK(to_string(StepMethod::state_space) == "state_space");
 }
+
+TEST_CASE("step_figures and step_trace: the step derived once, its samples at another rate", "[step]") {
+  // The report's use: the figures at the default rate, then the curve at its own fs and span. Each
+  // half is bit for bit what step_response gives, without deriving the figures twice.
+  for (const char* name : {"adxrs150", "adxrs150_adc"}) {
+    INFO(name);
+    const Chain c = make_chain(design(name));
+    const StepComparison whole = step_response(c, 50.0);
+    const StepComparison figures = step_figures(c, 50.0);
+    CHECK(figures.time_s.empty());
+    CHECK(figures.output_v.empty());
+    CHECK(figures.duration_s == whole.duration_s);
+    CHECK(figures.initial_v == whole.initial_v);
+    CHECK(figures.final_v == whole.final_v);
+    CHECK(figures.simulated.settling_time_s == whole.simulated.settling_time_s);
+    CHECK(figures.simulated.rise_time_s == whole.simulated.rise_time_s);
+    CHECK(figures.analytic.settling_time_s == whole.analytic.settling_time_s);
+    CHECK(figures.analytic.overshoot_percent == whole.analytic.overshoot_percent);
+    CHECK(figures.analytic_method == whole.analytic_method);
+    const double fs = 7e3, span = 3.0 * figures.analytic.settling_time_s;
+    const StepComparison other = step_response(c, 50.0, fs, span);
+    const StepTrace trace = step_trace(c, figures, fs, span);
+    CHECK(trace.sample_rate_hz == fs);
+    CHECK(trace.duration_s == other.duration_s);
+    CHECK(trace.time_s == other.time_s);
+    CHECK(trace.output_v == other.output_v);
+    CHECK(trace.output_v.front() == Approx(figures.initial_v).epsilon(1e-12));
+    CHECK(trace.output_v.back() == Approx(figures.final_v).epsilon(1e-3));
+  }
+  const Chain c = make_chain(design("adxrs150"));
+  const StepComparison figures = step_figures(c, 50.0);
+  CHECK_THROWS_AS(step_trace(c, figures, 0.0, 1.0), InputError);
+  CHECK_THROWS_AS(step_trace(c, figures, 1e3, 0.0), InputError);
+  CHECK_THROWS_AS(step_trace(c, figures, 1e9, 1.0), InputError);  // 1e9 samples
+}

@@ -62,6 +62,29 @@ class Chain;
 StepComparison step_response(const Chain& chain, double rate_dps, double sample_rate_hz = 0.0,
                              double duration_s = 0.0);
 
+/// The step's figures alone: step_response's result without its samples (time_s and output_v
+/// empty), for a caller that shows the step sampled at another rate and span (step_trace): the
+/// report derives the step once this way.
+/// @throws as step_response.
+StepComparison step_figures(const Chain& chain, double rate_dps, double sample_rate_hz = 0.0,
+                            double duration_s = 0.0);
+
+/// A simulated step, sampled.
+struct StepTrace {
+  double sample_rate_hz = 0.0;  ///< fs (Hz)
+  double duration_s = 0.0;      ///< (samples - 1)/fs (s)
+  std::vector<double> time_s;   ///< the sample times k/fs (s)
+  std::vector<double> output_v; ///< the output at each sample (V); the input is 0 at sample 0, the rate after
+};
+
+/// The simulation of the step `figures` describes (its rate_dps, from step_figures or
+/// step_response) at sample_rate_hz (Hz) for duration_s (s): ceil(duration_s·fs) + 1 samples, the
+/// samples step_response(chain, figures.rate_dps, sample_rate_hz, duration_s) keeps, without
+/// deriving the figures again.
+/// @throws InputError "sample_rate_hz: ..." for a rate out of (0, 1e9] Hz or more than 2e7
+///         samples, "duration_s: ..." for a duration not > 0 or not finite.
+StepTrace step_trace(const Chain& chain, const StepComparison& figures, double sample_rate_hz, double duration_s);
+
 /// The ideal step response of a design's output, sampled for plotting.
 struct StepCurve {
   std::vector<double> time_s;    ///< evenly spaced over [0, duration] (s)
