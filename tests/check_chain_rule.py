@@ -8,14 +8,15 @@ each failure naming the file and line:
   src/transfer.cpp            chain_state_space's definition (kept for the tests' own circuits)
   src/statespace*.cpp         the solver itself
   src/tolerance.cpp           the Monte Carlo's trial path (speed code: a trial re-solves its values)
-  src/export/spice_subckt.cpp writes the netlist as a .subckt; it analyses nothing
 
-2. make_chain( from a Design only at an entry point, each at most as often as ENTRY_POINTS says:
-   a CLI command, the page's bindings, the Python module, the report, a request of the
-   presentation layer, an export format, and the candidate loops of the calculators and the
+2. make_chain( from a Design only at an entry point, each exactly as often as ENTRY_POINTS says
+   (a file that makes fewer fails too, so that the count is lowered and a new call cannot slip in
+   under a stale one): a CLI command, the page's bindings, the Python module, the report, a
+   request of the presentation layer, and the candidate loops of the calculators and the
    synthesis (each candidate value is another board, so another chain). Every analysis takes a
-   const Chain& (the library has no Design-taking overload of one), so a second derivation of
-   the same design is a second make_chain( in one of these files, or one anywhere else.
+   const Chain& (the library has no Design-taking overload of one), and an export format takes
+   the request's chain (ExportRequest::chain), so a second derivation of the same design is a
+   second make_chain( in one of these files, or one anywhere else.
 
 usage: check_chain_rule.py [ROOT]   (ROOT: the project directory, default .)
 """
@@ -24,11 +25,12 @@ import re
 import sys
 
 root = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else ".")
-allowed = {"src/chain.cpp", "src/transfer.cpp", "src/tolerance.cpp", "src/export/spice_subckt.cpp"}
-# file: (the most make_chain( calls it may make, why it derives a chain)
+allowed = {"src/chain.cpp", "src/transfer.cpp", "src/tolerance.cpp"}
+# file: (the make_chain( calls it makes, why it derives a chain)
 ENTRY_POINTS = {
-    "src/cli/cmd_allan.cpp": (2, "the --design volts, and the poles of the --response (or --design) file"),
+    "src/cli/cmd_allan.cpp": (1, "chain_of: --design with its --set changes (the volts and poles), or --response"),
     "src/cli/cmd_calibrate.cpp": (1, "the --design chain: the log's settling and the null"),
+    "src/cli/cmd_export.cpp": (1, "the design's chain, which every format reads (ExportRequest::chain)"),
     "src/cli/cmd_info.cpp": (1, "the design's chain"),
     "src/cli/cmd_response.cpp": (1, "the design's chain"),
     "src/cli/cmd_simulate.cpp": (1, "the design's chain"),
@@ -36,12 +38,9 @@ ENTRY_POINTS = {
     "src/cli/cmd_step.cpp": (1, "the design's chain"),
     "src/cli/cmd_tolerance.cpp": (1, "the design's chain"),
     "src/web/bindings.cpp": (1, "chain_of: the last design text's chain"),
-    "src/python/gyrochain_module.cpp": (5, "one per module function that takes a design"),
+    "src/python/gyrochain_module.cpp": (6, "one per module function that takes a design"),
     "src/report.cpp": (1, "Report::chain"),
     "src/present/requests.cpp": (1, "the range request's chain (cmd_range and the page)"),
-    "src/export/c_header.cpp": (1, "the format's chain"),
-    "src/export/matlab.cpp": (1, "the format's chain"),
-    "src/export/noise_figures.cpp": (1, "the noise formats' chain"),
     "src/designer.cpp": (12, "the calculators: one chain per candidate COUT, RNULL or REXT, and the limits C -> 0"),
     "src/synthesis_filter.cpp": (5, "the synthesis: one chain per candidate cutoff, and the bare chain's lag"),
     "src/synthesis_pass.cpp": (1, "Synthesis::chain, the pass's design"),
@@ -68,10 +67,13 @@ for path in files:
     calls = [n for n, code in enumerate(lines, 1) for _ in chain_call.finditer(code)]
     most, why = ENTRY_POINTS.get(rel, (0, ""))
     if len(calls) > most:
-        where = f"an entry point that may derive {most} ({why})" if most else "not an entry point"
+        where = f"an entry point that derives {most} ({why})" if most else "not an entry point"
         for n in calls[most:] if most else calls:
             fail.append(f"{rel}:{n}: make_chain( from a Design ({len(calls)} in this file; {where}): take the "
                         "caller's const Chain& instead (tests/check_chain_rule.py, ENTRY_POINTS)")
+    elif len(calls) < most:
+        fail.append(f"{rel}: {len(calls)} make_chain( where ENTRY_POINTS allows {most} ({why}): lower its count "
+                    "in tests/check_chain_rule.py")
 for f in fail:
     print(f)
 sys.exit(1 if fail else 0)

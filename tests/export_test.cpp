@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <deque>
 #include <fstream>
 #include <map>
 #include <set>
@@ -14,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "gyrochain/bom.hpp"
+#include "gyrochain/chain.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/export.hpp"
 #include "gyrochain/rate_conversion.hpp"
@@ -28,8 +30,12 @@ using gyrochain::test::source_path;
 
 namespace {
 
+// A request for the design's chain, derived once here as the CLI derives it; the chains outlive
+// the requests that refer to them.
 ExportRequest request_for(const Design& d) {
-  return ExportRequest{.design = d, .design_file = d.file, .calibration = {}, .calibration_temperature = {}, .allan_file = {},
+  static std::deque<Chain> chains;
+  chains.push_back(make_chain(d));
+  return ExportRequest{.chain = chains.back(), .design_file = d.file, .calibration = {}, .calibration_temperature = {}, .allan_file = {},
                        .inflate = 1.0, .params = {}, .date = "2026-12-23"};
 }
 
@@ -404,7 +410,7 @@ TEST_CASE("export spice-subckt: runs in ngspice on every shipped design and agre
     const std::string dir = scratch_dir("subckt_" + d.name);
     std::filesystem::create_directories(dir);
     { std::ofstream(dir + "/chain.lib") << export_text("spice-subckt", request_for(d)); }
-    const auto ports = detail::spice_subckt_ports(d);
+    const auto ports = detail::spice_subckt_ports(make_chain(d));
     std::string x = "X1";
     for (std::size_t i = 0; i + 1 < ports.size(); ++i) x += " " + ports[i];
     x += " 0 " + detail::spice_subckt_name(d);

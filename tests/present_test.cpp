@@ -93,7 +93,7 @@ TEST_CASE("present: a design's change is refused at the field set, the CLI writi
 }
 
 TEST_CASE("present: export's request is refused at its fields, its fixes in the front end's words", "[present]") {
-  const Design d = load_design(source_path("designs/adxrs150.json"));
+  const Chain d = make_chain(load_design(source_path("designs/adxrs150.json")));
   auto run = [&](present::ExportArgs a) { return [&d, a] { present::export_run(d, a); }; };
   const InputError allan = error_of(run({.format = "bom-csv", .allan_file = "no/such.json"}));
   CHECK(allan.parameter() == "allan_file");

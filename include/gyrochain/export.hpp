@@ -31,9 +31,13 @@ struct CalibrationTemperature {
 /// @throws InputError naming the file and JSON pointer of a missing or bad value.
 std::optional<CalibrationTemperature> load_calibration_temperature(const std::string& path);
 
-/// What an export format is given: the design and where its figures come from.
+class Chain;
+
+/// What an export format is given: the design's chain and where its figures come from.
 struct ExportRequest {
-  const Design& design;         ///< the design, with any --set changes applied
+  /// The design's chain (make_chain, with any --set changes applied), derived once by the caller:
+  /// no format derives its own.
+  const Chain& chain;
   std::string design_file;      ///< the design file's path as the user gave it (cited in the file)
   std::optional<CalibrationSummary> calibration;  ///< a measured calibration (`calibrate --out`), if given
   std::optional<CalibrationTemperature> calibration_temperature;  ///< its temperature fit, if it has one
@@ -47,6 +51,9 @@ struct ExportRequest {
   /// allan_file with it identified, or param NAME=VALUE"; the CLI's "--allan FILE", "--param").
   std::string allan_file_words = "allan_file";
   std::string param_words = "param";
+
+  /// The design, with any --set changes applied (the chain's).
+  const Design& design() const;
 };
 
 /// A user value a format accepts (ExportRequest::params).

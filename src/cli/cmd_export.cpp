@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "gyrochain/calibration_file.hpp"
+#include "gyrochain/chain.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/export.hpp"
 #include "present/export_args.hpp"
@@ -55,9 +56,9 @@ void run_export(const ExportCliOptions& o) {
   // by collect_inputs before this ran.
   check_output_path(o.out);
 
-  const Design d = load_design_arg(o.design, o.sets);
+  const Chain chain = make_chain(load_design_arg(o.design, o.sets));  // derived once: every format reads it
   const std::string text = with_flag_names(cli_flags::export_args, [&] {
-    return present::export_run(d, {.design_file = o.design, .format = o.format, .calibration = o.calibration,
+    return present::export_run(chain, {.design_file = o.design, .format = o.format, .calibration = o.calibration,
                                    .allan_file = o.allan, .inflate = o.inflate, .params = o.params, .date = o.date,
                                    .allan_file_words = cli_flags::export_allan_words,
                                    .param_words = cli_flags::export_param_words});

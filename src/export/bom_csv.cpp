@@ -52,8 +52,8 @@ std::string series_text(const BomLine& b, const std::optional<ESeries>& asked) {
 std::optional<ESeries> asked_series(const ExportRequest& r, const std::string& name) {
   const auto it = r.params.find(name);
   if (it == r.params.end()) {
-    if (!r.design.series) return std::nullopt;
-    return name == "series.resistor" ? r.design.series->resistor : r.design.series->capacitor;
+    if (!r.design().series) return std::nullopt;
+    return name == "series.resistor" ? r.design().series->resistor : r.design().series->capacitor;
   }
   try {
     return parse_eseries(it->second);
@@ -66,7 +66,7 @@ constexpr const char* no_mpn = "none chosen: any part meeting Value, Tolerance, 
 
 Row row_of(const BomLine& b, const ExportRequest& r, const std::optional<ESeries>& res, const std::optional<ESeries>& cap,
            const std::string& size) {
-  const Design& d = r.design;
+  const Design& d = r.design();
   const std::string rating = fmt::format("≥{:g} V", d.vratio_v ? std::max(*d.vratio_v, d.part.supply_v) : d.part.supply_v);
   Row row{{b.ref}, b.value_text, "", "", no_mpn, footprint_of(b, d, size).package, percent_text(b.tolerance), "", "", ""};
   if (b.kind == BomKind::gyro) {
@@ -113,7 +113,7 @@ std::string bom_csv(const ExportRequest& r) {
   const std::optional<ESeries> res = asked_series(r, "series.resistor"), cap = asked_series(r, "series.capacitor");
   const std::string size = passive_size(r);
   std::vector<Row> rows;
-  for (const BomLine& b : bill_of_materials(r.design)) {
+  for (const BomLine& b : bill_of_materials(r.design())) {
     Row row = row_of(b, r, res, cap, size);
     bool grouped = false;
     for (Row& g : rows)

@@ -45,8 +45,8 @@ std::string define(const std::string& name, double v, const std::string& what) {
 }
 
 std::string c_header(const ExportRequest& r) {
-  const Design& d = r.design;
-  const ChainSummary s = summarize(make_chain(d));
+  const Design& d = r.design();
+  const ChainSummary s = summarize(r.chain);
   const std::optional<AdcSpec>& adc = d.simulation.adc;
   const RateConversion volts = r.calibration ? volts_by_calibration(*r.calibration)
                                              : volts_by_design(s.sensitivity_v_per_dps, s.null_v);

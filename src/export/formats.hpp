@@ -40,7 +40,7 @@ ExportFormat kicad_sch_format();
 /// The subcircuit's name, "gyrochain_" and the design's name in lower case.
 std::string spice_subckt_name(const Design& design);
 /// Its ports in order: rate, the output node, rateout (when not the output), the ground.
-std::vector<std::string> spice_subckt_ports(const Design& design);
+std::vector<std::string> spice_subckt_ports(const Chain& chain);
 /// A subcircuit of the spice-subckt library that one kicad-sch symbol names in its Spice_Model
 /// (docs/file-formats.md, "kicad-sch"): the part alone (ref "U1", the gyro's model with the rate
 /// as its parameter rate_dps) or one stage element that is not a resistor, a capacitor or a
@@ -52,7 +52,7 @@ struct SheetModel {
 };
 /// The sheet's subcircuits, U1 first. A stage source driven by the rate has none (its symbol is
 /// left out of the simulation).
-std::vector<SheetModel> spice_sheet_models(const Design& design);
+std::vector<SheetModel> spice_sheet_models(const Chain& chain);
 /// The file name the kicad-sch symbols' Spice_Lib_File give: the subcircuit's name and ".lib".
 std::string spice_lib_file_name(const Design& design);
 

@@ -153,7 +153,7 @@ std::string block_symbol(const std::string& id, const std::string& prefix, const
 }  // namespace
 
 std::string kicad_schematic(const ExportRequest& r) {
-  const Design& d = r.design;
+  const Design& d = r.design();
   const SchematicLayout l = schematic_layout(d);
   Uuids uuid(d.name + "/" + d.part.model);
   std::map<std::string, double> row;  // net -> y (mm)
@@ -169,7 +169,7 @@ std::string kicad_schematic(const ExportRequest& r) {
     return fmt::format("    (property {} {} (id {}) (at {} {} 0)\n      {}\n    )\n", q(name), q(value), id, mm(x), mm(y),
                        font(hide, "left"));
   };
-  const std::vector<SheetModel> models = spice_sheet_models(d);
+  const std::vector<SheetModel> models = spice_sheet_models(r.chain);
   const std::string lib_file = spice_lib_file_name(d);
   // KiCad 6's Spice fields (eeschema's netlist_exporter_pspice.cpp): the primitive letter, the
   // model (a value, or a subcircuit of the spice-subckt library), the pins in the model's order.

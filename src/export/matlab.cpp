@@ -18,7 +18,7 @@ namespace {
 
 std::string matlab(const ExportRequest& r) {
   const NoiseFigures f = noise_figures(r);
-  const ChainSummary s = summarize(make_chain(r.design));
+  const ChainSummary s = summarize(r.chain);
   const double range = std::min(std::abs(s.range_min_dps), std::abs(s.range_max_dps)) * std::numbers::pi / 180.0;
   std::vector<std::string> h = noise_header(r, f, "matlab", "MATLAB (gyroparams)");
   h.push_back("Convention: NoiseDensity = N ((rad/s)/sqrt(Hz)), the Allan deviation at tau = 1 s (the two-sided level;");

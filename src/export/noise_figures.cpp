@@ -114,7 +114,7 @@ NoiseFigures from_allan(const ExportRequest& q) {
 }
 
 NoiseFigures from_design(const ExportRequest& q) {
-  const Design& d = q.design;
+  const Design& d = q.design();
   const Part& p = d.part;
   NoiseFigures f;
   f.inflate = q.inflate;
@@ -144,8 +144,9 @@ NoiseFigures from_design(const ExportRequest& q) {
 }
 
 // The design's own figures, on both routes: the chain's noise bandwidth and the ADC's code step.
-void add_design_facts(const Design& d, NoiseFigures& f) {
-  const ChainSummary s = summarize(make_chain(d));
+void add_design_facts(const Chain& c, NoiseFigures& f) {
+  const Design& d = c.design();
+  const ChainSummary s = summarize(c);
   f.enbw_hz = s.noise_bandwidth_hz;
   if (d.simulation.adc) {
     const double lsb_v = adc_lsb_v(*d.simulation.adc);
@@ -159,7 +160,7 @@ std::string num(double v) { return format_shortest(v); }
 
 NoiseFigures noise_figures(const ExportRequest& request) {
   NoiseFigures f = request.allan_file.empty() ? from_design(request) : from_allan(request);
-  add_design_facts(request.design, f);
+  add_design_facts(request.chain, f);
   return f;
 }
 
@@ -226,7 +227,7 @@ std::vector<std::string> noise_header(const ExportRequest& request, const NoiseF
                                       const std::string& tool) {
   std::vector<std::string> h;
   h.push_back(fmt::format("Gyro noise of \"{}\" for {}: written by gyrochain {} (export --format {}) on {}.",
-                          request.design.name, tool, version, format, request.date));
+                          request.design().name, tool, version, format, request.date));
   h.push_back("Design file: " + request.design_file);
   for (const std::string& line : f.origin) h.push_back(line);
   h.push_back(f.inflate == 1.0 ? "Inflation: none (factor 1): the figures as measured or predicted"

@@ -3,9 +3,12 @@
 #include <cmath>
 
 #include "formats.hpp"
+#include "gyrochain/chain.hpp"
 #include "gyrochain/error.hpp"
 
 namespace gyrochain {
+
+const Design& ExportRequest::design() const { return chain.design(); }
 
 const std::vector<ExportFormat>& export_formats() {
   // One entry per file in src/export/; --list prints them in this order.

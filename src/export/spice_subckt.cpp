@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "formats.hpp"
+#include "gyrochain/chain.hpp"
 #include "gyrochain/netlist.hpp"
 #include "gyrochain/spice.hpp"
 #include "gyrochain/version.hpp"
@@ -38,8 +39,9 @@ std::string spice_subckt_name(const Design& d) {
   return n;
 }
 
-std::vector<std::string> spice_subckt_ports(const Design& d) {
-  const Netlist net = build_netlist(d);
+std::vector<std::string> spice_subckt_ports(const Chain& c) {
+  const Design& d = c.design();
+  const Netlist& net = c.netlist();
   std::vector<std::string> ports = {"rate", lower(d.output)};
   if (lower(d.output) != "rateout") ports.push_back("rateout");
   ports.push_back(free_node(net, "com"));
@@ -79,8 +81,9 @@ bool sheet_subcircuit(const Element& e) {
 
 }  // namespace
 
-std::vector<SheetModel> spice_sheet_models(const Design& d) {
-  const Netlist net = build_netlist(d);
+std::vector<SheetModel> spice_sheet_models(const Chain& c) {
+  const Design& d = c.design();
+  const Netlist& net = c.netlist();
   std::vector<SheetModel> out = {{"U1", spice_subckt_name(d) + "_u1", part_ports(net)}};
   for (const Element& e : net.elements())
     if (sheet_subcircuit(e)) out.push_back({e.name, spice_subckt_name(d) + "_" + lower(e.name), e.nodes});
@@ -92,11 +95,12 @@ namespace {
 // The subcircuits of the kicad-sch symbols: the part alone, its rate a parameter, and each stage
 // element the sheet cannot write as a primitive. The part's ground is its port com; a stage
 // element's ideal op-amp drives from SPICE node 0, the sheet's ground.
-std::string sheet_subckts(const Design& d, double ideal_gain) {
-  const Netlist net = build_netlist(d);
+std::string sheet_subckts(const Chain& c, double ideal_gain) {
+  const Design& d = c.design();
+  const Netlist& net = c.netlist();
   std::string s = "*\n* the subcircuits the kicad-sch export's symbols name (Spice_Model, Spice_Lib_File " +
                   spice_lib_file_name(d) + "):\n";
-  for (const SheetModel& m : spice_sheet_models(d)) {
+  for (const SheetModel& m : spice_sheet_models(c)) {
     Netlist one;
     SpiceNodeMap node;
     node.ground = "0";
@@ -139,9 +143,9 @@ std::string sheet_subckts(const Design& d, double ideal_gain) {
 }
 
 std::string spice_subckt(const ExportRequest& r) {
-  const Design& d = r.design;
-  const Netlist net = build_netlist(d);
-  const std::vector<std::string> ports = spice_subckt_ports(d);
+  const Design& d = r.design();
+  const Netlist& net = r.chain.netlist();
+  const std::vector<std::string> ports = spice_subckt_ports(r.chain);
   SpiceNodeMap node;
   node.ground = ports.back();
   node.rate_ref = ports.back();
@@ -174,7 +178,7 @@ std::string spice_subckt(const ExportRequest& r) {
   s += fmt::format(".subckt {}{}\n", name, port_list);
   s += spice_element_lines(net, node, ideal_gain);
   s += fmt::format(".ends {}\n", name);
-  s += sheet_subckts(d, ideal_gain);
+  s += sheet_subckts(r.chain, ideal_gain);
   return s;
 }
 

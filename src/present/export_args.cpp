@@ -25,7 +25,7 @@ void check_export_format(const std::string& format) {
   export_format(format);
 }
 
-std::string export_run(const Design& d, const ExportArgs& o) {
+std::string export_run(const Chain& chain, const ExportArgs& o) {
   check_export_format(o.format);
   std::map<std::string, std::string> params;
   for (const std::string& p : o.params) {
@@ -35,7 +35,7 @@ std::string export_run(const Design& d, const ExportArgs& o) {
     if (!params.emplace(p.substr(0, eq), p.substr(eq + 1)).second)
       throw InputError("param", p + ": " + p.substr(0, eq) + " is given twice");
   }
-  ExportRequest request{.design = d, .design_file = o.design_file, .calibration = {}, .calibration_temperature = {},
+  ExportRequest request{.chain = chain, .design_file = o.design_file, .calibration = {}, .calibration_temperature = {},
                         .allan_file = o.allan_file, .inflate = 1.0, .params = std::move(params),
                         .date = o.date.empty() ? today_utc() : o.date, .allan_file_words = o.allan_file_words,
                         .param_words = o.param_words};

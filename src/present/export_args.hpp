@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "gyrochain/chain.hpp"
 #include "gyrochain/design.hpp"
 #include "requests.hpp"
 
@@ -34,8 +35,9 @@ std::string today_utc();
 /// The format's name checked before anything is read. @throws InputError "format: ...".
 void check_export_format(const std::string& format);
 
-/// The text of `args.format` for `design` (already loaded with its --set changes).
+/// The text of `args.format` for `chain`, the chain of the design already loaded with its --set
+/// changes (derived once by the front end; no format derives its own).
 /// @throws InputError at a field of ExportArgs (format, inflate, date, param, allan_file) or the file.
-std::string export_run(const Design& design, const ExportArgs& args);
+std::string export_run(const Chain& chain, const ExportArgs& args);
 
 }  // namespace gyrochain::present

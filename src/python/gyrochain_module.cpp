@@ -406,8 +406,9 @@ PYBIND11_MODULE(gyrochain, m) {
            const py::object& inflate, const py::object& params, const py::object& date, const py::object& sets) {
           present::with_flag_names(cli_flags::export_args, [&] { present::check_export_format(format); });
           const Design d = design_of(design, sets);
+          const Chain chain = make_chain(d);
           return present::with_flag_names(cli_flags::export_args, [&] {
-            return present::export_run(d, {.design_file = py::isinstance<Design>(design) ? d.file : design.cast<std::string>(),
+            return present::export_run(chain, {.design_file = py::isinstance<Design>(design) ? d.file : design.cast<std::string>(),
                                            .format = format, .calibration = arg_text(calibration),
                                            .allan_file = arg_text(allan), .inflate = arg_text(inflate),
                                            .params = list_arg(params), .date = arg_text(date),
