@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "gyrochain/calibration_file.hpp"
+#include "gyrochain/chain.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/export.hpp"
 #include "present/export_args.hpp"
@@ -62,8 +63,9 @@ void run_export(const ExportCliOptions& o) {
   const present::ExportSets split =
       with_flag_names(cli_flags::export_args, [&] { return present::export_sets(plain, o.format, sets); });
   const Design d = split.design.empty() ? plain : load_design_arg(o.design, split.design);
+  const Chain chain = make_chain(d);  // derived once: every format reads it
   const std::string text = with_flag_names(cli_flags::export_args, [&] {
-    return present::export_run(d, {.design_file = o.design, .format = o.format, .calibration = o.calibration,
+    return present::export_run(chain, {.design_file = o.design, .format = o.format, .calibration = o.calibration,
                                    .allan_file = o.allan, .inflate = o.inflate, .params = split.params, .date = o.date,
                                    .allan_file_words = cli_flags::export_allan_words,
                                    .param_words = cli_flags::export_param_words});

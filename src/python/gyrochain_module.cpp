@@ -412,8 +412,9 @@ PYBIND11_MODULE(gyrochain, m) {
           const present::ExportSets split =
               present::with_flag_names(cli_flags::export_args, [&] { return present::export_sets(plain, format, items); });
           const Design d = split.design.empty() ? plain : design_of(design, py::cast(split.design));
+          const Chain chain = make_chain(d);
           return present::with_flag_names(cli_flags::export_args, [&] {
-            return present::export_run(d, {.design_file = py::isinstance<Design>(design) ? d.file : design.cast<std::string>(),
+            return present::export_run(chain, {.design_file = py::isinstance<Design>(design) ? d.file : design.cast<std::string>(),
                                            .format = format, .calibration = arg_text(calibration),
                                            .allan_file = arg_text(allan), .inflate = arg_text(inflate),
                                            .params = split.params, .date = arg_text(date),
