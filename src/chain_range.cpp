@@ -1,5 +1,6 @@
 // The chain's range from the DC transfer of every limited node (docs/theory.md section 8).
 #include "gyrochain/chain_range.hpp"
+#include "gyrochain/usable_range.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -134,6 +135,18 @@ RatedRange rated_range(const Part& p, double rout_eff, double swing_min_dps, dou
   r.usable_min_dps = std::max(swing_min_dps, -r.rated_dps);
   r.usable_max_dps = std::min(swing_max_dps, r.rated_dps);
   return r;
+}
+
+UsableReach usable_reach(const RatedRange& r) noexcept {
+  if (-r.usable_min_dps < r.usable_max_dps) return {-r.usable_min_dps, false};
+  return {r.usable_max_dps, true};
+}
+
+std::string usable_limit_text(const RatedRange& r, const ChainRange& swing, const Part& part, bool upper) {
+  const double s = upper ? r.swing_max_dps : r.swing_min_dps, u = upper ? r.usable_max_dps : r.usable_min_dps;
+  if (u != s) return fmt::format("the {}'s rated range +/-{:.4g} deg/s", part.model, r.rated_dps);
+  const NodeLimit& l = upper ? swing.limit_max : swing.limit_min;
+  return l.what.empty() ? std::string("the chain's swing") : l.what;
 }
 
 std::string rated_range_warning(const RatedRange& r, double min_dps, double max_dps) {

@@ -13,6 +13,7 @@
 #include "gyrochain/error.hpp"
 #include "gyrochain/transfer.hpp"
 #include "gyrochain/units.hpp"
+#include "gyrochain/usable_range.hpp"
 #include "widest_value.hpp"
 
 namespace gyrochain {
@@ -508,14 +509,25 @@ RangeDesign design_range(const Chain& as_designed, const RangeRequest& q) {
     out.rext_ohm = *q.rext_ohm;
   } else {
     const double fs = *q.full_scale_dps;
+    // The swing's reach scales ROUT' (Eq. 7.8); the usable range (Eq. 1.16, as info gives it) is
+    // what the design already covers: a full scale within it needs no REXT (issue 26).
     const double reach = std::min(-range_before.min_dps, range_before.max_dps);
+    const RatedRange usable = rated_range(design, range_before);
+    const UsableReach covered = usable_reach(usable);
     if (!(fs > 0.0) || !std::isfinite(fs))
       throw InputError("full scale must be > 0 deg/s, got " + format_shortest(fs));
-    if (!(fs > reach * (1.0 + 1e-9)))
+    if (!(fs > covered.dps * (1.0 + 1e-9))) {
+      const bool symmetric = std::fabs(usable.usable_min_dps + usable.usable_max_dps) < 1e-6 * covered.dps;
+      const std::string limit = usable_limit_text(usable, range_before, p, covered.upper);
       throw InputError(fmt::format(
-          "full scale {:g} deg/s is within the design's present reach of {:.6g} deg/s each side: a "
-          "REXT only widens the range",
-          fs, reach));
+          "full scale {:g} deg/s is within the design's usable range, {} ({}): a REXT only widens the range; "
+          "give a full scale above {:.6g} deg/s",
+          fs,
+          symmetric ? fmt::format("+/-{:.6g} deg/s", covered.dps)
+                    : fmt::format("{:.6g} to {:+.6g} deg/s", usable.usable_min_dps, usable.usable_max_dps),
+          symmetric ? "limit: " + limit : fmt::format("limit of the {:.6g} deg/s side: {}", covered.dps, limit),
+          covered.dps));
+    }
     // Eq. 7.8: ROUT' for the full scale, then REXT from ROUT' = ROUT || REXT; and at most the ROUT'
     // at which the part's rated range x ROUT/ROUT' reaches it (Eq. 1.16): the rating is a
     // requirement, not a warning (issue 26).

@@ -300,7 +300,16 @@ class Evaluator {
     // The closed form serves designs whose only limited node is RATEOUT (Eq. 7.15): its swing
     // and, when the design has an ADC there, the ADC span (Eq. 8.2).
     const RateSpan range = node_rate_span(f.null_v, f.sensitivity_v_per_dps, limited_[0].lo_v, limited_[0].hi_v);
-    return {to_mv_per_dps(f.sensitivity_v_per_dps), f.null_v, f.bandwidth_hz, f.f_mid_hz, range.min_dps, range.max_dps};
+    const double rated = trial_rated_dps(v.rout_ohm, v.rext_ohm);
+    return {to_mv_per_dps(f.sensitivity_v_per_dps), f.null_v, f.bandwidth_hz, f.f_mid_hz,
+            std::max(range.min_dps, -rated), std::min(range.max_dps, rated)};
+  }
+
+  // The trial's rated range (Eq. 1.16): the part's rating x ROUT/ROUT' at the trial's ROUT and
+  // REXT (0: none). The range figures are the usable range, the swing range within it (issue 26).
+  double trial_rated_dps(double rout_ohm, double rext_ohm) const {
+    // The part's ROUT/ROUT' is the trial's: ROUT' scaled by the part's ROUT over the trial's.
+    return rated_range_dps(design_.part, rout_eff_ohm(rout_ohm, rext_ohm) * design_.part.rout.value / rout_ohm);
   }
 
   double nominal_of(int row) const { return row < 0 ? 0.0 : rows_[static_cast<std::size_t>(row)].element.value; }
@@ -360,6 +369,10 @@ class Evaluator {
       out[4] = std::max(out[4], span.min_dps);
       out[5] = std::min(out[5], span.max_dps);
     }
+    const double rext = rext_ < 0 ? 0.0 : net_.elements()[static_cast<std::size_t>(rext_)].value;
+    const double rated = trial_rated_dps(part_.rout.value, rext);  // Eq. 1.16: the usable range
+    out[4] = std::max(out[4], -rated);
+    out[5] = std::min(out[5], rated);
     return out;
   }
 

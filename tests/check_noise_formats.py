@@ -206,7 +206,9 @@ def check_matlab():
     if B:
         close("matlab BiasInstability", args["BiasInstability"], B * D2R)
     close("matlab RandomWalk", args["RandomWalk"], K * D2R)
-    rng = min(abs(INFO["range_min_dps"]), abs(INFO["range_max_dps"])) * D2R
+    # The usable range's smaller side (issue 26: not the swing, 180 deg/s on this design rated 150).
+    u = INFO["rated_range"]
+    rng = min(-u["usable_min_dps"], u["usable_max_dps"]) * D2R
     close("matlab MeasurementRange", args["MeasurementRange"], rng)
 
 

@@ -75,6 +75,17 @@ gyrochain_cli_test(range.rext_text 2 "--rext: " ARGS range ${d150} --rext big)
 gyrochain_cli_test(range.neither 2 "--rext: give either" ARGS range ${d150})
 gyrochain_cli_test(range.both 2 "--rext: give either" ARGS range ${d150} --rext 330k --full-scale 300)
 gyrochain_cli_test(range.fs_small 2 "--full-scale: .*only widens" ARGS range ${d150} --full-scale 100)
+# Issue 26 item 1: the full scale a design already covers is its usable range (info's), not its swing.
+# The ADXRS620 swings to +/-375 deg/s but is rated +/-300, the ADXRS150 180 and 150: 350 and 170 deg/s
+# design the REXT that extends the rating (before: refused "within the design's present reach of 375"
+# and "of 180"); a full scale within the usable range is refused naming it, its limit and the way out.
+gyrochain_cli_test(range.fs_past_rating_620 0 "\"usable_max_dps\": 35[0-9.]+"
+  ARGS range designs/adxrs620.json --full-scale 350 --json)
+gyrochain_cli_test(range.fs_past_rating_150 0 "^usable +\\+/-17[0-9.]+ deg/s" ARGS range ${d150} --full-scale 170)
+gyrochain_cli_test(range.fs_within_usable 2 "^gyrochain: error: --full-scale: full scale 250 deg/s is within the design's usable range, \\+/-300 deg/s \\(limit: the ADXRS620's rated range \\+/-300 deg/s\\): a REXT only widens the range; give a full scale above 300 deg/s$"
+  ARGS range designs/adxrs620.json --full-scale 250)
+gyrochain_cli_test(range.fs_within_swing 2 "within the design's usable range, -80 to \\+150 deg/s \\(limit of the 80 deg/s side: RATEOUT swing\\).*above 80 deg/s$"
+  ARGS range designs/adxrs150_asymmetric.json --full-scale 50)
 gyrochain_cli_test(range.fs_negative 2 "--full-scale: must be > 0" ARGS range ${d150} --full-scale=-5)
 gyrochain_cli_test(range.series 2 "--series: unknown series" ARGS range ${d150} --full-scale 300 --series E7)
 gyrochain_cli_test(range.tolerance 2 "--rext-tolerance: " ARGS range ${d150} --rext 330k --rext-tolerance 120)
@@ -105,6 +116,14 @@ gyrochain_cli_test(tolerance.netlist 0 "\"method\": \"netlist\"" ARGS tolerance 
 gyrochain_cli_test(tolerance.text_has_no_time 0 "^trials +1000 \\(seed 1, [0-9]+ threads, closed_form path\\)$"
   ARGS tolerance ${d150} --trials 1000)
 gyrochain_cli_test(tolerance.yield 0 "^yield +100 % \\(all specs\\)" ARGS tolerance ${d150} --trials 1000 --spec null_v=2.1:2.9 --spec f_mid_hz=200:)
+# Issue 26 item 1: the range figures are the usable range (before: the swing, +280 deg/s on this RNULL
+# design rated +/-150), and the text and JSON say so.
+gyrochain_cli_test(tolerance.usable_range 0 "^range_max_dps +150 "
+  ARGS tolerance designs/adxrs150_asymmetric.json --trials 1000)
+gyrochain_cli_test(tolerance.usable_label 0 "^range +range_min_dps, range_max_dps: the usable range at node rateout"
+  ARGS tolerance designs/adxrs150_asymmetric.json --trials 100)
+gyrochain_cli_test(tolerance.usable_json 0 "\"range_figures\": \"usable\""
+  ARGS tolerance designs/adxrs150_asymmetric.json --trials 100 --json)
 gyrochain_cli_test(tolerance.trials_big 2 "--trials: at most 10000000, got 1e12" ARGS tolerance ${d150} --trials 1e12)
 gyrochain_cli_test(tolerance.trials_zero 2 "--trials: must be an integer" ARGS tolerance ${d150} --trials 0)
 gyrochain_cli_test(tolerance.trials_frac 2 "--trials: must be an integer" ARGS tolerance ${d150} --trials 2.5)

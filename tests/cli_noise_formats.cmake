@@ -53,3 +53,9 @@ gyrochain_cli_test(export.noise_px4_predict_us 0 "dt = 0.01 s \\(EKF2's filter u
   ARGS export ${d} --format px4 --out -)
 gyrochain_cli_test(export.noise_matlab_unconfirmed 0 "^% Not confirmed: whether imuSensor takes N or the datasheet's one-sided n = sqrt\\(2\\) N"
   ARGS export ${d} --format matlab --out -)
+# Issue 26 item 1: MeasurementRange is the usable range (the ADXRS150's rating, 150 deg/s), not the
+# swing (180 deg/s, 3.1416 rad/s before), and the comment names the limit.
+gyrochain_cli_test(export.matlab_usable_range 0 "^    'MeasurementRange', 2\\.61799"
+  ARGS export ${d} --format matlab --out -)
+gyrochain_cli_test(export.matlab_range_limit 0 "^% MeasurementRange is the design's usable range, the smaller side: 150 deg/s, set by the ADXRS150's rated range"
+  ARGS export ${d} --format matlab --out -)

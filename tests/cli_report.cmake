@@ -80,6 +80,12 @@ add_test(NAME report.contents
           ${CMAKE_CURRENT_BINARY_DIR}/report_adxrs150)
 set_tests_properties(report.contents PROPERTIES FIXTURES_REQUIRED report_adxrs150)
 
+# Issue 26 item 1: the chain table's range is the usable one (the ADXRS150's rating, +/-150 deg/s),
+# with its limits and the swing beside (before: "range" -180 to +180, the swing alone).
+add_test(NAME report.usable_range
+  COMMAND grep -qE "<th class=\"l\">usable range</th><td>-150 to \\+150 °/s \\(low side: the ADXRS150.s rated range [^;]*; high side: the ADXRS150.s rated range [^;]*; swing -180 to \\+180 °/s\\)"
+          ${CMAKE_CURRENT_BINARY_DIR}/report_adxrs150/report.html)
+set_tests_properties(report.usable_range PROPERTIES FIXTURES_REQUIRED report_adxrs150)
 # The tolerance contributions: table and bar chart (issue 13 item 7).
 add_test(NAME report.tolerance_contributions
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_report_review.py ${CMAKE_CURRENT_BINARY_DIR}/report_adxrs150 tolerance)

@@ -107,7 +107,8 @@ TEST_CASE("tolerance: closed form and netlist paths agree trial by trial", "[tol
     const ChainSummary s = summarize(d);
     CHECK(nom[0] == Approx(to_mv_per_dps(s.sensitivity_v_per_dps)).epsilon(1e-12));
     CHECK(nom[2] == Approx(s.bandwidth_hz).epsilon(1e-9));
-    CHECK(nom[4] == Approx(s.range_min_dps).epsilon(1e-9));
+    CHECK(nom[4] == Approx(s.rated.usable_min_dps).epsilon(1e-9));  // the usable range (Eq. 1.16)
+    CHECK(nom[5] == Approx(s.rated.usable_max_dps).epsilon(1e-9));
   }
 }
 
@@ -248,14 +249,16 @@ TEST_CASE("tolerance: the range figures are the chain's range with the ADC span 
           if (e.name == n) e.value *= f;
     }
     const auto fig = tolerance_figures(d, x);
-    const ChainRange r = chain_range(copy);
-    CHECK(fig[4] == Approx(r.min_dps).epsilon(1e-9));
-    CHECK(fig[5] == Approx(r.max_dps).epsilon(1e-9));
+    // The usable range (Eq. 1.16): the trial's swing within its rated range (+/-150 deg/s, no REXT).
+    const RatedRange r = rated_range(copy, chain_range(copy)), nr = rated_range(d, nominal);
+    REQUIRE(r.usable_min_dps > r.swing_min_dps);  // the rating sets the low side
+    CHECK(fig[4] == Approx(r.usable_min_dps).epsilon(1e-9));
+    CHECK(fig[5] == Approx(r.usable_max_dps).epsilon(1e-9));
     ToleranceOptions o;
     o.trials = 10;
     const ToleranceResult t = run_tolerance(d, o);
-    CHECK(t.figures[4].nominal == Approx(nominal.min_dps).epsilon(1e-9));
-    CHECK(t.figures[5].nominal == Approx(nominal.max_dps).epsilon(1e-9));
+    CHECK(t.figures[4].nominal == Approx(nr.usable_min_dps).epsilon(1e-9));
+    CHECK(t.figures[5].nominal == Approx(nr.usable_max_dps).epsilon(1e-9));
   }
   SECTION("closed-form path, ADC on RATEOUT") {
     Design d = load("adxrs150.json");
@@ -266,7 +269,7 @@ TEST_CASE("tolerance: the range figures are the chain's range with the ADC span 
     o.trials = 10;
     const ToleranceResult t = run_tolerance(d, o);
     CHECK(t.method == TolerancePath::closed_form);
-    CHECK(t.figures[4].nominal == Approx(nominal.min_dps).epsilon(1e-9));
+    CHECK(t.figures[4].nominal == Approx(rated_range(d, nominal).usable_min_dps).epsilon(1e-9));  // Eq. 1.16
     CHECK(t.figures[5].nominal == Approx(nominal.max_dps).epsilon(1e-9));
     o.force_netlist = true;
     const ToleranceResult n = run_tolerance(d, o);
@@ -283,6 +286,41 @@ TEST_CASE("tolerance: the range figures are the chain's range with the ADC span 
     o.trials = 10;
     const ToleranceResult t = run_tolerance(d, o);
     CHECK(t.figures[5].nominal == Approx(nominal.max_dps).epsilon(1e-9));
+  }
+}
+
+// Issue 26 item 1: tolerance's range figures were the swing range (e.g. +280 deg/s on the RNULL
+// design adxrs150_asymmetric, rated +/-150), not the usable range info gives.
+TEST_CASE("tolerance: the range figures are the usable range, each trial's swing within its rating (Eq. 1.16)",
+          "[tolerance]") {
+  for (const char* name : {"adxrs150_asymmetric.json", "adxrs150_range_extended.json", "adxrs620.json",
+                           "adxrs150_adc.json", "adxrs401.json"}) {
+    INFO(name);
+    const Design d = load(name);
+    const ChainSummary s = summarize(make_chain(d));
+    ToleranceOptions o;
+    o.trials = 50;
+    for (bool netlist : {false, true}) {
+      o.force_netlist = netlist;
+      const ToleranceResult t = run_tolerance(d, o);
+      CHECK(t.figures[4].nominal == Approx(s.rated.usable_min_dps).epsilon(1e-9));
+      CHECK(t.figures[5].nominal == Approx(s.rated.usable_max_dps).epsilon(1e-9));
+    }
+    // One trial off nominal: the part's rating x ROUT/ROUT' at the trial's ROUT and REXT.
+    const auto params = tolerance_parameters(d);
+    std::vector<double> x(params.size(), 0.0);
+    double rout = d.part.rout.value, rext = d.rext ? d.rext->value : 0.0;
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      x[i] = i % 2 ? -0.8 : 0.6;
+      const double f = 1.0 + x[i] * params[i].half_width;
+      if (params[i].name == "ROUT") rout *= f;
+      if (params[i].name == "REXT") rext *= f;
+    }
+    const double rated = std::min(d.part.range_dps * rout / rout_eff_ohm(rout, rext), d.part.rate_limit_dps);  // Eq. 1.16
+    const auto fig = tolerance_figures(d, x);
+    CHECK(fig[4] >= -rated * (1.0 + 1e-12));
+    CHECK(fig[5] <= rated * (1.0 + 1e-12));
+    if (s.rated.usable_max_dps < s.rated.swing_max_dps) CHECK(fig[5] == Approx(rated).epsilon(1e-12));
   }
 }
 

@@ -10,8 +10,8 @@
 #define GYROCHAIN_ADXRS150_ADC_H
 
 #define GYROCHAIN_FULL_SCALE_DPS 150.0 /* the part's rated range after REXT, +/- (deg/s) */
-#define GYROCHAIN_RANGE_MIN_DPS (-180.00000000002302) /* the chain's range at adc, low side (deg/s) */
-#define GYROCHAIN_RANGE_MAX_DPS 180.00000000002302 /* the chain's range at adc, high side (deg/s) */
+#define GYROCHAIN_RANGE_MIN_DPS (-150.0) /* the usable range at adc, low side, set by the ADXRS150's rated range +/-150 deg/s (deg/s) */
+#define GYROCHAIN_RANGE_MAX_DPS 150.0 /* the usable range at adc, high side, set by the ADXRS150's rated range +/-150 deg/s (deg/s) */
 #define GYROCHAIN_NULL_V 1.6666500001666649 /* null at adc (V) */
 #define GYROCHAIN_SENSITIVITY_V_PER_DPS 0.00833325000083196 /* sensitivity at adc (V per deg/s) */
 #define GYROCHAIN_ADC_BITS 12 /* resolution (bits) */

@@ -144,6 +144,9 @@ void run_tolerance_cli(const ToleranceCliOptions& o) {
     out += fmt::format("{:<22} {:>11.5g} {:>11.5g} {:>10.3g} {:>11.5g} {:>11.5g} {:>11.5g} {:>11.5g} {:>11.5g}\n", names[f],
                        s.nominal, s.mean, s.std, s.p01, s.p50, s.p99, s.worst_low, s.worst_high);
   }
+  out += fmt::format("range      range_min_dps, range_max_dps: the usable range at node {}, each board's swing "
+                     "(Eq. 8.2) within its rated range x ROUT/ROUT' (Eq. 1.16)\n",
+                     d.output);
   if (r.trim_target_null_v)
     out += fmt::format("trim       RNULL fitted per board after its null is measured at RATEOUT, to {:.4g} V "
                        "({} part, Eq. 7.18): the null_v spread is the trim's residual\n",

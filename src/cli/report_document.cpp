@@ -15,6 +15,7 @@
 
 #include "gyrochain/schematic.hpp"
 #include "gyrochain/units.hpp"
+#include "gyrochain/usable_range.hpp"
 #include "json_out.hpp"
 #include "report_sections.hpp"
 
@@ -113,7 +114,11 @@ std::string report_html(const Design& d, const Report& r, const std::string& fig
   row("CMID pole f_mid", fmt::format("{:.4g} Hz", s.f_mid_hz));
   row("output pole f_out", fmt::format("{:.4g} Hz", s.f_out_hz));
   row("chain −3 dB bandwidth", fmt::format("{:.4g} Hz", s.bandwidth_hz));
-  row("range", fmt::format("{:.4g} to {:+.4g} °/s", s.range_min_dps, s.range_max_dps));
+  // The usable range (Eq. 1.16), as info gives it, with the limit that sets each side and the swing.
+  row("usable range", fmt::format("{:.4g} to {:+.4g} °/s (low side: {}; high side: {}; swing {:.4g} to {:+.4g} °/s)",
+                                  s.rated.usable_min_dps, s.rated.usable_max_dps,
+                                  usable_limit_text(s.rated, s.range, d.part, false),
+                                  usable_limit_text(s.rated, s.range, d.part, true), s.range_min_dps, s.range_max_dps));
   if (s.noise_rms_dps)
     row("rate noise", fmt::format("{:.4g} °/s rms ({:g} °/s/√Hz over {:.4g} Hz noise bandwidth)", *s.noise_rms_dps,
                                   d.part.noise_density_dps_per_rthz, *s.noise_bandwidth_hz));

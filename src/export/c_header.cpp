@@ -11,6 +11,7 @@
 #include "gyrochain/rate_conversion.hpp"
 #include "gyrochain/chain.hpp"
 #include "gyrochain/transfer.hpp"
+#include "gyrochain/usable_range.hpp"
 #include "gyrochain/version.hpp"
 
 namespace gyrochain::detail {
@@ -72,8 +73,13 @@ std::string c_header(const ExportRequest& r) {
   h += fmt::format("#ifndef {0}\n#define {0}\n\n", guard);
 
   h += define("GYROCHAIN_FULL_SCALE_DPS", s.rated.rated_dps, "the part's rated range after REXT, +/- (deg/s)");
-  h += define("GYROCHAIN_RANGE_MIN_DPS", s.range_min_dps, "the chain's range at " + d.output + ", low side (deg/s)");
-  h += define("GYROCHAIN_RANGE_MAX_DPS", s.range_max_dps, "the chain's range at " + d.output + ", high side (deg/s)");
+  // The usable range (Eq. 1.16, as info gives it): the chain's swing within the rating.
+  h += define("GYROCHAIN_RANGE_MIN_DPS", s.rated.usable_min_dps,
+              "the usable range at " + d.output + ", low side, set by " + usable_limit_text(s.rated, s.range, d.part, false) +
+                  " (deg/s)");
+  h += define("GYROCHAIN_RANGE_MAX_DPS", s.rated.usable_max_dps,
+              "the usable range at " + d.output + ", high side, set by " + usable_limit_text(s.rated, s.range, d.part, true) +
+                  " (deg/s)");
   if (r.calibration) {
     h += define("GYROCHAIN_NULL_V", r.calibration->null_v, "null the fit measured V from (V)");
     h += define("GYROCHAIN_SLOPE_DPS_PER_V", r.calibration->slope_dps_per_v, "a, fitted (deg/s per V)");

@@ -10,6 +10,7 @@
 #include "formats.hpp"
 #include "gyrochain/chain.hpp"
 #include "gyrochain/transfer.hpp"
+#include "gyrochain/usable_range.hpp"
 #include "noise_figures.hpp"
 
 namespace gyrochain::detail {
@@ -19,11 +20,16 @@ namespace {
 std::string matlab(const ExportRequest& r) {
   const NoiseFigures f = noise_figures(r);
   const ChainSummary s = summarize(make_chain(r.design));
-  const double range = std::min(std::abs(s.range_min_dps), std::abs(s.range_max_dps)) * std::numbers::pi / 180.0;
+  // The usable range (Eq. 1.16, as info gives it), its smaller side, and the limit that sets that side.
+  const UsableReach reach = usable_reach(s.rated);
+  const double range = reach.dps * std::numbers::pi / 180.0;
+  const std::string binds = usable_limit_text(s.rated, s.range, r.design.part, reach.upper);
   std::vector<std::string> h = noise_header(r, f, "matlab", "MATLAB (gyroparams)");
   h.push_back("Convention: NoiseDensity = N ((rad/s)/sqrt(Hz)), the Allan deviation at tau = 1 s (the two-sided level;");
   h.push_back("  a one-sided datasheet density n is sqrt(2) N); BiasInstability = B (rad/s), the flat level / 0.664;");
-  h.push_back("  RandomWalk = K ((rad/s)*sqrt(Hz)). MeasurementRange is the chain's range (the smaller side) from the design.");
+  h.push_back("  RandomWalk = K ((rad/s)*sqrt(Hz)).");
+  h.push_back(fmt::format("MeasurementRange is the design's usable range, the smaller side: {:.6g} deg/s, set by {}.", reach.dps,
+                          binds));
   h.push_back("Not confirmed: whether imuSensor takes N or the datasheet's one-sided n = sqrt(2) N (docs/noise-formats.md:");
   h.push_back("  MathWorks' Allan-variance example sets N; a MathWorks answer says the datasheet's density). For n, multiply");
   h.push_back("  NoiseDensity by sqrt(2).");

@@ -87,6 +87,7 @@ nlohmann::json tolerance_json(const Design& d, const ToleranceOptions& t, const 
                                                                {"node", "rateout"}}
                                              : nlohmann::json(nullptr)},
           {"linear_std", lin},
+          {"range_figures", "usable"},  // each trial's swing (Eq. 8.2) within its rated range (Eq. 1.16)
           {"trials", r.trials},
           {"seed", r.seed},
           {"threads", r.threads},
