@@ -344,7 +344,9 @@ double basis(int t, const AllanPoint& p) {
 // The alpha of each term's noise (allan_edf.hpp): the ramp's tau^1 slope is flicker-walk rate,
 // beyond the Allan variance's edf, so its edf is random-walk rate's.
 constexpr int term_alpha[term_count] = {2, 0, -1, -2, -3};
-const char* const term_letter[term_count] = {"Q", "N", "B", "K", "R"};
+constexpr NoiseTerm term_kind[term_count] = {NoiseTerm::quantization, NoiseTerm::angle_random_walk,
+                                             NoiseTerm::bias_instability, NoiseTerm::rate_random_walk,
+                                             NoiseTerm::rate_ramp};
 
 struct Fit {
   std::array<double, term_count> coef{};  // zero for terms not in the fit
@@ -464,12 +466,12 @@ NoiseShares model_shares(const Fit& f, const AllanPoint& p) {
 // more, the identified alpha between theirs), the edf of the model's mixture; on the B1 ratio's
 // few averages, the smaller of the identified type's and the mixture's edf, since B1 often
 // misnames the type there (docs/calibration.md); without an identification, the mixture's (white
-// rate before a fit). Writes each point's model_noise and note.
+// rate before a fit). Writes each point's model_term and note.
 void set_intervals(AllanResult& r, const Fit* f, std::size_t nx, detail::MixtureLags& lags) {
   const double p_tail = (1.0 - r.ci_level) / 2.0;
   const bool have_fit = f && f->ok;
   for (AllanPoint& p : r.points) {
-    p.model_noise.clear();
+    p.model_term.reset();
     p.note.clear();
     const bool have_id = p.noise_method != NoiseMethod::none;
     const int id_alpha = std::clamp(p.alpha, -2, 2);
@@ -488,15 +490,17 @@ void set_intervals(AllanResult& r, const Fit* f, std::size_t nx, detail::Mixture
           if (part[static_cast<std::size_t>(t)] >= crossover_share * total)
             lo_alpha = std::min(lo_alpha, term_alpha[t]), hi_alpha = std::max(hi_alpha, term_alpha[t]);
         mix = detail::edf_greenhall_mix(model_shares(*f, p), nx, p.m, lags);
-        p.model_noise = std::string(term_letter[dominant]) + ", " + noise_type_name(term_alpha[dominant]);
+        p.model_term = term_kind[dominant];
       } else {
         dominant = -1;
       }
     }
     const auto edf_of = [&](int alpha) { return edf_greenhall(alpha, nx, p.m, alpha <= 0); };
     const bool crossover = dominant >= 0 && hi_alpha > lo_alpha;  // two terms, each >= crossover_share
+    const std::string model_noise = p.model_term ? noise_term_name(*p.model_term) : "";
+    const std::optional<NoiseTerm> id_term = noise_type_term(p.alpha);
     std::string id_text;
-    if (have_id) id_text = noise_type_name(p.alpha) + (noise_type_term(p.alpha).empty() ? "" : " (" + noise_type_term(p.alpha) + ")");
+    if (have_id) id_text = noise_type_name(p.alpha) + (id_term ? std::string(" (") + to_string(*id_term) + ")" : "");
     if (!have_id) {
       p.edf = mix ? *mix : edf_of(0);
       p.edf_noise = mix ? "the fitted model's mixture (no identification: " + std::to_string(p.clusters) + " averages)"
@@ -505,7 +509,7 @@ void set_intervals(AllanResult& r, const Fit* f, std::size_t nx, detail::Mixture
       p.edf = *mix;
       p.edf_noise = "the fitted model's mixture";
       if (id_alpha != term_alpha[dominant])
-        p.note = "crossover: the model's terms share sigma^2 here (largest " + p.model_noise + "); the data identify " +
+        p.note = "crossover: the model's terms share sigma^2 here (largest " + model_noise + "); the data identify " +
                  id_text + ", their blend";
     } else {
       p.edf = edf_of(id_alpha);
@@ -517,16 +521,15 @@ void set_intervals(AllanResult& r, const Fit* f, std::size_t nx, detail::Mixture
                       std::to_string(p.clusters) + " averages are too few for a firm identification)";
       }
       if (firm && dominant >= 0 && p.alpha != term_alpha[dominant]) {
-        const std::string term = noise_type_term(p.alpha);
-        const bool in_model = !term.empty() && term != "R" &&
+        const bool in_model = id_term && *id_term != NoiseTerm::rate_ramp &&
                               [&] {
                                 for (int t = 0; t < term_count; ++t)
                                   if (term_alpha[t] == p.alpha && f->coef[static_cast<std::size_t>(t)] > 0.0) return true;
                                 return false;
                               }();
-        p.note = in_model ? "the data identify " + id_text + ", the model's largest term here is " + p.model_noise
+        p.note = in_model ? "the data identify " + id_text + ", the model's largest term here is " + model_noise
                           : "the data identify " + id_text + ", a term the fitted model lacks (its largest here is " +
-                                p.model_noise + ")";
+                                model_noise + ")";
       }
     }
     p.ci_low = p.adev * std::sqrt(p.edf / chi2_quantile(1.0 - p_tail, p.edf));
@@ -692,7 +695,6 @@ AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>&
       p.alpha = id->alpha;
       p.alpha_estimate = id->estimate;
       p.noise_method = id->method;
-      p.noise = noise_type_name(id->alpha);
       p.noise_term = noise_type_term(id->alpha);
     }
   detail::MixtureLags lags;  // the mixtures' s_z values, for the second set_intervals with a fit

@@ -25,14 +25,40 @@ std::string noise_type_name(int alpha) {
   }
 }
 
-std::string noise_type_term(int alpha) {
+const char* to_string(NoiseTerm term) {
+  switch (term) {
+    case NoiseTerm::quantization: return "Q";
+    case NoiseTerm::angle_random_walk: return "N";
+    case NoiseTerm::bias_instability: return "B";
+    case NoiseTerm::rate_random_walk: return "K";
+    case NoiseTerm::rate_ramp: break;
+  }
+  return "R";
+}
+
+int noise_term_alpha(NoiseTerm term) {
+  switch (term) {
+    case NoiseTerm::quantization: return 2;
+    case NoiseTerm::angle_random_walk: return 0;
+    case NoiseTerm::bias_instability: return -1;
+    case NoiseTerm::rate_random_walk: return -2;
+    case NoiseTerm::rate_ramp: break;
+  }
+  return -3;
+}
+
+std::string noise_term_name(NoiseTerm term) {
+  return std::string(to_string(term)) + ", " + noise_type_name(noise_term_alpha(term));
+}
+
+std::optional<NoiseTerm> noise_type_term(int alpha) {
   switch (alpha) {
-    case 2: return "Q";
-    case 0: return "N";
-    case -1: return "B";
-    case -2: return "K";
-    case -3: return "R";
-    default: return "";
+    case 2: return NoiseTerm::quantization;
+    case 0: return NoiseTerm::angle_random_walk;
+    case -1: return NoiseTerm::bias_instability;
+    case -2: return NoiseTerm::rate_random_walk;
+    case -3: return NoiseTerm::rate_ramp;
+    default: return std::nullopt;
   }
 }
 

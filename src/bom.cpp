@@ -103,7 +103,11 @@ const char* to_string(BomKind kind) {
   return "gyro";
 }
 
-std::string capacitor_dielectric(double farads) { return farads <= 100e-9 * (1.0 + 1e-9) ? "C0G/NP0" : "film (PPS)"; }
+const char* to_string(Dielectric dielectric) { return dielectric == Dielectric::c0g_np0 ? "C0G/NP0" : "film (PPS)"; }
+
+Dielectric capacitor_dielectric(double farads) {
+  return farads <= 100e-9 * (1.0 + 1e-9) ? Dielectric::c0g_np0 : Dielectric::film_pps;
+}
 
 double capacitor_voltage_rating(double highest_v) {
   for (double r : {6.3, 10.0, 16.0, 25.0, 50.0, 100.0})

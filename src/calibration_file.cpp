@@ -100,6 +100,11 @@ nlohmann::json temperature_json(const TempCalibration& t, const std::string& sou
 
 }  // namespace
 
+std::string temperature_source(const TemperatureSection& t) {
+  return t.kind == TemperatureColumn::temp_volts ? "column " + t.column + " (TEMP, V) through Eq. 1.15"
+                                                 : "column " + t.column + " (deg C)";
+}
+
 namespace detail {
 
 nlohmann::json calibration_file_object(const Calibration& c, const std::optional<TemperatureSection>& temperature) {
@@ -138,7 +143,7 @@ nlohmann::json calibration_file_object(const Calibration& c, const std::optional
         {{"line", r.line}, {"rate_ref_dps", r.rate_ref_dps}, {"output_v", r.output_v}, {"reason", r.reason}});
   j["rejected"] = std::move(rejected);
   j["warnings"] = c.warnings;
-  if (temperature) j["temperature"] = temperature_json(temperature->fit, temperature->source);
+  if (temperature) j["temperature"] = temperature_json(temperature->fit, temperature_source(*temperature));
   return j;
 }
 

@@ -15,25 +15,36 @@
 
 namespace gyrochain {
 
+std::string limit_name(const NodeLimit& l) {
+  switch (l.kind) {
+    case LimitKind::rateout_swing: return "RATEOUT swing";
+    case LimitKind::opamp_swing: return l.stage + " swing";
+    case LimitKind::opamp_input_common_mode: return l.stage + " input common mode";
+    case LimitKind::adc_input_span: return "ADC input span";
+    case LimitKind::none: break;
+  }
+  return "";
+}
+
 std::vector<NodeLimit> node_limits(const Design& design) {
   const Part& p = design.part;
   std::vector<NodeLimit> out = {
-      {"rateout", "RATEOUT swing", "part.output_min_v", p.output_min_v, false},
-      {"rateout", "RATEOUT swing", "part.output_max_v", p.output_max_v, true},
+      {"rateout", LimitKind::rateout_swing, "", "part.output_min_v", p.output_min_v, false},
+      {"rateout", LimitKind::rateout_swing, "", "part.output_max_v", p.output_max_v, true},
   };
   for (const StageElement& e : design.stages) {
     if (e.kind != StageKind::opamp) continue;
-    const std::string what = e.name + " swing", node = e.nodes[2];
-    if (e.swing_min_v) out.push_back({node, what, "stages." + e.name + ".swing_min_v", *e.swing_min_v, false});
-    if (e.swing_max_v) out.push_back({node, what, "stages." + e.name + ".swing_max_v", *e.swing_max_v, true});
+    const std::string& node = e.nodes[2];
+    const LimitKind swing = LimitKind::opamp_swing, cm = LimitKind::opamp_input_common_mode;
+    if (e.swing_min_v) out.push_back({node, swing, e.name, "stages." + e.name + ".swing_min_v", *e.swing_min_v, false});
+    if (e.swing_max_v) out.push_back({node, swing, e.name, "stages." + e.name + ".swing_max_v", *e.swing_max_v, true});
     // The input common-mode range limits the node at in+ (docs/theory.md Eq. 10.1).
-    const std::string cm = e.name + " input common mode";
-    if (e.cm_min_v) out.push_back({e.nodes[0], cm, "stages." + e.name + ".cm_min_v", *e.cm_min_v, false});
-    if (e.cm_max_v) out.push_back({e.nodes[0], cm, "stages." + e.name + ".cm_max_v", *e.cm_max_v, true});
+    if (e.cm_min_v) out.push_back({e.nodes[0], cm, e.name, "stages." + e.name + ".cm_min_v", *e.cm_min_v, false});
+    if (e.cm_max_v) out.push_back({e.nodes[0], cm, e.name, "stages." + e.name + ".cm_max_v", *e.cm_max_v, true});
   }
   if (const auto& adc = design.simulation.adc) {
-    out.push_back({design.output, "ADC input span", "simulation.adc.min_v", adc->min_v, false});
-    out.push_back({design.output, "ADC input span", "simulation.adc.max_v", adc->max_v, true});
+    out.push_back({design.output, LimitKind::adc_input_span, "", "simulation.adc.min_v", adc->min_v, false});
+    out.push_back({design.output, LimitKind::adc_input_span, "", "simulation.adc.max_v", adc->max_v, true});
   }
   return out;
 }
@@ -112,7 +123,7 @@ ChainRange chain_range(const Chain& chain) {
     if (nr.min_dps > 0.0 || nr.max_dps < 0.0) {
       const NodeLimit& bad = nr.max_dps < 0.0 ? nr.limit_max : nr.limit_min;
       r.warnings.push_back(fmt::format("null at node {} ({:.4g} V) is beyond its {} limit {} = {:.4g} V: no rate range",
-                                       nr.node, nr.null_v, bad.what, bad.key, bad.limit_v));
+                                       nr.node, nr.null_v, limit_name(bad), bad.key, bad.limit_v));
     }
     r.nodes.push_back(std::move(nr));
   }

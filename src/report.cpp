@@ -145,12 +145,13 @@ ReportAllan measured_allan(const Chain& c, const ChainSummary& s, const ReportOp
   a.measured = true;
   a.file = o.allan_data_path;
   a.column = o.allan_column;
-  a.fs_source = fs_source_words(rec);
+  a.fs_source = rec.fs_source;
+  a.time_column = rec.time_column;
   a.sample_rate_hz = rec.sample_rate_hz;
   a.duration_s = static_cast<double>(a.result.samples) / a.sample_rate_hz;
   a.record = fmt::format("measured log {} column {} ({}), {} samples, {:g} s at {:g} Hz ({})", a.file, a.column,
                          o.allan_codes ? "ADC codes" : "volts", a.result.samples, a.duration_s, a.sample_rate_hz,
-                         a.fs_source);
+                         fs_source_words(a.fs_source, a.time_column));
   return a;
 }
 

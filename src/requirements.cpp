@@ -202,7 +202,7 @@ void chain_rows(const Chain& chain, const Requirements& q, const ChainSummary& s
     const double usable = upper ? u.usable_max_dps : u.usable_min_dps;
     if (usable != swing) return fmt::format("the {}'s rated range +/-{:.4g} deg/s", d.part.model, u.rated_dps);
     const NodeLimit& l = upper ? s.range.limit_max : s.range.limit_min;
-    return l.what.empty() ? std::string("the chain's swing") : l.what;
+    return l.kind == LimitKind::none ? std::string("the chain's swing") : limit_name(l);
   };
   c.rows.push_back(row("range_min_dps",
                        fmt::format("range min <= {}{} ({}{}; limit: {})", dps_text(lo), at, dps_text(q.range_min_dps),

@@ -703,6 +703,8 @@ const ToleranceContribution& largest_contribution(const ToleranceResult& r, Tole
 
 const char* to_string(TolerancePath path) { return path == TolerancePath::netlist ? "netlist" : "closed_form"; }
 
+const char* trim_series_name(const std::optional<ESeries>& series) { return series ? to_string(*series) : "exact"; }
+
 const char* to_string(TrialDistribution distribution) {
   switch (distribution) {
     case TrialDistribution::uniform: return "uniform";
@@ -805,7 +807,7 @@ ToleranceResult run_tolerance(const Chain& chain, const ToleranceOptions& o) {
   for (const Param& q : evs[0].params()) r.parameters.push_back(q.p);
   if (o.trim_null) {
     r.trim_target_null_v = evs[0].target_null_v();
-    r.trim_series = o.trim_series ? to_string(*o.trim_series) : "exact";
+    r.trim_series = o.trim_series;
   }
   {
     bool any_uniform = false, any_normal = false;

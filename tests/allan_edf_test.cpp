@@ -2,6 +2,8 @@
 // Greenhall's algorithm against the constants tabulated in Greenhall and Riley (2003).
 #include <cmath>
 #include <cstddef>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -111,12 +113,27 @@ TEST_CASE("edf functions refuse an alpha or m they have no formula for", "[allan
 
 TEST_CASE("noise type names in the gyro's terms", "[allan_edf]") {
   CHECK(noise_type_name(2) == "white angle");
-  CHECK(noise_type_term(2) == "Q");
-  CHECK(noise_type_term(1).empty());
-  CHECK(noise_type_term(0) == "N");
-  CHECK(noise_type_term(-1) == "B");
-  CHECK(noise_type_term(-2) == "K");
-  CHECK(noise_type_term(-3) == "R");
+  CHECK(noise_type_term(2) == NoiseTerm::quantization);
+  CHECK(!noise_type_term(1));
+  CHECK(noise_type_term(0) == NoiseTerm::angle_random_walk);
+  CHECK(noise_type_term(-1) == NoiseTerm::bias_instability);
+  CHECK(noise_type_term(-2) == NoiseTerm::rate_random_walk);
+  CHECK(noise_type_term(-3) == NoiseTerm::rate_ramp);
+  CHECK(!noise_type_term(-4));
+  CHECK(!noise_type_term(5));
+}
+
+TEST_CASE("each IEEE 952 term's letter and noise, and the alpha that names it again", "[allan_edf]") {
+  const std::pair<NoiseTerm, const char*> terms[] = {{NoiseTerm::quantization, "Q, white angle"},
+                                                     {NoiseTerm::angle_random_walk, "N, white rate"},
+                                                     {NoiseTerm::bias_instability, "B, flicker rate"},
+                                                     {NoiseTerm::rate_random_walk, "K, random-walk rate"},
+                                                     {NoiseTerm::rate_ramp, "R, flicker-walk rate"}};
+  for (const auto& [term, name] : terms) {
+    CHECK(noise_term_name(term) == name);
+    CHECK(std::string(to_string(term)) == std::string(name).substr(0, 1));
+    CHECK(noise_type_term(noise_term_alpha(term)) == term);  // the round trip through alpha
+  }
 }
 
 TEST_CASE("edf_greenhall_mix: one share is edf_greenhall, two blend", "[allan_edf]") {

@@ -93,9 +93,11 @@ TEST_CASE("bom: a part without a CMID pin lists no CMID (its pole is internal, E
 }
 
 TEST_CASE("bom: each capacitor's dielectric and voltage rating (Eq. 9.22)", "[bom]") {
-  CHECK(capacitor_dielectric(100e-9) == "C0G/NP0");
-  CHECK(capacitor_dielectric(47e-9) == "C0G/NP0");
-  CHECK(capacitor_dielectric(120e-9) == "film (PPS)");
+  CHECK(capacitor_dielectric(100e-9) == Dielectric::c0g_np0);
+  CHECK(capacitor_dielectric(47e-9) == Dielectric::c0g_np0);
+  CHECK(capacitor_dielectric(120e-9) == Dielectric::film_pps);
+  CHECK(std::string(to_string(Dielectric::c0g_np0)) == "C0G/NP0");
+  CHECK(std::string(to_string(Dielectric::film_pps)) == "film (PPS)");
   CHECK(capacitor_voltage_rating(5.0) == 10.0);
   CHECK(capacitor_voltage_rating(3.3) == 10.0);  // 6.6 V: the next rating past 6.3 V
   CHECK(capacitor_voltage_rating(3.0) == 6.3);
@@ -105,13 +107,13 @@ TEST_CASE("bom: each capacitor's dielectric and voltage rating (Eq. 9.22)", "[bo
   int caps = 0;
   for (const BomLine& b : bill_of_materials(d)) {
     if (b.kind != BomKind::capacitor) {
-      CHECK(b.dielectric.empty());
+      CHECK(!b.dielectric);
       continue;
     }
     ++caps;
     CHECK(b.voltage_rating_v == 10.0);  // the ADXRS150 runs from 5 V
-    CHECK(b.dielectric == (b.value > 100e-9 ? "film (PPS)" : "C0G/NP0"));
-    if (b.ref == "COUT") CHECK(b.dielectric == "film (PPS)");
+    CHECK(b.dielectric == (b.value > 100e-9 ? Dielectric::film_pps : Dielectric::c0g_np0));
+    if (b.ref == "COUT") CHECK(b.dielectric == Dielectric::film_pps);
   }
   CHECK(caps >= 3);
 }

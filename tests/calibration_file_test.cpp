@@ -74,7 +74,7 @@ TEST_CASE("the calibration file's writer owns its temperature section", "[calibr
       r.list.push_back({{}, w, v, 0.0, false, t, ++line});
     }
   const Calibration c = calibrate(r, {});
-  const TemperatureSection ts{fit_temperature(r, TempModel::linear), "column temp_c (deg C)"};
+  const TemperatureSection ts{fit_temperature(r, TempModel::linear), TemperatureColumn::celsius, "temp_c"};
   const nlohmann::json plain = nlohmann::json::parse(calibration_file_json(c));
   const std::string text = calibration_file_json(c, ts);
   const nlohmann::json j = nlohmann::json::parse(text);
@@ -96,6 +96,10 @@ TEST_CASE("the calibration file's writer owns its temperature section", "[calibr
   CHECK(tj.at("readings") == 16);
   CHECK(tj.at("temperature_min_c").get<double>() == 10.0);
   CHECK(tj.at("temperature_max_c").get<double>() == 40.0);
+  // A TEMP column in volts is named as one.
+  const TemperatureSection tv{ts.fit, TemperatureColumn::temp_volts, "temp_v"};
+  CHECK(temperature_source(tv) == "column temp_v (TEMP, V) through Eq. 1.15");
+  CHECK(nlohmann::json::parse(calibration_file_json(c, tv)).at("temperature").at("source") == temperature_source(tv));
 }
 
 TEST_CASE("the text forms of the readings and calibration readers read as the file forms", "[calibration_file]") {

@@ -78,7 +78,7 @@ TEST_CASE("a buffer driving a 0-3.3 V ADC directly: the ADC sets the top, RATEOU
   CHECK(r.min_dps == Approx(-180.0).epsilon(1e-9));
   CHECK(r.limit_max.node == "buf");
   CHECK(r.limit_max.key == "simulation.adc.max_v");
-  CHECK(r.limit_max.what == "ADC input span");
+  CHECK(r.limit_max.kind == LimitKind::adc_input_span);
   CHECK(r.limit_min.node == "rateout");
   CHECK(r.limit_min.key == "part.output_min_v");
   CHECK(r.output_node == "buf");
@@ -106,7 +106,9 @@ TEST_CASE("an op-amp stage's swing limits the range at its output", "[chain_rang
   CHECK(r.max_dps == Approx((3.0 - 2.5 * a0) / (0.0125 * a0)).epsilon(1e-9));  // 40 deg/s
   CHECK(r.limit_max.node == "buf");
   CHECK(r.limit_max.key == "stages.UBUF.swing_max_v");
-  CHECK(r.limit_max.what == "UBUF swing");
+  CHECK(r.limit_max.kind == LimitKind::opamp_swing);
+  CHECK(r.limit_max.stage == "UBUF");
+  CHECK(limit_name(r.limit_max) == "UBUF swing");
   CHECK(r.min_dps == Approx(-180.0).epsilon(1e-9));  // UBUF's 0.1 V is at -192 deg/s
   // Only one side given: the other side is free.
   const ChainRange one = chain_range(adc_chain("adc", R"(, "swing_max_v": 3.0)"));
@@ -146,4 +148,23 @@ TEST_CASE("op-amp swing keys: both optional, ordered", "[chain_range][design]") 
   CHECK_THROWS_WITH(adc_chain("adc", R"(, "swing_min_v": 3, "swing_max_v": 3)"),
                     Catch::Contains("/stages/2/swing_max_v: must be above swing_min_v (3 V), got 3 V"));
   CHECK_THROWS_WITH(adc_chain("adc", R"(, "swing_max_v": "3k")"), Catch::Contains("/stages/2/swing_max_v"));
+}
+
+TEST_CASE("limit_name spells each limit kind as info and the range warnings print it", "[chain_range]") {
+  CHECK(limit_name({"rateout", LimitKind::rateout_swing, "", "part.output_max_v", 4.75, true}) == "RATEOUT swing");
+  CHECK(limit_name({"buf", LimitKind::opamp_swing, "UBUF", "stages.UBUF.swing_max_v", 3.0, true}) == "UBUF swing");
+  CHECK(limit_name({"p", LimitKind::opamp_input_common_mode, "UBUF", "stages.UBUF.cm_max_v", 3.0, true}) ==
+        "UBUF input common mode");
+  CHECK(limit_name({"adc", LimitKind::adc_input_span, "", "simulation.adc.max_v", 3.3, true}) == "ADC input span");
+  CHECK(limit_name(NodeLimit{}).empty());
+  // node_limits names the stage of each op-amp limit.
+  const Design d = adc_chain("adc", R"(, "swing_min_v": 0.1, "swing_max_v": 3.0)");
+  std::size_t opamp_limits = 0;
+  for (const NodeLimit& l : node_limits(d)) {
+    if (l.key.rfind("stages.", 0) != 0) continue;
+    ++opamp_limits;
+    CHECK(l.kind == LimitKind::opamp_swing);
+    CHECK(l.stage == "UBUF");
+  }
+  CHECK(opamp_limits == 2);
 }

@@ -20,6 +20,8 @@ assert got is not None, "report.json has no allan section"
 assert got["measured"] is True, got["measured"]
 assert got["file"] == a["file"], (got["file"], a["file"])
 assert got["column"] == a["column"], (got["column"], a["column"])
+# Where the rate came from, in allan --json's words (the report holds it as an FsSource).
+assert got["fs_source"] == a["fs_source"] == "time column time_s", (got["fs_source"], a["fs_source"])
 
 
 def same(x, y, what):

@@ -228,7 +228,7 @@ TEST_CASE("tolerance: the range figures are the chain's range with the ADC span 
     Design d = load("adxrs150_adc.json");
     d.simulation.adc->max_v = 2.5;  // (2.5 - 5/3 V)/(8.3 mV/(deg/s)) = 100 deg/s, inside RATEOUT's 180
     const ChainRange nominal = chain_range(d);
-    REQUIRE(nominal.limit_max.what == "ADC input span");  // the ADC, not RATEOUT, sets the top
+    REQUIRE(nominal.limit_max.kind == LimitKind::adc_input_span);  // the ADC, not RATEOUT, sets the top
     const auto params = tolerance_parameters(d);
     std::vector<double> x(params.size(), 0.0);
     Design copy = d;
@@ -278,7 +278,7 @@ TEST_CASE("tolerance: the range figures are the chain's range with the ADC span 
     for (auto& e : d.stages)
       if (e.name == "UBUF") e.swing_max_v = 3.0;
     const ChainRange nominal = chain_range(d);
-    REQUIRE(nominal.limit_max.what == "UBUF swing");
+    REQUIRE(limit_name(nominal.limit_max) == "UBUF swing");
     ToleranceOptions o;
     o.trials = 10;
     const ToleranceResult t = run_tolerance(d, o);
@@ -440,7 +440,8 @@ TEST_CASE("tolerance: the null trimmed per board (Eq. 7.18)", "[tolerance]") {
     const ToleranceResult r = run_tolerance(d, o);
     REQUIRE(r.trim_target_null_v);
     CHECK(*r.trim_target_null_v == 2.5);
-    CHECK(r.trim_series == (series ? "E96" : "exact"));
+    CHECK(r.trim_series == series);
+    CHECK(std::string(trim_series_name(r.trim_series)) == (series ? "E96" : "exact"));
     std::size_t iv = 99, ir = 99, in = 99;
     for (std::size_t i = 0; i < r.parameters.size(); ++i) {
       if (r.parameters[i].name == "VNULL0") iv = i;

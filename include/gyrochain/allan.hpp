@@ -32,9 +32,10 @@ struct AllanPoint {
   int alpha = 0;
   double alpha_estimate = 0.0;  ///< the unrounded lag-1 alpha, or the measured B1 ratio
   NoiseMethod noise_method = NoiseMethod::none;  ///< how `noise` was identified; none: too few averages
-  std::string noise;            ///< noise_type_name(alpha), e.g. "flicker rate"; empty when none
-  std::string noise_term;       ///< its IEEE 952 term: Q, N, B, K, R, or empty (no term, or none identified)
-  std::string model_noise;      ///< the fitted model's largest term here, e.g. "N, white rate"; empty without a fit
+  /// The identified noise's IEEE 952 term (noise_type_term(alpha)); none when it has no term
+  /// or none was identified. Its name is noise_type_name(alpha) where noise_method is not none.
+  std::optional<NoiseTerm> noise_term;
+  std::optional<NoiseTerm> model_term;  ///< the fitted model's largest term here (noise_term_name); none without a fit
   /// Where the identification and the model disagree: a crossover of the model's terms, or a type
   /// the model lacks or ranks lower; empty where they agree
   std::string note;

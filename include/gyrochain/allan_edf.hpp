@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 
 namespace gyrochain {
@@ -14,9 +15,23 @@ namespace gyrochain {
 /// Returns the name, e.g. "white rate"; "alpha = 5" outside +2 to -4.
 std::string noise_type_name(int alpha);
 
-/// The IEEE 952 term of noise_type_name's alpha: "Q", "N", "B", "K", "R", or "" for flicker
-/// angle, random-run rate and any other alpha.
-std::string noise_type_term(int alpha);
+/// The IEEE 952 terms of Eq. 6.5, each with its power-law noise: quantization Q (white angle),
+/// angle random walk N (white rate), bias instability B (flicker rate), rate random walk K
+/// (random-walk rate) and rate ramp R (the flicker-walk rate's tau^1 slope).
+enum class NoiseTerm { quantization, angle_random_walk, bias_instability, rate_random_walk, rate_ramp };
+
+/// The term's letter: "Q", "N", "B", "K" or "R" (allan's text, --json's noise_term, the report).
+const char* to_string(NoiseTerm term);
+
+/// The alpha of the term's noise (noise_type_name): +2, 0, -1, -2, -3.
+int noise_term_alpha(NoiseTerm term);
+
+/// The term with its noise's name, e.g. "N, white rate" (--json's model_noise, the report, the notes).
+std::string noise_term_name(NoiseTerm term);
+
+/// The IEEE 952 term of noise_type_name's alpha; none for flicker angle, random-run rate and any
+/// other alpha.
+std::optional<NoiseTerm> noise_type_term(int alpha);
 
 /// Eq. 6.3: the edf of the overlapping Allan variance at averaging factor m on nx phase points
 /// (nx = samples + 1) by the approximations of NIST SP 1065 Table 5 (Howe, Allan and Barnes

@@ -47,16 +47,19 @@ struct AllanRecord {
   std::optional<double> fs_from_time_hz; ///< the rate the time column gives (Eq. 6.11)
 };
 
-/// Where `r`'s rate came from in words naming no front end's flag: "given", "given, checked
+/// Where a rate came from in words naming no front end's flag: "given", "given, checked
 /// against the time column X" or "time column X" (allan --json's and report.json's fs_source).
-inline std::string fs_source_words(const AllanRecord& r) {
-  switch (r.fs_source) {
+inline std::string fs_source_words(FsSource source, const std::string& time_column) {
+  switch (source) {
     case FsSource::given: return "given";
-    case FsSource::given_checked: return "given, checked against the time column " + r.time_column;
+    case FsSource::given_checked: return "given, checked against the time column " + time_column;
     case FsSource::time_column: break;
   }
-  return "time column " + r.time_column;
+  return "time column " + time_column;
 }
+
+/// fs_source_words of `r`'s source and time column.
+inline std::string fs_source_words(const AllanRecord& r) { return fs_source_words(r.fs_source, r.time_column); }
 
 /// Read request.column of request.path, settle the sample rate (Eq. 6.11), convert the samples
 /// to deg/s (Eq. 6.10) and take their overlapping Allan deviation with the response's fit limit

@@ -17,6 +17,12 @@ enum class BomKind { gyro, resistor, capacitor, opamp, voltage_source, current_s
 /// source", "connection" (a pin to tie or drive) or "note" (the JSON's and text's "kind").
 const char* to_string(BomKind kind);
 
+/// A capacitor's dielectric (capacitor_dielectric).
+enum class Dielectric { c0g_np0, film_pps };
+
+/// "C0G/NP0" or "film (PPS)" (the BOM's text, JSON, CSV and the report).
+const char* to_string(Dielectric dielectric);
+
 /// One line of the bill of materials.
 struct BomLine {
   std::string ref;         ///< "U1" (the gyro), "COUT", "REXT", or the stage element's name
@@ -29,7 +35,7 @@ struct BomLine {
   std::string mpn = {};      ///< a catalogue op-amp's part number ("OPA320"), "" when the design names none
   std::string manufacturer = {};  ///< its manufacturer, "" when none
   std::string voltage_text = {};  ///< a voltage rating the data says it needs ("at least 20 V: ..."), "" = the supply's
-  std::string dielectric = {};  ///< capacitors: "C0G/NP0" up to 100 nF, "film (PPS)" above; else ""
+  std::optional<Dielectric> dielectric = {};  ///< capacitors: capacitor_dielectric(value); none for other lines
   double voltage_rating_v = 0.0;  ///< capacitors: the least standard rating >= 2 x the highest voltage; else 0
   bool support = false;  ///< the part's own support part: value and tolerance from its data sheet, so
                          ///< its series is its tolerance's wherever a series is asked (one series per part)
@@ -37,7 +43,7 @@ struct BomLine {
 
 /// A capacitor's dielectric by value: C0G/NP0 up to 100 nF (no DC-bias, ageing or piezo change
 /// of the value that sets a pole), film (PPS) above.
-std::string capacitor_dielectric(double farads);
+Dielectric capacitor_dielectric(double farads);
 
 /// The least of the standard ratings 6.3, 10, 16, 25, 50, 100 V at or above twice `highest_v`.
 double capacitor_voltage_rating(double highest_v);

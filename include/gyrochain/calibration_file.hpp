@@ -14,12 +14,20 @@ namespace gyrochain {
 /// docs/calibration.md.
 std::string calibration_file_json(const Calibration& calibration);
 
+/// What a temperature column holds: degrees C, or the part's TEMP output in volts (converted
+/// through Eq. 1.15).
+enum class TemperatureColumn { celsius, temp_volts };
+
 /// The calibration file's optional "temperature" section: a fit of null and sensitivity against
 /// the sensor temperature, and the column it was read from.
 struct TemperatureSection {
   TempCalibration fit;
-  std::string source;  ///< e.g. "column temp_c (deg C)"
+  TemperatureColumn kind = TemperatureColumn::celsius;  ///< what the column holds
+  std::string column;  ///< the column's name in the readings or log
 };
+
+/// The section's "source": "column X (deg C)" or "column X (TEMP, V) through Eq. 1.15".
+std::string temperature_source(const TemperatureSection& section);
 
 /// As calibration_file_json, with the "temperature" section when `temperature` is given
 /// (docs/calibration.md, "Temperature").

@@ -9,14 +9,29 @@
 
 namespace gyrochain {
 
+/// Who sets a node's limit.
+enum class LimitKind {
+  none,                     ///< no limit (a NodeRange side no limit sets)
+  rateout_swing,            ///< the part's RATEOUT swing (part.output_min_v/output_max_v)
+  opamp_swing,              ///< an op-amp stage's output swing (swing_min_v/swing_max_v)
+  opamp_input_common_mode,  ///< an op-amp stage's input common-mode range at in+ (cm_min_v/cm_max_v, Eq. 10.1)
+  adc_input_span,           ///< the ADC's input span (simulation.adc.min_v/max_v)
+};
+
 /// One voltage limit on one node of the chain.
 struct NodeLimit {
   std::string node;     ///< netlist node the limit applies to (e.g. "rateout", "adc")
-  std::string what;     ///< who sets it: "RATEOUT swing", "UBUF swing", "ADC input span"
+  LimitKind kind = LimitKind::none;  ///< who sets it (limit_name)
+  std::string stage;    ///< the op-amp stage of an opamp_swing or opamp_input_common_mode limit, "" else
   std::string key;      ///< the design-file key of the limit, e.g. "part.output_max_v"
   double limit_v = 0.0; ///< the limit (V)
   bool upper = false;   ///< true for a highest voltage, false for a lowest
 };
+
+/// Who sets a limit, in words (info's text and --json's "limit", the range warnings and the
+/// requirements' rows): "RATEOUT swing", "UBUF swing" (the stage's name), "UBUF input common
+/// mode", "ADC input span", or "" for none.
+std::string limit_name(const NodeLimit& limit);
 
 /// DC transfer of one limited node and the rates at which it meets its limits.
 struct NodeRange {

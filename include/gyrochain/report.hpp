@@ -11,6 +11,7 @@
 
 #include "gyrochain/adc_budget.hpp"
 #include "gyrochain/allan.hpp"
+#include "gyrochain/allan_record.hpp"
 #include "gyrochain/bom.hpp"
 #include "gyrochain/calibrate.hpp"
 #include "gyrochain/chain.hpp"
@@ -117,7 +118,8 @@ struct ReportAllan {
   bool measured = false;        ///< the record is the user's log, not a simulation
   std::string file;             ///< the log (measured only)
   std::string column;           ///< its column (measured only)
-  std::string fs_source;        ///< where its sample rate came from (measured only; allan_of_record)
+  FsSource fs_source = FsSource::given;  ///< where its sample rate came from (measured only; fs_source_words)
+  std::string time_column;      ///< the time column read (measured only); empty when the log has none
   double duration_s = 0.0;      ///< record length (s)
   double sample_rate_hz = 0.0;  ///< record sample rate (Hz)
   std::uint64_t seed = 0;       ///< seed of its simulation (0 for a measured log)

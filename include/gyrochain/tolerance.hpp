@@ -118,6 +118,10 @@ enum class CornerMethod { all_corners, per_figure_extremes };
 /// "all_corners" or "per_figure_extremes" (tolerance --json's "corner_method").
 const char* to_string(CornerMethod method);
 
+/// A trimmed RNULL's series by name: "E96", ..., or "exact" for none (tolerance's text and
+/// --json's trim_null.series).
+const char* trim_series_name(const std::optional<ESeries>& series);
+
 /// Result of run_tolerance.
 struct ToleranceResult {
   long long trials = 0;
@@ -135,7 +139,7 @@ struct ToleranceResult {
   std::vector<ToleranceContribution> contributions;
   /// With trim_null: the null at RATEOUT every board is trimmed to (V), the design's nominal one.
   std::optional<double> trim_target_null_v;
-  std::string trim_series;  ///< with trim_null: "E96", ..., or "exact"
+  std::optional<ESeries> trim_series;  ///< with trim_null: the trimmed RNULL's series; none: exact (trim_series_name)
   /// sqrt(sum_i sigma_i^2) per figure: the linear estimate of the spread, beside the trials' std.
   std::array<double, tolerance_figure_count> linear_std{};
   /// Each figure's value in every trial, in trial order; empty unless options.keep_values.

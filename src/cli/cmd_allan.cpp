@@ -260,7 +260,7 @@ void run_allan(const AllanOptions& o) {
   for (const auto& p : r.points) {
     const std::string noise =
         p.noise_method == NoiseMethod::none ? "-"
-                               : fmt::format("{} ({:+d}{}){}", p.noise_term.empty() ? p.noise : p.noise_term, p.alpha,
+                               : fmt::format("{} ({:+d}{}){}", p.noise_term ? to_string(*p.noise_term) : noise_type_name(p.alpha), p.alpha,
                                              by_b1_ratio(p.noise_method) ? ", B1" : "", p.note.empty() ? "" : " *");
     out += fmt::format("  {:>12.6g} {:>12.5g} {:>12.5g} {:>12.5g} {:>9} {:>4}  {}\n", p.tau_s, p.adev, p.ci_low, p.ci_high,
                        p.clusters, p.fitted ? "yes" : "-", noise);

@@ -248,9 +248,8 @@ void run_calibrate(const CalibrateOptions& o) {
   std::optional<TemperatureSection> temperature;
   if (with_temperature)
     temperature = TemperatureSection{fit_temperature(readings, temp_model),
-                                     o.temperature_column.empty()
-                                         ? "column " + o.temp_volts_column + " (TEMP, V) through Eq. 1.15"
-                                         : "column " + o.temperature_column + " (deg C)"};
+                                     o.temperature_column.empty() ? TemperatureColumn::temp_volts : TemperatureColumn::celsius,
+                                     o.temperature_column.empty() ? o.temp_volts_column : o.temperature_column};
   if (!o.out.empty()) write_output(o.out, calibration_file_json(c, temperature));
   if (o.json) {
     if (o.out == "-") return;

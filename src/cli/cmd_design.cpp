@@ -64,7 +64,7 @@ std::string synthesis_text(const Requirements& req, const Synthesis& s, const st
   for (const auto& b : bom)
     t += fmt::format("{:<{}} {:<{}} {:>{}} {:>9} {:<{}} {}\n", b.ref, ref_w, to_string(b.kind), kind_w, b.value_text, value_w,
                      percent_text(b.tolerance), b.series ? to_string(*b.series) : "-", series_w,
-                     b.dielectric.empty() ? b.role : fmt::format("{}; {}, {:g} V", b.role, b.dielectric, b.voltage_rating_v));
+                     !b.dielectric ? b.role : fmt::format("{}; {}, {:g} V", b.role, to_string(*b.dielectric), b.voltage_rating_v));
   std::string why_no_budget;
   if (const auto eb = present::design_error_budget(req, s, why_no_budget))  // Eqs. 10.3-10.8
     t += "\n" + present::error_budget_text(*eb);

@@ -32,7 +32,7 @@ std::string component_line(const char* name, const Component& c, Unit unit) {
 
 std::string limit_line(const char* side, const NodeLimit& l) {
   if (l.key.empty()) return fmt::format("  {}       no limit\n", side);
-  return fmt::format("  {}       {} ({} = {:.4g} V at node {})\n", side, l.what, l.key, l.limit_v, l.node);
+  return fmt::format("  {}       {} ({} = {:.4g} V at node {})\n", side, limit_name(l), l.key, l.limit_v, l.node);
 }
 
 // The chain's range and what sets each side (Eq. 8.2).

@@ -147,7 +147,7 @@ void run_tolerance_cli(const ToleranceCliOptions& o) {
   if (r.trim_target_null_v)
     out += fmt::format("trim       RNULL fitted per board after its null is measured at RATEOUT, to {:.4g} V "
                        "({} part, Eq. 7.18): the null_v spread is the trim's residual\n",
-                       *r.trim_target_null_v, r.trim_series);
+                       *r.trim_target_null_v, trim_series_name(r.trim_series));
   out += contributions_text(r);
   for (std::size_t i = 0; i < t.specs.size(); ++i)
     out += fmt::format("spec       {} in [{:g}, {:g}]: {:.4g} % pass\n", names[t.specs[i].figure], t.specs[i].lo,

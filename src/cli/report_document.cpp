@@ -70,7 +70,7 @@ json report_json(const Design& d, const Report& r, const ReportOutput& out) {
     report["allan"]["record"] = a.record;
     report["allan"]["measured"] = a.measured;
     report["allan"]["file"] = a.measured ? json(a.file) : json(nullptr);
-    report["allan"]["fs_source"] = a.measured ? json(a.fs_source) : json(nullptr);
+    report["allan"]["fs_source"] = a.measured ? json(fs_source_words(a.fs_source, a.time_column)) : json(nullptr);
   } else {
     report["allan"] = nullptr;
   }

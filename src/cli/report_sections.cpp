@@ -44,8 +44,8 @@ std::string bom_html(const std::vector<BomLine>& bom) {
                      html_escape(b.ref), html_escape(to_string(b.kind)), html_escape(b.value_text),
                      b.tolerance > 0.0 ? fmt::format("±{:g} %", b.tolerance * 100.0) : std::string("–"),
                      b.series ? html_escape(to_string(*b.series)) : std::string("–"),
-                     html_escape(b.dielectric.empty() ? b.role
-                                                      : fmt::format("{}; {}, {:g} V", b.role, b.dielectric,
+                     html_escape(!b.dielectric ? b.role
+                                                      : fmt::format("{}; {}, {:g} V", b.role, to_string(*b.dielectric),
                                                                     b.voltage_rating_v)));
   return h + "</table>\n";
 }
@@ -186,8 +186,8 @@ std::string allan_points_html(const AllanResult& r, const std::string& unit) {
                      "<td class=\"l\">{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td>"
                      "<td class=\"l\">{}</td></tr>\n",
                      p.tau_s, p.adev, p.ci_low, p.ci_high, p.edf, p.clusters, id ? fmt::format("{:+d}", p.alpha) : "–",
-                     id ? html_escape(p.noise) : "not identified", p.noise_term.empty() ? "–" : html_escape(p.noise_term),
-                     id ? html_escape(to_string(p.noise_method)) : "–", p.model_noise.empty() ? "–" : html_escape(p.model_noise),
+                     id ? html_escape(noise_type_name(p.alpha)) : "not identified", p.noise_term ? to_string(*p.noise_term) : "–",
+                     id ? html_escape(to_string(p.noise_method)) : "–", p.model_term ? html_escape(noise_term_name(*p.model_term)) : "–",
                      html_escape(p.note));
   }
   return h + "</table>\n";

@@ -83,7 +83,7 @@ Row row_of(const BomLine& b, const ExportRequest& r, const std::optional<ESeries
     row.voltage = !b.voltage_text.empty() ? b.voltage_text
                   : b.voltage_rating_v > 0.0 ? fmt::format("{:g} V", b.voltage_rating_v)
                                              : rating;
-    row.dielectric = b.dielectric.empty() ? "not specified" : b.dielectric;
+    row.dielectric = b.dielectric ? to_string(*b.dielectric) : "not specified";
     row.series = series_text(b, cap);
   } else if (b.kind == BomKind::opamp && !b.mpn.empty()) {
     row.description = "op-amp, " + b.value_text;

@@ -90,9 +90,9 @@ nlohmann::json allan_json(const AllanResult& r, const std::string& column) {
     pt["alpha"] = identified ? nlohmann::json(p.alpha) : nlohmann::json();
     pt["alpha_estimate"] = identified ? nlohmann::json(p.alpha_estimate) : nlohmann::json();
     pt["noise_method"] = identified ? nlohmann::json(to_string(p.noise_method)) : nlohmann::json();
-    pt["noise"] = p.noise.empty() ? nlohmann::json() : nlohmann::json(p.noise);
-    pt["noise_term"] = p.noise_term.empty() ? nlohmann::json() : nlohmann::json(p.noise_term);
-    pt["model_noise"] = p.model_noise.empty() ? nlohmann::json() : nlohmann::json(p.model_noise);
+    pt["noise"] = identified ? nlohmann::json(noise_type_name(p.alpha)) : nlohmann::json();
+    pt["noise_term"] = p.noise_term ? nlohmann::json(to_string(*p.noise_term)) : nlohmann::json();
+    pt["model_noise"] = p.model_term ? nlohmann::json(noise_term_name(*p.model_term)) : nlohmann::json();
     pt["note"] = p.note.empty() ? nlohmann::json() : nlohmann::json(p.note);
     pts.push_back(std::move(pt));
   }

@@ -83,7 +83,7 @@ nlohmann::json tolerance_json(const Design& d, const ToleranceOptions& t, const 
   return {{"design", d.name},
           {"contributions", contrib},
           {"trim_null", r.trim_target_null_v ? nlohmann::json{{"target_null_v", *r.trim_target_null_v},
-                                                               {"series", r.trim_series},
+                                                               {"series", trim_series_name(r.trim_series)},
                                                                {"node", "rateout"}}
                                              : nlohmann::json(nullptr)},
           {"linear_std", lin},

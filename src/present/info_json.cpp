@@ -9,7 +9,7 @@ namespace gyrochain::present {
 
 nlohmann::json limit_json(const NodeLimit& l) {
   if (l.key.empty()) return nullptr;  // no limit on that side
-  return {{"node", l.node}, {"limit", l.what}, {"key", l.key}, {"limit_v", l.limit_v}};
+  return {{"node", l.node}, {"limit", limit_name(l)}, {"key", l.key}, {"limit_v", l.limit_v}};
 }
 
 std::optional<AdcBudget> adc_budget_of(const Chain& c, const ChainSummary& s, std::string& why_not) {

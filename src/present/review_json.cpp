@@ -32,8 +32,8 @@ nlohmann::json bom_json(const std::vector<BomLine>& bom) {
     lines.push_back({{"ref", b.ref}, {"kind", to_string(b.kind)}, {"value", b.value}, {"value_text", b.value_text},
                      {"tolerance_percent", b.tolerance * 100.0}, {"series", series_name(b)}, {"role", b.role},
                      {"mpn", b.mpn.empty() ? nlohmann::json(nullptr) : nlohmann::json(b.mpn)}});
-    if (!b.dielectric.empty()) {
-      lines.back()["dielectric"] = b.dielectric;
+    if (b.dielectric) {
+      lines.back()["dielectric"] = to_string(*b.dielectric);
       lines.back()["voltage_rating_v"] = b.voltage_rating_v;
     }
   }
