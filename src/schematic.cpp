@@ -4,18 +4,68 @@
 #include "gyrochain/schematic.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 #include <fmt/format.h>
 
 #include "gyrochain/bom.hpp"
 #include "gyrochain/units.hpp"
+#include "text_extent.hpp"
 
 namespace gyrochain {
 
 namespace {
 
 constexpr double row_step = 70.0, top = 50.0, column_step = 110.0, first_column = 250.0;
+
+using detail::TextAnchor;
+using detail::TextBox;
+using detail::TextWeight;
+
+// The clear space the layout keeps between a text's box and the next text or symbol (px). The
+// boxes are the glyphs' ink as well as their advance (text_extent.hpp): the last glyph of a text can
+// reach up to a px past its advance, which a layout by advances would let touch its neighbour.
+constexpr double text_gap = 1.0;
+
+// The labels' sizes (px): a component's designator (bold) and value, a block's pin names, a net's
+// name, the gyro's designator (bold), part name, pin names and balls, the output's mark (bold).
+constexpr double ref_size = 12.0, value_size = 11.0, pin_size = 9.0, net_size = 10.0, gyro_ref_size = 13.0,
+                 gyro_name_size = 12.0, gyro_pin_size = 10.0, balls_size = 8.0, output_size = 12.0;
+
+TextBox box(const std::string& text, double size, TextWeight w, double x, double y, TextAnchor a = TextAnchor::start) {
+  return detail::text_box(text, size, w, a, x, y);
+}
+
+// The baseline of a text set under another whose box is `above`: its ascender text_gap below.
+double baseline_under(const TextBox& above, double size, TextWeight w) {
+  return above.y1 + text_gap - box("", size, w, 0.0, 0.0).y0;
+}
+
+// Where a component's designator and value start: right of its symbol.
+double label_x(const SchematicPart& p) { return p.x + (p.nodes.size() == 2 ? 9.0 : 17.0 + 3.0); }
+
+// How far a component's symbol reaches left of its column (px): a block's half width, a source's
+// circle, a capacitor's plates, a resistor's body.
+double left_reach(const SchematicPart& p) {
+  if (p.nodes.size() != 2) return 17.0;
+  switch (p.kind) {
+    case SchematicKind::capacitor: return 14.0;
+    case SchematicKind::resistor: return 6.0;
+    default: return 16.0;
+  }
+}
+
+// The right end of a component's labels' boxes (the designator, the value and a block's pin
+// names), with its column at p.x.
+double labels_right(const SchematicPart& p) {
+  const double lx = label_x(p);
+  double right = std::max(box(p.ref, ref_size, TextWeight::bold, lx, 0.0).x1, box(p.value, value_size, TextWeight::normal, lx, 0.0).x1);
+  if (p.nodes.size() != 2)
+    for (std::size_t i = 0; i < p.pins.size(); ++i)
+      right = std::max(right, box(p.pins[i], pin_size, TextWeight::normal, p.x - 17.0 + 2.0 + 8.0 * static_cast<double>(i), 0.0).x1);
+  return right;
+}
 
 std::string xml_escape(const std::string& s) {
   std::string o;
@@ -114,8 +164,16 @@ SchematicLayout schematic_layout(const Design& d) {
   order.push_back("gnd");
   l.gyro_x = 20.0;
   l.gyro_width = 130.0;
-  for (std::size_t i = 0; i < l.parts.size(); ++i) l.parts[i].x = first_column + column_step * static_cast<double>(i);
-  const double right = first_column + column_step * static_cast<double>(l.parts.size()) - 40.0;
+  // Columns: column_step apart, or further where a component's labels would reach the next
+  // column's symbol (their boxes and text_gap before it).
+  double next_x = first_column;
+  for (std::size_t i = 0; i < l.parts.size(); ++i) {
+    l.parts[i].x = next_x;
+    next_x += column_step;
+    if (i + 1 < l.parts.size())  // on whole px, as the rest of the drawing
+      next_x = std::max(next_x, std::ceil(labels_right(l.parts[i]) + text_gap + left_reach(l.parts[i + 1])));
+  }
+  const double right = next_x - 40.0;
   for (std::size_t i = 0; i < order.size(); ++i) {
     SchematicNet net{order[i], top + row_step * static_cast<double>(i), 1e300, -1e300};
     auto reach = [&net](double x) {
@@ -133,7 +191,18 @@ SchematicLayout schematic_layout(const Design& d) {
     l.nets.push_back(net);
   }
   l.adc = d.simulation.adc.has_value();
-  l.width = right + 90.0;
+  // The output's arrow after its net's name (the name's box, text_gap and the arrow's stroke), its
+  // mark after the arrow; the drawing wide enough for the mark's box.
+  l.output_x = right + 30.0;
+  double ink_right = right;
+  for (const SchematicNet& n : l.nets) {
+    const TextBox name = box(n.node, net_size, TextWeight::normal, n.x_max + 4.0, n.y + 3.0);
+    ink_right = std::max(ink_right, name.x1);
+    if (n.node == l.output_node) l.output_x = std::max(l.output_x, std::ceil(name.x1 + text_gap + 0.75));
+  }
+  ink_right = std::max(ink_right, box(l.adc ? "ADC" : "OUT", output_size, TextWeight::bold, l.output_x + 22.0, 0.0).x1);
+  for (const SchematicPart& p : l.parts) ink_right = std::max(ink_right, labels_right(p));
+  l.width = std::max(right + 90.0, std::ceil(ink_right + text_gap));
   l.height = top + row_step * static_cast<double>(order.size()) + 10.0;
   return l;
 }
@@ -166,9 +235,12 @@ std::string two_pin(const SchematicPart& p, double ya, double yb) {
   }
   s += fmt::format("<circle cx=\"{0}\" cy=\"{1}\" r=\"2.5\" fill=\"black\"/><circle cx=\"{0}\" cy=\"{2}\" r=\"2.5\" fill=\"black\"/>\n",
                    x, ya, yb);
-  s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"12\" font-weight=\"bold\">{}</text>\n", x + 9, ym - 4,
+  // The designator, and the value under its box.
+  const double lx = label_x(p), ref_y = ym - 4;
+  const double value_y = baseline_under(box(p.ref, ref_size, TextWeight::bold, lx, ref_y), value_size, TextWeight::normal);
+  s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"{}\" font-weight=\"bold\">{}</text>\n", lx, ref_y, ref_size,
                    xml_escape(p.ref));
-  s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"11\">{}</text>\n", x + 9, ym + 10, xml_escape(p.value));
+  s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"{}\">{}</text>\n", lx, value_y, value_size, xml_escape(p.value));
   return s + "</g>\n";
 }
 
@@ -193,12 +265,14 @@ std::string block(const SchematicPart& p, const SchematicLayout& l) {
     const double xp = pin_x(p, i);
     s += fmt::format("<line x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\"/><circle cx=\"{0}\" cy=\"{1}\" r=\"2.5\" fill=\"black\"/>\n",
                      xp, y, yp);
-    s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"9\">{}</text>\n", x - w / 2 + 2 + 8 * static_cast<double>(i),
-                     yp + (y < yp ? 10 : -3), xml_escape(p.pins[i]));
+    s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"{}\">{}</text>\n", x - w / 2 + 2 + 8 * static_cast<double>(i),
+                     yp + (y < yp ? 10 : -3), pin_size, xml_escape(p.pins[i]));
   }
-  s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"12\" font-weight=\"bold\">{}</text>\n", x + w / 2 + 3, top_y + 10,
+  const double lx = label_x(p), ref_y = top_y + 10;
+  const double value_y = baseline_under(box(p.ref, ref_size, TextWeight::bold, lx, ref_y), value_size, TextWeight::normal);
+  s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"{}\" font-weight=\"bold\">{}</text>\n", lx, ref_y, ref_size,
                    xml_escape(p.ref));
-  s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"11\">{}</text>\n", x + w / 2 + 3, top_y + 24, xml_escape(p.value));
+  s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"{}\">{}</text>\n", lx, value_y, value_size, xml_escape(p.value));
   return s + "</g>\n";
 }
 
@@ -215,8 +289,8 @@ std::string schematic_svg(const Design& d) {
   // The nets: one row each, with its name at the left end.
   for (const SchematicNet& n : l.nets) {
     s += fmt::format("<line class=\"net\" x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"/>\n", n.x_min, n.y, n.x_max, n.y);
-    s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"10\" fill=\"#555\" stroke=\"none\">{}</text>\n", n.x_max + 4,
-                     n.y + 3, xml_escape(n.node));
+    s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"{}\" fill=\"#555\" stroke=\"none\">{}</text>\n", n.x_max + 4,
+                     n.y + 3, net_size, xml_escape(n.node));
   }
   // The gyro: a block whose pins run right to their nets. Its reference and part name sit in the
   // gap below the first pin, clear of every pin's name and balls (beside the first pin's name, the
@@ -224,20 +298,27 @@ std::string schematic_svg(const Design& d) {
   const double gy0 = l.nets.front().y - 15.0, gy1 = row_of(l, "gnd") + 20.0;
   s += fmt::format("<g class=\"part\" id=\"U1\">\n<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"#eef\"/>\n",
                    l.gyro_x, gy0, l.gyro_width - 30.0, gy1 - gy0);
-  s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"13\" font-weight=\"bold\" fill=\"black\" stroke=\"none\">U1</text>\n",
-                   l.gyro_x + 8, l.nets.front().y + 30.0);
-  s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"12\" fill=\"black\" stroke=\"none\">{}</text>\n", l.gyro_x + 8,
-                   l.nets.front().y + 46.0, xml_escape(l.gyro.value));
+  const double u1_y = l.nets.front().y + 30.0;
+  const double name_y = baseline_under(box(l.gyro.ref, gyro_ref_size, TextWeight::bold, l.gyro_x + 8, u1_y), gyro_name_size,
+                                       TextWeight::normal);
+  s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"{}\" font-weight=\"bold\" fill=\"black\" stroke=\"none\">{}</text>\n",
+                   l.gyro_x + 8, u1_y, gyro_ref_size, xml_escape(l.gyro.ref));
+  s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"{}\" fill=\"black\" stroke=\"none\">{}</text>\n", l.gyro_x + 8,
+                   name_y, gyro_name_size, xml_escape(l.gyro.value));
   for (std::size_t i = 0; i < l.gyro.pins.size(); ++i) {
     const double y = row_of(l, l.gyro.nodes[i]);
     s += fmt::format("<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"/>\n", l.gyro_x + l.gyro_width - 30.0, y,
                      l.gyro_x + l.gyro_width, y);
-    s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"10\" text-anchor=\"end\" fill=\"black\" stroke=\"none\">{}</text>\n",
-                     l.gyro_x + l.gyro_width - 33.0, y + 3, l.gyro.pins[i]);
+    const double px = l.gyro_x + l.gyro_width - 33.0;
+    s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"{}\" text-anchor=\"end\" fill=\"black\" stroke=\"none\">{}</text>\n",
+                     px, y + 3, gyro_pin_size, l.gyro.pins[i]);
     if (!l.gyro_balls[i].empty())  // the balls on that net, under the pin's name
-      s += fmt::format("<text class=\"balls\" x=\"{}\" y=\"{}\" font-size=\"8\" text-anchor=\"end\" fill=\"#444\" "
+      s += fmt::format("<text class=\"balls\" x=\"{}\" y=\"{}\" font-size=\"{}\" text-anchor=\"end\" fill=\"#444\" "
                        "stroke=\"none\">{}</text>\n",
-                       l.gyro_x + l.gyro_width - 33.0, y + 13, xml_escape(l.gyro_balls[i]));
+                       px,
+                       baseline_under(box(l.gyro.pins[i], gyro_pin_size, TextWeight::normal, px, y + 3, TextAnchor::end),
+                                      balls_size, TextWeight::normal),
+                       balls_size, xml_escape(l.gyro_balls[i]));
   }
   s += "</g>\n";
   for (const SchematicPart& p : l.parts) {
@@ -247,9 +328,9 @@ std::string schematic_svg(const Design& d) {
   for (const SchematicNet& n : l.nets)
     if (n.node == l.output_node) {
       s += fmt::format("<g class=\"output\" id=\"{}\"><polygon points=\"{},{} {},{} {},{}\" fill=\"#fdd\"/>"
-                       "<text x=\"{}\" y=\"{}\" font-size=\"12\" font-weight=\"bold\" fill=\"black\" stroke=\"none\">{}</text></g>\n",
-                       l.adc ? "ADC" : "OUT", n.x_max + 30, n.y - 12, n.x_max + 30, n.y + 12, n.x_max + 50, n.y,
-                       n.x_max + 52, n.y + 4, l.adc ? "ADC" : "OUT");
+                       "<text x=\"{}\" y=\"{}\" font-size=\"{}\" font-weight=\"bold\" fill=\"black\" stroke=\"none\">{}</text></g>\n",
+                       l.adc ? "ADC" : "OUT", l.output_x, n.y - 12, l.output_x, n.y + 12, l.output_x + 20, n.y,
+                       l.output_x + 22, n.y + 4, output_size, l.adc ? "ADC" : "OUT");
       break;
     }
   s += "</g>\n</svg>\n";

@@ -12,9 +12,16 @@ of its `hhea` table. The width is the sum of the advances and kerns, placed by t
 the height runs from the ascender above the baseline to the descender below. Two boxes that
 share any area fail.
 
+The layout reserves the same boxes (src/text_extent.hpp measures them from the same font data,
+src/text_metrics_dejavu.inc, which scripts/font-metrics writes with this file's reader), 1 px
+apart; this check is the independent reading of the SVG it wrote.
+
 How close the boxes are to Chromium's own layout is measured with --chromium: headless Chromium
-lays out each SVG and gives every text's getBBox(); the largest differences, in px, are printed
-(docs/file-formats.md, "schematic-svg", gives the figure), and one over TOLERANCE_PX fails.
+lays out each SVG and gives every text's getBBox() and its ink (a canvas's measureText() in the
+text's font: actualBoundingBoxLeft/Right/Ascent/Descent at its anchor and baseline); the largest
+differences from getBBox(), in px, and the largest reach of the ink out of the box here are
+printed (docs/file-formats.md, "schematic-svg", gives the figures), and one over TOLERANCE_PX
+fails. So does any two of Chromium's own boxes (getBBox() joined with the ink) sharing area.
 
 usage: check_schematic_text.py GYROCHAIN [SVG ...]   (run from the project directory; with SVG
        files, those are checked instead of the shipped designs' schematics)
@@ -204,8 +211,9 @@ def boxes(svg_text):
     return out
 
 
-def overlaps(svg_text):
-    b = boxes(svg_text)
+def overlaps(svg_text, b=None):
+    """The pairs of texts whose boxes share area (the boxes estimated here, or those given)."""
+    b = boxes(svg_text) if b is None else b
     found = []
     for i in range(len(b)):
         for j in range(i + 1, len(b)):
@@ -217,14 +225,27 @@ def overlaps(svg_text):
 
 
 def chromium_boxes(svg_texts):
-    """Chromium's getBBox() of every <text> of each SVG, in document order: the SVGs inline in one
-    page whose script writes the boxes into the DOM, read back with --dump-dom."""
+    """Chromium's box of every <text> of each SVG, in document order, as [getBBox(), ink]: the
+    SVGs inline in one page whose script writes the boxes into the DOM, read back with --dump-dom.
+    The ink is what Chromium draws, from a canvas's measureText() in the text's font, its
+    actualBoundingBox{Left,Right,Ascent,Descent} placed at the text's anchor and baseline (the
+    getBBox() of a text holds its advance and its glyphs' bounds rounded out; the ink is the
+    outlines themselves)."""
     page = "<!DOCTYPE html><html><body>" + "".join(
         f"<div>{re.sub(r'^<[?]xml[^>]*>', '', t.strip())}</div>" for t in svg_texts) + """
 <pre id="out"></pre><script>
 document.fonts.ready.then(() => {
+  const ctx = document.createElement("canvas").getContext("2d");
   const all = [...document.querySelectorAll("body > div > svg")].map(svg =>
-    [...svg.querySelectorAll("text")].map(t => { const b = t.getBBox(); return [b.x, b.y, b.x + b.width, b.y + b.height]; }));
+    [...svg.querySelectorAll("text")].map(t => {
+      const b = t.getBBox(), style = getComputedStyle(t);
+      ctx.font = `${style.fontWeight} ${style.fontSize} ${style.fontFamily}`;
+      ctx.textAlign = {start: "left", middle: "center", end: "right"}[style.textAnchor] || "left";
+      ctx.textBaseline = "alphabetic";
+      const m = ctx.measureText(t.textContent), x = t.x.baseVal[0].value, y = t.y.baseVal[0].value;
+      return [[b.x, b.y, b.x + b.width, b.y + b.height],
+              [x - m.actualBoundingBoxLeft, y - m.actualBoundingBoxAscent, x + m.actualBoundingBoxRight, y + m.actualBoundingBoxDescent]];
+    }));
   document.getElementById("out").textContent = "BOXES" + JSON.stringify(all) + "BOXES";
 });
 </script></body></html>"""
@@ -256,25 +277,42 @@ def main(argv):
             print("skipped: chromium is not installed (scripts/bootstrap)")
             return 77
         worst = {"left": (0.0, ""), "right": (0.0, ""), "width": (0.0, ""), "top": (0.0, ""), "bottom": (0.0, "")}
-        count = 0
+        # How far Chromium's ink reaches out of the box estimated here, each side (positive: out).
+        ink_out = {"left": (0.0, ""), "right": (0.0, ""), "top": (0.0, ""), "bottom": (0.0, "")}
+        count, fail = 0, []
         for (name, text), theirs in zip(inputs, chromium_boxes([t for _, t in inputs])):
             ours = boxes(text)
             if len(ours) != len(theirs):
                 print(f"{name}: {len(ours)} texts here, {len(theirs)} in Chromium")
                 return 1
-            for (x0, y0, x1, y1, s), (cx0, cy0, cx1, cy1) in zip(ours, theirs):
+            reserved = []  # Chromium's getBBox() joined with its ink: the box a text takes
+            for (x0, y0, x1, y1, s), ((cx0, cy0, cx1, cy1), (ix0, iy0, ix1, iy1)) in zip(ours, theirs):
                 count += 1
                 for key, d in (("left", x0 - cx0), ("right", x1 - cx1), ("width", (x1 - x0) - (cx1 - cx0)),
                                ("top", y0 - cy0), ("bottom", y1 - cy1)):
                     if abs(d) > abs(worst[key][0]):
                         worst[key] = (d, f"{name}: {s!r}")
+                if ix1 > ix0:  # a text with ink (not all spaces)
+                    for key, d in (("left", x0 - ix0), ("right", ix1 - x1), ("top", y0 - iy0), ("bottom", iy1 - y1)):
+                        if d > ink_out[key][0]:
+                            ink_out[key] = (d, f"{name}: {s!r}")
+                    cx0, cy0, cx1, cy1 = min(cx0, ix0), min(cy0, iy0), max(cx1, ix1), max(cy1, iy1)
+                reserved.append((cx0, cy0, cx1, cy1, s))
+            fail += [f"{name}: texts overlap in Chromium: {o}" for o in overlaps(text, reserved)]
         print(f"{len(inputs)} schematics, {count} texts; estimate minus Chromium's getBBox(), the largest in px:")
         for key, (d, where) in worst.items():
             print(f"  {key:6} {d:+.3f}  ({where})")
+        print("Chromium's ink (canvas measureText) past the estimate, the largest in px (0: inside):")
+        for key, (d, where) in ink_out.items():
+            print(f"  {key:6} {d:+.3f}  ({where})")
         off = [key for key, (d, _) in worst.items() if abs(d) > TOLERANCE_PX]
+        off += [f"ink {key}" for key, (d, _) in ink_out.items() if d > TOLERANCE_PX]
         if off:
             print(f"the estimate is off Chromium's layout by more than {TOLERANCE_PX} px ({', '.join(off)})")
-        return 1 if off else 0
+        for f in fail:
+            print(f)
+        print(f"{len(fail)} overlaps of Chromium's boxes (getBBox() joined with the ink)")
+        return 1 if off or fail else 0
     fail = []
     count = 0
     for name, text in inputs:

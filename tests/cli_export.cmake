@@ -46,11 +46,33 @@ add_test(NAME cli.export.schematic_text.overlap
 set_tests_properties(cli.export.schematic_text.overlap PROPERTIES
   PASS_REGULAR_EXPRESSION "texts overlap: 'RATEOUT' at \\(70\\.7\\.\\.117\\.9, [^)]*\\) and '1B'")
 # The same boxes against headless Chromium's getBBox() of every text of every shipped design's
-# schematic, within 0.05 px (skipped without chromium).
+# schematic, within 0.05 px, no text's ink (canvas measureText) out of its box, and no two of
+# Chromium's boxes overlapping (skipped without chromium).
 add_test(NAME cli.export.schematic_text.chromium
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_schematic_text.py --chromium $<TARGET_FILE:gyrochain>
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.export.schematic_text.chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 200)
+# A designator and its value stacked 0.5 px into each other (the layout keeps 1 px, text_gap in
+# src/schematic.cpp): found by the boxes here and by Chromium's own (getBBox() joined with the
+# canvas's measureText ink), which also finds the 0.4 px pair side by side.
+add_test(NAME cli.export.schematic_text.overlap_stacked
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_schematic_text.py $<TARGET_FILE:gyrochain>
+          tests/data/bad/schematic_text_overlap_stacked.svg
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.export.schematic_text.overlap_stacked PROPERTIES
+  PASS_REGULAR_EXPRESSION "texts overlap: 'COUT' at \\(59\\.0\\.\\.96\\.8, 39\\.0\\.\\.53\\.0\\) and '100 nF' at \\([^)]*, 52\\.5\\.\\.65\\.5\\)")
+foreach(bad overlap overlap_stacked)
+  add_test(NAME cli.export.schematic_text.chromium_${bad}
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_schematic_text.py --chromium $<TARGET_FILE:gyrochain>
+            tests/data/bad/schematic_text_${bad}.svg
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.export.schematic_text.chromium_${bad} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 200
+    PASS_REGULAR_EXPRESSION "texts overlap in Chromium: ")
+endforeach()
+# The layout's font data (src/text_metrics_dejavu.inc) is what the font files fontconfig gives
+# for sans-serif hold (scripts/font-metrics --check).
+add_test(NAME text_extent.metrics_current
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/font-metrics --check)
 
 # bom-csv on every shipped design; the header row is the first line, CRLF-terminated.
 file(GLOB export_designs ${CMAKE_SOURCE_DIR}/designs/*.json)

@@ -45,6 +45,7 @@ struct SchematicLayout {
   std::vector<SchematicPart> parts;  ///< external components, then the stages in order
   std::vector<SchematicNet> nets;    ///< gyro pins' nets first, then the stages', ground last
   std::string output_node;           ///< the design's output node, marked at its row's right end
+  double output_x = 0.0;             ///< the output's arrow's left end, clear of its net's name (px)
   bool adc = false;                  ///< the output goes to the design's ADC
 };
 
