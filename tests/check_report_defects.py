@@ -4,7 +4,8 @@
 - no gnuplot text shows an underscore as enhanced-text subscript ("f_mid" rendered f<sub>m</sub>id):
   each title or label with "_" not followed by "{" is noenhanced;
 - the Bode axis ends with the data (not a decade past it);
-- an ADC design's Bode plot marks fs/2 and, where the chain has a stage pole, the filter corner;
+- an ADC design's Bode plot marks fs/2 and, where the chain has a stage pole, the filter corner at
+  the lowest pole that is neither the CMID nor the output pole;
 - the contributions table shows round-off as 0, not +5.55e-13 (0.0 %);
 - the report shows the schematic (item 2), every designator of its BOM in it;
 - the simulated zero-rate record's Allan fit starts where the design's poles say (its
@@ -50,8 +51,14 @@ for d in sys.argv[1:]:
         ny = adc["nyquist_hz"]
         if not any("f_{s}/2" in l and f"{ny:.4g} Hz" in l for l in labels):
             fail.append(f"{d}: an ADC design's Bode plot does not mark fs/2 = {ny} Hz: {labels}")
-        if not any("filter corner" in l for l in labels):
-            fail.append(f"{d}: an ADC design's Bode plot does not mark the filter corner: {labels}")
+        # The corner is the chain's lowest pole that is neither the CMID nor the output pole (the
+        # stages' anti-alias filter), marked at its own frequency.
+        info = rep["info"]
+        others = [p for p in info["poles_hz"]
+                  if all(abs(p - f) > 1e-6 * f for f in (info["f_mid_hz"], info["f_out_hz"]))]
+        if others and not any(f"filter corner {min(others):.4g} Hz" in l for l in labels):
+            fail.append(f"{d}: an ADC design's Bode plot does not mark the filter corner at "
+                        f"{min(others):.4g} Hz: {labels}")
     elif any("f_{s}/2" in l for l in labels):
         fail.append(f"{d}: fs/2 marked on a design without an ADC")
     html = read("report.html")
