@@ -157,7 +157,7 @@ std::string usable_limit_text(const RatedRange& r, const ChainRange& swing, cons
   const double s = upper ? r.swing_max_dps : r.swing_min_dps, u = upper ? r.usable_max_dps : r.usable_min_dps;
   if (u != s) return fmt::format("the {}'s rated range +/-{:.4g} deg/s", part.model, r.rated_dps);
   const NodeLimit& l = upper ? swing.limit_max : swing.limit_min;
-  return l.what.empty() ? std::string("the chain's swing") : l.what;
+  return l.kind == LimitKind::none ? std::string("the chain's swing") : limit_name(l);
 }
 
 std::string rated_range_warning(const RatedRange& r, double min_dps, double max_dps) {
