@@ -162,8 +162,9 @@ TEST_CASE("a netlist trial written into the chain's netlist equals the chain der
     CHECK(fg[0] == Approx(s.sensitivity_v_per_dps * 1e3).epsilon(1e-12));
     CHECK(fg[1] == Approx(s.null_v).epsilon(1e-12));
     CHECK(fg[2] == Approx(s.bandwidth_hz).epsilon(1e-9));
-    CHECK(fg[4] == Approx(s.range_min_dps).epsilon(1e-9));
-    CHECK(fg[5] == Approx(s.range_max_dps).epsilon(1e-9));
+    // The tolerance figures' range is the usable one (the swing within the rating, Eq. 1.16).
+    CHECK(fg[4] == Approx(s.rated.usable_min_dps).epsilon(1e-9));
+    CHECK(fg[5] == Approx(s.rated.usable_max_dps).epsilon(1e-9));
   }
 }
 

@@ -42,7 +42,7 @@ ENTRY_POINTS = {
     "src/report.cpp": (1, "Report::chain"),
     "src/present/requests.cpp": (1, "the range request's chain (cmd_range and the page)"),
     "src/designer.cpp": (12, "the calculators: one chain per candidate COUT, RNULL or REXT, and the limits C -> 0"),
-    "src/synthesis_filter.cpp": (5, "the synthesis: one chain per candidate cutoff, and the bare chain's lag"),
+    "src/synthesis_filter.cpp": (3, "the synthesis: one chain per candidate cutoff, and the bare chain's lag"),
     "src/synthesis_pass.cpp": (1, "Synthesis::chain, the pass's design"),
     "src/requirements.cpp": (1, "check_requirements on a design with the requirements' ADC (another board)"),
     "src/error_budget.cpp": (1, "an op-amp's offset as a source in its input (another circuit, Eq. 10.6)"),

@@ -303,7 +303,10 @@ TEST_CASE("requirements: the yield checks each board's rating, not only its swin
   const RequirementsCheck c = check_requirements(d, q);
   CHECK(row_of(c, "range_min_dps").pass);  // the nominal board is inside its rating
   CHECK(row_of(c, "range_max_dps").pass);
-  CHECK(c.worst_range_max_dps > 330.0);   // the swing never binds
+  // The swing never binds: the nominal swing reaches past 370 deg/s, and the check's worst usable
+  // maximum (each board's swing within its own rating) is the rating's, under the request.
+  CHECK(summarize(d).range_max_dps > 370.0);
+  CHECK(c.worst_range_max_dps < 320.0);
   // By hand: ROUT and REXT uniform within +/-1 % (Eq. 7.12), the share of (a, b) on a fine grid
   // with 180k (1 + a) / (2.69M (1 + b)) >= 20/300.
   const int g = 2000;
