@@ -182,6 +182,19 @@ std::string requirements_pointer(const std::string& parameter) {
   return "";
 }
 
+// r's yield at req's trial count when it reaches req's target, else nothing: a run of 1000 trials
+// first, and the full run only when that one reaches the target.
+std::optional<double> yield_meeting_target(const Requirements& req, Requirements r,
+                                           const std::function<std::optional<double>(const Requirements&)>& yield_of) {
+  r.yield_trials = std::min<long long>(req.yield_trials, 1000);
+  const std::optional<double> quick = yield_of(r);
+  if (!quick || *quick < req.yield_target_percent) return std::nullopt;
+  r.yield_trials = req.yield_trials;
+  const std::optional<double> y = req.yield_trials <= 1000 ? quick : yield_of(r);
+  if (y && *y >= req.yield_target_percent) return y;
+  return std::nullopt;
+}
+
 }  // namespace
 
 void refuse_with_nearest(const Requirements& req, const InputError& e, const DesignsProbe& designs,
@@ -248,12 +261,7 @@ std::optional<std::string> nearest_window_max(const Requirements& req,
     Requirements r = req;
     r.bandwidth_max_hz = round_sig(*req.bandwidth_max_hz * std::pow(1.05, k), 3, false);
     if (!(*r.bandwidth_max_hz < 0.5 * req.adc.sample_rate_hz)) return std::nullopt;
-    r.yield_trials = std::min<long long>(req.yield_trials, 1000);
-    const std::optional<double> quick = yield_of(r);
-    if (!quick || *quick < req.yield_target_percent) continue;
-    r.yield_trials = req.yield_trials;
-    const std::optional<double> y = req.yield_trials <= 1000 ? quick : yield_of(r);
-    if (y && *y >= req.yield_target_percent)
+    if (const std::optional<double> y = yield_meeting_target(req, r, yield_of))
       return fmt::format("the bandwidth window {:g} to {:g} Hz is narrower than the tolerances spread the bandwidth: "
                          "bandwidth_hz max {:g} Hz gives a yield of {:.4g} %",
                          req.bandwidth_min_hz, *req.bandwidth_max_hz, *r.bandwidth_max_hz, *y);
@@ -267,12 +275,7 @@ std::optional<std::string> nearest_sample_rate_yield(
   for (int k = 1; k <= 8; ++k) {
     Requirements r = req;
     r.adc.sample_rate_hz = round_sig(req.adc.sample_rate_hz * std::pow(1.05, k), 3, false);
-    r.yield_trials = std::min<long long>(req.yield_trials, 1000);
-    const std::optional<double> quick = yield_of(r);
-    if (!quick || *quick < req.yield_target_percent) continue;
-    r.yield_trials = req.yield_trials;
-    const std::optional<double> y = req.yield_trials <= 1000 ? quick : yield_of(r);
-    if (y && *y >= req.yield_target_percent)
+    if (const std::optional<double> y = yield_meeting_target(req, r, yield_of))
       return fmt::format("the anti-alias filter is at the edge of the {:g} dB alias_rejection_db, which the tolerances "
                          "spread below it: adc sample_rate_hz {:g} Hz gives a yield of {:.4g} %",
                          req.alias_rejection_db, r.adc.sample_rate_hz, *y);
