@@ -19,7 +19,7 @@ struct UsableReach {
 UsableReach usable_reach(const RatedRange& r) noexcept;
 
 /// What sets one side of the usable range (upper or lower): "the <model>'s rated range +/-R
-/// deg/s" when the rating is the smaller, else the swing's binding limit (NodeLimit::what, e.g.
+/// deg/s" when the rating is the smaller, else the swing's binding limit (limit_name, e.g.
 /// "RATEOUT swing", "ADC input span"). `swing` is the range `r` was made from.
 std::string usable_limit_text(const RatedRange& r, const ChainRange& swing, const Part& part, bool upper);
 
