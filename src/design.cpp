@@ -308,7 +308,7 @@ Design parse_design(const std::string& text, const std::string& origin,
 
   const JsonReader ex = r.object("external");
   ex.allow_only({"cmid", "cout", "rext", "rnull"});
-  if (p.has_pin("CMID")) {
+  if (p.external_mid_capacitor()) {
     d.cmid = read_external(ex, "cmid", Unit::farad, max_farad, 0.10);
   } else {
     if (ex.has("cmid"))

@@ -32,7 +32,8 @@ void check(std::vector<std::string>& out, const std::string& name, double v, Uni
 
 std::vector<std::string> unusual_values(const Design& d) {
   std::vector<std::string> out;
-  if (d.part.has_pin("CMID")) check(out, "CMID", d.cmid.value, Unit::farad, usual_cmid);  // else the model's own
+  if (const CoreElement* mid = d.part.external_mid_capacitor())  // else the model's own (Eq. 1.12)
+    check(out, mid->name, d.cmid.value, Unit::farad, usual_cmid);
   check(out, "COUT", d.cout.value, Unit::farad, usual_cout);
   if (d.rext) check(out, "REXT", d.rext->value, Unit::ohm, usual_rext);
   if (d.rnull) check(out, "RNULL", d.rnull->value, Unit::ohm, usual_rnull);

@@ -86,7 +86,7 @@ ordered_json spread_json(const Spread& s, double scale_back) {
 // The ADXRS6xx keys (designs/README.md). A ratiometric part's figures are held at the design's
 // VRATIO (Eq. 1.13), so they are written with vratio_ref_v = vratio_v: they read back unscaled.
 void write_6xx_keys(ordered_json& j, const Part& p, const std::optional<double>& vratio_v) {
-  if (!p.has_pin("CMID")) {
+  if (!p.external_mid_capacitor()) {  // the part reader's "cmid_pin": false
     j["cmid_pin"] = false;
     j["bandwidth_limit_hz"] = p.bandwidth_limit_hz;
   }

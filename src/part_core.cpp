@@ -1,7 +1,7 @@
 // The part's core circuit as data (designs/README.md, "Topology"): the reader of a part file's
-// "core" and "internal", and the shipped default cores a part file that declares none gets, one
-// for a part with the CMID pin (the ADXRS150 chain of docs/theory.md section 1) and one for a
-// part without it (the internal pole's model, Eq. 1.12).
+// "core" and "internal", and the shipped default cores a part file that declares none gets
+// (designs/parts/cores/, compiled in): one for a part with the CMID pin (the ADXRS150 chain of
+// docs/theory.md section 1) and one for a part without it (the internal pole's model, Eq. 1.12).
 #include <algorithm>
 #include <cctype>
 #include <map>
@@ -43,6 +43,12 @@ const CoreElement* Part::find_core(const std::string& name) const {
   return nullptr;
 }
 
+const CoreElement* Part::external_mid_capacitor() const {
+  for (const CoreElement& e : core)
+    if (e.value_from == CoreValue::cmid) return e.role == CoreRole::support ? &e : nullptr;
+  return nullptr;
+}
+
 const Component& Part::internal(const std::string& name) const {
   const CoreElement* e = find_core(name);
   if (e == nullptr || (e->value_from != CoreValue::own && e->value_from != CoreValue::half_rout))
@@ -70,44 +76,10 @@ const char* core_kind_word(StageKind k) {
 
 namespace {
 
-// The shipped default cores, in the schema of a part file's "core": the ADXRS150 chain's rows
-// with the three between VDEM and XAMP that differ by the CMID pin. The table's order is the
+// The shipped default cores, designs/parts/cores/cmid_pin.json and internal_pole.json in the
+// schema of a part file's "core", compiled in by CMakeLists.txt. The table's order is the
 // netlist's and the Monte Carlo's (Eq. 7.12): changing it moves every seeded figure.
-constexpr const char* default_core_head = R"core({
-  "source": "SOURCE",
-  "closed_form": true,
-  "elements": [
-    {"name": "VS", "type": "vsource", "nodes": ["vs", "gnd"], "value": "supply_v", "role": "supply", "set": "part.supply_v"},
-    {"name": "VREF", "type": "vsource", "nodes": ["vref", "gnd"], "value": "vref_v", "role": "supply", "set": "part.vref_v"},
-    {"name": "VDEM", "type": "vsource", "nodes": ["dem", "gnd"], "value": "demodulator"},)core";
-constexpr const char* default_core_with_cmid = R"core(
-    {"name": "RSEN1", "type": "resistor", "nodes": ["dem", "mid"], "value": "internal", "set": "part.rsen1"},
-    {"name": "CMID", "type": "capacitor", "nodes": ["mid", "gnd"], "value": "cmid", "role": "support", "set": "cmid"},
-    {"name": "RSEN2", "type": "resistor", "nodes": ["mid", "sumj"], "value": "internal", "set": "part.rsen2"},)core";
-// A part without the CMID pin (the ADXRS6xx): RSEN1 = RSEN2 = ROUT/2 and the capacitor at "mid"
-// are the model of its internal demodulator low-pass, rows of the part with no --set name.
-constexpr const char* default_core_without_cmid = R"core(
-    {"name": "RSEN1", "type": "resistor", "nodes": ["dem", "mid"], "value": "half_rout"},
-    {"name": "CMID", "type": "capacitor", "nodes": ["mid", "gnd"], "value": "cmid"},
-    {"name": "RSEN2", "type": "resistor", "nodes": ["mid", "sumj"], "value": "half_rout"},)core";
-constexpr const char* default_core_tail = R"core(
-    {"name": "XAMP", "type": "opamp", "nodes": ["vref", "sumj", "rateout"]},
-    {"name": "ROUT", "type": "resistor", "nodes": ["sumj", "rateout"], "value": "internal", "set": "part.rout"},
-    {"name": "COUT", "type": "capacitor", "nodes": ["sumj", "rateout"], "value": "cout", "role": "support", "set": "cout"},
-    {"name": "REXT", "type": "resistor", "nodes": ["rateout", "sumj"], "value": "rext", "role": "support", "set": "rext"},
-    {"name": "RNULL", "type": "resistor", "nodes": ["sumj", "rnull_to"], "value": "rnull", "role": "support", "set": "rnull"}
-  ]
-})core";
-
-nlohmann::json default_core(bool cmid_pin) {
-  nlohmann::json j = nlohmann::json::parse(std::string(default_core_head) +
-                                           (cmid_pin ? default_core_with_cmid : default_core_without_cmid) +
-                                           default_core_tail);
-  j["source"] = cmid_pin ? "the ADXRS150 output chain, docs/theory.md section 1 (Eqs. 1.1-1.9)"
-                         : "the ADXRS6xx output chain: the ADXRS150's with the internal pole's model, "
-                           "docs/theory.md Eq. 1.12";
-  return j;
-}
+#include "default_cores.inc"
 
 // The words a row's "value" may be instead of a number, and the element kind each goes on.
 struct Binding {
@@ -201,6 +173,7 @@ void read_core_object(const JsonReader& c, Part& p) {
   for (std::size_t i = 0; i < arr.size(); ++i) {
     const JsonReader er(arr[i], c.origin(), c.pointer("elements") + "/" + std::to_string(i));
     CoreElement e = read_core_row(er);
+    e.where = Location{.file = c.origin(), .pointer = c.pointer("elements") + "/" + std::to_string(i)};
     if (!names.insert(upper(e.name)).second)
       er.fail("name", "element name \"" + e.name + "\" is already used (names are case-insensitive)");
     if (e.value_from != CoreValue::own) ++count[e.value_from];
@@ -243,8 +216,11 @@ void read_core(const JsonReader& r, Part& p, bool cmid_pin) {
   if (p.core_declared) {
     read_core_object(r.object("core"), p);
   } else {
-    static const nlohmann::json with_cmid = default_core(true), without_cmid = default_core(false);
-    read_core_object(JsonReader(cmid_pin ? with_cmid : without_cmid, "the default core", ""), p);
+    static const nlohmann::json with_cmid = nlohmann::json::parse(default_core_cmid_pin),
+                                without_cmid = nlohmann::json::parse(default_core_internal_pole);
+    read_core_object(JsonReader(cmid_pin ? with_cmid : without_cmid,
+                                cmid_pin ? "designs/parts/cores/cmid_pin.json" : "designs/parts/cores/internal_pole.json", ""),
+                     p);
   }
   // "internal": the value of each row that says "internal", by its lower-case name.
   std::vector<std::string> keys;

@@ -401,6 +401,11 @@ Part read_part_member(const JsonReader& r, const std::string& key, const std::ve
   (void)read_part(JsonReader(base, path.string(), ""));
   if (!part_json.is_null()) base.merge_patch(part_json);
   Part p = read_part(JsonReader(base, r.origin(), r.pointer(key)));
+  // A core the design does not override is the part file's: its rows say so (a clash names them).
+  if (!part_json.is_object() || !part_json.contains("core"))
+    for (CoreElement& e : p.core)
+      if (e.where.file == r.origin() && e.where.pointer.starts_with(r.pointer(key)))
+        e.where = Location{.file = path.string(), .pointer = e.where.pointer.substr(r.pointer(key).size())};
   // The name is kept only when it reads back the same file from wherever the design is written:
   // the file found is the shipped one, byte for byte.
   if (const auto shipped = shipped_part_path(base_name); !shipped.empty())

@@ -36,7 +36,8 @@ std::optional<Part> read_shipped_part(const std::string& name, const std::option
 PinTable read_pin_table(const JsonReader& r, bool cmid_pin);
 
 /// The part's core circuit (designs/README.md, "Topology"): the file's "core" when it gives one,
-/// else the shipped default for a part with the CMID pin (`cmid_pin`) or without; each row that
+/// else the shipped default (designs/parts/cores/, compiled in) for a part with the CMID pin
+/// (`cmid_pin`: cmid_pin.json) or without (internal_pole.json); each row that
 /// says "internal" gets its component from the file's "internal" object. Needs p.pins set.
 /// @throws InputError naming the file and the JSON pointer of the bad value.
 void read_core(const JsonReader& r, Part& p, bool cmid_pin);

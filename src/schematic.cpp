@@ -109,10 +109,15 @@ SchematicLayout schematic_layout(const Design& d) {
   std::map<std::string, std::string> value;  // designator -> value text, from the BOM
   for (const BomLine& b : bill_of_materials(d)) value[b.ref] = b.value_text;
   l.gyro = {"U1", SchematicKind::gyro, d.part.model, 0.0, {}, {}};
-  if (d.part.has_pin("CMID")) {
-    l.gyro.pins.push_back("CMID");
-    l.gyro.nodes.push_back("mid");
-  }
+  // The pin of the capacitor the design supplies for f_mid (CMID), when it supplies one (Eq. 1.12).
+  const CoreElement* mid = d.part.external_mid_capacitor();
+  if (mid)
+    for (const PartPin& pin : d.part.pins)
+      if (pin.node == mid->nodes[0]) {
+        l.gyro.pins.push_back(pin.name);
+        l.gyro.nodes.push_back(pin.node);
+        break;
+      }
   for (const auto& [pin, node] : {std::pair<const char*, const char*>{"SUMJ", "sumj"}, {"RATEOUT", "rateout"}, {"GND", "gnd"}}) {
     l.gyro.pins.push_back(pin);
     l.gyro.nodes.push_back(node);
@@ -127,7 +132,7 @@ SchematicLayout schematic_layout(const Design& d) {
   auto two = [&](const std::string& ref, SchematicKind kind, const std::string& a, const std::string& b) {
     l.parts.push_back({ref, kind, value[ref], 0.0, {"1", "2"}, {lower(a), lower(b)}});
   };
-  if (d.part.has_pin("CMID")) two("CMID", SchematicKind::capacitor, "mid", "gnd");
+  if (mid) two(mid->name, SchematicKind::capacitor, mid->nodes[0], mid->nodes[1]);
   two("COUT", SchematicKind::capacitor, "sumj", "rateout");
   if (d.rext) two("REXT", SchematicKind::resistor, "rateout", "sumj");
   if (d.rnull) two("RNULL", SchematicKind::resistor, "sumj", d.rnull_to == NullRail::gnd ? "gnd" : "vs");

@@ -140,7 +140,7 @@ std::string spice_deck(const Chain& chain, const SpiceOptions& o) {
   if (node.vref_is_0)
     s << "* node 0 is VREF; the chain's ground is node " << gnd << ": read a node's voltage as v(node, " << gnd
       << ")\n";
-  if (!chain.has_pin("CMID"))  // theory Eq. 1.12
+  if (!chain.external_mid_capacitor())  // theory Eq. 1.12
     s << "* no CMID pin: RSEN1, CMID, RSEN2 model the internal demodulator low-pass at "
       << num(design.part.bandwidth_limit_hz) << " Hz (docs/theory.md Eq. 1.12)\n";
   s << "VRATE rate 0 DC 0 AC 1";

@@ -27,7 +27,7 @@ Design base_design(const Requirements& req) {
   d.vratio_v = req.vratio_v;
   d.opamp_supply_v = req.opamp_supply_v;
   // A part without a CMID pin (the ADXRS6xx) has its internal pole instead (Eq. 1.12).
-  d.cmid = req.part.has_pin("CMID") ? component(100e-9, req.capacitor_tolerance, "100 nF, the datasheet's CMID")
+  d.cmid = req.part.external_mid_capacitor() ? component(100e-9, req.capacitor_tolerance, "100 nF, the datasheet's CMID")
                              : internal_cmid(req.part);
   d.cout = component(22e-9, req.capacitor_tolerance, "placeholder");
   d.output = "adc";
@@ -125,7 +125,7 @@ Synthesis synthesize_once(const Requirements& req, const Margins& mg,
   // Eq. 9.29: a part with a CMID pin gets the CMID that keeps f_mid at least 10x above f_out (the
   // warning summarize gives otherwise): the series value at or below 1/(2 pi (RSEN1||RSEN2) 10 f_out),
   // then the filter and COUT chosen again; at most three rounds.
-  for (int round = 0; round < 3 && d.part.has_pin("CMID"); ++round) {
+  for (int round = 0; round < 3 && d.part.external_mid_capacitor(); ++round) {
     const ClosedForm cf = closed_form(f.design);
     if (!(cf.f_mid_hz < 10.0 * cf.f_out_hz)) break;
     const double r_mid = 1.0 / (two_pi * cf.f_mid_hz * d.cmid.value);
@@ -140,7 +140,7 @@ Synthesis synthesize_once(const Requirements& req, const Margins& mg,
     }
     d = std::move(smaller);
   }
-  if (d.part.has_pin("CMID") && d.cmid.value != 100e-9) {
+  if (d.part.external_mid_capacitor() && d.cmid.value != 100e-9) {
     const ClosedForm cf = closed_form(f.design);
     s.choices.push_back({ChoicePart::cmid, fmt::format("{} {} {:g} %", farads(d.cmid.value), to_string(req.capacitor_series),
                                              req.capacitor_tolerance * 100.0),

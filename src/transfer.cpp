@@ -347,7 +347,7 @@ ChainSummary summarize(const Chain& chain) {
   else
     s.warnings.push_back("noise bandwidth undefined: the response does not roll off to zero");
 
-  if (!p.has_pin("CMID")) {
+  if (!chain.external_mid_capacitor()) {
     // Eq. 1.12: the internal pole is fixed; only a COUT pole close to it needs a word.
     if (s.f_mid_hz < 10.0 * s.f_out_hz)
       s.warnings.push_back(fmt::format(

@@ -62,6 +62,10 @@ TEST_CASE("the ADXRS150's table is DESIGN.md's chain: rows, roles, pins and --se
   CHECK(names_of(c.elements()) == std::vector<std::string>{"VS", "VREF", "VDEM", "RSEN1", "CMID", "RSEN2", "XAMP",
                                                             "ROUT", "COUT", "RAA", "CAA", "UBUF", "RDIV1", "RDIV2"});
   CHECK(c.has_pin("CMID"));
+  // What the analyses ask instead of the pin: the support component that sets f_mid.
+  REQUIRE(c.external_mid_capacitor());
+  CHECK(c.external_mid_capacitor()->name == "CMID");
+  CHECK(c.external_mid_capacitor()->where.file == "designs/parts/cores/cmid_pin.json");
   CHECK(c.find("CMID")->role == ElementRole::external);
   CHECK(c.find("CMID")->set_name == "cmid");
   CHECK(c.find("ROUT")->role == ElementRole::internal);
@@ -79,6 +83,7 @@ TEST_CASE("the ADXRS150's table is DESIGN.md's chain: rows, roles, pins and --se
 TEST_CASE("a part without the CMID pin has the model's capacitor inside it, not on a pin", "[chain]") {
   const Chain c = make_chain(load_design(test::source_path("designs/adxrs620.json")));
   CHECK_FALSE(c.has_pin("CMID"));
+  CHECK_FALSE(c.external_mid_capacitor());  // f_mid is the internal pole (Eq. 1.12)
   REQUIRE(c.find("CMID"));
   CHECK(c.find("CMID")->role == ElementRole::internal);
   CHECK(c.find("CMID")->set_name.empty());

@@ -18,8 +18,9 @@ gyrochain_cli_test(chain.design 0 "^-3 dB bandwidth >= 40 Hz at node adc +[0-9.]
 # chain_state_space( or state_space(.
 add_test(NAME chain.no_rebuild COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_chain_rule.py
   ${PROJECT_SOURCE_DIR})
-# cmid_pin is read only by the part reader: every other file asks Part::has_pin("CMID") or
-# Chain::has_pin, and the page asks the module's partPins (tests/check_cmid_rule.py).
+# cmid_pin is read only by the part reader, and has_pin("CMID") asked only there and in the chain
+# builder: every other file asks Part::external_mid_capacitor() (or the Chain's), and the page asks
+# the module's partPins (tests/check_cmid_rule.py).
 add_test(NAME chain.cmid_pin_reader COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_cmid_rule.py
   ${PROJECT_SOURCE_DIR})
 # A part whose core is data (issue 25 item 1): tests/data/parts/test_buffer.json declares its own
@@ -36,3 +37,11 @@ gyrochain_cli_test(chain.core_design 0 "^-3 dB bandwidth >= 40 Hz at node adc +[
 # --set on a row of a declared core with its own value writes into the part's "core" (it was
 # offered as a name, then refused as "/part/internal/rob: unknown key").
 gyrochain_cli_test(chain.core_set_row 0 "^ROB xbuf rateout 2000$" ARGS spice ${dbuf} --set part.rob=2k)
+# A part's internal node is its own (item 3 of the task of issue 25): a stage on node "amp", which
+# the test buffer's core row XAMP drives inside the part, is refused at make_chain with the stage,
+# the row and where the row was read (exit 2, nothing written).
+gyrochain_cli_test(bad.chain_internal_node 2
+  "design_test_buffer_clash\\.json: /stages/0/nodes: stage RLOAD is on node \"amp\", inside the part TEST-BUFFER: its core row XAMP \\([^)]*test_buffer\\.json: /core/elements/6\\) uses it; rename the stage's node"
+  ARGS info tests/data/design_test_buffer_clash.json)
+gyrochain_cli_test(bad.chain_internal_node_spice 2 "stage RLOAD is on node \"amp\"" NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/clash.cir
+  ARGS spice tests/data/design_test_buffer_clash.json --out ${CMAKE_CURRENT_BINARY_DIR}/clash.cir)

@@ -66,6 +66,9 @@ class Chain {
   const ChainElement* find(const std::string& name) const;
   /// Whether the part has the pin (the part file's "pins"; designs/README.md, "Topology").
   bool has_pin(const std::string& pin) const;
+  /// The part's core row of the support component that sets f_mid (Part::external_mid_capacitor):
+  /// null when f_mid is the part's fixed internal pole (docs/theory.md Eq. 1.12).
+  const CoreElement* external_mid_capacitor() const { return design_.part.external_mid_capacitor(); }
   const Netlist& netlist() const { return netlist_; }
   /// Outputs: the design's output node, RATEOUT, then the limited nodes (limited_nodes()).
   const StateSpace& state_space() const { return transfer_.state_space(); }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "gyrochain/error.hpp"
 #include "gyrochain/eseries.hpp"
 
 namespace gyrochain {
@@ -154,6 +155,9 @@ struct CoreElement {
   Component component;         ///< own and half_rout: value (ohm, F or V), tolerance, source
   CoreRole role = CoreRole::internal;
   std::string set_name;        ///< its `--set` name ("part.rsen1", "cout"), "" = none
+  /// Where the row was read: the part file (or the design holding the part) and its JSON pointer,
+  /// or "the default core" and the row's pointer in it.
+  Location where;
 };
 
 /// Data of the gyro part itself (designs/parts/*.json).
@@ -214,6 +218,11 @@ struct Part {
   bool has_pin(const std::string& pin) const;
   /// The core's row named `name` ("RSEN1"), or null.
   const CoreElement* find_core(const std::string& name) const;
+  /// The support component that sets f_mid, the demodulator low-pass (docs/theory.md Eq. 1.3):
+  /// the core's row valued "cmid" when the design supplies it on a pin (the ADXRS150's CMID);
+  /// null when that capacitor is the model's own and f_mid the part's fixed internal pole at
+  /// bandwidth_limit_hz (Eq. 1.12). What a reader of the topology asks instead of the pin.
+  const CoreElement* external_mid_capacitor() const;
   /// The part's own component `name` of its core (RSEN1, RSEN2, ROUT: what the closed form reads).
   /// @throws InputError naming the part when its core has no such row with a value of its own.
   const Component& internal(const std::string& name) const;

@@ -43,7 +43,7 @@ void run_cout(const CoutOptions& o) {
   out += fmt::format("design          {}\n", d.name);
   out += fmt::format("target          {:.6g} Hz (chain -3 dB at node {})\n", r.target_bandwidth_hz, d.output);
   out += fmt::format("COUT exact      {}\n", format_engineering(r.cout_exact_f, Unit::farad, 6));
-  out += fmt::format("f_mid           {:.6g} Hz ({})\n", r.f_mid_hz, d.part.has_pin("CMID") ? "CMID pole" : "internal pole");
+  out += fmt::format("f_mid           {:.6g} Hz ({})\n", r.f_mid_hz, d.part.external_mid_capacitor() ? "CMID pole" : "internal pole");
   out += fmt::format("max bandwidth   {:.6g} Hz (COUT -> 0)\n", r.max_bandwidth_hz);
   out += fmt::format("{:<7} {:<6} {:>10} {:>14} {:>10} {:>16}\n", "series", "side", "cout", "bandwidth_hz",
                      "error_%", "noise_rms_dps");

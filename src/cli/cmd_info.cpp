@@ -78,13 +78,12 @@ void run_info(const InfoOptions& o) {
                      d.file.empty() ? "" : ", " + d.file);
   if (!d.description.empty()) out += fmt::format("            {}\n", d.description);
   out += "components\n";
-  if (d.part.has_pin("CMID")) {
-    out += component_line("RSEN1", d.part.internal("RSEN1"), Unit::ohm);
-    out += component_line("RSEN2", d.part.internal("RSEN2"), Unit::ohm);
-  }
-  out += component_line("ROUT", d.part.internal("ROUT"), Unit::ohm);
-  if (d.part.has_pin("CMID"))
-    out += component_line("CMID", d.cmid, Unit::farad);
+  // The part's own figures (a part without CMID models RSEN1 and RSEN2 as ROUT/2, Eq. 1.12).
+  for (const char* name : {"RSEN1", "RSEN2", "ROUT"})
+    if (const CoreElement* e = d.part.find_core(name); e && e->value_from == CoreValue::own)
+      out += component_line(name, e->component, Unit::ohm);
+  if (const CoreElement* mid = chain.external_mid_capacitor())
+    out += component_line(mid->name.c_str(), d.cmid, Unit::farad);
   else
     out += fmt::format("  no CMID pin: internal pole at the bandwidth limit, {:g} Hz (modelled, Eq. 1.12)\n",
                        d.part.bandwidth_limit_hz);
@@ -106,7 +105,7 @@ void run_info(const InfoOptions& o) {
   out += fmt::format("sensitivity {:.6g} mV/(deg/s)\n", s.sensitivity_v_per_dps * 1e3);
   out += fmt::format("null        {:.6g} V\n", s.null_v);
   out += fmt::format("ROUT'       {}\n", format_engineering(s.rout_eff_ohm, Unit::ohm, 6));
-  out += fmt::format("f_mid       {:.4g} Hz ({})\n", s.f_mid_hz, d.part.has_pin("CMID") ? "CMID pole" : "internal pole");
+  out += fmt::format("f_mid       {:.4g} Hz ({})\n", s.f_mid_hz, chain.external_mid_capacitor() ? "CMID pole" : "internal pole");
   // Eq. 1.6 is COUT's pole alone: with stages it is not the chain's output pole, and says so.
   out += d.stages.empty() ? fmt::format("f_out       {:.4g} Hz (output pole)\n", s.f_out_hz)
                           : fmt::format("f_out       {:.4g} Hz (closed form 1/(2 pi ROUT' COUT) from COUT alone; the "

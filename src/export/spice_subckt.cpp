@@ -169,7 +169,7 @@ std::string spice_subckt(const ExportRequest& r) {
   if (ports.size() == 4) s += "*   rateout  the part's RATEOUT pin\n";
   s += fmt::format("*   {:<8} the chain's ground (0 V); the subcircuit's own supply and VREF are inside\n", ports.back());
   s += fmt::format("* ideal op-amps are VCVS of gain {:g} (errors near 1e-7 of the ideal; the `spice` deck uses 1e12 from VREF)\n", ideal_gain);
-  if (!d.part.has_pin("CMID"))
+  if (!d.part.external_mid_capacitor())  // theory Eq. 1.12
     s += fmt::format("* no CMID pin: RSEN1, CMID, RSEN2 model the internal demodulator low-pass at {:g} Hz\n",
                      d.part.bandwidth_limit_hz);
   std::string port_list;

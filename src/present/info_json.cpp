@@ -73,8 +73,9 @@ nlohmann::json info_json(const Chain& c, const ChainSummary& s) {
       {"output_max_v", d.part.output_max_v},
       {"noise_density_dps_per_rthz", d.part.noise_density_dps_per_rthz},
       {"range_dps", d.part.range_dps},
-      {"cmid_pin", d.part.has_pin("CMID")},
-      {"bandwidth_limit_hz", d.part.has_pin("CMID") ? nlohmann::json(nullptr) : nlohmann::json(d.part.bandwidth_limit_hz)},
+      // The part file's key: the design supplies CMID on its pin unless f_mid is the internal pole.
+      {"cmid_pin", d.part.external_mid_capacitor() != nullptr},
+      {"bandwidth_limit_hz", d.part.external_mid_capacitor() ? nlohmann::json(nullptr) : nlohmann::json(d.part.bandwidth_limit_hz)},
       {"ratiometric", d.part.ratiometric},
   };
   j["vratio_v"] = rated_opt_json(d.vratio_v);
