@@ -108,8 +108,8 @@ void refuse_internal_node_clash(const Design& design) {
       throw InputError(Location{.file = design.file.empty() ? design.name : design.file,
                                 .pointer = "/stages/" + std::to_string(i) + "/nodes"},
                        "stage " + design.stages[i].name + " is on node \"" + n + "\", inside the part " + p.model +
-                           ": " + in + " uses it; rename the stage's node (a stage reaches the part only at its "
-                           "pins' nodes and the rails gnd, vs, vref)");
+                           ": " + in + " uses it; rename the node in the stage or in the part (a stage reaches the "
+                           "part only at its pins' nodes and the rails gnd, vs, vref)");
     }
 }
 

@@ -41,7 +41,7 @@ gyrochain_cli_test(chain.core_set_row 0 "^ROB xbuf rateout 2000$" ARGS spice ${d
 # the test buffer's core row XAMP drives inside the part, is refused at make_chain with the stage,
 # the row and where the row was read (exit 2, nothing written).
 gyrochain_cli_test(bad.chain_internal_node 2
-  "design_test_buffer_clash\\.json: /stages/0/nodes: stage RLOAD is on node \"amp\", inside the part TEST-BUFFER: its core row XAMP \\([^)]*test_buffer\\.json: /core/elements/6\\) uses it; rename the stage's node"
+  "design_test_buffer_clash\\.json: /stages/0/nodes: stage RLOAD is on node \"amp\", inside the part TEST-BUFFER: its core row XAMP \\([^)]*test_buffer\\.json: /core/elements/6\\) uses it; rename the node in the stage or in the part"
   ARGS info tests/data/design_test_buffer_clash.json)
 gyrochain_cli_test(bad.chain_internal_node_spice 2 "stage RLOAD is on node \"amp\"" NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/clash.cir
   ARGS spice tests/data/design_test_buffer_clash.json --out ${CMAKE_CURRENT_BINARY_DIR}/clash.cir)
