@@ -21,6 +21,11 @@ inside: a DC primitive there would miss its share of the response (tests/data/ad
    boxed as KiCad 6 draws it in its stroke font (check_text_clear), meets no other text, no symbol
    body or pin but its own symbol's, and no wire but its own net's.
 
+8. no wire runs along or through a symbol's body (the box of its lib_symbols graphics: rectangles,
+   polylines, circles; its pins are not its body): a wire that meets a body's box, edge included,
+   is allowed only where it ends on one of that symbol's own pin ends and meets the box at that
+   point alone (check_wires_clear).
+
 5. with --kicad-xml, KiCad's own reading agrees: the netlist eeschema wrote from the same export
    (tests/kicad_load.sh --netlist) has its symbols, unrenamed, and every pin on the same net.
 
@@ -281,11 +286,73 @@ def check(exe, path, design, fail, spice_lib=True, kicad_xml=None, plotted=None)
     if set(n for n in net_name.values()) != set(expected):
         fail.append(f"{where}: nets {sorted(set(net_name.values()))}, the netlist's {sorted(expected)}")
     check_directive(exe, design, where, root, fail)
+    check_wires_clear(root, where, libs, fail)
     check_text_clear(root, where, libs, find, net_name, fail, plotted)
     if kicad_xml:
         check_kicad_netlist(kicad_xml, where, placed, pin_net, fail)
     if spice_lib:
         check_spice(exe, design, where, placed, pin_net, global_names, spice_lib, fail)
+
+
+def symbol_bodies(root, libs):
+    """Per placed symbol, its Reference, its body's box on the sheet (x0, y0, x1, y1) in 1e-4 mm
+    (the bounding box of its lib_symbols graphics, turned and moved as placed; library y up, the
+    sheet's down) and the sheet points of its pin ends."""
+    out = []
+    for s in heads(root, "symbol"):
+        lib = libs.get(one(s, "lib_id")[1])
+        if lib is None:
+            continue
+        at = one(s, "at")
+        sx, sy, ang = fnum(at[1]), fnum(at[2]), int(at[3]) if len(at) > 3 else 0
+        c, si = round(math.cos(math.radians(ang))), round(math.sin(math.radians(ang)))
+
+        def place(px, py):
+            return sx + px * c - py * si, sy - (px * si + py * c)
+
+        pts, ends = [], set()
+        for unit in heads(lib, "symbol"):
+            for g in unit[1:]:
+                if not isinstance(g, list):
+                    continue
+                if g[0] == "rectangle":
+                    pts += [place(fnum(one(g, k)[1]), fnum(one(g, k)[2])) for k in ("start", "end")]
+                elif g[0] == "polyline":
+                    pts += [place(fnum(xy[1]), fnum(xy[2])) for xy in heads(one(g, "pts"), "xy")]
+                elif g[0] == "circle":
+                    cx, cy, r = fnum(one(g, "center")[1]), fnum(one(g, "center")[2]), fnum(one(g, "radius")[1])
+                    pts += [place(cx - r, cy - r), place(cx + r, cy + r)]
+                elif g[0] == "pin":
+                    pa = one(g, "at")
+                    ends.add(place(fnum(pa[1]), fnum(pa[2])))
+        if pts:
+            ref = {p[1]: p[2] for p in heads(s, "property")}.get("Reference", "?")
+            box = (min(p[0] for p in pts), min(p[1] for p in pts), max(p[0] for p in pts), max(p[1] for p in pts))
+            out.append((ref, box, ends))
+    return out
+
+
+def check_wires_clear(root, where, libs, fail):
+    """8. Every wire (one horizontal or vertical segment) against every symbol's body box: where
+    they meet (edges included), the meeting must be a single point that is both an end of the
+    wire and one of that symbol's pin ends; a wire along an edge or through the box fails."""
+    bodies = symbol_bodies(root, libs)
+    for w in heads(root, "wire"):
+        pts = [(fnum(p[1]), fnum(p[2])) for p in heads(one(w, "pts"), "xy")]
+        if len(pts) != 2:
+            continue
+        (ax, ay), (bx, by) = pts
+        wx0, wx1, wy0, wy1 = min(ax, bx), max(ax, bx), min(ay, by), max(ay, by)
+        for ref, (x0, y0, x1, y1), ends in bodies:
+            # The segment clipped to the closed box (it is axis-parallel, so the clip is a box too).
+            cx0, cx1, cy0, cy1 = max(wx0, x0), min(wx1, x1), max(wy0, y0), min(wy1, y1)
+            if cx0 > cx1 or cy0 > cy1:
+                continue
+            if (cx0, cy0) == (cx1, cy1) and (cx0, cy0) in ends and (cx0, cy0) in pts:
+                continue
+            fail.append(f"{where}: the wire ({ax / 1e4}, {ay / 1e4})-({bx / 1e4}, {by / 1e4}) runs along or through "
+                        f"{ref}'s body (x {x0 / 1e4} to {x1 / 1e4}, y {y0 / 1e4} to {y1 / 1e4} mm) from "
+                        f"({cx0 / 1e4}, {cy0 / 1e4}) to ({cx1 / 1e4}, {cy1 / 1e4})")
 
 
 # KiCad 6's stroke font, from the table scripts/kicad-font-metrics reads out of Debian's KiCad

@@ -187,6 +187,16 @@ add_test(NAME cli.export.kicad_sch.text_overlap
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.export.kicad_sch.text_overlap PROPERTIES
   PASS_REGULAR_EXPRESSION "'1.07M 0.1% thin film, 25 ppm' at x [0-9.]+ to [0-9.]+ mm, y [0-9.]+ to [0-9.]+ mm overlaps")
+# No wire runs along or through a symbol's body (check_kicad_sch.py, 8.): on every shipped design
+# above, and here failing on the sheet the export wrote before (tests/data/bad/, made by main's
+# build of adxrs150_adc), whose op-amp's base lay on its input's row: the wire from the filter ran
+# along the triangle's edge to the in+ pin's wire.
+add_test(NAME cli.export.kicad_sch.wire_on_body
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_kicad_sch.py $<TARGET_FILE:gyrochain>
+          --sheet tests/data/bad/kicad_opamp_base_on_wire.kicad_sch designs/adxrs150_adc.json
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.export.kicad_sch.wire_on_body PROPERTIES
+  PASS_REGULAR_EXPRESSION "the wire \\(184\\.15, 60\\.96\\)-\\(198\\.12, 60\\.96\\) runs along or through UBUF1's body")
 # The columns are spaced by their texts as KiCad draws them: an op-amp Value wider than the least
 # pitch, with the next column's wire beside it (tests/data/adxrs150_long_value.json).
 add_test(NAME cli.export.kicad_sch.long_value

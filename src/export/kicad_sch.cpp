@@ -154,15 +154,22 @@ double block_pin_x(std::size_t i, std::size_t n) {
 
 double block_half_width(std::size_t n) { return block_pin_x(n - 1, n) + grid; }
 
+// A block stands above the first of its nets' rows: its pins' ends a grid above that row, its
+// pins 2 grid long, its body 3 grid tall above them, and a grid clear of the row before. So the
+// gap before that row is 7 grid where a block stands (row_pitch elsewhere): no row runs along or
+// through a block's body, and each pin's wire runs down from its end to its net's row.
+constexpr double block_pin_rise = grid, block_pin_length = 2 * grid, block_body_height = 3 * grid;
+constexpr double block_row_gap = block_pin_rise + block_pin_length + block_body_height + grid;
+
 std::string block_symbol(const std::string& id, const std::string& prefix, const std::vector<std::string>& names,
                          bool triangle) {
   const std::size_t n = names.size();
   const double half = block_half_width(n);
-  std::string g = triangle ? polyline({{-half, 0}, {half, 0}, {0, 3 * grid}, {-half, 0}}, "background")
-                           : rect(-half, 0, half, 3 * grid, "background");
+  std::string g = triangle ? polyline({{-half, 0}, {half, 0}, {0, block_body_height}, {-half, 0}}, "background")
+                           : rect(-half, 0, half, block_body_height, "background");
   std::string pins;
   for (std::size_t i = 0; i < n; ++i)
-    pins += pin("passive", block_pin_x(i, n), -2 * grid, 90, 2 * grid, names[i], std::to_string(i + 1));
+    pins += pin("passive", block_pin_x(i, n), -block_pin_length, 90, block_pin_length, names[i], std::to_string(i + 1));
   return lib_symbol(id, prefix, g, pins, true);
 }
 
@@ -200,10 +207,24 @@ std::string kicad_schematic(const ExportRequest& r) {
   const Design& d = r.design();
   const SchematicLayout l = schematic_layout(d);
   Uuids uuid(d.name + "/" + d.part.model);
-  std::map<std::string, double> row;  // net -> y (mm)
-  for (std::size_t i = 0; i < l.nets.size(); ++i) row[l.nets[i].node] = y0 + row_pitch * static_cast<double>(i);
+  // net -> y (mm): row_pitch apart, block_row_gap before the first row of a block's nets.
+  std::map<std::string, double> row;
+  {
+    std::map<std::string, std::size_t> index;
+    for (std::size_t i = 0; i < l.nets.size(); ++i) index[l.nets[i].node] = i;
+    std::vector<double> gap(l.nets.size(), row_pitch);
+    for (const SchematicPart& p : l.parts)
+      if (p.nodes.size() != 2) {
+        std::size_t first = l.nets.size();
+        for (const std::string& n : p.nodes) first = std::min(first, index.at(n));
+        gap[first] = block_row_gap;
+      }
+    double y = y0 - row_pitch;
+    for (std::size_t i = 0; i < l.nets.size(); ++i) row[l.nets[i].node] = y += gap[i];
+  }
+  const double last_row = l.nets.empty() ? y0 : row.at(l.nets.back().node);
   std::map<std::string, std::set<double>> attach;  // net -> the x of every wire end on its row
-  // A row (by its y in 1e-4 mm) -> the x spans of the blocks standing on it: body and fields.
+  // A row (by its y in 1e-4 mm) -> the x spans of the blocks whose pins' wires cross it.
   std::map<long long, std::vector<std::pair<double, double>>> covered;
   auto row_key = [](double y) { return std::llround(y * 1e4); };
   std::string wires, symbols, instances, libs, gyro_note;
@@ -293,7 +314,7 @@ std::string kicad_schematic(const ExportRequest& r) {
       for (PackagePin& p : table)
         if (p.node.empty() && p.name == "AVCC") p.node = "vs";
     const double body_right = -2 * grid;  // lib coordinates: the pins' ends at x = 0
-    double left_y = 0.0, bottom = -row_pitch * static_cast<double>(l.nets.size() - 1);
+    double left_y = 0.0, bottom = y0 - last_row;
     std::string pins;
     std::vector<std::string> numbers;
     for (const PackagePin& p : table) {
@@ -372,7 +393,21 @@ std::string kicad_schematic(const ExportRequest& r) {
       const std::string lib_id = "gyrochain:" + kind;
       if (drawn.insert(lib_id).second) libs += two_pin_symbol(lib_id, kind, p.kind);
       const double ya = row.at(p.nodes[0]), yb = row.at(p.nodes[1]);
-      const double ym = ya == yb ? ya + row_pitch / 2 : (ya + yb) / 2;
+      // The body between two neighbouring rows of its span, the pair nearest its middle (the
+      // middle itself is on a row when an odd number of rows lie between its nets'), so no row
+      // runs through it; its wires cross the rows between.
+      double ym = ya + row_pitch / 2;  // a part on one net: in the gap below it
+      if (ya != yb) {
+        const double lo = std::min(ya, yb), hi = std::max(ya, yb), mid = (ya + yb) / 2;
+        std::set<double> span;
+        for (const auto& [node, y] : row)
+          if (y >= lo && y <= hi) span.insert(y);
+        ym = (lo + *std::next(span.begin())) / 2;
+        for (auto it = span.begin(); std::next(it) != span.end(); ++it) {
+          const double m = (*it + *std::next(it)) / 2;
+          if (std::abs(m - mid) < std::abs(ym - mid) - 1e-9) ym = m;
+        }
+      }
       const bool flip = ya > yb;  // pin 1 is drawn on top; turn the part when its first node is below
       const double y1 = flip ? ym + 3.81 : ym - 3.81, y2 = flip ? ym - 3.81 : ym + 3.81;
       wire(x, y1, x, ya);
@@ -395,11 +430,12 @@ std::string kicad_schematic(const ExportRequest& r) {
         lo = std::min(lo, row.at(n));
         hi = std::max(hi, row.at(n));
       }
-      // The pins' ends half-way between two rows, so no row runs through them.
-      const double k = std::floor(((lo + hi) / 2 - y0) / row_pitch);
-      const double pin_y = y0 + row_pitch * k + row_pitch / 2, sy = pin_y - 2 * grid;
+      // Above its first row (block_row_gap): the pins' ends a grid above it, the body above them.
+      const double pin_y = lo - block_pin_rise, sy = pin_y - block_pin_length;
       const double half = block_half_width(p.nodes.size());
-      covered[row_key(sy)].push_back({x - half, x + std::max(half, fields_reach(p, reference.at(p.ref)))});
+      // Its pins' wires run down across the rows from its first to its last: no name there.
+      for (const auto& [node, y] : row)
+        if (y >= lo && y <= hi) covered[row_key(y)].push_back({x - half, x + half});
       std::vector<std::string> numbers;
       for (std::size_t j = 0; j < p.nodes.size(); ++j) {
         const double px = x + block_pin_x(j, p.nodes.size());
@@ -421,8 +457,8 @@ std::string kicad_schematic(const ExportRequest& r) {
   // output's destination written after that. The output's name is at its row's right end, past
   // every column; another net's name is one grid step into the rightmost stretch of its row between
   // two attachments that holds its text clear of the symbol at the stretch's right end (a block's
-  // body reaches a grid left of its pin) and past any block standing on the row, else at the row's
-  // end. The row is split at the name, so it too is at a wire's end; no junction is drawn there.
+  // body reaches a grid left of its pin) and past any block whose pins' wires cross the row, else
+  // at the row's end. The row is split at the name, so it too is at a wire's end; no junction is drawn there.
   std::string labels;
   for (const SchematicNet& n : l.nets) {
     std::set<double>& xs = attach[n.node];
@@ -434,7 +470,7 @@ std::string kicad_schematic(const ExportRequest& r) {
       const double outline = n.node == "gnd" ? 2 * (global_label_box * text_size + kicad_text_pen_mm) : 0.0;
       const double w = kicad_text_width(n.node, text_size) + outline;
       for (auto it = xs.rbegin(); std::next(it) != xs.rend(); ++it) {
-        double start = *std::next(it) + pitch_step;  // past a block's body standing on the row
+        double start = *std::next(it) + pitch_step;  // past a block's pins crossing the row
         for (const auto& [c0, c1] : covered[row_key(y)])
           if (start < c1 + text_clearance && start + w > c0 - text_clearance)
             start = std::ceil((c1 + text_clearance - x0) / pitch_step - 1e-9) * pitch_step + x0;
@@ -467,7 +503,7 @@ std::string kicad_schematic(const ExportRequest& r) {
     for (auto it = std::next(xs.begin()); it != xs.end() && std::next(it) != xs.end(); ++it)
       junctions += fmt::format("  (junction (at {} {}) (diameter 0) (color 0 0 0 0))\n", mm(*it), mm(row.at(n.node)));
   }
-  const double width = right + 20 * grid, height = y0 + row_pitch * static_cast<double>(l.nets.size()) + 40 * grid;
+  const double width = right + 20 * grid, height = last_row + row_pitch + 40 * grid;
   const char* paper = width <= 297 && height <= 210 ? "A4" : width <= 420 && height <= 297 ? "A3" : "A2";
   std::string s = fmt::format("(kicad_sch (version 20211123) (generator eeschema)\n\n  (uuid {})\n\n  (paper {})\n\n", uuid.next(),
                               q(paper));
@@ -482,7 +518,7 @@ std::string kicad_schematic(const ExportRequest& r) {
   // the gain is per deg/s (docs/file-formats.md, "kicad-sch"; tests/check_kicad_sim.py).
   // Its uuid is drawn last, so the other items keep theirs.
   const std::string directive = fmt::format("  (text {} (at {} {} 0)\n    {}\n    (uuid {})\n  )\n", q(".ac dec 12 0.1 10k"),
-                        mm(column_x.empty() ? right : column_x.front()), mm(y0 + row_pitch * static_cast<double>(l.nets.size() - 1) + 3 * grid),
+                        mm(column_x.empty() ? right : column_x.front()), mm(last_row + 3 * grid),
                         font(false, "left bottom"), uuid.next());
   s += "  (lib_symbols\n" + libs + "  )\n\n" + junctions + wires + labels + gyro_note + directive + symbols;
   s += "  (sheet_instances\n    (path \"/\" (page \"1\"))\n  )\n\n  (symbol_instances\n" + instances + "  )\n)\n";
