@@ -294,49 +294,52 @@ def check(exe, path, design, fail, spice_lib=True, kicad_xml=None, plotted=None)
         check_spice(exe, design, where, placed, pin_net, global_names, spice_lib, fail)
 
 
-def symbol_bodies(root, libs):
-    """Per placed symbol, its Reference, its body's box on the sheet (x0, y0, x1, y1) in 1e-4 mm
-    (the bounding box of its lib_symbols graphics, turned and moved as placed; library y up, the
-    sheet's down) and the sheet points of its pin ends."""
-    out = []
-    for s in heads(root, "symbol"):
-        lib = libs.get(one(s, "lib_id")[1])
-        if lib is None:
-            continue
-        at = one(s, "at")
-        sx, sy, ang = fnum(at[1]), fnum(at[2]), int(at[3]) if len(at) > 3 else 0
-        c, si = round(math.cos(math.radians(ang))), round(math.sin(math.radians(ang)))
+def symbol_geometry(s, lib, num):
+    """A placed symbol's graphics on the sheet, its coordinates read by `num` (fnum: 1e-4 mm
+    integers; float: mm): the box (x0, y0, x1, y1) of its body (its lib_symbols rectangles,
+    polylines and circles, turned and moved as placed; library y up, the sheet's down), None when it
+    has none, and its pins as (number, end, other end), the end being where a wire connects."""
+    at = one(s, "at")
+    sx, sy, ang = num(at[1]), num(at[2]), int(at[3]) if len(at) > 3 else 0
+    c, si = round(math.cos(math.radians(ang))), round(math.sin(math.radians(ang)))
 
-        def place(px, py):
-            return sx + px * c - py * si, sy - (px * si + py * c)
+    def place(px, py):  # library point (y up) -> sheet
+        return sx + px * c - py * si, sy - (px * si + py * c)
 
-        pts, ends = [], set()
-        for unit in heads(lib, "symbol"):
-            for g in unit[1:]:
-                if not isinstance(g, list):
-                    continue
-                if g[0] == "rectangle":
-                    pts += [place(fnum(one(g, k)[1]), fnum(one(g, k)[2])) for k in ("start", "end")]
-                elif g[0] == "polyline":
-                    pts += [place(fnum(xy[1]), fnum(xy[2])) for xy in heads(one(g, "pts"), "xy")]
-                elif g[0] == "circle":
-                    cx, cy, r = fnum(one(g, "center")[1]), fnum(one(g, "center")[2]), fnum(one(g, "radius")[1])
-                    pts += [place(cx - r, cy - r), place(cx + r, cy + r)]
-                elif g[0] == "pin":
-                    pa = one(g, "at")
-                    ends.add(place(fnum(pa[1]), fnum(pa[2])))
-        if pts:
-            ref = {p[1]: p[2] for p in heads(s, "property")}.get("Reference", "?")
-            box = (min(p[0] for p in pts), min(p[1] for p in pts), max(p[0] for p in pts), max(p[1] for p in pts))
-            out.append((ref, box, ends))
-    return out
+    pts, pins = [], []
+    for unit in heads(lib, "symbol"):
+        for g in unit[1:]:
+            if not isinstance(g, list):
+                continue
+            if g[0] == "rectangle":
+                pts += [place(num(one(g, k)[1]), num(one(g, k)[2])) for k in ("start", "end")]
+            elif g[0] == "polyline":
+                pts += [place(num(xy[1]), num(xy[2])) for xy in heads(one(g, "pts"), "xy")]
+            elif g[0] == "circle":
+                cx, cy, r = num(one(g, "center")[1]), num(one(g, "center")[2]), num(one(g, "radius")[1])
+                pts += [place(cx - r, cy - r), place(cx + r, cy + r)]
+            elif g[0] == "pin":
+                pa = one(g, "at")
+                px, py, pang, length = num(pa[1]), num(pa[2]), int(pa[3]), num(one(g, "length")[1])
+                qx = px + length * round(math.cos(math.radians(pang)))
+                qy = py + length * round(math.sin(math.radians(pang)))
+                pins.append((one(g, "number")[1], place(px, py), place(qx, qy)))
+    box = (min(p[0] for p in pts), min(p[1] for p in pts), max(p[0] for p in pts), max(p[1] for p in pts)) if pts else None
+    return box, pins
 
 
 def check_wires_clear(root, where, libs, fail):
     """8. Every wire (one horizontal or vertical segment) against every symbol's body box: where
     they meet (edges included), the meeting must be a single point that is both an end of the
     wire and one of that symbol's pin ends; a wire along an edge or through the box fails."""
-    bodies = symbol_bodies(root, libs)
+    bodies = []
+    for s in heads(root, "symbol"):
+        lib = libs.get(one(s, "lib_id")[1])
+        if lib is None:
+            continue
+        box, pins = symbol_geometry(s, lib, fnum)
+        if box:
+            bodies.append(({p[1]: p[2] for p in heads(s, "property")}.get("Reference", "?"), box, {p[1] for p in pins}))
     for w in heads(root, "wire"):
         pts = [(fnum(p[1]), fnum(p[2])) for p in heads(one(w, "pts"), "xy")]
         if len(pts) != 2:
@@ -520,39 +523,15 @@ def check_text_clear(root, where, libs, find, net_name, fail, plotted=None):
         return (b[0] - d, b[1] - d, b[2] + d, b[3] + d)
 
     for s in heads(root, "symbol"):
-        at = one(s, "at")
-        sx, sy, ang = float(at[1]), float(at[2]), int(at[3]) if len(at) > 3 else 0
+        ang = int(one(s, "at")[3]) if len(one(s, "at")) > 3 else 0
         props = {p[1]: p for p in heads(s, "property")}
         ref = props["Reference"][2] if "Reference" in props else "?"
-        c, si = round(math.cos(math.radians(ang))), round(math.sin(math.radians(ang)))
-
-        def place(px, py):  # library point (y up) -> sheet
-            return sx + px * c - py * si, sy - (px * si + py * c)
-
-        pts = []
-        for unit in heads(libs[one(s, "lib_id")[1]], "symbol"):
-            for g in unit[1:]:
-                if not isinstance(g, list):
-                    continue
-                if g[0] == "rectangle":
-                    pts += [place(float(one(g, k)[1]), float(one(g, k)[2])) for k in ("start", "end")]
-                elif g[0] == "polyline":
-                    pts += [place(float(xy[1]), float(xy[2])) for xy in heads(one(g, "pts"), "xy")]
-                elif g[0] == "circle":
-                    cx, cy = float(one(g, "center")[1]), float(one(g, "center")[2])
-                    r = float(one(g, "radius")[1])
-                    pts += [place(cx - r, cy - r), place(cx + r, cy + r)]
-                elif g[0] == "pin":
-                    pa = one(g, "at")
-                    px, py, pang, length = float(pa[1]), float(pa[2]), int(pa[3]), float(one(g, "length")[1])
-                    qx = px + length * round(math.cos(math.radians(pang)))
-                    qy = py + length * round(math.sin(math.radians(pang)))
-                    (ax, ay), (bx, by) = place(px, py), place(qx, qy)
-                    shapes.append((grow((min(ax, bx), min(ay, by), max(ax, bx), max(ay, by)), WIRE_HALF), ("symbol", ref),
-                                   f"{ref}'s pin {one(g, 'number')[1]}"))
-        if pts:
-            xs, ys = [p[0] for p in pts], [p[1] for p in pts]
-            shapes.append((grow((min(xs), min(ys), max(xs), max(ys)), WIRE_HALF), ("symbol", ref), f"{ref}'s body"))
+        box, pins = symbol_geometry(s, libs[one(s, "lib_id")[1]], float)
+        for number, (ax, ay), (bx, by) in pins:
+            shapes.append((grow((min(ax, bx), min(ay, by), max(ax, bx), max(ay, by)), WIRE_HALF), ("symbol", ref),
+                           f"{ref}'s pin {number}"))
+        if box:
+            shapes.append((grow(box, WIRE_HALF), ("symbol", ref), f"{ref}'s body"))
         for name, p in props.items():
             h, v, size, hidden = justify_of(p)
             if hidden or not p[2]:
