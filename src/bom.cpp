@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 
 #include <fmt/core.h>
 
@@ -40,11 +41,6 @@ std::optional<ESeries> series_of(double value, double tolerance) {
   }
   return std::nullopt;
 }
-
-// A support capacitor's tolerance. The data sheets' application circuits give a value and no
-// tolerance; the BOM buys them at 10 % (E12), and says so, so that every listing of the part (the
-// text BOM, bom-csv) names one tolerance and one series (issue 26: E12 beside E192 before).
-constexpr double support_capacitor_tolerance = 0.10;
 
 BomLine passive(std::string ref, BomKind kind, Unit unit, double value, double tolerance, std::string role) {
   return {std::move(ref), kind, value, tolerance, format_engineering(value, unit), series_of(value, tolerance), std::move(role)};
@@ -122,17 +118,22 @@ std::vector<BomLine> bill_of_materials(const Design& d) {
                              d.part.sensitivity_v_per_dps * 1e3, d.part.range_dps)});
   // The part's own support parts from its datasheet application circuit (designs/README.md,
   // "Support parts"): charge pump, decoupling, and what to do with the self-test pins.
+  std::map<std::size_t, std::string> pin_reason;  // line -> why its pins reach pin_max_v
   for (const SupportPart& s : d.part.support) {
     std::string pins;
     for (const std::string& pin : s.pins) pins += (pins.empty() ? "" : ", ") + pin;
     const std::string role = s.role + " [" + pins + "; " + s.source + "]";
     if (s.kind == SupportKind::capacitor) {
-      out.push_back(passive(s.ref, BomKind::capacitor, Unit::farad, s.value, support_capacitor_tolerance,
-                            role + "; tolerance 10 %: the sheet gives none"));
-      out.back().support = true;  // not chosen from a requirements' series: E12, its 10 %'s
+      // Its tolerance where its sheet prints one (the ADXRS646-EP's +/-5 %), and then the series of
+      // that tolerance; where none does, none is made up: every listing says "not given", and it
+      // has no series (a series would claim a tolerance).
+      out.push_back(passive(s.ref, BomKind::capacitor, Unit::farad, s.value, s.tolerance.value_or(0.0), role));
+      out.back().support = true;  // not chosen from a requirements' series
+      out.back().tolerance_given = s.tolerance.has_value();
+      if (!s.tolerance) out.back().series.reset();
       if (s.max_v) {
-        out.back().voltage_text = fmt::format("≥{:g} V ({})", *s.max_v, s.max_v_source);
         out.back().pin_max_v = *s.max_v;
+        pin_reason[out.size() - 1] = s.max_v_source;
       }
     } else
       out.push_back({s.ref, BomKind::connection, 0.0, 0.0, "no part", std::nullopt, role});
@@ -162,14 +163,19 @@ std::vector<BomLine> bill_of_materials(const Design& d) {
   for (const StageElement& e : d.stages) out.push_back(stage_line(e));
   // Item 7: every node of the single-supply chain lies between 0 V and the supply (or VRATIO).
   const double highest_v = d.vratio_v ? std::max(*d.vratio_v, d.part.supply_v) : d.part.supply_v;
-  for (BomLine& b : out)
-    if (b.kind == BomKind::capacitor) {
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (BomLine& b = out[i]; b.kind == BomKind::capacitor) {
       b.dielectric = capacitor_dielectric(b.value);
-      // A support part's pin may sit above the supply (the charge pump's 18-20 V).
+      // A support part's pin may sit above the supply (the charge pump's 18-20 V): its rating, in
+      // every listing, says so.
       b.voltage_rating_v = capacitor_voltage_rating(std::max(highest_v, b.pin_max_v));
+      b.voltage_text = b.pin_max_v > highest_v
+                           ? fmt::format("{:g} V (at least twice the {:g} V its pins reach: {})", b.voltage_rating_v,
+                                         b.pin_max_v, pin_reason.at(i))
+                           : fmt::format("{:g} V", b.voltage_rating_v);
     }
   // A design made by `design` names the series its requirements asked for, where the value is in
-  // it (issue 27); the gyro's own support parts keep their 10 %'s E12 (issue 26).
+  // it (issue 27); the gyro's own support parts keep their sheet's tolerance's series, or none (issue 26).
   if (d.series)
     for (BomLine& b : out) {
       const bool resistor = b.kind == BomKind::resistor, capacitor = b.kind == BomKind::capacitor;

@@ -164,6 +164,7 @@ ordered_json part_json(const Part& p, const std::optional<double>& vratio_v) {
       q["ref"] = s.ref;
       q["kind"] = to_string(s.kind);
       if (s.kind == SupportKind::capacitor) q["value"] = s.value;
+      if (s.tolerance) q["tolerance_percent"] = *s.tolerance * 100.0;
       q["pins"] = s.pins;
       q["role"] = s.role;
       q["source"] = s.source;

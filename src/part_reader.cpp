@@ -125,7 +125,7 @@ void read_support(const JsonReader& r, Part& p) {
   std::set<std::string> refs;
   for (std::size_t i = 0; i < arr.size(); ++i) {
     const JsonReader sr(arr[i], r.origin(), r.pointer("parts") + "/" + std::to_string(i));
-    sr.allow_only({"ref", "kind", "value", "pins", "role", "source", "max_v", "max_v_source"});
+    sr.allow_only({"ref", "kind", "value", "tolerance_percent", "pins", "role", "source", "max_v", "max_v_source"});
     SupportPart s;
     s.ref = sr.string("ref");
     if (!valid_name(s.ref)) sr.fail("ref", "invalid reference \"" + s.ref + "\" (letters, digits and _, starting with a letter)");
@@ -134,9 +134,13 @@ void read_support(const JsonReader& r, Part& p) {
     if (kind == to_string(SupportKind::capacitor)) {
       s.kind = SupportKind::capacitor;
       s.value = sr.number("value", Unit::farad, value_range(Unit::farad, max_farad));
+      // Only where the sheet prints one (its source cites it); absent, the BOM says "not given".
+      if (sr.has("tolerance_percent"))
+        s.tolerance = sr.number("tolerance_percent", Unit::percent, Range{0.0, 100.0, true, true}) / 100.0;
     } else if (kind == to_string(SupportKind::connection)) {
       s.kind = SupportKind::connection;
       if (sr.has("value")) sr.fail("value", "a connection has no value");
+      if (sr.has("tolerance_percent")) sr.fail("tolerance_percent", "a connection has no tolerance");
     } else {
       sr.fail("kind", "must be \"capacitor\" or \"connection\", got \"" + kind + "\"");
     }

@@ -118,17 +118,35 @@ TEST_CASE("bom: each capacitor's dielectric and voltage rating (Eq. 9.22)", "[bo
   CHECK(caps >= 3);
 }
 
-TEST_CASE("bom: the part's support capacitors carry one tolerance, so one series in every listing (issue 26)", "[bom]") {
-  // The sheets give a value and no tolerance: 10 %, said in the role, the series E12 (22 nF and
-  // 100 nF are E12 values). Before, a tolerance of 0 made bom-csv call them E192-class parts.
-  const Design d = load_design(source_path("designs/adxrs620.json"));
+TEST_CASE("bom: a support capacitor carries its sheet's tolerance and its series, or says none is given (issue 26)", "[bom]") {
+  // The ADXRS620 sheet gives its support capacitors a value and no tolerance: none is assumed (a
+  // 10 % and its E12 were, before), and no series is named, since a series claims a tolerance.
   int caps = 0;
-  for (const BomLine& b : bill_of_materials(d)) {
+  for (const BomLine& b : bill_of_materials(load_design(source_path("designs/adxrs620.json")))) {
     if (b.ref.rfind("CCP", 0) != 0 && b.ref != "CAVCC" && b.ref != "CVDD" && b.ref != "CVRATIO") continue;
     ++caps;
-    CHECK(b.tolerance == 0.10);
-    CHECK(b.series == ESeries::e12);
-    CHECK(b.role.find("tolerance 10 %: the sheet gives none") != std::string::npos);
+    CHECK(!b.tolerance_given);
+    CHECK(b.tolerance == 0.0);
+    CHECK(!b.series);
+  }
+  CHECK(caps == 6);
+  // The ADXRS646-EP's Table 3 (p.6) gives CP1 to CP5 +/-5 %: E24, 5 %'s series (22 nF and 100 nF
+  // are E24 values); its decoupling, an assumption from the sister sheets, has none.
+  caps = 0;
+  for (const BomLine& b : bill_of_materials(load_design(source_path("designs/adxrs646.json")))) {
+    INFO(b.ref);
+    if (b.ref.rfind("CCP", 0) == 0) {
+      ++caps;
+      CHECK(b.tolerance_given);
+      CHECK(b.tolerance == Approx(0.05));
+      CHECK(b.series == ESeries::e24);
+    } else if (b.ref == "CAVCC" || b.ref == "CVDD" || b.ref == "CVRATIO") {
+      ++caps;
+      CHECK(!b.tolerance_given);
+      CHECK(!b.series);
+    } else if (b.kind == BomKind::capacitor) {
+      CHECK(b.tolerance_given);  // the design's own capacitors keep theirs
+    }
   }
   CHECK(caps == 6);
 }
@@ -143,6 +161,10 @@ TEST_CASE("a support capacitor whose pin sits above the supply is rated for its 
       ++pump;
       CHECK(b.pin_max_v == 20.0);
       CHECK(b.voltage_rating_v == 50.0);  // the least standard rating >= 2 x 20 V
+      // One wording in every listing: the rating to buy, the pin's voltage as its reason.
+      CHECK(b.voltage_text.rfind("50 V (at least twice the 20 V its pins reach: p.9: ", 0) == 0);
+    } else if (b.kind == BomKind::capacitor) {
+      CHECK(b.voltage_text == "10 V");  // 2 x the 5 V supply
     }
   }
   CHECK(pump == 3);

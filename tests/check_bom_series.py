@@ -8,7 +8,8 @@ shipped designs.
    the value is in it, and where it is not, a Series cell that says so.
 2. Every shipped design: without a "series", no cell says "asked" (each part's tolerance's series);
    with one added to the file, each resistor and capacitor chosen for the chain names it (or says
-   its value is not in it), while the gyro's own support parts keep their E12.
+   its value is not in it), while the gyro's own support parts keep their own: their sheet's
+   tolerance's series, or none where the sheet gives no tolerance (both listings say so).
 
 usage: check_bom_series.py GYROCHAIN   (run from the project directory)
 """
@@ -72,6 +73,9 @@ with tempfile.TemporaryDirectory() as tmp:
             if " asked; " in cell:
                 if not cell.startswith(asked[kind] + " asked; ") or series == asked[kind]:
                     fail.append(f"{req}: {ref}: bom-csv says {cell!r}, design's BOM {series!r}")
+            elif rows[ref]["Tolerance"] == "not given":  # a support part whose sheet gives none: no series in either
+                if cell != "none: its data sheet gives no tolerance" or series != "-":
+                    fail.append(f"{req}: {ref}: no tolerance given, yet bom-csv names series {cell!r}, design's BOM {series!r}")
             elif cell != series:
                 fail.append(f"{req}: {ref}: bom-csv names series {cell!r}, design's BOM {series!r}")
     if designed < 4:

@@ -17,14 +17,38 @@ add_test(NAME cli.design_bom_table
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # One series per part (issue 26): with the capacitors asked from E24, the gyro's support capacitors
-# (10 %, the data sheet's values) stay E12 in design's BOM and in bom-csv (before: E24 in the one, E12
-# in the other), while the parts chosen from the series say E24.
-gyrochain_cli_test(design.support_series_text 0 "^CCP12 +capacitor +22 nF +10 % E12 " ARGS design tests/data/requirements_series_e24.json)
+# keep what their data sheet gives in design's BOM and in bom-csv (before: E24 in the one, E12 in the
+# other): the ADXRS620's sheet gives no tolerance, so none is assumed and no series named (a 10 %
+# and its E12 were, before); the ADXRS646-EP's gives its pump capacitors +/-5 %, so E24. The parts
+# chosen from the series say E24.
+gyrochain_cli_test(design.support_series_text 0 "^CCP12 +capacitor +22 nF +not given -  " ARGS design tests/data/requirements_series_e24.json)
 gyrochain_cli_test(design.chosen_series_text 0 "^COUT +capacitor +[0-9.]+ [pnu]F +5 % E24 " ARGS design tests/data/requirements_series_e24.json)
-gyrochain_cli_test(export.support_series_csv 0 "CCP12,CCP34\",2,22 nF,.*,C0G/NP0,E12\r$"
+gyrochain_cli_test(export.support_series_csv 0 "CCP12,CCP34\",2,22 nF,.*,not given,.*,C0G/NP0,none: its data sheet gives no tolerance\r$"
   ARGS export designs/adxrs620.json --format bom-csv --set series.capacitor=E24 --out -)
+gyrochain_cli_test(export.support_tolerance_csv 0 "CCP12,CCP34\",2,22 nF,capacitor,,.*,±5%,.*,C0G/NP0,E24\r$"
+  ARGS export designs/adxrs646.json --format bom-csv --set series.capacitor=E12 --out -)
 gyrochain_cli_test(export.chosen_series_csv 0 "^COUT,1,.*,C0G/NP0,E24\r$"
   ARGS export designs/adxrs620.json --format bom-csv --set series.capacitor=E24 --out -)
+# A support capacitor's tolerance_percent is a percentage in (0, 100), refused otherwise with the key.
+gyrochain_cli_test(bad.support_tolerance_negative 2
+  "tests/data/bad/support_tolerance_negative.json: /part/support/parts/0/tolerance_percent: must be > 0 %, got -5 %" FIXED
+  ARGS export tests/data/bad/support_tolerance_negative.json --format bom-csv --out -)
+gyrochain_cli_test(bad.support_tolerance_string 2
+  "tests/data/bad/support_tolerance_string.json: /part/support/parts/0/tolerance_percent: not a number: \"five\"" FIXED
+  ARGS export tests/data/bad/support_tolerance_string.json --format bom-csv --out -)
+# The support-cap voltage in one wording (the library's BomLine::voltage_text): the rating to buy,
+# with the pin's voltage as its reason, in design's BOM, its JSON, bom-csv's Voltage and the report.
+set(pump_rating "50 V \\(at least twice the 20 V its pins reach: p\\.9: the resonator needs 18 V to 20 V")
+gyrochain_cli_test(design.support_voltage_text 0 "^CCP12 .*; C0G/NP0, ${pump_rating}"
+  ARGS design tests/data/requirements_series_e24.json)
+gyrochain_cli_test(design.support_voltage_json 0 "\"voltage_rating_text\": \"${pump_rating}"
+  ARGS design tests/data/requirements_series_e24.json --json)
+gyrochain_cli_test(export.support_voltage_csv 0 "^\"CCP12,CCP34\",2,22 nF,.*,not given,\"${pump_rating}.*\",C0G/NP0,"
+  ARGS export designs/adxrs620.json --format bom-csv --out -)
+add_test(NAME report.support_voltage
+  COMMAND sh -c "grep -E -q \">CCP12</td>.*; C0G/NP0, $1\" \"$2/report.html\" && grep -E -q \"\\\"voltage_rating_text\\\": \\\"$1\" \"$2/report.json\""
+          sh "${pump_rating}" ${CMAKE_CURRENT_BINARY_DIR}/report_shipped_adxrs620)
+set_tests_properties(report.support_voltage PROPERTIES FIXTURES_REQUIRED report_shipped_adxrs620)
 
 # The series asked for (issue 27): a design from `design` records its requirements' series, and
 # bom-csv names the series design's BOM names; on every shipped design, a "series" in the file

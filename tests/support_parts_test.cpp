@@ -89,7 +89,9 @@ TEST_CASE("the BOM has the gyro's support parts, and says when they are unconfir
   const std::vector<BomLine> bom = bill_of_materials(load_design(source_path("designs/adxrs620.json")));
   bool cp5 = false, st1 = false;
   for (const BomLine& b : bom) {
-    if (b.ref == "CCP5") cp5 = b.kind == BomKind::capacitor && b.value_text == "100 nF" && b.voltage_text.rfind("≥20 V", 0) == 0;
+    if (b.ref == "CCP5")
+      cp5 = b.kind == BomKind::capacitor && b.value_text == "100 nF" &&
+            b.voltage_text.rfind("50 V (at least twice the 20 V its pins reach: p.9: the resonator needs 18 V to 20 V", 0) == 0;
     if (b.ref == "ST1") st1 = b.kind == BomKind::connection && b.role.find("self-test 1") != std::string::npos;
   }
   CHECK(cp5);
@@ -106,6 +108,47 @@ TEST_CASE("the written design keeps the part's support parts", "[bom]") {
   REQUIRE(again.part.support.size() == d.part.support.size());
   CHECK(again.part.support[0].value == d.part.support[0].value);
   CHECK(*again.part.support[0].max_v == *d.part.support[0].max_v);
+  CHECK(!again.part.support[0].tolerance);  // the ADXRS620 sheet gives none: none written
+  const Design d646 = load_design(source_path("designs/adxrs646.json"));
+  const Design again646 = parse_design(design_json(d646), source_path("designs/inline.json"));
+  REQUIRE(again646.part.support[0].tolerance);
+  CHECK(*again646.part.support[0].tolerance == *d646.part.support[0].tolerance);
+}
+
+TEST_CASE("a support capacitor's tolerance is the one its sheet prints, else none", "[bom]") {
+  // DS646-EP Rev. B p.6 Table 3: CP1 to CP5 "(±5%)"; the other sheets' Table 3 print the values
+  // alone, and the decoupling capacitors are no sheet's table row.
+  const Part& p646 = load_design(source_path("designs/adxrs646.json")).part;
+  for (const char* ref : {"CCP12", "CCP34", "CCP5"}) {
+    INFO(ref);
+    REQUIRE(find(p646, ref)->tolerance);
+    CHECK(*find(p646, ref)->tolerance == Approx(0.05));
+    CHECK_THAT(find(p646, ref)->source, Catch::Contains("(+/-5%)"));
+  }
+  for (const char* ref : {"CAVCC", "CVDD", "CVRATIO"}) CHECK(!find(p646, ref)->tolerance);
+  for (const char* file : {"designs/adxrs613.json", "designs/adxrs620.json", "designs/adxrs642_range.json",
+                           "designs/adxrs652_range.json"})
+    for (const SupportPart& s : load_design(source_path(file)).part.support) {
+      INFO(file << " " << s.ref);
+      CHECK(!s.tolerance);
+    }
+}
+
+TEST_CASE("a bad support tolerance_percent is refused naming the key", "[bom]") {
+  const auto with = [](const std::string& tol) {
+    return part_with_support(R"({"source": "s", "parts": [{"ref": "C1", "kind": "capacitor", "value": "1n",
+        "tolerance_percent": )" + tol + R"(, "pins": ["A"], "role": "r", "source": "s"}]})");
+  };
+  const std::string at = "/part/support/parts/0/tolerance_percent: ";
+  for (const char* bad : {"-5", "0", "100", "\"NaN\"", "\"five\"", "true"}) {
+    INFO(bad);
+    CHECK_THROWS_WITH(parse_design(with(bad), source_path("designs/inline.json")), Catch::Contains(at));
+  }
+  CHECK_THROWS_WITH(parse_design(part_with_support(R"({"source": "s", "parts": [{"ref": "ST1", "kind": "connection",
+                        "tolerance_percent": 5, "pins": ["ST1"], "role": "r", "source": "s"}]})"),
+                                 source_path("designs/inline.json")),
+                    Catch::Contains(at + "a connection has no tolerance"));
+  CHECK(*parse_design(with("2.5"), source_path("designs/inline.json")).part.support[0].tolerance == Approx(0.025));
 }
 
 TEST_CASE("bad support entries are refused naming the key", "[bom]") {

@@ -28,18 +28,23 @@ struct BomLine {
   std::string ref;         ///< "U1" (the gyro), "COUT", "REXT", or the stage element's name
   BomKind kind = BomKind::gyro;
   double value = 0.0;      ///< SI value (ohm, F, V); 0 for the gyro and op-amps
-  double tolerance = 0.0;  ///< relative half-width
+  double tolerance = 0.0;  ///< relative half-width (0 for a support part whose sheet gives none: tolerance_given)
   std::string value_text;  ///< engineering notation with its unit, "267 kOhm", "22 nF", "ADXRS150"
   std::optional<ESeries> series;  ///< the series it is named in (series_name), none when the value is in no series
   std::string role;        ///< what it does, e.g. "sets the bandwidth with ROUT' (Eq. 1.6)"
   std::string mpn = {};      ///< a catalogue op-amp's part number ("OPA320"), "" when the design names none
   std::string manufacturer = {};  ///< its manufacturer, "" when none
-  std::string voltage_text = {};  ///< a voltage rating the data says it needs ("at least 20 V: ..."), "" = the supply's
+  /// Capacitors: the rating to buy as every listing words it (design, the report, the JSON's
+  /// voltage_rating_text, bom-csv's Voltage): "10 V", or for a pin above the supply the rating with
+  /// that pin's voltage as its reason, "50 V (at least twice the 20 V its pins reach: ...)"; "" otherwise.
+  std::string voltage_text = {};
   std::optional<Dielectric> dielectric = {};  ///< capacitors: capacitor_dielectric(value); none for other lines
   double voltage_rating_v = 0.0;  ///< capacitors: the least standard rating >= 2 x the highest voltage; else 0
   double pin_max_v = 0.0;         ///< a support capacitor: the voltage its pins reach (the part file's max_v), 0 = the supply's
   bool support = false;  ///< the part's own support part: value and tolerance from its data sheet, so
                          ///< its series is its tolerance's wherever a series is asked (one series per part)
+  bool tolerance_given = true;  ///< false for a support part whose sheet gives no tolerance (the
+                                ///< listings say "not given"; no series then)
 };
 
 /// A capacitor's dielectric by value: C0G/NP0 up to 100 nF (no DC-bias, ageing or piezo change

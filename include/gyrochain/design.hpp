@@ -97,6 +97,8 @@ struct SupportPart {
   std::string source;             ///< datasheet, page, table or figure
   std::optional<double> max_v;    ///< the voltage it must be rated for (V), where the file gives one
   std::string max_v_source;       ///< why
+  std::optional<double> tolerance;  ///< a capacitor's relative half-width, where its sheet gives one
+                                    ///< (the row's "tolerance_percent", cited in its "source")
 };
 
 /// One pin (or BGA ball) of the part's package, from its data sheet's pin table (designs/README.md,

@@ -63,8 +63,8 @@ std::string synthesis_text(const Requirements& req, const Synthesis& s, const st
                    value_w, "tol", "series", series_w, "role");
   for (const auto& b : bom)
     t += fmt::format("{:<{}} {:<{}} {:>{}} {:>9} {:<{}} {}\n", b.ref, ref_w, to_string(b.kind), kind_w, b.value_text, value_w,
-                     percent_text(b.tolerance), b.series ? to_string(*b.series) : "-", series_w,
-                     !b.dielectric ? b.role : fmt::format("{}; {}, {:g} V", b.role, to_string(*b.dielectric), b.voltage_rating_v));
+                     b.tolerance_given ? percent_text(b.tolerance) : "not given", b.series ? to_string(*b.series) : "-",
+                     series_w, !b.dielectric ? b.role : fmt::format("{}; {}, {}", b.role, to_string(*b.dielectric), b.voltage_text));
   std::string why_no_budget;
   if (const auto eb = present::design_error_budget(req, s, why_no_budget))  // Eqs. 10.3-10.8
     t += "\n" + present::error_budget_text(*eb);

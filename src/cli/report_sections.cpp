@@ -43,11 +43,12 @@ std::string bom_html(const std::vector<BomLine>& bom) {
     h += fmt::format("<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td class=\"l\">{}</td>"
                      "<td class=\"l\">{}</td></tr>\n",
                      html_escape(b.ref), html_escape(to_string(b.kind)), html_escape(b.value_text),
-                     b.tolerance > 0.0 ? fmt::format("±{:g} %", b.tolerance * 100.0) : std::string("–"),
+                     !b.tolerance_given ? std::string("not given")
+                     : b.tolerance > 0.0 ? fmt::format("±{:g} %", b.tolerance * 100.0)
+                                         : std::string("–"),
                      b.series ? html_escape(to_string(*b.series)) : std::string("–"),
                      html_escape(!b.dielectric ? b.role
-                                                      : fmt::format("{}; {}, {:g} V", b.role, to_string(*b.dielectric),
-                                                                    b.voltage_rating_v)));
+                                               : fmt::format("{}; {}, {}", b.role, to_string(*b.dielectric), b.voltage_text)));
   return h + "</table>\n";
 }
 

@@ -40,6 +40,7 @@ struct Row {
 // The series asked for (the params, as a requirements file's "series"), or the BOM's series of the
 // part's tolerance; a value outside the series asked for says so.
 std::string series_text(const BomLine& b, const std::optional<ESeries>& asked) {
+  if (!b.tolerance_given) return "none: its data sheet gives no tolerance";
   if (!asked || b.support)  // a support part's series is its tolerance's, as in design's BOM
     return b.series ? to_string(*b.series) : std::string("none (value in no E series)");
   const ESeriesBracket br = eseries_bracket(b.value, *asked);
@@ -68,7 +69,8 @@ Row row_of(const BomLine& b, const ExportRequest& r, const std::optional<ESeries
            const std::string& size) {
   const Design& d = r.design();
   const std::string rating = fmt::format("≥{:g} V", d.vratio_v ? std::max(*d.vratio_v, d.part.supply_v) : d.part.supply_v);
-  Row row{{b.ref}, b.value_text, "", "", no_mpn, footprint_of(b, d, size).package, percent_text(b.tolerance), "", "", ""};
+  Row row{{b.ref}, b.value_text, "", "", no_mpn, footprint_of(b, d, size).package,
+          b.tolerance_given ? percent_text(b.tolerance) : "not given", "", "", ""};
   if (b.kind == BomKind::gyro) {
     row.description = fmt::format("yaw rate gyroscope, ±{:g} °/s, {:g} mV/(°/s), {:g} V supply", d.part.range_dps,
                                   d.part.sensitivity_v_per_dps * 1e3, d.part.supply_v);
@@ -80,9 +82,7 @@ Row row_of(const BomLine& b, const ExportRequest& r, const std::optional<ESeries
     row.series = series_text(b, res);
   } else if (b.kind == BomKind::capacitor) {
     row.description = "capacitor";
-    row.voltage = !b.voltage_text.empty() ? b.voltage_text
-                  : b.voltage_rating_v > 0.0 ? fmt::format("{:g} V", b.voltage_rating_v)
-                                             : rating;
+    row.voltage = b.voltage_text;  // the library's wording: the rating to buy, a pin above the supply its reason
     row.dielectric = b.dielectric ? to_string(*b.dielectric) : "not specified";
     row.series = series_text(b, cap);
   } else if (b.kind == BomKind::opamp && !b.mpn.empty()) {

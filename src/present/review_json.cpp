@@ -30,11 +30,13 @@ nlohmann::json bom_json(const std::vector<BomLine>& bom) {
   nlohmann::json lines = nlohmann::json::array();
   for (const auto& b : bom) {
     lines.push_back({{"ref", b.ref}, {"kind", to_string(b.kind)}, {"value", b.value}, {"value_text", b.value_text},
-                     {"tolerance_percent", b.tolerance * 100.0}, {"series", series_name(b)}, {"role", b.role},
+                     {"tolerance_percent", b.tolerance_given ? nlohmann::json(b.tolerance * 100.0) : nlohmann::json(nullptr)},
+                     {"series", series_name(b)}, {"role", b.role},
                      {"mpn", b.mpn.empty() ? nlohmann::json(nullptr) : nlohmann::json(b.mpn)}});
     if (b.dielectric) {
       lines.back()["dielectric"] = to_string(*b.dielectric);
       lines.back()["voltage_rating_v"] = b.voltage_rating_v;
+      lines.back()["voltage_rating_text"] = b.voltage_text;  // the rating with its reason, as every listing words it
     }
   }
   return lines;
