@@ -251,11 +251,23 @@ double adev_from_cumsum(std::span<const double> cum, std::size_t m) {
 
 namespace {
 
-// The checks of allan_deviation, in its order: the sample rate, the grid, finite samples. The
-// sum of the samples is returned (a finite sum of finite samples saves a pass of isfinite).
-double check_samples(std::span<const double> samples, double sample_rate_hz, const AllanTaus& taus, std::vector<std::size_t>& grid) {
+}  // namespace
+
+unsigned allan_threads(long long requested) {
+  if (requested < 0 || requested > static_cast<long long>(allan_max_threads))
+    throw InputError("threads", fmt::format("must be from 1 to {} (0: automatic), got {}", allan_max_threads, requested));
+  return static_cast<unsigned>(requested);
+}
+
+namespace {
+
+// The checks of allan_deviation, in its order: the sample rate, the thread count, the grid, finite
+// samples. The sum of the samples is returned (a finite sum of finite samples saves a pass of isfinite).
+double check_samples(std::span<const double> samples, double sample_rate_hz, const AllanTaus& taus, std::vector<std::size_t>& grid,
+                     unsigned threads) {
   if (!(sample_rate_hz > 0.0) || !std::isfinite(sample_rate_hz))
     throw InputError("sample_rate_hz", "the sample rate must be positive and finite");
+  allan_threads(threads);
   grid = allan_grid(samples.size(), taus, sample_rate_hz);
   double total = 0.0;
   for (double v : samples) total += v;
@@ -266,7 +278,7 @@ double check_samples(std::span<const double> samples, double sample_rate_hz, con
 }
 
 AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>& grid, double sample_rate_hz,
-                    const AllanResponse& response);
+                    const AllanResponse& response, unsigned threads);
 
 }  // namespace
 
@@ -282,31 +294,31 @@ AllanTaus taus_of(int per_decade) {
 }  // namespace
 
 AllanResult allan_deviation(std::span<const double> samples, double sample_rate_hz, int per_decade,
-                            const AllanResponse& response) {
-  return allan_deviation(samples, sample_rate_hz, taus_of(per_decade), response);
+                            const AllanResponse& response, unsigned threads) {
+  return allan_deviation(samples, sample_rate_hz, taus_of(per_decade), response, threads);
 }
 
 AllanResult allan_deviation_in_place(std::vector<double>& y, double sample_rate_hz, int per_decade,
-                                     const AllanResponse& response) {
-  return allan_deviation_in_place(y, sample_rate_hz, taus_of(per_decade), response);
+                                     const AllanResponse& response, unsigned threads) {
+  return allan_deviation_in_place(y, sample_rate_hz, taus_of(per_decade), response, threads);
 }
 
 AllanResult allan_deviation(std::span<const double> samples, double sample_rate_hz, const AllanTaus& taus,
-                            const AllanResponse& response) {
+                            const AllanResponse& response, unsigned threads) {
   std::vector<std::size_t> grid;
-  const double total = check_samples(samples, sample_rate_hz, taus, grid);
+  const double total = check_samples(samples, sample_rate_hz, taus, grid, threads);
   // allan_cumsum's sums, the sum not taken again, in memory left unset until they are written.
   const std::size_t nx = samples.size() + 1;
   const std::unique_ptr<double[]> cum(new double[nx]);
   detail::advise_huge_pages(cum.get(), nx * sizeof(double));
   sums_about_mean(samples, total, cum.get());
-  return analyse(std::span<const double>(cum.get(), nx), grid, sample_rate_hz, response);
+  return analyse(std::span<const double>(cum.get(), nx), grid, sample_rate_hz, response, threads);
 }
 
 AllanResult allan_deviation_in_place(std::vector<double>& y, double sample_rate_hz, const AllanTaus& taus,
-                                     const AllanResponse& response) {
+                                     const AllanResponse& response, unsigned threads) {
   std::vector<std::size_t> grid;
-  const double total = check_samples(y, sample_rate_hz, taus, grid);
+  const double total = check_samples(y, sample_rate_hz, taus, grid, threads);
   // The sums of allan_cumsum, computed the same way (so bit for bit equal), written over the
   // samples one place to the right: cum[k + 1] replaces y[k + 1] after y[k + 1] has been read.
   const std::size_t n = y.size();
@@ -320,7 +332,7 @@ AllanResult allan_deviation_in_place(std::vector<double>& y, double sample_rate_
     y[k + 1] = acc;
     prev = next;
   }
-  return analyse(y, grid, sample_rate_hz, response);
+  return analyse(y, grid, sample_rate_hz, response, threads);
 }
 
 namespace {
@@ -646,7 +658,7 @@ void set_term(AllanTerm& term, const Fit& f, const std::array<std::string, term_
 }
 
 AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>& grid, double sample_rate_hz,
-                    const AllanResponse& response) {
+                    const AllanResponse& response, unsigned threads) {
   const std::size_t n = cum.size() - 1;
   AllanResult r;
   r.samples = n;
@@ -680,7 +692,7 @@ AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>&
     tp.passes = passes;
     tp.lag1_m = lag1_m;
     tp.rn_m = rn_m;
-    detail::run_tau_passes(cum, tp, detail::tau_pass_threads(cum.size()));
+    detail::run_tau_passes(cum, tp, threads == 0 ? allan_default_threads(n) : threads);
     for (std::size_t i = 0; i < grouped.size(); ++i) grouped[i].pass = std::move(passes[i]);
   }
   for (std::size_t i = 0; i < grid.size(); ++i) {

@@ -21,6 +21,7 @@
 #include <string>
 #include <thread>
 
+#include "gyrochain/allan.hpp"
 #include "gyrochain/error.hpp"
 
 namespace gyrochain::detail {
@@ -488,16 +489,13 @@ void run_tau_passes(std::span<const double> cum, TauPasses& t, unsigned threads)
   if (error) std::rethrow_exception(error);
 }
 
-unsigned tau_pass_threads(std::size_t nx) {
-  if (const char* env = std::getenv("GYROCHAIN_ALLAN_THREADS")) {
-    char* end = nullptr;
-    const long k = std::strtol(env, &end, 10);
-    if (end == env || *end != '\0' || k < 1 || k > 64)
-      throw InputError(std::string("GYROCHAIN_ALLAN_THREADS=") + env + ": must be a whole number of threads from 1 to 64 (or unset)");
-    return static_cast<unsigned>(k);
-  }
-  if (nx < (std::size_t{1} << 18)) return 1;
+}  // namespace gyrochain::detail
+
+namespace gyrochain {
+
+unsigned allan_default_threads(std::size_t samples) {
+  if (samples + 1 < (std::size_t{1} << 18)) return 1;
   return std::thread::hardware_concurrency() >= 2 ? 2 : 1;
 }
 
-}  // namespace gyrochain::detail
+}  // namespace gyrochain

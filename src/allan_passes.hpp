@@ -57,10 +57,6 @@ struct TauPasses {
 };
 void run_tau_passes(std::span<const double> cum, TauPasses& t, unsigned threads);
 
-/// The threads run_tau_passes takes for sums of nx entries: 1 below 2^18 samples (where a
-/// thread's start would cost more than it saves), else 2 where the machine has two cores or more;
-/// GYROCHAIN_ALLAN_THREADS=K in the environment sets K (1 to 64) instead, for measurements.
-unsigned tau_pass_threads(std::size_t nx);
 
 /// Whether identify_noise_before_rn can ask for R(n) at m on N samples (its wants_rn, before the
 /// identification): so that R(n) can be measured beside the lag-1 sums, then read where asked.

@@ -40,6 +40,12 @@ double sample_rate(const AllanRecordRequest& q, const RateRecord& rec, AllanReco
   return fs;
 }
 
+// allan_deviation_in_place on q's tau grid (per_decade, or taus when they are not octaves) and threads.
+AllanResult allan_in_place(const AllanRecordRequest& q, std::vector<double>& y, double fs) {
+  return q.taus.kind == AllanTaus::Kind::octave ? allan_deviation_in_place(y, fs, q.per_decade, q.response, q.threads)
+                                                : allan_deviation_in_place(y, fs, q.taus, q.response, q.threads);
+}
+
 }  // namespace
 
 AllanRecord allan_of_record(const AllanRecordRequest& q) {
@@ -56,9 +62,7 @@ AllanRecord allan_of_record(const AllanRecordRequest& q) {
                      " samples; the Allan deviation needs at least 3");
   apply_conversion(q.conversion, y);
   // The samples are not needed afterwards: their array becomes the cumulative sums.
-  out.result = q.taus.kind == AllanTaus::Kind::octave
-                   ? allan_deviation_in_place(y, out.sample_rate_hz, q.per_decade, q.response)
-                   : allan_deviation_in_place(y, out.sample_rate_hz, q.taus, q.response);
+  out.result = allan_in_place(q, y, out.sample_rate_hz);
   return out;
 }
 
@@ -121,7 +125,7 @@ ImuAllan allan_of_imu_log(const AllanRecordRequest& q) {
     axis.record.sample_rate_hz = sample_rate(one, stamps, axis.record);
     axis.record.time_column = stamps.time_column;
     axis.record.fs_from_time_hz = log.sample_rate_hz;
-    axis.record.result = allan_deviation_in_place(a.rate_dps, axis.record.sample_rate_hz, q.per_decade, q.response);
+    axis.record.result = allan_in_place(q, a.rate_dps, axis.record.sample_rate_hz);
     out.axes.push_back(std::move(axis));
   }
   out.arw = summary_of(out.axes, [](const AllanResult& r) { return r.arw; });

@@ -84,6 +84,10 @@ std::optional<ImuLogFormat> imu_log_format_of_text(std::string_view text) {
   return format_of_header(text.substr(begin, end - begin));
 }
 
+std::string imu_log_is_read_as_is(const std::string& path) {
+  return path + " is an IMU log in rad/s, read as such; no conversion applies";
+}
+
 void refuse_imu_log_calibration(const std::string& path) {
   const std::optional<ImuLogFormat> format = imu_log_format(path);
   if (!format) return;

@@ -527,3 +527,29 @@ TEST_CASE("a record dominated by rate random walk: no filter-shaped region is cu
     REQUIRE(r.rrw.has_value());
   }
 }
+
+// The thread count is the caller's (allan --threads, the Python module's threads=), not read from
+// the environment: on a record long enough for two threads by default, every figure is the same
+// bits on 1, 2 and 3 of them and by default; outside 0 to 64 it is refused, naming the parameter.
+TEST_CASE("allan_deviation's threads: a parameter, the same bits on any count", "[allan]") {
+  const std::vector<double> y = white_plus_rrw(std::size_t{1} << 18, 100.0, 0.02, 2e-4, 9);
+  const AllanResult one = allan_deviation(y, 100.0, 0, {}, 1);
+  for (const unsigned threads : {0u, 2u, 3u}) {
+    INFO(threads << " threads");
+    const AllanResult r = allan_deviation(y, 100.0, 0, {}, threads);
+    REQUIRE(r.points.size() == one.points.size());
+    for (std::size_t i = 0; i < r.points.size(); ++i) {
+      CHECK(r.points[i].adev == one.points[i].adev);
+      CHECK(r.points[i].ci_low == one.points[i].ci_low);
+      CHECK(r.points[i].alpha_estimate == one.points[i].alpha_estimate);
+    }
+    CHECK(r.arw == one.arw);
+    CHECK(r.arw_term.low == one.arw_term.low);
+    CHECK(r.rrw == one.rrw);
+  }
+  CHECK(allan_default_threads(1000) == 1);
+  CHECK(allan_threads(64) == 64);
+  CHECK_THROWS_WITH(allan_threads(65), "threads: must be from 1 to 64 (0: automatic), got 65");
+  CHECK_THROWS_WITH(allan_threads(-1), "threads: must be from 1 to 64 (0: automatic), got -1");
+  CHECK_THROWS_WITH(allan_deviation(y, 100.0, 0, {}, 65), "threads: must be from 1 to 64 (0: automatic), got 65");
+}

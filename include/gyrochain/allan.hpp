@@ -165,29 +165,44 @@ double adev_from_cumsum(std::span<const double> cum, std::size_t m);
 /// Cumulative sums with the mean removed (Eq. 6.1).
 std::vector<double> allan_cumsum(std::span<const double> samples);
 
+/// The threads the long passes of allan_deviation take when it is given 0 (automatic): 1 below
+/// 2^18 samples (where a thread's start costs more than it saves), else 2 where the machine has
+/// two cores or more. The results are the same bits on any count.
+unsigned allan_default_threads(std::size_t samples);
+
+/// The most threads allan_deviation takes (its `threads`, `allan --threads`).
+inline constexpr unsigned allan_max_threads = 64;
+
+/// A requested thread count as allan_deviation takes it: 0 (automatic) to allan_max_threads.
+/// @throws InputError ("threads: ...") for a count below 0 or above allan_max_threads.
+unsigned allan_threads(long long requested);
+
 /// Overlapping Allan deviation on the grid of allan_grid, with chi-squared intervals and the
-/// noise terms. Samples are rates (e.g. deg/s) at sample_rate_hz (Hz).
+/// noise terms. Samples are rates (e.g. deg/s) at sample_rate_hz (Hz). Its long passes over the
+/// sums run on `threads` threads, the calling one among them (0: allan_default_threads); every
+/// figure is the same bits on any count, and where no thread can be started the calling one runs
+/// them all.
 /// @throws InputError ("sample_rate_hz: ...") when sample_rate_hz is not positive and finite; as
-///         allan_grid; when a sample is not finite.
+///         allan_grid; when a sample is not finite; as allan_threads above allan_max_threads.
 /// With a response (poles given), the tau where it shapes sigma by more than max_departure from its
 /// long-tau level (white_shape against white_shape_limit) are left out of the fit and the white term of the rest follows white_shape (Eq. 6.12); without one, a
 /// leading run flatter than white noise is found from the data and left out (Eq. 6.12, warnings).
 AllanResult allan_deviation(std::span<const double> samples, double sample_rate_hz, int per_decade = 0,
-                            const AllanResponse& response = {});
+                            const AllanResponse& response = {}, unsigned threads = 0);
 
 /// allan_deviation on samples the caller gives up: their storage is reused for the cumulative
 /// sums (no second long array; on return `samples` holds the N + 1 sums of Eq. 6.1). The result
 /// is identical to allan_deviation's, bit for bit.
 /// @throws InputError as allan_deviation.
 AllanResult allan_deviation_in_place(std::vector<double>& samples, double sample_rate_hz, int per_decade = 0,
-                                     const AllanResponse& response = {});
+                                     const AllanResponse& response = {}, unsigned threads = 0);
 
 /// allan_deviation and allan_deviation_in_place on the grid of `taus` (allan_grid above).
 /// @throws InputError as they do, and as allan_grid(n, taus, sample_rate_hz).
 AllanResult allan_deviation(std::span<const double> samples, double sample_rate_hz, const AllanTaus& taus,
-                            const AllanResponse& response = {});
+                            const AllanResponse& response = {}, unsigned threads = 0);
 AllanResult allan_deviation_in_place(std::vector<double>& samples, double sample_rate_hz, const AllanTaus& taus,
-                                     const AllanResponse& response = {});
+                                     const AllanResponse& response = {}, unsigned threads = 0);
 
 /// Quantile of the chi-squared distribution with dof degrees of freedom (dof > 0, 0 < p < 1).
 double chi2_quantile(double p, double dof);

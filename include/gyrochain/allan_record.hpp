@@ -32,6 +32,7 @@ struct AllanRecordRequest {
   AllanResponse response;     ///< poles of the chain the record went through (Eq. 6.12); none: empty
   int per_decade = 0;         ///< tau points per decade; 0: octaves (or `taus`)
   AllanTaus taus;             ///< the tau grid, when not octaves; per_decade must then be 0
+  unsigned threads = 0;       ///< threads of allan_deviation's long passes; 0: allan_default_threads
 };
 
 /// Where an Allan record's sample rate came from (Eq. 6.11).
@@ -115,6 +116,7 @@ struct ImuAllan {
 /// The Allan analysis of each gyro axis of the IMU log request.path (read_imu_log: rad/s to
 /// deg/s), or of the one axis request.column names ("x" or the log's column name; empty: all),
 /// at the rate of its time stamps or the given one checked against them to 1 % (Eq. 6.11).
+/// Each axis is analysed on request's tau grid (per_decade or taus) and threads.
 /// request.conversion must be none (the log's unit is rad/s) and request.time_column empty.
 /// @throws InputError as read_imu_log; ("sample_rate_hz", ...) as allan_of_record; ("column", ...)
 ///         naming the axes there are; whatever allan_deviation throws.

@@ -47,6 +47,11 @@ std::optional<ImuLogFormat> imu_log_format(const std::string& path);
 /// imu_log_format of a file's text (its first line that is not blank decides).
 std::optional<ImuLogFormat> imu_log_format_of_text(std::string_view text);
 
+/// The refusal of a conversion (a design's volts, a calibration, codes, a scale) on an IMU log:
+/// "PATH is an IMU log in rad/s, read as such; no conversion applies" (each front end adds its
+/// field and its fix).
+std::string imu_log_is_read_as_is(const std::string& path);
+
 /// `calibrate` (and `calibrate --log`) on an IMU log: refused, because an EuRoC or Kalibr log
 /// holds the IMU's own rates (rad/s) and no reference rate, and a scale-factor calibration needs
 /// the rate the table turned at beside each output (docs/calibration.md "IMU logs"). Nothing is

@@ -47,6 +47,7 @@ struct AllanOptions {
   std::string taus;  // --taus: all, octave, decade or a list of taus
   bool json = false;
   std::string out;  // --out FILE: the --json object written to FILE (atomic; - for stdout)
+  long long threads = 0;  // --threads: of the long passes; 0: automatic (allan_default_threads)
 };
 
 // The chain of a design file, with --set changes: the one derivation of each file the command reads.
@@ -189,14 +190,15 @@ bool json_written(const AllanOptions& o, const nlohmann::json& j) {
 }
 
 void run_imu_allan(const AllanOptions& o, AllanRecordRequest& q, const std::string& response_file) {
-  if (q.conversion.method != ConversionMethod::none)
-    throw InputError("--" + std::string(o.codes ? "codes" : !o.calibration.empty() ? "calibration"
-                                                    : !o.design.empty()    ? "design"
-                                                                           : "scale") +
-                     ": " + o.data + " is an IMU log in rad/s, read as such; no conversion applies");
+  if (q.conversion.method != ConversionMethod::none) {
+    const std::string flag = o.codes ? "codes" : !o.calibration.empty() ? "calibration" : !o.design.empty() ? "design" : "scale";
+    throw InputError("--" + flag + ": " + imu_log_is_read_as_is(o.data) +
+                     (flag == "design" ? cli_words::imu_log_design_fix(o.design) : ""));
+  }
   if (!o.time_column.empty())
     throw InputError("--time-column: " + o.data + " is an IMU log, whose time stamps (ns) are its first column");
-  const ImuAllan a = with_flag_names({{"sample_rate_hz", "--fs"}, {"per_decade", "--per-decade"}, {"column", "--column"}},
+  const ImuAllan a = with_flag_names({{"sample_rate_hz", "--fs"}, {"per_decade", "--per-decade"}, {"column", "--column"},
+                                      {"taus", "--taus"}, {"threads", "--threads"}},
                                      [&] { return allan_of_imu_log(q); });
   if ((o.json || !o.out.empty()) && json_written(o, imu_allan_json(a, o.data, response_file))) return;
   std::string out = fmt::format("data        {}: {} IMU log, {} gyro {} in rad/s read as deg/s\n", o.data,
@@ -228,6 +230,7 @@ void run_allan(const AllanOptions& o) {
   q.path = o.data;
   q.column = o.column;
   q.time_column = o.time_column;
+  q.threads = with_flag_names({{"threads", "--threads"}}, [&] { return allan_threads(o.threads); });
   // --design is loaded and derived once, with its --set changes: the conversion and the poles.
   std::optional<Chain> design;
   set_up_conversion(o, q, design);
@@ -247,8 +250,9 @@ void run_allan(const AllanOptions& o) {
   if (o.column.empty())
     throw InputError("--column: required: the column holding the samples (the file " + o.data +
                      " is not an EuRoC or Kalibr IMU log, whose gyro axes are found by their header)");
-  const AllanRecord rec = with_flag_names({{"sample_rate_hz", "--fs"}, {"per_decade", "--per-decade"}, {"taus", "--taus"}},
-                                          [&] { return allan_of_record(q); });
+  const AllanRecord rec = with_flag_names(
+      {{"sample_rate_hz", "--fs"}, {"per_decade", "--per-decade"}, {"taus", "--taus"}, {"threads", "--threads"}},
+      [&] { return allan_of_record(q); });
   const AllanResult& r = rec.result;
   const RateConversion& conv = q.conversion;
   const double fs = rec.sample_rate_hz;
@@ -305,6 +309,10 @@ void setup_allan(CLI::App& app) {
   sub->add_option("--per-decade", opt->per_decade, "Tau points per decade (default: octaves)");
   sub->add_option("--taus", opt->taus,
                   "Taus: all, octave, decade (1, 2, 4, 10, 20, 40, ... samples, as Stable32) or a list in s, e.g. 0.1,1,10");
+  sub->add_option("--threads", opt->threads,
+                  "Threads of the long passes over the record, 1 to 64 (0 = automatic: 2 on a record of 2^18 samples "
+                  "or more where the machine has two cores, else 1); the results are the same on any count")
+      ->capture_default_str();
   sub->add_flag("--json", opt->json, "Print one JSON object");
   sub->add_option("--out", opt->out,
                   "Write the --json object to this file (atomic; - for stdout), the file export --allan reads; the "

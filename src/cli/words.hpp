@@ -5,6 +5,8 @@
 // messages.
 #pragma once
 
+#include <string>
+
 namespace gyrochain::cli_words {
 
 /// Added to rnull's ForceableRefusal (present::run_rnull).
@@ -18,5 +20,11 @@ inline constexpr const char* codes_fix = "convert it with --design D --codes (or
 inline constexpr const char* taus_with_per_decade = "give either it or --per-decade, not both";
 /// The fix of calibrate's missing null.
 inline constexpr const char* no_null_fix = "give --null V or --design D";
+
+/// Added to the refusal of --design on an IMU log (no conversion applies, imu_log_is_read_as_is):
+/// the design's poles still serve, as --response.
+inline std::string imu_log_design_fix(const std::string& design) {
+  return "; give the design as --response " + design + " instead: its chain's poles set the shortest tau fitted";
+}
 
 }  // namespace gyrochain::cli_words

@@ -144,7 +144,8 @@ ImuAllanRun imu_allan(AllanRecordRequest q, const std::string& response_file) {
   ImuAllan a;
   {
     py::gil_scoped_release unlocked;
-    a = present::with_flag_names({{"sample_rate_hz", "--fs"}, {"per_decade", "--per-decade"}, {"column", "--column"}},
+    a = present::with_flag_names({{"sample_rate_hz", "--fs"}, {"per_decade", "--per-decade"}, {"column", "--column"},
+                                  {"taus", "--taus"}, {"threads", "--threads"}},
                                  [&] { return allan_of_imu_log(q); });
   }
   const nlohmann::json j = present::imu_allan_json(a, q.path, response_file);
@@ -173,8 +174,9 @@ std::string taus_text(const py::object& taus) {
 
 py::object allan(const py::object& data, const py::object& rate, const std::string& column,
                const py::object& time_column, long long per_decade, const py::object& response,
-               const py::object& taus) {
+               const py::object& taus, long long threads) {
   AllanRecordRequest q;
+  q.threads = present::with_flag_names({{"threads", "--threads"}}, [&] { return allan_threads(threads); });
   // The CLI's words (the module gives the CLI's messages).
   q.per_decade = present::with_flag_names({{"per_decade", "--per-decade"}}, [&] { return present::allan_per_decade(per_decade); });
   const std::string taus_given = taus_text(taus);
@@ -223,8 +225,8 @@ py::object allan(const py::object& data, const py::object& rate, const std::stri
     rec.result = present::with_flag_names(
         flags, [&] {
           return q.taus.kind == AllanTaus::Kind::octave
-                     ? allan_deviation(samples, q.sample_rate_hz, q.per_decade, q.response)
-                     : allan_deviation(samples, q.sample_rate_hz, q.taus, q.response);
+                     ? allan_deviation(samples, q.sample_rate_hz, q.per_decade, q.response, q.threads)
+                     : allan_deviation(samples, q.sample_rate_hz, q.taus, q.response, q.threads);
         });
     rec.sample_rate_hz = q.sample_rate_hz;
     rec.fs_source = FsSource::given;
@@ -286,6 +288,7 @@ py::object calibrate(const py::object& readings, const py::object& design, const
   std::optional<Design> d;
   if (!design.is_none()) d = design_of(design, sets);
   const std::string file = readings.cast<std::string>();
+  refuse_imu_log_calibration(file);  // no reference rate in an EuRoC or Kalibr log, as the CLI says
   const Readings list = read_readings_csv(file, {rate_column, voltage_column, ""});
   if (d) opts.design_null_v = make_chain(*d).dc_output_at_rest()(0);
   return to_python(present::calibration_json(present::run_calibration(list, opts, file, cli_words::no_null_fix)));
@@ -384,11 +387,12 @@ PYBIND11_MODULE(gyrochain, m) {
       .def_readonly("json", &ImuAllanRun::json, "the dict of `gyrochain allan LOG --json` (axes, worst, mean)");
   m.def("allan", &gyrochain::python::allan, py::arg("data"), py::arg("rate") = py::none(), py::kw_only(), py::arg("column") = "",
         py::arg("time_column") = py::none(), py::arg("per_decade") = 0, py::arg("response") = py::none(),
-        py::arg("taus") = py::none(),
+        py::arg("taus") = py::none(), py::arg("threads") = 0,
         "Overlapping Allan deviation: of a 1-D array of rates (deg/s) sampled at `rate` Hz (an Allan), of a CSV "
         "file's `column` (as `gyrochain allan FILE --column C [--fs RATE]`, an Allan), or of every gyro axis of an "
         "EuRoC or Kalibr log (an ImuAllan). taus= is `--taus`: \"octave\", \"decade\", \"all\" or a list of "
-        "taus in s.");
+        "taus in s. threads= is `--threads`: of the long passes, 1 to 64, 0 automatic; the results are the "
+        "same on any count.");
 
   m.def("design",
         [](const std::string& requirements) {
