@@ -587,7 +587,12 @@ std::size_t data_shaped_run(const std::vector<AllanPoint>& pts) {
 // whether the logger filtered before sampling, which the response does not say, so past the
 // data's filter-shaped run too when that is longer, unless the record is known to be sampled as
 // the response models it (a simulation). Without a response, past the data's run.
-std::size_t first_unshaped(AllanResult& r, const AllanResponse& response) {
+// `deficit` (0 unless the start is the data's): the fraction by which sigma at the first fitted
+// point may still be low. Past a low-pass the deficit falls as 1/tau and a slope's excess over
+// -1/2 is about the deficit, so it is the last left-out point's excess times its tau over the
+// first fitted one's, or the excess the test lets through there at one sigma if that is more.
+std::size_t first_unshaped(AllanResult& r, const AllanResponse& response, double& deficit) {
+  deficit = 0.0;
   const auto& pts = r.points;
   const bool have_response = !response.poles_rad_s.empty();
   std::size_t first = 0;
@@ -602,12 +607,32 @@ std::size_t first_unshaped(AllanResult& r, const AllanResponse& response) {
   const std::size_t run = data_shaped_run(pts);
   if (run <= first) return first;
   r.min_fit_tau_source = MinFitTauSource::data;
+  if (run >= 2) {
+    // The last left-out point's slope excess, carried to the first fitted point by the 1/tau the
+    // deficit of sigma falls as past a low-pass. Not on a run of one point: white noise's first
+    // slope exceeds the tolerance by its noise alone on about one short record in five, and a
+    // filter shapes more than one octave.
+    const std::size_t i = run - 1;
+    std::size_t j = i + 1;
+    while (j + 1 < pts.size() && pts[j].tau_s < 2.0 * pts[i].tau_s) ++j;
+    const double excess = std::log(pts[j].adev / pts[i].adev) / std::log(pts[j].tau_s / pts[i].tau_s) + 0.5;
+    // And at least what the data's test lets through at the first fitted point at one sigma: the
+    // tolerance plus its slope's noise from the two points' edf (as data_shaped_run's).
+    std::size_t k = run + 1;
+    while (k + 1 < pts.size() && pts[k].tau_s < 2.0 * pts[run].tau_s) ++k;
+    double through = slope_tolerance;
+    if (k < pts.size() && pts[run].edf > 0.0 && pts[k].edf > 0.0)
+      through += std::sqrt(1.0 / (2.0 * pts[run].edf) + 1.0 / (2.0 * pts[k].edf)) / std::log(pts[k].tau_s / pts[run].tau_s);
+    deficit = std::clamp(std::max(excess * pts[i].tau_s / pts[run].tau_s, through), 0.0, 0.5);
+  }
   r.warnings.push_back("the " + std::to_string(run) + " shortest tau (below " + format_shortest(pts[run].tau_s) +
                        " s) fall off more slowly than white noise, " +
                        (have_response ? "further than the response alone makes them (the record's own filtering "
                                         "before sampling), and are left out of the noise fit"
                                       : "as a low-pass filter makes them, and are left out of the noise fit; give "
-                                        "the chain's design for the exact limit"));
+                                        "the chain's design for the exact limit") +
+                       fmt::format("; the first fitted tau may still be {:.2g} % low, and N's upper limit allows it",
+                                   100.0 * deficit));
   return run;
 }
 
@@ -737,7 +762,8 @@ AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>&
   detail::MixtureLags lags;  // the mixtures' s_z values, for the second set_intervals with a fit
   set_intervals(r, nullptr, n + 1, lags);
 
-  const std::size_t first = first_unshaped(r, response);
+  double deficit = 0.0;
+  const std::size_t first = first_unshaped(r, response, deficit);
   std::vector<const AllanPoint*> pts;
   for (std::size_t i = first; i < r.points.size(); ++i)
     if (r.points[i].adev > 0.0 && r.points[i].clusters >= min_fit_clusters) {
@@ -788,6 +814,9 @@ AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>&
   widen_to_best_point(r.bias_term, f, pts, t_flicker, 1.0 / (0.664 * 0.664));
   widen_to_best_point(r.rrw_term, f, pts, t_rrw, 3.0);
   widen_to_best_point(r.rate_ramp, f, pts, t_ramp, 2.0);
+  // Eq. 6.12: a start the data set may leave the first fitted points low by up to `deficit`,
+  // which lowers N by as much at most: the upper limit allows it (a bound, not a correction).
+  if (r.arw_term.value && deficit > 0.0) r.arw_term.high = *r.arw_term.high / (1.0 - deficit);
   r.arw = r.arw_term.value;
   if (r.arw) r.noise_density = density_from_angle_random_walk(*r.arw);  // Eq. 6.9
   r.rrw = r.rrw_term.value;

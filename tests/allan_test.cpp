@@ -497,7 +497,7 @@ TEST_CASE("the fit's shortest-tau source: an enum, named in --json as none, resp
 TEST_CASE("filtered white noise without the poles, short and long records: every seed finds the filter's region",
           "[allan]") {
   const double n = 0.05, fs = 1000.0, truth = n / std::sqrt(2.0);
-  int within_3_sigma = 0, records = 0;
+  int within_3_sigma = 0, records = 0, inside = 0;
   for (const std::size_t samples : {std::size_t{200000}, std::size_t{2000000}})
     for (std::uint64_t seed = 1; seed <= (samples > 1000000 ? 4u : 12u); ++seed) {
       const AllanResult r = allan_deviation(two_pole_white(samples, fs, n, 40.19, 353.7, 100 + seed), fs, 0);
@@ -511,9 +511,15 @@ TEST_CASE("filtered white noise without the poles, short and long records: every
       REQUIRE(r.arw.has_value());
       CHECK(*r.arw == Approx(truth).epsilon(0.06));
       within_3_sigma += std::abs(*r.arw - truth) <= 1.5 * (*r.arw_term.high - *r.arw_term.low);
+      // The bound of Eq. 6.12: N's upper limit allows the deficit the data's start may leave.
+      inside += *r.arw_term.low <= truth && truth <= *r.arw_term.high;
+      REQUIRE(!r.warnings.empty());
+      CHECK(r.warnings.front().find("may still be") != std::string::npos);
     }
+  INFO("N's interval holds the truth on " << inside << " of " << records);
   CHECK(records == 16);
   CHECK(within_3_sigma >= 14);
+  CHECK(inside >= 15);
 }
 
 // The guard Eq. 6.12 keeps: on a record of rate random walk with a little white noise the slope
