@@ -231,6 +231,26 @@ TEST_CASE("round trip: white noise plus the simulator's bias instability gives B
   CHECK(*r.bias_instability == Approx(b).epsilon(0.15));
 }
 
+namespace {
+
+// Two analyses the same bits: every point's deviation, interval and identification, and the terms.
+void check_same_bits(const AllanResult& a, const AllanResult& b) {
+  REQUIRE(a.points.size() == b.points.size());
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    CHECK(a.points[i].adev == b.points[i].adev);
+    CHECK(a.points[i].ci_low == b.points[i].ci_low);
+    CHECK(a.points[i].ci_high == b.points[i].ci_high);
+    CHECK(a.points[i].alpha_estimate == b.points[i].alpha_estimate);
+  }
+  CHECK(a.arw == b.arw);
+  CHECK(a.arw_term.low == b.arw_term.low);
+  CHECK(a.arw_term.high == b.arw_term.high);
+  CHECK(a.rrw == b.rrw);
+  CHECK(a.bias_instability == b.bias_instability);
+}
+
+}  // namespace
+
 TEST_CASE("allan_deviation_in_place gives allan_deviation's result bit for bit", "[allan]") {
   for (int per_decade : {0, 7}) {
     std::vector<double> y = white_plus_rrw(50001, 100.0, 0.02, 1e-3, 9);
@@ -238,15 +258,7 @@ TEST_CASE("allan_deviation_in_place gives allan_deviation's result bit for bit",
     const std::vector<double> cum = allan_cumsum(y);
     const AllanResult b = allan_deviation_in_place(y, 100.0, per_decade);
     CHECK(y == cum);  // the samples became the cumulative sums of Eq. 6.1
-    REQUIRE(a.points.size() == b.points.size());
-    for (std::size_t i = 0; i < a.points.size(); ++i) {
-      CHECK(a.points[i].adev == b.points[i].adev);
-      CHECK(a.points[i].ci_low == b.points[i].ci_low);
-      CHECK(a.points[i].ci_high == b.points[i].ci_high);
-    }
-    CHECK(a.arw == b.arw);
-    CHECK(a.rrw == b.rrw);
-    CHECK(a.bias_instability == b.bias_instability);
+    check_same_bits(a, b);
   }
   std::vector<double> bad{1, 2, std::nan(""), 4};
   CHECK_THROWS_AS(allan_deviation_in_place(bad, 1.0), InputError);
@@ -542,16 +554,7 @@ TEST_CASE("allan_deviation's threads: a parameter, the same bits on any count", 
   const AllanResult one = allan_deviation(y, 100.0, 0, {}, 1);
   for (const unsigned threads : {0u, 2u, 3u}) {
     INFO(threads << " threads");
-    const AllanResult r = allan_deviation(y, 100.0, 0, {}, threads);
-    REQUIRE(r.points.size() == one.points.size());
-    for (std::size_t i = 0; i < r.points.size(); ++i) {
-      CHECK(r.points[i].adev == one.points[i].adev);
-      CHECK(r.points[i].ci_low == one.points[i].ci_low);
-      CHECK(r.points[i].alpha_estimate == one.points[i].alpha_estimate);
-    }
-    CHECK(r.arw == one.arw);
-    CHECK(r.arw_term.low == one.arw_term.low);
-    CHECK(r.rrw == one.rrw);
+    check_same_bits(allan_deviation(y, 100.0, 0, {}, threads), one);
   }
   CHECK(allan_default_threads(1000) == 1);
   CHECK(allan_threads(64) == 64);
