@@ -587,8 +587,10 @@ std::size_t data_shaped_run(const std::vector<AllanPoint>& pts) {
 // whether the logger filtered before sampling, which the response does not say, so past the
 // data's filter-shaped run too when that is longer, unless the record is known to be sampled as
 // the response models it (a simulation). Without a response, past the data's run.
-// `deficit` (0 unless the start is the data's): the fraction by which sigma at the first fitted
-// point may still be low. Past a low-pass the deficit falls as 1/tau and a slope's excess over
+// `deficit` (0 unless the start is the data's, without a response, after a run of two points or
+// more): the fraction by which sigma at the first fitted point may still be low. With a response
+// the white term follows its shape, and the data's later start is the logger's filtering, which
+// this 1/tau carry does not describe. Past a low-pass the deficit falls as 1/tau and a slope's excess over
 // -1/2 is about the deficit, so it is the last left-out point's excess times its tau over the
 // first fitted one's, or the excess the test lets through there at one sigma if that is more.
 std::size_t first_unshaped(AllanResult& r, const AllanResponse& response, double& deficit) {
@@ -607,7 +609,7 @@ std::size_t first_unshaped(AllanResult& r, const AllanResponse& response, double
   const std::size_t run = data_shaped_run(pts);
   if (run <= first) return first;
   r.min_fit_tau_source = MinFitTauSource::data;
-  if (run >= 2) {
+  if (run >= 2 && !have_response) {
     // The last left-out point's slope excess, carried to the first fitted point by the 1/tau the
     // deficit of sigma falls as past a low-pass. Not on a run of one point: white noise's first
     // slope exceeds the tolerance by its noise alone on about one short record in five, and a
@@ -631,8 +633,9 @@ std::size_t first_unshaped(AllanResult& r, const AllanResponse& response, double
                                         "before sampling), and are left out of the noise fit"
                                       : "as a low-pass filter makes them, and are left out of the noise fit; give "
                                         "the chain's design for the exact limit") +
-                       fmt::format("; the first fitted tau may still be {:.2g} % low, and N's upper limit allows it",
-                                   100.0 * deficit));
+                       (deficit > 0.0 ? fmt::format("; the first fitted tau may still be {:.2g} % low, and N's upper "
+                                                    "limit allows it", 100.0 * deficit)
+                                      : std::string()));
   return run;
 }
 
