@@ -251,11 +251,23 @@ double adev_from_cumsum(std::span<const double> cum, std::size_t m) {
 
 namespace {
 
-// The checks of allan_deviation, in its order: the sample rate, the grid, finite samples. The
-// sum of the samples is returned (a finite sum of finite samples saves a pass of isfinite).
-double check_samples(std::span<const double> samples, double sample_rate_hz, const AllanTaus& taus, std::vector<std::size_t>& grid) {
+}  // namespace
+
+unsigned allan_threads(long long requested) {
+  if (requested < 0 || requested > static_cast<long long>(allan_max_threads))
+    throw InputError("threads", fmt::format("must be from 1 to {} (0: automatic), got {}", allan_max_threads, requested));
+  return static_cast<unsigned>(requested);
+}
+
+namespace {
+
+// The checks of allan_deviation, in its order: the sample rate, the thread count, the grid, finite
+// samples. The sum of the samples is returned (a finite sum of finite samples saves a pass of isfinite).
+double check_samples(std::span<const double> samples, double sample_rate_hz, const AllanTaus& taus, std::vector<std::size_t>& grid,
+                     unsigned threads) {
   if (!(sample_rate_hz > 0.0) || !std::isfinite(sample_rate_hz))
     throw InputError("sample_rate_hz", "the sample rate must be positive and finite");
+  allan_threads(threads);
   grid = allan_grid(samples.size(), taus, sample_rate_hz);
   double total = 0.0;
   for (double v : samples) total += v;
@@ -266,7 +278,7 @@ double check_samples(std::span<const double> samples, double sample_rate_hz, con
 }
 
 AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>& grid, double sample_rate_hz,
-                    const AllanResponse& response);
+                    const AllanResponse& response, unsigned threads);
 
 }  // namespace
 
@@ -282,31 +294,31 @@ AllanTaus taus_of(int per_decade) {
 }  // namespace
 
 AllanResult allan_deviation(std::span<const double> samples, double sample_rate_hz, int per_decade,
-                            const AllanResponse& response) {
-  return allan_deviation(samples, sample_rate_hz, taus_of(per_decade), response);
+                            const AllanResponse& response, unsigned threads) {
+  return allan_deviation(samples, sample_rate_hz, taus_of(per_decade), response, threads);
 }
 
 AllanResult allan_deviation_in_place(std::vector<double>& y, double sample_rate_hz, int per_decade,
-                                     const AllanResponse& response) {
-  return allan_deviation_in_place(y, sample_rate_hz, taus_of(per_decade), response);
+                                     const AllanResponse& response, unsigned threads) {
+  return allan_deviation_in_place(y, sample_rate_hz, taus_of(per_decade), response, threads);
 }
 
 AllanResult allan_deviation(std::span<const double> samples, double sample_rate_hz, const AllanTaus& taus,
-                            const AllanResponse& response) {
+                            const AllanResponse& response, unsigned threads) {
   std::vector<std::size_t> grid;
-  const double total = check_samples(samples, sample_rate_hz, taus, grid);
+  const double total = check_samples(samples, sample_rate_hz, taus, grid, threads);
   // allan_cumsum's sums, the sum not taken again, in memory left unset until they are written.
   const std::size_t nx = samples.size() + 1;
   const std::unique_ptr<double[]> cum(new double[nx]);
   detail::advise_huge_pages(cum.get(), nx * sizeof(double));
   sums_about_mean(samples, total, cum.get());
-  return analyse(std::span<const double>(cum.get(), nx), grid, sample_rate_hz, response);
+  return analyse(std::span<const double>(cum.get(), nx), grid, sample_rate_hz, response, threads);
 }
 
 AllanResult allan_deviation_in_place(std::vector<double>& y, double sample_rate_hz, const AllanTaus& taus,
-                                     const AllanResponse& response) {
+                                     const AllanResponse& response, unsigned threads) {
   std::vector<std::size_t> grid;
-  const double total = check_samples(y, sample_rate_hz, taus, grid);
+  const double total = check_samples(y, sample_rate_hz, taus, grid, threads);
   // The sums of allan_cumsum, computed the same way (so bit for bit equal), written over the
   // samples one place to the right: cum[k + 1] replaces y[k + 1] after y[k + 1] has been read.
   const std::size_t n = y.size();
@@ -320,7 +332,7 @@ AllanResult allan_deviation_in_place(std::vector<double>& y, double sample_rate_
     y[k + 1] = acc;
     prev = next;
   }
-  return analyse(y, grid, sample_rate_hz, response);
+  return analyse(y, grid, sample_rate_hz, response, threads);
 }
 
 namespace {
@@ -575,7 +587,14 @@ std::size_t data_shaped_run(const std::vector<AllanPoint>& pts) {
 // whether the logger filtered before sampling, which the response does not say, so past the
 // data's filter-shaped run too when that is longer, unless the record is known to be sampled as
 // the response models it (a simulation). Without a response, past the data's run.
-std::size_t first_unshaped(AllanResult& r, const AllanResponse& response) {
+// `deficit` (0 unless the start is the data's, without a response, after a run of two points or
+// more): the fraction by which sigma at the first fitted point may still be low. With a response
+// the white term follows its shape, and the data's later start is the logger's filtering, which
+// this 1/tau carry does not describe. Past a low-pass the deficit falls as 1/tau and a slope's excess over
+// -1/2 is about the deficit, so it is the last left-out point's excess times its tau over the
+// first fitted one's, or the excess the test lets through there at one sigma if that is more.
+std::size_t first_unshaped(AllanResult& r, const AllanResponse& response, double& deficit) {
+  deficit = 0.0;
   const auto& pts = r.points;
   const bool have_response = !response.poles_rad_s.empty();
   std::size_t first = 0;
@@ -590,12 +609,33 @@ std::size_t first_unshaped(AllanResult& r, const AllanResponse& response) {
   const std::size_t run = data_shaped_run(pts);
   if (run <= first) return first;
   r.min_fit_tau_source = MinFitTauSource::data;
+  if (run >= 2 && !have_response) {
+    // The last left-out point's slope excess, carried to the first fitted point by the 1/tau the
+    // deficit of sigma falls as past a low-pass. Not on a run of one point: white noise's first
+    // slope exceeds the tolerance by its noise alone on about one short record in five, and a
+    // filter shapes more than one octave.
+    const std::size_t i = run - 1;
+    std::size_t j = i + 1;
+    while (j + 1 < pts.size() && pts[j].tau_s < 2.0 * pts[i].tau_s) ++j;
+    const double excess = std::log(pts[j].adev / pts[i].adev) / std::log(pts[j].tau_s / pts[i].tau_s) + 0.5;
+    // And at least what the data's test lets through at the first fitted point at one sigma: the
+    // tolerance plus its slope's noise from the two points' edf (as data_shaped_run's).
+    std::size_t k = run + 1;
+    while (k + 1 < pts.size() && pts[k].tau_s < 2.0 * pts[run].tau_s) ++k;
+    double through = slope_tolerance;
+    if (k < pts.size() && pts[run].edf > 0.0 && pts[k].edf > 0.0)
+      through += std::sqrt(1.0 / (2.0 * pts[run].edf) + 1.0 / (2.0 * pts[k].edf)) / std::log(pts[k].tau_s / pts[run].tau_s);
+    deficit = std::clamp(std::max(excess * pts[i].tau_s / pts[run].tau_s, through), 0.0, 0.5);
+  }
   r.warnings.push_back("the " + std::to_string(run) + " shortest tau (below " + format_shortest(pts[run].tau_s) +
                        " s) fall off more slowly than white noise, " +
                        (have_response ? "further than the response alone makes them (the record's own filtering "
                                         "before sampling), and are left out of the noise fit"
                                       : "as a low-pass filter makes them, and are left out of the noise fit; give "
-                                        "the chain's design for the exact limit"));
+                                        "the chain's design for the exact limit") +
+                       (deficit > 0.0 ? fmt::format("; the first fitted tau may still be {:.2g} % low, and N's upper "
+                                                    "limit allows it", 100.0 * deficit)
+                                      : std::string()));
   return run;
 }
 
@@ -646,7 +686,7 @@ void set_term(AllanTerm& term, const Fit& f, const std::array<std::string, term_
 }
 
 AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>& grid, double sample_rate_hz,
-                    const AllanResponse& response) {
+                    const AllanResponse& response, unsigned threads) {
   const std::size_t n = cum.size() - 1;
   AllanResult r;
   r.samples = n;
@@ -680,7 +720,7 @@ AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>&
     tp.passes = passes;
     tp.lag1_m = lag1_m;
     tp.rn_m = rn_m;
-    detail::run_tau_passes(cum, tp, detail::tau_pass_threads(cum.size()));
+    detail::run_tau_passes(cum, tp, threads == 0 ? allan_default_threads(n) : threads);
     for (std::size_t i = 0; i < grouped.size(); ++i) grouped[i].pass = std::move(passes[i]);
   }
   for (std::size_t i = 0; i < grid.size(); ++i) {
@@ -725,7 +765,8 @@ AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>&
   detail::MixtureLags lags;  // the mixtures' s_z values, for the second set_intervals with a fit
   set_intervals(r, nullptr, n + 1, lags);
 
-  const std::size_t first = first_unshaped(r, response);
+  double deficit = 0.0;
+  const std::size_t first = first_unshaped(r, response, deficit);
   std::vector<const AllanPoint*> pts;
   for (std::size_t i = first; i < r.points.size(); ++i)
     if (r.points[i].adev > 0.0 && r.points[i].clusters >= min_fit_clusters) {
@@ -776,6 +817,9 @@ AllanResult analyse(std::span<const double> cum, const std::vector<std::size_t>&
   widen_to_best_point(r.bias_term, f, pts, t_flicker, 1.0 / (0.664 * 0.664));
   widen_to_best_point(r.rrw_term, f, pts, t_rrw, 3.0);
   widen_to_best_point(r.rate_ramp, f, pts, t_ramp, 2.0);
+  // Eq. 6.12: a start the data set may leave the first fitted points low by up to `deficit`,
+  // which lowers N by as much at most: the upper limit allows it (a bound, not a correction).
+  if (r.arw_term.value && deficit > 0.0) r.arw_term.high = *r.arw_term.high / (1.0 - deficit);
   r.arw = r.arw_term.value;
   if (r.arw) r.noise_density = density_from_angle_random_walk(*r.arw);  // Eq. 6.9
   r.rrw = r.rrw_term.value;

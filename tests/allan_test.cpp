@@ -231,6 +231,26 @@ TEST_CASE("round trip: white noise plus the simulator's bias instability gives B
   CHECK(*r.bias_instability == Approx(b).epsilon(0.15));
 }
 
+namespace {
+
+// Two analyses the same bits: every point's deviation, interval and identification, and the terms.
+void check_same_bits(const AllanResult& a, const AllanResult& b) {
+  REQUIRE(a.points.size() == b.points.size());
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    CHECK(a.points[i].adev == b.points[i].adev);
+    CHECK(a.points[i].ci_low == b.points[i].ci_low);
+    CHECK(a.points[i].ci_high == b.points[i].ci_high);
+    CHECK(a.points[i].alpha_estimate == b.points[i].alpha_estimate);
+  }
+  CHECK(a.arw == b.arw);
+  CHECK(a.arw_term.low == b.arw_term.low);
+  CHECK(a.arw_term.high == b.arw_term.high);
+  CHECK(a.rrw == b.rrw);
+  CHECK(a.bias_instability == b.bias_instability);
+}
+
+}  // namespace
+
 TEST_CASE("allan_deviation_in_place gives allan_deviation's result bit for bit", "[allan]") {
   for (int per_decade : {0, 7}) {
     std::vector<double> y = white_plus_rrw(50001, 100.0, 0.02, 1e-3, 9);
@@ -238,15 +258,7 @@ TEST_CASE("allan_deviation_in_place gives allan_deviation's result bit for bit",
     const std::vector<double> cum = allan_cumsum(y);
     const AllanResult b = allan_deviation_in_place(y, 100.0, per_decade);
     CHECK(y == cum);  // the samples became the cumulative sums of Eq. 6.1
-    REQUIRE(a.points.size() == b.points.size());
-    for (std::size_t i = 0; i < a.points.size(); ++i) {
-      CHECK(a.points[i].adev == b.points[i].adev);
-      CHECK(a.points[i].ci_low == b.points[i].ci_low);
-      CHECK(a.points[i].ci_high == b.points[i].ci_high);
-    }
-    CHECK(a.arw == b.arw);
-    CHECK(a.rrw == b.rrw);
-    CHECK(a.bias_instability == b.bias_instability);
+    check_same_bits(a, b);
   }
   std::vector<double> bad{1, 2, std::nan(""), 4};
   CHECK_THROWS_AS(allan_deviation_in_place(bad, 1.0), InputError);
@@ -497,7 +509,7 @@ TEST_CASE("the fit's shortest-tau source: an enum, named in --json as none, resp
 TEST_CASE("filtered white noise without the poles, short and long records: every seed finds the filter's region",
           "[allan]") {
   const double n = 0.05, fs = 1000.0, truth = n / std::sqrt(2.0);
-  int within_3_sigma = 0, records = 0;
+  int within_3_sigma = 0, records = 0, inside = 0;
   for (const std::size_t samples : {std::size_t{200000}, std::size_t{2000000}})
     for (std::uint64_t seed = 1; seed <= (samples > 1000000 ? 4u : 12u); ++seed) {
       const AllanResult r = allan_deviation(two_pole_white(samples, fs, n, 40.19, 353.7, 100 + seed), fs, 0);
@@ -511,9 +523,15 @@ TEST_CASE("filtered white noise without the poles, short and long records: every
       REQUIRE(r.arw.has_value());
       CHECK(*r.arw == Approx(truth).epsilon(0.06));
       within_3_sigma += std::abs(*r.arw - truth) <= 1.5 * (*r.arw_term.high - *r.arw_term.low);
+      // The bound of Eq. 6.12: N's upper limit allows the deficit the data's start may leave.
+      inside += *r.arw_term.low <= truth && truth <= *r.arw_term.high;
+      REQUIRE(!r.warnings.empty());
+      CHECK(r.warnings.front().find("may still be") != std::string::npos);
     }
+  INFO("N's interval holds the truth on " << inside << " of " << records);
   CHECK(records == 16);
   CHECK(within_3_sigma >= 14);
+  CHECK(inside >= 15);
 }
 
 // The guard Eq. 6.12 keeps: on a record of rate random walk with a little white noise the slope
@@ -526,4 +544,21 @@ TEST_CASE("a record dominated by rate random walk: no filter-shaped region is cu
     CHECK(r.min_fit_tau_s == r.points.front().tau_s);
     REQUIRE(r.rrw.has_value());
   }
+}
+
+// The thread count is the caller's (allan --threads, the Python module's threads=), not read from
+// the environment: on a record long enough for two threads by default, every figure is the same
+// bits on 1, 2 and 3 of them and by default; outside 0 to 64 it is refused, naming the parameter.
+TEST_CASE("allan_deviation's threads: a parameter, the same bits on any count", "[allan]") {
+  const std::vector<double> y = white_plus_rrw(std::size_t{1} << 18, 100.0, 0.02, 2e-4, 9);
+  const AllanResult one = allan_deviation(y, 100.0, 0, {}, 1);
+  for (const unsigned threads : {0u, 2u, 3u}) {
+    INFO(threads << " threads");
+    check_same_bits(allan_deviation(y, 100.0, 0, {}, threads), one);
+  }
+  CHECK(allan_default_threads(1000) == 1);
+  CHECK(allan_threads(64) == 64);
+  CHECK_THROWS_WITH(allan_threads(65), "threads: must be from 1 to 64 (0: automatic), got 65");
+  CHECK_THROWS_WITH(allan_threads(-1), "threads: must be from 1 to 64 (0: automatic), got -1");
+  CHECK_THROWS_WITH(allan_deviation(y, 100.0, 0, {}, 65), "threads: must be from 1 to 64 (0: automatic), got 65");
 }
