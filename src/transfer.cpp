@@ -183,11 +183,14 @@ double Transfer::bandwidth_hz() const {
   const auto [lo, hi] = detail::bandwidth_search_limits(pole_magnitudes_hz());
   // |H(jw)| <= |D| + sum |r_i|/|Re p_i| (Eq. 2.9) bounds the grid's peak, so that a DC-referenced
   // search stops at the crossing instead of sweeping the whole grid: the same points up to it, the
-  // same result (bandwidth_search.hpp). Infinite (no shortcut) without a trusted modal form or with
-  // a pole off the left half-plane.
+  // same result (bandwidth_search.hpp). Its slope bound skips the grid points below the crossing
+  // that it shows above the -3 dB level, as the Monte Carlo's search does: the same crossing, the
+  // same bits. Infinite (no shortcut) without a trusted modal form or with a pole off the left
+  // half-plane.
   const detail::ModalForm* m = trusted(modal_);
-  const double bound = m ? m->gain_bound() : std::numeric_limits<double>::infinity();
-  if (const auto f = detail::minus_3db_hz(lo, hi, [this](double f_hz) { return std::abs(response(f_hz)); }, bound))
+  constexpr double none = std::numeric_limits<double>::infinity();
+  const double bound = m ? m->gain_bound() : none, slope = m ? m->slope_bound_per_hz() : none;
+  if (const auto f = detail::minus_3db_hz(lo, hi, [this](double f_hz) { return std::abs(response(f_hz)); }, bound, slope))
     return *f;
   throw NumericalError(fmt::format("no -3 dB point below {:g} Hz: the response does not roll off", hi));
 }
