@@ -19,6 +19,7 @@
 #include "gyrochain/circuit_error.hpp"
 #include "gyrochain/error.hpp"
 #include "statespace_plan.hpp"
+#include "statespace_trial.hpp"
 
 namespace gyrochain {
 
@@ -510,9 +511,14 @@ bool sparse_factor(const SparseMatrix& m, SparseLu& lu) {
 // has no DC loop (an integrator), nothing to check at DC. Positive feedback is refused: a real
 // pole in the right half-plane (for the ideal op-amp, at about +beta 2 pi GBW for any real GBW),
 // and a DC point the circuit runs away from, though it solves.
+// Where one LU of G shows every loop clearly stable (statespace_trial.hpp, the Monte Carlo's test),
+// no G' is factored: that test passes only loops this one also passes, so the refusals are the
+// same, at one factorisation instead of one a loop (a whole chain derivation per COUT point of the
+// filter search, issue 26).
 void refuse_dc_feedback(const Netlist& net, const detail::MnaLayout& layout, const Eigen::MatrixXd& g0, bool sparse) {
   const Eigen::Index nv = g0.rows();
   const std::vector<detail::DcLoop> loops = detail::dc_loops(layout);
+  if (loops.empty() || (!sparse && detail::dc_loops_clearly_stable(net, loops, g0))) return;
   const detail::DcFeedback f = detail::check_dc_feedback(
       net, loops,
       [&](const detail::DcLoop& l) -> std::optional<double> {

@@ -110,18 +110,33 @@ TrialSolver::TrialSolver(const Netlist& nominal, const std::vector<std::string>&
 // e_cᵀ (Sherman-Morrison, G' = G + e_r (e_c - G_r)ᵀ), G'⁻¹ e_r = y / y_c with y = G⁻¹ e_r, since
 // G_r·y = 1. Clearly stable only: a marginal loop gain, or a y_c that makes G' nearly singular,
 // is left to the full reduction's own check.
-bool TrialSolver::dc_loops_stable(const Netlist& net) {
-  const Eigen::Index nv = g_.rows();
+bool dc_loops_clearly_stable(const Netlist& net, const std::vector<DcLoop>& loops, const SmallLu& lu,
+                             const Eigen::VectorXd& scale, Eigen::MatrixXd& y) {
+  const Eigen::Index nv = scale.size();
   const auto beta_of = [&](const DcLoop& l) -> std::optional<double> {
-    y_.setZero(nv, 1);
-    y_(l.row, 0) = scale_(l.row);
-    lu_.solve_in_place(y_);
-    const double yc = y_(l.col, 0);
-    if (!(std::fabs(yc) > 1e-6 * y_.cwiseAbs().maxCoeff())) return std::nullopt;
-    return ((l.ip >= 0 ? y_(l.ip, 0) : 0.0) - (l.in >= 0 ? y_(l.in, 0) : 0.0)) / yc;
+    y.setZero(nv, 1);
+    y(l.row, 0) = scale(l.row);
+    lu.solve_in_place(y);
+    const double yc = y(l.col, 0);
+    if (!(std::fabs(yc) > 1e-6 * y.cwiseAbs().maxCoeff())) return std::nullopt;
+    return ((l.ip >= 0 ? y(l.ip, 0) : 0.0) - (l.in >= 0 ? y(l.in, 0) : 0.0)) / yc;
   };
-  return check_dc_feedback(net, loops_, beta_of, DcLoopState::marginal).state == DcLoopState::stable;
+  return check_dc_feedback(net, loops, beta_of, DcLoopState::marginal).state == DcLoopState::stable;
 }
+
+bool dc_loops_clearly_stable(const Netlist& net, const std::vector<DcLoop>& loops, const Eigen::MatrixXd& g) {
+  Eigen::VectorXd scale(g.rows());
+  for (Eigen::Index i = 0; i < g.rows(); ++i) {  // the row equilibration of Eq. 3.4
+    const double mx = g.row(i).cwiseAbs().maxCoeff();
+    scale(i) = mx > 0.0 ? 1.0 / mx : 1.0;
+  }
+  SmallLu lu;
+  lu.compute(g, scale);
+  Eigen::MatrixXd y;
+  return lu.pivots_clear() && dc_loops_clearly_stable(net, loops, lu, scale, y);
+}
+
+bool TrialSolver::dc_loops_stable(const Netlist& net) { return dc_loops_clearly_stable(net, loops_, lu_, scale_, y_); }
 
 // Eq. 3.11: with G x + Pᵀ q = B u and P x = z (Eq. 3.4), x = G⁻¹(B u − Pᵀ q), so
 // S q = W u − z with S = P G⁻¹ Pᵀ and W = P G⁻¹ B; A = −diag(c)⁻¹ S⁻¹, B = diag(c)⁻¹ S⁻¹ W,

@@ -31,6 +31,16 @@ class SmallLu {
   std::vector<Eigen::Index> perm_;
 };
 
+/// Eq. 3.8 on the row-scaled LU of G (`lu` of diag(`scale`)·G): true when every op-amp's DC
+/// loop gain is clearly below 1 (Sherman-Morrison on G's factors, one solve a loop, `y` its
+/// work space). False is no verdict: the full reduction's own check (one full-pivot LU of G' a
+/// loop) then decides.
+bool dc_loops_clearly_stable(const Netlist& net, const std::vector<DcLoop>& loops, const SmallLu& lu,
+                             const Eigen::VectorXd& scale, Eigen::MatrixXd& y);
+/// The same from G itself: its row scaling and LU, then as above; false also when a pivot of G is
+/// not clear (SmallLu::pivots_clear).
+bool dc_loops_clearly_stable(const Netlist& net, const std::vector<DcLoop>& loops, const Eigen::MatrixXd& g);
+
 /// The state space of Eq. 3.5 and the DC outputs of Eq. 2.6 of a netlist of one structure, for
 /// each new set of values: one row-scaled partial-pivot LU of G (a few hundred flops at the
 /// chain's size) instead of the full-pivot LU and inverse of M, and the DC outputs straight from
