@@ -258,6 +258,48 @@ std::optional<double> solve_cout(const Design& design, double target_hz, double 
   return std::nullopt;
 }
 
+namespace {
+// The parts of `series` beside the exact COUT (below and above, or the exact one when it is in the
+// series), each with the bandwidth its chain gives and, when `noise`, the white-noise rms
+// (Eq. 1.10).
+void add_candidates(std::vector<CoutCandidate>& out, const Design& design, double target, double exact_f, ESeries s,
+                    bool noise) {
+  const ESeriesBracket b = eseries_bracket(exact_f, s);
+  std::vector<std::pair<CoutSide, double>> parts;
+  if (b.below == b.above)
+    parts = {{CoutSide::exact, b.below}};
+  else
+    parts = {{CoutSide::below, b.below}, {CoutSide::above, b.above}};
+  for (const auto& [side, c] : parts) {
+    const Chain chain = chain_with_cout(design, c);
+    const Transfer& tf = chain.transfer();
+    CoutCandidate k;
+    k.series = s;
+    k.side = side;
+    k.cout_f = c;
+    k.bandwidth_hz = tf.bandwidth_hz();
+    k.error_percent = (k.bandwidth_hz - target) / target * 100.0;
+    if (noise)
+      if (const auto enbw = tf.noise_bandwidth_hz())
+        k.noise_rms_dps = white_noise_rms_dps(design.part.noise_density_dps_per_rthz, *enbw);  // Eq. 1.10
+    out.push_back(k);
+  }
+}
+}  // namespace
+
+std::optional<detail::CoutParts> detail::cout_parts(const Design& design, double target, ESeries series) {
+  if (!(target > 0.0) || !std::isfinite(target)) return std::nullopt;
+  try {
+    if (!below_limit(target, chain_bandwidth_hz(design, 0.0))) return std::nullopt;  // Eq. 7.4
+    CoutParts out;
+    out.cout_exact_f = solve_falling_cout(design, target, 1e-14, true)->cout_f;
+    add_candidates(out.candidates, design, target, out.cout_exact_f, series, false);
+    return out;
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+}
+
 CoutDesign design_cout(const Design& design, double target, ESeries series) {
   if (!(target > 0.0) || !std::isfinite(target))
     throw InputError("target bandwidth must be > 0 Hz and finite, got " + format_shortest(target));
@@ -292,29 +334,7 @@ CoutDesign design_cout(const Design& design, double target, ESeries series) {
   std::vector<ESeries> list = {series};
   for (ESeries s : {ESeries::e6, ESeries::e12, ESeries::e24})
     if (s != series) list.push_back(s);
-  for (ESeries s : list) {
-    const ESeriesBracket b = eseries_bracket(out.cout_exact_f, s);
-    std::vector<std::pair<CoutSide, double>> parts;
-    if (b.below == b.above)
-      parts = {{CoutSide::exact, b.below}};
-    else
-      parts = {{CoutSide::below, b.below}, {CoutSide::above, b.above}};
-    for (const auto& [side, c] : parts) {
-      Design d = design;
-      d.cout.value = c;
-      const Chain chain = make_chain(d);
-      const Transfer& tf = chain.transfer();
-      CoutCandidate k;
-      k.series = s;
-      k.side = side;
-      k.cout_f = c;
-      k.bandwidth_hz = tf.bandwidth_hz();
-      k.error_percent = (k.bandwidth_hz - target) / target * 100.0;
-      if (const auto enbw = tf.noise_bandwidth_hz())
-        k.noise_rms_dps = white_noise_rms_dps(design.part.noise_density_dps_per_rthz, *enbw);  // Eq. 1.10
-      out.candidates.push_back(k);
-    }
-  }
+  for (ESeries s : list) add_candidates(out.candidates, design, target, out.cout_exact_f, s, true);
   const double f_out = f_out_hz(rout_eff_ohm(design), out.cout_exact_f);  // Eq. 1.6
   if (out.f_mid_hz < 10.0 * f_out)
     out.warnings.push_back(fmt::format(

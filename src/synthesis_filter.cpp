@@ -111,12 +111,9 @@ double phase_deg_at(const Chain& c, double f_hz) {
 // keeps the bandwidth at or above the target (and at or below the maximum). nullopt when the
 // target cannot be reached.
 std::optional<CoutPick> pick_cout(const Design& d, const Requirements& req, double target_hz) {
-  CoutDesign c;
-  try {
-    c = design_cout(d, target_hz, req.capacitor_series);
-  } catch (const InputError&) {
-    return std::nullopt;
-  }
+  const std::optional<CoutParts> parts = cout_parts(d, target_hz, req.capacitor_series);
+  if (!parts) return std::nullopt;
+  const CoutParts& c = *parts;
   // The larger part whose bandwidth still reaches the target; failing that, the minimum.
   for (const double floor_hz : {target_hz, req.bandwidth_min_hz}) {
     std::optional<CoutPick> best;
