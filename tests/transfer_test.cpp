@@ -445,8 +445,10 @@ TEST_CASE("a capacitor from RATEOUT to ground: the bare chain's response, and ng
 
 TEST_CASE("the -3 dB search stops at the crossing with the whole grid's result, bit for bit (Eq. 2.7)", "[transfer]") {
   // Transfer::bandwidth_hz passes the modal bound on |H| so that the search evaluates the grid only
-  // up to the crossing; without it the whole grid (1e-3 of the slowest to 1e3 of the fastest pole)
-  // is evaluated first. The band-pass (AC-coupled) design must keep the whole grid's peak reference.
+  // up to the crossing, and the modal slope bound so that it skips the grid points below the
+  // crossing that the bound shows above the -3 dB level; without them the whole grid (1e-3 of the
+  // slowest to 1e3 of the fastest pole) is evaluated first. The band-pass (AC-coupled) design must
+  // keep the whole grid's peak reference.
   std::vector<std::string> paths = gyrochain::test::shipped_designs();
   for (const char* f : {"adxrs150_ac_coupled.json", "adxrs150_buf_adc.json", "adxrs150_inverting.json",
                         "adxrs150_rateout_cap.json", "adxrs150_fourth_order.json"})
