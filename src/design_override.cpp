@@ -172,46 +172,51 @@ json* part_object(json& root) {
   return p.is_object() ? &p : nullptr;
 }
 
+// The row `row` of the part's array member `member` of `holder` (the part's object or its
+// "core", at JSON pointer `at`), changed by the override `o`. A merge patch replaces a whole
+// array, so a design that does not give the array gets the part's own, read back as the design
+// writer writes it (`read_back`, which read_part reads back to the same rows), with this row changed.
+template <class ReadBack>
+std::string set_part_array_row(json& holder, const std::string& at, const char* member, ReadBack read_back,
+                               const DesignOverride& o, const ChainElement& row) {
+  json& rows = holder[member];
+  if (!rows.is_array()) rows = read_back();
+  const std::string pointer = at + "/" + member;
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    if (rows[k].is_object() && lower(rows[k].value("name", "")) == lower(row.element.name)) {
+      const std::string key = o.name.substr(std::min(o.name.size(), row.set_name.size() + 1));  // keys keep their case
+      return set_element_key(rows[k], o, key, pointer + "/" + std::to_string(k));
+    }
+  return pointer;
+}
+
 // A row of the table the part holds (`row`, `sub` the rest of the name): one of its named
-// internal components (part.rsen1, part.rsen2, part.rout) or an element its file declares.
+// internal components (part.rsen1, part.rsen2, part.rout), an element its file declares, or a
+// row with a value of its own in a core it declares ("core", designs/README.md "Topology").
 std::string set_part_element(json& root, const DesignOverride& o, const SetNames& table, const ChainElement& row,
                              const std::string& sub) {
   json* p = part_object(root);
   if (!p) return "/part";
-  const long i = table.part_element(row.element.name);
-  const CoreElement* core_row = table.part->find_core(row.element.name);
-  if (i < 0 && core_row && core_row->value_from == CoreValue::own && !core_row->from_internal) {
-    // A row with a value of its own in a core the part file declares ("core", designs/README.md
-    // "Topology"): a merge patch replaces the whole "elements" array, so a part given by name gets
-    // its core, as the design writer writes it, with this row changed.
+  const Part& part = *table.part;
+  if (table.part_element(row.element.name) >= 0)
+    return set_part_array_row(*p, "/part", "elements", [&] {
+      json els = json::array();
+      for (const StageElement& e : part.elements) els.push_back(detail::stage_element_json(e));
+      return els;
+    }, o, row);
+  const CoreElement* core_row = part.find_core(row.element.name);
+  if (core_row && core_row->value_from == CoreValue::own && !core_row->from_internal) {
     json& core = (*p)["core"];
-    if (!core.is_object() || !core.contains("elements") || !core["elements"].is_array())
-      core = detail::part_core_json(*table.part);
-    json& els = core["elements"];
-    for (std::size_t k = 0; k < els.size(); ++k)
-      if (els[k].is_object() && lower(els[k].value("name", "")) == lower(row.element.name)) {
-        const std::string key = o.name.substr(std::min(o.name.size(), row.set_name.size() + 1));
-        return set_element_key(els[k], o, key, "/part/core/elements/" + std::to_string(k));
-      }
-    return "/part/core/elements";
+    if (!core.is_object()) core = json::object();
+    return set_part_array_row(core, "/part/core", "elements", [&] { return detail::part_core_json(part).at("elements"); },
+                              o, row);
   }
-  if (i < 0) {  // a named internal component: {value, tolerance_percent, source} under "internal"
-    std::string key;
-    if (!component_key(sub, key)) fail(o, "unknown key \"" + sub + "\" (allowed: tolerance_percent, source)");
-    const std::string pkey = row.set_name.substr(std::string("part.").size());
-    (*p)["internal"][pkey][key] = value_json(o, key == "source");
-    return "/part/internal/" + pkey;
-  }
-  // An element of the part file's "elements": a merge patch replaces the whole array, so a part
-  // given by name gets the elements it has (read, as read_stage reads them back) with this one changed.
-  json& els = (*p)["elements"];
-  if (!els.is_array()) {
-    els = json::array();
-    for (const StageElement& e : table.part->elements) els.push_back(detail::stage_element_json(e));
-  }
-  if (static_cast<std::size_t>(i) >= els.size() || !els[static_cast<std::size_t>(i)].is_object()) return "/part/elements";
-  const std::string k = o.name.substr(std::min(o.name.size(), row.set_name.size() + 1));  // keys keep their case
-  return set_element_key(els[static_cast<std::size_t>(i)], o, k, "/part/elements/" + std::to_string(i));
+  // A named internal component: {value, tolerance_percent, source} under "internal".
+  std::string key;
+  if (!component_key(sub, key)) fail(o, "unknown key \"" + sub + "\" (allowed: tolerance_percent, source)");
+  const std::string pkey = row.set_name.substr(std::string("part.").size());
+  (*p)["internal"][pkey][key] = value_json(o, key == "source");
+  return "/part/internal/" + pkey;
 }
 
 // Whether `n` (lower case) is a name apply_one takes (it may still refuse the key or the value):
