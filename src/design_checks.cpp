@@ -5,6 +5,7 @@
 
 #include "gyrochain/design.hpp"
 #include "gyrochain/units.hpp"
+#include "usual_values.hpp"
 
 namespace gyrochain {
 
@@ -42,5 +43,7 @@ std::vector<std::string> unusual_values(const Design& d) {
   }
   return out;
 }
+
+double detail::usual_cmid_min_f() noexcept { return usual_cmid.lo; }
 
 }  // namespace gyrochain

@@ -15,6 +15,7 @@
 #include "gyrochain/units.hpp"
 #include "cout_solve.hpp"
 #include "gyrochain/usable_range.hpp"
+#include "usual_values.hpp"
 #include "widest_value.hpp"
 
 namespace gyrochain {
@@ -274,17 +275,34 @@ CoutDesign design_cout(const Design& design, double target, ESeries series) {
           "target bandwidth {:g} Hz cannot be reached: the stages alone limit the chain to {:.6g} Hz "
           "(even with COUT and CMID removed)",
           target, no_cmid));
-    const double cmid = solve_falling(
-        [&](double c) {
-          d.cmid.value = c;
-          return bandwidth_of(make_chain(d, {"COUT"}));
-        },
-        target, design.cmid.value);
-    throw InputError(fmt::format(
-        "target bandwidth {:g} Hz cannot be reached: with CMID = {} the chain's -3 dB is at most "
-        "{:.6g} Hz (COUT -> 0); CMID must be below {} (E12 {} or less) to allow it",
-        target, eng(design.cmid.value, Unit::farad), out.max_bandwidth_hz, eng(cmid, Unit::farad),
-        eng(eseries_bracket(cmid, ESeries::e12).below, Unit::farad, 3)));
+    const std::string at_most = fmt::format("target bandwidth {:g} Hz cannot be reached: with CMID = {} the chain's -3 dB is at most "
+                                            "{:.6g} Hz (COUT -> 0)",
+                                            target, eng(design.cmid.value, Unit::farad), out.max_bandwidth_hz);
+    // A part without the CMID pin holds its CMID inside (a row of its own, not a support component).
+    const std::vector<ChainElement> table = chain_elements(design);
+    const auto cmid_row = std::find_if(table.begin(), table.end(), [](const ChainElement& r) { return r.element.name == "CMID"; });
+    if (cmid_row == table.end() || cmid_row->role != ElementRole::external)
+      throw InputError(fmt::format("target bandwidth {:g} Hz cannot be reached: the {}'s own filter limits the chain's "
+                                   "-3 dB to at most {:.6g} Hz (COUT -> 0; it has no CMID pin to change it)",
+                                   target, design.part.model, out.max_bandwidth_hz));
+    const auto bandwidth_cmid = [&](double c) {
+      d.cmid.value = c;
+      return bandwidth_of(make_chain(d, {"COUT"}));
+    };
+    // No smaller CMID than the bottom of its usual range (designs/README.md, "Usual values"): a
+    // few pF or fF more is the pin's and the board's own capacitance, not a part to fit.
+    const double smallest = detail::usual_cmid_min_f();
+    if (design.cmid.value <= smallest)
+      throw InputError(at_most + fmt::format(", and a smaller CMID is below its usual range (from {}, designs/README.md)",
+                                             eng(smallest, Unit::farad)));
+    const double reach = bandwidth_cmid(smallest);
+    if (!below_limit(target, reach))
+      throw InputError(at_most + fmt::format(", and at most {:.6g} Hz with the smallest usual CMID, {} (designs/README.md, "
+                                             "\"Usual values\"): that is the most this part reaches",
+                                             reach, eng(smallest, Unit::farad)));
+    const double cmid = solve_falling(bandwidth_cmid, target, design.cmid.value);
+    throw InputError(at_most + fmt::format("; CMID must be below {} (E12 {} or less) to allow it", eng(cmid, Unit::farad),
+                                           eng(eseries_bracket(cmid, ESeries::e12).below, Unit::farad, 3)));
   }
   // Start from the output pole alone (Eq. 1.6) and let the solver include the rest.
   out.cout_exact_f = solve_falling_cout(design, target, 1e-14, true)->cout_f;

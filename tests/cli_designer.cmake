@@ -15,6 +15,23 @@ gyrochain_cli_test(cout.table_e24 0 "^E24 +below +20 nF" ARGS cout ${d150} --ban
 gyrochain_cli_test(cout.json_side 0 "\"series\": \"E12\",\n +\"side\": \"below\"" ARGS cout ${d150} --bandwidth 40 --json)
 gyrochain_cli_test(cout.unreachable 2 "--bandwidth: .*cannot be reached.*CMID must be below 70\\.74 nF"
   ARGS cout ${d150} --bandwidth 500)
+# A target past what the smallest usual CMID (1 nF, designs/README.md "Usual values") allows is
+# refused with the most the part reaches, not with a CMID of fF (1 GHz once asked for 35 fF, and
+# 1e300 Hz failed in the solver); a part without the CMID pin is limited by its own filter.
+gyrochain_cli_test(cout.past_usual_cmid 2
+  "^gyrochain: error: --bandwidth: target bandwidth 1e\\+09 Hz cannot be reached: with CMID = 100 nF the chain's -3 dB is at most 353\\.678 Hz \\(COUT -> 0\\), and at most 35367\\.8 Hz with the smallest usual CMID, 1 nF \\(designs/README\\.md, \"Usual values\"\\): that is the most this part reaches$"
+  ARGS cout ${d150} --bandwidth 1G)
+gyrochain_cli_test(cout.huge 2 "--bandwidth: target bandwidth 1e\\+300 Hz cannot be reached: .*at most 35367\\.8 Hz with the smallest usual CMID, 1 nF"
+  ARGS cout ${d150} --bandwidth 1e300)
+gyrochain_cli_test(cout.near_usual_cmid 2 "CMID must be below 1\\.179 nF \\(E12 1 nF or less\\) to allow it$"
+  ARGS cout ${d150} --bandwidth 30k)
+gyrochain_cli_test(cout.below_usual_cmid 2 "at most 70735\\.5 Hz \\(COUT -> 0\\), and a smaller CMID is below its usual range \\(from 1 nF, designs/README\\.md\\)$"
+  ARGS cout ${d150} --set cmid=500p --bandwidth 1e9)
+gyrochain_cli_test(cout.no_cmid_pin 2
+  "--bandwidth: target bandwidth 5000 Hz cannot be reached: the ADXRS620's own filter limits the chain's -3 dB to at most 2500 Hz \\(COUT -> 0; it has no CMID pin to change it\\)$"
+  ARGS cout designs/adxrs620.json --bandwidth 5k)
+gyrochain_cli_test(cout.nan 2 "--bandwidth: not a number: \"nan\"" ARGS cout ${d150} --bandwidth nan)
+gyrochain_cli_test(cout.inf 2 "--bandwidth: not a number: \"inf\"" ARGS cout ${d150} --bandwidth inf)
 gyrochain_cli_test(cout.stages_limit 2 "--bandwidth: .*stages alone" ARGS cout designs/adxrs150_adc.json --bandwidth 5k)
 gyrochain_cli_test(cout.negative 2 "--bandwidth: must be > 0 Hz" ARGS cout ${d150} --bandwidth -5)
 gyrochain_cli_test(cout.zero 2 "--bandwidth: must be > 0 Hz" ARGS cout ${d150} --bandwidth 0)
