@@ -255,6 +255,14 @@ TEST_CASE("requirements: the range rows name the limit in usable_limit_text's wo
     CHECK(lo.ends_with("; limit: " + usable_limit_text(s.rated, s.range, d.part, false) + ")"));
     CHECK(hi.ends_with("; limit: " + usable_limit_text(s.rated, s.range, d.part, true) + ")"));
   }
+  // The words themselves, and each on its side: on the asymmetric design the swing at RATEOUT sets
+  // the low side and the rated range the high one (as info --json's usable_set_by says).
+  const Design d = load_design(source_path("designs/adxrs150_asymmetric.json"));
+  const RequirementsCheck c = check_requirements(d, parse_with(R"(, "yield": {"trials": 100})", R"({"min": -50, "max": 120})"));
+  CHECK(row_of(c, "range_min_dps").requirement.ends_with("; limit: RATEOUT swing)"));
+  CHECK(row_of(c, "range_max_dps").requirement.ends_with("; limit: the ADXRS150's rated range +/-150 deg/s)"));
+  CHECK(usable_limit_text(c.summary.rated, c.summary.range, d.part, false) == "RATEOUT swing");
+  CHECK(usable_limit_text(c.summary.rated, c.summary.range, d.part, true) == "the ADXRS150's rated range +/-150 deg/s");
 }
 
 TEST_CASE("requirements: the Wilson interval against a hand computation (Eq. 9.8)", "[requirements]") {
