@@ -29,3 +29,12 @@ add_test(NAME budget.json_null
 add_test(NAME budget.report_not_given
   COMMAND sh -c "grep -q '<td colspan=\"2\">not given</td><td class=\"l\">add null_tempco_v_per_k in the part file</td>' ${CMAKE_CURRENT_BINARY_DIR}/report_shipped_adxrs150_adc/report.html && grep -q 'the totals exclude the figures not given: .*ADXRS150 null drift' ${CMAKE_CURRENT_BINARY_DIR}/report_shipped_adxrs150_adc/report.html")
 set_tests_properties(budget.report_not_given PROPERTIES FIXTURES_REQUIRED report_shipped_adxrs150_adc)
+# info's scale-factor errors are taken at the larger side of the usable range (theory Eq. 10.4),
+# not at the swing's reach past the part's rating: the ADXRS150 of designs/adxrs150_adc.json swings
+# to +/-180 deg/s but is rated +/-150, so S0's +/-10 % is 15 deg/s, not 18.
+gyrochain_cli_test(budget.info_usable_full_scale 0 "^error budget at node adc \\(scale factor at 150 deg/s, drifts over -40 to 85 C"
+  ARGS info designs/adxrs150_adc.json)
+gyrochain_cli_test(budget.info_usable_s0 0 "^  S0 tolerance \\(scale factor\\) +15 deg/s +[0-9.]+ LSB  \\+/-10 %: sensitivity moves 10 %, at 150 deg/s$"
+  ARGS info designs/adxrs150_adc.json)
+gyrochain_cli_test(budget.info_usable_json 0 "\"full_scale_dps\": 150\\.0"
+  ARGS info designs/adxrs150_adc.json --json)

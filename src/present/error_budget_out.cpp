@@ -17,7 +17,10 @@ std::optional<ErrorBudget> error_budget_of(const Chain& c, const ChainSummary& s
   why_not.clear();
   if (!c.design().simulation.adc) return std::nullopt;
   ErrorBudgetOptions o;
-  o.full_scale_dps = full_scale_dps > 0.0 ? full_scale_dps : std::max(std::fabs(s.range_min_dps), std::fabs(s.range_max_dps));
+  // The larger side of the usable range (Eq. 1.16): the rate the board is rated to read, not the
+  // swing's reach past the part's rating.
+  o.full_scale_dps = full_scale_dps > 0.0 ? full_scale_dps
+                                          : std::max(std::fabs(s.rated.usable_min_dps), std::fabs(s.rated.usable_max_dps));
   try {
     return error_budget(c, s, o);
   } catch (const Error& e) {

@@ -48,7 +48,8 @@ std::optional<AdcBudget> adc_budget_of(const Chain& chain, const ChainSummary& s
 nlohmann::json adc_json(const AdcBudget& budget);
 
 /// The error budget at the ADC node (Eqs. 10.3-10.8) of the chain, for a design with an ADC, its
-/// scale factor taken at the larger side of the chain's range, drifts over -40 to 85 C; nullopt
+/// scale factor taken at the larger side of the usable range (the chain's range within the part's
+/// rated range, Eq. 1.16), drifts over -40 to 85 C; nullopt
 /// without an ADC (why_not "") or when it cannot be computed (why_not "no error budget: ...").
 std::optional<ErrorBudget> error_budget_of(const Chain& chain, const ChainSummary& summary, std::string& why_not,
                                            double full_scale_dps = 0.0);
