@@ -11,6 +11,7 @@
 #include <utility>
 
 #include <Eigen/Dense>
+#include <fmt/core.h>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "gyrochain/error.hpp"
@@ -23,6 +24,10 @@
 namespace gyrochain {
 
 namespace {
+
+// Eq. 4.15: the sampled step resolves the chain when a sample is at most this fraction of the
+// analytic 10-90 % rise time.
+constexpr double step_resolution = 0.1;
 
 // Linear interpolation of the time where y crosses `level` between samples i-1 and i.
 double interp_time(const std::vector<double>& t, const std::vector<double>& s, std::size_t i, double level) {
@@ -222,6 +227,12 @@ StepComparison step_of(const Chain& chain, double rate_dps, double fs, double du
     r.analytic_method = StepMethod::state_space;
   }
   r.analytic = metrics_refined(tg, sg, f);
+  // Eq. 4.15: a sample longer than a tenth of the rise time resolves the sampled step, not the chain.
+  if (const double rise = r.analytic.rise_time_s; rise > 0.0 && 1.0 / fs > step_resolution * rise)
+    r.warnings.push_back(fmt::format("a sample ({:.4g} s at {:.4g} Hz) is longer than a tenth of the analytic rise time "
+                                     "({:.4g} s): the simulated figures show the first sample's ramp and the sampling "
+                                     "more than the chain; a sample rate of {:.4g} Hz or more resolves it (Eq. 4.15)",
+                                     1.0 / fs, fs, rise, 1.0 / (step_resolution * rise)));
   return r;
 }
 

@@ -41,6 +41,14 @@ foreach(key "\"rise_time_s\": 0\\.0087" "\"settling_time_s\": 0\\.015" "\"oversh
 endforeach()
 gyrochain_cli_test(step.table 0 "^rise_time_s \\(10-90%\\)" ARGS step designs/adxrs150.json)
 gyrochain_cli_test(step.stages 0 "\"method\": \"state_space\"" ARGS step designs/adxrs150_adc.json --json)
+# A sample longer than a tenth of the rise time (theory Eq. 4.15): at 1 Hz the simulated rise is
+# 0.80 s against the analytic 8.8 ms, which the output says, naming the rate that resolves it
+# (10/t_r); at the default 100 kHz no warning.
+gyrochain_cli_test(step.coarse_fs_warns 0 "^warning: a sample \\(1 s at 1 Hz\\) is longer than a tenth of the analytic rise time \\(0\\.008795 s\\): .* a sample rate of 1137 Hz or more resolves it \\(Eq\\. 4\\.15\\)$"
+  ARGS step designs/adxrs150.json --fs 1)
+gyrochain_cli_test(step.coarse_fs_warns_json 0 "^ +\"a sample \\(0\\.01 s at 100 Hz\\) is longer than a tenth"
+  ARGS step designs/adxrs150.json --fs 100 --json)
+gyrochain_cli_test(step.fine_fs_no_warning 0 "\"warnings\": \\[\\]" ARGS step designs/adxrs150.json --json)
 
 # Bad input: one line, exit 2, no output file.
 gyrochain_cli_test(simulate.bad_profile_window 2 "profile_window_too_long\\.json: /plateaus/0/window_s: the averaging window"

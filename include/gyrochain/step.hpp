@@ -46,6 +46,10 @@ struct StepComparison {
   std::vector<double> time_s;   ///< the simulation's sample times k/fs (s)
   std::vector<double> output_v; ///< its output at each sample (V); the input is 0 at sample 0, rate_dps after
   StepMethod analytic_method = StepMethod::state_space;  ///< how `analytic` is computed
+  /// A sample longer than a tenth of the analytic rise time (Eq. 4.15): the simulated figures
+  /// then show the first sample's ramp and the sampling more than the chain; names the rate that
+  /// resolves it. Empty otherwise.
+  std::vector<std::string> warnings;
 };
 
 class Chain;

@@ -46,6 +46,7 @@ void run_step(const StepOptions& o) {
   t += fmt::format("{:<22} {:>16.9g} {:>16.9g}\n", "delay_s (50%)", s.simulated.delay_s, s.analytic.delay_s);
   t += fmt::format("simulated: exact FOH at {} Hz (the step is a ramp over the first sample); analytic: {}\n",
                    s.sample_rate_hz, to_string(s.analytic_method));
+  for (const std::string& w : s.warnings) t += "warning: " + w + "\n";
   print(t);
 }
 

@@ -45,7 +45,8 @@ nlohmann::json step_json(const Design& d, const StepComparison& s) {
           {"initial_v", s.initial_v},
           {"final_v", s.final_v},
           {"simulated", metrics_json(s.simulated)},
-          {"analytic", a}};
+          {"analytic", a},
+          {"warnings", s.warnings}};
 }
 
 nlohmann::json tolerance_json(const Design& d, const ToleranceOptions& t, const ToleranceResult& r) {
