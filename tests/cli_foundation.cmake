@@ -56,7 +56,14 @@ gyrochain_cli_test(bad.no_subcommand_flag_only 2 "a subcommand is required \\(on
 gyrochain_cli_test(bad.unknown_subcommand 2 "unknown subcommand \"frobnicate\"" FIXED ARGS frobnicate)
 gyrochain_cli_test(bad.points_zero 2 "--points: must be >= 1, got 0" FIXED ARGS response ${d} --points 0)
 gyrochain_cli_test(bad.points_negative 2 "--points: must be >= 1, got -5" FIXED ARGS response ${d} --points -5)
-gyrochain_cli_test(bad.points_text 2 "--points" FIXED ARGS response ${d} --points many)
+# An option typed as a whole number says so in gyrochain's words, not CLI11's "Could not convert:
+# --points = many" (src/cli/main.cpp, conversion_text).
+gyrochain_cli_test(bad.points_text 2 "^gyrochain: error: --points: must be an integer, got \"many\"$" ARGS response ${d} --points many)
+gyrochain_cli_test(bad.points_exponent 2 "^gyrochain: error: --points: must be an integer, got \"1e3\"$" ARGS response ${d} --points 1e3)
+gyrochain_cli_test(bad.threads_negative 2 "^gyrochain: error: --threads: must be an integer >= 0, got \"-1\"$" ARGS tolerance ${d} --trials 100 --threads -1)
+gyrochain_cli_test(bad.per_decade_text 2 "^gyrochain: error: --per-decade: must be an integer, got \"x\"$" ARGS allan tests/data/allan_static_adxrs150.csv --column output_v --per-decade x)
+gyrochain_cli_test(bad.report_trials_fraction 2 "^gyrochain: error: --trials: must be an integer, got \"2.5\"$" NO_FILE ${CMAKE_BINARY_DIR}/never_written_report
+  ARGS report ${d} --out ${CMAKE_BINARY_DIR}/never_written_report --trials 2.5)
 gyrochain_cli_test(bad.from_above_to 2 "--from: must not exceed --to" FIXED ARGS response ${d} --from 10k --to 1)
 gyrochain_cli_test(bad.from_zero 2 "--from: must be > 0 Hz, got 0" FIXED ARGS response ${d} --from 0)
 gyrochain_cli_test(bad.from_nan 2 "--from: not a number: \"nan\"" FIXED ARGS response ${d} --from nan)

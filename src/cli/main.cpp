@@ -1,5 +1,6 @@
 // gyrochain CLI entry point: wires the subcommands and maps errors to exit codes.
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -59,6 +60,29 @@ std::string unknown_flag(CLI::App& app, int argc, char** argv) {
   return "";
 }
 
+// CLI11's "Could not convert: --points = many" for an option typed as a whole number (response's
+// --points, tolerance's --threads, allan's --per-decade, report's --trials), in the words
+// gyrochain's own readers use: "--points: must be an integer, got "many"". It asks each option of
+// the parsed subcommand whether its text reads as its type, so no message text is parsed; ""
+// when none is found (CLI11's words stand).
+std::string conversion_text(CLI::App& app) {
+  for (const CLI::App* sub : app.get_subcommands())
+    for (const CLI::Option* opt : sub->get_options()) {
+      const std::string type = opt->get_type_name();
+      const bool is_unsigned = type == "UINT";
+      if (!is_unsigned && type != "INT") continue;
+      for (const std::string& v : opt->results()) {
+        long long n = 0;
+        const char* end = v.data() + v.size();
+        const auto [ptr, ec] = std::from_chars(v.data(), end, n);
+        if (ec == std::errc() && ptr == end && !(is_unsigned && n < 0)) continue;
+        const std::string flag = opt->get_lnames().empty() ? opt->get_name() : "--" + opt->get_lnames().front();
+        return flag + ": must be " + (is_unsigned ? "an integer >= 0" : "an integer") + ", got \"" + v + "\"";
+      }
+    }
+  return "";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -101,6 +125,9 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::ConversionError& e) {
+    const std::string text = conversion_text(app);
+    return fail(text.empty() ? std::string(e.what()) : text, 2);
   } catch (const CLI::ParseError& e) {
     // No subcommand at all: say which there are, as for an unknown one (CLI11's own words name
     // no fix).
