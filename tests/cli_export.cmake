@@ -258,3 +258,8 @@ add_test(NAME docs.screenshots COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_D
 set_tests_properties(docs.screenshots PROPERTIES TIMEOUT 600)
 # The page's stamp covers the core it compiles, not the comments (tests/screenshot_stamps.py).
 add_test(NAME docs.screenshot_stamps COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/screenshot_stamps.py --self-test)
+# export --list names the subcircuit's ports as its .subckt line has them (rate, the output node,
+# rateout when that is not the output, com): it said "rate, output, com", one port short for an
+# ADC design (X1 rate adc rateout 0 ...).
+gyrochain_cli_test(export.list_subckt_ports 0 "^spice-subckt +ngspice subcircuit library: .*ports rate, the output node, rateout \\(when it is not the output\\) and com$"
+  ARGS export --list)

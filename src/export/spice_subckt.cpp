@@ -186,7 +186,8 @@ std::string spice_subckt(const ExportRequest& r) {
 
 ExportFormat spice_subckt_format() {
   return {"spice-subckt",
-          "ngspice subcircuit library: the part's model and the external components, ports rate, output, com",
+          "ngspice subcircuit library: the part's model and the external components, ports rate, the output node, "
+          "rateout (when it is not the output) and com",
           ".lib", {}, spice_subckt};
 }
 
