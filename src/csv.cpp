@@ -379,7 +379,7 @@ class CsvParser {
         while (e != end && *e != '\n' && *e != '\r') ++e;
         const std::string_view line(p, static_cast<std::size_t>(e - p));
         const std::string_view content = trim_spaces(line);
-        if (!content.empty() && content.front() != '#') {  // else blank or comment
+        if (!content.empty() && (content.front() != '#' || (!have_header_ && names_hash_column(content)))) {  // else blank or comment
           if (have_header_) {
             read_row(line, line_no_, delim_, map_, columns_, out_);
           } else {
@@ -444,6 +444,13 @@ class CsvParser {
         out_.numbers[r].reserve(n);
         detail::advise_huge_pages(out_.numbers[r].data(), n * sizeof(double));
       }
+  }
+
+  // Before the header: whether a '#' line's first name is a requested column's (EuRoC's
+  // "#timestamp [ns]"), so that the line is the header rather than a comment.
+  bool names_hash_column(std::string_view line) const {
+    const std::string_view first = trim_spaces(line.substr(0, line.find_first_of(",\t")));
+    return std::any_of(columns_.begin(), columns_.end(), [&](const CsvColumnSpec& c) { return c.name == first; });
   }
 
   std::vector<int> map_;

@@ -61,7 +61,8 @@ struct CsvData {
 };
 
 /// Parse CSV text: a UTF-8 byte-order mark at the start is skipped; the first row that is neither
-/// blank nor a `#` comment is the header; blank lines and lines starting with `#` are skipped
+/// blank nor a `#` comment is the header (a `#` line whose first name is a requested column's,
+/// as EuRoC's "#timestamp [ns]", is the header, its name keeping the `#`); blank lines and lines starting with `#` are skipped
 /// everywhere; LF, CRLF and a lone CR end lines; spaces and tabs around fields are ignored.
 /// Fields are separated by ',' or, when the header has tabs and no comma, by tabs; a header
 /// separated by ';' (decimal-comma locales) and UTF-16 text are refused with the fix. A number

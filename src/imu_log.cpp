@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <utility>
@@ -11,7 +12,6 @@
 #include "gyrochain/error.hpp"
 #include "gyrochain/units.hpp"
 #include "csv.hpp"
-#include "text_file.hpp"
 #include "gyrochain/design.hpp"
 
 namespace gyrochain {
@@ -62,6 +62,34 @@ std::pair<std::size_t, std::size_t> header_span(std::string_view text) {
   return {text.size(), text.size()};
 }
 
+// The header line of a file (the first line that is not blank, after a UTF-8 BOM): its format
+// and its 1-based line number (0 when there is none).
+struct HeaderLine {
+  std::optional<ImuLogFormat> format;
+  std::size_t line = 0;
+};
+
+HeaderLine header_of_stream(std::istream& in) {
+  std::string line;
+  for (std::size_t n = 1; in && std::getline(in, line); ++n) {
+    if (n == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
+    if (!trim(line).empty()) return {format_of_header(line), n};
+  }
+  return {};
+}
+
+[[noreturn]] void throw_not_imu_header(const std::string& path, std::size_t line) {
+  throw InputError(Location{.file = path, .line = static_cast<long>(line)},
+                   "not an EuRoC (\"#timestamp [ns],w_RS_S_x [rad s^-1],...\") or Kalibr "
+                   "(\"timestamp,omega_x,...\") IMU log header");
+}
+
+std::vector<CsvColumnSpec> columns_of(const Layout& layout) {
+  return {{layout.time, true, true}, {layout.gyro[0]}, {layout.gyro[1]}, {layout.gyro[2]}};
+}
+
+ImuLog log_of_csv(const CsvData& csv, ImuLogFormat format, const std::string& path);
+
 std::string ns_text(std::int64_t t) { return std::to_string(t) + " ns"; }
 
 }  // namespace
@@ -69,13 +97,15 @@ std::string ns_text(std::int64_t t) { return std::to_string(t) + " ns"; }
 const char* to_string(ImuLogFormat f) { return f == ImuLogFormat::euroc ? "euroc" : "kalibr"; }
 
 std::optional<ImuLogFormat> imu_log_format(const std::string& path) {
+  // A path that names no file is said so here, where a front end decides what the file is, not
+  // later as a missing --column.
+  std::error_code ec;
+  const char* fix = "; give the path of the record (a CSV file, or an EuRoC or Kalibr IMU log)";
+  if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file" + fix);
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a file" + fix);
   std::ifstream in(path, std::ios::binary);
-  std::string line;
-  for (bool first = true; in && std::getline(in, line); first = false) {
-    if (first && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
-    if (!trim(line).empty()) return format_of_header(line);
-  }
-  return std::nullopt;
+  if (!in) throw InputError(path + ": cannot be read (check its permissions)");
+  return header_of_stream(in).format;
 }
 
 std::optional<ImuLogFormat> imu_log_format_of_text(std::string_view text) {
@@ -85,7 +115,8 @@ std::optional<ImuLogFormat> imu_log_format_of_text(std::string_view text) {
 }
 
 void refuse_imu_log_calibration(const std::string& path) {
-  const std::optional<ImuLogFormat> format = imu_log_format(path);
+  std::ifstream in(path, std::ios::binary);
+  const std::optional<ImuLogFormat> format = header_of_stream(in).format;  // a missing file: the reader says so
   if (!format) return;
   throw InputError(path + ": " + (*format == ImuLogFormat::euroc ? "an EuRoC" : "a Kalibr") +
                    " IMU log holds the gyro's own rates (rad/s) and no reference rate, so it cannot calibrate the "
@@ -94,30 +125,31 @@ void refuse_imu_log_calibration(const std::string& path) {
                    path + "`");
 }
 
-ImuLog read_imu_log(const std::string& path) { return parse_imu_log(read_text_file(path), path); }
+// The file is read by read_csv in pieces, never whole: a log takes any size whose samples the
+// memory holds (a day at 1 kHz is 86.4 M rows); the JSON inputs' size cap is not a log's.
+ImuLog read_imu_log(const std::string& path) {
+  std::optional<ImuLogFormat> format = imu_log_format(path);
+  if (!format) {
+    std::ifstream in(path, std::ios::binary);
+    throw_not_imu_header(path, std::max<std::size_t>(1, header_of_stream(in).line));
+  }
+  return log_of_csv(read_csv(path, columns_of(layout_of(*format))), *format, path);
+}
 
 ImuLog parse_imu_log(std::string text, const std::string& path) {
   const auto [begin, end] = header_span(text);
   const std::optional<ImuLogFormat> format = format_of_header(text.substr(begin, end - begin));
-  if (!format) {
-    const std::size_t line = 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(begin), '\n'));
-    throw InputError(Location{.file = path, .line = static_cast<long>(line)},
-                     "not an EuRoC (\"#timestamp [ns],w_RS_S_x [rad s^-1],...\") or Kalibr "
-                     "(\"timestamp,omega_x,...\") IMU log header");
-  }
-  // EuRoC's header starts with '#', a comment to the CSV rules: quoted, it is the header, and
-  // its first name keeps the '#'.
-  if (*format == ImuLogFormat::euroc) {
-    const std::size_t hash = text.find('#', begin);
-    const std::size_t comma = text.find(',', hash);
-    text.insert(comma, 1, '"');
-    text.insert(hash, 1, '"');
-  }
-  const Layout layout = layout_of(*format);
-  const CsvData csv = parse_csv(text, path,
-                                {{layout.time, true, true}, {layout.gyro[0]}, {layout.gyro[1]}, {layout.gyro[2]}});
+  if (!format)
+    throw_not_imu_header(path, 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(begin), '\n')));
+  return log_of_csv(parse_csv(text, path, columns_of(layout_of(*format))), *format, path);
+}
+
+namespace {
+
+ImuLog log_of_csv(const CsvData& csv, ImuLogFormat format, const std::string& path) {
+  const Layout layout = layout_of(format);
   ImuLog log;
-  log.format = *format;
+  log.format = format;
   log.path = path;
   const std::size_t n = csv.rows();
   const auto at = [&](std::size_t row) {
@@ -164,6 +196,8 @@ ImuLog parse_imu_log(std::string text, const std::string& path) {
   }
   return log;
 }
+
+}  // namespace
 
 std::string imu_log_csv(ImuLogFormat format, double fs, const std::vector<std::vector<double>>& gyro_dps) {
   if (gyro_dps.size() != 3) throw InputError("gyro", "three axes are written, got " + std::to_string(gyro_dps.size()));

@@ -42,3 +42,34 @@ gyrochain_cli_test(allan.euroc_200s_no_b 0 "^bias inst\\. +not identified on any
   ARGS allan ${allan_euroc_200s})
 set_tests_properties(cli.allan.euroc_200s_every_axis_n cli.allan.euroc_200s_no_b
   PROPERTIES FIXTURES_REQUIRED allan_euroc_200s)
+
+# An EuRoC log over 16 MiB (250 s of the ADXRS150 at 1 kHz, 19.5 MB) is read: it used to be
+# refused as "more than the 16 MiB a JSON input may have", the JSON inputs' cap, which a log
+# (a day at 1 kHz is 6.7 GB) does not have. The log is made in the build dir and deleted after.
+set(allan_euroc_big ${CMAKE_CURRENT_BINARY_DIR}/allan_euroc_over_16mib.csv)
+add_test(NAME allan.euroc_big_simulate
+  COMMAND $<TARGET_FILE:gyrochain> simulate designs/adxrs150.json --constant 0 --duration 250 --fs 1000
+          --format euroc --out ${allan_euroc_big}
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME allan.euroc_big_size
+  COMMAND ${CMAKE_COMMAND} -DFILE=${allan_euroc_big} -DMIN_BYTES=16777217 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_file_size.cmake)
+add_test(NAME allan.euroc_big_remove COMMAND ${CMAKE_COMMAND} -E rm -f ${allan_euroc_big})
+set_tests_properties(allan.euroc_big_simulate PROPERTIES FIXTURES_SETUP allan_euroc_big)
+set_tests_properties(allan.euroc_big_remove PROPERTIES FIXTURES_CLEANUP allan_euroc_big)
+gyrochain_cli_test(allan.euroc_over_16mib 0 "^data +.*allan_euroc_over_16mib\\.csv: euroc IMU log, "
+  ARGS allan ${allan_euroc_big})
+set_tests_properties(allan.euroc_big_size cli.allan.euroc_over_16mib PROPERTIES FIXTURES_REQUIRED allan_euroc_big)
+
+# A path with no file (or a directory) is said so, not asked for a --column (as if it were a CSV
+# record that is not a log).
+gyrochain_cli_test(bad.allan_no_file 2 "allan_nofile\\.csv: no such file; give the path of the record \\(a CSV file, or an EuRoC or Kalibr IMU log\\)$"
+  ARGS allan allan_nofile.csv)
+gyrochain_cli_test(bad.allan_directory 2 "designs: is a directory, not a file; give the path of the record"
+  ARGS allan designs)
+
+# simulate --format euroc --out - is refused for what it is ("-" was given: a log is a file), not
+# as if --out were missing.
+gyrochain_cli_test(bad.simulate_euroc_stdout 2 "--out -: --format euroc writes a log file, not standard output; give a file name$"
+  ARGS simulate designs/adxrs150.json --constant 0 --duration 1 --format euroc --out -)
+gyrochain_cli_test(bad.simulate_euroc_no_out 2 "--format euroc: writes the --out FILE; give one$"
+  ARGS simulate designs/adxrs150.json --constant 0 --duration 1 --format euroc)

@@ -73,7 +73,11 @@ TEST_CASE("a Kalibr log is recognised by its header", "[imu_log]") {
   CHECK(log.sample_rate_hz == Approx(1000.0).epsilon(1e-12));
   // A plain rate record is neither.
   CHECK_FALSE(imu_log_format(write(dir, "rec.csv", "time_s,rate_dps\n0,1\n")).has_value());
-  CHECK_FALSE(imu_log_format(dir.file("missing.csv")).has_value());
+  // A path with no file is said so, not taken for a file of another kind (allan's --column).
+  CHECK_THROWS_WITH(imu_log_format(dir.file("missing.csv")),
+                    Catch::Matchers::StartsWith(dir.file("missing.csv") + ": no such file; give the path of the record"));
+  CHECK_THROWS_WITH(imu_log_format(dir.path.string()),
+                    Catch::Matchers::Contains(": is a directory, not a file; give the path of the record"));
 }
 
 TEST_CASE("an IMU log's bad rows are errors naming file, line and column", "[imu_log]") {

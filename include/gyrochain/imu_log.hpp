@@ -41,7 +41,9 @@ struct ImuLog {
 
 /// The format of a file's header line (the first line that is not blank, after a UTF-8 BOM):
 /// EuRoC's (starting "#timestamp [ns]") or Kalibr's (starting "timestamp,omega_x"); nullopt for
-/// any other file (and for one that cannot be opened: read_imu_log says why).
+/// any other file.
+/// @throws InputError "PATH: no such file" / "is a directory, not a file" (with the fix) /
+///         "cannot be read": what a front end that asks of a path must say before anything else.
 std::optional<ImuLogFormat> imu_log_format(const std::string& path);
 
 /// imu_log_format of a file's text (its first line that is not blank decides).
@@ -61,6 +63,8 @@ void refuse_imu_log_calibration(const std::string& path);
 ///         is neither format's, a field is not a number (NaN and infinity included), a row has
 ///         the wrong number of fields, a time stamp repeats, decreases or leaves a gap of more
 ///         than 1.5 median steps (Eq. 6.11), or it has fewer than 3 rows.
+/// The file is read in pieces, never whole: a log of any size whose samples fit in memory is
+/// read (no size cap; the JSON inputs' 16 MiB is theirs).
 ImuLog read_imu_log(const std::string& path);
 
 /// read_imu_log of a file's text, `origin` naming it in messages and as the log's path (the
