@@ -113,8 +113,11 @@ gyrochain_cli_test(tolerance.corners 0 "\"corner_method\": \"all_corners\"" ARGS
 gyrochain_cli_test(tolerance.worst_null 0 "^null_v .* 2\\.2 +2\\.8$" ARGS tolerance ${d150} --trials 1000)
 gyrochain_cli_test(tolerance.netlist 0 "\"method\": \"netlist\"" ARGS tolerance designs/adxrs150_adc.json --trials 500 --json)
 # The text output is the same on every run: no elapsed time (it is --json's elapsed_s only).
-gyrochain_cli_test(tolerance.text_has_no_time 0 "^trials +1000 \\(seed 1, [0-9]+ threads, closed_form path\\)$"
+gyrochain_cli_test(tolerance.text_has_no_time 0 "^trials +1000 \\(seed 1, [0-9]+ threads?, closed_form path\\)$"
   ARGS tolerance ${d150} --trials 1000)
+# One thread is "1 thread" (it was "1 threads").
+gyrochain_cli_test(tolerance.one_thread 0 "^trials +1000 \\(seed 1, 1 thread, closed_form path\\)$"
+  ARGS tolerance ${d150} --trials 1000 --threads 1)
 gyrochain_cli_test(tolerance.yield 0 "^yield +100 % \\(all specs\\)" ARGS tolerance ${d150} --trials 1000 --spec null_v=2.1:2.9 --spec f_mid_hz=200:)
 # Issue 26 item 1: the range figures are the usable range (before: the swing, +280 deg/s on this RNULL
 # design rated +/-150), and the text and JSON say so.

@@ -72,8 +72,9 @@ void run_simulate(const SimulateOptions& o) {
   const bool imu = o.format != "csv";
   if (imu && o.format != "euroc" && o.format != "kalibr")
     throw InputError("--format: must be csv, euroc or kalibr, got \"" + o.format + "\"");
-  if (imu && (o.out.empty() || o.out == "-"))
-    throw InputError("--format " + o.format + ": writes the --out FILE; give one");
+  if (imu && o.out.empty()) throw InputError("--format " + o.format + ": writes the --out FILE; give one");
+  if (imu && o.out == "-")
+    throw InputError("--out -: --format " + o.format + " writes a log file, not standard output; give a file name");
   const Design d = load_design_arg(o.design, o.sets);
   const Chain chain = make_chain(d);  // derived once: the run, the log's other axes and its conversion
   const SimulationResult r = with_flag_names(cli_flags::simulation_run, [&] { return simulate(chain, profile, so); });

@@ -134,7 +134,7 @@ void run_tolerance_cli(const ToleranceCliOptions& o) {
   std::string out;
   out += fmt::format("design     {}\n", d.name);
   // No elapsed time here: the text output is the same on every run (it is in --json's elapsed_s).
-  out += fmt::format("trials     {} (seed {}, {} threads, {} path)\n", r.trials, r.seed, r.threads, to_string(r.method));
+  out += fmt::format("trials     {} (seed {}, {} thread{}, {} path)\n", r.trials, r.seed, r.threads, r.threads == 1 ? "" : "s", to_string(r.method));
   out += fmt::format("varied     {}\n", varied_text(r.parameters));
   out += fmt::format("corners    {} evaluations ({})\n", r.corners, to_string(r.corner_method));
   out += fmt::format("{:<22} {:>11} {:>11} {:>10} {:>11} {:>11} {:>11} {:>11} {:>11}\n", "figure", "nominal", "mean",
