@@ -6,6 +6,7 @@
 
 #include "gyrochain/circuit_error.hpp"
 #include "gyrochain/error.hpp"
+#include "stage_nodes.hpp"
 
 namespace gyrochain {
 
@@ -193,6 +194,7 @@ Chain make_chain(const Design& design, const std::vector<std::string>& omitted) 
   });
   Netlist net = build_netlist(rows);
   const std::string where = design.file.empty() ? design.name : design.file;
+  if (omitted.empty()) detail::refuse_dangling_stage_nodes(design, net, where);  // a chain less some rows may leave one
   StateSpace ss;
   try {
     std::vector<std::string> outputs = {design.output, "rateout"};
