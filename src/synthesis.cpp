@@ -202,10 +202,14 @@ Synthesis synthesize(const Requirements& asked, const std::function<void(long lo
     s = std::move(*t);
     ++tries;
   }
+  // The words say what the widening reached: every corner, or (the retries spent) not every one.
   if (mg.null_dps > 0.0)
     s.choices.push_back({ChoicePart::worst_case, fmt::format("design span widened by {:.4g} deg/s a side", mg.null_dps),
-                         fmt::format("so that every tolerance corner of the yield run reaches {:.4g} to {:+.4g} deg/s "
-                                     "(worst corner {:.4g} to {:+.4g} deg/s; Eq. 9.27)",
+                         fmt::format(fmt::runtime(shortfall(s) > 0.0
+                                         ? "to reach {:.4g} to {:+.4g} deg/s at every tolerance corner of the yield run; the worst "
+                                           "corner still falls short ({:.4g} to {:+.4g} deg/s; Eq. 9.27)"
+                                         : "so that every tolerance corner of the yield run reaches {:.4g} to {:+.4g} "
+                                           "deg/s (worst corner {:.4g} to {:+.4g} deg/s; Eq. 9.27)"),
                                      req.range_min_dps * grow, req.range_max_dps * grow, s.check.worst_range_min_dps,
                                      s.check.worst_range_max_dps)});
   if (shortfall(s) > 0.0)

@@ -105,3 +105,8 @@ gyrochain_cli_test(design.nearest_bandwidth 2 "requirements_nearest_bw.json: /ba
 add_test(NAME design.out_stdout_only
   COMMAND sh -c "$<TARGET_FILE:gyrochain> design ${req_example} --out - 2>/dev/null | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin); assert d[\"output\"] == \"adc\"'"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# The worst-case line says what the widening reached: here the worst corner falls short of the
+# request (the warning says so too); it used to say "so that every tolerance corner ... reaches
+# -105 to +420 deg/s (worst corner -108 to +419.8 deg/s)".
+gyrochain_cli_test(design.worst_case_short 0 "^ +to reach -105 to \\+420 deg/s at every tolerance corner of the yield run; the worst corner still falls short \\(-108 to \\+419\\.8 deg/s; Eq\\. 9\\.27\\)$"
+  ARGS design designs/requirements/adxrs300_asymmetric.json)
