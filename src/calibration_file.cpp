@@ -6,6 +6,8 @@
 #endif
 #include "gyrochain/calibration_file.hpp"
 
+#include <cctype>
+
 #include <nlohmann/json.hpp>
 
 #include "calibration_file_json.hpp"
@@ -155,12 +157,42 @@ std::string calibration_file_json(const Calibration& c, const std::optional<Temp
   return detail::calibration_file_object(c, temperature).dump(2) + "\n";
 }
 
+namespace {
+
+// A calibration file's JSON object. Another file given as one (readings CSV, a design, a part)
+// is named for what it is, not a JSON parser's or reader's complaint about it.
+nlohmann::json calibration_root(const std::string& text, const std::string& path) {
+  const std::string what = ": not a calibration file (the JSON object `gyrochain calibrate READINGS --out FILE` writes)";
+  std::size_t i = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+  while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+  if (i == text.size() || text[i] != '{') {
+    const std::string first = text.substr(i, text.find_first_of("\r\n", i) - i);
+    throw InputError(path + what +
+                     (first.find(',') != std::string::npos || first.find('\t') != std::string::npos
+                          ? ": it reads as a CSV table; calibrate it first, `gyrochain calibrate " + path +
+                                " --out cal.json`, and give cal.json"
+                          : "; give the file calibrate --out wrote"));
+  }
+  nlohmann::json root = detail::parse_json_text(text, path);
+  const bool part = root.is_object() && (root.contains("internal") || root.contains("sensitivity_mv_per_dps"));
+  const bool design = root.is_object() && (root.contains("part") || root.contains("stages") || root.contains("external"));
+  if (root.is_object() && !root.contains("fit") && (part || design || !root.contains("null_v"))) {
+    throw InputError(path + what + (part     ? ": it is a part file"
+                                    : design ? ": it is a design file"
+                                             : ": it has neither \"fit\" nor \"null_v\"") +
+                     "; give the file calibrate --out wrote");
+  }
+  return root;
+}
+
+}  // namespace
+
 CalibrationSummary load_calibration_summary(const std::string& path) {
   return parse_calibration_summary(read_text_file(path), path);
 }
 
 CalibrationSummary parse_calibration_summary(const std::string& text, const std::string& path) {
-  const nlohmann::json root = detail::parse_json_text(text, path);
+  const nlohmann::json root = calibration_root(text, path);
   const detail::JsonReader r(root, path, "");
   // Strict like every other file: a misspelt key must not leave a figure out unnoticed. The keys
   // are calibration_file_json's, with its "temperature" (a temperature fit) and the CLI's "log"
@@ -188,7 +220,7 @@ CalibrationSummary parse_calibration_summary(const std::string& text, const std:
 
 std::optional<CalibrationTemperature> load_calibration_temperature(const std::string& path) {
   const std::string text = read_text_file(path);
-  const nlohmann::json root = detail::parse_json_text(text, path);
+  const nlohmann::json root = calibration_root(text, path);
   const detail::JsonReader r(root, path, "");
   if (!r.has("temperature")) return std::nullopt;
   const detail::JsonReader t = r.object("temperature");

@@ -236,3 +236,12 @@ gyrochain_cli_test(bad.calibrate_readings_temp_same_column 2
 gyrochain_cli_test(bad.calibrate_temp_volts_no_log 2
   "--temp-volts-column: needs --log (a readings CSV takes --temperature-column in deg C)" FIXED
   ARGS calibrate tests/data/calibrate_small.csv --temp-volts-column temp_v)
+
+# A file that is not a calibration file, given to --calibration, is named for what it is (it
+# used to be a JSON parser's "invalid literal" on a CSV, an "unknown key" on a design).
+gyrochain_cli_test(bad.calibration_is_csv 2 "paper_like_readings\\.csv: not a calibration file \\(the JSON object `gyrochain calibrate READINGS --out FILE` writes\\): it reads as a CSV table; calibrate it first, `gyrochain calibrate designs/data/paper_like_readings\\.csv --out cal\\.json`, and give cal\\.json$"
+  ARGS allan designs/data/paper_like_readings.csv --column output_v --calibration designs/data/paper_like_readings.csv)
+gyrochain_cli_test(bad.calibration_is_design 2 "designs/adxrs150\\.json: not a calibration file \\(.*\\): it is a design file; give the file calibrate --out wrote$"
+  ARGS range designs/adxrs150.json --rext 100k --calibration designs/adxrs150.json)
+gyrochain_cli_test(bad.calibration_is_part 2 "designs/parts/adxrs150\\.json: not a calibration file \\(.*\\): it is a part file; give the file calibrate --out wrote$"
+  ARGS allan designs/data/paper_like_readings.csv --column output_v --calibration designs/parts/adxrs150.json)
