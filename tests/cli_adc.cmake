@@ -3,7 +3,7 @@
 set(dbuf tests/data/adxrs150_buf_adc.json)  # the buffer drives the 0-3.3 V ADC directly
 set(dadc designs/adxrs150_adc.json)
 
-gyrochain_cli_test(adc.info_range_buf 0 "range       -180 to \\+64 deg/s$" ARGS info ${dbuf})
+gyrochain_cli_test(adc.info_range_buf 0 "swing       -180 to \\+64 deg/s \\(output swing or ADC span\\)$" ARGS info ${dbuf})
 gyrochain_cli_test(adc.info_limit_max 0 "  max       ADC input span (simulation.adc.max_v = 3.3 V at node buf)" FIXED
   ARGS info ${dbuf})
 gyrochain_cli_test(adc.info_limit_min 0 "  min       RATEOUT swing (part.output_min_v = 0.25 V at node rateout)" FIXED

@@ -16,7 +16,7 @@ endforeach()
 
 # The paper's ADXRS150: the numbers scripts/demo prints (issue 2, "Done when").
 foreach(line "sensitivity 12.5 mV/\\(deg/s\\)" "null +2.5 V" "f_mid +353.7 Hz" "f_out +40.19 Hz"
-             "bandwidth +39.69 Hz" "range +\\+/-180 deg/s")
+             "bandwidth +39.69 Hz" "swing +\\+/-180 deg/s \\(output swing or ADC span\\)$")
   string(REGEX REPLACE "[^a-z_]+" "_" tag "${line}")
   gyrochain_cli_test(info.adxrs150_summary.${tag} 0 "^${line}" ARGS info designs/adxrs150.json)
 endforeach()

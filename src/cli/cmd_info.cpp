@@ -35,15 +35,11 @@ std::string limit_line(const char* side, const NodeLimit& l) {
   return fmt::format("  {}       {} ({} = {:.4g} V at node {})\n", side, limit_name(l), l.key, l.limit_v, l.node);
 }
 
-// The chain's range and what sets each side (Eq. 8.2).
-std::string range_lines(const ChainRange& r) {
-  std::string out;
-  if (std::abs(r.min_dps + r.max_dps) < 1e-6 * std::abs(r.max_dps))
-    out += fmt::format("range       +/-{:.4g} deg/s\n", r.max_dps);
-  else
-    out += fmt::format("range       {:.4g} to {:+.4g} deg/s\n", r.min_dps,
-                       r.max_dps);
-  return out + limit_line("min", r.limit_min) + limit_line("max", r.limit_max);
+// The chain's swing and what sets each side (Eq. 8.2): labelled the swing, since the rated and
+// usable ranges follow it (Eq. 1.16).
+std::string swing_lines(const ChainRange& r) {
+  return fmt::format("swing       {} (output swing or ADC span)\n", span_text(r.min_dps, r.max_dps)) +
+         limit_line("min", r.limit_min) + limit_line("max", r.limit_max);
 }
 
 // The ADC budget (Eq. 8.3-8.9), rounded for reading.
@@ -122,8 +118,8 @@ void run_info(const InfoOptions& o) {
   std::string poles;
   for (double p : s.poles_hz) poles += (poles.empty() ? "" : ", ") + fmt::format("{:.4g}", p);
   out += fmt::format("poles       {} Hz\n", poles.empty() ? "none" : poles);
-  out += range_lines(s.range);
-  out += rated_lines(s.rated, 12);       // Eq. 1.16
+  out += swing_lines(s.range);
+  out += rated_lines(s.rated, 12, false);  // Eq. 1.16; the swing is above
   out += self_test_lines(s.self_test, 12);  // Eq. 1.14
   if (s.noise_rms_dps)
     out += fmt::format("noise       {:.4g} deg/s rms ({:g} deg/s/rtHz over {:.4g} Hz noise bandwidth)\n",

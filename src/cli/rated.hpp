@@ -18,15 +18,17 @@ inline std::string span_text(double lo, double hi) {
   return fmt::format("{:.4g} to {:+.4g} deg/s", lo, hi);
 }
 
-/// "rated ... / swing ... / usable ..." lines, `label` padded to `width`.
-inline std::string rated_lines(const RatedRange& r, int width) {
+/// "rated ... / swing ... / usable ..." lines, `label` padded to `width`; with_swing false: no
+/// swing line (info prints the swing above them, with what limits each side).
+inline std::string rated_lines(const RatedRange& r, int width, bool with_swing = true) {
   std::string out;
   std::string rated = fmt::format("+/-{:.4g} deg/s", r.rated_dps);
   if (r.rated_typ_dps) rated += fmt::format(" (typ +/-{:.4g})", *r.rated_typ_dps);
   if (r.multiplier != 1.0) rated += fmt::format(", x{:.4g} by REXT", r.multiplier);
   if (r.capped) rated += " (capped at the part's rate_limit_dps)";
   out += fmt::format("{:<{}}{}\n", "rated", width, rated);
-  out += fmt::format("{:<{}}{} (output swing or ADC span)\n", "swing", width, span_text(r.swing_min_dps, r.swing_max_dps));
+  if (with_swing)
+    out += fmt::format("{:<{}}{} (output swing or ADC span)\n", "swing", width, span_text(r.swing_min_dps, r.swing_max_dps));
   out += fmt::format("{:<{}}{} (the smaller of the two)\n", "usable", width, span_text(r.usable_min_dps, r.usable_max_dps));
   return out;
 }
