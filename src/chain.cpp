@@ -194,7 +194,6 @@ Chain make_chain(const Design& design, const std::vector<std::string>& omitted) 
   });
   Netlist net = build_netlist(rows);
   const std::string where = design.file.empty() ? design.name : design.file;
-  if (omitted.empty()) detail::refuse_dangling_stage_nodes(design, net, where);  // a chain less some rows may leave one
   StateSpace ss;
   try {
     std::vector<std::string> outputs = {design.output, "rateout"};
@@ -205,6 +204,9 @@ Chain make_chain(const Design& design, const std::vector<std::string>& omitted) 
   } catch (const NumericalError& e) {
     throw NumericalError(e.location().in_file(where), e.detail());
   }
+  // After the solver's own refusals (a floating stage names its nodes): a stage that is joined to
+  // the chain at one end and at nothing at the other. A chain less some rows may leave one.
+  if (omitted.empty()) detail::refuse_dangling_stage_nodes(design, net, where);
   // Every analysis of a design starts from its DC steady state (the null, the simulation's
   // initial state), so a node with no DC path is refused here, with the file's name (Eq. 3.7).
   if (!ss.no_dc_path.empty()) throw CircuitError(Location{.file = where}, ss.no_dc_path);
