@@ -11,10 +11,10 @@
 
 namespace {
 
-gyrochain::Design chain() { return gyrochain::load_design(std::string(GYROCHAIN_SOURCE_DIR) + "/designs/adxrs150.json"); }
+gyrochain::Design adxrs150_design() { return gyrochain::load_design(std::string(GYROCHAIN_SOURCE_DIR) + "/designs/adxrs150.json"); }
 
 void BM_simulate_exact_1000s(benchmark::State& state) {
-  const auto d = chain();
+  const auto d = adxrs150_design();
   const auto p = gyrochain::constant_profile(100.0, 1000.0);
   gyrochain::SimulationOptions o;
   for (auto _ : state) benchmark::DoNotOptimize(gyrochain::simulate(gyrochain::make_chain(d), p, o).samples);
@@ -23,7 +23,7 @@ void BM_simulate_exact_1000s(benchmark::State& state) {
 BENCHMARK(BM_simulate_exact_1000s)->Unit(benchmark::kMillisecond);
 
 void BM_simulate_odeint_1000s(benchmark::State& state) {
-  const auto d = chain();
+  const auto d = adxrs150_design();
   const auto p = gyrochain::constant_profile(100.0, 1000.0);
   gyrochain::SimulationOptions o;
   o.method = gyrochain::Integrator::odeint;
@@ -33,7 +33,7 @@ void BM_simulate_odeint_1000s(benchmark::State& state) {
 BENCHMARK(BM_simulate_odeint_1000s)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_trace_csv_1000s(benchmark::State& state) {
-  const auto r = gyrochain::simulate(chain(), gyrochain::constant_profile(100.0, 1000.0), {});
+  const auto r = gyrochain::simulate(gyrochain::make_chain(adxrs150_design()), gyrochain::constant_profile(100.0, 1000.0), {});
   std::size_t bytes = 0;
   for (auto _ : state) {
     const std::string csv = gyrochain::trace_csv(r.trace);
@@ -47,7 +47,7 @@ BENCHMARK(BM_trace_csv_1000s)->Unit(benchmark::kMillisecond);
 // What `simulate --out` does: the CSV in 256 KiB pieces from one reused buffer, here counted
 // instead of written (BM_trace_csv_file_1000s adds the write to a file).
 void BM_trace_csv_stream_1000s(benchmark::State& state) {
-  const auto r = gyrochain::simulate(chain(), gyrochain::constant_profile(100.0, 1000.0), {});
+  const auto r = gyrochain::simulate(gyrochain::make_chain(adxrs150_design()), gyrochain::constant_profile(100.0, 1000.0), {});
   std::size_t bytes = 0;
   for (auto _ : state) {
     bytes = 0;
@@ -61,7 +61,7 @@ void BM_trace_csv_stream_1000s(benchmark::State& state) {
 BENCHMARK(BM_trace_csv_stream_1000s)->Unit(benchmark::kMillisecond);
 
 void BM_trace_csv_file_1000s(benchmark::State& state) {
-  const auto r = gyrochain::simulate(chain(), gyrochain::constant_profile(100.0, 1000.0), {});
+  const auto r = gyrochain::simulate(gyrochain::make_chain(adxrs150_design()), gyrochain::constant_profile(100.0, 1000.0), {});
   const std::string path = std::filesystem::temp_directory_path() / "gyrochain_bench_trace.csv";
   std::size_t bytes = 0;
   for (auto _ : state) {
