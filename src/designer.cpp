@@ -320,10 +320,8 @@ CoutDesign design_cout(const Design& design, double target, ESeries series) {
     const std::string at_most = fmt::format("target bandwidth {:g} Hz cannot be reached: with CMID = {} the chain's -3 dB is at most "
                                             "{:.6g} Hz (COUT -> 0)",
                                             target, eng(design.cmid.value, Unit::farad), out.max_bandwidth_hz);
-    // A part without the CMID pin holds its CMID inside (a row of its own, not a support component).
-    const std::vector<ChainElement> table = chain_elements(design);
-    const auto cmid_row = std::find_if(table.begin(), table.end(), [](const ChainElement& r) { return r.element.name == "CMID"; });
-    if (cmid_row == table.end() || cmid_row->role != ElementRole::external)
+    // A part without the CMID pin holds its f_mid inside (Part::external_mid_capacitor, Eq. 1.12).
+    if (!design.part.external_mid_capacitor())
       throw InputError(fmt::format("target bandwidth {:g} Hz cannot be reached: the {}'s own filter limits the chain's "
                                    "-3 dB to at most {:.6g} Hz (COUT -> 0; it has no CMID pin to change it)",
                                    target, design.part.model, out.max_bandwidth_hz));
