@@ -7,6 +7,9 @@
 // single vector's additions wait on each other, so up to four m run in one loop: four chains of
 // additions instead of one, and x[k] read once for all of them. R(n)'s four running sums are
 // chains of scalar additions; four m side by side overlap them. Neither changes any sum's order.
+// The lag-1 sums (2026-12-25) were one chain per sum, 7.7 of 23.8 ms of a serial call; in four
+// lanes each, read from consecutive values, in one sweep of every m, 4.7 ms (the lanes are their
+// order now, a round-off of the one-chain sums: docs/performance-notes.md).
 #include "allan_passes.hpp"
 
 #include <algorithm>
@@ -17,12 +20,14 @@
 #include <cstring>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <system_error>
 #include <string>
 #include <thread>
 
 #include "gyrochain/allan.hpp"
 #include "gyrochain/error.hpp"
+#include "huge_pages.hpp"
 
 namespace gyrochain::detail {
 
@@ -231,106 +236,58 @@ GYROCHAIN_AVX_CLONES void rn_lanes(const double* const* p, const std::size_t* m,
   rn_lanes_of(p, m, steps, state);
 }
 
-// identify_noise's three lag-1 series at one m, one in each of three lanes (Eq. 6.14): the angle
-// decimated by m, differenced 0, 1 and 2 times (count + 1, count and count - 1 values). Each lane
-// does Lag1's operations in its order: the mean (phase 1, with two values past the common run
-// on lanes 0 and 1), then the lag-1 sums about it (phase 2, the same).
-struct Lag1Lanes {
-  const double* c = nullptr;
-  std::size_t m = 0, count = 0;
-  std::size_t out = 0;  // the index of the result
-  int phase = 1;        // 1 the means, 2 the lag-1 sums
-  std::size_t i = 0;    // the next index of the common run, which ends at count - 1
+// identify_noise's lag-1 sums at one m (Eq. 6.14), on the angle decimated by m, z[k] = cum[k m]
+// for k < L = count + 1, differenced 0, 1 and 2 times (L, L - 1 and L - 2 values, the values an
+// array's differences would hold: z[k + 1] - z[k] and (z[k + 2] - z[k + 1]) - (z[k + 1] - z[k])).
+// Each of the nine sums (three means, three sums of squares about them, three lag-1 products)
+// runs in four lanes: term k to lane k % 4 over the whole fours of a run the three series share,
+// every later term to lane 0 in order, and the total is ((l0 + l1) + l2) + l3 (lag1_r1's order,
+// allan_passes.hpp). Lanes of their own, not one chain per sum: one chain's additions wait on each
+// other, and the sums of m = 1 over the whole record were the analysis's longest pass.
+
+double lanes_total(const v4d_u& s) { return ((s[0] + s[1]) + s[2]) + s[3]; }
+
+// One m's nine sums. z points at the decimated value of index `from`: z[i] = cum[(from + i) m].
+struct Lag1Sums {
+  std::size_t m = 0, L = 0, run1 = 0, run2 = 0, next = 0;  // next: the first index not yet summed
   // At 8-byte alignment: a std::vector of these is not always 32-byte aligned.
-  v4d_u mean{}, num{}, den{}, a{};
-
-  double x0(std::size_t k) const { return c[k * m]; }
-  double x1(std::size_t k) const { return c[(k + 1) * m] - c[k * m]; }
-  double x2(std::size_t k) const { return (c[(k + 2) * m] - c[(k + 1) * m]) - (c[(k + 1) * m] - c[k * m]); }
-  void next_lane(int l, double v) {  // Lag1::next on one lane
-    den[l] += a[l] * a[l];
-    const double b = v - mean[l];
-    num[l] += a[l] * b;
-    a[l] = b;
-  }
-  // Past the common run: phase 1's last values and Lag1::start, or phase 2's and Lag1::finish.
-  // Returns true when the series are done.
-  bool end_phase() {
-    const std::size_t n2 = count - 1, n1 = count;
-    if (phase == 1) {
-      mean[0] += x0(n2), mean[1] += x1(n2), mean[0] += x0(n1);
-      mean[0] /= static_cast<double>(count + 1), mean[1] /= static_cast<double>(count), mean[2] /= static_cast<double>(n2);
-      a[0] = x0(0) - mean[0], a[1] = x1(0) - mean[1], a[2] = x2(0) - mean[2];
-      phase = 2;
-      i = 1;
-      return false;
-    }
-    next_lane(0, x0(n2)), next_lane(1, x1(n2)), next_lane(0, x0(n1));
-    for (int l = 0; l < 3; ++l) den[l] += a[l] * a[l];
-    return true;
-  }
-  std::array<double, 3> r1() const {
-    std::array<double, 3> r{};
-    for (int l = 0; l < 3; ++l) r[static_cast<std::size_t>(l)] = den[l] > 0.0 ? num[l] / den[l] : std::nan("");
-    return r;
-  }
+  v4d_u a0{}, a1{}, a2{}, den0{}, den1{}, den2{}, num0{}, num1{}, num2{};
+  double mean0 = 0.0, mean1 = 0.0, mean2 = 0.0;
 };
 
-// A job's sums in registers for a run of steps (the jobs are reached through pointers, and the
-// compiler kept their sums in memory, storing them at every step).
-struct Lag1Run {
-  const double* c;
-  std::size_t m, i;
-  v4d mean, num, den, a;
-  // The angle at the step's k and k + 1 and their difference, carried from step to step (the same
-  // subtraction of the same values as x1(k) would do): one read of the sums a step.
-  double p0, p1, e;
-  explicit Lag1Run(const Lag1Lanes& j)
-      : c(j.c), m(j.m), i(j.i), mean(j.mean), num(j.num), den(j.den), a(j.a), p0(c[i * m]), p1(c[(i + 1) * m]),
-        e(p1 - p0) {}
-  void store(Lag1Lanes& j) const { j.mean = mean, j.num = num, j.den = den, j.a = a; }
-  template <int P>
-  [[gnu::always_inline]] void step(std::size_t t) {
-    // z(k) = (x0(k), x1(k), x2(k)) at k = i + t: c[k m], c[(k + 1) m] - c[k m] and
-    // (c[(k + 2) m] - c[(k + 1) m]) - (c[(k + 1) m] - c[k m]).
-    const double p2 = c[(i + t + 2) * m], f = p2 - p1;
-    const v4d v = {p0, e, f - e, 0.0};
-    p0 = p1, p1 = p2, e = f;
-    if constexpr (P == 1) {
-      mean += v;
-    } else {
-      den += a * a;
-      const v4d b = v - mean;
-      num += a * b;
-      a = b;
-    }
+// The means' terms of `count` (a multiple of 4) indices of the common run, reading z to count + 1.
+GYROCHAIN_AVX_CLONES void lag1_means(Lag1Sums& q, const double* z, std::size_t count) {
+  v4d a0 = q.a0, a1 = q.a1, a2 = q.a2;
+  for (std::size_t k = 0; k < count; k += 4) {
+    const v4d z0 = *reinterpret_cast<const v4d_u*>(z + k), z1 = *reinterpret_cast<const v4d_u*>(z + k + 1);
+    const v4d z2 = *reinterpret_cast<const v4d_u*>(z + k + 2);
+    const v4d d0 = z1 - z0, d1 = z2 - z1;
+    a0 += z0;
+    a1 += d0;
+    a2 += d1 - d0;
   }
-};
-
-// `steps` steps of two jobs side by side (B null: one), job A in phase PA, B in PB: two chains of
-// additions in flight where one would wait on its own.
-template <int PA, int PB>
-[[gnu::always_inline]] inline void lag1_steps_of(Lag1Lanes& A, Lag1Lanes* B, std::size_t steps) {
-  Lag1Run ra(A), rb(B ? *B : A);
-  for (std::size_t t = 0; t < steps; ++t) {
-    ra.step<PA>(t);
-    if constexpr (PB != 0) rb.step<PB>(t);
-  }
-  ra.store(A);
-  if (PB != 0) rb.store(*B);
+  q.a0 = a0, q.a1 = a1, q.a2 = a2;
 }
 
-GYROCHAIN_AVX_CLONES void lag1_steps(Lag1Lanes& A, Lag1Lanes* B, std::size_t steps) {
-  const int pb = B ? B->phase : 0;
-  if (A.phase == 1) {
-    if (pb == 0) lag1_steps_of<1, 0>(A, B, steps);
-    else if (pb == 1) lag1_steps_of<1, 1>(A, B, steps);
-    else lag1_steps_of<1, 2>(A, B, steps);
-  } else {
-    if (pb == 0) lag1_steps_of<2, 0>(A, B, steps);
-    else if (pb == 1) lag1_steps_of<2, 1>(A, B, steps);
-    else lag1_steps_of<2, 2>(A, B, steps);
+// The sums about the means, u_k = s_k - mean: of u_k^2 and u_k u_{k+1} (reading z to count + 2).
+GYROCHAIN_AVX_CLONES void lag1_products(Lag1Sums& q, const double* z, std::size_t count) {
+  v4d den0 = q.den0, den1 = q.den1, den2 = q.den2, num0 = q.num0, num1 = q.num1, num2 = q.num2;
+  const double mean0 = q.mean0, mean1 = q.mean1, mean2 = q.mean2;
+  for (std::size_t k = 0; k < count; k += 4) {
+    const v4d z0 = *reinterpret_cast<const v4d_u*>(z + k), z1 = *reinterpret_cast<const v4d_u*>(z + k + 1);
+    const v4d z2 = *reinterpret_cast<const v4d_u*>(z + k + 2), z3 = *reinterpret_cast<const v4d_u*>(z + k + 3);
+    const v4d d0 = z1 - z0, d1 = z2 - z1, d2 = z3 - z2;
+    const v4d u0 = z0 - mean0, u0n = z1 - mean0;
+    const v4d u1 = d0 - mean1, u1n = d1 - mean1;
+    const v4d u2 = (d1 - d0) - mean2, u2n = (d2 - d1) - mean2;
+    den0 += u0 * u0;
+    num0 += u0 * u0n;
+    den1 += u1 * u1;
+    num1 += u1 * u1n;
+    den2 += u2 * u2;
+    num2 += u2 * u2n;
   }
+  q.den0 = den0, q.den1 = den1, q.den2 = den2, q.num0 = num0, q.num1 = num1, q.num2 = num2;
 }
 
 }  // namespace
@@ -400,30 +357,76 @@ std::vector<double> measured_rn(std::span<const double> cum, std::span<const std
 }
 
 std::vector<std::array<double, 3>> lag1_r1(std::span<const double> cum, std::span<const std::size_t> ms) {
-  std::vector<std::array<double, 3>> out(ms.size());
-  std::vector<Lag1Lanes> jobs(ms.size());
-  for (std::size_t k = 0; k < ms.size(); ++k) {
-    jobs[k].c = cum.data();
-    jobs[k].m = ms[k];
-    jobs[k].count = (cum.size() - 1) / ms[k];
-    jobs[k].out = k;
+  const std::size_t n = cum.size() - 1;
+  std::vector<Lag1Sums> qs(ms.size());
+  for (std::size_t i = 0; i < ms.size(); ++i) {
+    const std::size_t m = ms[i];
+    if (m == 0 || n / m < 3) throw InputError("m", "the lag-1 sums need floor(N/m) >= 3, got m = " + std::to_string(m));
+    Lag1Sums& q = qs[i];
+    q.m = m, q.L = n / m + 1, q.run1 = (q.L - 2) / 4 * 4, q.run2 = (q.L - 3) / 4 * 4;
   }
-  // Two slots, each taking the next job when its own is done.
-  std::array<Lag1Lanes*, 2> slot{};
-  std::size_t next = 0;
-  for (;;) {
-    for (Lag1Lanes*& s : slot)
-      if (!s && next < jobs.size()) s = &jobs[next++];
-    if (!slot[0] && slot[1]) std::swap(slot[0], slot[1]);
-    if (!slot[0]) break;
-    std::size_t steps = slot[0]->count - 1 - slot[0]->i;
-    if (slot[1]) steps = std::min(steps, slot[1]->count - 1 - slot[1]->i);
-    lag1_steps(*slot[0], slot[1], steps);
-    for (Lag1Lanes*& s : slot)
-      if (s && (s->i += steps) == s->count - 1 && s->end_phase()) {
-        out[s->out] = s->r1();
-        s = nullptr;
+  const double* const c = cum.data();
+  // Both passes sweep the sums once in blocks of lag1_sweep samples, each m taking the decimated
+  // values that fall in the block (read into buf where m > 1, so that the vector reads are of
+  // consecutive values): the block is in cache for every m, where one m after another read the
+  // record once each, and the long strides missed it.
+  constexpr std::size_t lag1_sweep = std::size_t{1} << 14;
+  std::vector<double> buf(lag1_sweep + 16);
+  const auto sweep = [&](bool products) {
+    for (Lag1Sums& q : qs) q.next = 0;
+    for (std::size_t b = lag1_sweep;; b += lag1_sweep) {
+      bool more = false;
+      for (Lag1Sums& q : qs) {
+        const std::size_t run = products ? q.run2 : q.run1, reach = products ? 3 : 2;  // values read past `count`
+        const std::size_t to = std::min(run, std::max(q.next, b / q.m / 4 * 4));
+        if (to > q.next) {
+          const std::size_t count = to - q.next;
+          const double* z = c + q.next;
+          if (q.m > 1) {
+            for (std::size_t i = 0; i < count + reach; ++i) buf[i] = c[(q.next + i) * q.m];
+            z = buf.data();
+          }
+          if (products) lag1_products(q, z, count);
+          else lag1_means(q, z, count);
+          q.next = to;
+        }
+        more = more || q.next < run;
       }
+      if (!more) break;
+    }
+  };
+  sweep(false);
+  for (Lag1Sums& q : qs) {
+    // The terms past the common run into lane 0, in order.
+    const auto z = [&](std::size_t k) { return c[k * q.m]; };
+    const auto s1 = [&](std::size_t k) { return z(k + 1) - z(k); };
+    const auto s2 = [&](std::size_t k) { return (z(k + 2) - z(k + 1)) - (z(k + 1) - z(k)); };
+    for (std::size_t k = q.run1; k < q.L; ++k) q.a0[0] += z(k);
+    for (std::size_t k = q.run1; k < q.L - 1; ++k) q.a1[0] += s1(k);
+    for (std::size_t k = q.run1; k < q.L - 2; ++k) q.a2[0] += s2(k);
+    q.mean0 = lanes_total(q.a0) / static_cast<double>(q.L);
+    q.mean1 = lanes_total(q.a1) / static_cast<double>(q.L - 1);
+    q.mean2 = lanes_total(q.a2) / static_cast<double>(q.L - 2);
+  }
+  sweep(true);
+  std::vector<std::array<double, 3>> out(ms.size());
+  for (std::size_t i = 0; i < qs.size(); ++i) {
+    Lag1Sums& q = qs[i];
+    const auto z = [&](std::size_t k) { return c[k * q.m]; };
+    const auto tail = [&](v4d_u& den, v4d_u& num, std::size_t len, auto u) {
+      for (std::size_t k = q.run2; k < len; ++k) {
+        den[0] += u(k) * u(k);
+        if (k + 1 < len) num[0] += u(k) * u(k + 1);
+      }
+    };
+    tail(q.den0, q.num0, q.L, [&](std::size_t k) { return z(k) - q.mean0; });
+    tail(q.den1, q.num1, q.L - 1, [&](std::size_t k) { return (z(k + 1) - z(k)) - q.mean1; });
+    tail(q.den2, q.num2, q.L - 2, [&](std::size_t k) { return ((z(k + 2) - z(k + 1)) - (z(k + 1) - z(k))) - q.mean2; });
+    const auto r1 = [](const v4d_u& num, const v4d_u& den) {
+      const double d = lanes_total(den);
+      return d > 0.0 ? lanes_total(num) / d : std::nan("");
+    };
+    out[i] = {r1(q.num0, q.den0), r1(q.num1, q.den1), r1(q.num2, q.den2)};
   }
   return out;
 }
@@ -432,8 +435,8 @@ std::vector<std::array<double, 3>> lag1_r1(std::span<const double> cum, std::spa
 // memory, octaves (docs/performance-notes.md, the Allan section): the lag-1 sums, R(n) and Eq.
 // 6.2's passes were each about a sixth of the call and bound by the adders' latency, not by memory,
 // so a second core takes half of them. The tasks, longest first, go to whichever thread is free:
-// the lag-1 sums at the first m (one chain of additions over the whole record, the longest single
-// task), R(n) four m at a time, the other lag-1 sums, then Eq. 6.2's passes four at a time.
+// the lag-1 sums at the first m (a sweep of the whole record, the longest single task), R(n) four
+// m at a time, the other lag-1 sums, then Eq. 6.2's passes four at a time.
 void run_tau_passes(std::span<const double> cum, TauPasses& t, unsigned threads) {
   if (threads <= 1) {
     second_difference_passes(cum.data(), t.passes);

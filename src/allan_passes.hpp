@@ -1,7 +1,8 @@
 // Internal: the Allan analysis's long passes over the cumulative sums (theory Eq. 6.2, 6.16),
 // written for speed in this one place (allan_passes.cpp says what was measured). Each sum is
-// taken term by term in the same order as its plain definition would take it, so the results
-// are the same bits; only independent sums run side by side.
+// taken term by term in the order its definition here states (four lanes, term k in lane k % 4,
+// for Eq. 6.2's and the lag-1 sums), so the results are the same bits however the passes are
+// grouped or threaded; only independent sums run side by side.
 #pragma once
 
 #include <array>
@@ -40,7 +41,11 @@ std::vector<double> measured_rn(std::span<const double> cum, std::span<const std
 
 /// identify_noise's lag-1 autocorrelations (Eq. 6.14) at each m of ms (floor(N/m) >= 3): r1 of
 /// the angle decimated by m (the sums cum[i m]) differenced 0, 1 and 2 times, NaN for a constant
-/// series. Two m side by side, each series in a lane of its own; each the same bits as alone.
+/// series. Each series' mean, then its sums of (s_k - mean)^2 and (s_k - mean)(s_{k+1} - mean),
+/// in four lanes: term k to lane k % 4 over the whole fours of the first (L - 2) / 4 * 4 terms
+/// (the means) or (L - 3) / 4 * 4 terms (the sums about them), L = floor(N/m) + 1, every later
+/// term to lane 0 in order; a total is ((l0 + l1) + l2) + l3. Each m the same bits as alone.
+/// @throws InputError ("m: ...") for m = 0 or floor(N/m) < 3.
 std::vector<std::array<double, 3>> lag1_r1(std::span<const double> cum, std::span<const std::size_t> ms);
 
 /// The long passes of every tau that wait on no other result, for allan.cpp's analysis: Eq. 6.2's

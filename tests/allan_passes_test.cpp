@@ -1,7 +1,7 @@
 // The Allan analysis's speed passes (src/allan_passes.hpp) against their plain definitions, bit
-// for bit: Eq. 6.2's four-accumulator sum with its readings, and Eq. 6.16's R(n), each run with
-// others side by side and alone. A pass that reordered a sum, fused a multiply-add or mixed up
-// two side-by-side passes' lanes would change the last bits here.
+// for bit: Eq. 6.2's four-accumulator sum with its readings, Eq. 6.16's R(n) and Eq. 6.14's lag-1
+// sums, each run with others side by side and alone. A pass that reordered a sum, fused a
+// multiply-add or mixed up two side-by-side passes' lanes would change the last bits here.
 #include <catch2/catch.hpp>
 
 #include <array>
@@ -72,40 +72,59 @@ double plain_rn(const std::vector<double>& x, std::size_t m) {
   return avar > 0.0 ? mod / (md * md * avar) : std::nan("");
 }
 
-// identify_noise's lag-1 sums as taken before the passes (Eq. 6.14): the three series' means in
-// one pass, then their lag-1 sums about them, value by value.
-struct PlainLag1 {
-  std::size_t n = 0;
-  double mean = 0.0, num = 0.0, den = 0.0, a = 0.0;
-  void add(double z) { mean += z; }
-  void start(double z0) {
-    mean /= static_cast<double>(n);
-    a = z0 - mean;
-  }
-  void next(double z) {
-    den += a * a;
-    const double b = z - mean;
-    num += a * b;
-    a = b;
-  }
-  void finish() { den += a * a; }
-  double r1() const { return den > 0.0 ? num / den : std::nan(""); }
+// identify_noise's lag-1 sums (Eq. 6.14) term by term in lag1_r1's order: each series' mean, then
+// its sums about the mean, term k into lane k % 4 while the shared run of whole fours lasts (the
+// means: the first (L - 2) / 4 * 4 terms; the sums about them: (L - 3) / 4 * 4), later terms into
+// lane 0, a total ((l0 + l1) + l2) + l3.
+struct LaneSum {
+  double l[4] = {0.0, 0.0, 0.0, 0.0};
+  void add(std::size_t k, std::size_t run, double v) { l[k < run ? k % 4 : 0] += v; }
+  double total() const { return ((l[0] + l[1]) + l[2]) + l[3]; }
 };
 
 std::array<double, 3> plain_lag1(const std::vector<double>& c, std::size_t m) {
-  const std::size_t count = (c.size() - 1) / m;
-  const auto x0 = [&](std::size_t i) { return c[i * m]; };
-  const auto x1 = [&](std::size_t i) { return c[(i + 1) * m] - c[i * m]; };
-  const auto x2 = [&](std::size_t i) { return (c[(i + 2) * m] - c[(i + 1) * m]) - (c[(i + 1) * m] - c[i * m]); };
-  PlainLag1 s0, s1, s2;
-  s0.n = count + 1, s1.n = count, s2.n = count - 1;
-  for (std::size_t i = 0; i < s2.n; ++i) s0.add(x0(i)), s1.add(x1(i)), s2.add(x2(i));
-  s0.add(x0(s2.n)), s1.add(x1(s2.n)), s0.add(x0(s1.n));
-  s0.start(x0(0)), s1.start(x1(0)), s2.start(x2(0));
-  for (std::size_t i = 1; i < s2.n; ++i) s0.next(x0(i)), s1.next(x1(i)), s2.next(x2(i));
-  s0.next(x0(s2.n)), s1.next(x1(s2.n)), s0.next(x0(s1.n));
-  s0.finish(), s1.finish(), s2.finish();
-  return {s0.r1(), s1.r1(), s2.r1()};
+  const std::size_t count = (c.size() - 1) / m, L = count + 1;
+  std::vector<double> s[3];
+  for (std::size_t i = 0; i < L; ++i) s[0].push_back(c[i * m]);
+  for (std::size_t i = 0; i + 1 < L; ++i) s[1].push_back(s[0][i + 1] - s[0][i]);
+  for (std::size_t i = 0; i + 1 < s[1].size(); ++i) s[2].push_back(s[1][i + 1] - s[1][i]);
+  std::array<double, 3> r{};
+  const std::size_t run1 = (L - 2) / 4 * 4, run2 = (L - 3) / 4 * 4;
+  for (int d = 0; d < 3; ++d) {
+    const std::vector<double>& v = s[d];
+    LaneSum mean, den, num;
+    for (std::size_t k = 0; k < v.size(); ++k) mean.add(k, run1, v[k]);
+    const double mu = mean.total() / static_cast<double>(v.size());
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      den.add(k, run2, (v[k] - mu) * (v[k] - mu));
+      if (k + 1 < v.size()) num.add(k, run2, (v[k] - mu) * (v[k + 1] - mu));
+    }
+    r[static_cast<std::size_t>(d)] = den.total() > 0.0 ? num.total() / den.total() : std::nan("");
+  }
+  return r;
+}
+
+// The same r1 as one sum per series in order (the definition before the lanes): a check that the
+// lanes changed only the rounding.
+std::array<double, 3> sequential_lag1(const std::vector<double>& c, std::size_t m) {
+  const std::size_t L = (c.size() - 1) / m + 1;
+  std::vector<double> s[3];
+  for (std::size_t i = 0; i < L; ++i) s[0].push_back(c[i * m]);
+  for (std::size_t i = 0; i + 1 < L; ++i) s[1].push_back(s[0][i + 1] - s[0][i]);
+  for (std::size_t i = 0; i + 1 < s[1].size(); ++i) s[2].push_back(s[1][i + 1] - s[1][i]);
+  std::array<double, 3> r{};
+  for (int d = 0; d < 3; ++d) {
+    const std::vector<double>& v = s[d];
+    double mean = 0.0, den = 0.0, num = 0.0;
+    for (const double x : v) mean += x;
+    mean /= static_cast<double>(v.size());
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      den += (v[k] - mean) * (v[k] - mean);
+      if (k + 1 < v.size()) num += (v[k] - mean) * (v[k + 1] - mean);
+    }
+    r[static_cast<std::size_t>(d)] = num / den;
+  }
+  return r;
 }
 
 }  // namespace
@@ -165,7 +184,7 @@ TEST_CASE("R(n) measured side by side is each m's plain R(n)", "[allan_passes]")
   CHECK(std::isnan(measured_rn(std::vector<double>(101, 0.0), std::vector<std::size_t>{4}).front()));  // constant
 }
 
-TEST_CASE("the lag-1 sums of several m side by side are each m's plain sums", "[allan_passes]") {
+TEST_CASE("the lag-1 sums of several m are each m's plain sums in four lanes", "[allan_passes]") {
   const std::vector<double> x = walk(6007, 3);
   // Octaves and an uneven grid: jobs of unequal lengths, so the two slots change phase apart.
   const std::vector<std::size_t> ms{1, 2, 3, 4, 7, 8, 16, 31, 64, 100, 200};
@@ -175,11 +194,25 @@ TEST_CASE("the lag-1 sums of several m side by side are each m's plain sums", "[
     INFO("m = " << ms[i]);
     const auto plain = plain_lag1(x, ms[i]);
     const auto alone = lag1_r1(x, std::span(&ms[i], 1)).front();
+    const auto sequential = sequential_lag1(x, ms[i]);
     for (std::size_t d = 0; d < 3; ++d) {
       CHECK(same_bits(together[i][d], plain[d]));
       CHECK(same_bits(alone[d], plain[d]));
+      CHECK(std::abs(plain[d] - sequential[d]) <= 1e-12);  // r1 is within [-1, 1]
     }
   }
+  // m = 1 with a tail past the whole fours in each run, and the smallest count, 3 averages.
+  for (const std::size_t n : {4u, 5u, 6u, 7u, 8u, 9u, 12u}) {
+    const std::vector<double> y = walk(n, 40u + static_cast<unsigned>(n));
+    for (const std::size_t m : {1u, 2u}) {
+      if (n / m < 3) continue;
+      INFO("N = " << n << ", m = " << m);
+      const auto got = lag1_r1(y, std::span(&m, 1)).front();
+      const auto plain = plain_lag1(y, m);
+      for (std::size_t d = 0; d < 3; ++d) CHECK((same_bits(got[d], plain[d]) || (std::isnan(got[d]) && std::isnan(plain[d]))));
+    }
+  }
+  CHECK_THROWS_WITH(lag1_r1(x, std::vector<std::size_t>{3000}), Catch::Contains("floor(N/m) >= 3"));
   const auto flat = lag1_r1(std::vector<double>(301, 0.0), std::vector<std::size_t>{2});  // a constant record
   CHECK((std::isnan(flat[0][0]) && std::isnan(flat[0][1]) && std::isnan(flat[0][2])));
 }
