@@ -63,11 +63,24 @@ AdcInterfacePlan plan_adc_interface(const AdcInterfaceInput& in, AdcWiring wirin
         p.why_not = fmt::format("the noise limit caps the gain at {:.4g}", in.max_k);
         return p;
       }
-      const Interval c = meet(rc, {in.adc_min_v + mu + h, in.adc_max_v - mu - h});
+      const Interval window{in.adc_min_v + mu, in.adc_max_v - mu};
+      const Interval c = meet(rc, {window.lo + h, window.hi - h});
       if (c.empty()) {
-        p.why_not = fmt::format("at gain 1 the span's {:.4g} V at RATEOUT ({:.4g} to {:.4g} V for its centre) does not "
-                                "fit the ADC's {:g} to {:g} V",
-                                2.0 * h, rc.lo, rc.hi, in.adc_min_v, in.adc_max_v);
+        // Say which way it misses: too wide for the window, or (on a span wider than RATEOUT's
+        // swing) out of reach of it at either end.
+        const std::string adc = fmt::format("the ADC's {:g} to {:g} V less {:.4g} V kept free at each end", in.adc_min_v,
+                                            in.adc_max_v, mu);
+        if (2.0 * h > window.hi - window.lo)
+          p.why_not = fmt::format("at gain 1 the span's {:.4g} V at RATEOUT is wider than {} ({:.4g} V)", 2.0 * h, adc,
+                                  window.hi - window.lo);
+        else if (rc.hi - h < window.lo)
+          p.why_not = fmt::format("at gain 1 the span's {:.4g} V at RATEOUT (its centre at most {:.4g} V) reaches down to "
+                                  "{:.4g} V, below {} ({:.4g} to {:.4g} V)",
+                                  2.0 * h, rc.hi, rc.hi - h, adc, window.lo, window.hi);
+        else
+          p.why_not = fmt::format("at gain 1 the span's {:.4g} V at RATEOUT (its centre at least {:.4g} V) reaches up to "
+                                  "{:.4g} V, above {} ({:.4g} to {:.4g} V)",
+                                  2.0 * h, rc.lo, rc.lo + h, adc, window.lo, window.hi);
         return p;
       }
       const double v = c.nearest(a_c);

@@ -158,6 +158,33 @@ TEST_CASE("the planner's three plans agree with the brute force, and the choice 
   }
 }
 
+TEST_CASE("straight wiring's refusal says which way the span misses the ADC's window", "[adc_interface]") {
+  // Before: "the span's 4.32 V at RATEOUT (2.41 to 2.59 V for its centre) does not fit the ADC's 0
+  // to 60 V", which a 4.32 V span plainly does: what it misses is the 1 % kept free at the bottom.
+  AdcInterfaceInput in;
+  in.out_min_v = 0.25;
+  in.out_max_v = 4.75;
+  in.gain_v_per_dps = 6e-3;
+  in.span_min_dps = -360.0;
+  in.span_max_dps = 360.0;  // 4.32 V at RATEOUT, its centre 2.41 to 2.59 V
+  auto straight = [&](double lo, double hi) {
+    in.adc_min_v = lo;
+    in.adc_max_v = hi;
+    const AdcInterfacePlan p = plan_adc_interface(in, AdcWiring::straight);
+    CHECK_FALSE(p.feasible);
+    return p.why_not;
+  };
+  CHECK(straight(0.0, 3.3) ==
+        "at gain 1 the span's 4.32 V at RATEOUT is wider than the ADC's 0 to 3.3 V less 0.033 V kept free at each end "
+        "(3.234 V)");
+  CHECK(straight(0.0, 60.0) ==
+        "at gain 1 the span's 4.32 V at RATEOUT (its centre at most 2.59 V) reaches down to 0.43 V, below the ADC's 0 "
+        "to 60 V less 0.6 V kept free at each end (0.6 to 59.4 V)");
+  CHECK(straight(-60.0, 0.0) ==
+        "at gain 1 the span's 4.32 V at RATEOUT (its centre at least 2.41 V) reaches up to 4.57 V, above the ADC's -60 "
+        "to 0 V less 0.6 V kept free at each end (-59.4 to -0.6 V)");
+}
+
 TEST_CASE("the ADXRS620 at 3.3 V into a 0-5 V ADC gets an LSB finer than straight wiring's 0.308 deg/s",
           "[adc_interface]") {
   // Before (issue 26): a divider centred at 2.140 V with an LSB of 0.361 deg/s, "centred".
