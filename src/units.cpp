@@ -193,7 +193,11 @@ std::string format_engineering(double value, Unit unit, int digits) {
   std::string sym(unit_symbol(unit));
   if (unit == Unit::ohm) sym = "ohm";
   if (!std::isfinite(value)) return std::to_string(value);
-  const double mag = std::fabs(value);
+  // The prefix follows the value as rounded to `digits`, so that 0.999994 ohm is "1 ohm", not
+  // "1000 mohm" (nor "1e+03 mohm" at 3 digits).
+  char rounded[64];
+  std::snprintf(rounded, sizeof rounded, "%.*e", std::max(digits, 1) - 1, std::fabs(value));
+  const double mag = std::strtod(rounded, nullptr);
   double scale = 1.0;
   const char* pre = "";
   if (mag != 0.0) {

@@ -52,6 +52,17 @@ TEST_CASE("shortest formatting round-trips", "[units]") {
   CHECK(gyrochain::format_engineering(180e3, Unit::ohm) == "180 kohm");
 }
 
+TEST_CASE("engineering formatting picks the prefix after rounding", "[units]") {
+  // Before: the prefix was chosen on the unrounded value, so 1 ohm parallel to 180 kohm printed as
+  // "1000 mohm" (range's and info's ROUT'), and at 3 digits 999.7 ohm as "1e+03 ohm".
+  CHECK(gyrochain::format_engineering(0.999994, Unit::ohm) == "1 ohm");
+  CHECK(gyrochain::format_engineering(999.7, Unit::ohm, 3) == "1 kohm");
+  CHECK(gyrochain::format_engineering(-999.96e-9, Unit::farad) == "-1 uF");
+  CHECK(gyrochain::format_engineering(999.94e-9, Unit::farad) == "999.9 nF");
+  CHECK(gyrochain::format_engineering(999.6e3, Unit::ohm, 3) == "1 Mohm");
+  CHECK(gyrochain::format_engineering(0.0, Unit::volt) == "0 V");
+}
+
 TEST_CASE("a space before a unit, as a BOM writes it, is read, before a bare suffix it is not", "[units]") {
   CHECK(parse_value("47 nF", Unit::farad) == parse_value("47n", Unit::farad));
   CHECK(parse_value("4.7 k\xCE\xA9", Unit::ohm) == parse_value("4.7k", Unit::ohm));
