@@ -222,8 +222,11 @@ LineFit line_fit(const Sums& s) {
 // omega = a·V + b over every kept reading (Eq. 5.5-5.9) and its inverse V = S·omega + V0 (Eq. 5.10).
 void line_fits(const Kept& k, const std::string& origin, Calibration& c) {
   const Sums all = centred_sums(k.v, k.w, [](std::size_t) { return true; }, true);
+  // Flat readings are the data's fault (a wrong column, a gyro not powered), as a flat reference
+  // rate is: an input error (exit 2) with the fix, not a numerical failure.
   if (!(all.sxx > 0.0))
-    throw NumericalError(origin + ": the output voltage does not vary; the line cannot be fitted");
+    throw InputError(origin + ": the output voltage does not vary over the reference rates; the line cannot be fitted "
+                     "(is the voltage column the gyro's output, and was the gyro powered?)");
   if (!(all.syy > 0.0))
     throw InputError(origin + ": the reference rate does not vary; the line cannot be fitted (a calibration needs "
                      "two distinct rates)");

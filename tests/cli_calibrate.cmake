@@ -245,3 +245,8 @@ gyrochain_cli_test(bad.calibration_is_design 2 "designs/adxrs150\\.json: not a c
   ARGS range designs/adxrs150.json --rext 100k --calibration designs/adxrs150.json)
 gyrochain_cli_test(bad.calibration_is_part 2 "designs/parts/adxrs150\\.json: not a calibration file \\(.*\\): it is a part file; give the file calibrate --out wrote$"
   ARGS allan designs/data/paper_like_readings.csv --column output_v --calibration designs/parts/adxrs150.json)
+# Readings whose output never moves over several rates are bad data, as a single rate is: exit 2
+# with the fix (before: exit 3, a numerical failure, and no hint).
+gyrochain_cli_test(bad.calibrate_flat_voltage 2
+  "tests/data/bad/calibrate_flat_voltage.csv: the output voltage does not vary over the reference rates; the line cannot be fitted (is the voltage column the gyro's output, and was the gyro powered?)"
+  FIXED NO_FILE ${no_out} ARGS calibrate tests/data/bad/calibrate_flat_voltage.csv --out ${no_out})
