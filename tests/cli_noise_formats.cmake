@@ -61,3 +61,7 @@ gyrochain_cli_test(export.matlab_usable_range 0 "^    'MeasurementRange', 2\\.61
   ARGS export ${d} --format matlab --out -)
 gyrochain_cli_test(export.matlab_range_limit 0 "^% MeasurementRange is the design's usable range, the smaller side: 150 deg/s, set by the ADXRS150's rated range"
   ARGS export ${d} --format matlab --out -)
+# The top-level help names the noise formats beside the other hand-offs (before, `gyrochain --help`
+# said "BOM, schematic, SPICE, firmware header": a user looking for Kalibr or PX4 found no command).
+gyrochain_cli_test(export.help_names_noise 0 "^  export +Write a hand-off file of the design: .*noise figures for a navigation tool \\(Kalibr, PX4"
+  ARGS --help)

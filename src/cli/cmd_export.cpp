@@ -77,7 +77,8 @@ void run_export(const ExportCliOptions& o) {
 
 void setup_export(CLI::App& app) {
   auto opt = std::make_shared<ExportCliOptions>();
-  CLI::App* sub = app.add_subcommand("export", "Write a hand-off file of the design: BOM, schematic, SPICE, firmware header");
+  CLI::App* sub = app.add_subcommand("export", "Write a hand-off file of the design: BOM, schematic (SVG, KiCad), SPICE, firmware "
+                                     "header, or its noise figures for a navigation tool (Kalibr, PX4, ...)");
   sub->add_option("design", opt->design, "Design file (JSON)");
   add_set_option(sub, opt->sets)
       ->description("NAME=VALUE, repeatable: a change to the design (cout=27n, adc.bits=16; designs/README.md) or a "
