@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "gyrochain/error.hpp"
 #include "edit_distance.hpp"
@@ -22,6 +23,7 @@ namespace {
 
 const std::vector<double> no_numbers;
 const std::vector<std::string> no_texts;
+const std::vector<std::int64_t> no_stamps;
 
 bool is_space(char c) { return c == ' ' || c == '\t'; }
 
@@ -247,6 +249,14 @@ double parse_number(std::string_view field, double max_abs, const Where& where) 
   return v;
 }
 
+// A time stamp field (CsvColumnSpec::ns_stamp): a whole number of ns >= 0, or nullopt.
+std::optional<std::int64_t> stamp_of(std::string_view field) {
+  std::int64_t t = 0;
+  const auto r = std::from_chars(field.data(), field.data() + field.size(), t);
+  if (r.ec != std::errc() || r.ptr != field.data() + field.size() || t < 0) return std::nullopt;
+  return t;
+}
+
 void count_row(std::size_t line_no, CsvData& out);
 
 // One data row: its requested fields appended to their columns.
@@ -266,6 +276,13 @@ void read_row(std::string_view line, std::size_t line_no, char delim, const std:
       const auto req = static_cast<std::size_t>(r);
       if (columns[req].text) {
         out.texts[req].emplace_back(f.text);
+      } else if (columns[req].ns_stamp) {
+        const std::string_view field = f.quoted ? trim_spaces(f.text) : f.text;
+        const std::optional<std::int64_t> t = stamp_of(field);
+        if (!t)
+          throw InputError(where(field_index),
+                           "\"" + excerpt(field) + "\" is not a time stamp (a whole number of ns, >= 0)");
+        out.stamps[req].push_back(*t);
       } else {
         const std::string_view field = f.quoted ? trim_spaces(f.text) : f.text;
         out.numbers[req].push_back(parse_number(field, columns[req].max_abs, [&] { return where(field_index); }));
@@ -287,14 +304,21 @@ void read_row(std::string_view line, std::size_t line_no, char delim, const std:
 // on either path.
 const char* fast_row(const char* p, const char* end, char delim, const std::vector<int>& map,
                      const std::vector<CsvColumnSpec>& columns, std::vector<double>& values,
-                     std::vector<std::string_view>& texts) {
+                     std::vector<std::string_view>& texts, std::vector<std::int64_t>& stamps) {
   const auto blank = [delim](char c) { return c == ' ' || (c == '\t' && delim != '\t'); };
   const auto line_end = [end](const char* q) { return q == end || *q == '\n' || *q == '\r'; };
   const std::size_t fields = map.size();
   for (std::size_t i = 0; i < fields; ++i) {
     while (p != end && blank(*p)) ++p;
     const int r = map[i];
-    if (r >= 0 && !columns[static_cast<std::size_t>(r)].text) {
+    if (r >= 0 && columns[static_cast<std::size_t>(r)].ns_stamp) {
+      std::int64_t t = 0;
+      const auto res = std::from_chars(p, end, t);  // no '+' taken, as stamp_of
+      if (res.ec != std::errc() || t < 0) return nullptr;
+      p = res.ptr;
+      while (p != end && blank(*p)) ++p;
+      stamps[static_cast<std::size_t>(r)] = t;
+    } else if (r >= 0 && !columns[static_cast<std::size_t>(r)].text) {
       if (p != end && *p == '+') {
         ++p;
         if (p != end && (*p == '+' || *p == '-')) return nullptr;
@@ -347,6 +371,7 @@ class CsvParser {
     out_.present.assign(columns.size(), false);
     out_.numbers.resize(columns.size());
     out_.texts.resize(columns.size());
+    out_.stamps.resize(columns.size());
   }
 
   // Parse the lines of `text`, the next piece of whole lines (only the text's last piece may end
@@ -363,13 +388,15 @@ class CsvParser {
     const char* const end = p + text.size();
     std::vector<double> values(columns_.size());
     std::vector<std::string_view> texts(columns_.size());
+    std::vector<std::int64_t> stamps(columns_.size());
     while (p < end) {
       ++line_no_;
-      const char* e = have_header_ && fast_ ? fast_row(p, end, delim_, map_, columns_, values, texts) : nullptr;
+      const char* e = have_header_ && fast_ ? fast_row(p, end, delim_, map_, columns_, values, texts, stamps) : nullptr;
       if (e) {
         for (std::size_t r = 0; r < columns_.size(); ++r) {
           if (!out_.present[r]) continue;
           if (columns_[r].text) out_.texts[r].emplace_back(texts[r]);
+          else if (columns_[r].ns_stamp) out_.stamps[r].push_back(stamps[r]);
           else out_.numbers[r].push_back(values[r]);
         }
         count_row(line_no_, out_);
@@ -440,7 +467,10 @@ class CsvParser {
     const double rows = static_cast<double>(ends + 1) * static_cast<double>(total) / static_cast<double>(sample);
     const auto n = static_cast<std::size_t>(1.1 * rows) + 16;
     for (std::size_t r = 0; r < columns_.size(); ++r)
-      if (out_.present[r] && !columns_[r].text) {
+      if (out_.present[r] && columns_[r].ns_stamp) {
+        out_.stamps[r].reserve(n);
+        detail::advise_huge_pages(out_.stamps[r].data(), n * sizeof(std::int64_t));
+      } else if (out_.present[r] && !columns_[r].text) {
         out_.numbers[r].reserve(n);
         detail::advise_huge_pages(out_.numbers[r].data(), n * sizeof(double));
       }
@@ -482,6 +512,11 @@ const std::vector<double>& CsvData::column(std::string_view name) const {
 const std::vector<std::string>& CsvData::text_column(std::string_view name) const {
   const std::size_t i = index(name);
   return i < names.size() ? texts[i] : no_texts;
+}
+
+const std::vector<std::int64_t>& CsvData::stamp_column(std::string_view name) const {
+  const std::size_t i = index(name);
+  return i < names.size() ? stamps[i] : no_stamps;
 }
 
 Location CsvData::at(std::size_t row, const std::string& name) const {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <string>
@@ -26,6 +27,10 @@ struct CsvColumnSpec {
   /// A number of larger magnitude is an error naming its line and column (csv_max_abs for
   /// measured values); infinity: any finite number.
   double max_abs = std::numeric_limits<double>::infinity();
+  /// The field is a time stamp, a whole number of ns >= 0, parsed as the row is read and kept as
+  /// an int64 (CsvData::stamps): 8 bytes a row where its text took a string's 32 and more. A
+  /// field that is not one is refused at its line and column ("is not a time stamp").
+  bool ns_stamp = false;
 };
 
 /// The requested columns of a CSV file. Columns not requested are counted but not parsed.
@@ -36,6 +41,7 @@ struct CsvData {
   std::vector<bool> present;                   ///< per request: found in the header
   std::vector<std::vector<double>> numbers;    ///< per request: values (empty if text or absent)
   std::vector<std::vector<std::string>> texts; ///< per request: fields (empty unless text)
+  std::vector<std::vector<std::int64_t>> stamps; ///< per request: time stamps (ns; empty unless ns_stamp)
   std::size_t row_count = 0;                   ///< number of data rows
   std::size_t first_line = 0;                  ///< 1-based source line of the first data row
   /// 1-based source line of each data row; left empty while the rows are consecutive lines from
@@ -54,6 +60,8 @@ struct CsvData {
   const std::vector<double>& column(std::string_view name) const;
   /// Fields of a requested text column (empty if absent).
   const std::vector<std::string>& text_column(std::string_view name) const;
+  /// Time stamps (ns) of a requested ns_stamp column (empty if absent).
+  const std::vector<std::int64_t>& stamp_column(std::string_view name) const;
   /// Where data row `row`'s field of the header column `name` lies, for a reader's message:
   /// the origin, the row's line, the column's 1-based place in the header and its name
   /// (text() "FILE: line L, column C (name)"; column 0 when the header has no such name).

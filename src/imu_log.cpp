@@ -2,7 +2,6 @@
 #include "gyrochain/imu_log.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -85,10 +84,14 @@ HeaderLine header_of_stream(std::istream& in) {
 }
 
 std::vector<CsvColumnSpec> columns_of(const Layout& layout) {
-  return {{layout.time, true, true}, {layout.gyro[0]}, {layout.gyro[1]}, {layout.gyro[2]}};
+  // The stamps are parsed as the rows are read (ns_stamp), not held as text: a day at 1 kHz is
+  // 8.64e7 rows, whose stamps as strings took about 64 bytes each.
+  CsvColumnSpec time{layout.time};
+  time.ns_stamp = true;
+  return {time, {layout.gyro[0]}, {layout.gyro[1]}, {layout.gyro[2]}};
 }
 
-ImuLog log_of_csv(const CsvData& csv, ImuLogFormat format, const std::string& path);
+ImuLog log_of_csv(CsvData csv, ImuLogFormat format, const std::string& path);
 
 std::string ns_text(std::int64_t t) { return std::to_string(t) + " ns"; }
 
@@ -150,7 +153,7 @@ ImuLog parse_imu_log(std::string text, const std::string& path) {
 
 namespace {
 
-ImuLog log_of_csv(const CsvData& csv, ImuLogFormat format, const std::string& path) {
+ImuLog log_of_csv(CsvData csv, ImuLogFormat format, const std::string& path) {
   const Layout layout = layout_of(format);
   ImuLog log;
   log.format = format;
@@ -159,19 +162,11 @@ ImuLog log_of_csv(const CsvData& csv, ImuLogFormat format, const std::string& pa
   const auto at = [&](std::size_t row) {
     return Location{.file = path, .line = static_cast<long>(csv.line(row)), .column = 1, .column_name = layout.time};
   };
-  const std::vector<std::string>& stamps = csv.text_column(layout.time);
-  log.time_ns.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::string& f = stamps[i];
-    std::int64_t t = 0;
-    const auto r = std::from_chars(f.data(), f.data() + f.size(), t);
-    if (r.ec != std::errc() || r.ptr != f.data() + f.size() || t < 0)
-      throw InputError(at(i), "\"" + f + "\" is not a time stamp (a whole number of ns, >= 0)");
-    log.time_ns.push_back(t);
-  }
+  log.time_ns = std::move(csv.stamps[0]);  // checked as whole numbers >= 0 by the reader
   if (n < 3) throw InputError(path + ": " + std::to_string(n) + " rows; the Allan deviation needs at least 3");
-  // Eq. 6.11: steady steps, as for a time_s column (docs/file-formats.md).
-  std::vector<std::int64_t> steps(n - 1);
+  // Eq. 6.11: steady steps, as for a time_s column (docs/file-formats.md). One array of steps,
+  // for the median; the gap check takes each step again from the stamps.
+  std::vector<std::int64_t> sorted(n - 1);
   for (std::size_t i = 1; i < n; ++i) {
     const std::int64_t d = log.time_ns[i] - log.time_ns[i - 1];
     if (d == 0)
@@ -180,21 +175,21 @@ ImuLog log_of_csv(const CsvData& csv, ImuLogFormat format, const std::string& pa
     if (d < 0)
       throw InputError(at(i), "time " + ns_text(log.time_ns[i]) + " is before line " + std::to_string(csv.line(i - 1)) +
                        "'s " + ns_text(log.time_ns[i - 1]) + "; the times must increase");
-    steps[i - 1] = d;
+    sorted[i - 1] = d;
   }
-  std::vector<std::int64_t> sorted = steps;
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
   const std::int64_t median = sorted[sorted.size() / 2];
+  std::vector<std::int64_t>().swap(sorted);
   for (std::size_t i = 1; i < n; ++i)
-    if (static_cast<double>(steps[i - 1]) > 1.5 * static_cast<double>(median))
-      throw InputError(at(i), "a gap of " + ns_text(steps[i - 1]) + " after line " + std::to_string(csv.line(i - 1)) +
+    if (const std::int64_t d = log.time_ns[i] - log.time_ns[i - 1]; static_cast<double>(d) > 1.5 * static_cast<double>(median))
+      throw InputError(at(i), "a gap of " + ns_text(d) + " after line " + std::to_string(csv.line(i - 1)) +
                        " (" + ns_text(log.time_ns[i - 1]) + " to " + ns_text(log.time_ns[i]) +
                        "), more than 1.5 times the median step " + ns_text(median));
   log.sample_rate_hz =
       static_cast<double>(n - 1) / (static_cast<double>(log.time_ns.back() - log.time_ns.front()) * 1e-9);
   constexpr double deg_per_rad = 180.0 / std::numbers::pi;
   for (int k = 0; k < 3; ++k) {
-    ImuAxis axis{static_cast<GyroAxis>(k), layout.gyro[k], csv.column(layout.gyro[k])};
+    ImuAxis axis{static_cast<GyroAxis>(k), layout.gyro[k], std::move(csv.numbers[static_cast<std::size_t>(k) + 1])};
     for (double& v : axis.rate_dps) v *= deg_per_rad;
     log.gyro.push_back(std::move(axis));
   }
