@@ -127,9 +127,10 @@ void refuse_imu_log_calibration(const std::string& path) {
   if (!format) return;
   throw InputError(path + ": " + (*format == ImuLogFormat::euroc ? "an EuRoC" : "a Kalibr") +
                    " IMU log holds the gyro's own rates (rad/s) and no reference rate, so it cannot calibrate the "
-                   "gyro: log the rate table's rate beside the output (columns time_s, rate_ref_dps, output_v for "
-                   "--log, or readings rate_ref_dps, output_v), or take the log's noise with `gyrochain allan " +
-                   path + "`");
+                   "gyro by itself: give the rate table's schedule, `gyrochain calibrate " + path +
+                   " --log --axis x|y|z --rates R1,R2,...` (deg/s, in the order the table ran), or log the table's "
+                   "rate beside the output (columns time_s, rate_ref_dps, output_v for --log, or readings "
+                   "rate_ref_dps, output_v), or take the log's noise with `gyrochain allan " + path + "`");
 }
 
 // The file is read by read_csv in pieces, never whole: a log takes any size whose samples the

@@ -157,7 +157,7 @@ double default_log_settle_s(const Chain& chain) {
   return 5.0 * step_response(chain, 100.0).analytic.settling_time_s;  // Eq. 5.15
 }
 
-LogCut cut_plateaus(const RateLog& log, const PlateauCutOptions& o) {
+LogCut cut_runs(const RateLog& log, const std::vector<SampleRun>& runs, const PlateauCutOptions& o) {
   check_options(o);
   // A reading averages samples: an interval shorter than the log's sample step would make each
   // sample a reading of its own (or none), which is not a cut. The median step, so one gap
@@ -176,13 +176,25 @@ LogCut cut_plateaus(const RateLog& log, const PlateauCutOptions& o) {
   }
   LogCut cut;
   cut.readings.origin = log.origin;
+  for (const SampleRun& r : runs) {
+    if (!(r.first <= r.last && r.last < log.time_s.size()))
+      throw InputError("runs", "samples " + std::to_string(r.first) + " to " + std::to_string(r.last) +
+                                   " are not a run of the log's " + std::to_string(log.time_s.size()));
+    cut_one(log, r.first, r.last, o, cut);
+  }
+  return cut;
+}
+
+LogCut cut_plateaus(const RateLog& log, const PlateauCutOptions& o) {
+  std::vector<SampleRun> runs;
   const std::size_t n = log.time_s.size();
   std::size_t first = 0;
   for (std::size_t i = 1; i <= n; ++i) {
     if (i < n && std::abs(log.rate_dps[i] - log.rate_dps[first]) <= o.rate_tolerance_dps) continue;
-    cut_one(log, first, i - 1, o, cut);
+    runs.push_back({first, i - 1});
     first = i;
   }
+  LogCut cut = cut_runs(log, runs, o);
   if (cut.plateaus.empty())
     throw InputError("rate_tolerance_dps",
                      log.origin + ": no plateau holds its rate (within " + format_shortest(o.rate_tolerance_dps) +

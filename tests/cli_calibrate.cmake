@@ -69,7 +69,7 @@ foreach(fmt euroc kalibr)
       set(extra --log)
     endif()
     gyrochain_cli_test(bad.calibrate_${fmt}_${mode} 2
-      "${b}/calibrate_${fmt}_log.csv: ${name} IMU log holds the gyro's own rates (rad/s) and no reference rate, so it cannot calibrate the gyro: log the rate table's rate beside the output"
+      "${b}/calibrate_${fmt}_log.csv: ${name} IMU log holds the gyro's own rates (rad/s) and no reference rate, so it cannot calibrate the gyro by itself: give the rate table's schedule, `gyrochain calibrate ${b}/calibrate_${fmt}_log.csv --log --axis x|y|z --rates R1,R2,...`"
       FIXED NO_FILE ${no_out} ARGS calibrate ${b}/calibrate_${fmt}_log.csv ${extra} --out ${no_out})
   endforeach()
 endforeach()
@@ -245,3 +245,60 @@ gyrochain_cli_test(bad.calibration_is_design 2 "designs/adxrs150\\.json: not a c
   ARGS range designs/adxrs150.json --rext 100k --calibration designs/adxrs150.json)
 gyrochain_cli_test(bad.calibration_is_part 2 "designs/parts/adxrs150\\.json: not a calibration file \\(.*\\): it is a part file; give the file calibrate --out wrote$"
   ARGS allan designs/data/paper_like_readings.csv --column output_v --calibration designs/parts/adxrs150.json)
+
+# calibrate --log --rates on an EuRoC or Kalibr log (Eq. 5.19): a rate-table run that `simulate`
+# writes in each format from designs/profiles/rate_table_log.json (0, 60, 120, -60, -120 deg/s,
+# 200 s each, 5 s ramps), read through the design's own S and null.
+foreach(fmt euroc kalibr)
+  set(imu_run ${CMAKE_CURRENT_BINARY_DIR}/calibrate_${fmt}_rate_table.csv)
+  add_test(NAME calibrate.${fmt}_rate_table_simulate
+    COMMAND $<TARGET_FILE:gyrochain> simulate designs/adxrs150.json --profile designs/profiles/rate_table_log.json
+            --fs 100 --format ${fmt} --out ${imu_run}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME calibrate.${fmt}_rate_table_remove COMMAND ${CMAKE_COMMAND} -E rm -f ${imu_run})
+  set_tests_properties(calibrate.${fmt}_rate_table_simulate PROPERTIES FIXTURES_SETUP calibrate_${fmt}_rate_table)
+  set_tests_properties(calibrate.${fmt}_rate_table_remove PROPERTIES FIXTURES_CLEANUP calibrate_${fmt}_rate_table)
+  set(rates --log --axis x --rates 0,60,120,-60,-120)
+  gyrochain_cli_test(calibrate.${fmt}_rates_plateaus 0 "^plateaus +5 found in the output, one per given rate \\(blocks of 1 s"
+    ARGS calibrate ${imu_run} ${rates})
+  gyrochain_cli_test(calibrate.${fmt}_rates_readings 0 "^readings +30 used, 0 rejected" ARGS calibrate ${imu_run} ${rates})
+  # a = 1; b = -0.0707: the part's even nonlinearity q w^2 (0.14 deg/s at +-120) over the
+  # schedule's mean w^2 (7200), -q mean(w^2) = -0.070.
+  gyrochain_cli_test(calibrate.${fmt}_rates_eq4 0 "^Eq\\. 4 +omega = 1\\.000 V -0\\.070[0-9] +\\(least squares, 30 readings\\)$"
+    ARGS calibrate ${imu_run} ${rates})
+  gyrochain_cli_test(calibrate.${fmt}_rates_units 0 "^imu log +${fmt} axis x .*: its rad/s converted to deg/s; below, every V is this output in deg/s"
+    ARGS calibrate ${imu_run} ${rates})
+  gyrochain_cli_test(calibrate.${fmt}_rates_json 0 "\"output_unit\": \"deg/s, converted from the log's rad/s"
+    ARGS calibrate ${imu_run} ${rates} --json)
+  gyrochain_cli_test(bad.calibrate_${fmt}_rates_mismatch 2
+    "--rates: 5 plateaus found in the output of axis x of .*calibrate_${fmt}_rate_table\\.csv \\(at [-0-9.e]+, [0-9.]+, [0-9.]+, -[0-9.]+, -[0-9.]+ deg/s\\), 4 rates given: give one rate per plateau, in the order the table ran"
+    ARGS calibrate ${imu_run} --log --axis x --rates 0,60,120,-60)
+  gyrochain_cli_test(bad.calibrate_${fmt}_rates_no_axis 2 "--axis: give the gyro axis the table turned, x, y or z" FIXED
+    ARGS calibrate ${imu_run} --log --rates 0,60,120,-60,-120)
+  gyrochain_cli_test(bad.calibrate_${fmt}_rates_design 2 "--design: not taken with --rates" FIXED
+    ARGS calibrate ${imu_run} ${rates} --design designs/adxrs150.json)
+  gyrochain_cli_test(bad.calibrate_${fmt}_rates_out 2 "--out: a calibration file holds volts" FIXED NO_FILE ${no_out}
+    ARGS calibrate ${imu_run} ${rates} --out ${no_out})
+  set_tests_properties(cli.calibrate.${fmt}_rates_plateaus cli.calibrate.${fmt}_rates_readings cli.calibrate.${fmt}_rates_eq4
+    cli.calibrate.${fmt}_rates_units cli.calibrate.${fmt}_rates_json cli.bad.calibrate_${fmt}_rates_mismatch
+    cli.bad.calibrate_${fmt}_rates_no_axis cli.bad.calibrate_${fmt}_rates_design cli.bad.calibrate_${fmt}_rates_out
+    PROPERTIES FIXTURES_REQUIRED calibrate_${fmt}_rate_table)
+endforeach()
+gyrochain_cli_test(bad.calibrate_rates_no_log 2 "--rates: needs --log" FIXED
+  ARGS calibrate ${b}/calibrate_euroc_log.csv --rates 0,60)
+gyrochain_cli_test(bad.calibrate_rates_plain_log 2
+  "--rates: tests/data/calibrate_log_temp.csv is not an EuRoC or Kalibr IMU log (by its header)" FIXED
+  ARGS calibrate tests/data/calibrate_log_temp.csv --log --rates 0,60)
+gyrochain_cli_test(bad.calibrate_axis_no_rates 2 "--axis: needs --rates" FIXED
+  ARGS calibrate tests/data/calibrate_log_temp.csv --log --settle 1 --axis x)
+# The plain log's path is unchanged by the IMU logs' (the expected files: main's output before them).
+foreach(ext txt json)
+  set(json_flag "")
+  if(ext STREQUAL "json")
+    set(json_flag --json)
+  endif()
+  add_test(NAME cli.calibrate.plain_log_unchanged_${ext}
+    COMMAND sh -c "\"$0\" calibrate tests/data/calibrate_log_temp.csv --log --settle 1 --interval 5 --temperature-column temperature_c $1 | cmp - tests/data/calibrate_log_plain_expected.${ext}"
+            $<TARGET_FILE:gyrochain> "${json_flag}"
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()

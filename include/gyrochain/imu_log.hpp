@@ -54,11 +54,12 @@ std::optional<ImuLogFormat> imu_log_format_of_text(std::string_view text);
 /// field and its fix).
 std::string imu_log_is_read_as_is(const std::string& path);
 
-/// `calibrate` (and `calibrate --log`) on an IMU log: refused, because an EuRoC or Kalibr log
-/// holds the IMU's own rates (rad/s) and no reference rate, and a scale-factor calibration needs
-/// the rate the table turned at beside each output (docs/calibration.md "IMU logs"). Nothing is
-/// inferred from the log itself (the plateaus of its rates would calibrate the gyro against
-/// itself). Does nothing for any other file.
+/// `calibrate` (and `calibrate --log`, `report --log`) on an IMU log without the table's schedule:
+/// refused, because an EuRoC or Kalibr log holds the IMU's own rates (rad/s) and no reference
+/// rate, and a scale-factor calibration needs the rate the table turned at beside each output
+/// (docs/calibration.md "IMU logs"). With the schedule (`calibrate --log --rates`), the plateaus
+/// are found in the output and given its rates (imu_log_plateaus.hpp); nothing is guessed
+/// without it. Does nothing for any other file.
 /// @throws InputError naming the file, its format and what a calibration needs instead.
 void refuse_imu_log_calibration(const std::string& path);
 

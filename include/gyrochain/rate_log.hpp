@@ -90,4 +90,18 @@ double default_log_settle_s(const Chain& chain);
 ///         option, and naming the log when no plateau gives a reading.
 LogCut cut_plateaus(const RateLog& log, const PlateauCutOptions& options);
 
+/// The samples [first, last] of a log (0-based, inclusive): a plateau found by its caller.
+struct SampleRun {
+  std::size_t first = 0;
+  std::size_t last = 0;
+};
+
+/// Cut readings from plateaus the caller found (in time order), as cut_plateaus cuts the runs it
+/// finds by the reference rate (Eq. 5.15): the settling dropped, a reading every interval. The
+/// IMU logs' plateaus, found in the gyro's own output (imu_log_plateaus.hpp), are cut here. A run
+/// too short for a reading is left out of `plateaus` (with cut_plateaus' warning when it is held
+/// longer than the settling); the caller says whether that is an error.
+/// @throws InputError for a bad option (as cut_plateaus), ("runs") for a run outside the log.
+LogCut cut_runs(const RateLog& log, const std::vector<SampleRun>& runs, const PlateauCutOptions& options);
+
 }  // namespace gyrochain

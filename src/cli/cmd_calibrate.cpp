@@ -11,6 +11,8 @@
 #include "json_out.hpp"
 #include "progress.hpp"
 #include "calibration_file_json.hpp"
+#include "flag_names.hpp"
+#include "present/imu_calibration.hpp"
 #include "present/requests.hpp"
 #include "gyrochain/calibrate.hpp"
 #include "gyrochain/calibration_file.hpp"
@@ -46,6 +48,9 @@ struct CalibrateOptions {
   std::string settle_text, interval_text = "30", window_text = "0", tolerance_text = "0.05";
   // Temperature (Eqs. 5.16-5.18): a deg C column or the part's TEMP output in volts.
   std::string temperature_column, temp_volts_column, temp_model = "linear";
+  // --rates (with --axis, --block): an EuRoC or Kalibr log cut by the table's schedule (Eq. 5.19).
+  std::string rates, axis, block_text = "1";
+  std::vector<std::string> flags_given;  // the flags on the command line that an IMU log does not take
 };
 
 std::string opt_text(const std::optional<double>& v, const char* fmtspec) {
@@ -106,17 +111,6 @@ std::string plateau_table(const LogCut& cut, const PlateauCutOptions& p) {
                        q.temperature_c ? fmt::format(" {:>8.2f}", *q.temperature_c) : "");
   for (const auto& w : cut.warnings) out += "warning: " + w + "\n";
   return out;
-}
-
-nlohmann::json plateaus_json(const LogCut& cut, const PlateauCutOptions& p) {
-  nlohmann::json j = nlohmann::json::array();
-  for (const LogPlateau& q : cut.plateaus) {
-    j.push_back({{"group", q.group}, {"rate_dps", q.rate_dps}, {"start_s", q.start_s}, {"end_s", q.end_s},
-                 {"readings", q.readings}, {"mean_v", q.mean_v}, {"std_v", q.std_v}});
-    if (q.temperature_c) j.back()["temperature_c"] = *q.temperature_c;
-  }
-  return {{"settle_s", p.settle_s}, {"interval_s", p.interval_s}, {"window_s", p.window_s > 0.0 ? p.window_s : p.interval_s},
-          {"rate_tolerance_dps", p.rate_tolerance_dps}, {"plateaus", j}, {"warnings", cut.warnings}};
 }
 
 // Coefficient k of a temperature polynomial, in mV (or uV/(deg/s)) per K^k, with its interval.
@@ -189,8 +183,37 @@ double code_volts(const CalibrateOptions& o, const Design& d, double code, std::
                                 " (--codes, the ADC of " + o.design + ")");
 }
 
+// The units of an IMU log's calibration, said before its tables: what "V" holds there.
+std::string imu_preface(const ImuCalibrationRun& r) {
+  const ImuLogCut& l = r.log;
+  return fmt::format("imu log     {} axis {} (\"{}\", {:.6g} Hz): its rad/s converted to deg/s; below, every V is "
+                     "this output in deg/s, from 0 deg/s (the null of a rate), so a is (deg/s)/(deg/s) and b deg/s\n"
+                     "plateaus    {} found in the output, one per given rate (blocks of {:g} s, block noise {:.3g} "
+                     "deg/s, a transition steps by more than {:.3g} deg/s; each run's edge blocks dropped)\n",
+                     to_string(l.format), to_string(l.axis), l.column, l.sample_rate_hz, l.plateaus.size(),
+                     r.find.block_s, l.block_noise_dps, l.threshold_dps);
+}
+
+// calibrate --log --rates: an EuRoC or Kalibr log cut by the given schedule (Eq. 5.19).
+void run_imu_calibrate(const CalibrateOptions& o) {
+  if (!o.log)
+    throw InputError("--rates: needs --log (the input is a continuous IMU log, cut by the rates into readings)");
+  if (!o.flags_given.empty()) throw not_with_rates(o.flags_given.front());
+  if (!o.out.empty())
+    throw InputError("--out: a calibration file holds volts; an IMU log's calibration is in deg/s of output and is "
+                     "printed (--json), not written as one");
+  ImuCalibrationArgs args{o.rates, o.axis, o.block_text, o.settle_text.empty() ? "0" : o.settle_text,
+                          o.interval_text, o.window_text, o.tolerance_text};
+  const ImuCalibrationRun r =
+      with_flag_names(cli_flags::imu_calibration, [&] { return run_imu_calibration(o.readings, args); });
+  if (o.json) print_json(imu_calibration_json(r));
+  else print(imu_preface(r) + plateau_table(r.log.cut, r.cut) + table(r.calibration, o.readings));
+}
+
 void run_calibrate(const CalibrateOptions& o) {
   const CsvReadProgressLine reading("calibrate");  // a big log's read, on a terminal only
+  if (!o.rates.empty()) return run_imu_calibrate(o);
+  if (!o.axis.empty()) throw InputError("--axis: needs --rates (the schedule of an EuRoC or Kalibr log)");
   CalibrationOptions opts;
   if (!o.null_text.empty()) opts.null_v = option_value("--null", o.null_text, Unit::volt);
   if (o.rate_column == o.voltage_column)
@@ -258,7 +281,7 @@ void run_calibrate(const CalibrateOptions& o) {
       return;
     }
     nlohmann::json j = detail::calibration_file_object(c, temperature);
-    j["log"] = plateaus_json(*cut, po);
+    j["log"] = log_cut_json(*cut, po);
     print_json(j);
   } else if (o.out != "-") {
     print((cut ? plateau_table(*cut, po) : std::string()) + table(c, o.readings) +
@@ -274,18 +297,27 @@ void setup_calibrate(CLI::App& app) {
       "calibrate", "Fit rate-table readings: Table 1 groups, Eq. 3-5, errors, nonlinearity, asymmetry");
   sub->add_option("readings", opt->readings,
                   "Readings CSV (header row; rate_ref_dps, output_v, optional group, clipped), or with --log a "
-                  "continuous log (time_s, rate_ref_dps, output_v)")
+                  "continuous log (time_s, rate_ref_dps, output_v), or with --log --rates an EuRoC or Kalibr log")
       ->required();
   sub->add_flag("--log", opt->log, "The input is a continuous rate-table log: find its plateaus and cut readings");
   sub->add_option("--time-column", opt->time_column, "With --log: time column (s)")->capture_default_str();
   sub->add_option("--settle", opt->settle_text,
-                  "With --log: seconds dropped at each plateau's start (default: 5 x the design's settling time)");
+                  "With --log: seconds dropped at each plateau's start (default: 5 x the design's settling time; with "
+                  "--rates, after the edge block, 0)");
   sub->add_option("--interval", opt->interval_text, "With --log: one reading every this many seconds")
       ->capture_default_str();
   sub->add_option("--window", opt->window_text, "With --log: each reading averages this long (s; 0 = the interval)")
       ->capture_default_str();
   sub->add_option("--rate-tolerance", opt->tolerance_text,
-                  "With --log: a plateau's reference rate stays within this of its first sample (deg/s)")
+                  "With --log: a plateau's reference rate stays within this of its first sample (deg/s); with --rates, "
+                  "the least step between block means that is a transition")
+      ->capture_default_str();
+  sub->add_option("--rates", opt->rates,
+                  "With --log on an EuRoC or Kalibr log: the rate table's schedule in deg/s, in the order it ran "
+                  "(\"-150,-100,...,150\"); the plateaus are found in the gyro's own output and given these rates");
+  sub->add_option("--axis", opt->axis, "With --rates: the gyro axis the table turned (x, y or z)");
+  sub->add_option("--block", opt->block_text,
+                  "With --rates: the output is averaged over blocks this long (s) to find its plateaus")
       ->capture_default_str();
   sub->add_option("--temperature-column", opt->temperature_column,
                   "Sensor temperature column (deg C), of the readings or with --log of the log; fits null and "
@@ -303,7 +335,12 @@ void setup_calibrate(CLI::App& app) {
                 "The voltage column holds codes of the design's ADC (needs --design), converted to volts as allan --codes");
   sub->add_flag("--json", opt->json, "Print one JSON object");
   sub->add_option("--out", opt->out, "Write the JSON object to this file (atomic)");
-  sub->callback([opt] { run_calibrate(*opt); });
+  sub->callback([opt, sub] {
+    for (const char* f : {"--design", "--null", "--codes", "--temperature-column", "--temp-volts-column",
+                          "--temp-model", "--rate-column", "--voltage-column", "--time-column"})
+      if (sub->get_option(f)->count() > 0) opt->flags_given.emplace_back(f);
+    run_calibrate(*opt);
+  });
 }
 
 }  // namespace gyrochain::cli

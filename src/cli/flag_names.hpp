@@ -35,6 +35,12 @@ inline constexpr FlagName export_args[] = {{"format", "--format"},
                                            {"set", "--set", true},
                                            {"param", "--set", true},
                                            {"allan_file", "--allan", true}};
+/// calibrate --log --rates on an IMU log (present::ImuCalibrationArgs, cut_imu_log).
+inline constexpr FlagName imu_calibration[] = {{"rates", "--rates"},           {"axis", "--axis"},
+                                               {"block_s", "--block"},         {"min_step_dps", "--rate-tolerance"},
+                                               {"rate_tolerance_dps", "--rate-tolerance"},
+                                               {"settle_s", "--settle"},       {"interval_s", "--interval"},
+                                               {"window_s", "--window"}};
 /// How export's fixes name the Allan file and a figure given by hand (present::ExportArgs).
 inline constexpr const char* export_allan_words = "--allan FILE";
 inline constexpr const char* export_param_words = "--set";
