@@ -4,6 +4,7 @@
 #include <cstring>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <pybind11/numpy.h>
@@ -13,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "present/export_args.hpp"
+#include "present/imu_calibration.hpp"
 #include "present/json_out.hpp"
 #include "cli/flag_names.hpp"
 #include "cli/words.hpp"
@@ -278,8 +280,44 @@ SimulationRun simulate(const py::object& design, const py::object& profile, cons
   return run;
 }
 
+// calibrate(log, rates=..., axis=...): `calibrate LOG --log --rates R --axis A --json`.
+py::object calibrate_imu(const std::string& file, const py::object& rates, const py::object& axis,
+                         const py::object& block, const py::object& settle, const py::object& interval,
+                         const py::object& window, const py::object& rate_tolerance) {
+  present::ImuCalibrationArgs args;
+  if (py::isinstance<py::str>(rates)) {
+    args.rates = rates.cast<std::string>();
+  } else {
+    for (const py::handle r : rates) args.rates += (args.rates.empty() ? "" : ",") + arg_text(py::reinterpret_borrow<py::object>(r));
+    if (args.rates.empty()) args.rates = " ";  // an empty list: refused as the CLI refuses --rates ""
+  }
+  args.axis = arg_text(axis);
+  if (!block.is_none()) args.block = arg_text(block);
+  if (!settle.is_none()) args.settle = arg_text(settle);
+  if (!interval.is_none()) args.interval = arg_text(interval);
+  if (!window.is_none()) args.window = arg_text(window);
+  if (!rate_tolerance.is_none()) args.tolerance = arg_text(rate_tolerance);
+  return to_python(present::imu_calibration_json(present::with_flag_names(
+      cli_flags::imu_calibration, [&] { return present::run_imu_calibration(file, args); })));
+}
+
 py::object calibrate(const py::object& readings, const py::object& design, const py::object& null,
-                     const std::string& rate_column, const std::string& voltage_column, const py::object& sets) {
+                     const std::string& rate_column, const std::string& voltage_column, const py::object& sets,
+                     const py::object& rates, const py::object& axis, const py::object& block,
+                     const py::object& settle, const py::object& interval, const py::object& window,
+                     const py::object& rate_tolerance) {
+  if (!rates.is_none()) {
+    if (!design.is_none()) throw present::not_with_rates("--design");
+    if (!null.is_none()) throw present::not_with_rates("--null");
+    if (rate_column != "rate_ref_dps") throw present::not_with_rates("--rate-column");
+    if (voltage_column != "output_v") throw present::not_with_rates("--voltage-column");
+    return calibrate_imu(readings.cast<std::string>(), rates, axis, block, settle, interval, window, rate_tolerance);
+  }
+  for (const auto& [given, name] : {std::pair{!axis.is_none(), "--axis"}, std::pair{!block.is_none(), "--block"},
+                                    std::pair{!settle.is_none(), "--settle"}, std::pair{!interval.is_none(), "--interval"},
+                                    std::pair{!window.is_none(), "--window"},
+                                    std::pair{!rate_tolerance.is_none(), "--rate-tolerance"}})
+    if (given) throw InputError(std::string(name) + ": needs --rates (the schedule of an EuRoC or Kalibr log)");
   CalibrationOptions opts;
   const std::string null_text = arg_text(null);
   if (!null_text.empty()) opts.null_v = present::flag_value("--null", null_text, Unit::volt);
@@ -365,7 +403,11 @@ PYBIND11_MODULE(gyrochain, m) {
 
   m.def("calibrate", &gyrochain::python::calibrate, py::arg("readings"), py::kw_only(), py::arg("design") = py::none(),
         py::arg("null") = py::none(), py::arg("rate_column") = "rate_ref_dps", py::arg("voltage_column") = "output_v",
-        py::arg("set") = py::none(), "`gyrochain calibrate READINGS.csv --json` as a dict.");
+        py::arg("set") = py::none(), py::arg("rates") = py::none(), py::arg("axis") = py::none(),
+        py::arg("block") = py::none(), py::arg("settle") = py::none(), py::arg("interval") = py::none(),
+        py::arg("window") = py::none(), py::arg("rate_tolerance") = py::none(),
+        "`gyrochain calibrate READINGS.csv --json` as a dict; with rates (deg/s, the table's schedule in the order it "
+        "ran) and axis, `gyrochain calibrate LOG --log --rates R --axis A --json` of an EuRoC or Kalibr log.");
 
   py::class_<AllanRun>(m, "Allan",
                        "allan()'s result: the curve (taus, deviations, ci_low, ci_high, counts), the fitted terms "
