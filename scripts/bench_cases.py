@@ -70,6 +70,19 @@ def long_log(gyro, root, tmp):
        f"--fs {LOG_FS_HZ} --out {path}")
 
 
+# Issue 28: a day-long 1 kHz three-axis EuRoC log (86.4·10^6 rows, 5 GB) read by `allan` in
+# bounded memory: its stamps parsed as the reader goes (int64), each axis kept as doubles.
+DAY_S, DAY_FS_HZ = 86400, 1000
+
+
+def day_log(root, tmp):
+    """Write the log (scripts/bench_data/imu_log.awk) into tmp once."""
+    path = f"{tmp}/day_euroc.csv"
+    if not os.path.exists(path):
+        sh(f"awk -v seconds={DAY_S} -v fs={DAY_FS_HZ} -f {root}/scripts/bench_data/imu_log.awk > {path}")
+    return path
+
+
 # Issue 26: every user-felt `design` within 1 s per whole process. scripts/bench has the
 # 300 deg/s and 4th-order LSB examples; these are the other shipped requirements files and the
 # refusals whose nearest-value searches design many variants (the slow ones of the test files).
@@ -102,4 +115,6 @@ def limits(gyro, root, tmp):
              f"{gyro} calibrate {log} --log --design {design} --temperature-column temperature_c "
              f"--temp-model quadratic --json", 15.0, 2e9, 3, prepare),
             (f"`allan` of output_v through the design, {what}",
-             f"{gyro} allan {log} --column output_v --design {design} --json", 10.0, 2e9, 3, prepare)]
+             f"{gyro} allan {log} --column output_v --design {design} --json", 10.0, 2e9, 3, prepare),
+            (f"`allan` of a day-long {DAY_FS_HZ / 1e3:g} kHz three-axis EuRoC log ({DAY_S * DAY_FS_HZ / 1e6:.1f}·10^6 rows)",
+             f"{gyro} allan {tmp}/day_euroc.csv --json", 300.0, 4.5e9, 1, lambda: day_log(root, tmp))]
