@@ -8,7 +8,9 @@
 
 #include "gyrochain/circuit_error.hpp"
 #include "gyrochain/error.hpp"
+#include "gyrochain/units.hpp"
 #include "stage_nodes.hpp"
+#include "statespace_plan.hpp"
 
 namespace gyrochain {
 
@@ -232,10 +234,11 @@ Chain make_chain(const Design& design, const std::vector<std::string>& omitted) 
   Netlist net = build_netlist(rows);
   const std::string where = design.file.empty() ? design.name : design.file;
   StateSpace ss;
+  detail::UnscaledRows cout_rows;  // for with_cout
   try {
     std::vector<std::string> outputs = {design.output, "rateout"};
     for (std::string& n : limited_nodes(design)) outputs.push_back(std::move(n));
-    ss = state_space(net, outputs);
+    ss = detail::StateSpacePlan(net, outputs).solve(net, detail::Factorization::automatic, "COUT", cout_rows);
   } catch (const CircuitError& e) {
     throw CircuitError(e.location().in_file(where), e.detail());
   } catch (const NumericalError& e) {
@@ -248,17 +251,58 @@ Chain make_chain(const Design& design, const std::vector<std::string>& omitted) 
   // initial state), so a node with no DC path is refused here, with the file's name (Eq. 3.7).
   if (!ss.no_dc_path.empty()) throw CircuitError(Location{.file = where}, ss.no_dc_path);
   Chain c(design, std::move(rows), std::move(net), Transfer(std::move(ss), 0));
+  c.cout_state_ = cout_rows.state;
+  c.cout_a_row_ = std::move(cout_rows.a);
+  c.cout_b_row_ = std::move(cout_rows.b);
+  c.derive_dc_and_closed_form(omitted.empty());
+  return c;
+}
+
+// The DC solves (Eq. 2.6) and, where the table is the part's alone, the closed form: what
+// make_chain and with_cout derive after the state space.
+void Chain::derive_dc_and_closed_form(bool closed_form_allowed) {
+  dc_error_.clear();
+  dc_error_where_ = {};
+  dc_error_circuit_ = false;
   try {
-    c.dc0_ = dc_output(c.state_space(), 0.0);
-    c.dc1_ = dc_output(c.state_space(), 1.0);
+    dc0_ = dc_output(state_space(), 0.0);
+    dc1_ = dc_output(state_space(), 1.0);
   } catch (const NumericalError& e) {
-    c.dc_error_ = e.detail();  // an analysis that needs no DC solve (a sweep) still runs
-    c.dc_error_where_ = e.location();
-    c.dc_error_circuit_ = dynamic_cast<const CircuitError*>(&e) != nullptr;
+    dc_error_ = e.detail();  // an analysis that needs no DC solve (a sweep) still runs
+    dc_error_where_ = e.location();
+    dc_error_circuit_ = dynamic_cast<const CircuitError*>(&e) != nullptr;
   }
-  if (omitted.empty() && design.part.core_closed_form && design.stages.empty() && design.part.elements.empty() &&
-      lower(design.output) == "rateout")
-    c.closed_form_ = gyrochain::closed_form(design);
+  closed_form_.reset();
+  if (closed_form_allowed && design_.part.core_closed_form && design_.stages.empty() && design_.part.elements.empty() &&
+      lower(design_.output) == "rateout")
+    closed_form_ = gyrochain::closed_form(design_);
+}
+
+Chain with_cout(const Chain& chain, double cout_f) {
+  if (!(cout_f > 0.0) || !std::isfinite(cout_f))
+    throw InputError("COUT must be positive and finite, got " + format_shortest(cout_f));
+  const auto row = std::find_if(chain.elements_.begin(), chain.elements_.end(), [](const ChainElement& r) {
+    return r.role == ElementRole::external && r.element.name == "COUT";
+  });
+  if (row == chain.elements_.end()) throw InputError("with_cout: the chain has no COUT row");
+  Design d = chain.design_;
+  d.cout.value = cout_f;
+  // COUT of value 0 is no toleranced row (chain_elements), and the sparse path keeps no rows:
+  // the whole chain, as make_chain derives it.
+  if (chain.cout_state_ < 0 || !(row->element.value > 0.0)) return make_chain(d);
+  StateSpace ss = chain.state_space();
+  const double cinv = 1.0 / cout_f;  // as StateSpacePlan::solve scales the row (Eq. 3.5)
+  ss.a.row(chain.cout_state_) = cinv * chain.cout_a_row_;
+  ss.b.row(chain.cout_state_) = cinv * chain.cout_b_row_;
+  std::vector<ChainElement> rows = chain.elements_;
+  rows[static_cast<std::size_t>(row - chain.elements_.begin())].element.value = cout_f;
+  Netlist net = chain.netlist_;
+  net.set_value("COUT", cout_f);
+  Chain c(std::move(d), std::move(rows), std::move(net), Transfer(std::move(ss), 0));
+  c.cout_state_ = chain.cout_state_;
+  c.cout_a_row_ = chain.cout_a_row_;
+  c.cout_b_row_ = chain.cout_b_row_;
+  c.derive_dc_and_closed_form(chain.closed_form_.has_value());
   return c;
 }
 

@@ -218,7 +218,8 @@ double chain_bandwidth_hz(const Design& design, double cout_f) {
 namespace {
 // Eq. 7.3, the one COUT solver: from the output-pole guess (Eq. 1.6), falling to the target, with
 // the chain of each point kept until the next, so that the answer's chain (the solver's last
-// point) is not derived again. `limit_known` says the caller has checked Eq. 7.4; otherwise the
+// point) is not derived again, and each point after the first derived from the one before by
+// with_cout (only what COUT's value enters: the same bits as a chain of its own). `limit_known` says the caller has checked Eq. 7.4; otherwise the
 // solver's first point decides it when it can: COUT's pole only lowers |H| at every frequency (its
 // factor 1/(1 + s ROUT' COUT) is at most 1 in magnitude, 1 at DC), so the bandwidth with COUT
 // removed is at least the guess's, and a guess that reaches the target proves the limit does;
@@ -232,8 +233,13 @@ std::optional<detail::SolvedCout> solve_falling_cout(const Design& design, doubl
     if (last && d.cout.value == c) return *last;
     if (!(c > 0.0) || !std::isfinite(c)) throw InputError("COUT must be positive and finite, got " + format_shortest(c));
     d.cout.value = c;
-    last.reset();
-    last.emplace(chain_with_cout(design, c));
+    if (last) {
+      Chain next = with_cout(*last, c);
+      last.reset();
+      last.emplace(std::move(next));
+    } else {
+      last.emplace(chain_with_cout(design, c));
+    }
     return *last;
   };
   auto bandwidth_at = [&](double c) { return bandwidth_of(chain_at(c)); };
@@ -261,10 +267,12 @@ std::optional<double> solve_cout(const Design& design, double target_hz, double 
 
 namespace {
 // The parts of `series` beside the exact COUT (below and above, or the exact one when it is in the
-// series), each with the bandwidth its chain gives and, when `noise`, the white-noise rms
-// (Eq. 1.10).
-void add_candidates(std::vector<CoutCandidate>& out, const Design& design, double target, double exact_f, ESeries s,
-                    bool noise) {
+// series), each with the bandwidth its chain gives, that chain derived from `solved` (the
+// solver's chain at the exact COUT) by with_cout. `also`, when given, adds a figure of its own
+// from each candidate's chain: design_cout's white-noise rms (Eq. 1.10), which the synthesis's
+// pick (cout_parts) does not read.
+void add_candidates(std::vector<CoutCandidate>& out, const Chain& solved, double target, double exact_f, ESeries s,
+                    const std::function<void(CoutCandidate&, const Transfer&)>& also = {}) {
   const ESeriesBracket b = eseries_bracket(exact_f, s);
   std::vector<std::pair<CoutSide, double>> parts;
   if (b.below == b.above)
@@ -272,7 +280,7 @@ void add_candidates(std::vector<CoutCandidate>& out, const Design& design, doubl
   else
     parts = {{CoutSide::below, b.below}, {CoutSide::above, b.above}};
   for (const auto& [side, c] : parts) {
-    const Chain chain = chain_with_cout(design, c);
+    const Chain chain = with_cout(solved, c);
     const Transfer& tf = chain.transfer();
     CoutCandidate k;
     k.series = s;
@@ -280,9 +288,7 @@ void add_candidates(std::vector<CoutCandidate>& out, const Design& design, doubl
     k.cout_f = c;
     k.bandwidth_hz = tf.bandwidth_hz();
     k.error_percent = (k.bandwidth_hz - target) / target * 100.0;
-    if (noise)
-      if (const auto enbw = tf.noise_bandwidth_hz())
-        k.noise_rms_dps = white_noise_rms_dps(design.part.noise_density_dps_per_rthz, *enbw);  // Eq. 1.10
+    if (also) also(k, tf);
     out.push_back(k);
   }
 }
@@ -293,8 +299,9 @@ std::optional<detail::CoutParts> detail::cout_parts(const Design& design, double
   try {
     if (!below_limit(target, chain_bandwidth_hz(design, 0.0))) return std::nullopt;  // Eq. 7.4
     CoutParts out;
-    out.cout_exact_f = solve_falling_cout(design, target, 1e-14, true)->cout_f;
-    add_candidates(out.candidates, design, target, out.cout_exact_f, series, false);
+    const std::optional<SolvedCout> solved = solve_falling_cout(design, target, 1e-14, true);
+    out.cout_exact_f = solved->cout_f;
+    add_candidates(out.candidates, solved->chain, target, out.cout_exact_f, series);
     return out;
   } catch (const InputError&) {
     return std::nullopt;
@@ -345,12 +352,17 @@ CoutDesign design_cout(const Design& design, double target, ESeries series) {
                                            eng(eseries_bracket(cmid, ESeries::e12).below, Unit::farad, 3)));
   }
   // Start from the output pole alone (Eq. 1.6) and let the solver include the rest.
-  out.cout_exact_f = solve_falling_cout(design, target, 1e-14, true)->cout_f;
+  const std::optional<detail::SolvedCout> solved = solve_falling_cout(design, target, 1e-14, true);
+  out.cout_exact_f = solved->cout_f;
 
   std::vector<ESeries> list = {series};
   for (ESeries s : {ESeries::e6, ESeries::e12, ESeries::e24})
     if (s != series) list.push_back(s);
-  for (ESeries s : list) add_candidates(out.candidates, design, target, out.cout_exact_f, s, true);
+  const auto noise = [&](CoutCandidate& k, const Transfer& tf) {
+    if (const auto enbw = tf.noise_bandwidth_hz())
+      k.noise_rms_dps = white_noise_rms_dps(design.part.noise_density_dps_per_rthz, *enbw);  // Eq. 1.10
+  };
+  for (ESeries s : list) add_candidates(out.candidates, solved->chain, target, out.cout_exact_f, s, noise);
   const double f_out = f_out_hz(rout_eff_ohm(design), out.cout_exact_f);  // Eq. 1.6
   if (out.f_mid_hz < 10.0 * f_out)
     out.warnings.push_back(fmt::format(

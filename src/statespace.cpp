@@ -665,7 +665,14 @@ const Netlist& StateSpacePlan::checked(const Netlist& net, const std::vector<std
 }
 
 StateSpace StateSpacePlan::solve(const Netlist& net, Factorization factorization) const {
-  if (!layout_.fits(net)) return StateSpacePlan(net, outputs_).solve(net, factorization);
+  UnscaledRows none;
+  return solve(net, factorization, "", none);
+}
+
+StateSpace StateSpacePlan::solve(const Netlist& net, Factorization factorization, const std::string& capacitor,
+                                 UnscaledRows& rows) const {
+  rows = UnscaledRows{};
+  if (!layout_.fits(net)) return StateSpacePlan(net, outputs_).solve(net, factorization, capacitor, rows);
   Eigen::MatrixXd g, c, b;
   layout_.stamp(net, g, c, b);
   const Eigen::Index nv = g.rows();
@@ -718,8 +725,15 @@ StateSpace StateSpacePlan::solve(const Netlist& net, Factorization factorization
   StateSpace ss;  // Eq. 3.5
   Eigen::VectorXd cinv(ns);
   for (Eigen::Index k = 0; k < ns; ++k) cinv(k) = 1.0 / dyn[static_cast<std::size_t>(k)].c;
+  const Eigen::MatrixXd qb = inv_qx * b;
   ss.a = cinv.asDiagonal() * inv_qz;
-  ss.b = cinv.asDiagonal() * (inv_qx * b);
+  ss.b = cinv.asDiagonal() * qb;
+  for (Eigen::Index k = 0; k < ns && !capacitor.empty(); ++k)
+    if (const Dyn& d = dyn[static_cast<std::size_t>(k)]; d.capacitor && d.name == capacitor) {
+      rows.state = k;
+      rows.a = inv_qz.row(k);
+      rows.b = qb.row(k);
+    }
   Eigen::MatrixXd l = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(outputs_.size()), nv);
   for (std::size_t o = 0; o < outputs_.size(); ++o) {
     const int idx = output_index_[o];

@@ -76,6 +76,15 @@ DcFeedback check_dc_feedback(const Netlist& netlist, const std::vector<DcLoop>& 
 /// 300 MNA unknowns.
 enum class Factorization { automatic, dense, sparse };
 
+/// One capacitor state's rows of A and B before its capacitance divides them (Eq. 3.5: row k of
+/// A is (M⁻¹)_qz row k over C_k, of B (M⁻¹)_qx B row k over C_k; M holds no capacitance): what
+/// a change of that capacitor's value alone derives again (with_cout, src/chain.cpp). state -1:
+/// the capacitor is no state (or the sparse path solved M).
+struct UnscaledRows {
+  Eigen::Index state = -1;
+  Eigen::RowVectorXd a, b;
+};
+
 /// The checks of state_space() that depend on the structure only (the size, the output nodes,
 /// floating nodes, nodes with no DC path) and the MNA layout, made once; solve() then stamps and
 /// reduces a netlist of the same structure with its own values, with the same arithmetic as
@@ -88,6 +97,9 @@ class StateSpacePlan {
   /// @throws NumericalError as state_space() for the values' own faults (a singular circuit,
   ///         positive feedback at DC).
   StateSpace solve(const Netlist& netlist, Factorization factorization = Factorization::automatic) const;
+  /// solve(), and in `rows` the unscaled rows of the capacitor named `capacitor` (the same bits).
+  StateSpace solve(const Netlist& netlist, Factorization factorization, const std::string& capacitor,
+                   UnscaledRows& rows) const;
 
  private:
   static const Netlist& checked(const Netlist& netlist, const std::vector<std::string>& output_nodes);

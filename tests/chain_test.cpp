@@ -277,3 +277,43 @@ TEST_CASE("spice, simulate and tolerance take the chain", "[chain]") {
     }
   }
 }
+
+// with_cout (the COUT solver's chain per point, Eq. 7.3) derives again only what COUT's value
+// enters (Eq. 3.5): every figure is the bits of make_chain on the design with that COUT, on every
+// shipped design, a design with a fourth-order filter (tests/data/adxrs150_fourth_order.json), from
+// a chain that was itself a with_cout.
+TEST_CASE("with_cout is make_chain of the design with that COUT, bit for bit", "[chain]") {
+  std::vector<std::string> files = test::shipped_designs();
+  files.push_back(test::source_path("tests/data/design_test_lead.json"));
+  files.push_back(test::source_path("tests/data/adxrs150_fourth_order.json"));
+  for (const std::string& file : files) {
+    INFO(file);
+    const Design d = load_design(file);
+    const Chain base = make_chain(d);
+    for (const double f : {0.37, 2.9}) {
+      INFO(f);
+      Design e = d;
+      e.cout.value = d.cout.value * f;
+      const Chain want = make_chain(e);
+      const Chain got = with_cout(with_cout(base, d.cout.value * 0.5), e.cout.value);
+      const StateSpace& a = want.state_space();
+      const StateSpace& b = got.state_space();
+      CHECK(a.states == b.states);
+      CHECK(a.a == b.a);
+      CHECK(a.b == b.b);
+      CHECK(a.c == b.c);
+      CHECK(a.d == b.d);
+      CHECK(want.dc_output_at_rest() == got.dc_output_at_rest());
+      CHECK(want.dc_output_at_unit_rate() == got.dc_output_at_unit_rate());
+      CHECK(want.transfer().bandwidth_hz() == got.transfer().bandwidth_hz());
+      CHECK(want.transfer().response(123.4) == got.transfer().response(123.4));
+      CHECK(want.netlist().element("COUT").value == got.netlist().element("COUT").value);
+      CHECK(got.find("COUT")->element.value == e.cout.value);
+      CHECK(got.design().cout.value == e.cout.value);
+      REQUIRE(want.closed_form().has_value() == got.closed_form().has_value());
+      if (want.closed_form()) CHECK(want.closed_form()->f_out_hz == got.closed_form()->f_out_hz);
+    }
+  }
+  CHECK_THROWS_WITH(with_cout(make_chain(load_design(files.front())), 0.0), Catch::Contains("positive and finite"));
+  CHECK_THROWS_WITH(with_cout(make_chain(load_design(files.front()), {"COUT"}), 1e-9), Catch::Contains("no COUT row"));
+}

@@ -41,7 +41,8 @@ ENTRY_POINTS = {
     "src/python/gyrochain_module.cpp": (6, "one per module function that takes a design"),
     "src/report.cpp": (1, "Report::chain"),
     "src/present/requests.cpp": (1, "the range request's chain (cmd_range and the page)"),
-    "src/designer.cpp": (11, "the calculators: one chain per candidate COUT, RNULL or REXT, and the limits C -> 0"),
+    "src/designer.cpp": (11, "the calculators: one chain per candidate RNULL or REXT, the limits C -> 0, and the COUT "
+                             "solver's first point (its later points and the series candidates by with_cout)"),
     "src/synthesis_filter.cpp": (3, "the synthesis: one chain per candidate cutoff, and the bare chain's lag"),
     "src/synthesis_pass.cpp": (1, "Synthesis::chain, the pass's design"),
     "src/requirements.cpp": (1, "check_requirements on a design with the requirements' ADC (another board)"),

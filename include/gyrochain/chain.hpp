@@ -84,8 +84,19 @@ class Chain {
 
  private:
   friend Chain make_chain(const Design& design, const std::vector<std::string>& omitted);
+
+/// The chain of the same design with COUT = cout_f (F), derived again only in what COUT's value
+/// enters: its element row, its row of the state space's A and B (Eq. 3.5: M of Eq. 3.4 holds no
+/// capacitance, so its factorisation and the DC-feedback check stand), the transfer, the DC
+/// solves and the closed form. The same bits as make_chain of the design with that COUT
+/// (tests/chain_test.cpp); for the COUT solver of Eq. 7.3, which tries many values of one part.
+/// A chain whose COUT is no state (or whose M was solved sparsely) is derived whole.
+/// @throws InputError when cout_f is not positive and finite, or the chain has no COUT row.
+Chain with_cout(const Chain& chain, double cout_f);
+  friend Chain with_cout(const Chain& chain, double cout_f);
   Chain(Design design, std::vector<ChainElement> elements, Netlist netlist, Transfer transfer);
   [[noreturn]] void throw_dc_error() const;
+  void derive_dc_and_closed_form(bool closed_form_allowed);
   Design design_;
   std::vector<ChainElement> elements_;
   Netlist netlist_;
@@ -95,6 +106,9 @@ class Chain {
   std::string dc_error_;  ///< dc_output's message (its detail) when there is no DC steady state
   Location dc_error_where_;  ///< where dc_output's error lies
   bool dc_error_circuit_ = false;  ///< it was a CircuitError (the user's circuit), not a numerical one
+  /// COUT's rows of A and B before 1/COUT scales them (Eq. 3.5), for with_cout; state -1: none kept.
+  Eigen::Index cout_state_ = -1;
+  Eigen::RowVectorXd cout_a_row_, cout_b_row_;
 };
 
 /// Validate a design's chain and derive it once: the table, netlist, state space and DC solves.
@@ -108,5 +122,14 @@ Chain make_chain(const Design& design);
 /// here (docs/architecture.md, "The chain"); only the Monte Carlo's trial path re-solves its own.
 /// @throws as make_chain.
 Chain make_chain(const Design& design, const std::vector<std::string>& omitted);
+
+/// The chain of the same design with COUT = cout_f (F), derived again only in what COUT's value
+/// enters: its element row, its row of the state space's A and B (Eq. 3.5: M of Eq. 3.4 holds no
+/// capacitance, so its factorisation and the DC-feedback check stand), the transfer, the DC
+/// solves and the closed form. The same bits as make_chain of the design with that COUT
+/// (tests/chain_test.cpp); for the COUT solver of Eq. 7.3, which tries many values of one part.
+/// A chain whose COUT is no state (or whose M was solved sparsely) is derived whole.
+/// @throws InputError when cout_f is not positive and finite, or the chain has no COUT row.
+Chain with_cout(const Chain& chain, double cout_f);
 
 }  // namespace gyrochain
