@@ -267,20 +267,41 @@ void adc_rows(const Chain& chain, const Requirements& q, const ChainSummary& s, 
                          *q.noise_max_lsb, b.noise_rms_lsb, *q.noise_max_lsb - b.noise_rms_lsb));
 }
 
-// Eq. 9.7 with the rating (Eq. 9.2): the trials that meet every spec of o and whose own rated range
-// (the part's rating x ROUT/ROUT' with that trial's ROUT and REXT, Eq. 1.16) covers the request:
-// a board whose usable range falls under the request fails, as its nominal row would.
-long long rated_successes(const Design& d, const Requirements& q, const ToleranceOptions& o, const ToleranceResult& t) {
-  const double grow = 1.0 + q.range_margin_percent / 100.0;
-  const double need = std::max(-q.range_min_dps * grow, q.range_max_dps * grow);
-  int i_rout = -1, i_rext = -1;
-  for (std::size_t i = 0; i < t.parameters.size(); ++i) {
-    if (t.parameters[i].name == "ROUT") i_rout = static_cast<int>(i);
-    if (t.parameters[i].name == "REXT") i_rext = static_cast<int>(i);
+// Eq. 9.2 for one trial: whether the trial's own rated range (the part's rating x ROUT/ROUT' with
+// that trial's ROUT and REXT, Eq. 1.16) covers the request with its margin, from the trial's
+// deviations `x` (in the order of `ps`).
+class RatedCovers {
+ public:
+  RatedCovers(const Design& d, const Requirements& q, const std::vector<ToleranceParameter>& ps) : d_(d) {
+    const double grow = 1.0 + q.range_margin_percent / 100.0;
+    need_ = std::max(-q.range_min_dps * grow, q.range_max_dps * grow);
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      if (ps[i].name == "ROUT") i_rout_ = static_cast<int>(i);
+      if (ps[i].name == "REXT") i_rext_ = static_cast<int>(i);
+      half_width_.push_back(ps[i].half_width);
+    }
   }
-  auto value = [&](int i, const std::vector<double>& x, double nominal) {
-    return i < 0 ? nominal : nominal * (1.0 + x[static_cast<std::size_t>(i)] * t.parameters[static_cast<std::size_t>(i)].half_width);
-  };
+  bool operator()(const double* x) const {
+    auto value = [&](int i, double nominal) {
+      return i < 0 ? nominal : nominal * (1.0 + x[static_cast<std::size_t>(i)] * half_width_[static_cast<std::size_t>(i)]);
+    };
+    const double rout = value(i_rout_, d_.part.internal("ROUT").value);
+    const double rout_eff = rout_eff_ohm(rout, d_.rext ? value(i_rext_, d_.rext->value) : 0.0);
+    return rated_range_dps(d_.part, rout, rout_eff) >= need_;
+  }
+
+ private:
+  const Design& d_;
+  double need_ = 0.0;
+  int i_rout_ = -1, i_rext_ = -1;
+  std::vector<double> half_width_;
+};
+
+// Eq. 9.7 with the rating (Eq. 9.2): the trials that meet every spec of o and whose own rated
+// range covers the request (RatedCovers): a board whose usable range falls under the request
+// fails, as its nominal row would.
+long long rated_successes(const Design& d, const Requirements& q, const ToleranceOptions& o, const ToleranceResult& t) {
+  const RatedCovers covers(d, q, t.parameters);
   long long k = 0;
   for (long long n = 0; n < t.trials; ++n) {
     bool ok = true;
@@ -289,18 +310,25 @@ long long rated_successes(const Design& d, const Requirements& q, const Toleranc
       ok = ok && v >= sp.lo && v <= sp.hi;
     }
     if (!ok) continue;
-    const std::vector<double> x = tolerance_deviations(t.parameters, o.seed, n);
-    const double rout = value(i_rout, x, d.part.internal("ROUT").value);
-    const double rout_eff = rout_eff_ohm(rout, d.rext ? value(i_rext, x, d.rext->value) : 0.0);
-    if (rated_range_dps(d.part, rout, rout_eff) >= need) ++k;
+    if (covers(tolerance_deviations(t.parameters, o.seed, n).data())) ++k;
   }
   return k;
 }
 
-// Eq. 9.7: the share of boards whose range (at the output node, ADC span included) and
-// bandwidth meet the requirements, by the seeded Monte Carlo of Eq. 7.12.
-void yield_row(const Chain& chain, const Requirements& q, RequirementsCheck& c,
-               const std::function<void(long long, long long)>& progress) {
+// Eq. 9.33: the most trials that may miss a spec with the yield still at its target
+// (100 (n - f) / n >= target, as yield_row computes it); -1 when none may.
+long long failures_allowed(long long n, double target_percent) {
+  auto meets = [&](long long f) { return 100.0 * static_cast<double>(n - f) / static_cast<double>(n) >= target_percent; };
+  long long f = std::clamp<long long>(static_cast<long long>(static_cast<double>(n) * (1.0 - target_percent / 100.0)), 0, n);
+  while (f >= 0 && !meets(f)) --f;
+  while (f < n && meets(f + 1)) ++f;
+  return f;
+}
+
+// `or_short`: the run stops once the yield is certain to miss its target (returns false, c
+// unfilled); else true.
+bool yield_row(const Chain& chain, const Requirements& q, RequirementsCheck& c,
+               const std::function<void(long long, long long)>& progress, bool or_short = false) {
   const Design& d = chain.design();
   ToleranceOptions o;
   o.progress = progress;
@@ -308,7 +336,14 @@ void yield_row(const Chain& chain, const Requirements& q, RequirementsCheck& c,
   o.seed = q.yield_seed;
   o.specs = yield_specs(q);
   o.keep_values = true;
+  std::optional<RatedCovers> covers;
+  if (or_short) {  // the trials that fail are those rated_successes does not count
+    o.stop_after_failures = std::max(0LL, failures_allowed(q.yield_trials, q.yield_target_percent));
+    covers.emplace(d, q, tolerance_parameters(d));
+    o.also_passes = [&covers](const double* x, const double*) { return (*covers)(x); };
+  }
   const ToleranceResult t = run_tolerance(chain, o);
+  if (t.stopped) return false;
   const long long k = rated_successes(d, q, o, t);
   const YieldInterval w = wilson_interval(k, t.trials);  // Eq. 9.8
   c.yield_percent = 100.0 * static_cast<double>(k) / static_cast<double>(t.trials);
@@ -328,6 +363,7 @@ void yield_row(const Chain& chain, const Requirements& q, RequirementsCheck& c,
                                      "more trials would tell",
                                      c.yield_low_percent, c.yield_high_percent, q.yield_target_percent));
   for (const auto& w2 : t.warnings) c.warnings.push_back("yield: " + w2);
+  return true;
 }
 
 }  // namespace
@@ -360,8 +396,9 @@ Design with_requirements_adc(const Design& design, const Requirements& req) {
 namespace {
 
 // check_requirements on the chain of a design whose ADC section is req.adc.
-RequirementsCheck check_chain(const Chain& chain, const Requirements& req,
-                              const std::function<void(long long, long long)>& progress) {
+std::optional<RequirementsCheck> check_chain(const Chain& chain, const Requirements& req,
+                                             const std::function<void(long long, long long)>& progress,
+                                             bool or_short = false) {
   RequirementsCheck c;
   c.summary = summarize(chain);
   const ChainSummary& s = c.summary;
@@ -370,7 +407,7 @@ RequirementsCheck check_chain(const Chain& chain, const Requirements& req,
   c.rated = s.rated;
   chain_rows(chain, req, s, c);
   adc_rows(chain, req, s, c);
-  yield_row(chain, req, c, progress);
+  if (!yield_row(chain, req, c, progress, or_short)) return std::nullopt;
   c.pass = std::all_of(c.rows.begin(), c.rows.end(), [](const RequirementRow& r) { return r.pass; });
   return c;
 }
@@ -379,7 +416,7 @@ RequirementsCheck check_chain(const Chain& chain, const Requirements& req,
 
 RequirementsCheck check_requirements(const Design& design, const Requirements& req,
                                      const std::function<void(long long, long long)>& progress) {
-  return check_chain(make_chain(with_requirements_adc(design, req)), req, progress);
+  return *check_chain(make_chain(with_requirements_adc(design, req)), req, progress);
 }
 
 RequirementsCheck check_requirements(const Chain& chain, const Requirements& req,
@@ -387,7 +424,15 @@ RequirementsCheck check_requirements(const Chain& chain, const Requirements& req
   const std::optional<AdcSpec>& adc = chain.design().simulation.adc;
   const bool same_adc = adc && adc->bits == req.adc.bits && adc->min_v == req.adc.min_v &&
                         adc->max_v == req.adc.max_v && adc->sample_rate_hz == req.adc.sample_rate_hz;
-  return same_adc ? check_chain(chain, req, progress) : check_requirements(chain.design(), req, progress);
+  return same_adc ? *check_chain(chain, req, progress) : check_requirements(chain.design(), req, progress);
+}
+
+std::optional<RequirementsCheck> check_requirements_or_short(const Chain& chain, const Requirements& req,
+                                                             const std::function<void(long long, long long)>& progress) {
+  const std::optional<AdcSpec>& adc = chain.design().simulation.adc;
+  const bool same_adc = adc && adc->bits == req.adc.bits && adc->min_v == req.adc.min_v &&
+                        adc->max_v == req.adc.max_v && adc->sample_rate_hz == req.adc.sample_rate_hz;
+  return same_adc ? check_chain(chain, req, progress, true) : check_requirements(chain.design(), req, progress);
 }
 
 }  // namespace gyrochain

@@ -103,10 +103,18 @@ Synthesis synthesize(const Requirements& asked, const std::function<void(long lo
     }
   }
   Margins mg{req.range_margin_percent / 100.0, 0.10};
+  // Eq. 9.33: a pass that Eq. 9.17 designs again needs only the verdict that its yield misses
+  // the target, so its yield run stops as soon as that is certain (check_requirements_or_short:
+  // more boards failed than the target allows), and the pass that stays is checked in full
+  // (`complete`); the retry's warning says so instead of a figure. Not under a noise limit in LSB,
+  // whose retry (Eq. 9.13) comes first and reads the rows.
+  const bool quick = !req.noise_max_lsb;
+  bool short_yield = false;  // s.check is not filled: its yield is certain to miss the target
   Synthesis s;
   try {
-    s = synthesize_once(req, mg, progress);
+    s = synthesize_once(req, mg, progress, true, quick ? &short_yield : nullptr);
   } catch (const InputError& e) {
+    if (!search) throw;  // a variant's refusal names nothing: its caller reads only that it failed
     if (e.parameter() == "bandwidth_min_hz" && e.detail().find("a board holds") != std::string::npos)
       refuse_unloadable(req, mg, e, 2.0);
     // Eq. 9.30: the nearest value that designs, searched with passes that stop before the yield
@@ -163,15 +171,20 @@ Synthesis synthesize(const Requirements& asked, const std::function<void(long lo
        [](Synthesis&, const Synthesis&, const Margins&) {}},
       {max_attempts - 1,
        [&](const Synthesis& x, const Margins& m) -> std::optional<Margins> {
-         if (!(x.check.yield_percent < req.yield_target_percent)) return std::nullopt;
+         if (!(short_yield || x.check.yield_percent < req.yield_target_percent)) return std::nullopt;
          return Margins{m.range + 0.05, m.bandwidth + 0.05, m.null_dps, m.max_adc_gain};
        },
        [&](Synthesis& t, const Synthesis& x, const Margins& m) {
          t.warnings.insert(t.warnings.begin(), x.warnings.begin(), x.warnings.end());
-         t.warnings.push_back(fmt::format("yield {:.2f} % < {:g} % with range margin {:g} % and bandwidth margin "
-                                          "{:g} %: retried wider (Eq. 9.17)",
-                                          x.check.yield_percent, req.yield_target_percent, m.range * 100.0,
-                                          m.bandwidth * 100.0));
+         t.warnings.push_back(fmt::format("yield {} < {:g} % with range margin {:g} % and bandwidth margin "
+                                          "{:g} %{}: retried wider (Eq. 9.17)",
+                                          short_yield ? std::string("certain to be")
+                                                      : fmt::format("{:.2f} %", x.check.yield_percent),
+                                          req.yield_target_percent, m.range * 100.0, m.bandwidth * 100.0,
+                                          short_yield ? fmt::format(" (more of the {} trials failed than that allows, "
+                                                                    "and the run stopped there)",
+                                                                    req.yield_trials)
+                                                      : std::string()));
        }},
       {4,
        [&](const Synthesis& x, const Margins& m) -> std::optional<Margins> {
@@ -184,12 +197,18 @@ Synthesis synthesize(const Requirements& asked, const std::function<void(long lo
          t.warnings.insert(t.warnings.begin(), x.warnings.begin(), x.warnings.end());
        }},
   };
+  auto complete = [&] {
+    if (short_yield) s.check = check_requirements(*s.chain, req, progress);
+    short_yield = false;
+  };
   for (std::size_t rule = 0, tries = 0; rule < std::size(rules);) {
     const Retry& r = rules[rule];
+    if (rule == 2) complete();  // Eq. 9.27 reads the yield run's worst corners
     const std::optional<Margins> next = static_cast<int>(tries) < r.tries ? r.next(s, mg) : std::nullopt;
     std::optional<Synthesis> t;
+    bool t_short = false;
     if (next) try {
-        t = synthesize_once(req, *next, progress);
+        t = synthesize_once(req, *next, progress, true, quick && rule == 1 ? &t_short : nullptr);
       } catch (const InputError&) {
       }
     if (!t) {  // no retry asked, or the retry does not design: the next rule
@@ -200,8 +219,10 @@ Synthesis synthesize(const Requirements& asked, const std::function<void(long lo
     r.carry(*t, s, mg);
     mg = *next;
     s = std::move(*t);
+    short_yield = t_short;
     ++tries;
   }
+  complete();
   // The words say what the widening reached: every corner, or (the retries spent) not every one.
   if (mg.null_dps > 0.0)
     s.choices.push_back({ChoicePart::worst_case, fmt::format("design span widened by {:.4g} deg/s a side", mg.null_dps),

@@ -67,7 +67,7 @@ std::optional<Unloadable> unloadable_part(const Design& d) {
 }  // namespace
 
 Synthesis synthesize_once(const Requirements& req, const Margins& mg,
-                          const std::function<void(long long, long long)>& progress, bool check) {
+                          const std::function<void(long long, long long)>& progress, bool check, bool* yield_short) {
   Synthesis s;
   Design d = base_design(req);
   const Span span = design_span(req, mg);
@@ -172,7 +172,13 @@ Synthesis synthesize_once(const Requirements& req, const Margins& mg,
   s.design.series = BomSeries{req.resistor_series, req.capacitor_series};  // the file records what was asked
   if (check) {
     s.chain.emplace(make_chain(s.design));  // the design's one chain: the check and the budget read it
-    s.check = check_requirements(*s.chain, req, progress);
+    if (yield_short) {
+      std::optional<RequirementsCheck> c = check_requirements_or_short(*s.chain, req, progress);
+      *yield_short = !c;
+      if (c) s.check = std::move(*c);
+    } else {
+      s.check = check_requirements(*s.chain, req, progress);
+    }
   }
   return s;
 }

@@ -105,7 +105,10 @@ std::string filter_text(const FilterPick& f);
 // --- one pass (synthesis_pass.cpp) ---
 // One pass of Eq. 9.10-9.16 and 9.29 with the given margins, checked against the requirements;
 // without `check`, the design alone (no requirements check, no yield run: the refusal search's probes).
+// With `yield_short`, the check stops once the yield is certain to miss its target
+// (check_requirements_or_short): *yield_short is then true and s.check is not filled.
 Synthesis synthesize_once(const Requirements& req, const Margins& mg,
-                          const std::function<void(long long, long long)>& progress, bool check = true);
+                          const std::function<void(long long, long long)>& progress, bool check = true,
+                          bool* yield_short = nullptr);
 
 }  // namespace gyrochain::detail::synthesis

@@ -528,6 +528,7 @@ struct TrialTotals {
   long long all_specs = 0;
   std::vector<long long> per_spec;
   std::array<std::vector<double>, nf> values;
+  bool stopped = false;  // more than o.stop_after_failures trials missed a spec: the rest is not filled
 };
 
 TrialTotals run_trials(std::vector<Evaluator>& evs, const ToleranceOptions& o) {
@@ -537,11 +538,17 @@ TrialTotals run_trials(std::vector<Evaluator>& evs, const ToleranceOptions& o) {
   for (auto& v : tt.values) v.resize(static_cast<std::size_t>(n));
   std::vector<Moments> blocks(static_cast<std::size_t>(nblocks));
   std::vector<long long> pass_all(static_cast<std::size_t>(nblocks), 0), pass_spec(static_cast<std::size_t>(nblocks) * ns, 0);
+  // ToleranceOptions::stop_after_failures: the trials that miss a spec, counted over every block.
+  // The count only grows and ends the same whoever ran which trial, so a run stops exactly when
+  // the whole run would have more than that many; a run that does not stop is the plain one.
+  const long long most = ns > 0 ? o.stop_after_failures : -1;
+  std::atomic<long long> failures{0};
   for_blocks(evs, nblocks, [&](Evaluator& ev, std::size_t, long long b) {
     std::vector<double> u(2 * k), x(k);
     Moments mo;
     const long long t0 = b * block_trials, t1 = std::min(n, t0 + block_trials);
     for (long long t = t0; t < t1; ++t) {
+      if (most >= 0 && failures.load(std::memory_order_relaxed) > most) return;
       draw(o.seed, t, u.data(), 2 * k);
       deviations(ev.params(), u.data(), x.data());
       const Figures fg = ev.trial(x.data());
@@ -565,11 +572,15 @@ TrialTotals run_trials(std::vector<Evaluator>& evs, const ToleranceOptions& o) {
         if (ok) ++pass_spec[static_cast<std::size_t>(b) * ns + i];
       }
       if (all) ++pass_all[static_cast<std::size_t>(b)];
+      if (most >= 0 && !(all && (!o.also_passes || o.also_passes(x.data(), fg.data()))))
+        failures.fetch_add(1, std::memory_order_relaxed);
     }
     blocks[static_cast<std::size_t>(b)] = mo;
   }, [&](long long done_blocks) {
     if (o.progress) o.progress(std::min(n, done_blocks * block_trials), n);
   });
+  tt.stopped = most >= 0 && failures.load() > most;
+  if (tt.stopped) return tt;
   tt.per_spec.assign(ns, 0);
   for (long long b = 0; b < nblocks; ++b) {
     merge(tt.moments, blocks[static_cast<std::size_t>(b)]);
@@ -834,6 +845,10 @@ ToleranceResult run_tolerance(const Chain& chain, const ToleranceOptions& o) {
   const std::vector<double> zero(k, 0.0);
   const Figures nominal = evs[0](zero.data());
   TrialTotals tt = run_trials(evs, o);
+  if (tt.stopped) {
+    r.stopped = true;
+    return r;
+  }
   const Corners corners = k <= 12 ? all_corners(evs, nominal) : per_figure_extremes(evs[0], nominal);
   r.corner_method = corners.method;
   contributions(evs[0], r);

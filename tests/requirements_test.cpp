@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "gyrochain/adc_budget.hpp"
+#include "gyrochain/chain.hpp"
 #include "gyrochain/chain_range.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/requirements.hpp"
@@ -385,4 +386,28 @@ TEST_CASE("requirements: the ADC input, its defaults and R_AIN max", "[requireme
   CHECK(g.adc_input.sample_capacitance_f == Approx(14e-12));
   REQUIRE(g.adc_input.max_source_ohm);
   CHECK(*g.adc_input.max_source_ohm == Approx(11.4e3));
+}
+
+// check_requirements_or_short (the synthesis's retried passes, Eq. 9.17 and 9.33): nullopt exactly
+// when the yield misses its target, else the full check itself; a target at the yield itself is
+// met, one just above it is missed.
+TEST_CASE("requirements: a check stops short only when its yield is certain to miss the target", "[requirements]") {
+  const Design d = load_design(source_path("designs/adxrs150_adc.json"));
+  Requirements q = parse_with(R"(, "yield": {"trials": 3000})", R"({"min": -150, "max": 120})", R"({"min": 40, "max": 44})");
+  q.adc.max_v = 2.5;
+  const Chain chain = make_chain(with_requirements_adc(d, q));
+  const RequirementsCheck full = check_requirements(chain, q);
+  INFO(full.yield_percent);
+  REQUIRE(full.yield_percent > 1.0);
+  REQUIRE(full.yield_percent < 99.0);
+  q.yield_target_percent = full.yield_percent;
+  const std::optional<RequirementsCheck> met = check_requirements_or_short(chain, q);
+  REQUIRE(met);
+  CHECK(met->yield_percent == full.yield_percent);
+  CHECK(met->worst_range_min_dps == full.worst_range_min_dps);
+  CHECK(met->rows.size() == full.rows.size());
+  q.yield_target_percent = std::nextafter(full.yield_percent, 100.0);
+  CHECK_FALSE(check_requirements_or_short(chain, q));
+  q.yield_target_percent = 0.5 * full.yield_percent;
+  CHECK(check_requirements_or_short(chain, q));
 }

@@ -547,3 +547,35 @@ TEST_CASE("a trial's bandwidth on a Sallen-Key cascade is the direct search's to
   }
   CHECK(checked >= 15);
 }
+
+// ToleranceOptions::stop_after_failures (a yield decided early, Eq. 9.33): the run stops exactly
+// when the whole run has more trials that miss a spec than the limit, on 1 or 2 threads and over
+// several blocks, on the closed form and the netlist path; a run that does not stop is the plain run.
+TEST_CASE("tolerance: a run stops once more trials miss a spec than allowed, and only then", "[tolerance]") {
+  for (const char* name : {"adxrs150.json", "adxrs150_adc.json"}) {
+    INFO(name);
+    const Chain chain = make_chain(load(name));
+    ToleranceOptions o;
+    o.trials = name == std::string("adxrs150.json") ? 40000 : 9000;  // 5 and 2 blocks
+    o.seed = 7;
+    const double s0 = run_tolerance(chain, o).figures[0].nominal;
+    o.specs = {{0, s0 * 0.97, s0 * 1.03}};
+    const ToleranceResult plain = run_tolerance(chain, o);
+    REQUIRE(plain.yield_percent);
+    const long long failures = o.trials - std::llround(*plain.yield_percent * static_cast<double>(o.trials) / 100.0);
+    INFO(failures);
+    REQUIRE(failures > 10);
+    REQUIRE(failures < o.trials);
+    for (const unsigned threads : {1u, 2u}) {
+      INFO(threads);
+      o.threads = threads;
+      o.stop_after_failures = failures - 1;
+      CHECK(run_tolerance(chain, o).stopped);
+      o.stop_after_failures = failures;
+      const ToleranceResult full = run_tolerance(chain, o);
+      CHECK_FALSE(full.stopped);
+      check_same(full, plain);
+      o.stop_after_failures = -1;
+    }
+  }
+}

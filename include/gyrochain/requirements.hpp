@@ -125,6 +125,13 @@ RequirementsCheck check_requirements(const Design& design, const Requirements& r
 RequirementsCheck check_requirements(const Chain& chain, const Requirements& req,
                                      const std::function<void(long long, long long)>& progress = {});
 
+/// check_requirements on a chain, its yield run stopped as soon as the yield is certain to miss
+/// req.yield_target_percent (more trials fail than the target allows, Eq. 9.33): nullopt
+/// then, and no figure is computed. For the synthesis's retries (Eq. 9.17), where such a pass is
+/// designed again and its figures are not shown; a check that does not stop is check_requirements'.
+std::optional<RequirementsCheck> check_requirements_or_short(const Chain& chain, const Requirements& req,
+                                                             const std::function<void(long long, long long)>& progress = {});
+
 /// The design with its ADC section replaced by req.adc: the design check_requirements checks.
 Design with_requirements_adc(const Design& design, const Requirements& req);
 

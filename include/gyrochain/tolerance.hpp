@@ -59,6 +59,14 @@ struct ToleranceOptions {
   /// Called with (trials done, trials in all) as the Monte Carlo advances, from the calling
   /// thread only, for a progress display; may be empty. It may throw to stop the run.
   std::function<void(long long, long long)> progress;
+  /// >= 0: stop once more than this many trials fail (miss a spec, or `also_passes`), when only
+  /// that decides (a yield certain to miss its target, Eq. 9.33); the result then says `stopped`
+  /// and holds nothing else.
+  long long stop_after_failures = -1;
+  /// With stop_after_failures: a further test of a trial that meets every spec, from its
+  /// deviations (tolerance_deviations, in ToleranceResult::parameters order) and its figures
+  /// (tolerance_figure_names order); false counts it as failing. Called from any worker thread.
+  std::function<bool(const double* deviations, const double* figures)> also_passes;
 };
 
 /// Largest accepted trial count. A run keeps every trial's six figures for the percentiles
@@ -135,6 +143,9 @@ struct ToleranceResult {
   std::array<FigureStatistics, tolerance_figure_count> figures;
   std::optional<double> yield_percent;  ///< all specs met; none without specs
   std::vector<double> spec_yield_percent;  ///< per spec, in the order given
+  /// More than options.stop_after_failures trials missed a spec: the run stopped there, and no
+  /// figure, corner or contribution was computed.
+  bool stopped = false;
   /// Each varied quantity's contribution to each figure's spread, in `parameters` order (Eq. 7.17).
   std::vector<ToleranceContribution> contributions;
   /// With trim_null: the null at RATEOUT every board is trimmed to (V), the design's nominal one.
