@@ -10,6 +10,7 @@
 
 #include "gyrochain/chain.hpp"
 #include "gyrochain/closed_form.hpp"
+#include "gyrochain/design_limits.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/transfer.hpp"
 #include "gyrochain/units.hpp"
@@ -108,8 +109,9 @@ std::string headroom_limit(const Part& p) {
 // widest range possible: the request clipped to the rate limit, then narrowed towards 0 deg/s
 // until the smallest E96 REXT the headroom allows fits it (Eq. 7.7).
 void refuse_rnull_range(const Part& p, double min_dps, double max_dps, double lo_v, double hi_v) {
-  const double s0 = p.sensitivity_v_per_dps, span = max_dps - min_dps;
-  const double rout_needed = (hi_v - lo_v) * p.internal("ROUT").value / (s0 * span);  // Eq. 7.7
+  const double s0 = p.sensitivity_v_per_dps;
+  // Eq. 7.7, the sides halved first: a +/-1e308 deg/s request's span overflows.
+  const double rout_needed = (hi_v - lo_v) * p.internal("ROUT").value / s0 / 2.0 / (max_dps / 2.0 - min_dps / 2.0);
   const bool headroom = rout_needed < min_rout_eff_ohm(p.internal("ROUT").value) * (1.0 - 1e-9);
   const bool rate = std::max(-min_dps, max_dps) > p.rate_limit_dps;
   const RextFloor floor = rext_floor(p, ESeries::e96);
@@ -144,6 +146,31 @@ void refuse_rnull_range(const Part& p, double min_dps, double max_dps, double lo
   }
   throw InputError("range_dps", what + fmt::format("; the widest range is {:g} to {:+g} deg/s ({})",
                                                    detail::round_in(lo), detail::round_in(hi), by));
+}
+
+// design_rnull's refusal, with force, of a range no REXT can build: the ROUT' that holds its span
+// in the output limits (Eq. 7.7) needs a REXT below the smallest resistance a design file takes
+// (min_component_ohm, designs/README.md), which the written design's loader would refuse (at
+// 1e-278 ohm the solver itself failed, blaming the design file). The widest range is the request
+// narrowed towards 0 deg/s until REXT = min_component_ohm holds its span. The sides are halved
+// before they are subtracted: a +/-1e308 deg/s request's span overflows.
+void refuse_unbuildable_range(const Part& p, double min_dps, double max_dps, double lo_v, double hi_v) {
+  const double rout = p.internal("ROUT").value, s0 = p.sensitivity_v_per_dps;
+  const double half_span = max_dps / 2.0 - min_dps / 2.0;
+  const double rout_needed = (hi_v - lo_v) * rout / s0 / 2.0 / half_span;  // Eq. 7.7
+  const double rext_exact = rext_for_rout_eff_ohm(rout, rout_needed);       // Eq. 1.2
+  if (!(rext_exact < min_component_ohm)) return;
+  const double rout_floor = rout_parallel_ohm(rout, min_component_ohm);
+  const double k = rout_needed / rout_floor;  // the span REXT = min_component_ohm holds, over the request's
+  throw InputError("range_dps", fmt::format("{:g} to {:+g} deg/s needs REXT = {} to hold it in RATEOUT's swing "
+                                            "(ROUT' = {}, Eq. 7.7), below {}, the smallest resistance a design "
+                                            "file takes (designs/README.md): no REXT builds it; the widest range "
+                                            "is {:g} to {:+g} deg/s (RATEOUT's swing at ROUT' = {} with REXT = {}, "
+                                            "Eq. 7.7)",
+                                            min_dps, max_dps, eng(rext_exact, Unit::ohm, 3), eng(rout_needed, Unit::ohm, 3),
+                                            eng(min_component_ohm, Unit::ohm), detail::round_in(min_dps * k),
+                                            detail::round_in(max_dps * k), eng(rout_floor, Unit::ohm),
+                                            eng(min_component_ohm, Unit::ohm)));
 }
 
 // design_range's refusal of a REXT or a full scale past the part's limits (Eq. 1.11,
@@ -404,8 +431,10 @@ RnullDesign design_rnull(const Design& design, const RnullRequest& q) {
   }
 
   if (by_range && !q.force) refuse_rnull_range(p, *q.range_min_dps, *q.range_max_dps, lo_v, hi_v);
-  // Without force no REXT below the headroom limit is fitted (Eq. 1.11).
-  const double rext_min = q.force ? 0.0 : rext_floor(p, ESeries::e96).rext_ohm;
+  if (by_range && q.force) refuse_unbuildable_range(p, *q.range_min_dps, *q.range_max_dps, lo_v, hi_v);
+  // Without force no REXT below the headroom limit is fitted (Eq. 1.11); with it, none below what
+  // a design file takes.
+  const double rext_min = q.force ? min_component_ohm : rext_floor(p, ESeries::e96).rext_ohm;
 
   RnullDesign out;
   Design d = design;
@@ -579,6 +608,10 @@ RangeDesign design_range(const Chain& as_designed, const RangeRequest& q) {
     if (!(*q.rext_ohm > 0.0) || !std::isfinite(*q.rext_ohm))
       throw InputError("REXT must be > 0 ohm, got " + format_shortest(*q.rext_ohm));
     if (!q.force) refuse_range(p, q, rout_old, 0.0);
+    if (*q.rext_ohm < min_component_ohm)  // forced: what the written design's loader refuses
+      throw InputError("rext_ohm", fmt::format("{} is below {}, the smallest resistance a design file takes "
+                                               "(designs/README.md): no REXT builds it",
+                                               eng(*q.rext_ohm, Unit::ohm), eng(min_component_ohm, Unit::ohm)));
     out.rext_ohm = *q.rext_ohm;
   } else {
     const double fs = *q.full_scale_dps;
@@ -607,6 +640,16 @@ RangeDesign design_range(const Chain& as_designed, const RangeRequest& q) {
     const double rout_new = std::min(rout_old * reach / fs, p.internal("ROUT").value * p.range_dps / fs);
     if (!q.force) refuse_range(p, q, rout_old, reach);
     out.rext_exact_ohm = rext_for_rout_eff_ohm(p.internal("ROUT").value, rout_new);
+    if (*out.rext_exact_ohm < min_component_ohm) {  // forced: what the written design's loader refuses
+      const double rout_floor = rout_parallel_ohm(p.internal("ROUT").value, min_component_ohm);
+      throw InputError("full_scale_dps",
+                       fmt::format("{:g} deg/s needs REXT = {} (ROUT' = {}, Eq. 7.8 and 1.16), below {}, the smallest "
+                                   "resistance a design file takes (designs/README.md): no REXT builds it; the widest "
+                                   "full scale is {:g} deg/s (ROUT' = {} with REXT = {})",
+                                   fs, eng(*out.rext_exact_ohm, Unit::ohm, 3), eng(rout_new, Unit::ohm, 3),
+                                   eng(min_component_ohm, Unit::ohm), detail::round_in(fs * rout_new / rout_floor),
+                                   eng(rout_floor, Unit::ohm), eng(min_component_ohm, Unit::ohm)));
+    }
     out.rext_ohm = eseries_bracket(*out.rext_exact_ohm, q.series).below;
     // Without force the series part stays at or above the headroom limit (Eq. 1.11).
     if (const double floor = rext_floor(p, q.series).rext_ohm; !q.force && out.rext_ohm < floor) {

@@ -193,10 +193,16 @@ std::string format_engineering(double value, Unit unit, int digits) {
   std::string sym(unit_symbol(unit));
   if (unit == Unit::ohm) sym = "ohm";
   if (!std::isfinite(value)) return std::to_string(value);
-  const double mag = std::fabs(value);
+  // The prefix is chosen for the value as rounded to `digits`: 0.99999999999 m would otherwise be
+  // shown "1000 u".
+  char rounded[64];
+  std::snprintf(rounded, sizeof rounded, "%.*e", std::max(digits, 1) - 1, value);
+  const double mag = std::fabs(std::strtod(rounded, nullptr));
   double scale = 1.0;
   const char* pre = "";
-  if (mag != 0.0) {
+  // Past the table's ends (below 1 f, from 1000 T) a prefix would read as nonsense ("3.24e-278
+  // fohm"): such a value is printed in plain exponent form with the bare unit.
+  if (mag >= 1e-15 * (1.0 - 1e-12) && mag < 1e15 * (1.0 - 1e-12)) {
     scale = 1e-15;
     pre = "f";
     for (const auto& [s, p] : table) {

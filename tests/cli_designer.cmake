@@ -80,6 +80,19 @@ gyrochain_cli_test(range.warn_4x 0 "beyond 4x" ARGS range ${d150} --rext 40k --f
 # Issue 14: ranges past the part's limits are refused, with the widest possible; --force designs them.
 gyrochain_cli_test(rnull.refuse_limits 2 "--range: -100000 to \\+100000 deg/s needs ROUT' = 324 ohm, below the part's limit of 45 kohm .*the widest range is -597 to \\+597 deg/s \\(the rated range at ROUT' = 45\\.22 kohm.*. --force designs it anyway" ARGS rnull ${d150} --range=-1e5:1e5)
 gyrochain_cli_test(rnull.force 0 "REXT needed +324 ohm" ARGS rnull ${d150} --range=-1e5:1e5 --force)
+# Issue 26: a range whose span needs a REXT below the 1 mohm a design file takes is refused even
+# with --force (it failed in the solver, blaming the design's COUT), in the user's figures: the
+# widest range that can be built, which --force then designs; and no value gets a prefix past the
+# table's ends (the refusal without --force said "ROUT' = 3.24e-278 fohm").
+gyrochain_cli_test(rnull.force_unbuildable 2 "^gyrochain: error: --range: -1e\\+300 to \\+1e\\+300 deg/s needs REXT = 3\\.24e-293 ohm to hold it in RATEOUT's swing \\(ROUT' = 3\\.24e-293 ohm, Eq\\. 7\\.7\\), below 1 mohm, the smallest resistance a design file takes \\(designs/README\\.md\\): no REXT builds it; the widest range is -3\\.24e\\+10 to \\+3\\.24e\\+10 deg/s \\(RATEOUT's swing at ROUT' = 1 mohm with REXT = 1 mohm, Eq\\. 7\\.7\\)$"
+  ARGS rnull ${d150} --range=-1e300:1e300 --force)
+gyrochain_cli_test(rnull.force_widest 0 "REXT needed +1 mohm \\(E96\\)" ARGS rnull ${d150} --range=-3.24e10:3.24e10 --force)
+gyrochain_cli_test(range.force_unbuildable 2 "^gyrochain: error: --full-scale: 1e\\+300 deg/s needs REXT = 2\\.7e-293 ohm .*below 1 mohm, the smallest resistance a design file takes \\(designs/README\\.md\\): no REXT builds it; the widest full scale is 2\\.7e\\+10 deg/s \\(ROUT' = 1 mohm with REXT = 1 mohm\\)$"
+  ARGS range ${d150} --full-scale 1e300 --force)
+gyrochain_cli_test(range.force_widest 0 "REXT +1 mohm" ARGS range ${d150} --full-scale 2.7e10 --force)
+gyrochain_cli_test(range.force_rext_unbuildable 2 "^gyrochain: error: --rext: 1 uohm is below 1 mohm, the smallest resistance a design file takes \\(designs/README\\.md\\): no REXT builds it$"
+  ARGS range ${d150} --rext 1u --force)
+gyrochain_cli_test(rnull.refuse_no_prefix 2 "needs ROUT' = 3\\.24e-293 ohm, below the part's limit" ARGS rnull ${d150} --range=-1e300:1e300)
 gyrochain_cli_test(range.refuse_full_scale 2 "--full-scale: 100000 deg/s needs ROUT' = 270 ohm, below .*the widest full scale is 597 deg/s" ARGS range ${d150} --full-scale 1e5)
 gyrochain_cli_test(range.force 0 "REXT +267 ohm" ARGS range ${d150} --full-scale 1e5 --force)
 gyrochain_cli_test(range.refuse_rext 2 "--rext: 40 kohm gives ROUT' = 32.73 kohm, below .*the smallest REXT is 60 kohm" ARGS range ${d150} --rext 40k)

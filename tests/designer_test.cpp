@@ -1,5 +1,6 @@
 // Design calculators: COUT, RNULL, range change.
 #include <catch2/catch.hpp>
+#include <algorithm>
 
 #include <cmath>
 #include <cstdio>
@@ -10,11 +11,13 @@
 
 #include "gyrochain/chain.hpp"
 #include "gyrochain/closed_form.hpp"
+#include "gyrochain/design_limits.hpp"
 #include "gyrochain/designer.hpp"
 #include "gyrochain/eseries.hpp"
 #include "gyrochain/error.hpp"
 #include "gyrochain/transfer.hpp"
 #include "cout_solve.hpp"
+#include "widest_value.hpp"
 #include "design_shortcuts.hpp"
 
 using namespace gyrochain;
@@ -411,6 +414,32 @@ TEST_CASE("rnull and range refuse what the part cannot do (Eq. 1.11, rate_limit_
     REQUIRE(r.rext_needed_ohm);
     CHECK(*r.rext_needed_ohm < rext_for_rout_eff_ohm(p.internal("ROUT").value, rout_min));
     CHECK_FALSE(r.fits);  // past the rated range (capped at 600 deg/s): forced, it does not fit (issue 26)
+  }
+  SECTION("rnull --force: a range no REXT a design file takes can build is refused, with the widest that can") {
+    // issue 26: +/-1e300 deg/s --force failed in the solver, blaming the design file's COUT.
+    RnullRequest q;
+    q.range_min_dps = -1e300;
+    q.range_max_dps = 1e300;
+    q.force = true;
+    const InputError e = input_error_of([&] { design_rnull(d, q); });
+    CHECK(e.parameter() == "range_dps");
+    // Eq. 7.7 at REXT = 1 mohm (ROUT' = ROUT || 1 mohm): the span RATEOUT's swing holds.
+    const double rout = rout_parallel_ohm(p.internal("ROUT").value, min_component_ohm);
+    const double half = span_v * p.internal("ROUT").value / (p.sensitivity_v_per_dps * rout) / 2.0;
+    CHECK_THAT(e.detail(), Catch::Contains("needs REXT = 3.24e-293 ohm") &&
+                               Catch::Contains("below 1 mohm, the smallest resistance a design file takes") &&
+                               Catch::Contains(fmt::format("the widest range is {:g} to {:+g} deg/s", -detail::round_in(half),
+                                                           detail::round_in(half))));
+    // The widest range named is one --force then designs, with REXT at the loader's limit or above.
+    q.range_min_dps = -detail::round_in(half);
+    q.range_max_dps = detail::round_in(half);
+    const RnullDesign r = design_rnull(d, q);
+    REQUIRE(r.rext_needed_ohm);
+    CHECK(*r.rext_needed_ohm >= min_component_ohm);
+    // Just past it: refused (the rule is the loader's 1 mohm, not a margin of its own).
+    q.range_max_dps = 1.001 * half;
+    q.range_min_dps = -1.001 * half;
+    CHECK(input_error_of([&] { design_rnull(d, q); }).detail().find("no REXT builds it") != std::string::npos);
   }
   SECTION("rnull: the widest range follows the headroom when the rate limit is higher") {
     Design wide = d;

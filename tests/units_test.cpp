@@ -52,6 +52,21 @@ TEST_CASE("shortest formatting round-trips", "[units]") {
   CHECK(gyrochain::format_engineering(180e3, Unit::ohm) == "180 kohm");
 }
 
+TEST_CASE("engineering formatting puts no prefix on a value past the prefixes' ends", "[units]") {
+  // issue 26: rnull's refusal of a +/-1e300 deg/s range printed "ROUT' = 3.24e-278 fohm".
+  CHECK(gyrochain::format_engineering(3.24e-278, Unit::ohm, 3) == "3.24e-278 ohm");
+  CHECK(gyrochain::format_engineering(2e20, Unit::ohm) == "2e+20 ohm");
+  CHECK(gyrochain::format_engineering(-5e-17, Unit::farad) == "-5e-17 F");
+  CHECK(gyrochain::format_engineering(1e-15, Unit::farad) == "1 fF");
+  CHECK(gyrochain::format_engineering(4.7e-15, Unit::farad) == "4.7 fF");
+  CHECK(gyrochain::format_engineering(999e12, Unit::ohm) == "999 Tohm");
+  CHECK(gyrochain::format_engineering(0.0, Unit::volt) == "0 V");
+  // The prefix is the rounded value's: ROUT || 1 mohm = 0.99999999999 mohm was "1000 uohm".
+  CHECK(gyrochain::format_engineering(0.99999999999444e-3, Unit::ohm) == "1 mohm");
+  CHECK(gyrochain::format_engineering(999.96, Unit::ohm) == "1 kohm");
+  CHECK(gyrochain::format_engineering(999.94, Unit::ohm) == "999.9 ohm");
+}
+
 TEST_CASE("a space before a unit, as a BOM writes it, is read, before a bare suffix it is not", "[units]") {
   CHECK(parse_value("47 nF", Unit::farad) == parse_value("47n", Unit::farad));
   CHECK(parse_value("4.7 k\xCE\xA9", Unit::ohm) == parse_value("4.7k", Unit::ohm));

@@ -109,8 +109,10 @@ struct RnullDesign {
 ///         a target outside the output limits, or a margin that leaves no room; and, unless
 ///         request.force, InputError("range_dps", ...) for a range that needs ROUT' below the
 ///         part's limit ROUT/4 (Eq. 1.11) or reaches beyond its rate_limit_dps, naming the
-///         widest range that is possible. Without force no REXT below that limit is fitted.
-///         A range past the part's rated range (Eq. 1.16) is a warning naming both.
+///         widest range that is possible. Without force no REXT below that limit is fitted;
+///         with it, InputError("range_dps", ...) for a range whose span needs a REXT below the
+///         smallest resistance a design file takes (1 mohm, design_limits.hpp), naming the widest
+///         range that can be built. A range past the part's rated range (Eq. 1.16) is a warning naming both.
 RnullDesign design_rnull(const Design& design, const RnullRequest& request);
 
 /// What design_range is asked.
@@ -178,7 +180,9 @@ struct RangeDesign {
 ///         reaches, or a calibration whose figures are not positive; and, unless request.force,
 ///         InputError("rext_ohm", ...) for a REXT that puts ROUT' below ROUT/4 (Eq. 1.11) or
 ///         InputError("full_scale_dps", ...) for a full scale that needs it or is beyond the
-///         part's rate_limit_dps, naming the smallest REXT or the widest full scale possible.
+///         part's rate_limit_dps, naming the smallest REXT or the widest full scale possible;
+///         with it, the same for a REXT below 1 mohm, the smallest resistance a design file takes
+///         (design_limits.hpp), or a full scale that needs one, naming the widest full scale.
 ///         A full scale past the part's rated range (Eq. 1.16) is a warning naming both.
 RangeDesign design_range(const Chain& chain, const RangeRequest& request);
 

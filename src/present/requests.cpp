@@ -82,7 +82,8 @@ RnullDesign run_rnull(const Design& design, const RnullRequest& q) {
   try {
     r = design_rnull(design, q);
   } catch (const InputError& e) {
-    if (e.parameter() != "range_dps") throw;
+    // With force a refusal is one force does not override (no REXT builds the range).
+    if (e.parameter() != "range_dps" || q.force) throw;
     throw ForceableRefusal("range_dps", e.detail());
   }
   return r;
@@ -103,8 +104,11 @@ RangeDesign run_range(const Design& design, const RangeRequest& q) {
   try {
     r = design_range(make_chain(design), q);
   } catch (const InputError& e) {
-    if (e.parameter() == "rext_ohm" || e.parameter() == "full_scale_dps")  // the refusals (Eq. 1.11)
+    // The refusals (Eq. 1.11); with force, one it does not override (below what a design file takes).
+    if (e.parameter() == "rext_ohm" || e.parameter() == "full_scale_dps") {
+      if (q.force) throw InputError(e.parameter(), e.detail());
       throw ForceableRefusal(e.parameter(), e.detail());
+    }
     throw InputError(q.full_scale_dps ? "full_scale_dps" : "rext_ohm", e.what());
   }
   return r;

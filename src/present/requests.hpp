@@ -101,7 +101,8 @@ CoutDesign run_cout(const Design& design, double target_hz, ESeries series);
 void rnull_range_arg(RnullRequest& q, const std::string& range_text);
 
 /// design_rnull with the field range_dps for its range refusals.
-/// @throws ForceableRefusal "range_dps: ..." for the refusals `q.force` overrides.
+/// @throws ForceableRefusal "range_dps: ..." for the refusals `q.force` overrides; with
+///         `q.force`, InputError "range_dps: ..." (a range no REXT builds).
 RnullDesign run_rnull(const Design& design, const RnullRequest& q);
 
 /// `range --rext OHMS` into q (> 0 ohm). @throws InputError "rext_ohm: ...".

@@ -15,6 +15,8 @@ function eng(v, unit, digits = 4) {
   if (!isFinite(v)) return String(v) + ' ' + unit;
   if (v === 0) return '0 ' + unit;
   const a = Math.abs(v);
+  // Past the prefixes' ends (below 1 f, from 1000 T) a prefix reads as nonsense: plain exponent form.
+  if (a >= 1e15 * 0.9999995) return v.toExponential(digits - 1) + ' ' + unit;
   for (const [s, p] of PREFIXES) if (a >= s * 0.9999995) return trim((v / s).toPrecision(digits)) + ' ' + p + unit;
   return v.toExponential(digits - 1) + ' ' + unit;
 }
