@@ -46,5 +46,6 @@ std::vector<std::string> unusual_values(const Design& d) {
 }
 
 double detail::usual_cmid_min_f() noexcept { return usual_cmid.lo; }
+double detail::usual_cout_min_f() noexcept { return usual_cout.lo; }
 
 }  // namespace gyrochain

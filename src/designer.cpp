@@ -378,6 +378,14 @@ CoutDesign design_cout(const Design& design, double target, ESeries series) {
   for (ESeries s : {ESeries::e6, ESeries::e12, ESeries::e24})
     if (s != series) list.push_back(s);
   for (ESeries s : list) add_candidates(out.candidates, design, target, out.cout_exact_f, s, true);
+  // Below the bottom of COUT's usual range (designs/README.md, "Usual values") the board's own few
+  // pF across SUMJ and RATEOUT, which the datasheet's values leave out, are a share of COUT.
+  if (const double smallest = detail::usual_cout_min_f(); out.cout_exact_f < smallest)
+    out.warnings.push_back(fmt::format(
+        "the exact COUT {} is below its usual range (from {}, designs/README.md, \"Usual values\"): the board's own "
+        "few pF across SUMJ and RATEOUT, which the datasheet's values leave out, are a share of it, so the built "
+        "bandwidth is lower than computed",
+        eng(out.cout_exact_f, Unit::farad), eng(smallest, Unit::farad)));
   const double f_out = f_out_hz(rout_eff_ohm(design), out.cout_exact_f);  // Eq. 1.6
   if (out.f_mid_hz < 10.0 * f_out)
     out.warnings.push_back(fmt::format(

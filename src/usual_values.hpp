@@ -8,4 +8,8 @@ namespace gyrochain::detail {
 /// designer suggests no smaller CMID (design_cout).
 double usual_cmid_min_f() noexcept;
 
+/// The smallest COUT of its usual range, in farads: unusual_values warns below it, and the COUT
+/// designer warns when the COUT it finds is smaller (design_cout).
+double usual_cout_min_f() noexcept;
+
 }  // namespace gyrochain::detail

@@ -10,6 +10,9 @@ foreach(key target_bandwidth_hz f_mid_hz max_bandwidth_hz candidates warnings se
             error_percent noise_rms_dps)
   gyrochain_cli_test(cout.key_${key} 0 "\"${key}\":" ARGS cout ${d150} --bandwidth 40 --json)
 endforeach()
+# Issue 26: a COUT below its usual 100 pF (a 10 kHz target with the smallest usual CMID) is named.
+gyrochain_cli_test(cout.below_usual 0 "^warning: the exact COUT 81\\.61 pF is below its usual range \\(from 100 pF, designs/README\\.md, \"Usual values\"\\): the board's own few pF"
+  ARGS cout ${d150} --set cmid=1n --bandwidth 10k)
 gyrochain_cli_test(cout.table_e24 0 "^E24 +below +20 nF" ARGS cout ${d150} --bandwidth 40 --series E24)
 # The candidates' series and side are enums in the library; the JSON keeps their names.
 gyrochain_cli_test(cout.json_side 0 "\"series\": \"E12\",\n +\"side\": \"below\"" ARGS cout ${d150} --bandwidth 40 --json)

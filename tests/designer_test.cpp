@@ -110,6 +110,28 @@ TEST_CASE("cout: the one COUT solver against plain bisection, and Eq. 7.4's 1e-9
   }
 }
 
+// issue 26: between f_out = 8.8 kHz at COUT = 100 pF and the 1 nF CMID's limit the COUT found
+// was below its usual range, with no word of the board's own picofarads.
+TEST_CASE("cout warns when the COUT it finds is below its usual range", "[designer]") {
+  Design d = load("adxrs150.json");
+  d.cmid.value = 1e-9;
+  const auto below = [](const CoutDesign& r) {
+    return std::count_if(r.warnings.begin(), r.warnings.end(), [](const std::string& w) {
+      return w.find("is below its usual range (from 100 pF, designs/README.md") != std::string::npos;
+    });
+  };
+  const CoutDesign fast = design_cout(d, 10e3, ESeries::e12);
+  REQUIRE(fast.cout_exact_f < 100e-12);
+  CHECK(below(fast) == 1);
+  CHECK_THAT(fast.warnings, Catch::VectorContains(std::string(
+      "the exact COUT 81.61 pF is below its usual range (from 100 pF, designs/README.md, \"Usual values\"): the board's "
+      "own few pF across SUMJ and RATEOUT, which the datasheet's values leave out, are a share of it, so the built "
+      "bandwidth is lower than computed")));
+  const CoutDesign slower = design_cout(d, 7e3, ESeries::e12);
+  REQUIRE(slower.cout_exact_f > 100e-12);
+  CHECK(below(slower) == 0);
+}
+
 TEST_CASE("cout: candidates, noise and the COUT -> 0 limit on the ADXRS150", "[designer]") {
   const Design d = load("adxrs150.json");
   const CoutDesign r = design_cout(d, 40.0, ESeries::e12);
