@@ -101,10 +101,19 @@ void choose_rext(Design& d, const Requirements& req, const Span& span, const Mar
   double rext = std::min(eseries_bracket(exact, s).below, largest);
   if (rout_parallel_ohm(rout, rext) < limit) rext = eseries_bracket(exact, s).above;
   d.rext = component(rext, req.resistor_tolerance, "gyrochain design, Eq. 9.11");
+  // Where the margin came from: the requirements' margin_percent, or that widened by the yield
+  // retry (Eq. 9.17, +5 % a try), which a 0 % request otherwise reads as its own.
+  const double asked_margin = req.range_margin_percent / 100.0;
+  const std::string margin =
+      mg.range > asked_margin + 1e-12
+          ? fmt::format("the request with a {:.3g} % margin: {:g} % asked, widened by the yield retry, Eq. 9.17",
+                        100.0 * mg.range, req.range_margin_percent)
+          : mg.range > 0.0 ? fmt::format("the request with its {:g} % margin", req.range_margin_percent)
+                           : std::string("the request, no margin asked");
   const std::string why =
-      by_rating ? fmt::format("{:.4g} deg/s (the request with its margin) needs the {}'s rated +/-{:g} deg/s x "
+      by_rating ? fmt::format("{:.4g} deg/s ({}) needs the {}'s rated +/-{:g} deg/s x "
                               "ROUT/ROUT' >= {:.4g}, so ROUT' <= {} (Eq. 1.16)",
-                              asked_reach, p.model, p.range_dps, asked_reach / p.range_dps, ohms(rout_eff))
+                              asked_reach, margin, p.model, p.range_dps, asked_reach / p.range_dps, ohms(rout_eff))
                 : fmt::format("{:g} deg/s at RATEOUT needs ROUT' <= {} (Eq. 7.7)", span.width(), ohms(rout_eff));
   out.push_back({ChoicePart::rext, fmt::format("{} {} {:g} %", ohms(rext), to_string(s), req.resistor_tolerance * 100.0),
                  fmt::format("{}; exact REXT {}, rounded down{}", why, ohms(exact),

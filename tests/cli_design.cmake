@@ -11,6 +11,12 @@ gyrochain_cli_test(design.example_pass 0 "attenuation >= 40 dB at fs/2 = 500 Hz 
 gyrochain_cli_test(design.example_yield 0 "yield +[0-9.]+ % \\(95 % interval [0-9.]+ to [0-9.]+ %. target 99 %\\), 10000 trials, seed 1"
   ARGS design ${req_example})
 gyrochain_cli_test(design.example_bom 0 "REXT +resistor +[0-9.]+ kohm +1 % +E[0-9]+ " ARGS design ${req_example})
+# The REXT choice says where its range margin came from (issue 26: "the request with its margin"
+# where 0 % was asked and the yield retry widened it to 5 %).
+gyrochain_cli_test(design.rext_margin_retry 0 "315 deg/s \\(the request with a 5 % margin: 0 % asked, widened by the yield retry, Eq\\. 9\\.17\\) needs"
+  ARGS design ${req_example})
+gyrochain_cli_test(design.rext_margin_asked 0 "420 deg/s \\(the request with its 5 % margin\\) needs"
+  ARGS design designs/requirements/adxrs300_asymmetric.json)
 gyrochain_cli_test(design.example_choices 0 "anti-alias filter +(first|second)-order" ARGS design ${req_example})
 foreach(key requirements_file output_node opamp design_file choices requirements yield low_percent high_percent
             trials seed bill_of_materials tolerance_percent value_text warnings)
