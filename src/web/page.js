@@ -1029,10 +1029,12 @@ async function runDesign() {
   const yieldP = document.createElement('p');
   yieldP.append('yield ', valueSpan('yield.percent', y.percent, num(y.percent, '%', 5)),
     ` (95 % interval ${num(y.low_percent, '%', 4)} to ${num(y.high_percent, '%', 4)}; target ${num(y.target_percent, '%', 4)}), ${y.trials} trials, seed ${y.seed}`);
+  // A tolerance the part's sheet does not print is null (not 0): the CLI's words, "not given".
   const bomRows = r.bill_of_materials.map((b, i) => {
     const v = textCell(b.value_text); v.dataset.key = `bill_of_materials.${i}.value`; v.dataset.value = JSON.stringify(b.value);
     const ref = textCell(b.ref); ref.dataset.key = `bill_of_materials.${i}.ref`; ref.dataset.value = b.ref;
-    return [ref, textCell(b.kind), v, cell(`bill_of_materials.${i}.tolerance_percent`, b.tolerance_percent, b.tolerance_percent ? num(b.tolerance_percent, '%', 3) : '—'),
+    return [ref, textCell(b.kind), v, cell(`bill_of_materials.${i}.tolerance_percent`, b.tolerance_percent,
+      b.tolerance_percent === null ? 'not given' : num(b.tolerance_percent, '%', 3)),
             textCell(b.series || '—'), textCell(b.role)];
   });
   const choiceRows = r.choices.map((c, i) => {
