@@ -3,8 +3,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <map>
-#include <set>
 
 #include "gyrochain/circuit_error.hpp"
 #include "gyrochain/error.hpp"
@@ -80,40 +78,6 @@ struct TableBuilder {
   }
 };
 
-// A node of the part's core or of its file's "elements" that is none of its pins' nodes and none
-// of the rails (gnd, vs, vref) is the part's own; the design's stages share the node names, so a
-// stage on one would join the part's inside unseen. Refused, naming the stage, the part's row
-// and where that row was read (designs/README.md, "Topology").
-void refuse_internal_node_clash(const Design& design) {
-  const Part& p = design.part;
-  std::set<std::string> open = {"gnd", "vs", "vref"};
-  for (const PartPin& pin : p.pins) open.insert(pin.node);
-  struct Row {
-    std::string name;
-    Location where;
-  };
-  std::map<std::string, Row> inside;  // node -> the first of the part's rows on it
-  for (const CoreElement& e : p.core)
-    for (const std::string& n : e.nodes)
-      if (!open.count(n) && n != "rnull_to") inside.emplace(n, Row{e.name, e.where});
-  for (const StageElement& e : p.elements)
-    for (const std::string& n : e.nodes)
-      if (!open.count(n)) inside.emplace(n, Row{e.name, Location{}});
-  for (std::size_t i = 0; i < design.stages.size(); ++i)
-    for (const std::string& n : design.stages[i].nodes) {
-      const auto it = inside.find(n);
-      if (it == inside.end()) continue;
-      const Row& row = it->second;
-      const std::string in = row.where.file.empty() ? "its element " + row.name + " (the part file's \"elements\")"
-                                                    : "its core row " + row.name + " (" + row.where.text() + ")";
-      throw InputError(Location{.file = design.file.empty() ? design.name : design.file,
-                                .pointer = "/stages/" + std::to_string(i) + "/nodes"},
-                       "stage " + design.stages[i].name + " is on node \"" + n + "\", inside the part " + p.model +
-                           ": " + in + " uses it; rename the node in the stage or in the part (a stage reaches the "
-                           "part only at its pins' nodes and the rails gnd, vs, vref)");
-    }
-}
-
 }  // namespace
 
 const char* to_string(ElementRole role) {
@@ -146,7 +110,7 @@ std::vector<ChainElement> chain_elements(const Design& design) {
   for (const CoreElement& e : p.core) {
     std::vector<std::string> nodes = e.nodes;
     for (std::string& n : nodes)
-      if (n == "rnull_to") n = rail;
+      if (std::find(p.core_rail_nodes.begin(), p.core_rail_nodes.end(), n) != p.core_rail_nodes.end()) n = rail;
     const ElementKind k = kind_of(e.kind);
     const ElementRole role = role_of(e.role);
     switch (e.value_from) {
@@ -224,7 +188,7 @@ Chain::Chain(Design design, std::vector<ChainElement> elements, Netlist netlist,
 Chain make_chain(const Design& design) { return make_chain(design, {}); }
 
 Chain make_chain(const Design& design, const std::vector<std::string>& omitted) {
-  refuse_internal_node_clash(design);
+  detail::refuse_internal_node_clash(design);
   std::vector<ChainElement> rows = chain_elements(design);
   std::erase_if(rows, [&](const ChainElement& r) {
     return std::find(omitted.begin(), omitted.end(), r.element.name) != omitted.end();

@@ -72,6 +72,7 @@ ordered_json core_json(const Part& p) {
   ordered_json c;
   c["source"] = p.core_source;
   c["closed_form"] = p.core_closed_form;
+  if (!p.core_rail_nodes.empty()) c["rail_nodes"] = p.core_rail_nodes;
   c["elements"] = std::move(rows);
   return c;
 }

@@ -162,8 +162,13 @@ CoreElement read_core_row(const JsonReader& er) {
 // One core, read and checked: unique names, each of the part's figures and the design's support
 // components exactly once, the pins' nodes present.
 void read_core_object(const JsonReader& c, Part& p) {
-  c.allow_only({"source", "closed_form", "elements"});
+  c.allow_only({"source", "closed_form", "rail_nodes", "elements"});
   p.core_source = c.string("source");
+  p.core_rail_nodes = c.has("rail_nodes") ? read_nodes(c, "rail_nodes", 1) : std::vector<std::string>{};
+  for (const std::string& n : p.core_rail_nodes)
+    if (n == "gnd" || n == "vs" || n == "vref")
+      c.fail("rail_nodes", "\"" + n + "\" is a rail itself: name the node that stands for RNULL's rail (gnd or vs, "
+                           "as the design's rnull.to says), e.g. \"rnull_to\"");
   p.core_closed_form = c.boolean_or("closed_form", false);
   const nlohmann::json& arr = c.array("elements");
   std::set<std::string> names;
@@ -177,10 +182,11 @@ void read_core_object(const JsonReader& c, Part& p) {
     if (!names.insert(upper(e.name)).second)
       er.fail("name", "element name \"" + e.name + "\" is already used (names are case-insensitive)");
     if (e.value_from != CoreValue::own) ++count[e.value_from];
-    const bool on_rail = std::find(e.nodes.begin(), e.nodes.end(), "rnull_to") != e.nodes.end();
+    const auto rail = std::find_first_of(e.nodes.begin(), e.nodes.end(), p.core_rail_nodes.begin(), p.core_rail_nodes.end());
+    const bool on_rail = rail != e.nodes.end();
     if (on_rail != (e.value_from == CoreValue::rnull))
-      er.fail("nodes", on_rail ? "\"rnull_to\" is RNULL's rail: only the \"rnull\" row goes on it"
-                               : "the \"rnull\" row goes from a node to its rail, \"rnull_to\"");
+      er.fail("nodes", on_rail ? "\"" + *rail + "\" is RNULL's rail: only the \"rnull\" row goes on it"
+                               : "the \"rnull\" row goes from a node to its rail, a node the core's \"rail_nodes\" names");
     if (e.value_from == CoreValue::cmid && (e.role == CoreRole::support) != p.has_pin("CMID"))
       er.fail("role", p.has_pin("CMID") ? "the part has the CMID pin: its \"cmid\" row is a support component "
                                           "(\"role\": \"support\")"

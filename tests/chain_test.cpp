@@ -191,6 +191,34 @@ TEST_CASE("a part's core is checked: each support component once, RNULL on its r
   CHECK(refused([](nlohmann::json&) {}) == "accepted");
 }
 
+// RNULL's rail is marked in the core data ("rail_nodes"), not by a node name the code knows: a
+// core may call it anything, a core without it is refused at its RNULL row, and a stage on a node
+// of that name is not inside the part (the chain puts gnd or vs there, not the stage's node).
+TEST_CASE("a part's core names RNULL's rail node in its data", "[chain]") {
+  const nlohmann::json part = nlohmann::json::parse(read_text_file(test::source_path("tests/data/parts/test_buffer.json")));
+  auto design = [&](const std::function<void(nlohmann::json&)>& edit, nlohmann::json stages = nlohmann::json::array()) {
+    nlohmann::json p = part;
+    edit(p["core"]);
+    return nlohmann::json{{"part", p}, {"stages", stages},
+                          {"external", {{"cmid", "100n"}, {"cout", "22n"}, {"rnull", {{"value", "1M"}, {"to", "supply"}}}}}}
+        .dump();
+  };
+  const Chain renamed = make_chain(parse_design(design([](nlohmann::json& c) {
+    c["rail_nodes"] = {"rail"};
+    c["elements"][12]["nodes"] = {"sumj", "rail"};
+  }), "d.json"));
+  CHECK(renamed.find("RNULL")->element.nodes == std::vector<std::string>{"sumj", "vs"});
+  CHECK_THROWS_WITH(parse_design(design([](nlohmann::json& c) { c.erase("rail_nodes"); }), "d.json"),
+                    "d.json: /part/core/elements/12/nodes: the \"rnull\" row goes from a node to its rail, a node "
+                    "the core's \"rail_nodes\" names");
+  CHECK_THROWS_WITH(parse_design(design([](nlohmann::json& c) { c["rail_nodes"] = {"vs"}; }), "d.json"),
+                    Catch::StartsWith("d.json: /part/core/rail_nodes: \"vs\" is a rail itself"));
+  const nlohmann::json on_rail_name = {{{"type", "resistor"}, {"name", "RX"}, {"nodes", {"rateout", "rnull_to"}}, {"value", "10k"}}};
+  CHECK_THROWS_WITH(make_chain(parse_design(design([](nlohmann::json&) {}, on_rail_name), "d.json")),
+                    Catch::Contains("/stages/0/nodes/1: stage RX is on node \"rnull_to\", which nothing else in the "
+                                    "chain uses"));
+}
+
 TEST_CASE("every row of the table says where its value comes from", "[chain]") {
   // Before, the stage and part-element rows had an empty source (TableBuilder::add).
   Design t = load_design(test::source_path("tests/data/design_test_lead.json"));

@@ -150,7 +150,8 @@ const char* to_string(CoreRole role);
 struct CoreElement {
   std::string name;                ///< upper case, e.g. "RSEN1", "XAMP"
   StageKind kind = StageKind::resistor;  ///< resistor, capacitor, vsource or opamp
-  /// R, C, V: {p, n}; opamp: {in_p, in_n, out}. "rnull_to" stands for RNULL's rail (gnd or vs).
+  /// R, C, V: {p, n}; opamp: {in_p, in_n, out}. A node of Part::core_rail_nodes stands for
+  /// RNULL's rail (gnd or vs).
   std::vector<std::string> nodes;
   CoreValue value_from = CoreValue::own;
   bool from_internal = false;  ///< own value read from the part file's "internal" (key: lower-case name)
@@ -202,6 +203,9 @@ struct Part {
   /// The core circuit, in table order (the file's "core", else the shipped default for its pins).
   std::vector<CoreElement> core;
   std::string core_source;                ///< the core's "source": where its topology comes from
+  /// The core's "rail_nodes": the nodes that stand for RNULL's rail, gnd or vs as the design's
+  /// rnull.to says (a rail, not a node inside the part).
+  std::vector<std::string> core_rail_nodes;
   /// The core's "closed_form": the datasheet figures (Eqs. 1.2-1.9) hold for it, so the chain
   /// has them when nothing else is added.
   bool core_closed_form = false;
