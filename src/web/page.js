@@ -1029,12 +1029,13 @@ async function runDesign() {
   const yieldP = document.createElement('p');
   yieldP.append('yield ', valueSpan('yield.percent', y.percent, num(y.percent, '%', 5)),
     ` (95 % interval ${num(y.low_percent, '%', 4)} to ${num(y.high_percent, '%', 4)}; target ${num(y.target_percent, '%', 4)}), ${y.trials} trials, seed ${y.seed}`);
-  // A tolerance the part's sheet does not print is null (not 0): the CLI's words, "not given".
+  // A tolerance the part's sheet does not print is null: the CLI's words, "not given"; a part
+  // with none (0: the gyro, an op-amp, a connection) shows the page's dash for the CLI's "-".
   const bomRows = r.bill_of_materials.map((b, i) => {
     const v = textCell(b.value_text); v.dataset.key = `bill_of_materials.${i}.value`; v.dataset.value = JSON.stringify(b.value);
     const ref = textCell(b.ref); ref.dataset.key = `bill_of_materials.${i}.ref`; ref.dataset.value = b.ref;
     return [ref, textCell(b.kind), v, cell(`bill_of_materials.${i}.tolerance_percent`, b.tolerance_percent,
-      b.tolerance_percent === null ? 'not given' : num(b.tolerance_percent, '%', 3)),
+      b.tolerance_percent === null ? 'not given' : b.tolerance_percent > 0 ? num(b.tolerance_percent, '%', 3) : '—'),
             textCell(b.series || '—'), textCell(b.role)];
   });
   const choiceRows = r.choices.map((c, i) => {

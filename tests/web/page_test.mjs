@@ -283,15 +283,15 @@ const settled = (sel) => page.waitForFunction(s => document.querySelector(s).tex
   const shownBad = (await errOf(page, '.err[data-rfor="/range_dps"]')).cli;
   check(bad.status === 2 && shownBad === bad.error, `requirements range min 300: page says "${shownBad}", CLI "${bad.error}"`);
   // A support part's tolerance its sheet does not print (null in design --json): the page says the
-  // CLI's words, "not given" (issue 26: it showed "—"), and a given one its figure.
+  // CLI's words, "not given" (issue 26: it showed "—"); a given one its figure; none (0) the dash.
   await page.select('#req-start', 'adxrs620_200dps_16bit');
   await page.click('#req-run');
   await settled('#req-status');
   const w620 = runCliIn(['design', '--json', 'designs/requirements/adxrs620_200dps_16bit.json']);
   const tolShown = await page.$$eval('#req-result [data-key$=".tolerance_percent"]', els => els.map(e => e.textContent));
-  const tolWant = w620.bill_of_materials.map(b => b.tolerance_percent === null ? 'not given' : null);
-  check(tolShown.length === tolWant.length && tolWant.some(t => t === 'not given') &&
-        tolWant.every((t, i) => t === null ? tolShown[i] !== 'not given' && /%$/.test(tolShown[i]) : tolShown[i] === t),
+  const tolWant = w620.bill_of_materials.map(b => b.tolerance_percent === null ? 'not given' : b.tolerance_percent > 0 ? '%' : '—');
+  check(tolShown.length === tolWant.length && tolWant.includes('not given') && tolWant.includes('—') &&
+        tolWant.every((t, i) => t === '%' ? tolShown[i].endsWith(' %') : tolShown[i] === t),
     `design adxrs620_200dps_16bit: BOM tolerances shown ${JSON.stringify(tolShown)}, null in design --json at ${JSON.stringify(tolWant)}`);
   const t = await page.evaluate(() => window.gyrochain.timings.design_ms);
   console.log(`design: ${n} values equal design --json; design() in the page ${t.map(x => (x / 1e3).toFixed(2)).join(', ')} s ` +
