@@ -158,7 +158,8 @@ void refuse_unbuildable_range(const Part& p, double min_dps, double max_dps, dou
   const double rout = p.internal("ROUT").value, s0 = p.sensitivity_v_per_dps;
   const double half_span = max_dps / 2.0 - min_dps / 2.0;
   const double rout_needed = (hi_v - lo_v) * rout / s0 / 2.0 / half_span;  // Eq. 7.7
-  const double rext_exact = rext_for_rout_eff_ohm(rout, rout_needed);       // Eq. 1.2
+  if (!(rout_needed < rout)) return;  // the span fits without REXT
+  const double rext_exact = rext_for_rout_eff_ohm(rout, rout_needed);  // Eq. 1.2
   if (!(rext_exact < min_component_ohm)) return;
   const double rout_floor = rout_parallel_ohm(rout, min_component_ohm);
   const double k = rout_needed / rout_floor;  // the span REXT = min_component_ohm holds, over the request's
@@ -648,7 +649,8 @@ RangeDesign design_range(const Chain& as_designed, const RangeRequest& q) {
     const double rout_new = std::min(rout_old * reach / fs, p.internal("ROUT").value * p.range_dps / fs);
     if (!q.force) refuse_range(p, q, rout_old, reach);
     out.rext_exact_ohm = rext_for_rout_eff_ohm(p.internal("ROUT").value, rout_new);
-    if (*out.rext_exact_ohm < min_component_ohm) {  // forced: what the written design's loader refuses
+    // Forced: what the written design's loader refuses.
+    if (rout_new < p.internal("ROUT").value && *out.rext_exact_ohm < min_component_ohm) {
       const double rout_floor = rout_parallel_ohm(p.internal("ROUT").value, min_component_ohm);
       throw InputError("full_scale_dps",
                        fmt::format("{:g} deg/s needs REXT = {} (ROUT' = {}, Eq. 7.8 and 1.16), below {}, the smallest "
