@@ -45,3 +45,10 @@ gyrochain_cli_test(bad.chain_internal_node 2
   ARGS info tests/data/design_test_buffer_clash.json)
 gyrochain_cli_test(bad.chain_internal_node_spice 2 "stage RLOAD is on node \"amp\"" NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/clash.cir
   ARGS spice tests/data/design_test_buffer_clash.json --out ${CMAKE_CURRENT_BINARY_DIR}/clash.cir)
+
+# Each side of the usable range says what sets it, in info --json (the page shows these words):
+# on the asymmetric design RATEOUT's swing sets the low side and the rated range the high one, so
+# sides swapped in the JSON fail here (the page's test compares the page with that same JSON).
+add_test(NAME cli.info.usable_set_by_sides
+  COMMAND sh -c "$<TARGET_FILE:gyrochain> info designs/adxrs150_asymmetric.json --json | /usr/bin/python3 -c 'import json,sys; u=json.load(sys.stdin)[\"usable_set_by\"]; assert u == {\"min\": \"RATEOUT swing\", \"max\": \"the ADXRS150\\x27s rated range +/-150 deg/s\"}, u'"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
