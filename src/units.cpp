@@ -200,7 +200,9 @@ std::string format_engineering(double value, Unit unit, int digits) {
   const double mag = std::strtod(rounded, nullptr);
   double scale = 1.0;
   const char* pre = "";
-  if (mag != 0.0) {
+  // Past the table's ends (below 1 f, from 1000 T) a prefix would read as nonsense ("3.24e-278
+  // fohm"): such a value is printed in plain exponent form with the bare unit.
+  if (mag >= 1e-15 * (1.0 - 1e-12) && mag < 1e15 * (1.0 - 1e-12)) {
     scale = 1e-15;
     pre = "f";
     for (const auto& [s, p] : table) {

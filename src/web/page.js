@@ -15,6 +15,8 @@ function eng(v, unit, digits = 4) {
   if (!isFinite(v)) return String(v) + ' ' + unit;
   if (v === 0) return '0 ' + unit;
   const a = Math.abs(v);
+  // Past the prefixes' ends (below 1 f, from 1000 T) a prefix reads as nonsense: plain exponent form.
+  if (a >= 1e15 * 0.9999995) return v.toExponential(digits - 1) + ' ' + unit;
   for (const [s, p] of PREFIXES) if (a >= s * 0.9999995) return trim((v / s).toPrecision(digits)) + ' ' + p + unit;
   return v.toExponential(digits - 1) + ' ' + unit;
 }
@@ -1027,10 +1029,13 @@ async function runDesign() {
   const yieldP = document.createElement('p');
   yieldP.append('yield ', valueSpan('yield.percent', y.percent, num(y.percent, '%', 5)),
     ` (95 % interval ${num(y.low_percent, '%', 4)} to ${num(y.high_percent, '%', 4)}; target ${num(y.target_percent, '%', 4)}), ${y.trials} trials, seed ${y.seed}`);
+  // A tolerance the part's sheet does not print is null: the CLI's words, "not given"; a part
+  // with none (0: the gyro, an op-amp, a connection) shows the page's dash for the CLI's "-".
   const bomRows = r.bill_of_materials.map((b, i) => {
     const v = textCell(b.value_text); v.dataset.key = `bill_of_materials.${i}.value`; v.dataset.value = JSON.stringify(b.value);
     const ref = textCell(b.ref); ref.dataset.key = `bill_of_materials.${i}.ref`; ref.dataset.value = b.ref;
-    return [ref, textCell(b.kind), v, cell(`bill_of_materials.${i}.tolerance_percent`, b.tolerance_percent, b.tolerance_percent ? num(b.tolerance_percent, '%', 3) : '—'),
+    return [ref, textCell(b.kind), v, cell(`bill_of_materials.${i}.tolerance_percent`, b.tolerance_percent,
+      b.tolerance_percent === null ? 'not given' : b.tolerance_percent > 0 ? num(b.tolerance_percent, '%', 3) : '—'),
             textCell(b.series || '—'), textCell(b.role)];
   });
   const choiceRows = r.choices.map((c, i) => {
