@@ -3,7 +3,6 @@
 // and a generated ladder of RC stages with 201 elements.
 #include <catch2/catch.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -88,14 +87,32 @@ TEST_CASE("the Hessenberg direct solve equals the dense LU on every shipped desi
   }
 }
 
-TEST_CASE("a ladder of 96 RC stages (201 elements) solves in well under a second", "[solver_scale]") {
+// Its time is scripts/bench's (the 201-element `info` row) and tests/bench/bench_solver.cpp's, not
+// this test's: here the summary takes the O(n^3) paths (the dense Kronecker Lyapunov alone took
+// 162 s at 50 stages) and the answers are right.
+TEST_CASE("a ladder of 96 RC stages (201 elements) summarizes through the Schur Gramian and the Hessenberg solve",
+          "[solver_scale]") {
   const Design d = test::rc_ladder(source_path("designs/adxrs150.json"), 96);
   REQUIRE(build_netlist(d).elements().size() == 201);
-  const auto t0 = std::chrono::steady_clock::now();
-  const ChainSummary s = summarize(d);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  // The dense Kronecker Lyapunov alone took 162 s at 50 stages. Loose bound: a loaded machine.
-  CHECK(seconds < 10.0);
+  const Chain chain = make_chain(d);
+  const ChainSummary s = summarize(chain);
+  const StateSpace& cs = chain.state_space();
+  // 106 MNA unknowns: below Eq. 3.10's threshold, so the automatic factorization is the dense one.
+  {
+    const detail::StateSpacePlan plan(chain.netlist(), cs.outputs);
+    const StateSpace dn = plan.solve(chain.netlist(), detail::Factorization::dense);
+    CHECK(cs.a == dn.a);
+    CHECK(cs.c == dn.c);
+  }
+  // The summary's noise bandwidth is Eq. 2.8 on the Bartels-Stewart Gramian (Eq. 2.8b), bit for
+  // bit: any other Lyapunov solve (the O(n^6) Kronecker form) rounds differently.
+  REQUIRE(s.noise_bandwidth_hz);
+  {
+    const Eigen::MatrixXd pm = detail::lyapunov_gramian(cs.a, cs.b.col(1));
+    const double h0 = s.gain_reference.gain_v_per_dps;
+    const double enbw = (cs.c.row(0) * pm * cs.c.row(0).transpose())(0) / 2.0 / (h0 * h0);
+    CHECK(*s.noise_bandwidth_hz == enbw);
+  }
   const StateSpace ss = chain_state_space(d);
   CHECK(ss.order() == 98);  // CMID, COUT and one capacitor a stage
   // The DC gain is the chain's: the ladder is unloaded at DC.
@@ -160,14 +177,9 @@ TEST_CASE("a 200- and a 600-element ladder reduce sparsely to the dense answer a
     INFO(net.elements().size() << " elements");
     const std::vector<std::string> outs = {d.output};
     const detail::StateSpacePlan plan(net, outs);
-    auto t0 = std::chrono::steady_clock::now();
+    // The time of each path is tests/bench/bench_solver.cpp's (BM_LadderStateSpace601Sparse/Dense).
     const StateSpace sp = plan.solve(net, detail::Factorization::sparse);
-    const double sparse_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    t0 = std::chrono::steady_clock::now();
     const StateSpace dn = plan.solve(net, detail::Factorization::dense);
-    const double dense_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    WARN(net.elements().size() << " elements: sparse " << sparse_s << " s, dense " << dense_s << " s");
-    CHECK(sparse_s < 5.0);  // loose: a loaded machine (about 0.1 s at 600 elements, docs/theory.md)
     REQUIRE(sp.order() == sections + 2);
     CHECK(sp.states == dn.states);
     CHECK(sp.a.isApprox(dn.a, 1e-10));
