@@ -60,6 +60,34 @@ if(TARGET gyrochain_python)
   add_test(NAME python.pytest
     COMMAND ${GYROCHAIN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT
+  set_tests_properties(python.pytest PROPERTIES COST 24 ENVIRONMENT  # COST: see GYROCHAIN_LONG_TESTS
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GYROCHAIN_CLI=$<TARGET_FILE:gyrochain>;PYTHONDONTWRITEBYTECODE=1")
 endif()
+
+# The order of a parallel run (ctest -j): the longest tests start first, so that the run does not
+# end on one of them alone. COST is in seconds, as measured in a run of the suite (ctest's
+# Testing/Temporary/CTestCostData.txt); a fresh build has no measured costs, and ctest would run
+# these in the order they are added, the KiCad sessions last. (An explicit COST wins over the
+# measured ones in later runs too.) A name that is no longer a test is said at configure time.
+set(GYROCHAIN_LONG_TESTS
+  "design.suggestions_design 110"
+  "cli.export.kicad_gui.adxrs150_adc 40"
+  "cli.export.kicad_gui.adxrs150_rate_source 40"
+  "cli.export.kicad_gui.adxrs620 40"
+  "cli.export.kicad_sim.adxrs150_adc 27"
+  "cli.export.kicad_sim.adxrs150_rate_source 27"
+  "cli.export.kicad_sim.adxrs620 27"
+  "cli.export.bom_series 12"
+  "report.browser 11"
+  "install.consumer 10"
+  "cli.design.window_yield 10")
+foreach(entry ${GYROCHAIN_LONG_TESTS})
+  string(REPLACE " " ";" entry "${entry}")
+  list(GET entry 0 test_name)
+  list(GET entry 1 test_cost)
+  if(TEST ${test_name})
+    set_tests_properties(${test_name} PROPERTIES COST ${test_cost})
+  else()
+    message(AUTHOR_WARNING "tests/CMakeLists.txt: GYROCHAIN_LONG_TESTS names ${test_name}, not a test")
+  endif()
+endforeach()

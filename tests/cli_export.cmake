@@ -242,48 +242,39 @@ foreach(mode bom kicad)
 endforeach()
 gyrochain_cli_test(bad.export_package 2 "package=0201: the resistors' and capacitors' chip size is one of 0402, 0603, 0805, 1206" FIXED
   ARGS export ${d} --format bom-csv --out - --param package=0201)
-# KiCad's own reader (Debian's KiCad 6.0 under Xvfb, tests/kicad_load.sh) on two designs: the
-# ADC chain (op-amp, stages) and a part without CMID. Skipped when KiCad is not installed
-# (scripts/bootstrap --kicad).
-foreach(design adxrs150_adc adxrs620)
-  add_test(NAME cli.export.kicad_load.${design}
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kicad_load.sh $<TARGET_FILE:gyrochain> designs/${design}.json
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(cli.export.kicad_load.${design} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 200 RUN_SERIAL TRUE)
-endforeach()
-# KiCad's own code on the export, driven by xdotool under Xvfb (tests/kicad_load.sh MODE OUT), on
-# the ADC chain, a part without CMID and the rate-source design; each then checks OUT. Skipped
-# without KiCad, Xvfb or xdotool (scripts/bootstrap --kicad).
-# - kicad_netlist: eeschema's intermediate XML netlist, written for its BOM generators (Tools >
-#   Generate BOM, --netlist): no reference renumbered, every pin on the net the file gives it
-#   (tests/check_kicad_sch.py --kicad-xml).
-# - kicad_spice: its SPICE netlist (File > Export > Netlist > Spice, --spice) runs in ngspice with
-#   the spice-subckt library and gives info's null and response's gain and phase at 0.1 to 100 Hz
-#   (tests/check_kicad_spice.py).
-# - kicad_sim: its simulator itself (Inspect > Simulator, Run, Add Signals, File > Save as .csv
-#   File, --sim) runs the sheet's ".ac" sweep with its own libngspice, and the output net's gain
-#   and phase at each of the 61 frequencies are response's within the CSV's six digits
-#   (tests/check_kicad_sim.py).
-# - kicad_plot: its SVG plot (File > Plot, --plot): every text line KiCad drew lies within the
-#   box the stroke font's metrics give it, and is clear of every symbol and wire it does not
-#   belong to (tests/check_kicad_sch.py --kicad-svg).
-function(kicad_gui_test name design mode out check)
-  add_test(NAME ${name}
-    COMMAND sh -c "mkdir -p \"$(dirname \"$3\")\" && ${CMAKE_CURRENT_SOURCE_DIR}/kicad_load.sh \"$1\" \"$2\" ${mode} \"$3\" && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/${check}"
-            sh $<TARGET_FILE:gyrochain> ${design}.json ${out}
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
-endfunction()
+# KiCad's own reader and code on the export (Debian's KiCad 6.0 under Xvfb, driven by xdotool), on
+# the ADC chain (op-amp, stages), a part without CMID and the rate-source design. Skipped without
+# KiCad, Xvfb or xdotool (scripts/bootstrap --kicad). Each KiCad session has its own X display,
+# HOME and XDG folders (tests/kicad_load.sh), so these run in parallel with the rest of the suite;
+# mostly waits on the GUI, they start first (COST, tests/CMakeLists.txt).
+# - kicad_gui: one eeschema session a design (tests/kicad_gui.sh) in which the file loads (no
+#   "Error" window, the editor's title names it), then three modes, each checked, each failure
+#   named: kicad_netlist, eeschema's intermediate XML netlist (Tools > Generate BOM): no reference
+#   renumbered, every pin on the net the file gives it (tests/check_kicad_sch.py --kicad-xml);
+#   kicad_spice, its SPICE netlist (File > Export > Netlist > Spice) runs in ngspice with the
+#   spice-subckt library and gives info's null and response's gain and phase at 0.1 to 100 Hz
+#   (tests/check_kicad_spice.py); kicad_plot, its SVG plot (File > Plot): every text line KiCad
+#   drew lies within the box the stroke font's metrics give it, and is clear of every symbol and
+#   wire it does not belong to (tests/check_kicad_sch.py --kicad-svg).
 foreach(design designs/adxrs150_adc designs/adxrs620 tests/data/adxrs150_rate_source)
   get_filename_component(stem ${design} NAME)
-  kicad_gui_test(cli.export.kicad_netlist.${stem} ${design} --netlist ${CMAKE_CURRENT_BINARY_DIR}/kicad_netlist_${stem}.xml
-                 "check_kicad_sch.py \"$1\" --kicad-xml \"$3\" \"$2\"")
-  kicad_gui_test(cli.export.kicad_spice.${stem} ${design} --spice ${CMAKE_CURRENT_BINARY_DIR}/kicad_spice_${stem}/${stem}.cir
-                 "check_kicad_spice.py \"$1\" \"$2\" \"$3\"")
-  kicad_gui_test(cli.export.kicad_sim.${stem} ${design} --sim ${CMAKE_CURRENT_BINARY_DIR}/kicad_sim_${stem}.csv
-                 "check_kicad_sim.py \"$1\" \"$2\" \"$3\"")
-  kicad_gui_test(cli.export.kicad_plot.${stem} ${design} --plot ${CMAKE_CURRENT_BINARY_DIR}/kicad_plot_${stem}.svg
-                 "check_kicad_sch.py \"$1\" --kicad-svg \"$3\" \"$2\"")
+  add_test(NAME cli.export.kicad_gui.${stem}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kicad_gui.sh $<TARGET_FILE:gyrochain> ${design}.json ${CMAKE_CURRENT_BINARY_DIR}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.export.kicad_gui.${stem} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endforeach()
+# - kicad_sim: its simulator itself (Inspect > Simulator, Run, Add Signals, File > Save as .csv
+#   File, tests/kicad_load.sh --sim) runs the sheet's ".ac" sweep with its own libngspice, and the
+#   output net's gain and phase at each of the 61 frequencies are response's within the CSV's six
+#   digits (tests/check_kicad_sim.py). A session of its own: its window stays over the editor.
+foreach(design designs/adxrs150_adc designs/adxrs620 tests/data/adxrs150_rate_source)
+  get_filename_component(stem ${design} NAME)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/kicad_sim_${stem}.csv)
+  add_test(NAME cli.export.kicad_sim.${stem}
+    COMMAND sh -c "${CMAKE_CURRENT_SOURCE_DIR}/kicad_load.sh \"$1\" \"$2\" --sim \"$3\" && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_kicad_sim.py \"$1\" \"$2\" \"$3\""
+            sh $<TARGET_FILE:gyrochain> ${design}.json ${out}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.export.kicad_sim.${stem} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endforeach()
 # The screenshots of the report, the page and the KiCad export (scripts/screenshots).
 # Each is fresh: its recorded stamp equals what the tree would show now (tests/screenshot_stamps.py).

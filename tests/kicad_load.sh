@@ -30,25 +30,42 @@
 # text line a <g class="stroked-text"> of its strokes; tests/check_kicad_sch.py --kicad-svg
 # checks the drawn texts against the symbols and wires.
 #
-# usage: kicad_load.sh GYROCHAIN DESIGN.json [--shot PNG | --netlist XML | --spice CIR | --sim CSV [--shot PNG] | --plot SVG]
+# Several of --netlist, --spice and --plot in one call run in one eeschema session, in that order,
+# each mode's dialog closed before the next (tests/kicad_gui.sh: one start of KiCad a design
+# instead of one a mode). Each output KiCad did not write is named, and the exit status is then 1.
+# --sim runs alone: the BOM step's generator writes NAME.csv, the name the simulator's data takes,
+# and the simulator's window stays over the editor.
+#
+# Each call has its own X display (xvfb-run -a retries the next number when one is taken) and its
+# own HOME and XDG folders, so that calls run in parallel (CTest -j) without sharing KiCad's
+# settings or lock files.
+#
+# usage: kicad_load.sh GYROCHAIN DESIGN.json [--shot PNG] [--netlist XML] [--spice CIR] [--sim CSV [--shot PNG]] [--plot SVG]
 # Exit 77 (CTest SKIP_RETURN_CODE) when KiCad or Xvfb (or, for --netlist, --spice, --sim and --plot, xdotool) is missing:
 # scripts/bootstrap --kicad.
 set -euo pipefail
 exe=$1 design=$2 shot= netlist= spice= sim= simshot= plot=
-case "${3:-}" in
-  --shot) shot=$4 ;;
-  --netlist) netlist=$4 ;;
-  --spice) spice=$4 ;;
-  --plot) plot=$4 ;;
-  --sim) sim=$4
-    case "${5:-}" in
-      --shot) simshot=$6 ;;
-      "") ;;
-      *) echo "kicad_load: error: unknown option \"$5\" after --sim CSV (--shot PNG)" >&2; exit 2 ;;
-    esac ;;
-  "") ;;
-  *) echo "kicad_load: error: unknown option \"$3\" (--shot PNG, --netlist XML, --spice CIR, --sim CSV or --plot SVG)" >&2; exit 2 ;;
-esac
+shift 2
+last=
+while [ $# -gt 0 ]; do
+  if [ $# -lt 2 ]; then
+    echo "kicad_load: error: $1 needs a file after it" >&2; exit 2
+  fi
+  case "$1" in
+    --shot) if [ "$last" = --sim ]; then simshot=$2; else shot=$2; fi ;;
+    --netlist) netlist=$2 ;;
+    --spice) spice=$2 ;;
+    --plot) plot=$2 ;;
+    --sim) sim=$2 ;;
+    *) echo "kicad_load: error: unknown option \"$1\" (--shot PNG, --netlist XML, --spice CIR, --sim CSV [--shot PNG] or --plot SVG)" >&2; exit 2 ;;
+  esac
+  last=$1
+  shift 2
+done
+if [ -n "$sim" ] && [ -n "$netlist$spice$plot$shot" ]; then
+  echo "kicad_load: error: --sim CSV [--shot PNG] runs alone, without --shot before it, --netlist, --spice or --plot" >&2
+  exit 2
+fi
 tools="eeschema xvfb-run xwininfo"
 [ -z "$netlist$spice$sim$plot" ] || tools="$tools xdotool"
 for tool in $tools; do
@@ -72,8 +89,10 @@ if [ -n "$spice$sim" ]; then  # the library the sheet's Spice_Lib_File fields na
 fi
 out=  # the output node, whose net KiCad names /NODE (a local label)
 [ -z "$sim" ] || out=$("$exe" info "$design" --json | python3 -c 'import json, sys; print(json.load(sys.stdin)["output_node"])')
-# A settings folder of its own, so KiCad's first-run dialogs do not open.
-mkdir -p "$tmp/home/.config/kicad/6.0"
+# A settings folder of its own, so KiCad's first-run dialogs do not open; the XDG folders too
+# (KiCad reads $XDG_CONFIG_HOME before ~/.config, and keeps its lock files in $XDG_RUNTIME_DIR).
+mkdir -p "$tmp/home/.config/kicad/6.0" "$tmp/home/.cache" "$tmp/home/.local/share" "$tmp/run"
+chmod 700 "$tmp/run"
 printf '(sym_lib_table\n)\n' >"$tmp/home/.config/kicad/6.0/sym-lib-table"
 printf '(fp_lib_table\n)\n' >"$tmp/home/.config/kicad/6.0/fp-lib-table"
 echo '{}' >"$tmp/home/.config/kicad/6.0/kicad_common.json"
@@ -110,6 +129,18 @@ file_menu_item() {
   xdotool key Return
   wait_dialog "$name"
 }
+# The window named $1 closed by Escape (its Close or Cancel button), so that the next mode's menus
+# open on the editor with nothing in front of it: focused, Escape, and up to 5 s for it to go, up
+# to 6 times (on a loaded machine the focus can come after the key).
+close_dialog() {
+  for _ in $(seq 6); do
+    d=$(xdotool search --name "$1" 2>/dev/null | head -n 1 || true)
+    [ -n "$d" ] || return 0
+    timeout 5 xdotool windowfocus --sync "$d" 2>/dev/null; sleep 0.5
+    xdotool key Escape
+    for _ in $(seq 5); do sleep 1; xdotool search --name "$1" >/dev/null 2>&1 || return 0; done
+  done
+}
 eeschema "$2" >eeschema.log 2>&1 &
 pid=$!
 # Up to 90 s for the file to load (the machine may be loaded: the editor's window shows
@@ -139,6 +170,8 @@ if [ -n "$5" ] && grep -qF "[$4/] — Schematic Editor\"" titles.txt; then
     sleep 1
   fi
   xwininfo -root -tree >titles.txt
+  cp titles.txt titles_netlist.txt
+  close_dialog "Bill of Material"
 fi
 if [ -n "$6" ] && grep -qF "[$4/] — Schematic Editor\"" titles.txt; then
   # File > Export > Netlist... (the File menu's eighth item, its submenu's second), the Spice tab,
@@ -155,6 +188,7 @@ if [ -n "$6" ] && grep -qF "[$4/] — Schematic Editor\"" titles.txt; then
     sleep 1
   fi
   xwininfo -root -tree >titles.txt
+  close_dialog "^Export Netlist$"
 fi
 if [ -n "$7" ] && grep -qF "[$4/] — Schematic Editor\"" titles.txt; then
   # Inspect > Simulator... (the menu's last item). With no window manager the simulator opens at
@@ -214,7 +248,8 @@ fi
 kill $pid 2>/dev/null || true
 wait $pid 2>/dev/null || true
 EOF
-HOME="$tmp/home" timeout 240 xvfb-run -a -s "-screen 0 1600x1000x24" bash "$tmp/run.sh" "$tmp" "$name.kicad_sch" \
+HOME="$tmp/home" XDG_CONFIG_HOME="$tmp/home/.config" XDG_CACHE_HOME="$tmp/home/.cache" \
+  XDG_DATA_HOME="$tmp/home/.local/share" XDG_RUNTIME_DIR="$tmp/run" timeout 480 xvfb-run -a -s "-screen 0 1600x1000x24" bash "$tmp/run.sh" "$tmp" "$name.kicad_sch" \
   "${shot:+$(realpath -m "$shot")}" "$name" "$netlist" "$spice" "$sim" "$out" "${simshot:+$(realpath -m "$simshot")}" "$plot"
 if grep -q '"Error"' "$tmp/titles.txt" || grep -q 'no schematic loaded' "$tmp/titles.txt"; then
   echo "kicad_load: KiCad refused $name.kicad_sch:"
@@ -226,36 +261,37 @@ if ! grep -q "\"$name \[$name/\] — Schematic Editor\"" "$tmp/titles.txt"; then
   grep -o '"[^"]*"' "$tmp/titles.txt" | sort -u
   exit 1
 fi
-# KiCad's file $tmp/$name.$1 copied to $2; without it, $3 (what did not write it) and the windows.
+# KiCad's file $tmp/$name.$1 copied to $2 (and 0 returned); without it, $3 (what did not write
+# it) and the windows, and 1 returned (missing set), so the outputs after it are still taken.
+missing=
 take() {
   if ! test -s "$tmp/$name.$1"; then
     echo "kicad_load: $3 ($name.$1); windows:"
     grep -o '"[^"]*"' "$tmp/titles.txt" | sort -u
-    exit 1
+    missing=1
+    return 1
   fi
   cp "$tmp/$name.$1" "$2"
 }
 if [ -n "$netlist" ]; then
-  if grep -q '"Annotate Schematic"' "$tmp/titles.txt"; then
+  if grep -q '"Annotate Schematic"' "$tmp/titles_netlist.txt"; then
     echo "kicad_load: KiCad asks to annotate $name.kicad_sch before its netlist: a reference has no number"
-    exit 1
+    missing=1
+  elif take xml "$netlist" "eeschema wrote no netlist from Tools > Generate BOM"; then
+    echo "kicad_load: KiCad's netlist of $name.kicad_sch in $netlist"
   fi
-  take xml "$netlist" "eeschema wrote no netlist from Tools > Generate BOM"
-  echo "kicad_load: KiCad's netlist of $name.kicad_sch in $netlist"
 fi
-if [ -n "$spice" ]; then
-  take cir "$spice" "eeschema wrote no SPICE netlist from File > Export > Netlist > Spice"
+if [ -n "$spice" ] && take cir "$spice" "eeschema wrote no SPICE netlist from File > Export > Netlist > Spice"; then
   for lib in $(grep -o '"Spice_Lib_File" "[^"]*"' "$tmp/$name.kicad_sch" | cut -d'"' -f4 | sort -u); do
     cp "$tmp/$lib" "$(dirname "$spice")/"
   done
   echo "kicad_load: KiCad's SPICE netlist of $name.kicad_sch in $spice"
 fi
-if [ -n "$plot" ]; then
-  take svg "$plot" "eeschema wrote no SVG from File > Plot"
+if [ -n "$plot" ] && take svg "$plot" "eeschema wrote no SVG from File > Plot"; then
   echo "kicad_load: KiCad's plot of $name.kicad_sch in $plot"
 fi
-if [ -n "$sim" ]; then
-  take csv "$sim" "KiCad's simulator saved no plot data from Inspect > Simulator"
+if [ -n "$sim" ] && take csv "$sim" "KiCad's simulator saved no plot data from Inspect > Simulator"; then
   echo "kicad_load: KiCad's simulator's plot of $name.kicad_sch (V(/$out)) in $sim"
 fi
+[ -z "$missing" ] || exit 1
 echo "kicad_load: KiCad $(dpkg-query -W -f='${Version}' kicad 2>/dev/null || echo '?') loaded $name.kicad_sch"
