@@ -25,6 +25,18 @@ option(GYROCHAIN_STATIC_CLI "Link the gyrochain executable statically (non-PIE)"
 # The Python module (src/python/, docs/python.md), when Debian's pybind11 is installed
 # (scripts/bootstrap installs it); for the interpreter GYROCHAIN_PYTHON, Debian's by default.
 option(GYROCHAIN_BUILD_PYTHON "Build the Python module (pybind11)" ON)
+# A precompiled header for the unit tests, whose 63 files each parse Catch2's single header and
+# most of them Eigen's (tests/CMakeLists.txt): parsed once instead (docs/performance-notes.md,
+# "The test command's time"). Off by default under a compiler launcher: ccache caches no compile
+# that uses a precompiled header unless its sloppiness settings allow it. Not for the core
+# (loading the header costs about 1 s a file, more than most of its files parse) nor the CLI
+# (GCC 12 then warns -Wstringop-overflow inside std::string in src/cli/report_sections.cpp).
+if(CMAKE_CXX_COMPILER_LAUNCHER)
+  set(gyrochain_pch_default OFF)
+else()
+  set(gyrochain_pch_default ON)
+endif()
+option(GYROCHAIN_PCH "Precompile the unit tests' common headers (Catch2, Eigen)" ${gyrochain_pch_default})
 set(GYROCHAIN_PYTHON /usr/bin/python3 CACHE FILEPATH "The Python interpreter the module is built for")
 if(GYROCHAIN_STATIC_CLI AND (CMAKE_CXX_FLAGS MATCHES "sanitize" OR CMAKE_EXE_LINKER_FLAGS MATCHES "sanitize"))
   message(STATUS "gyrochain: sanitizer flags set, linking the CLI dynamically")

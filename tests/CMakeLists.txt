@@ -17,6 +17,16 @@ target_compile_definitions(gyrochain_tests PRIVATE
 # The tests of internal modules (e.g. the CSV reader) include their headers from src/.
 target_include_directories(gyrochain_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 add_dependencies(gyrochain_tests gyrochain)
+if(GYROCHAIN_PCH)  # every test file includes Catch2's single header, 40 of them Eigen's (GYROCHAIN_PCH)
+  target_precompile_headers(gyrochain_tests PRIVATE <catch2/catch.hpp> <Eigen/Core>)
+  # With the header precompiled, GCC 12 inlines std::string's assign differently in
+  # calibrate_test.cpp and reports -Wstringop-overflow inside libstdc++'s char_traits (a bound
+  # above PTRDIFF_MAX on a path that cannot run), of the family of GCC 12 false positives in
+  # std::string that CMakeLists.txt's gyrochain_warnings turns off (-Wrestrict) for the library.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(gyrochain_tests PRIVATE -Wno-stringop-overflow)
+  endif()
+endif()
 # --warn NoTests: a test whose name the filter does not match fails instead of passing with
 # "No tests ran" (a ";" in a TEST_CASE name splits the CMake list, so the case never ran).
 catch_discover_tests(gyrochain_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} EXTRA_ARGS --warn NoTests)
