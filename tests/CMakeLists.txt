@@ -17,6 +17,16 @@ target_compile_definitions(gyrochain_tests PRIVATE
 # The tests of internal modules (e.g. the CSV reader) include their headers from src/.
 target_include_directories(gyrochain_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 add_dependencies(gyrochain_tests gyrochain)
+if(GYROCHAIN_PCH)  # every test file includes Catch2's single header, 40 of them Eigen's (GYROCHAIN_PCH)
+  target_precompile_headers(gyrochain_tests PRIVATE <catch2/catch.hpp> <Eigen/Core>)
+  # With the header precompiled, GCC 12 inlines std::string's assign differently in
+  # calibrate_test.cpp and reports -Wstringop-overflow inside libstdc++'s char_traits (a bound
+  # above PTRDIFF_MAX on a path that cannot run), of the family of GCC 12 false positives in
+  # std::string that CMakeLists.txt's gyrochain_warnings turns off (-Wrestrict) for the library.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(gyrochain_tests PRIVATE -Wno-stringop-overflow)
+  endif()
+endif()
 # --warn NoTests: a test whose name the filter does not match fails instead of passing with
 # "No tests ran" (a ";" in a TEST_CASE name splits the CMake list, so the case never ran).
 catch_discover_tests(gyrochain_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} EXTRA_ARGS --warn NoTests)
@@ -60,6 +70,34 @@ if(TARGET gyrochain_python)
   add_test(NAME python.pytest
     COMMAND ${GYROCHAIN_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT
+  set_tests_properties(python.pytest PROPERTIES COST 24 ENVIRONMENT  # COST: see GYROCHAIN_LONG_TESTS
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GYROCHAIN_CLI=$<TARGET_FILE:gyrochain>;PYTHONDONTWRITEBYTECODE=1")
 endif()
+
+# The order of a parallel run (ctest -j): the longest tests start first, so that the run does not
+# end on one of them alone. COST is in seconds, as measured in a run of the suite (ctest's
+# Testing/Temporary/CTestCostData.txt); a fresh build has no measured costs, and ctest would run
+# these in the order they are added, the KiCad sessions last. (An explicit COST wins over the
+# measured ones in later runs too.) A name that is no longer a test is said at configure time.
+set(GYROCHAIN_LONG_TESTS
+  "design.suggestions_design 110"
+  "cli.export.kicad_gui.adxrs150_adc 40"
+  "cli.export.kicad_gui.adxrs150_rate_source 40"
+  "cli.export.kicad_gui.adxrs620 40"
+  "cli.export.kicad_sim.adxrs150_adc 27"
+  "cli.export.kicad_sim.adxrs150_rate_source 27"
+  "cli.export.kicad_sim.adxrs620 27"
+  "cli.export.bom_series 12"
+  "report.browser 11"
+  "install.consumer 10"
+  "cli.design.window_yield 10")
+foreach(entry ${GYROCHAIN_LONG_TESTS})
+  string(REPLACE " " ";" entry "${entry}")
+  list(GET entry 0 test_name)
+  list(GET entry 1 test_cost)
+  if(TEST ${test_name})
+    set_tests_properties(${test_name} PROPERTIES COST ${test_cost})
+  else()
+    message(AUTHOR_WARNING "tests/CMakeLists.txt: GYROCHAIN_LONG_TESTS names ${test_name}, not a test")
+  endif()
+endforeach()
