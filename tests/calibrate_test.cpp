@@ -374,7 +374,11 @@ TEST_CASE("fewer than two distinct nonzero rates is an error", "[calibrate]") {
   CHECK_THROWS_WITH(calibrate(make({0, 50, 50}, {2.5, 3.1, 3.2}), {}),
                     "test: fewer than two distinct nonzero reference rates (found 1); a calibration needs at least two");
   CHECK_THROWS_WITH(calibrate(make({0, 0}, {2.5, 2.6}), {}), Catch::Contains("found 0"));
-  CHECK_THROWS_AS(calibrate(make({10, 20}, {2.6, 2.6}), CalibrationOptions{2.5, {}}), NumericalError);
+  // A voltage that never moves over two rates is bad data (exit 2, with the fix), not a numerical
+  // failure: the readings, not the arithmetic, are at fault.
+  CHECK_THROWS_AS(calibrate(make({10, 20}, {2.6, 2.6}), CalibrationOptions{2.5, {}}), InputError);
+  CHECK_THROWS_WITH(calibrate(make({10, 20}, {2.6, 2.6}), CalibrationOptions{2.5, {}}),
+                    Catch::Contains("the output voltage does not vary over the reference rates"));
 }
 
 TEST_CASE("readings without labels group by rate, lines default to the index", "[calibrate]") {
