@@ -236,13 +236,14 @@ void plan_pin(std::vector<StageElement>& built, const Requirements& req, AdcNetw
                                        ohms(network))
                          : fmt::format("RISO {} + CRES {} at the pin", ohms(p->series_ohm), farads(p->reservoir_f)),
            fmt::format("{}: C_ADC {:g} pF, R_ADC {}, t_S {:.4g} us{}; a full-span step settles to {:.3g} LSB "
-                       "(kick {:.3g} LSB, recovery {:.2g} LSB by the next sample; <= 1/2, Eq. 9.24-9.25); the "
+                       "(kick {:.3g} LSB, recovery {} by the next sample; <= 1/2, Eq. 9.24-9.25); the "
                        "load's zero {} <= GBW/10, at most {:.2g} deg of phase margin lost (Eq. 9.26)",
                        given, in.sample_capacitance_f * 1e12, ohms(in.switch_resistance_ohm),
                        p->acquisition_s * 1e6,
                        in.max_source_ohm ? fmt::format(" (from R_AIN max {}, Eq. 9.23)", ohms(*in.max_source_ohm))
                                          : std::string(),
-                       p->settle_lsb + p->recovery_lsb, p->kick_lsb, p->recovery_lsb,
+                       p->settle_lsb + p->recovery_lsb, p->kick_lsb,  // below 0.001 LSB a bound, not round-off
+                       p->recovery_lsb < 1e-3 ? std::string("< 0.001 LSB") : fmt::format("{:.2g} LSB", p->recovery_lsb),
                        format_engineering(p->zero_hz, Unit::hertz, 3), p->phase_lost_deg) +
                scaled + overdrive_text(pin_overdrive(in, req.adc.max_v, od.open_max_v, p->source_ohm), in)};
 }

@@ -726,6 +726,9 @@ TEST_CASE("the ADC pin gets a reservoir that settles to 1/2 LSB and an isolation
   REQUIRE(p);
   INFO(p->choice << " / " << p->reason);
   CHECK_THAT(p->reason, Catch::Contains("STM32F103") && Catch::Contains("Eq. 9.26"));
+  // The reservoir's dip is gone by the next sample far below a code: a bound, not a round-off
+  // figure such as 2.3e-320 LSB.
+  CHECK_THAT(p->reason, Catch::Contains("recovery < 0.001 LSB by the next sample"));
   // Straight from the follower there is RISO; behind a divider the divider is the series resistance.
   const bool divider = stage(s.design, "RDIV1") != nullptr;
   CHECK((stage(s.design, "RISO") != nullptr) == !divider);
