@@ -372,11 +372,13 @@ ChainSummary summarize(const Chain& chain) {
     s.warnings.push_back(fmt::format(
         "range multiplier {:.3g}x (ROUT' = {}) is beyond 4x: internal headroom limits the linear range",
         mult, format_engineering(s.rout_eff_ohm, Unit::ohm)));
+  // The swing (output or ADC span), not the usable range: that one is capped at the limit (Eq. 1.16).
   const double reach = std::max(std::fabs(s.range_min_dps), std::fabs(s.range_max_dps));
   if (reach > p.rate_limit_dps)
     s.warnings.push_back(fmt::format(
-        "range reaches {:.4g} deg/s, beyond the part's linear limit of {:.4g} deg/s", reach,
-        p.rate_limit_dps));
+        "the swing reaches {:.4g} deg/s, beyond the part's linear limit of {:.4g} deg/s: the output past the limit "
+        "is no linear reading, and the usable range stops there",
+        reach, p.rate_limit_dps));
   s.warnings.insert(s.warnings.end(), s.range.warnings.begin(), s.range.warnings.end());
   return s;
 }

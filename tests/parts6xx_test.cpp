@@ -44,6 +44,16 @@ TEST_CASE("ADXRS642 with REXT = 225 kOhm is rated about +/-450 deg/s from +/-250
   CHECK(r.rated_dps == Approx(450.0).epsilon(1e-12));
   // COUT 18 nF keeps f_OUT = 88.4 Hz at ROUT' = 100 kOhm (Eq. 1.6).
   CHECK(s.f_out_hz == Approx(1.0 / (two_pi * 100e3 * 18e-9)).epsilon(1e-9));
+  // Its swing (+/-578.6 deg/s) passes the 450 deg/s limit, its usable range does not: the warning
+  // names the swing, so that it does not contradict "usable +/-450" above it.
+  CHECK(std::max(-s.range_min_dps, s.range_max_dps) > d.part.rate_limit_dps);
+  int past_limit = 0;
+  for (const std::string& w : s.warnings)
+    if (w.find("linear limit") != std::string::npos) {
+      ++past_limit;
+      CHECK_THAT(w, Catch::StartsWith("the swing reaches 578.6 deg/s, beyond the part's linear limit of 450 deg/s"));
+    }
+  CHECK(past_limit == 1);
 }
 
 TEST_CASE("ADXRS620 with COUT = 10 nF has f_OUT = 88.4 Hz, the sheet's '80 Hz' [DS620 p.3, p.9]", "[parts6xx]") {
