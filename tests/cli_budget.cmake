@@ -32,9 +32,18 @@ set_tests_properties(budget.report_not_given PROPERTIES FIXTURES_REQUIRED report
 # info's scale-factor errors are taken at the larger side of the usable range (theory Eq. 10.4),
 # not at the swing's reach past the part's rating: the ADXRS150 of designs/adxrs150_adc.json swings
 # to +/-180 deg/s but is rated +/-150, so S0's +/-10 % is 15 deg/s, not 18.
-gyrochain_cli_test(budget.info_usable_full_scale 0 "^error budget at node adc \\(scale factor at 150 deg/s, drifts over -40 to 85 C"
+gyrochain_cli_test(budget.info_usable_full_scale 0 "^error budget at node adc \\(scale factor at 150 deg/s, the usable range's larger side; drifts over -40 to 85 C"
   ARGS info designs/adxrs150_adc.json)
 gyrochain_cli_test(budget.info_usable_s0 0 "^  S0 tolerance \\(scale factor\\) +15 deg/s +[0-9.]+ LSB  \\+/-10 %: sensitivity moves 10 %, at 150 deg/s$"
   ARGS info designs/adxrs150_adc.json)
 gyrochain_cli_test(budget.info_usable_json 0 "\"full_scale_dps\": 150\\.0"
   ARGS info designs/adxrs150_adc.json --json)
+# One board, one budget: design takes the scale factor at the usable range's larger side too, as
+# info does on the file design writes (before: design at the requested 400 deg/s of the ADXRS300
+# asymmetric requirements, RSS 68.19 deg/s; info on its file at the usable 422.172 deg/s, 69.04).
+gyrochain_cli_test(budget.design_usable_full_scale 0
+  "^error budget at node adc \\(scale factor at 422.172 deg/s, the usable range's larger side; drifts over"
+  ARGS design designs/requirements/adxrs300_asymmetric.json)
+add_test(NAME budget.design_equals_info
+  COMMAND sh -c "set -e; d=${CMAKE_CURRENT_BINARY_DIR}/budget_design_info; mkdir -p $d; $<TARGET_FILE:gyrochain> design designs/requirements/adxrs300_asymmetric.json --out $d/design.json | sed -n '/error budget at/,/^ *worst case/p' | sed 's/^ *//' > $d/design.txt; $<TARGET_FILE:gyrochain> info $d/design.json | sed -n '/error budget at/,/^ *worst case/p' | sed 's/^ *//' > $d/info.txt; grep -q '^RSS ' $d/info.txt; diff $d/design.txt $d/info.txt"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

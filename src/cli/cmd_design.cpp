@@ -66,7 +66,7 @@ std::string synthesis_text(const Requirements& req, const Synthesis& s, const st
                      b.tolerance_given ? percent_text(b.tolerance) : "not given", b.series ? to_string(*b.series) : "-",
                      series_w, !b.dielectric ? b.role : fmt::format("{}; {}, {}", b.role, to_string(*b.dielectric), b.voltage_text));
   std::string why_no_budget;
-  if (const auto eb = present::design_error_budget(req, s, why_no_budget))  // Eqs. 10.3-10.8
+  if (const auto eb = present::design_error_budget(s, why_no_budget))  // Eqs. 10.3-10.8
     t += "\n" + present::error_budget_text(*eb);
   for (const auto& w : s.warnings) t += "warning: " + w + "\n";
   for (const auto& w : s.check.warnings) t += "warning: " + w + "\n";

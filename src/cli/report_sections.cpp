@@ -76,7 +76,7 @@ std::string adc_html(const AdcBudget& b) {
 std::string error_budget_html(const ErrorBudget& b) {
   std::string h = fmt::format("<h2 id=\"error-budget\">Error budget</h2>\n<p>Every contributor at node <code>{}</code>, in "
                               "°/s and in LSB: tolerances at their half-width, drifts at the worse end of {:g} to {:g} °C, "
-                              "noise at 3 sigma, quantization at ½ LSB; the scale factor at {:g} °/s (docs/theory.md "
+                              "noise at 3 sigma, quantization at ½ LSB; the scale factor at {:g} °/s, the usable range's larger side (docs/theory.md "
                               "Eqs. 10.3–10.8).</p>\n<table class=\"error-budget\">\n"
                               "<tr><th class=\"l\">contributor</th><th class=\"l\">effect</th><th>°/s</th><th>LSB</th>"
                               "<th class=\"l\">how</th></tr>\n",

@@ -12,15 +12,14 @@
 
 namespace gyrochain::present {
 
-std::optional<ErrorBudget> error_budget_of(const Chain& c, const ChainSummary& s, std::string& why_not,
-                                           double full_scale_dps) {
+std::optional<ErrorBudget> error_budget_of(const Chain& c, const ChainSummary& s, std::string& why_not) {
   why_not.clear();
   if (!c.design().simulation.adc) return std::nullopt;
   ErrorBudgetOptions o;
   // The larger side of the usable range (Eq. 1.16): the rate the board is rated to read, not the
-  // swing's reach past the part's rating.
-  o.full_scale_dps = full_scale_dps > 0.0 ? full_scale_dps
-                                          : std::max(std::fabs(s.rated.usable_min_dps), std::fabs(s.rated.usable_max_dps));
+  // swing's reach past the part's rating; for design as for info on the file it writes (one board,
+  // one budget).
+  o.full_scale_dps = std::max(std::fabs(s.rated.usable_min_dps), std::fabs(s.rated.usable_max_dps));
   try {
     return error_budget(c, s, o);
   } catch (const Error& e) {
@@ -29,11 +28,10 @@ std::optional<ErrorBudget> error_budget_of(const Chain& c, const ChainSummary& s
   }
 }
 
-std::optional<ErrorBudget> design_error_budget(const Requirements& req, const Synthesis& s, std::string& why_not) {
+std::optional<ErrorBudget> design_error_budget(const Synthesis& s, std::string& why_not) {
   why_not.clear();
   if (!s.chain) return std::nullopt;
-  return error_budget_of(*s.chain, s.check.summary, why_not,
-                         std::max(std::fabs(req.range_min_dps), std::fabs(req.range_max_dps)));
+  return error_budget_of(*s.chain, s.check.summary, why_not);
 }
 
 nlohmann::json error_budget_json(const ErrorBudget& b) {
@@ -66,7 +64,7 @@ std::string error_budget_excluded_text(const ErrorBudget& b) {
 std::string error_budget_text(const ErrorBudget& b, const std::string& indent) {
   std::size_t w = 11;
   for (const ErrorContributor& c : b.contributors) w = std::max(w, c.name.size() + to_string(c.effect).size() + 3);
-  std::string out = fmt::format("{}error budget at node {} (scale factor at {:g} deg/s, drifts over {:g} to {:g} C; "
+  std::string out = fmt::format("{}error budget at node {} (scale factor at {:g} deg/s, the usable range's larger side; drifts over {:g} to {:g} C; "
                                 "Eqs. 10.3-10.8):\n",
                                 indent, b.output_node, b.full_scale_dps, b.temp_min_c, b.temp_max_c);
   for (const ErrorContributor& c : b.contributors) {

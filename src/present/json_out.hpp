@@ -51,13 +51,13 @@ nlohmann::json adc_json(const AdcBudget& budget);
 /// scale factor taken at the larger side of the usable range (the chain's range within the part's
 /// rated range, Eq. 1.16), drifts over -40 to 85 C; nullopt
 /// without an ADC (why_not "") or when it cannot be computed (why_not "no error budget: ...").
-std::optional<ErrorBudget> error_budget_of(const Chain& chain, const ChainSummary& summary, std::string& why_not,
-                                           double full_scale_dps = 0.0);
+std::optional<ErrorBudget> error_budget_of(const Chain& chain, const ChainSummary& summary, std::string& why_not);
 
-/// The error budget of a synthesized design, its scale factor at the larger side of the
-/// requested range (the same nullopt and why_not as error_budget_of), on the synthesis's one
-/// chain and the summary its check read; nullopt (why_not "") for a synthesis without a chain.
-std::optional<ErrorBudget> design_error_budget(const Requirements& req, const Synthesis& synthesis, std::string& why_not);
+/// The error budget of a synthesized design: error_budget_of on the synthesis's one chain and the
+/// summary its check read, so the same budget as info's on the design file it writes (the scale
+/// factor at the usable range's larger side, not the requested range's); nullopt (why_not "") for
+/// a synthesis without a chain.
+std::optional<ErrorBudget> design_error_budget(const Synthesis& synthesis, std::string& why_not);
 
 /// info's and design's "error_budget" object.
 nlohmann::json error_budget_json(const ErrorBudget& budget);

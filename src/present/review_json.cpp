@@ -54,9 +54,9 @@ nlohmann::json opamp_json(const Design& d) {
   return nullptr;
 }
 
-nlohmann::json budget_json(const Requirements& req, const Synthesis& s) {
+nlohmann::json budget_json(const Synthesis& s) {
   std::string why_not;
-  const auto b = design_error_budget(req, s, why_not);
+  const auto b = design_error_budget(s, why_not);
   if (b) return error_budget_json(*b);
   return why_not.empty() ? nlohmann::json(nullptr) : nlohmann::json({{"error", why_not}});
 }
@@ -73,7 +73,7 @@ nlohmann::json synthesis_json(const Requirements& req, const Synthesis& s, const
           {"design", s.design.name},
           {"output_node", s.design.output},
           {"opamp", opamp_json(s.design)},
-          {"error_budget", budget_json(req, s)},  // Eqs. 10.3-10.8
+          {"error_budget", budget_json(s)},  // Eqs. 10.3-10.8
           {"design_file", design_file.empty() ? nlohmann::json(nullptr) : nlohmann::json(design_file)},
           {"choices", choices},
           {"requirements", requirements_rows_json(s.check)},
