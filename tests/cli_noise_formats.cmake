@@ -65,3 +65,11 @@ gyrochain_cli_test(export.matlab_range_limit 0 "^% MeasurementRange is the desig
 # said "BOM, schematic, SPICE, firmware header": a user looking for Kalibr or PX4 found no command).
 gyrochain_cli_test(export.help_names_noise 0 "^  export +Write a hand-off file of the design: .*noise figures for a navigation tool \\(Kalibr, PX4"
   ARGS --help)
+# Gazebo on a three-axis log (the EuRoC record of tests/cli_allan_logs.cmake): its comment says the
+# figures on x, y and z are the worst axis's, not each axis's own, and holds no "--" (XML 1.0
+# forbids it in a comment; before: "export - -format gazebo", the option split to pass).
+set(gz ${CMAKE_CURRENT_BINARY_DIR}/noise_gazebo_3axes)
+add_test(NAME export.noise.gazebo_three_axes
+  COMMAND sh -c "set -e; $<TARGET_FILE:gyrochain> allan ${CMAKE_CURRENT_BINARY_DIR}/allan_euroc_200s.csv --json --out ${gz}.json >/dev/null; $<TARGET_FILE:gyrochain> export ${d} --allan ${gz}.json --format gazebo --out ${gz}.sdf; grep -q 'x, y and z: the worst over the log.s 3 axes (as above), not each axis.s own' ${gz}.sdf; grep -q '(export option format gazebo)' ${gz}.sdf; sed -n '/<!--/,/-->/p' ${gz}.sdf | sed '1d;$d' > ${gz}.comment; test -s ${gz}.comment; ! grep -q -e '--' -e '- -' ${gz}.comment"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(export.noise.gazebo_three_axes PROPERTIES FIXTURES_REQUIRED allan_euroc_200s)

@@ -2,6 +2,8 @@
 // gyro's figures (sdformat's noise.sdf: stddev, dynamic_bias_stddev,
 // dynamic_bias_correlation_time; docs/noise-formats.md, "gazebo"): per-sample sigma at the
 // sensor's update rate and the Gauss-Markov bias with its correlation time.
+#include <cctype>
+
 #include <fmt/format.h>
 
 #include "formats.hpp"
@@ -11,9 +13,15 @@ namespace gyrochain::detail {
 
 namespace {
 
-// Text safe inside an XML comment.
+// Text safe inside an XML comment, where "--" may not stand (XML 1.0 section 2.5): an option
+// "--NAME" is written "option NAME" ("export option format gazebo"); any other "--" (in a file
+// name) is split.
 std::string xml_comment_text(std::string s) {
-  for (std::size_t i = 0; (i = s.find("--", i)) != std::string::npos;) s.replace(i, 2, "- -");
+  for (std::size_t i = 0; (i = s.find("--", i)) != std::string::npos;) {
+    const bool option = i + 2 < s.size() && std::isalpha(static_cast<unsigned char>(s[i + 2])) &&
+                        (i == 0 || s[i - 1] == ' ' || s[i - 1] == '(');
+    s.replace(i, 2, option ? "option " : "- -");
+  }
   return s;
 }
 
@@ -30,8 +38,11 @@ std::string gazebo(const ExportRequest& r) {
   } else {
     h.push_back("  no dynamic bias: the Gauss-Markov bias is not known (" + f.why_no_tc + ").");
   }
-  h.push_back("The same figures on x, y and z (one gyro's; a three-axis log's worst axis). No accelerometer figures:");
-  h.push_back("  a gyro chain has none; add linear_acceleration yourself.");
+  // SDFormat has an element per axis; the figures are one set (a multi-axis Allan file's worst
+  // axis: noise_figures), written on each, and the comment says so.
+  h.push_back(f.axes > 1 ? fmt::format("The same figures on x, y and z: the worst over the log's {} axes (as above), not each axis's own.", f.axes)
+                         : std::string("The same figures on x, y and z (one gyro's)."));
+  h.push_back("No accelerometer figures: a gyro chain has none; add linear_acceleration yourself.");
   std::string s = "<?xml version=\"1.0\"?>\n<!--\n";
   for (const std::string& l : h) s += "  " + xml_comment_text(l) + "\n";
   s += "-->\n<sensor name=\"imu_sensor\" type=\"imu\">\n";

@@ -92,6 +92,7 @@ NoiseFigures from_allan(const ExportRequest& q) {
   f.rate_hz = fs;
   f.rate_source = "the record's sample rate";
   if (axes) {
+    f.axes = list.size();
     double best = -1.0;
     std::size_t chosen = 0;
     for (std::size_t i = 0; i < list.size(); ++i) {

@@ -35,6 +35,7 @@ struct NoiseFigures {
   std::optional<double> lsb_rad;     ///< the ADC's code step at the input (rad/s), from the design
   std::string why_no_rrw, why_no_bias, why_no_tc;  ///< why a figure is missing
   double inflate = 1.0;
+  std::size_t axes = 1;              ///< the gyro axes the figures were taken over (a multi-axis log's; 1 otherwise)
 };
 
 /// The figures of `request`: from request.allan_file when given (a single-column `allan --json`
