@@ -46,11 +46,24 @@ BomLine passive(std::string ref, BomKind kind, Unit unit, double value, double t
   return {std::move(ref), kind, value, tolerance, format_engineering(value, unit), series_of(value, tolerance), std::move(role)};
 }
 
+// The charge reservoir `design` puts at the ADC pin (designs/README.md): CRES from adc to gnd.
+bool is_reservoir(const StageElement& e) {
+  return e.kind == StageKind::capacitor && e.name == "CRES" && e.nodes == std::vector<std::string>{"adc", "gnd"};
+}
+
 BomLine stage_line(const StageElement& e) {
   const std::string between = e.nodes.size() >= 2 ? "between nodes " + e.nodes[0] + " and " + e.nodes[1] : "";
   switch (e.kind) {
     case StageKind::resistor: return passive(e.name, BomKind::resistor, Unit::ohm, e.value, e.tolerance, "stage resistor " + between);
-    case StageKind::capacitor: return passive(e.name, BomKind::capacitor, Unit::farad, e.value, e.tolerance, "stage capacitor " + between);
+    case StageKind::capacitor:
+      if (is_reservoir(e))
+        return passive(e.name, BomKind::capacitor, Unit::farad, e.value, e.tolerance,
+                       "the ADC pin's charge reservoir " + between +
+                           " (Eq. 9.24-9.25): its charge, not a pole in the band, is what it is for" +
+                           (e.value > 100e-9 * (1.0 + 1e-9)
+                                ? "; an X7R part's value falls with DC bias: this is the value needed at the pin's voltage"
+                                : ""));
+      return passive(e.name, BomKind::capacitor, Unit::farad, e.value, e.tolerance, "stage capacitor " + between);
     case StageKind::vsource:
       return {e.name, BomKind::voltage_source, e.value, e.tolerance, format_engineering(e.value, Unit::volt), std::nullopt,
               "reference voltage, node " + e.nodes[0] + " above " + e.nodes[1]};
@@ -99,10 +112,16 @@ const char* to_string(BomKind kind) {
   return "gyro";
 }
 
-const char* to_string(Dielectric dielectric) { return dielectric == Dielectric::c0g_np0 ? "C0G/NP0" : "film (PPS)"; }
+const char* to_string(Dielectric dielectric) {
+  if (dielectric == Dielectric::x7r) return "X7R";
+  return dielectric == Dielectric::c0g_np0 ? "C0G/NP0" : "film (PPS)";
+}
 
-Dielectric capacitor_dielectric(double farads) {
-  return farads <= 100e-9 * (1.0 + 1e-9) ? Dielectric::c0g_np0 : Dielectric::film_pps;
+// Eq. 9.22. The reservoir's charge is what matters, not a pole: a film part of a microfarad is no
+// chip of the BOM's package, an X7R one is.
+Dielectric capacitor_dielectric(double farads, bool reservoir) {
+  if (farads <= 100e-9 * (1.0 + 1e-9)) return Dielectric::c0g_np0;
+  return reservoir ? Dielectric::x7r : Dielectric::film_pps;
 }
 
 double capacitor_voltage_rating(double highest_v) {
@@ -160,12 +179,15 @@ std::vector<BomLine> bill_of_materials(const Design& d) {
                             std::string("SUMJ to ") + (d.rnull_to == NullRail::gnd ? "GND: raises" : "VS: lowers") +
                                 " the null (Eq. 1.4)"));
   }
-  for (const StageElement& e : d.stages) out.push_back(stage_line(e));
+  for (const StageElement& e : d.stages) {
+    out.push_back(stage_line(e));
+    if (is_reservoir(e)) out.back().dielectric = capacitor_dielectric(e.value, true);
+  }
   // Item 7: every node of the single-supply chain lies between 0 V and the supply (or VRATIO).
   const double highest_v = d.vratio_v ? std::max(*d.vratio_v, d.part.supply_v) : d.part.supply_v;
   for (std::size_t i = 0; i < out.size(); ++i)
     if (BomLine& b = out[i]; b.kind == BomKind::capacitor) {
-      b.dielectric = capacitor_dielectric(b.value);
+      if (!b.dielectric) b.dielectric = capacitor_dielectric(b.value);
       // A support part's pin may sit above the supply (the charge pump's 18-20 V): its rating, in
       // every listing, says so.
       b.voltage_rating_v = capacitor_voltage_rating(std::max(highest_v, b.pin_max_v));

@@ -118,6 +118,30 @@ TEST_CASE("bom: each capacitor's dielectric and voltage rating (Eq. 9.22)", "[bo
   CHECK(caps >= 3);
 }
 
+TEST_CASE("bom: the ADC pin's charge reservoir above 100 nF is X7R, not a film part no 0603 chip is (Eq. 9.22, 9.24)",
+          "[bom]") {
+  CHECK(capacitor_dielectric(1.5e-6, true) == Dielectric::x7r);
+  CHECK(capacitor_dielectric(68e-9, true) == Dielectric::c0g_np0);  // C0G where the rule has it
+  CHECK(capacitor_dielectric(1.5e-6) == Dielectric::film_pps);       // a filter capacitor keeps film
+  CHECK(std::string(to_string(Dielectric::x7r)) == "X7R");
+  // A 1.5 uF CRES, as the ADXRS620 16-bit requirements give (before: "film (PPS)" in an 0603 chip).
+  Design d = load_design(source_path("tests/data/adxrs150_fourth_order.json"));
+  StageElement* cres = nullptr;
+  for (StageElement& e : d.stages)
+    if (e.name == "CRES") cres = &e;
+  REQUIRE(cres);
+  cres->value = 1.5e-6;
+  int seen = 0;
+  for (const BomLine& b : bill_of_materials(d))
+    if (b.ref == "CRES") {
+      ++seen;
+      CHECK(b.dielectric == Dielectric::x7r);
+      CHECK_THAT(b.role, Catch::Contains("charge reservoir") && Catch::Contains("DC bias"));
+    } else if (b.kind == BomKind::capacitor && b.value > 100e-9)
+      CHECK(b.dielectric == Dielectric::film_pps);
+  CHECK(seen == 1);
+}
+
 TEST_CASE("bom: a support capacitor carries its sheet's tolerance and its series, or says none is given (issue 26)", "[bom]") {
   // The ADXRS620 sheet gives its support capacitors a value and no tolerance: none is assumed (a
   // 10 % and its E12 were, before), and no series is named, since a series claims a tolerance.

@@ -18,9 +18,9 @@ enum class BomKind { gyro, resistor, capacitor, opamp, voltage_source, current_s
 const char* to_string(BomKind kind);
 
 /// A capacitor's dielectric (capacitor_dielectric).
-enum class Dielectric { c0g_np0, film_pps };
+enum class Dielectric { c0g_np0, film_pps, x7r };
 
-/// "C0G/NP0" or "film (PPS)" (the BOM's text, JSON, CSV and the report).
+/// "C0G/NP0", "film (PPS)" or "X7R" (the BOM's text, JSON, CSV and the report).
 const char* to_string(Dielectric dielectric);
 
 /// One line of the bill of materials.
@@ -38,7 +38,7 @@ struct BomLine {
   /// voltage_rating_text, bom-csv's Voltage): "10 V", or for a pin above the supply the rating with
   /// that pin's voltage as its reason, "50 V (at least twice the 20 V its pins reach: ...)"; "" otherwise.
   std::string voltage_text = {};
-  std::optional<Dielectric> dielectric = {};  ///< capacitors: capacitor_dielectric(value); none for other lines
+  std::optional<Dielectric> dielectric = {};  ///< capacitors: capacitor_dielectric(value, reservoir); none for other lines
   double voltage_rating_v = 0.0;  ///< capacitors: the least standard rating >= 2 x the highest voltage; else 0
   double pin_max_v = 0.0;         ///< a support capacitor: the voltage its pins reach (the part file's max_v), 0 = the supply's
   bool support = false;  ///< the part's own support part: value and tolerance from its data sheet, so
@@ -48,8 +48,9 @@ struct BomLine {
 };
 
 /// A capacitor's dielectric by value: C0G/NP0 up to 100 nF (no DC-bias, ageing or piezo change
-/// of the value that sets a pole), film (PPS) above.
-Dielectric capacitor_dielectric(double farads);
+/// of the value that sets a pole), film (PPS) above; above 100 nF, the ADC pin's charge
+/// reservoir (`reservoir`: CRES, Eq. 9.24-9.25), which sets no pole in the band, X7R.
+Dielectric capacitor_dielectric(double farads, bool reservoir = false);
 
 /// The least of the standard ratings 6.3, 10, 16, 25, 50, 100 V at or above twice `highest_v`.
 double capacitor_voltage_rating(double highest_v);
