@@ -108,10 +108,15 @@ std::string headroom_limit(const Part& p) {
 // design_rnull's refusal of a range past the part's limits (Eq. 1.11, rate_limit_dps), with the
 // widest range possible: the request clipped to the rate limit, then narrowed towards 0 deg/s
 // until the smallest E96 REXT the headroom allows fits it (Eq. 7.7).
+// Eq. 7.7: the ROUT' that holds min_dps..max_dps in the output limits lo_v..hi_v. The sides are
+// halved before they are subtracted: a +/-1e308 deg/s request's span overflows.
+double rout_eff_for_span_ohm(const Part& p, double min_dps, double max_dps, double lo_v, double hi_v) {
+  return (hi_v - lo_v) * p.internal("ROUT").value / p.sensitivity_v_per_dps / 2.0 / (max_dps / 2.0 - min_dps / 2.0);
+}
+
 void refuse_rnull_range(const Part& p, double min_dps, double max_dps, double lo_v, double hi_v) {
   const double s0 = p.sensitivity_v_per_dps;
-  // Eq. 7.7, the sides halved first: a +/-1e308 deg/s request's span overflows.
-  const double rout_needed = (hi_v - lo_v) * p.internal("ROUT").value / s0 / 2.0 / (max_dps / 2.0 - min_dps / 2.0);
+  const double rout_needed = rout_eff_for_span_ohm(p, min_dps, max_dps, lo_v, hi_v);  // Eq. 7.7
   const bool headroom = rout_needed < min_rout_eff_ohm(p.internal("ROUT").value) * (1.0 - 1e-9);
   const bool rate = std::max(-min_dps, max_dps) > p.rate_limit_dps;
   const RextFloor floor = rext_floor(p, ESeries::e96);
@@ -152,12 +157,10 @@ void refuse_rnull_range(const Part& p, double min_dps, double max_dps, double lo
 // in the output limits (Eq. 7.7) needs a REXT below the smallest resistance a design file takes
 // (min_component_ohm, designs/README.md), which the written design's loader would refuse (at
 // 1e-278 ohm the solver itself failed, blaming the design file). The widest range is the request
-// narrowed towards 0 deg/s until REXT = min_component_ohm holds its span. The sides are halved
-// before they are subtracted: a +/-1e308 deg/s request's span overflows.
+// narrowed towards 0 deg/s until REXT = min_component_ohm holds its span.
 void refuse_unbuildable_range(const Part& p, double min_dps, double max_dps, double lo_v, double hi_v) {
-  const double rout = p.internal("ROUT").value, s0 = p.sensitivity_v_per_dps;
-  const double half_span = max_dps / 2.0 - min_dps / 2.0;
-  const double rout_needed = (hi_v - lo_v) * rout / s0 / 2.0 / half_span;  // Eq. 7.7
+  const double rout = p.internal("ROUT").value;
+  const double rout_needed = rout_eff_for_span_ohm(p, min_dps, max_dps, lo_v, hi_v);  // Eq. 7.7
   if (!(rout_needed < rout)) return;  // the span fits without REXT
   const double rext_exact = rext_for_rout_eff_ohm(rout, rout_needed);  // Eq. 1.2
   if (!(rext_exact < min_component_ohm)) return;

@@ -84,15 +84,6 @@ class Chain {
 
  private:
   friend Chain make_chain(const Design& design, const std::vector<std::string>& omitted);
-
-/// The chain of the same design with COUT = cout_f (F), derived again only in what COUT's value
-/// enters: its element row, its row of the state space's A and B (Eq. 3.5: M of Eq. 3.4 holds no
-/// capacitance, so its factorisation and the DC-feedback check stand), the transfer, the DC
-/// solves and the closed form. The same bits as make_chain of the design with that COUT
-/// (tests/chain_test.cpp); for the COUT solver of Eq. 7.3, which tries many values of one part.
-/// A chain whose COUT is no state (or whose M was solved sparsely) is derived whole.
-/// @throws InputError when cout_f is not positive and finite, or the chain has no COUT row.
-Chain with_cout(const Chain& chain, double cout_f);
   friend Chain with_cout(const Chain& chain, double cout_f);
   Chain(Design design, std::vector<ChainElement> elements, Netlist netlist, Transfer transfer);
   [[noreturn]] void throw_dc_error() const;
